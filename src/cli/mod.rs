@@ -1,0 +1,134 @@
+//! The command line: arguments into typed options, one library call per command, output as a
+//! readable table or JSON. No physics here.
+
+mod inspect;
+
+use crate::error::{Error, Result};
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+
+/// vdyn — vehicle-dynamics parameter identification and simulation.
+///
+/// Identifies half-car, single-track and brush-tyre model parameters from MATLAB .mat
+/// measurements, writes them to fits/<case>.toml, and runs the models with them.
+#[derive(Parser, Debug)]
+#[command(name = "vdyn", version, about, long_about = None)]
+pub struct Cli {
+    /// Folder with vehicle.toml, halfcar.toml, brush.toml and the measurement files.
+    #[arg(long, global = true, default_value = "data")]
+    pub data_dir: PathBuf,
+    /// Folder where fitted parameter sets (<case>.toml) are read and written.
+    #[arg(long, global = true, default_value = "fits")]
+    pub fits_dir: PathBuf,
+    /// Folder where figures and reports are written.
+    #[arg(long, global = true, default_value = "results")]
+    pub results_dir: PathBuf,
+    /// Print the numbers as JSON on stdout instead of a table.
+    #[arg(long, global = true)]
+    pub json: bool,
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The command groups.
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// List a MAT file's variables and validate a handling file against the data contract.
+    Inspect(inspect::Args),
+}
+
+/// Global options every command sees.
+#[derive(Clone, Debug)]
+pub struct Globals {
+    /// Input folder.
+    pub data_dir: PathBuf,
+    /// Fit-file folder.
+    pub fits_dir: PathBuf,
+    /// Output folder.
+    pub results_dir: PathBuf,
+    /// JSON output.
+    pub json: bool,
+}
+
+/// What a command prints: a human-readable text and the same numbers as JSON.
+pub struct Output {
+    /// Table / text for a terminal.
+    pub text: String,
+    /// Machine-readable numbers.
+    pub json: serde_json::Value,
+}
+
+fn run(cli: Cli) -> Result<Output> {
+    let g = Globals {
+        data_dir: cli.data_dir,
+        fits_dir: cli.fits_dir,
+        results_dir: cli.results_dir,
+        json: cli.json,
+    };
+    match cli.command {
+        Command::Inspect(a) => inspect::exec(&g, a),
+    }
+}
+
+/// Runs vdyn with the process arguments; returns the exit code.
+pub fn main() -> i32 {
+    std::panic::set_hook(Box::new(|info| {
+        let loc = info
+            .location()
+            .map(|l| format!(" at {}:{}", l.file(), l.line()))
+            .unwrap_or_default();
+        let msg = info
+            .payload()
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| info.payload().downcast_ref::<String>().cloned())
+            .unwrap_or_default();
+        eprintln!("error: internal error{loc}: {msg} — this is a bug in vdyn, please report it");
+    }));
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            use clap::error::ErrorKind::*;
+            return match e.kind() {
+                DisplayHelp | DisplayVersion | DisplayHelpOnMissingArgumentOrSubcommand => {
+                    let _ = e.print();
+                    if e.kind() == DisplayHelpOnMissingArgumentOrSubcommand {
+                        2
+                    } else {
+                        0
+                    }
+                }
+                _ => {
+                    let text = e.to_string();
+                    let first = text.lines().next().unwrap_or("bad usage");
+                    let first = first.strip_prefix("error: ").unwrap_or(first);
+                    eprintln!("error: {first} — see `vdyn --help`");
+                    2
+                }
+            };
+        }
+    };
+    let json = cli.json;
+    match std::panic::catch_unwind(move || run(cli)) {
+        Ok(Ok(out)) => {
+            if json {
+                println!(
+                    "{}",
+                    serde_json::to_string_pretty(&out.json).unwrap_or_else(|_| "{}".into())
+                );
+            } else {
+                print!("{}", out.text);
+            }
+            0
+        }
+        Ok(Err(e)) => {
+            eprintln!("error: {}", one_line(&e));
+            e.exit_code()
+        }
+        Err(_) => 1,
+    }
+}
+
+fn one_line(e: &Error) -> String {
+    e.to_string().replace('\n', " ")
+}

@@ -1,0 +1,350 @@
+//! Typed, validated configuration files: `vehicle.toml`, `halfcar.toml`, `brush.toml`.
+//!
+//! Every file is read with unknown keys refused (a typo must not silently fall back to a
+//! default), every physical quantity checked to be finite and positive, and every error names
+//! the file and the key.
+
+use crate::error::{Error, Result};
+use serde::de::DeserializeOwned;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// Reads and deserialises a TOML file; errors name the file and the line.
+pub fn load_toml<T: DeserializeOwned>(path: &Path) -> Result<T> {
+    let text = std::fs::read_to_string(path).map_err(|e| match e.kind() {
+        std::io::ErrorKind::NotFound => Error::file(
+            path,
+            "file not found",
+            "check the path (or --data-dir / --fits-dir)",
+        ),
+        _ => Error::file(
+            path,
+            format!("cannot read file ({e})"),
+            "check its permissions",
+        ),
+    })?;
+    parse_toml(path, &text)
+}
+
+/// Deserialises TOML text; `path` names it in errors.
+pub fn parse_toml<T: DeserializeOwned>(path: &Path, text: &str) -> Result<T> {
+    toml::from_str(text).map_err(|e| {
+        let line = e
+            .span()
+            .map(|s| text[..s.start.min(text.len())].lines().count().max(1))
+            .map(|l| format!("line {l}: "))
+            .unwrap_or_default();
+        let msg = e.message().replace('\n', " ");
+        Error::file(
+            path,
+            format!("{line}{msg}"),
+            "fix the key or value (units are SI)",
+        )
+    })
+}
+
+/// Checks that `value` is finite and > 0.
+pub fn positive(path: &Path, key: &str, value: f64) -> Result<()> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(Error::file(
+            path,
+            format!("{key} = {value} must be a positive finite number"),
+            "correct it (SI units: kg, m, N/m, N s/m, kg m²)",
+        ))
+    }
+}
+
+/// The part 2 vehicle: `data/vehicle.toml`.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct VehicleFile {
+    /// Geometry and steering.
+    pub vehicle: VehicleSection,
+    /// Load cases by name (`unloaded`, `loaded`, ...).
+    pub cases: BTreeMap<String, CaseMasses>,
+    /// Optional mapping of channel names to the variables of the user's files.
+    #[serde(default)]
+    pub channels: BTreeMap<String, ChannelSpec>,
+}
+
+/// `[vehicle]` of vehicle.toml.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct VehicleSection {
+    /// Wheelbase l [m].
+    pub wheelbase: f64,
+    /// Steering ratio i_s: delta_s = i_s · delta (front wheel) [-].
+    pub steering_ratio: f64,
+}
+
+/// `[cases.<name>]` of vehicle.toml: axle masses from the scales.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct CaseMasses {
+    /// Mass on the front axle [kg].
+    pub front_axle_mass: f64,
+    /// Mass on the rear axle [kg].
+    pub rear_axle_mass: f64,
+}
+
+/// One entry of `[channels]`: a variable name, or a name with a scale factor that converts
+/// the stored values to SI (`{ name = "SWA_deg", scale = 0.017453292519943295 }`).
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(untagged)]
+pub enum ChannelSpec {
+    /// Another variable name, SI units.
+    Name(String),
+    /// A variable name and the factor to multiply its values by.
+    Scaled {
+        /// Variable name in the file.
+        name: String,
+        /// Factor to SI units.
+        #[serde(default = "one")]
+        scale: f64,
+    },
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+impl ChannelSpec {
+    /// Variable name in the file.
+    pub fn name(&self) -> &str {
+        match self {
+            ChannelSpec::Name(n) => n,
+            ChannelSpec::Scaled { name, .. } => name,
+        }
+    }
+    /// Scale factor to SI.
+    pub fn scale(&self) -> f64 {
+        match self {
+            ChannelSpec::Name(_) => 1.0,
+            ChannelSpec::Scaled { scale, .. } => *scale,
+        }
+    }
+}
+
+/// Channel names of the handling data contract.
+pub const CHANNELS: [&str; 7] = ["t", "vx", "ay", "r", "delta_s", "beta", "run"];
+
+/// The vehicle configuration with one case selected.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct VehicleCase {
+    /// Case name.
+    pub case: String,
+    /// Wheelbase l [m].
+    pub wheelbase: f64,
+    /// Steering ratio i_s [-].
+    pub steering_ratio: f64,
+    /// Front axle mass [kg].
+    pub front_axle_mass: f64,
+    /// Rear axle mass [kg].
+    pub rear_axle_mass: f64,
+}
+
+impl VehicleCase {
+    /// Total mass m [kg].
+    pub fn mass(&self) -> f64 {
+        self.front_axle_mass + self.rear_axle_mass
+    }
+    /// Distance front axle to CG, a = l·m_rear/m [m].
+    pub fn a(&self) -> f64 {
+        self.wheelbase * self.rear_axle_mass / self.mass()
+    }
+    /// Distance CG to rear axle, b = l·m_front/m [m].
+    pub fn b(&self) -> f64 {
+        self.wheelbase * self.front_axle_mass / self.mass()
+    }
+}
+
+impl VehicleFile {
+    /// Reads and validates `vehicle.toml`.
+    pub fn load(path: &Path) -> Result<Self> {
+        let v: VehicleFile = load_toml(path)?;
+        v.validate(path)?;
+        Ok(v)
+    }
+
+    /// Checks every value.
+    pub fn validate(&self, path: &Path) -> Result<()> {
+        positive(path, "vehicle.wheelbase", self.vehicle.wheelbase)?;
+        positive(path, "vehicle.steering_ratio", self.vehicle.steering_ratio)?;
+        if self.cases.is_empty() {
+            return Err(Error::file(
+                path,
+                "no [cases.<name>] table",
+                "add at least one case with front_axle_mass and rear_axle_mass",
+            ));
+        }
+        for (name, c) in &self.cases {
+            positive(
+                path,
+                &format!("cases.{name}.front_axle_mass"),
+                c.front_axle_mass,
+            )?;
+            positive(
+                path,
+                &format!("cases.{name}.rear_axle_mass"),
+                c.rear_axle_mass,
+            )?;
+        }
+        for (key, spec) in &self.channels {
+            if !CHANNELS.contains(&key.as_str()) {
+                return Err(Error::file(
+                    path,
+                    format!("channels.{key}: unknown channel"),
+                    format!("use one of {}", CHANNELS.join(", ")),
+                ));
+            }
+            let s = spec.scale();
+            if !(s.is_finite() && s != 0.0) {
+                return Err(Error::file(
+                    path,
+                    format!("channels.{key}.scale = {s} must be finite and non-zero"),
+                    "set the factor that converts the stored values to SI units",
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// The names of the cases, sorted.
+    pub fn case_names(&self) -> Vec<String> {
+        self.cases.keys().cloned().collect()
+    }
+
+    /// One case, or an error listing the known ones.
+    pub fn case(&self, path: &Path, name: &str) -> Result<VehicleCase> {
+        let c = self.cases.get(name).ok_or_else(|| {
+            Error::file(
+                path,
+                format!("unknown case '{name}'"),
+                format!("use one of: {}", self.case_names().join(", ")),
+            )
+        })?;
+        Ok(VehicleCase {
+            case: name.to_string(),
+            wheelbase: self.vehicle.wheelbase,
+            steering_ratio: self.vehicle.steering_ratio,
+            front_axle_mass: c.front_axle_mass,
+            rear_axle_mass: c.rear_axle_mass,
+        })
+    }
+}
+
+/// The half-car of exercise part 1: `data/halfcar.toml`, section `[halfcar]`.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct HalfCarParams {
+    /// Wheelbase L [m].
+    pub wheelbase: f64,
+    /// Mass measured under the front left tyre (sprung + unsprung) [kg].
+    pub corner_mass_front: f64,
+    /// Mass measured under the rear left tyre (sprung + unsprung) [kg].
+    pub corner_mass_rear: f64,
+    /// Pitch moment of inertia of the (half) body I_y [kg m²].
+    pub pitch_inertia: f64,
+    /// Front unsprung mass m_a1 [kg].
+    pub unsprung_mass_front: f64,
+    /// Rear unsprung mass m_a2 [kg].
+    pub unsprung_mass_rear: f64,
+    /// Front suspension spring stiffness k_s1 [N/m].
+    pub spring_front: f64,
+    /// Rear suspension spring stiffness k_s2 [N/m].
+    pub spring_rear: f64,
+    /// Front suspension damping d_s1 [N s/m].
+    pub damper_front: f64,
+    /// Rear suspension damping d_s2 [N s/m].
+    pub damper_rear: f64,
+    /// Vertical tyre stiffness k_t [N/m], front and rear.
+    pub tyre_stiffness: f64,
+    /// Gravitational acceleration g [m/s²].
+    pub gravity: f64,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct HalfCarFile {
+    halfcar: HalfCarParams,
+}
+
+impl HalfCarParams {
+    /// Reads and validates `halfcar.toml`.
+    pub fn load(path: &Path) -> Result<Self> {
+        let f: HalfCarFile = load_toml(path)?;
+        f.halfcar.validate(path)?;
+        Ok(f.halfcar)
+    }
+
+    /// Checks every value, including that the unsprung masses are lighter than the corners.
+    pub fn validate(&self, path: &Path) -> Result<()> {
+        let p = |k: &str, v: f64| positive(path, &format!("halfcar.{k}"), v);
+        p("wheelbase", self.wheelbase)?;
+        p("corner_mass_front", self.corner_mass_front)?;
+        p("corner_mass_rear", self.corner_mass_rear)?;
+        p("pitch_inertia", self.pitch_inertia)?;
+        p("unsprung_mass_front", self.unsprung_mass_front)?;
+        p("unsprung_mass_rear", self.unsprung_mass_rear)?;
+        p("spring_front", self.spring_front)?;
+        p("spring_rear", self.spring_rear)?;
+        p("damper_front", self.damper_front)?;
+        p("damper_rear", self.damper_rear)?;
+        p("tyre_stiffness", self.tyre_stiffness)?;
+        p("gravity", self.gravity)?;
+        if self.unsprung_mass_front >= self.corner_mass_front
+            || self.unsprung_mass_rear >= self.corner_mass_rear
+        {
+            return Err(Error::file(
+                path,
+                "an unsprung mass is not lighter than its corner mass",
+                "corner masses include the unsprung mass: check halfcar.corner_mass_* and unsprung_mass_*",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The brush tyre of exercise part 3: `data/brush.toml`, section `[brush]`.
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct BrushParams {
+    /// Free tyre radius r_f [m].
+    pub r_f: f64,
+    /// Tyre vertical stiffness c_z [N/m].
+    pub c_z: f64,
+    /// Tread element stiffness per unit length c_p [N/m²].
+    pub c_p: f64,
+    /// Friction coefficient μ [-].
+    pub mu: f64,
+    /// Scale of the empirical contact-length relation [-] (1 = the course sheets' 0.35).
+    #[serde(default = "one")]
+    pub contact_scale: f64,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct BrushFile {
+    brush: BrushParams,
+}
+
+impl BrushParams {
+    /// Reads and validates `brush.toml`.
+    pub fn load(path: &Path) -> Result<Self> {
+        let f: BrushFile = load_toml(path)?;
+        f.brush.validate(path)?;
+        Ok(f.brush)
+    }
+
+    /// Checks every value.
+    pub fn validate(&self, path: &Path) -> Result<()> {
+        positive(path, "brush.r_f", self.r_f)?;
+        positive(path, "brush.c_z", self.c_z)?;
+        positive(path, "brush.c_p", self.c_p)?;
+        positive(path, "brush.mu", self.mu)?;
+        positive(path, "brush.contact_scale", self.contact_scale)
+    }
+}

@@ -1,0 +1,335 @@
+//! Handling measurement files (the data contract of DESIGN.md), read into validated channels.
+//!
+//! Channels: `t` [s], `vx` [m/s], `ay` [m/s²], `r` [rad/s], `delta_s` (steering-WHEEL angle)
+//! [rad], and for the steady-state file `beta` [rad] and `run` (1..K, 0 = transient). Signs
+//! follow ISO 8855 (x forward, y left, z up: a left turn gives positive delta_s, r, ay).
+//!
+//! Checks, each an error naming the file and the variable: missing variable, not a vector,
+//! unequal lengths, too few samples, NaN/Inf (count and first index), time not strictly
+//! increasing or not uniform (1% of the median step), and angles that look like degrees
+//! (|delta_s| above 540° worth of radians — more than any steering wheel turns in these
+//! tests — or |beta| above 90°).
+
+use crate::error::{Error, Result};
+use crate::io::config::ChannelSpec;
+use crate::io::mat::{self, MatContents};
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// Fewest samples any handling file may have.
+pub const MIN_SAMPLES: usize = 16;
+/// Largest plausible |delta_s| in radians (1.5 steering-wheel turns = 540°).
+pub const MAX_STEERING_RAD: f64 = 3.0 * std::f64::consts::PI;
+/// Largest plausible |beta| in radians (90°).
+pub const MAX_BETA_RAD: f64 = std::f64::consts::FRAC_PI_2;
+
+/// Which file of the test programme: decides the required channels.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FileKind {
+    /// `steady_state_circular_<case>.mat`: needs beta and run.
+    SteadyState,
+    /// The dynamic tests: t, vx, ay, r, delta_s.
+    Dynamic,
+}
+
+/// A validated handling measurement.
+#[derive(Clone, Debug)]
+pub struct HandlingData {
+    /// The file read.
+    pub path: PathBuf,
+    /// Time [s].
+    pub t: Vec<f64>,
+    /// Forward speed [m/s].
+    pub vx: Vec<f64>,
+    /// Lateral acceleration [m/s²].
+    pub ay: Vec<f64>,
+    /// Yaw velocity [rad/s].
+    pub r: Vec<f64>,
+    /// Steering-wheel angle [rad].
+    pub delta_s: Vec<f64>,
+    /// Body side-slip angle at the CG [rad], when present.
+    pub beta: Option<Vec<f64>>,
+    /// Run index per sample (0 = transient), when present.
+    pub run: Option<Vec<f64>>,
+    /// Sample rate [Hz].
+    pub fs: f64,
+}
+
+/// Range and statistics of one channel, for `vdyn inspect`.
+#[derive(Clone, Debug, Serialize)]
+pub struct ChannelSummary {
+    /// Channel name.
+    pub name: String,
+    /// Minimum.
+    pub min: f64,
+    /// Maximum.
+    pub max: f64,
+    /// Mean.
+    pub mean: f64,
+    /// Unit.
+    pub unit: String,
+}
+
+fn unit(name: &str) -> &'static str {
+    match name {
+        "t" => "s",
+        "vx" => "m/s",
+        "ay" => "m/s²",
+        "r" => "rad/s",
+        "delta_s" | "beta" => "rad",
+        _ => "-",
+    }
+}
+
+impl HandlingData {
+    /// Number of samples.
+    pub fn len(&self) -> usize {
+        self.t.len()
+    }
+    /// True when there are no samples (never after validation).
+    pub fn is_empty(&self) -> bool {
+        self.t.is_empty()
+    }
+    /// Duration [s].
+    pub fn duration(&self) -> f64 {
+        self.t[self.len() - 1] - self.t[0]
+    }
+    /// Sample interval [s].
+    pub fn dt(&self) -> f64 {
+        1.0 / self.fs
+    }
+
+    /// Summary of every channel present.
+    pub fn summaries(&self) -> Vec<ChannelSummary> {
+        let mut out = Vec::new();
+        let mut add = |name: &str, x: &[f64]| {
+            let min = x.iter().cloned().fold(f64::INFINITY, f64::min);
+            let max = x.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+            let mean = x.iter().sum::<f64>() / x.len() as f64;
+            out.push(ChannelSummary {
+                name: name.into(),
+                min,
+                max,
+                mean,
+                unit: unit(name).into(),
+            });
+        };
+        add("t", &self.t);
+        add("vx", &self.vx);
+        add("ay", &self.ay);
+        add("r", &self.r);
+        add("delta_s", &self.delta_s);
+        if let Some(b) = &self.beta {
+            add("beta", b);
+        }
+        if let Some(r) = &self.run {
+            add("run", r);
+        }
+        out
+    }
+}
+
+/// Reads a handling file with an optional channel mapping.
+pub fn load(
+    path: &Path,
+    kind: FileKind,
+    map: &BTreeMap<String, ChannelSpec>,
+) -> Result<HandlingData> {
+    let contents = mat::read(path)?;
+    from_contents(&contents, kind, map)
+}
+
+fn channel(
+    c: &MatContents,
+    name: &str,
+    map: &BTreeMap<String, ChannelSpec>,
+) -> Result<Option<Vec<f64>>> {
+    let (var, scale) = match map.get(name) {
+        Some(s) => (s.name().to_string(), s.scale()),
+        None => (name.to_string(), 1.0),
+    };
+    let present = c.vars.iter().any(|v| v.name == var);
+    if !present {
+        return Ok(None);
+    }
+    let a = c.get(&var)?;
+    if !a.is_vector() {
+        return Err(Error::file(
+            &c.path,
+            format!(
+                "variable '{var}' is {}x{}, not a vector",
+                a.shape().0,
+                a.shape().1
+            ),
+            "save each channel as an N×1 vector",
+        ));
+    }
+    Ok(Some(a.data.iter().map(|x| x * scale).collect()))
+}
+
+fn require(
+    c: &MatContents,
+    name: &str,
+    map: &BTreeMap<String, ChannelSpec>,
+    why: &str,
+) -> Result<Vec<f64>> {
+    match channel(c, name, map)? {
+        Some(v) => Ok(v),
+        None => {
+            let var = map.get(name).map_or(name, |s| s.name());
+            if c.vars.iter().any(|v| v.fields.iter().any(|f| f == var)) {
+                // The struct-field explanation of MatContents::get.
+                c.get(var)?;
+            }
+            Err(Error::file(
+                &c.path,
+                format!(
+                    "required variable '{var}' ({why}) missing (the file has: {})",
+                    mat::describe(&c.vars)
+                ),
+                "add it, or map another variable to it in the [channels] table of vehicle.toml",
+            ))
+        }
+    }
+}
+
+/// Validates the contents of a handling file.
+pub fn from_contents(
+    c: &MatContents,
+    kind: FileKind,
+    map: &BTreeMap<String, ChannelSpec>,
+) -> Result<HandlingData> {
+    let path = &c.path;
+    let t = require(c, "t", map, "time, s")?;
+    let vx = require(c, "vx", map, "forward speed, m/s")?;
+    let ay = require(c, "ay", map, "lateral acceleration, m/s²")?;
+    let r = require(c, "r", map, "yaw velocity, rad/s")?;
+    let delta_s = require(c, "delta_s", map, "steering-wheel angle, rad")?;
+    let (beta, run) = match kind {
+        FileKind::SteadyState => (
+            Some(require(
+                c,
+                "beta",
+                map,
+                "side-slip angle, rad; needed for the steady-state fit",
+            )?),
+            Some(require(c, "run", map, "run index, 0 = transient")?),
+        ),
+        FileKind::Dynamic => (channel(c, "beta", map)?, None),
+    };
+    let n = t.len();
+    let mut all: Vec<(&str, &Vec<f64>)> = vec![
+        ("t", &t),
+        ("vx", &vx),
+        ("ay", &ay),
+        ("r", &r),
+        ("delta_s", &delta_s),
+    ];
+    if let Some(b) = &beta {
+        all.push(("beta", b));
+    }
+    if let Some(x) = &run {
+        all.push(("run", x));
+    }
+    for (name, x) in &all {
+        if x.len() != n {
+            return Err(Error::file(
+                path,
+                format!("channel '{name}' has {} samples but t has {n}", x.len()),
+                "all channels must be sampled together; save vectors of equal length",
+            ));
+        }
+    }
+    if n < MIN_SAMPLES {
+        return Err(Error::file(
+            path,
+            format!("only {n} samples (at least {MIN_SAMPLES} needed)"),
+            "use a longer record",
+        ));
+    }
+    for (name, x) in &all {
+        let bad: Vec<usize> = x
+            .iter()
+            .enumerate()
+            .filter(|(_, v)| !v.is_finite())
+            .map(|(i, _)| i)
+            .collect();
+        if let Some(first) = bad.first() {
+            return Err(Error::file(
+                path,
+                format!(
+                    "channel '{name}' has {} NaN/Inf values (first at sample {}, t index from 1)",
+                    bad.len(),
+                    first + 1
+                ),
+                "remove or interpolate the gaps before fitting",
+            ));
+        }
+    }
+    let fs = check_time(path, &t)?;
+    let max_steer = delta_s.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    if max_steer > MAX_STEERING_RAD {
+        return Err(Error::file(
+            path,
+            format!(
+                "delta_s reaches {max_steer:.3}, which as radians is more than 540° of steering wheel: it looks like degrees"
+            ),
+            "convert to radians, or set [channels] delta_s = { name = \"delta_s\", scale = 0.017453292519943295 } in vehicle.toml",
+        ));
+    }
+    if let Some(b) = &beta {
+        let mb = b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        if mb > MAX_BETA_RAD {
+            return Err(Error::file(
+                path,
+                format!("beta reaches {mb:.3}, more than 90° as radians: it looks like degrees"),
+                "convert to radians, or set [channels] beta = { name = \"beta\", scale = 0.017453292519943295 }",
+            ));
+        }
+    }
+    Ok(HandlingData {
+        path: path.clone(),
+        t,
+        vx,
+        ay,
+        r,
+        delta_s,
+        beta,
+        run,
+        fs,
+    })
+}
+
+/// Checks time is strictly increasing and uniform; returns the sample rate [Hz].
+pub fn check_time(path: &Path, t: &[f64]) -> Result<f64> {
+    let mut dts: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
+    if let Some(i) = dts.iter().position(|&d| d <= 0.0) {
+        return Err(Error::file(
+            path,
+            format!(
+                "time is not increasing at sample {} (t = {} then {})",
+                i + 2,
+                t[i],
+                t[i + 1]
+            ),
+            "sort the record by time or remove repeated samples",
+        ));
+    }
+    let raw = dts.clone();
+    dts.sort_by(f64::total_cmp);
+    let median = dts[dts.len() / 2];
+    if let Some(i) = raw.iter().position(|&d| (d - median).abs() > 0.01 * median) {
+        return Err(Error::file(
+            path,
+            format!(
+                "time is not uniformly sampled: step {} s at sample {} against the usual {} s (a gap or a jitter)",
+                raw[i],
+                i + 2,
+                median
+            ),
+            "resample the record to a constant rate",
+        ));
+    }
+    Ok(1.0 / median)
+}

@@ -1,0 +1,6 @@
+//! Input and output: MAT files, TOML configurations and fit files, atomic writes.
+
+pub mod atomic;
+pub mod config;
+pub mod handling;
+pub mod mat;

@@ -1,0 +1,406 @@
+//! Continuous linear time-invariant systems in state-space form
+//!
+//! ```text
+//!   dx/dt = A x + B u,     y = C x + D u
+//! ```
+//!
+//! with frequency response H(jω) = C (jωI − A)⁻¹ B + D, exact discretisation for sampled
+//! inputs (zero-order hold: u constant over a step; first-order hold: u linear between
+//! samples), simulation from an initial state, modes (eigenvalues → natural frequency [Hz],
+//! damping ratio, damped frequency [Hz]) and the steady-state (DC) gain −C A⁻¹ B + D.
+//!
+//! Discretisation uses the matrix exponential of an augmented matrix (Van Loan):
+//!
+//! ```text
+//!   ZOH: exp([[A, B], [0, 0]] h)            = [[Φ, Γ], [0, I]]
+//!        x[k+1] = Φ x[k] + Γ u[k]
+//!   FOH: exp([[A, B, 0], [0, 0, I], [0, 0, 0]] h) = [[Φ, Γ1, Γ2], ...]
+//!        x[k+1] = Φ x[k] + Γ1 u[k] + (Γ2 / h) (u[k+1] − u[k])
+//! ```
+//!
+//! The FOH form is exact for inputs that are piecewise linear between samples, which is how a
+//! measured steering angle sampled at 100 Hz is best read.
+
+use nalgebra::{DMatrix, DVector};
+use num_complex::Complex64;
+
+/// A continuous state-space system.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StateSpace {
+    /// State matrix (n×n).
+    pub a: DMatrix<f64>,
+    /// Input matrix (n×m).
+    pub b: DMatrix<f64>,
+    /// Output matrix (p×n).
+    pub c: DMatrix<f64>,
+    /// Feedthrough matrix (p×m).
+    pub d: DMatrix<f64>,
+}
+
+/// Hold assumed between input samples.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Hold {
+    /// Input constant over each step.
+    Zero,
+    /// Input linear between samples.
+    First,
+}
+
+/// A discretised system: x[k+1] = Φ x[k] + Γ1 u[k] + Γ2 (u[k+1] − u[k]).
+#[derive(Clone, Debug)]
+pub struct Discrete {
+    /// Step h [s].
+    pub h: f64,
+    /// Transition matrix Φ = exp(A h).
+    pub phi: DMatrix<f64>,
+    /// Input matrix for u[k].
+    pub gamma1: DMatrix<f64>,
+    /// Input matrix for the increment u[k+1] − u[k] (zero for ZOH).
+    pub gamma2: DMatrix<f64>,
+    /// Output matrices.
+    pub c: DMatrix<f64>,
+    /// Feedthrough.
+    pub d: DMatrix<f64>,
+}
+
+/// One mode of a system.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Mode {
+    /// Eigenvalue, real part [1/s].
+    pub re: f64,
+    /// Eigenvalue, imaginary part [rad/s] (≥ 0; the conjugate is implied).
+    pub im: f64,
+    /// Undamped natural frequency |λ|/2π [Hz].
+    pub natural_frequency_hz: f64,
+    /// Damping ratio −Re λ / |λ| [-] (1 for a stable real root, negative when unstable).
+    pub damping_ratio: f64,
+    /// Damped frequency |Im λ|/2π [Hz].
+    pub damped_frequency_hz: f64,
+    /// True for a complex pair.
+    pub oscillatory: bool,
+}
+
+impl StateSpace {
+    /// Builds a system, checking dimensions.
+    pub fn new(a: DMatrix<f64>, b: DMatrix<f64>, c: DMatrix<f64>, d: DMatrix<f64>) -> Self {
+        let n = a.nrows();
+        assert!(a.ncols() == n && b.nrows() == n && c.ncols() == n);
+        assert!(d.nrows() == c.nrows() && d.ncols() == b.ncols());
+        StateSpace { a, b, c, d }
+    }
+
+    /// Number of states.
+    pub fn n_states(&self) -> usize {
+        self.a.nrows()
+    }
+    /// Number of inputs.
+    pub fn n_inputs(&self) -> usize {
+        self.b.ncols()
+    }
+    /// Number of outputs.
+    pub fn n_outputs(&self) -> usize {
+        self.c.nrows()
+    }
+
+    /// Frequency response H(j 2π f) (p×m complex) at frequency `f_hz`.
+    pub fn freq_response(&self, f_hz: f64) -> DMatrix<Complex64> {
+        let n = self.n_states();
+        let w = 2.0 * std::f64::consts::PI * f_hz;
+        let mut m = DMatrix::<Complex64>::zeros(n, n);
+        for i in 0..n {
+            for j in 0..n {
+                m[(i, j)] = Complex64::new(-self.a[(i, j)], 0.0);
+            }
+            m[(i, i)] += Complex64::new(0.0, w);
+        }
+        let b = self.b.map(|x| Complex64::new(x, 0.0));
+        let c = self.c.map(|x| Complex64::new(x, 0.0));
+        let d = self.d.map(|x| Complex64::new(x, 0.0));
+        let x = m.lu().solve(&b).unwrap_or_else(|| {
+            DMatrix::from_element(n, self.n_inputs(), Complex64::new(f64::NAN, f64::NAN))
+        });
+        c * x + d
+    }
+
+    /// Frequency response of output `out` to input `inp` at each frequency [Hz].
+    pub fn freq_response_siso(&self, freqs_hz: &[f64], out: usize, inp: usize) -> Vec<Complex64> {
+        freqs_hz
+            .iter()
+            .map(|&f| self.freq_response(f)[(out, inp)])
+            .collect()
+    }
+
+    /// Steady-state gain −C A⁻¹ B + D, or `None` when A is singular.
+    pub fn dc_gain(&self) -> Option<DMatrix<f64>> {
+        let x = self.a.clone().lu().solve(&self.b)?;
+        Some(&self.d - &self.c * x)
+    }
+
+    /// Exact discretisation with step `h` and the given hold.
+    pub fn discretise(&self, h: f64, hold: Hold) -> Discrete {
+        let n = self.n_states();
+        let m = self.n_inputs();
+        match hold {
+            Hold::Zero => {
+                let mut big = DMatrix::zeros(n + m, n + m);
+                big.view_mut((0, 0), (n, n)).copy_from(&(&self.a * h));
+                big.view_mut((0, n), (n, m)).copy_from(&(&self.b * h));
+                let e = big.exp();
+                Discrete {
+                    h,
+                    phi: e.view((0, 0), (n, n)).into_owned(),
+                    gamma1: e.view((0, n), (n, m)).into_owned(),
+                    gamma2: DMatrix::zeros(n, m),
+                    c: self.c.clone(),
+                    d: self.d.clone(),
+                }
+            }
+            Hold::First => {
+                // z = [x; u; w] with du/dt = w, dw/dt = 0 and w = Δu/h; scaled by h.
+                let mut big = DMatrix::zeros(n + 2 * m, n + 2 * m);
+                big.view_mut((0, 0), (n, n)).copy_from(&(&self.a * h));
+                big.view_mut((0, n), (n, m)).copy_from(&(&self.b * h));
+                for i in 0..m {
+                    big[(n + i, n + m + i)] = h;
+                }
+                let e = big.exp();
+                Discrete {
+                    h,
+                    phi: e.view((0, 0), (n, n)).into_owned(),
+                    gamma1: e.view((0, n), (n, m)).into_owned(),
+                    gamma2: e.view((0, n + m), (n, m)).into_owned() / h,
+                    c: self.c.clone(),
+                    d: self.d.clone(),
+                }
+            }
+        }
+    }
+
+    /// Modes, one per real root and one per complex pair, sorted by natural frequency.
+    pub fn modes(&self) -> Vec<Mode> {
+        modes_of(&self.a)
+    }
+}
+
+/// Modes of a state matrix.
+pub fn modes_of(a: &DMatrix<f64>) -> Vec<Mode> {
+    let eig = a.complex_eigenvalues();
+    let mut out: Vec<Mode> = Vec::new();
+    let scale = a.norm().max(1e-300);
+    for l in eig.iter() {
+        if l.im < -1e-12 * scale {
+            continue;
+        }
+        let wn = l.norm();
+        let oscillatory = l.im > 1e-12 * scale;
+        out.push(Mode {
+            re: l.re,
+            im: if oscillatory { l.im } else { 0.0 },
+            natural_frequency_hz: wn / (2.0 * std::f64::consts::PI),
+            damping_ratio: if wn > 0.0 { -l.re / wn } else { 0.0 },
+            damped_frequency_hz: if oscillatory {
+                l.im / (2.0 * std::f64::consts::PI)
+            } else {
+                0.0
+            },
+            oscillatory,
+        });
+    }
+    out.sort_by(|x, y| x.natural_frequency_hz.total_cmp(&y.natural_frequency_hz));
+    out
+}
+
+impl Discrete {
+    /// Simulates from state `x0` with inputs `u[k]` (each of length m) sampled every h.
+    /// Returns the outputs y[k] = C x[k] + D u[k] (k = 0..N) and, when asked, the states.
+    pub fn simulate(&self, x0: &DVector<f64>, u: &[Vec<f64>]) -> SimResult {
+        let n = self.phi.nrows();
+        let p = self.c.nrows();
+        let m = self.gamma1.ncols();
+        let nk = u.len();
+        let mut x = x0.clone();
+        let mut xn = DVector::zeros(n);
+        let mut ys = Vec::with_capacity(nk);
+        let mut xs = Vec::with_capacity(nk);
+        let mut uk = DVector::zeros(m);
+        let mut du = DVector::zeros(m);
+        let mut y = DVector::zeros(p);
+        for k in 0..nk {
+            uk.copy_from_slice(&u[k]);
+            y.gemv(1.0, &self.c, &x, 0.0);
+            y.gemv(1.0, &self.d, &uk, 1.0);
+            ys.push(y.as_slice().to_vec());
+            xs.push(x.as_slice().to_vec());
+            if k + 1 < nk {
+                for i in 0..m {
+                    du[i] = u[k + 1][i] - u[k][i];
+                }
+                xn.gemv(1.0, &self.phi, &x, 0.0);
+                xn.gemv(1.0, &self.gamma1, &uk, 1.0);
+                xn.gemv(1.0, &self.gamma2, &du, 1.0);
+                std::mem::swap(&mut x, &mut xn);
+            }
+        }
+        SimResult { y: ys, x: xs }
+    }
+}
+
+/// Outputs and states of a simulation, one row per sample.
+#[derive(Clone, Debug)]
+pub struct SimResult {
+    /// Outputs y[k].
+    pub y: Vec<Vec<f64>>,
+    /// States x[k].
+    pub x: Vec<Vec<f64>>,
+}
+
+impl SimResult {
+    /// Output channel `i` as a vector over time.
+    pub fn output(&self, i: usize) -> Vec<f64> {
+        self.y.iter().map(|r| r[i]).collect()
+    }
+    /// State `i` as a vector over time.
+    pub fn state(&self, i: usize) -> Vec<f64> {
+        self.x.iter().map(|r| r[i]).collect()
+    }
+}
+
+/// Integrates dx/dt = f(t, x) with classical fourth-order Runge-Kutta, fixed step `h`,
+/// returning the state at each multiple of `h` up to `n_steps`. Used in tests as the
+/// independent reference for the exact discretisation, and by the nonlinear models.
+pub fn rk4<F: FnMut(f64, &[f64]) -> Vec<f64>>(
+    mut f: F,
+    x0: &[f64],
+    h: f64,
+    n_steps: usize,
+) -> Vec<Vec<f64>> {
+    let mut x = x0.to_vec();
+    let mut out = vec![x.clone()];
+    let add = |x: &[f64], k: &[f64], s: f64| -> Vec<f64> {
+        x.iter().zip(k).map(|(a, b)| a + s * b).collect()
+    };
+    for i in 0..n_steps {
+        let t = i as f64 * h;
+        let k1 = f(t, &x);
+        let k2 = f(t + h / 2.0, &add(&x, &k1, h / 2.0));
+        let k3 = f(t + h / 2.0, &add(&x, &k2, h / 2.0));
+        let k4 = f(t + h, &add(&x, &k3, h));
+        for j in 0..x.len() {
+            x[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
+        }
+        out.push(x.clone());
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Mass-spring-damper m x'' + c x' + k x = F; states (x, x'), output x.
+    fn msd(m: f64, c: f64, k: f64) -> StateSpace {
+        StateSpace::new(
+            DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -k / m, -c / m]),
+            DMatrix::from_row_slice(2, 1, &[0.0, 1.0 / m]),
+            DMatrix::from_row_slice(1, 2, &[1.0, 0.0]),
+            DMatrix::zeros(1, 1),
+        )
+    }
+
+    #[test]
+    fn msd_frequency_response_matches_closed_form() {
+        let (m, c, k) = (2.0, 3.0, 50.0);
+        let s = msd(m, c, k);
+        for &f in &[0.0, 0.3, 0.8, 1.5, 10.0] {
+            let w = 2.0 * std::f64::consts::PI * f;
+            let h = 1.0 / Complex64::new(k - m * w * w, c * w);
+            let got = s.freq_response(f)[(0, 0)];
+            assert!((got - h).norm() < 1e-12 * h.norm(), "f={f}");
+            let phase = -(c * w).atan2(k - m * w * w);
+            assert!((got.arg() - phase).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn msd_modes_match_closed_form() {
+        let (m, c, k) = (2.0, 3.0, 50.0);
+        let modes = msd(m, c, k).modes();
+        assert_eq!(modes.len(), 1);
+        let wn = (k / m).sqrt();
+        let zeta = c / (2.0 * (k * m).sqrt());
+        let md = &modes[0];
+        assert!((md.natural_frequency_hz - wn / (2.0 * std::f64::consts::PI)).abs() < 1e-12);
+        assert!((md.damping_ratio - zeta).abs() < 1e-12);
+        let wd = wn * (1.0 - zeta * zeta).sqrt();
+        assert!((md.damped_frequency_hz - wd / (2.0 * std::f64::consts::PI)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn step_response_matches_closed_form() {
+        let (m, c, k) = (1.0, 0.4, 4.0);
+        let s = msd(m, c, k);
+        let h = 0.01;
+        let d = s.discretise(h, Hold::Zero);
+        let u = vec![vec![1.0]; 1001];
+        let y = d.simulate(&DVector::zeros(2), &u).output(0);
+        let wn: f64 = (k / m).sqrt();
+        let z = c / (2.0 * (k * m).sqrt());
+        let wd = wn * (1.0 - z * z).sqrt();
+        for (i, yi) in y.iter().enumerate() {
+            let t = i as f64 * h;
+            let exact =
+                (1.0 - (-z * wn * t).exp() * ((wd * t).cos() + z * wn / wd * (wd * t).sin())) / k;
+            assert!((yi - exact).abs() < 1e-12, "t={t}: {yi} vs {exact}");
+        }
+        let g = s.dc_gain().unwrap();
+        assert!((g[(0, 0)] - 1.0 / k).abs() < 1e-14);
+    }
+
+    #[test]
+    fn foh_is_exact_for_a_ramp() {
+        // Ramp input u = t into an integrator chain x'' = u: x = t³/6.
+        let s = StateSpace::new(
+            DMatrix::from_row_slice(2, 2, &[0.0, 1.0, 0.0, 0.0]),
+            DMatrix::from_row_slice(2, 1, &[0.0, 1.0]),
+            DMatrix::from_row_slice(1, 2, &[1.0, 0.0]),
+            DMatrix::zeros(1, 1),
+        );
+        let h = 0.1;
+        let d = s.discretise(h, Hold::First);
+        let u: Vec<Vec<f64>> = (0..51).map(|i| vec![i as f64 * h]).collect();
+        let y = d.simulate(&DVector::zeros(2), &u).output(0);
+        for (i, yi) in y.iter().enumerate() {
+            let t = i as f64 * h;
+            assert!((yi - t.powi(3) / 6.0).abs() < 1e-12, "t={t}");
+        }
+    }
+
+    #[test]
+    fn foh_matches_fine_step_integration_for_a_smooth_input() {
+        let s = msd(1.5, 0.7, 30.0);
+        let h = 0.02;
+        let d = s.discretise(h, Hold::First);
+        // Piecewise-linear interpolation of sin(3t) at the samples is what FOH assumes;
+        // integrate that interpolant with RK4 at h/200 as the reference.
+        let n = 200;
+        let u: Vec<Vec<f64>> = (0..=n).map(|i| vec![(3.0 * i as f64 * h).sin()]).collect();
+        let y = d.simulate(&DVector::zeros(2), &u).output(0);
+        let sub = 200;
+        let hf = h / sub as f64;
+        let uu = u.clone();
+        let interp = move |t: f64| {
+            let k = ((t / h).floor() as usize).min(n - 1);
+            let f = t / h - k as f64;
+            uu[k][0] * (1.0 - f) + uu[k + 1][0] * f
+        };
+        let xs = rk4(
+            |t, x| vec![x[1], (interp(t) - 0.7 * x[1] - 30.0 * x[0]) / 1.5],
+            &[0.0, 0.0],
+            hf,
+            n * sub,
+        );
+        for k in 0..=n {
+            assert!((y[k] - xs[k * sub][0]).abs() < 1e-9, "k={k}");
+        }
+    }
+}

@@ -1,0 +1,1 @@
+//! Forward models: pure functions of (parameters, inputs) → outputs, no I/O.

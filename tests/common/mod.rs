@@ -1,0 +1,196 @@
+//! Shared helpers of the integration tests: run the `vdyn` binary in a temporary folder, and
+//! build MAT files byte by byte, including malformed ones.
+
+#![allow(dead_code)]
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use vdyn::io::mat::{self, MatArray};
+
+/// Output of one vdyn run.
+pub struct Run {
+    pub code: i32,
+    pub stdout: String,
+    pub stderr: String,
+}
+
+/// Runs vdyn with `args` in folder `dir`.
+pub fn vdyn(dir: &Path, args: &[&str]) -> Run {
+    let out = Command::new(env!("CARGO_BIN_EXE_vdyn"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("run vdyn");
+    Run {
+        code: out.status.code().unwrap_or(-1),
+        stdout: String::from_utf8_lossy(&out.stdout).into(),
+        stderr: String::from_utf8_lossy(&out.stderr).into(),
+    }
+}
+
+/// Asserts a run failed as bad input: exit 2, one line `error: ...` naming `needle`.
+pub fn assert_input_error(r: &Run, needle: &str) {
+    assert_eq!(r.code, 2, "exit code; stderr: {}", r.stderr);
+    let lines: Vec<&str> = r.stderr.lines().collect();
+    assert_eq!(lines.len(), 1, "one line expected: {}", r.stderr);
+    assert!(lines[0].starts_with("error: "), "{}", r.stderr);
+    assert!(lines[0].contains(needle), "'{needle}' not in: {}", lines[0]);
+    assert!(!r.stderr.contains("panicked") && !r.stderr.contains("backtrace"));
+}
+
+/// The project's data folder.
+pub fn data_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("data")
+}
+
+/// A temporary folder with a copy of the configuration files of data/.
+pub fn workspace() -> tempfile::TempDir {
+    let d = tempfile::tempdir().unwrap();
+    std::fs::create_dir_all(d.path().join("data")).unwrap();
+    for f in ["vehicle.toml", "halfcar.toml", "brush.toml"] {
+        std::fs::copy(data_dir().join(f), d.path().join("data").join(f)).unwrap();
+    }
+    d
+}
+
+/// A valid dynamic handling record of `n` samples at 100 Hz.
+pub fn handling_arrays(n: usize) -> Vec<MatArray> {
+    let t: Vec<f64> = (0..n).map(|i| i as f64 * 0.01).collect();
+    let s: Vec<f64> = t.iter().map(|t| (1.3 * t).sin()).collect();
+    vec![
+        MatArray::column("t", t.clone()),
+        MatArray::column("vx", vec![27.78; n]),
+        MatArray::column("ay", s.iter().map(|v| 3.0 * v).collect()),
+        MatArray::column("r", s.iter().map(|v| 0.1 * v).collect()),
+        MatArray::column("delta_s", s.iter().map(|v| 0.5 * v).collect()),
+    ]
+}
+
+/// Writes arrays as a MAT file.
+pub fn write_mat(path: &Path, arrays: &[MatArray]) {
+    mat::write(path, arrays, "test").unwrap();
+}
+
+fn u32le(v: u32) -> [u8; 4] {
+    v.to_le_bytes()
+}
+
+fn pad(b: &mut Vec<u8>) {
+    while b.len() % 8 != 0 {
+        b.push(0);
+    }
+}
+
+fn element(ty: u32, data: &[u8]) -> Vec<u8> {
+    let mut b = Vec::new();
+    b.extend_from_slice(&u32le(ty));
+    b.extend_from_slice(&u32le(data.len() as u32));
+    b.extend_from_slice(data);
+    pad(&mut b);
+    b
+}
+
+fn matrix_header(class: u8, complex: bool, dims: &[i32], name: &str) -> Vec<u8> {
+    let mut flags = Vec::new();
+    let f = class as u32 | if complex { 0x0800 } else { 0 };
+    flags.extend_from_slice(&u32le(f));
+    flags.extend_from_slice(&u32le(0));
+    let mut b = element(6, &flags);
+    let d: Vec<u8> = dims.iter().flat_map(|x| x.to_le_bytes()).collect();
+    b.extend(element(5, &d));
+    b.extend(element(1, name.as_bytes()));
+    b
+}
+
+fn doubles(x: &[f64]) -> Vec<u8> {
+    x.iter().flat_map(|v| v.to_le_bytes()).collect()
+}
+
+/// A 128-byte Level 5 header.
+pub fn header() -> Vec<u8> {
+    let mut h = b"MATLAB 5.0 MAT-file, test".to_vec();
+    h.resize(116, b' ');
+    h.extend_from_slice(&[0; 8]);
+    h.extend_from_slice(&0x0100u16.to_le_bytes());
+    h.extend_from_slice(b"IM");
+    h
+}
+
+/// A top-level miMATRIX element of class double.
+pub fn double_var(name: &str, x: &[f64]) -> Vec<u8> {
+    let mut body = matrix_header(6, false, &[x.len() as i32, 1], name);
+    body.extend(element(9, &doubles(x)));
+    element(14, &body)
+}
+
+/// A complex double variable.
+pub fn complex_var(name: &str, re: &[f64], im: &[f64]) -> Vec<u8> {
+    let mut body = matrix_header(6, true, &[re.len() as i32, 1], name);
+    body.extend(element(9, &doubles(re)));
+    body.extend(element(9, &doubles(im)));
+    element(14, &body)
+}
+
+/// A char variable.
+pub fn char_var(name: &str, s: &str) -> Vec<u8> {
+    let mut body = matrix_header(4, false, &[1, s.len() as i32], name);
+    let d: Vec<u8> = s.bytes().flat_map(|c| (c as u16).to_le_bytes()).collect();
+    body.extend(element(4, &d));
+    element(14, &body)
+}
+
+/// A 1×1 struct whose fields are double vectors.
+pub fn struct_var(name: &str, fields: &[(&str, Vec<f64>)]) -> Vec<u8> {
+    let mut body = matrix_header(2, false, &[1, 1], name);
+    let len = 32usize;
+    body.extend(element(5, &(len as i32).to_le_bytes()));
+    let mut names = Vec::new();
+    for (f, _) in fields {
+        let mut n = f.as_bytes().to_vec();
+        n.resize(len, 0);
+        names.extend(n);
+    }
+    body.extend(element(1, &names));
+    for (_, x) in fields {
+        let mut fb = matrix_header(6, false, &[x.len() as i32, 1], "");
+        fb.extend(element(9, &doubles(x)));
+        body.extend(element(14, &fb));
+    }
+    element(14, &body)
+}
+
+/// A variable wrapped in a zlib-compressed element (what MATLAB -v7 and scipy
+/// `do_compression=True` write).
+pub fn compressed(el: &[u8]) -> Vec<u8> {
+    let mut z = flate2::write::ZlibEncoder::new(Vec::new(), flate2::Compression::default());
+    z.write_all(el).unwrap();
+    let data = z.finish().unwrap();
+    let mut b = Vec::new();
+    b.extend_from_slice(&u32le(15));
+    b.extend_from_slice(&u32le(data.len() as u32));
+    b.extend(data);
+    b
+}
+
+/// A file from a header and elements.
+pub fn file(elements: &[Vec<u8>]) -> Vec<u8> {
+    let mut b = header();
+    for e in elements {
+        b.extend_from_slice(e);
+    }
+    b
+}
+
+/// Elements of a valid handling record (t, vx, ay, r, delta_s), with `skip` left out and
+/// `replace` substituted.
+pub fn handling_elements(n: usize, skip: &str, replace: Option<(&str, Vec<f64>)>) -> Vec<Vec<u8>> {
+    handling_arrays(n)
+        .into_iter()
+        .filter(|a| a.name != skip)
+        .map(|a| match &replace {
+            Some((name, x)) if *name == a.name => double_var(name, x),
+            _ => double_var(&a.name, &a.data),
+        })
+        .collect()
+}
