@@ -2,6 +2,7 @@
 //! readable table or JSON. No physics here.
 
 mod inspect;
+mod synth;
 
 use crate::error::{Error, Result};
 use clap::{Parser, Subcommand};
@@ -35,6 +36,9 @@ pub struct Cli {
 pub enum Command {
     /// List a MAT file's variables and validate a handling file against the data contract.
     Inspect(inspect::Args),
+    /// Regenerate the synthetic sample data with the virtual proving ground (a nonlinear
+    /// reference vehicle and an ISO 8608 road); writes the .mat files and truth.toml.
+    Synth(synth::Args),
 }
 
 /// Global options every command sees.
@@ -67,6 +71,7 @@ fn run(cli: Cli) -> Result<Output> {
     };
     match cli.command {
         Command::Inspect(a) => inspect::exec(&g, a),
+        Command::Synth(a) => synth::exec(&g, a),
     }
 }
 

@@ -1,1 +1,3 @@
 //! Forward models: pure functions of (parameters, inputs) → outputs, no I/O.
+
+pub mod single_track;

@@ -1,4 +1,242 @@
 //! The virtual proving ground: a nonlinear reference vehicle and road that generate the
-//! sample data in `data/`.
+//! sample data in `data/`, with the truth the identification should recover.
+//!
+//! [`generate`] runs the whole test programme for every case of `vehicle.toml` with the
+//! reference vehicle of `reference_vehicle.toml` and writes, per case,
+//! `steady_state_circular_<case>.mat`, `pseudo_random_<case>.mat`, `Jturn_<case>.mat`,
+//! `lane_change_<case>.mat`, and once `mroad.mat` and `truth.toml`. Everything is seeded:
+//! the same seed gives the same bytes.
 
+pub mod driver;
+pub mod manoeuvres;
 pub mod rng;
+pub mod road;
+pub mod vehicle;
+
+use crate::error::{Error, Result};
+use crate::io::config::VehicleFile;
+use crate::io::mat::{self, MatArray};
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use vehicle::{ReferenceFile, Vehicle};
+
+/// Road class of the bundled road and its Gd(n0) [m³] (the class B mean).
+pub const ROAD_CLASS: char = 'B';
+/// Gd(n0) of the bundled road [m³].
+pub const ROAD_GD: f64 = 64e-6;
+/// Road sample spacing [m].
+pub const ROAD_DX: f64 = 0.05;
+/// Road points (600 m).
+pub const ROAD_POINTS: usize = 12000;
+/// Target lateral acceleration of the J-turn [m/s²].
+pub const JTURN_AY: f64 = 5.0;
+/// RMS steering-wheel angle of the pseudo-random test [rad].
+pub const RANDOM_RMS: f64 = 0.18;
+/// Duration of the pseudo-random test [s].
+pub const RANDOM_DURATION: f64 = 150.0;
+/// Entry speed of the lane change [m/s] (80 km/h).
+pub const LANE_CHANGE_ENTRY: f64 = 80.0 / 3.6;
+/// Default seed.
+pub const DEFAULT_SEED: u64 = 2010;
+
+/// Effective linear parameters of one case, as truth.toml records them.
+#[derive(Clone, Debug, Serialize)]
+pub struct CaseTruth {
+    /// Mass [kg].
+    pub m: f64,
+    /// CG to front axle [m].
+    pub a: f64,
+    /// CG to rear axle [m].
+    pub b: f64,
+    /// Front axle cornering stiffness at static load [N/rad].
+    pub c1: f64,
+    /// Rear axle cornering stiffness at static load [N/rad].
+    pub c2: f64,
+    /// Yaw inertia [kg m²].
+    pub izz: f64,
+    /// Understeer gradient [rad/(m/s²)], front-wheel angle.
+    pub understeer_gradient: f64,
+    /// Understeer gradient [deg/g], front-wheel angle.
+    pub understeer_gradient_deg_per_g: f64,
+    /// Front relaxation length at static load [m].
+    pub sigma1: f64,
+    /// Rear relaxation length at static load [m].
+    pub sigma2: f64,
+    /// Axle lateral stiffness k = C1/σ1 = C2/σ2 [N/m].
+    pub k: f64,
+    /// CG height [m].
+    pub h_cg: f64,
+    /// Sensor offsets added to the records.
+    pub sensor_offsets: BTreeMap<String, f64>,
+}
+
+/// The road's truth.
+#[derive(Clone, Debug, Serialize)]
+pub struct RoadTruth {
+    /// ISO 8608 class.
+    pub class: String,
+    /// Gd(n0 = 0.1 cycles/m) [m³].
+    pub gd_n0: f64,
+    /// Waviness w.
+    pub waviness: f64,
+    /// Sample spacing [m].
+    pub spacing: f64,
+    /// Length [m].
+    pub length: f64,
+    /// Spatial frequency where the tracks' amplitude coherence is 1/√2 [cycles/m].
+    pub coherence_corner: f64,
+}
+
+/// truth.toml.
+#[derive(Clone, Debug, Serialize)]
+pub struct Truth {
+    /// Seed used.
+    pub seed: u64,
+    /// Per case.
+    pub cases: BTreeMap<String, CaseTruth>,
+    /// The road.
+    pub road: RoadTruth,
+}
+
+/// The reference vehicle of every case of vehicle.toml (`unloaded` must be one).
+pub fn vehicles(data_dir: &Path) -> Result<Vec<Vehicle>> {
+    let vpath = data_dir.join("vehicle.toml");
+    let vf = VehicleFile::load(&vpath)?;
+    let rpath = data_dir.join("reference_vehicle.toml");
+    let rf = ReferenceFile::load(&rpath)?;
+    let unloaded = vf.case(&vpath, "unloaded").map_err(|_| {
+        Error::file(
+            &vpath,
+            "no [cases.unloaded]: the proving ground adds payloads to the unloaded car",
+            "add the unloaded axle masses as [cases.unloaded]",
+        )
+    })?;
+    vf.case_names()
+        .iter()
+        .map(|c| Ok(Vehicle::new(&rf, &vf.case(&vpath, c)?, &unloaded)))
+        .collect()
+}
+
+fn truth_of(v: &Vehicle, s: &vehicle::Sensors) -> CaseTruth {
+    let p = v.linear_params();
+    let (s1, s2) = v.relaxation_lengths();
+    let eta = p.understeer_gradient();
+    CaseTruth {
+        m: p.m,
+        a: p.a,
+        b: p.b,
+        c1: p.c1,
+        c2: p.c2,
+        izz: p.izz,
+        understeer_gradient: eta,
+        understeer_gradient_deg_per_g: eta.to_degrees() * vehicle::G,
+        sigma1: s1,
+        sigma2: s2,
+        k: p.c1 / s1,
+        h_cg: v.h_cg,
+        sensor_offsets: [
+            ("ay".to_string(), s.offset_ay),
+            ("r".to_string(), s.offset_r),
+            ("beta".to_string(), s.offset_beta),
+            ("delta_s".to_string(), s.offset_delta_s),
+        ]
+        .into_iter()
+        .collect(),
+    }
+}
+
+/// Steering-wheel level of the J-turn from the linear truth at 100 km/h.
+pub fn jturn_level(v: &Vehicle) -> f64 {
+    let p = v.linear_params();
+    let u = 100.0 / 3.6;
+    p.steer_ss(u * u / JTURN_AY, JTURN_AY)
+}
+
+/// Runs the whole programme; writes the files into `out`. Configuration comes from
+/// `data_dir`. Returns the paths written.
+pub fn generate(data_dir: &Path, out: &Path, seed: u64) -> Result<Vec<PathBuf>> {
+    let rf = ReferenceFile::load(&data_dir.join("reference_vehicle.toml"))?;
+    let vs = vehicles(data_dir)?;
+    let mut written = Vec::new();
+    let mut cases = BTreeMap::new();
+    for (ci, v) in vs.iter().enumerate() {
+        let base = seed
+            .wrapping_mul(1_000_003)
+            .wrapping_add(100 * ci as u64 + 1);
+        let desc = format!("vdyn synth, synthetic data, case {}, seed {seed}", v.case);
+        let files: Vec<(String, Vec<MatArray>)> =
+            {
+                let mut r1 = rng::Rng::new(base + 1);
+                let ss = manoeuvres::steady_state(v, manoeuvres::SUBSTEPS).measured(
+                    &rf.sensors,
+                    &mut r1,
+                    true,
+                );
+                let mut r2 = rng::Rng::new(base + 2);
+                let pr = manoeuvres::pseudo_random(
+                    v,
+                    &mut r2,
+                    RANDOM_DURATION,
+                    RANDOM_RMS,
+                    manoeuvres::SUBSTEPS,
+                )
+                .measured(&rf.sensors, &mut r2, false);
+                let mut r3 = rng::Rng::new(base + 3);
+                let jt = manoeuvres::jturn(v, jturn_level(v), manoeuvres::SUBSTEPS).measured(
+                    &rf.sensors,
+                    &mut r3,
+                    false,
+                );
+                let mut r4 = rng::Rng::new(base + 4);
+                let lc = manoeuvres::lane_change(v, LANE_CHANGE_ENTRY, manoeuvres::SUBSTEPS)
+                    .measured(&rf.sensors, &mut r4, false);
+                vec![
+                    (format!("steady_state_circular_{}.mat", v.case), ss),
+                    (format!("pseudo_random_{}.mat", v.case), pr),
+                    (format!("Jturn_{}.mat", v.case), jt),
+                    (format!("lane_change_{}.mat", v.case), lc),
+                ]
+            };
+        for (name, arrays) in files {
+            let p = out.join(name);
+            mat::write(&p, &arrays, &desc)?;
+            written.push(p);
+        }
+        cases.insert(v.case.clone(), truth_of(v, &rf.sensors));
+    }
+    let mut rr = rng::Rng::new(seed.wrapping_mul(1_000_003).wrapping_add(7));
+    let (zl, zr) = road::generate(ROAD_GD, 2.0, ROAD_POINTS, ROAD_DX, &mut rr);
+    let x: Vec<f64> = (0..ROAD_POINTS).map(|i| i as f64 * ROAD_DX).collect();
+    let p = out.join("mroad.mat");
+    mat::write(
+        &p,
+        &[MatArray::from_columns("mroad", &[&x, &zl, &zr])],
+        &format!("vdyn synth, synthetic ISO 8608 class {ROAD_CLASS} road, seed {seed}"),
+    )?;
+    written.push(p);
+    let truth = Truth {
+        seed,
+        cases,
+        road: RoadTruth {
+            class: ROAD_CLASS.to_string(),
+            gd_n0: ROAD_GD,
+            waviness: 2.0,
+            spacing: ROAD_DX,
+            length: ROAD_POINTS as f64 * ROAD_DX,
+            coherence_corner: road::COHERENCE_CORNER,
+        },
+    };
+    let text = format!(
+        "# Truth of vdyn's synthetic sample data (written by `vdyn synth`; do not edit).\n\
+         # Per case: the effective linear single-track parameters of the reference vehicle\n\
+         # (C1, C2 from its tyre model at the static axle loads), relaxation lengths at static\n\
+         # load and the axle lateral stiffness k = C1/sigma1, and the sensor offsets in the\n\
+         # records. SI units; understeer gradient in rad/(m/s^2) at the front wheel.\n{}",
+        toml::to_string(&truth).map_err(|e| Error::Internal(format!("truth.toml: {e}")))?
+    );
+    let p = out.join("truth.toml");
+    crate::io::atomic::write_str(&p, &text)?;
+    written.push(p);
+    Ok(written)
+}

@@ -1,0 +1,36 @@
+//! `vdyn synth`: regenerate the synthetic sample data.
+
+use super::{Globals, Output};
+use crate::error::Result;
+use crate::synth;
+use serde_json::json;
+use std::path::PathBuf;
+
+/// Arguments of `vdyn synth`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Folder to write the measurement files and truth.toml into (default: the data folder).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Seed of the random steering, sensor noise and road.
+    #[arg(long, default_value_t = synth::DEFAULT_SEED)]
+    pub seed: u64,
+}
+
+/// Runs the command.
+pub fn exec(g: &Globals, a: Args) -> Result<Output> {
+    let out = a.out.unwrap_or_else(|| g.data_dir.clone());
+    let files = synth::generate(&g.data_dir, &out, a.seed)?;
+    let mut text = format!(
+        "synthetic data (seed {}) from the reference vehicle of {}:\n",
+        a.seed,
+        g.data_dir.join("reference_vehicle.toml").display()
+    );
+    for f in &files {
+        text.push_str(&format!("  wrote {}\n", f.display()));
+    }
+    Ok(Output {
+        text,
+        json: json!({"seed": a.seed, "files": files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>()}),
+    })
+}

@@ -1,0 +1,312 @@
+//! The test programme of the proving ground: steady-state circular runs (ISO 4138, both
+//! directions), pseudo-random steering, a J-turn and an ISO 3888-1 double lane change, each
+//! simulated with the reference vehicle and recorded at 100 Hz through noisy, offset sensors.
+
+use super::driver::{Driver, LaneChangeCourse, Path, SpeedCommand};
+use super::rng::Rng;
+use super::vehicle::{ix, Input, Sensors, State, Vehicle};
+use crate::io::mat::MatArray;
+
+/// Sample rate of every record [Hz].
+pub const FS: f64 = 100.0;
+/// Integration steps per sample (2 ms steps).
+pub const SUBSTEPS: usize = 5;
+
+/// A noise-free record: the true signals at the sample instants.
+#[derive(Clone, Debug, Default)]
+pub struct Trace {
+    /// Time [s].
+    pub t: Vec<f64>,
+    /// Forward speed [m/s].
+    pub vx: Vec<f64>,
+    /// Lateral acceleration [m/s²].
+    pub ay: Vec<f64>,
+    /// Yaw velocity [rad/s].
+    pub r: Vec<f64>,
+    /// Steering-wheel angle [rad].
+    pub delta_s: Vec<f64>,
+    /// Side slip at the CG [rad].
+    pub beta: Vec<f64>,
+    /// Run index (0 = transient).
+    pub run: Vec<f64>,
+    /// Ground position X [m].
+    pub x: Vec<f64>,
+    /// Ground position Y [m].
+    pub y: Vec<f64>,
+}
+
+impl Trace {
+    fn push(&mut self, t: f64, v: &Vehicle, x: &State, inp: Input, run: f64) {
+        let (_, out) = v.deriv(x, inp);
+        self.t.push(t);
+        self.vx.push(x[ix::U]);
+        self.ay.push(out.ay);
+        self.r.push(x[ix::R]);
+        self.delta_s.push(inp.delta_s);
+        self.beta.push(x[ix::V].atan2(x[ix::U]));
+        self.run.push(run);
+        self.x.push(x[ix::X]);
+        self.y.push(x[ix::Y]);
+    }
+
+    /// The record through the sensors: white noise and constant offsets.
+    pub fn measured(&self, s: &Sensors, rng: &mut Rng, with_steady: bool) -> Vec<MatArray> {
+        let mut noisy = |x: &[f64], sd: f64, off: f64| -> Vec<f64> {
+            x.iter().map(|v| v + off + sd * rng.normal()).collect()
+        };
+        let vx = noisy(&self.vx, s.noise_vx, 0.0);
+        let ay = noisy(&self.ay, s.noise_ay, s.offset_ay);
+        let r = noisy(&self.r, s.noise_r, s.offset_r);
+        let ds = noisy(&self.delta_s, s.noise_delta_s, s.offset_delta_s);
+        let beta = noisy(&self.beta, s.noise_beta, s.offset_beta);
+        let mut out = vec![
+            MatArray::column("t", self.t.clone()),
+            MatArray::column("vx", vx),
+            MatArray::column("ay", ay),
+            MatArray::column("r", r),
+            MatArray::column("delta_s", ds),
+            MatArray::column("beta", beta),
+        ];
+        if with_steady {
+            out.push(MatArray::column("run", self.run.clone()));
+        }
+        out
+    }
+}
+
+/// Simulates `n` samples from `x0`. The driver and controllers act at the sample rate, as the
+/// steering robot and speed controller of a test car do: `control(t, x, h)` gives the input at
+/// each sample (h = 1/FS for their integrators), held over the `substeps` integration steps.
+/// `run(t)` gives the run index recorded.
+#[allow(clippy::too_many_arguments)]
+pub fn simulate(
+    v: &Vehicle,
+    x0: State,
+    t0: f64,
+    n: usize,
+    substeps: usize,
+    mut control: impl FnMut(f64, &State, f64) -> Input,
+    mut run: impl FnMut(f64) -> f64,
+    trace: &mut Trace,
+) -> State {
+    let h = 1.0 / (FS * substeps as f64);
+    let mut x = x0;
+    for k in 0..n {
+        let t = t0 + k as f64 / FS;
+        let inp = control(t, &x, 1.0 / FS);
+        trace.push(t, v, &x, inp, run(t));
+        for _ in 0..substeps {
+            x = v.step(&x, inp, h);
+        }
+    }
+    x
+}
+
+/// Lateral-acceleration targets of the steady-state runs: left, then right [m/s²].
+pub const STEADY_LEFT: [f64; 7] = [0.5, 1.5, 2.5, 3.5, 4.5, 6.0, 7.5];
+/// Right-turn targets [m/s²].
+pub const STEADY_RIGHT: [f64; 7] = [1.0, 2.0, 3.0, 4.0, 5.5, 7.0, 8.0];
+/// Radius of the circle [m].
+pub const CIRCLE_RADIUS: f64 = 40.0;
+
+/// Steady-state circular test on a 40 m circle: for each direction, constant-speed runs at
+/// rising lateral acceleration, each 8 s recorded (run = k) after a 4 s speed ramp and 5 s
+/// settling (run = 0). The right-hand session follows the left one after a transition at low
+/// speed.
+pub fn steady_state(v: &Vehicle, substeps: usize) -> Trace {
+    let mut trace = Trace::default();
+    let mut t0 = 0.0;
+    let mut run_id = 0.0;
+    for (dir, targets) in [(1.0, &STEADY_LEFT[..]), (-1.0, &STEADY_RIGHT[..])] {
+        let kappa = dir / CIRCLE_RADIUS;
+        // Start on the circle, heading +X, centre to the side.
+        let centre = (0.0, dir * CIRCLE_RADIUS);
+        let u_first = (targets[0] * CIRCLE_RADIUS).sqrt();
+        let mut x = v.initial_state(u_first);
+        x[ix::R] = u_first * kappa;
+        let mut driver = Driver::new(Some(Path::Circle { centre, kappa }));
+        driver.set_integral(0.0);
+        let mut u_prev = u_first;
+        for (i, &ay) in targets.iter().enumerate() {
+            let u_t = (ay * CIRCLE_RADIUS).sqrt();
+            let ramp = if i == 0 { 0.0 } else { 4.0 };
+            let settle = if i == 0 { 8.0 } else { 5.0 };
+            let rec = 8.0;
+            run_id += 1.0;
+            let (ts, rid, up) = (t0, run_id, u_prev);
+            let n = ((ramp + settle + rec) * FS).round() as usize;
+            x = simulate(
+                v,
+                x,
+                t0,
+                n,
+                substeps,
+                |t, s, h| {
+                    let tau = ((t - ts) / ramp.max(1e-9)).clamp(0.0, 1.0);
+                    let target = up + (u_t - up) * tau;
+                    driver.command(v, s, SpeedCommand::Hold(target), h)
+                },
+                |t| {
+                    if t - ts >= ramp + settle - 1e-9 {
+                        rid
+                    } else {
+                        0.0
+                    }
+                },
+                &mut trace,
+            );
+            t0 += n as f64 / FS;
+            u_prev = u_t;
+        }
+    }
+    trace
+}
+
+/// Pseudo-random steering at 100 km/h: a random-phase multisine with a flat spectrum over
+/// 0.1-4 Hz (0.01 Hz spacing), RMS steering-wheel angle `rms` [rad], for `duration` s.
+pub fn pseudo_random(
+    v: &Vehicle,
+    rng: &mut Rng,
+    duration: f64,
+    rms: f64,
+    substeps: usize,
+) -> Trace {
+    let u0 = 100.0 / 3.6;
+    let freqs: Vec<f64> = (10..=400).map(|k| k as f64 * 0.01).collect();
+    let phases: Vec<f64> = freqs
+        .iter()
+        .map(|_| 2.0 * std::f64::consts::PI * rng.uniform())
+        .collect();
+    let amp = rms * (2.0 / freqs.len() as f64).sqrt();
+    // Fade in and out over 2 s so the record starts and ends straight.
+    let steer = move |t: f64| {
+        let fade = (t / 2.0).min(1.0).min(((duration - t) / 2.0).max(0.0));
+        let s: f64 = freqs
+            .iter()
+            .zip(&phases)
+            .map(|(f, p)| (2.0 * std::f64::consts::PI * f * t + p).sin())
+            .sum();
+        fade * amp * s
+    };
+    let mut driver = Driver::new(None);
+    let mut trace = Trace::default();
+    let n = (duration * FS).round() as usize;
+    simulate(
+        v,
+        v.initial_state(u0),
+        0.0,
+        n,
+        substeps,
+        |t, s, h| Input {
+            delta_s: steer(t),
+            fx: driver.drive(v, s, SpeedCommand::Hold(u0), h),
+        },
+        |_| 0.0,
+        &mut trace,
+    );
+    trace
+}
+
+/// J-turn at 100 km/h: straight for 1 s, a steering ramp over 0.25 s to `level` [rad],
+/// held to the end (8 s in all), speed held by the controller.
+pub fn jturn(v: &Vehicle, level: f64, substeps: usize) -> Trace {
+    let u0 = 100.0 / 3.6;
+    let mut driver = Driver::new(None);
+    let mut trace = Trace::default();
+    simulate(
+        v,
+        v.initial_state(u0),
+        0.0,
+        800,
+        substeps,
+        |t, s, h| Input {
+            delta_s: level * ((t - 1.0) / 0.25).clamp(0.0, 1.0),
+            fx: driver.drive(v, s, SpeedCommand::Hold(u0), h),
+        },
+        |_| 0.0,
+        &mut trace,
+    );
+    trace
+}
+
+/// The lane-change course used for a vehicle of width `width`.
+pub fn course(width: f64) -> LaneChangeCourse {
+    LaneChangeCourse { offset: 3.5, width }
+}
+
+/// ISO 3888-1 double lane change: approach at `u_entry` from 40 m before the entry lane,
+/// then lift off and brake gently (1 m/s² with drag) through the course, following the lanes'
+/// centre line with the preview driver; recorded until 30 m past the exit lane.
+pub fn lane_change(v: &Vehicle, u_entry: f64, substeps: usize) -> Trace {
+    let c = course(v.body.width);
+    let mut driver = Driver::new(Some(Path::LaneChange(c)));
+    driver.preview_time = 0.35;
+    driver.ki = 0.0;
+    let mut x = v.initial_state(u_entry);
+    x[ix::X] = -40.0;
+    let mut trace = Trace::default();
+    let mut state = x;
+    let mut t = 0.0;
+    let end = LaneChangeCourse::EXIT.1 + 30.0;
+    while state[ix::X] < end && t < 30.0 {
+        state = simulate(
+            v,
+            state,
+            t,
+            1,
+            substeps,
+            |_, s, h| {
+                let cmd = if s[ix::X] < 0.0 {
+                    SpeedCommand::Hold(u_entry)
+                } else {
+                    SpeedCommand::Decelerate(0.5)
+                };
+                driver.command(v, s, cmd, h)
+            },
+            |_| 0.0,
+            &mut trace,
+        );
+        t += 1.0 / FS;
+    }
+    trace
+}
+
+/// Gate check of a lane-change trace: the largest excursion of the body (CG ± half width,
+/// yaw neglected) beyond each lane's boundaries [m] (≤ 0: inside every lane).
+pub fn lane_change_violation(tr: &Trace, c: &LaneChangeCourse) -> f64 {
+    let mut worst = f64::NEG_INFINITY;
+    for (x0, x1, yc, w) in c.lanes() {
+        for (x, y) in tr.x.iter().zip(&tr.y) {
+            if *x >= x0 && *x <= x1 {
+                worst = worst.max((y - yc).abs() + c.width / 2.0 - w / 2.0);
+            }
+        }
+    }
+    worst
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::synth::vehicles;
+
+    fn cars() -> Vec<Vehicle> {
+        vehicles(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data")).unwrap()
+    }
+
+    #[test]
+    fn lane_change_passes_the_gates_with_peak_ay_above_the_linear_range() {
+        for v in cars() {
+            let tr = lane_change(&v, crate::synth::LANE_CHANGE_ENTRY, SUBSTEPS);
+            let viol = lane_change_violation(&tr, &course(v.body.width));
+            let peak = tr.ay.iter().fold(0.0f64, |m, a| m.max(a.abs()));
+            eprintln!(
+                "{}: violation {viol:.3} m, peak ay {peak:.2}, v end {:.1}",
+                v.case,
+                tr.vx.last().unwrap() * 3.6
+            );
+            assert!(viol <= 0.0, "{}: {viol} m outside a lane", v.case);
+            assert!(peak > 5.0, "{}: peak ay {peak}", v.case);
+        }
+    }
+}

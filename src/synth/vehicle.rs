@@ -1,0 +1,414 @@
+//! The reference vehicle: a planar two-track with roll, nonlinear relaxed tyres.
+//!
+//! States (body axes, ISO 8855): X, Y [m] and ψ [rad] in the ground frame; forward and
+//! lateral velocity u, v [m/s] at the CG; yaw velocity r [rad/s]; roll angle φ [rad] (positive
+//! right side down, as in a left turn) and its rate; the lateral force of each tyre
+//! (FL, FR, RL, RR) [N], which lags its steady-state value through relaxation.
+//!
+//! ```text
+//!   m (u̇ − v r) = −(Fy_FL + Fy_FR) sin δ + Fx − F_res
+//!   m (v̇ + u r) =  (Fy_FL + Fy_FR) cos δ + Fy_RL + Fy_RR
+//!   Izz ṙ = a (Fy_FL + Fy_FR) cos δ − b (Fy_RL + Fy_RR) + (t_f/2) sin δ (Fy_FL − Fy_FR)
+//!   Ixx φ̈ = m_s a_y h' + m_s g h' φ − K_φ φ − c_φ φ̇,  h' = h_cg − roll-axis height at the CG
+//!   ΔFz_axle = (K_φi φ + c_φi φ̇ + m_i a_y h_rc,i) / t_i,   outer tyre +, inner −
+//!   (σ(Fz)/V_x,wheel) dFy/dt + Fy = Fy_MF(α, Fz)
+//! ```
+//!
+//! with α_FL = δ − atan((v + a r)/(u − r t_f/2)) and likewise per wheel, the longitudinal
+//! load transfer m a_x h_cg / l, drag F_res = f_r m g + ½ ρ CdA u², and Fx the drive/brake force
+//! of the speed controller (no longitudinal slip). Fixed-step classical Runge-Kutta; the step
+//! is checked against half the step in a test.
+
+use crate::error::Result;
+use crate::io::config::{load_toml, VehicleCase};
+use crate::model::single_track;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// Gravity [m/s²].
+pub const G: f64 = 9.81;
+
+/// `[body]` of reference_vehicle.toml.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+#[allow(missing_docs)]
+pub struct Body {
+    pub izz_unloaded: f64,
+    pub ixx_unloaded: f64,
+    pub h_cg_unloaded: f64,
+    pub track_front: f64,
+    pub track_rear: f64,
+    pub width: f64,
+    pub roll_centre_front: f64,
+    pub roll_centre_rear: f64,
+    pub roll_stiffness_front: f64,
+    pub roll_stiffness_rear: f64,
+    pub roll_damping: f64,
+    pub cd_a: f64,
+    pub air_density: f64,
+    pub rolling_resistance: f64,
+}
+
+/// `[payload]` of reference_vehicle.toml.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+#[allow(missing_docs)]
+pub struct Payload {
+    pub height: f64,
+    pub own_yaw_inertia: f64,
+    pub own_roll_inertia: f64,
+}
+
+/// `[tyre]` of reference_vehicle.toml (see the file for the formulas).
+#[derive(Clone, Copy, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+#[allow(missing_docs)]
+pub struct Tyre {
+    pub fz0: f64,
+    pub p_cy1: f64,
+    pub p_cy2: f64,
+    pub front_scale: f64,
+    pub rear_scale: f64,
+    pub shape_c: f64,
+    pub curvature_e: f64,
+    pub mu0: f64,
+    pub mu_load: f64,
+    pub lateral_stiffness: f64,
+}
+
+/// `[sensors]` of reference_vehicle.toml.
+#[derive(Clone, Copy, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+#[allow(missing_docs)]
+pub struct Sensors {
+    pub noise_ay: f64,
+    pub noise_r: f64,
+    pub noise_beta: f64,
+    pub noise_delta_s: f64,
+    pub noise_vx: f64,
+    pub offset_ay: f64,
+    pub offset_r: f64,
+    pub offset_beta: f64,
+    pub offset_delta_s: f64,
+}
+
+/// reference_vehicle.toml.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReferenceFile {
+    /// Body and suspension.
+    pub body: Body,
+    /// Payload of the loaded case.
+    pub payload: Payload,
+    /// Tyres.
+    pub tyre: Tyre,
+    /// Sensors.
+    pub sensors: Sensors,
+}
+
+impl ReferenceFile {
+    /// Reads reference_vehicle.toml.
+    pub fn load(path: &Path) -> Result<Self> {
+        load_toml(path)
+    }
+}
+
+impl Tyre {
+    /// Cornering stiffness of one tyre at load `fz` [N/rad]; `scale` front or rear.
+    pub fn cornering_stiffness(&self, fz: f64, scale: f64) -> f64 {
+        if fz <= 0.0 {
+            return 0.0;
+        }
+        scale * self.p_cy1 * self.fz0 * (2.0 * (fz / (self.p_cy2 * self.fz0)).atan()).sin()
+    }
+
+    /// Friction coefficient at load `fz`.
+    pub fn mu(&self, fz: f64) -> f64 {
+        self.mu0 * (1.0 - self.mu_load * (fz - self.fz0) / self.fz0)
+    }
+
+    /// Steady-state lateral force [N] at slip angle `alpha` [rad] and load `fz` [N].
+    pub fn force(&self, alpha: f64, fz: f64, scale: f64) -> f64 {
+        if fz <= 0.0 {
+            return 0.0;
+        }
+        let c = self.shape_c;
+        let d = self.mu(fz) * fz;
+        let b = self.cornering_stiffness(fz, scale) / (c * d);
+        let ba = b * alpha;
+        d * (c * (ba - self.curvature_e * (ba - ba.atan())).atan()).sin()
+    }
+
+    /// Relaxation length at load `fz` [m].
+    pub fn relaxation_length(&self, fz: f64, scale: f64) -> f64 {
+        (self.cornering_stiffness(fz, scale) / self.lateral_stiffness).max(1e-3)
+    }
+}
+
+/// The reference vehicle for one load case.
+#[derive(Clone, Debug)]
+pub struct Vehicle {
+    /// Case name.
+    pub case: String,
+    /// Mass [kg].
+    pub m: f64,
+    /// CG to front axle [m].
+    pub a: f64,
+    /// CG to rear axle [m].
+    pub b: f64,
+    /// Yaw inertia [kg m²].
+    pub izz: f64,
+    /// Roll inertia [kg m²].
+    pub ixx: f64,
+    /// CG height [m].
+    pub h_cg: f64,
+    /// Steering ratio.
+    pub is: f64,
+    /// Body parameters.
+    pub body: Body,
+    /// Tyres.
+    pub tyre: Tyre,
+}
+
+/// Number of states.
+pub const NX: usize = 12;
+/// State vector.
+pub type State = [f64; NX];
+/// State indices.
+pub mod ix {
+    #![allow(missing_docs)]
+    pub const X: usize = 0;
+    pub const Y: usize = 1;
+    pub const PSI: usize = 2;
+    pub const U: usize = 3;
+    pub const V: usize = 4;
+    pub const R: usize = 5;
+    pub const PHI: usize = 6;
+    pub const PHID: usize = 7;
+    pub const FY: usize = 8;
+}
+
+/// Driver and controller commands.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Input {
+    /// Steering-wheel angle [rad].
+    pub delta_s: f64,
+    /// Drive (+) or brake (−) force at the wheels [N].
+    pub fx: f64,
+}
+
+/// Derived quantities at a state.
+#[derive(Clone, Copy, Debug)]
+pub struct Outputs {
+    /// Lateral acceleration at the CG, v̇ + u r [m/s²].
+    pub ay: f64,
+    /// Longitudinal acceleration u̇ − v r [m/s²].
+    pub ax: f64,
+    /// Tyre loads FL, FR, RL, RR [N].
+    pub fz: [f64; 4],
+}
+
+impl Vehicle {
+    /// Builds the reference vehicle of a case. The unloaded case takes the body values as
+    /// they are; any heavier case adds the payload (the axle-mass difference to `unloaded`).
+    pub fn new(rf: &ReferenceFile, case: &VehicleCase, unloaded: &VehicleCase) -> Self {
+        let m = case.mass();
+        let a = case.a();
+        let b = case.b();
+        let mu = unloaded.mass();
+        let au = unloaded.a();
+        let mp = m - mu;
+        let (izz, ixx, h_cg) = if mp.abs() < 1e-9 {
+            (
+                rf.body.izz_unloaded,
+                rf.body.ixx_unloaded,
+                rf.body.h_cg_unloaded,
+            )
+        } else {
+            // Payload position behind the front axle from the axle-mass differences.
+            let xp = case.wheelbase * (case.rear_axle_mass - unloaded.rear_axle_mass) / mp;
+            let izz = rf.body.izz_unloaded
+                + mu * (a - au).powi(2)
+                + mp * (xp - a).powi(2)
+                + rf.payload.own_yaw_inertia;
+            let h = (mu * rf.body.h_cg_unloaded + mp * rf.payload.height) / m;
+            let ixx = rf.body.ixx_unloaded
+                + mu * (h - rf.body.h_cg_unloaded).powi(2)
+                + mp * (rf.payload.height - h).powi(2)
+                + rf.payload.own_roll_inertia;
+            (izz, ixx, h)
+        };
+        Vehicle {
+            case: case.case.clone(),
+            m,
+            a,
+            b,
+            izz,
+            ixx,
+            h_cg,
+            is: case.steering_ratio,
+            body: rf.body.clone(),
+            tyre: rf.tyre,
+        }
+    }
+
+    /// Wheelbase [m].
+    pub fn l(&self) -> f64 {
+        self.a + self.b
+    }
+
+    /// Static tyre loads (front, rear), per tyre [N].
+    pub fn static_loads(&self) -> (f64, f64) {
+        (
+            self.m * G * self.b / self.l() / 2.0,
+            self.m * G * self.a / self.l() / 2.0,
+        )
+    }
+
+    /// The effective linear single-track parameters: axle cornering stiffnesses from the tyre
+    /// model at the static loads, the true mass, geometry and yaw inertia.
+    pub fn linear_params(&self) -> single_track::Params {
+        let (ff, fr) = self.static_loads();
+        single_track::Params {
+            m: self.m,
+            a: self.a,
+            b: self.b,
+            c1: 2.0 * self.tyre.cornering_stiffness(ff, self.tyre.front_scale),
+            c2: 2.0 * self.tyre.cornering_stiffness(fr, self.tyre.rear_scale),
+            izz: self.izz,
+            is: self.is,
+        }
+    }
+
+    /// Relaxation lengths at the static loads (front, rear) [m].
+    pub fn relaxation_lengths(&self) -> (f64, f64) {
+        let (ff, fr) = self.static_loads();
+        (
+            self.tyre.relaxation_length(ff, self.tyre.front_scale),
+            self.tyre.relaxation_length(fr, self.tyre.rear_scale),
+        )
+    }
+
+    /// Sprung-mass roll arm h' = h_cg − roll-axis height under the CG [m].
+    fn roll_arm(&self) -> f64 {
+        let hra =
+            (self.body.roll_centre_front * self.b + self.body.roll_centre_rear * self.a) / self.l();
+        self.h_cg - hra
+    }
+
+    /// A straight-running equilibrium at speed `u`, at the origin heading along +X.
+    pub fn initial_state(&self, u: f64) -> State {
+        let mut x = [0.0; NX];
+        x[ix::U] = u;
+        x
+    }
+
+    /// Tyre loads given the accelerations and roll state.
+    fn loads(&self, x: &State, ay: f64, ax: f64) -> [f64; 4] {
+        let (ff, fr) = self.static_loads();
+        let kt = self.body.roll_stiffness_front + self.body.roll_stiffness_rear;
+        let cf = self.body.roll_damping * self.body.roll_stiffness_front / kt;
+        let cr = self.body.roll_damping * self.body.roll_stiffness_rear / kt;
+        let l = self.l();
+        let dlong = self.m * ax * self.h_cg / l / 2.0;
+        let dyf = (self.body.roll_stiffness_front * x[ix::PHI]
+            + cf * x[ix::PHID]
+            + self.m * self.b / l * ay * self.body.roll_centre_front)
+            / self.body.track_front;
+        let dyr = (self.body.roll_stiffness_rear * x[ix::PHI]
+            + cr * x[ix::PHID]
+            + self.m * self.a / l * ay * self.body.roll_centre_rear)
+            / self.body.track_rear;
+        [
+            (ff - dlong - dyf).max(0.0),
+            (ff - dlong + dyf).max(0.0),
+            (fr + dlong - dyr).max(0.0),
+            (fr + dlong + dyr).max(0.0),
+        ]
+    }
+
+    /// State derivative and outputs. The tyre loads depend on the accelerations, which depend
+    /// on the tyre forces (states) only, so they are computed without iteration from the
+    /// relaxed forces.
+    pub fn deriv(&self, x: &State, inp: Input) -> (State, Outputs) {
+        let u = x[ix::U].max(0.5);
+        let v = x[ix::V];
+        let r = x[ix::R];
+        let psi = x[ix::PSI];
+        let delta = inp.delta_s / self.is;
+        let fy = [x[ix::FY], x[ix::FY + 1], x[ix::FY + 2], x[ix::FY + 3]];
+        let (sd, cd) = delta.sin_cos();
+        let fyf = fy[0] + fy[1];
+        let fyr = fy[2] + fy[3];
+        let res = self.body.rolling_resistance * self.m * G
+            + 0.5 * self.body.air_density * self.body.cd_a * u * u;
+        let fx_body = -fyf * sd + inp.fx - res;
+        let fy_body = fyf * cd + fyr;
+        let ax = fx_body / self.m;
+        let ay = fy_body / self.m;
+        let tf = self.body.track_front;
+        let tr = self.body.track_rear;
+        let mz = self.a * fyf * cd - self.b * fyr + 0.5 * tf * sd * (fy[0] - fy[1]);
+        let fz = self.loads(x, ay, ax);
+        // Wheel-centre velocities in body axes.
+        let vxw = [
+            u - r * tf / 2.0,
+            u + r * tf / 2.0,
+            u - r * tr / 2.0,
+            u + r * tr / 2.0,
+        ];
+        let vyf = v + self.a * r;
+        let vyr = v - self.b * r;
+        let alpha = [
+            delta - (vyf / vxw[0]).atan(),
+            delta - (vyf / vxw[1]).atan(),
+            -(vyr / vxw[2]).atan(),
+            -(vyr / vxw[3]).atan(),
+        ];
+        let mut dx = [0.0; NX];
+        dx[ix::X] = u * psi.cos() - v * psi.sin();
+        dx[ix::Y] = u * psi.sin() + v * psi.cos();
+        dx[ix::PSI] = r;
+        dx[ix::U] = ax + v * r;
+        dx[ix::V] = ay - u * r;
+        dx[ix::R] = mz / self.izz;
+        let hp = self.roll_arm();
+        let kphi = self.body.roll_stiffness_front + self.body.roll_stiffness_rear;
+        dx[ix::PHI] = x[ix::PHID];
+        dx[ix::PHID] = (self.m * ay * hp + self.m * G * hp * x[ix::PHI]
+            - kphi * x[ix::PHI]
+            - self.body.roll_damping * x[ix::PHID])
+            / self.ixx;
+        for i in 0..4 {
+            let scale = if i < 2 {
+                self.tyre.front_scale
+            } else {
+                self.tyre.rear_scale
+            };
+            let fss = self.tyre.force(alpha[i], fz[i], scale);
+            let sigma = self.tyre.relaxation_length(fz[i].max(100.0), scale);
+            dx[ix::FY + i] = vxw[i].abs().max(0.5) / sigma * (fss - fy[i]);
+        }
+        (dx, Outputs { ay, ax, fz })
+    }
+
+    /// One classical Runge-Kutta step of length `h` with the input held.
+    pub fn step(&self, x: &State, inp: Input, h: f64) -> State {
+        let add = |x: &State, k: &State, s: f64| {
+            let mut o = *x;
+            for i in 0..NX {
+                o[i] += s * k[i];
+            }
+            o
+        };
+        let (k1, _) = self.deriv(x, inp);
+        let (k2, _) = self.deriv(&add(x, &k1, h / 2.0), inp);
+        let (k3, _) = self.deriv(&add(x, &k2, h / 2.0), inp);
+        let (k4, _) = self.deriv(&add(x, &k3, h), inp);
+        let mut o = *x;
+        for i in 0..NX {
+            o[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        }
+        o
+    }
+}
