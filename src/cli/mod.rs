@@ -1,6 +1,7 @@
 //! The command line: arguments into typed options, one library call per command, output as a
 //! readable table or JSON. No physics here.
 
+mod fit;
 mod inspect;
 mod synth;
 
@@ -39,6 +40,8 @@ pub enum Command {
     /// Regenerate the synthetic sample data with the virtual proving ground (a nonlinear
     /// reference vehicle and an ISO 8608 road); writes the .mat files and truth.toml.
     Synth(synth::Args),
+    /// Identify model parameters from measurements and write them to fits/<case>.toml.
+    Fit(fit::Args),
 }
 
 /// Global options every command sees.
@@ -72,6 +75,7 @@ fn run(cli: Cli) -> Result<Output> {
     match cli.command {
         Command::Inspect(a) => inspect::exec(&g, a),
         Command::Synth(a) => synth::exec(&g, a),
+        Command::Fit(a) => fit::exec(&g, a),
     }
 }
 

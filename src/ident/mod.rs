@@ -1,4 +1,8 @@
 //! Identification problems: residual generators over forward models, solved as least
-//! squares, returning estimates with covariance, intervals and goodness of fit.
+//! squares (argmin; clarabel where the problem is a bounded QP), returning estimates with
+//! covariance, intervals and goodness of fit.
 
+pub mod cornering;
+pub mod lsq;
+pub mod qp;
 pub mod stats;

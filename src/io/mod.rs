@@ -2,5 +2,6 @@
 
 pub mod atomic;
 pub mod config;
+pub mod fitfile;
 pub mod handling;
 pub mod mat;

@@ -10,6 +10,8 @@
 //! binary and registered with plotters' ab_glyph backend, so figures render the same on a
 //! machine without any system fonts.
 
+pub mod cornering;
+
 use crate::error::{Error, Result};
 use plotters::coord::Shift;
 use plotters::element::DashedPathElement;
@@ -115,6 +117,8 @@ pub struct Panel {
     pub yrange: Option<(f64, f64)>,
     /// Vertical marker lines (x, label).
     pub vlines: Vec<(f64, String)>,
+    /// Legend in the upper left corner instead of the upper right.
+    pub legend_left: bool,
 }
 
 impl Panel {
@@ -477,7 +481,11 @@ fn draw_panel<DB: DrawingBackend>(
             .background_style(WHITE.mix(0.85))
             .border_style(RGBColor(180, 180, 180))
             .label_font(("sans-serif", 13))
-            .position(SeriesLabelPosition::UpperRight)
+            .position(if p.legend_left {
+                SeriesLabelPosition::UpperLeft
+            } else {
+                SeriesLabelPosition::UpperRight
+            })
             .draw()?;
     }
     Ok(())

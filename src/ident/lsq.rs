@@ -1,0 +1,453 @@
+//! Weighted nonlinear least squares with argmin, and the statistics of the estimate.
+//!
+//! A [`Problem`] gives weighted residuals r(p) (each residual divided by its noise level).
+//! The solver minimises ½‖r(p)‖² with argmin's Gauss-Newton method in transformed parameters
+//! θ, p = lo + (hi − lo)·s(θ) with a logistic s, so that every parameter stays inside its
+//! bounds (argmin has no bounds); the Jacobian is a central difference in p. At the optimum
+//! the covariance follows from the Jacobian J in the physical parameters:
+//!
+//! ```text
+//!   Cov(p) = s² (JᵀJ)⁻¹,   s² = ‖r‖² / (n − n_p)
+//! ```
+//!
+//! so that intervals widen when the model does not explain the data to the stated noise
+//! level. 95% intervals use Student's t with n − n_p degrees of freedom. Warnings are raised
+//! for a rank-deficient or ill-conditioned JᵀJ, intervals wider than the estimate, and a
+//! parameter at a bound.
+
+use crate::error::{Error, Result};
+use crate::ident::stats::t_quantile_975;
+use argmin::core::{CostFunction, Executor, Gradient, Jacobian, Operator, State};
+use argmin::solver::gaussnewton::GaussNewton;
+use nalgebra::{DMatrix, DVector};
+use serde::Serialize;
+
+/// A weighted least-squares problem.
+pub trait Problem {
+    /// Parameter names (for reports).
+    fn names(&self) -> Vec<String>;
+    /// Weighted residuals at `p`.
+    fn residuals(&self, p: &[f64]) -> Vec<f64>;
+}
+
+/// An estimated parameter.
+#[derive(Clone, Debug, Serialize)]
+pub struct Estimate {
+    /// Name.
+    pub name: String,
+    /// Value.
+    pub value: f64,
+    /// Standard error.
+    pub std_err: f64,
+    /// 95% confidence interval.
+    pub ci95: [f64; 2],
+    /// True when the estimate lies at (within 0.1% of) a bound.
+    pub at_bound: bool,
+}
+
+/// The result of a fit.
+#[derive(Clone, Debug, Serialize)]
+pub struct FitResult {
+    /// Estimates in the order of [`Problem::names`].
+    pub estimates: Vec<Estimate>,
+    /// Covariance matrix (row-major).
+    pub covariance: Vec<Vec<f64>>,
+    /// Correlation matrix (row-major).
+    pub correlation: Vec<Vec<f64>>,
+    /// Number of residuals.
+    pub n: usize,
+    /// Degrees of freedom n − n_p.
+    pub dof: usize,
+    /// Weighted residual sum of squares ‖r‖².
+    pub ssr: f64,
+    /// Residual variance factor s² = ssr/dof (≈ 1 when the noise levels are right).
+    pub s2: f64,
+    /// Condition number of JᵀJ with unit-norm columns.
+    pub condition: f64,
+    /// Solver iterations.
+    pub iterations: u64,
+    /// Why the solver stopped.
+    pub termination: String,
+    /// Warnings (non-identifiable, ill-conditioned, bound active).
+    pub warnings: Vec<String>,
+}
+
+impl FitResult {
+    /// Values of the estimates.
+    pub fn values(&self) -> Vec<f64> {
+        self.estimates.iter().map(|e| e.value).collect()
+    }
+}
+
+/// Central-difference Jacobian of the residuals in the physical parameters.
+pub fn jacobian(prob: &dyn Problem, p: &[f64]) -> DMatrix<f64> {
+    let r0 = prob.residuals(p);
+    let mut j = DMatrix::zeros(r0.len(), p.len());
+    for k in 0..p.len() {
+        let h = 1e-6 * p[k].abs().max(1e-12);
+        let mut pp = p.to_vec();
+        let mut pm = p.to_vec();
+        pp[k] += h;
+        pm[k] -= h;
+        let rp = prob.residuals(&pp);
+        let rm = prob.residuals(&pm);
+        for i in 0..r0.len() {
+            j[(i, k)] = (rp[i] - rm[i]) / (2.0 * h);
+        }
+    }
+    j
+}
+
+struct Bounded<'a> {
+    prob: &'a dyn Problem,
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+}
+
+impl Bounded<'_> {
+    /// Positive bounds are mapped logarithmically (scale-free), others linearly.
+    fn map(&self, i: usize) -> (f64, f64, bool) {
+        let log = self.lo[i] > 0.0;
+        if log {
+            (self.lo[i].ln(), self.hi[i].ln(), true)
+        } else {
+            (self.lo[i], self.hi[i], false)
+        }
+    }
+    fn to_p(&self, th: &[f64]) -> Vec<f64> {
+        th.iter()
+            .enumerate()
+            .map(|(i, t)| {
+                let (l, h, log) = self.map(i);
+                let q = l + (h - l) / (1.0 + (-t).exp());
+                if log {
+                    q.exp()
+                } else {
+                    q
+                }
+            })
+            .collect()
+    }
+    fn to_theta(&self, p: &[f64]) -> Vec<f64> {
+        p.iter()
+            .enumerate()
+            .map(|(i, v)| {
+                let (l, h, log) = self.map(i);
+                let q = if log { v.ln() } else { *v };
+                let s = ((q - l) / (h - l)).clamp(1e-9, 1.0 - 1e-9);
+                (s / (1.0 - s)).ln()
+            })
+            .collect()
+    }
+}
+
+impl Operator for Bounded<'_> {
+    type Param = DVector<f64>;
+    type Output = DVector<f64>;
+    fn apply(&self, th: &Self::Param) -> std::result::Result<Self::Output, argmin::core::Error> {
+        Ok(DVector::from_vec(
+            self.prob.residuals(&self.to_p(th.as_slice())),
+        ))
+    }
+}
+
+impl Jacobian for Bounded<'_> {
+    type Param = DVector<f64>;
+    type Jacobian = DMatrix<f64>;
+    fn jacobian(
+        &self,
+        th: &Self::Param,
+    ) -> std::result::Result<Self::Jacobian, argmin::core::Error> {
+        let th = th.as_slice();
+        let mut out = None::<DMatrix<f64>>;
+        for k in 0..th.len() {
+            let h = 1e-6 * th[k].abs().max(1.0);
+            let mut tp = th.to_vec();
+            let mut tm = th.to_vec();
+            tp[k] += h;
+            tm[k] -= h;
+            let rp = self.prob.residuals(&self.to_p(&tp));
+            let rm = self.prob.residuals(&self.to_p(&tm));
+            let j = out.get_or_insert_with(|| DMatrix::zeros(rp.len(), th.len()));
+            for i in 0..rp.len() {
+                j[(i, k)] = (rp[i] - rm[i]) / (2.0 * h);
+            }
+        }
+        Ok(out.unwrap_or_else(|| DMatrix::zeros(0, 0)))
+    }
+}
+
+impl CostFunction for Bounded<'_> {
+    type Param = DVector<f64>;
+    type Output = f64;
+    fn cost(&self, th: &Self::Param) -> std::result::Result<f64, argmin::core::Error> {
+        Ok(0.5 * self.apply(th)?.norm_squared())
+    }
+}
+
+impl Gradient for Bounded<'_> {
+    type Param = DVector<f64>;
+    type Gradient = DVector<f64>;
+    fn gradient(
+        &self,
+        th: &Self::Param,
+    ) -> std::result::Result<Self::Gradient, argmin::core::Error> {
+        let j = Jacobian::jacobian(self, th)?;
+        Ok(j.transpose() * self.apply(th)?)
+    }
+}
+
+/// Minimises the problem from `p0` within `bounds` (lo < hi; positive bounds are searched on
+/// a log scale). `what` names the data in errors.
+pub fn solve(
+    prob: &dyn Problem,
+    p0: &[f64],
+    bounds: &[(f64, f64)],
+    what: &str,
+) -> Result<FitResult> {
+    let b = Bounded {
+        prob,
+        lo: bounds.iter().map(|x| x.0).collect(),
+        hi: bounds.iter().map(|x| x.1).collect(),
+    };
+    let th0 = DVector::from_vec(b.to_theta(p0));
+    let mapper = Bounded {
+        prob,
+        lo: b.lo.clone(),
+        hi: b.hi.clone(),
+    };
+    let cost0 = 0.5
+        * b.apply(&th0)
+            .map(|r| r.norm_squared())
+            .unwrap_or(f64::INFINITY);
+    let tol = (cost0.abs() * 1e-15).max(1e-300);
+    let solver = GaussNewton::<f64>::new()
+        .with_tolerance(tol)
+        .map_err(|e| Error::Internal(format!("argmin: {e}")))?;
+    let res = Executor::new(b, solver)
+        .configure(|s| s.param(th0.clone()).max_iters(60))
+        .run();
+    let (th, iterations, termination) = match res {
+        Ok(r) => {
+            let st = r.state();
+            let th = st
+                .get_best_param()
+                .cloned()
+                .or_else(|| st.get_param().cloned())
+                .unwrap_or(th0.clone());
+            (
+                th,
+                st.get_iter(),
+                st.get_termination_reason()
+                    .map(|t| t.text().to_string())
+                    .unwrap_or_default(),
+            )
+        }
+        // A singular JᵀJ in a step (a parameter running to a bound): keep the start and
+        // let the statistics below say what is wrong.
+        Err(e) => (th0.clone(), 0, format!("stopped: {e}")),
+    };
+    let p = mapper.to_p(th.as_slice());
+    finish(prob, &p, bounds, iterations, termination, what)
+}
+
+/// Statistics of an estimate `p` (from any solver).
+pub fn finish(
+    prob: &dyn Problem,
+    p: &[f64],
+    bounds: &[(f64, f64)],
+    iterations: u64,
+    termination: String,
+    what: &str,
+) -> Result<FitResult> {
+    let r = prob.residuals(p);
+    if r.iter().any(|v| !v.is_finite()) {
+        return Err(Error::input(
+            what,
+            "the model gives non-finite residuals at the estimate",
+            "check the data range and the starting values",
+        ));
+    }
+    let n = r.len();
+    let np = p.len();
+    if n <= np {
+        return Err(Error::input(
+            what,
+            format!("{n} residuals for {np} parameters: nothing left to estimate the noise"),
+            "use more data (a wider range or more runs)",
+        ));
+    }
+    let ssr: f64 = r.iter().map(|v| v * v).sum();
+    let dof = n - np;
+    let s2 = ssr / dof as f64;
+    let j = jacobian(prob, p);
+    // Columns scaled to unit norm: the condition number then measures identifiability, not
+    // the units of the parameters (N/rad next to rad).
+    let scale: Vec<f64> = (0..np)
+        .map(|k| {
+            let s = j.column(k).norm();
+            if s > 0.0 {
+                s
+            } else {
+                1.0
+            }
+        })
+        .collect();
+    let mut js = j.clone();
+    for (k, sk) in scale.iter().enumerate() {
+        js.column_mut(k).scale_mut(1.0 / sk);
+    }
+    let jtj = js.transpose() * &js;
+    let sv = jtj.clone().svd(false, false).singular_values;
+    let smax = sv.max();
+    let smin = sv.min();
+    let zero_column = (0..np).any(|k| j.column(k).norm() == 0.0);
+    let condition = if smin > 0.0 && !zero_column {
+        smax / smin
+    } else {
+        f64::INFINITY
+    };
+    let mut warnings = Vec::new();
+    let names = prob.names();
+    let cov = if condition.is_finite() && condition < 1e12 {
+        match jtj.clone().try_inverse() {
+            Some(m) => {
+                let mut c = m * s2;
+                for a in 0..np {
+                    for b in 0..np {
+                        c[(a, b)] /= scale[a] * scale[b];
+                    }
+                }
+                c
+            }
+            None => DMatrix::from_element(np, np, f64::NAN),
+        }
+    } else {
+        warnings.push(format!(
+            "rank-deficient Jacobian (condition number {condition:.2e}): the parameters are not identifiable from these data"
+        ));
+        DMatrix::from_element(np, np, f64::NAN)
+    };
+    if condition.is_finite() && condition > 1e8 && condition < 1e12 {
+        warnings.push(format!(
+            "ill-conditioned fit (condition number of the scaled JᵀJ {condition:.2e})"
+        ));
+    }
+    let t = t_quantile_975(dof);
+    let mut estimates = Vec::new();
+    for k in 0..np {
+        let se = cov[(k, k)].max(0.0).sqrt();
+        let (lo, hi) = bounds.get(k).copied().unwrap_or((f64::MIN, f64::MAX));
+        let (tl, th) = if lo > 0.0 {
+            (1e-3 * lo, 1e-3 * hi)
+        } else {
+            (1e-3 * (hi - lo), 1e-3 * (hi - lo))
+        };
+        let at_bound = (p[k] - lo).abs() <= tl || (hi - p[k]).abs() <= th;
+        if at_bound {
+            warnings.push(format!("{} is at its bound {:.4e}", names[k], p[k]));
+        }
+        // Only for magnitudes (positive bounds): an offset may well be zero.
+        if lo > 0.0 && se.is_finite() && t * se > p[k].abs() {
+            warnings.push(format!(
+                "the 95% interval of {} is wider than the estimate itself",
+                names[k]
+            ));
+        }
+        estimates.push(Estimate {
+            name: names[k].clone(),
+            value: p[k],
+            std_err: se,
+            ci95: [p[k] - t * se, p[k] + t * se],
+            at_bound,
+        });
+    }
+    let mut corr = vec![vec![0.0; np]; np];
+    for a in 0..np {
+        for c in 0..np {
+            corr[a][c] = cov[(a, c)] / (cov[(a, a)] * cov[(c, c)]).sqrt();
+        }
+    }
+    Ok(FitResult {
+        estimates,
+        covariance: (0..np)
+            .map(|a| (0..np).map(|c| cov[(a, c)]).collect())
+            .collect(),
+        correlation: corr,
+        n,
+        dof,
+        ssr,
+        s2,
+        condition,
+        iterations,
+        termination,
+        warnings,
+    })
+}
+
+/// Variance of a scalar function g(p) by the delta method, with gradient `grad` at p.
+pub fn delta_variance(cov: &[Vec<f64>], grad: &[f64]) -> f64 {
+    let mut v = 0.0;
+    for (a, ga) in grad.iter().enumerate() {
+        for (c, gc) in grad.iter().enumerate() {
+            v += ga * cov[a][c] * gc;
+        }
+    }
+    v
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// y = p0 · exp(−p1 x) with known noise: a textbook nonlinear fit.
+    struct Decay {
+        x: Vec<f64>,
+        y: Vec<f64>,
+        sigma: f64,
+    }
+    impl Problem for Decay {
+        fn names(&self) -> Vec<String> {
+            vec!["amplitude".into(), "rate".into()]
+        }
+        fn residuals(&self, p: &[f64]) -> Vec<f64> {
+            self.x
+                .iter()
+                .zip(&self.y)
+                .map(|(x, y)| (y - p[0] * (-p[1] * x).exp()) / self.sigma)
+                .collect()
+        }
+    }
+
+    #[test]
+    fn recovers_noise_free_parameters_exactly() {
+        let x: Vec<f64> = (0..30).map(|i| i as f64 * 0.1).collect();
+        let y: Vec<f64> = x.iter().map(|x| 2.5 * (-1.3 * x).exp()).collect();
+        let d = Decay { x, y, sigma: 1.0 };
+        let f = solve(&d, &[1.0, 0.5], &[(1e-3, 1e3), (1e-3, 1e3)], "decay").unwrap();
+        assert!((f.estimates[0].value / 2.5 - 1.0).abs() < 1e-9);
+        assert!((f.estimates[1].value / 1.3 - 1.0).abs() < 1e-9);
+        assert!(f.warnings.is_empty(), "{:?}", f.warnings);
+    }
+
+    #[test]
+    fn flags_a_non_identifiable_parameter() {
+        struct Sum;
+        impl Problem for Sum {
+            fn names(&self) -> Vec<String> {
+                vec!["a".into(), "b".into()]
+            }
+            fn residuals(&self, p: &[f64]) -> Vec<f64> {
+                (0..10)
+                    .map(|i| p[0] + p[1] - 3.0 + 0.01 * (i as f64 - 4.5))
+                    .collect()
+            }
+        }
+        let f = solve(&Sum, &[1.0, 1.0], &[(1e-3, 1e3), (1e-3, 1e3)], "sum");
+        let w = f.map(|f| f.warnings.join(";")).unwrap_or_default();
+        assert!(
+            w.contains("rank-deficient") || w.contains("ill-conditioned"),
+            "{w}"
+        );
+    }
+}

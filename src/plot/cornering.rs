@@ -1,0 +1,248 @@
+//! Figures of the steady-state identification (exercise 2b, 2c, 2e).
+
+use super::{Figure, Panel, Series, Style};
+use crate::ident::cornering::{CorneringResult, Formulation};
+use crate::io::handling::HandlingData;
+
+fn deg(x: f64) -> f64 {
+    x.to_degrees()
+}
+
+/// Figure 2b: the three radius estimates per run and the average.
+pub fn radius(res: &CorneringResult, num: &str) -> Figure {
+    let runs: Vec<f64> = res.runs.iter().map(|r| r.run as f64).collect();
+    let mut p = Panel::new("run", "corner radius |R| [m]");
+    p.add(Series::new(
+        "V/r",
+        runs.clone(),
+        res.runs.iter().map(|r| r.radius_v_r.abs()).collect(),
+        Style::Points,
+        1,
+    ));
+    p.add(Series::new(
+        "V²/a_y",
+        runs.clone(),
+        res.runs.iter().map(|r| r.radius_v2_ay.abs()).collect(),
+        Style::Crosses,
+        2,
+    ));
+    p.add(Series::new(
+        "a_y/r²",
+        runs.clone(),
+        res.runs.iter().map(|r| r.radius_ay_r2.abs()).collect(),
+        Style::Points,
+        3,
+    ));
+    let (x0, x1) = (runs[0] - 0.5, runs[runs.len() - 1] + 0.5);
+    p.add(Series::new(
+        &format!("average {:.2} m", res.radius.average),
+        vec![x0, x1],
+        vec![res.radius.average; 2],
+        Style::Dashed,
+        0,
+    ));
+    Figure::new(
+        &format!("fig_2b_radius_{}", res.case),
+        num,
+        &format!("corner radius per run, three ways ({})", res.case),
+        vec![p],
+    )
+}
+
+fn model_line(
+    res: &CorneringResult,
+    f: &Formulation,
+    is: f64,
+    beta: bool,
+    dir: f64,
+) -> (Vec<f64>, Vec<f64>) {
+    // Mirrored into the first quadrant: x = |a_y|, y = value × direction.
+    let top = res.runs.iter().map(|r| r.ay.abs()).fold(0.0, f64::max) * 1.05;
+    let kappa = dir / res.radius.average;
+    let l = res.a + res.b;
+    let (cd, cb) = (
+        f.steer_offset.map_or(0.0, |o| o.value / is),
+        f.beta_offset.map_or(0.0, |o| o.value),
+    );
+    let xs: Vec<f64> = (0..=40).map(|i| top * i as f64 / 40.0).collect();
+    let ys: Vec<f64> = xs
+        .iter()
+        .map(|&x| {
+            let ay = dir * x;
+            dir * if beta {
+                deg(res.b * kappa + cb - res.mass * res.a / (l * f.c2.value) * ay)
+            } else {
+                deg(is * (l * kappa + cd + f.understeer_gradient.value * ay))
+            }
+        })
+        .collect();
+    (xs, ys)
+}
+
+/// Figure 2c: δ_s (or β) against a_y, right turns mirrored onto left ones (|a_y|, value ×
+/// turn direction): raw samples, run means ±1σ, both models over the whole measured range.
+pub fn steady_state(
+    res: &CorneringResult,
+    d: &HandlingData,
+    is: f64,
+    beta: bool,
+    num: &str,
+) -> Figure {
+    let (name, unit) = if beta {
+        ("side-slip angle β", "β × turn direction [deg]")
+    } else {
+        ("steering-wheel angle δ_s", "δ_s × turn direction [deg]")
+    };
+    let mut p = Panel::new("lateral acceleration |a_y| [m/s²]", unit);
+    p.legend_left = !beta;
+    let run = d.run.as_deref().unwrap_or(&[]);
+    let raw: &[f64] = if beta {
+        d.beta.as_deref().unwrap_or(&[])
+    } else {
+        &d.delta_s
+    };
+    let idx: Vec<usize> = (0..d.len())
+        .filter(|&i| run.get(i).is_some_and(|r| *r > 0.5))
+        .step_by(10)
+        .collect();
+    let sgn = |i: usize| if d.r[i] >= 0.0 { 1.0 } else { -1.0 };
+    p.add(Series::new(
+        "samples (every 10th)",
+        idx.iter().map(|&i| d.ay[i].abs()).collect(),
+        idx.iter().map(|&i| deg(raw[i]) * sgn(i)).collect(),
+        Style::Faint,
+        7,
+    ));
+    for (dir, label, style) in [
+        (1.0, "left-turn run means ±1σ", Style::Points),
+        (-1.0, "right-turn run means ±1σ", Style::Crosses),
+    ] {
+        let rs: Vec<_> = res.runs.iter().filter(|r| r.direction() == dir).collect();
+        let mut s = Series::new(
+            label,
+            rs.iter().map(|r| r.ay.abs()).collect(),
+            rs.iter()
+                .map(|r| dir * deg(if beta { r.beta } else { r.delta_s }))
+                .collect(),
+            style,
+            0,
+        );
+        s.err = Some(
+            rs.iter()
+                .map(|r| deg(if beta { r.sd_beta } else { r.sd_delta_s }))
+                .collect(),
+        );
+        p.add(s);
+    }
+    for (f, style, color, label) in [
+        (
+            &res.free,
+            Style::Solid,
+            1,
+            "model, free intercepts (default)",
+        ),
+        (&res.fixed, Style::Dashed, 2, "model, fixed intercepts"),
+    ] {
+        let (x, y) = model_line(res, f, is, beta, 1.0);
+        p.add(Series::new(label, x, y, style, color));
+    }
+    p.vlines.push((
+        res.options.ay_max,
+        format!("fit range |a_y| ≤ {}", res.options.ay_max),
+    ));
+    Figure::new(
+        &format!(
+            "fig_2c_{}_{}",
+            if beta { "beta" } else { "steer" },
+            res.case
+        ),
+        num,
+        &format!("{name} against lateral acceleration ({})", res.case),
+        vec![p],
+    )
+}
+
+/// Figure 2c: residuals of the run means against the default model.
+pub fn residuals(res: &CorneringResult, is: f64, num: &str) -> Figure {
+    let f = &res.free;
+    let l = res.a + res.b;
+    let cd = f.steer_offset.map_or(0.0, |o| o.value / is);
+    let cb = f.beta_offset.map_or(0.0, |o| o.value);
+    let ay: Vec<f64> = res.runs.iter().map(|r| r.ay).collect();
+    let mut p1 = Panel::new("lateral acceleration a_y [m/s²]", "δ_s residual [deg]");
+    let mut p2 = Panel::new("lateral acceleration a_y [m/s²]", "β residual [deg]");
+    let rd: Vec<f64> = res
+        .runs
+        .iter()
+        .map(|r| {
+            let k = r.direction() / res.radius.average;
+            deg(r.delta_s - is * (l * k + cd + f.understeer_gradient.value * r.ay))
+        })
+        .collect();
+    let rb: Vec<f64> = res
+        .runs
+        .iter()
+        .map(|r| {
+            let k = r.direction() / res.radius.average;
+            deg(r.beta - (res.b * k + cb - res.mass * res.a / (l * f.c2.value) * r.ay))
+        })
+        .collect();
+    p1.add(Series::new("run means", ay.clone(), rd, Style::Points, 1));
+    p2.add(Series::new("run means", ay.clone(), rb, Style::Points, 2));
+    for p in [&mut p1, &mut p2] {
+        let lim = ay.iter().fold(0.0f64, |m, v| m.max(v.abs())) * 1.05;
+        p.add(Series::new(
+            "",
+            vec![-lim, lim],
+            vec![0.0, 0.0],
+            Style::Dotted,
+            0,
+        ));
+        p.vlines.push((res.options.ay_max, "fit range".into()));
+        p.vlines.push((-res.options.ay_max, String::new()));
+    }
+    Figure::new(
+        &format!("fig_2c_residuals_{}", res.case),
+        num,
+        &format!(
+            "residuals of the steady-state model, free intercepts ({})",
+            res.case
+        ),
+        vec![p1, p2],
+    )
+}
+
+/// Figure 2e: yaw-velocity gain r/δ_s against speed, model and measured runs, one or more
+/// cases.
+pub fn yaw_gain(results: &[&CorneringResult], is: f64, stem: &str, num: &str) -> Figure {
+    let mut p = Panel::new("forward speed [km/h]", "yaw-velocity gain r/δ_s [1/s]");
+    for (i, res) in results.iter().enumerate() {
+        let par = res.params(is, 1.0);
+        let v: Vec<f64> = (1..=100).map(|k| k as f64).collect();
+        p.add(Series::new(
+            &format!("model ({})", res.case),
+            v.clone(),
+            v.iter().map(|kmh| par.yaw_gain(kmh / 3.6)).collect(),
+            if i == 0 { Style::Solid } else { Style::Dashed },
+            1 + 2 * i,
+        ));
+        p.add(Series::new(
+            &format!("measured runs ({})", res.case),
+            res.runs.iter().map(|r| r.vx * 3.6).collect(),
+            res.runs.iter().map(|r| r.r / r.delta_s).collect(),
+            if i == 0 {
+                Style::Points
+            } else {
+                Style::Crosses
+            },
+            2 + 2 * i,
+        ));
+    }
+    let cases: Vec<&str> = results.iter().map(|r| r.case.as_str()).collect();
+    Figure::new(
+        stem,
+        num,
+        &format!("steady-state yaw-velocity gain ({})", cases.join(", ")),
+        vec![p],
+    )
+}
