@@ -25,6 +25,9 @@ pub enum What {
     /// test (steady_state_circular_<case>.mat); writes [vehicle] and [cornering] of
     /// fits/<case>.toml and the figures of results/cornering/.
     Cornering(CorneringArgs),
+    /// Brush-model parameters c_p, μ (and the contact-length scale) from measured Fy(α)
+    /// and/or Fx(κ) curves; writes [brush] of fits/tyre.toml.
+    Tyre(super::tyre::FitArgs),
 }
 
 /// Arguments of `vdyn fit cornering`.
@@ -59,6 +62,7 @@ pub struct CorneringArgs {
 pub fn exec(g: &Globals, a: Args) -> Result<Output> {
     match a.what {
         What::Cornering(c) => cornering_cmd(g, c),
+        What::Tyre(t) => super::tyre::fit_exec(g, t),
     }
 }
 

@@ -4,6 +4,7 @@
 mod fit;
 mod inspect;
 mod synth;
+mod tyre;
 
 use crate::error::{Error, Result};
 use clap::{Parser, Subcommand};
@@ -42,6 +43,8 @@ pub enum Command {
     Synth(synth::Args),
     /// Identify model parameters from measurements and write them to fits/<case>.toml.
     Fit(fit::Args),
+    /// The brush tyre model: contact length, forces at given slips, characteristics.
+    Tyre(tyre::Args),
 }
 
 /// Global options every command sees.
@@ -76,6 +79,7 @@ fn run(cli: Cli) -> Result<Output> {
         Command::Inspect(a) => inspect::exec(&g, a),
         Command::Synth(a) => synth::exec(&g, a),
         Command::Fit(a) => fit::exec(&g, a),
+        Command::Tyre(a) => tyre::exec(&g, a),
     }
 }
 

@@ -6,3 +6,4 @@ pub mod cornering;
 pub mod lsq;
 pub mod qp;
 pub mod stats;
+pub mod tyre;

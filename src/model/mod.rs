@@ -1,3 +1,4 @@
 //! Forward models: pure functions of (parameters, inputs) → outputs, no I/O.
 
+pub mod brush;
 pub mod single_track;

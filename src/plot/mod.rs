@@ -11,6 +11,7 @@
 //! machine without any system fonts.
 
 pub mod cornering;
+pub mod tyre;
 
 use crate::error::{Error, Result};
 use plotters::coord::Shift;
@@ -329,7 +330,7 @@ fn fmt_tick(v: f64, log: bool) -> String {
         return format!("{x:.2e}");
     }
     let a = v.abs();
-    if a == 0.0 {
+    if a < 1e-12 {
         "0".into()
     } else if !(1e-3..1e5).contains(&a) {
         format!("{v:.1e}")
