@@ -11,6 +11,8 @@ pub mod io;
 pub mod lti;
 pub mod model;
 pub mod plot;
+pub mod ride;
+pub mod road;
 pub mod signal;
 pub mod synth;
 

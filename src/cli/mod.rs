@@ -2,6 +2,7 @@
 //! readable table or JSON. No physics here.
 
 mod fit;
+mod halfcar;
 mod inspect;
 mod synth;
 mod tyre;
@@ -45,6 +46,10 @@ pub enum Command {
     Fit(fit::Args),
     /// The brush tyre model: contact length, forces at given slips, characteristics.
     Tyre(tyre::Args),
+    /// The half-car ride model: parameters, flat road, road step, measured road, modes.
+    Halfcar(halfcar::Args),
+    /// Measured road profiles: PSD, ISO 8608 class, IRI.
+    Road(halfcar::RoadArgs),
 }
 
 /// Global options every command sees.
@@ -80,6 +85,8 @@ fn run(cli: Cli) -> Result<Output> {
         Command::Synth(a) => synth::exec(&g, a),
         Command::Fit(a) => fit::exec(&g, a),
         Command::Tyre(a) => tyre::exec(&g, a),
+        Command::Halfcar(a) => halfcar::exec(&g, a),
+        Command::Road(a) => halfcar::road_exec(&g, a),
     }
 }
 

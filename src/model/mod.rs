@@ -1,4 +1,5 @@
 //! Forward models: pure functions of (parameters, inputs) → outputs, no I/O.
 
 pub mod brush;
+pub mod halfcar;
 pub mod single_track;

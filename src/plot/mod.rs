@@ -11,6 +11,7 @@
 //! machine without any system fonts.
 
 pub mod cornering;
+pub mod halfcar;
 pub mod tyre;
 
 use crate::error::{Error, Result};

@@ -12,6 +12,8 @@
 //! (no doubling at DC and, for even `nperseg`, at Nyquist). With it the H1 estimator and the
 //! ordinary coherence are H1 = P_xy / P_xx and γ² = |P_xy|² / (P_xx P_yy).
 
+pub mod iri;
+pub mod iso2631;
 pub mod iso8608;
 
 use crate::error::{Error, Result};

@@ -1,0 +1,120 @@
+//! International Roughness Index (ASTM E1926): the golden quarter car driven over a profile
+//! at 80 km/h, IRI = the average rectified suspension velocity divided by the speed [m/km].
+//!
+//! Golden car per unit sprung mass: k1 = 653 s⁻² (tyre), k2 = 63.3 s⁻² (spring),
+//! c = 6 s⁻¹ (damper), μ = 0.15 (unsprung/sprung mass):
+//!
+//! ```text
+//!   z̈_s = −k2 (z_s − z_u) − c (ż_s − ż_u)
+//!   μ z̈_u = k2 (z_s − z_u) + c (ż_s − ż_u) − k1 (z_u − z_r)
+//! ```
+//!
+//! The profile is first smoothed with a 250 mm moving average; the states start at the
+//! profile's slope over the first 11 m (the standard's lead-in). Simulated by exact
+//! discretisation (first-order hold between profile points).
+
+use crate::lti::{Hold, StateSpace};
+use nalgebra::{DMatrix, DVector};
+
+/// Golden-car constants (k1, k2, c, μ).
+pub const GOLDEN: (f64, f64, f64, f64) = (653.0, 63.3, 6.0, 0.15);
+/// Simulation speed [m/s] (80 km/h).
+pub const SPEED: f64 = 80.0 / 3.6;
+/// Moving-average base length [m].
+pub const SMOOTHING: f64 = 0.25;
+/// Lead-in length for the initial slope [m].
+pub const LEAD_IN: f64 = 11.0;
+
+/// The golden car: states (z_s, ż_s, z_u, ż_u), input z_r, output ż_s − ż_u.
+pub fn golden_car() -> StateSpace {
+    let (k1, k2, c, mu) = GOLDEN;
+    #[rustfmt::skip]
+    let a = DMatrix::from_row_slice(4, 4, &[
+        0.0, 1.0, 0.0, 0.0,
+        -k2, -c, k2, c,
+        0.0, 0.0, 0.0, 1.0,
+        k2 / mu, c / mu, -(k1 + k2) / mu, -c / mu,
+    ]);
+    StateSpace::new(
+        a,
+        DMatrix::from_row_slice(4, 1, &[0.0, 0.0, 0.0, k1 / mu]),
+        DMatrix::from_row_slice(1, 4, &[0.0, 1.0, 0.0, -1.0]),
+        DMatrix::zeros(1, 1),
+    )
+}
+
+/// 250 mm moving average of a profile sampled every `dx` m (centred; symmetric and
+/// narrower at the ends).
+pub fn smooth(z: &[f64], dx: f64) -> Vec<f64> {
+    let k = ((SMOOTHING / dx).round() as usize).max(1);
+    if k <= 1 {
+        return z.to_vec();
+    }
+    let n = z.len();
+    let mut cum = vec![0.0; n + 1];
+    for i in 0..n {
+        cum[i + 1] = cum[i] + z[i];
+    }
+    (0..n)
+        .map(|i| {
+            // Symmetric window, narrowed at the ends so a ramp stays a ramp.
+            let h = (k / 2).min(i).min(n - 1 - i);
+            (cum[i + h + 1] - cum[i - h]) / (2 * h + 1) as f64
+        })
+        .collect()
+}
+
+/// IRI [m/km] of a profile `z` [m] sampled every `dx` [m].
+pub fn iri(z: &[f64], dx: f64) -> f64 {
+    if z.len() < 3 {
+        return f64::NAN;
+    }
+    let zs = smooth(z, dx);
+    let dt = dx / SPEED;
+    let d = golden_car().discretise(dt, Hold::First);
+    let lead = ((LEAD_IN / dx).round() as usize).min(zs.len() - 1).max(1);
+    let slope = (zs[lead] - zs[0]) / (lead as f64 * dx);
+    let x0 = DVector::from_vec(vec![zs[0], slope * SPEED, zs[0], slope * SPEED]);
+    let u: Vec<Vec<f64>> = zs.iter().map(|v| vec![*v]).collect();
+    let y = d.simulate(&x0, &u).output(0);
+    let mean_abs = y.iter().map(|v| v.abs()).sum::<f64>() / y.len() as f64;
+    1000.0 * mean_abs / SPEED
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::signal::iso8608::N0;
+    use crate::synth::{rng::Rng, road};
+
+    #[test]
+    fn flat_and_constant_slope_roads_have_zero_iri() {
+        assert!(iri(&vec![0.0; 2000], 0.05).abs() < 1e-12);
+        let ramp: Vec<f64> = (0..2000).map(|i| 0.01 * i as f64 * 0.05).collect();
+        assert!(iri(&ramp, 0.05).abs() < 1e-6);
+    }
+
+    #[test]
+    fn iri_of_a_random_road_matches_the_frequency_domain_prediction() {
+        // For a Gaussian profile E|v| = sqrt(2/π) σ_v with σ_v² = ∫ |H_v(nV)|² |MA(n)|² G(n) dn.
+        let gd = 256e-6;
+        let dx = 0.05;
+        let n = 200_000; // 10 km
+        let mut rng = Rng::new(4);
+        let (zl, _) = road::generate(gd, 2.0, n, dx, &mut rng);
+        let got = iri(&zl, dx);
+        let s = golden_car();
+        let len = n as f64 * dx;
+        let mut var = 0.0;
+        for k in 1..n / 2 {
+            let nk = k as f64 / len;
+            let g = gd * (nk.max(road::N_MIN) / N0).powi(-2);
+            let h = s.freq_response(nk * SPEED)[(0, 0)].norm();
+            let x = std::f64::consts::PI * nk * SMOOTHING;
+            let ma = if x > 0.0 { x.sin() / x } else { 1.0 };
+            var += h * h * ma * ma * g / len;
+        }
+        let want = 1000.0 * (2.0 / std::f64::consts::PI).sqrt() * var.sqrt() / SPEED;
+        assert!((got / want - 1.0).abs() < 0.05, "IRI {got} vs {want}");
+    }
+}

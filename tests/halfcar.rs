@@ -1,0 +1,212 @@
+//! The half-car ride model and road analysis (exercise part 1) against hand calculations,
+//! finer steps and the wheelbase-filtering prediction.
+
+mod common;
+
+use common::*;
+use vdyn::io::config::HalfCarParams;
+use vdyn::model::halfcar::{out, HalfCar};
+use vdyn::ride::{self, StepTest};
+use vdyn::road;
+
+fn car(pre: bool) -> HalfCar {
+    HalfCar::new(
+        HalfCarParams::load(&data_dir().join("halfcar.toml")).unwrap(),
+        pre,
+    )
+}
+
+#[test]
+fn flat_road_settles_to_the_hand_calculation_and_preload_holds_still() {
+    let c = car(false);
+    let s = c.statics();
+    let tr = ride::flat(&c, 15.0, 1e-3);
+    let last = |o: usize| *tr.ch(o).last().unwrap();
+    for (o, want) in [
+        (out::DEF_S1, s.spring_deflection_front),
+        (out::DEF_S2, s.spring_deflection_rear),
+        (out::DEF_T1, s.tyre_deflection_front),
+        (out::DEF_T2, s.tyre_deflection_rear),
+        (out::Z_CG, s.z_cg),
+        (out::PITCH, s.pitch),
+    ] {
+        assert!(
+            (last(o) / want - 1.0).abs() < 1e-3,
+            "output {o}: {} vs {want}",
+            last(o)
+        );
+    }
+    // Hand calculation: spring deflection = sprung corner weight / stiffness.
+    assert!((s.spring_deflection_front - 320.0 * 9.81 / 24000.0).abs() < 1e-12);
+    assert!((s.tyre_deflection_rear - 240.0 * 9.81 / 200000.0).abs() < 1e-12);
+    let tp = ride::flat(&car(true), 15.0, 1e-3);
+    for o in [
+        out::ACC_CG,
+        out::ACC_PITCH,
+        out::ACC_U1,
+        out::ACC_U2,
+        out::ACC_S1,
+        out::ACC_S2,
+    ] {
+        let m = tp.ch(o).iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        assert!(m < 1e-9, "output {o}: {m}");
+    }
+}
+
+fn step_test() -> StepTest {
+    StepTest {
+        height: 0.1,
+        at: 20.0,
+        speed: 10.0,
+        duration: 4.5,
+        dt: 1e-3,
+    }
+}
+
+#[test]
+fn step_reaches_the_front_tyre_first_and_converges_in_the_step() {
+    let c = car(true);
+    let s = step_test();
+    let (tr, lift) = ride::step(&c, &s, true, 10);
+    let jump = |o: usize| {
+        let f = tr.ch(o);
+        (1..f.len())
+            .find(|&k| (f[k] - f[k - 1]).abs() > 5000.0)
+            .map(|k| tr.t[k])
+            .unwrap()
+    };
+    assert!((jump(out::FT1) * s.speed - 20.0).abs() < 1e-6);
+    assert!((jump(out::FT2) * s.speed - (20.0 + 2.6)).abs() < 1e-6);
+    assert!(
+        !lift.is_empty(),
+        "a 0.1 m step at 10 m/s throws the wheels off the road"
+    );
+    assert!(tr.ch(out::FT1).iter().all(|f| *f >= 0.0));
+    // Against a run with a step 4× finer: peak tyre forces within 1%.
+    let (fine, _) = ride::step(&c, &s, true, 40);
+    for o in [out::FT1, out::FT2] {
+        let p = tr.ch(o).iter().fold(0.0f64, |m, v| m.max(*v));
+        let pf = fine.ch(o).iter().fold(0.0f64, |m, v| m.max(*v));
+        let dmax = tr
+            .ch(o)
+            .iter()
+            .zip(fine.ch(o))
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(dmax < 0.01 * pf, "output {o}: {dmax} vs peak {pf}");
+        assert!((p / pf - 1.0).abs() < 0.01);
+    }
+    // The linear model pulls the road instead of lifting off.
+    let (lin, none) = ride::step(&c, &s, false, 1);
+    assert!(none.is_empty());
+    assert!(lin.ch(out::FT1).iter().any(|f| *f < 0.0));
+}
+
+#[test]
+fn notches_of_the_cg_acceleration_psd_lie_at_the_wheelbase_filter_frequencies() {
+    let c = car(true);
+    let r = road::load(&data_dir().join("mroad.mat")).unwrap();
+    let v = 80.0 / 3.6;
+    let tr = ride::road_ride(&c, &r.x, &r.left, v, 500.0, 1e-3, "mroad").unwrap();
+    let (f, ps) = ride::spectra(&tr, 4096).unwrap();
+    let df = f[1];
+    let (heave, pitch) = ride::wheelbase_filter(v, 2.6, 25.0);
+    let notch = |p: &[f64], f0: f64| {
+        // Deepest local minimum within ±1.2 Hz of the prediction.
+        let lo = ((f0 - 1.2) / df).floor() as usize;
+        let hi = ((f0 + 1.2) / df).ceil() as usize;
+        (lo..=hi)
+            .min_by(|a, b| p[*a].total_cmp(&p[*b]))
+            .map(|k| f[k])
+            .unwrap()
+    };
+    // Heave input cancels in the CG (bounce) acceleration, pitch input in the pitch
+    // acceleration; the bin spacing is 0.244 Hz (4096 points at 1 kHz).
+    for h in &heave {
+        let got = notch(&ps[0], *h);
+        assert!(
+            (got - h).abs() <= 1.01 * df,
+            "heave notch {h:.2} Hz found at {got:.2}"
+        );
+    }
+    for q in &pitch {
+        let got = notch(&ps[1], *q);
+        assert!(
+            (got - q).abs() <= 1.01 * df,
+            "pitch notch {q:.2} Hz found at {got:.2}"
+        );
+    }
+}
+
+#[test]
+fn params_command_gives_the_exercise_numbers_exactly() {
+    let w = workspace();
+    let r = vdyn(w.path(), &["--json", "halfcar", "params"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let j: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    assert_eq!(j["m_s"].as_f64(), Some(520.0));
+    assert!((j["a"].as_f64().unwrap() - 1.0).abs() < 1e-12);
+    assert!((j["b"].as_f64().unwrap() - 1.6).abs() < 1e-12);
+    assert!((j["tyre_preload_front"].as_f64().unwrap() - 365.0 * 9.81).abs() < 1e-9);
+}
+
+#[test]
+fn road_analysis_classifies_generated_roads_a_to_e() {
+    for (i, c) in ['A', 'B', 'C', 'D', 'E'].iter().enumerate() {
+        let mut rng = vdyn::synth::rng::Rng::new(40 + i as u64);
+        let (z, _) = vdyn::synth::road::generate(
+            vdyn::signal::iso8608::class_mean(i),
+            2.0,
+            12000,
+            0.05,
+            &mut rng,
+        );
+        let a = road::analyse("left", &z, 0.05).unwrap();
+        assert_eq!(a.class, *c, "Gd {}", a.gd_n0);
+        assert!(
+            (a.slope.slope + 2.0).abs() < 0.15,
+            "slope {}",
+            a.slope.slope
+        );
+    }
+}
+
+#[test]
+fn road_and_ride_commands_write_figures_and_refuse_bad_input() {
+    let w = workspace();
+    std::fs::copy(
+        data_dir().join("mroad.mat"),
+        w.path().join("data/mroad.mat"),
+    )
+    .unwrap();
+    let r = vdyn(w.path(), &["--json", "road", "psd"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let j: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    assert_eq!(j["tracks"][0]["class"], "B");
+    assert!(j["tracks"][0]["iri"].as_f64().unwrap() > 0.5);
+    let r = vdyn(w.path(), &["--json", "halfcar", "road"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let j: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    assert_eq!(j["samples"], 22501);
+    assert_eq!(j["table"].as_array().unwrap().len(), 8);
+    for f in [
+        "fig_1f_road_psd.svg",
+        "fig_1g_ride.png",
+        "fig_1h_spectra.svg",
+    ] {
+        assert!(w.path().join("results/halfcar").join(f).exists(), "{f}");
+    }
+    assert_input_error(
+        &vdyn(w.path(), &["halfcar", "road", "--length", "900"]),
+        "less than the 900 m",
+    );
+    assert_input_error(
+        &vdyn(w.path(), &["halfcar", "step", "--speed", "0"]),
+        "--speed",
+    );
+    write_mat(
+        &w.path().join("bad.mat"),
+        &[vdyn::io::mat::MatArray::column("mroad", vec![0.0; 100])],
+    );
+    assert_input_error(&vdyn(w.path(), &["road", "psd", "bad.mat"]), "not N×3");
+}
