@@ -28,6 +28,9 @@ pub enum What {
     /// Brush-model parameters c_p, μ (and the contact-length scale) from measured Fy(α)
     /// and/or Fx(κ) curves; writes [brush] of fits/tyre.toml.
     Tyre(super::tyre::FitArgs),
+    /// Yaw inertia Izz (and with --relaxation the tyre lateral stiffness k) from the
+    /// random-steer FRFs of pseudo_random_<case>.mat; needs [cornering] of fits/<case>.toml.
+    Frf(super::frf::FrfArgs),
 }
 
 /// Arguments of `vdyn fit cornering`.
@@ -63,6 +66,7 @@ pub fn exec(g: &Globals, a: Args) -> Result<Output> {
     match a.what {
         What::Cornering(c) => cornering_cmd(g, c),
         What::Tyre(t) => super::tyre::fit_exec(g, t),
+        What::Frf(f) => super::frf::frf_exec(g, f),
     }
 }
 

@@ -2,6 +2,7 @@
 //! readable table or JSON. No physics here.
 
 mod fit;
+mod frf;
 mod halfcar;
 mod inspect;
 mod synth;
@@ -50,6 +51,8 @@ pub enum Command {
     Halfcar(halfcar::Args),
     /// Measured road profiles: PSD, ISO 8608 class, IRI.
     Road(halfcar::RoadArgs),
+    /// Eigenvalues, natural frequencies and damping of the single-track models against speed.
+    Eigen(frf::EigenArgs),
 }
 
 /// Global options every command sees.
@@ -87,6 +90,7 @@ fn run(cli: Cli) -> Result<Output> {
         Command::Tyre(a) => tyre::exec(&g, a),
         Command::Halfcar(a) => halfcar::exec(&g, a),
         Command::Road(a) => halfcar::road_exec(&g, a),
+        Command::Eigen(a) => frf::eigen_exec(&g, a),
     }
 }
 

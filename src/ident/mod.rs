@@ -3,6 +3,7 @@
 //! covariance, intervals and goodness of fit.
 
 pub mod cornering;
+pub mod frf;
 pub mod lsq;
 pub mod qp;
 pub mod stats;

@@ -11,6 +11,7 @@
 //! machine without any system fonts.
 
 pub mod cornering;
+pub mod frf;
 pub mod halfcar;
 pub mod tyre;
 

@@ -74,10 +74,12 @@ impl Trace {
     }
 }
 
-/// Simulates `n` samples from `x0`. The driver and controllers act at the sample rate, as the
-/// steering robot and speed controller of a test car do: `control(t, x, h)` gives the input at
-/// each sample (h = 1/FS for their integrators), held over the `substeps` integration steps.
-/// `run(t)` gives the run index recorded.
+/// Simulates `n` samples from `x0`. The driver and speed controller act at the sample rate,
+/// as those of a test car do: `control(t, x, h)` gives the input at each sample (h = 1/FS for
+/// their integrators), held over the `substeps` integration steps. An open-loop steering
+/// programme `steer(t)` (a steering robot) instead acts continuously: it is evaluated at the
+/// middle of every integration step, so the recorded samples describe the input without the
+/// half-sample delay a hold would add. `run(t)` gives the run index recorded.
 #[allow(clippy::too_many_arguments)]
 pub fn simulate(
     v: &Vehicle,
@@ -86,6 +88,7 @@ pub fn simulate(
     n: usize,
     substeps: usize,
     mut control: impl FnMut(f64, &State, f64) -> Input,
+    steer: Option<&dyn Fn(f64) -> f64>,
     mut run: impl FnMut(f64) -> f64,
     trace: &mut Trace,
 ) -> State {
@@ -93,9 +96,15 @@ pub fn simulate(
     let mut x = x0;
     for k in 0..n {
         let t = t0 + k as f64 / FS;
-        let inp = control(t, &x, 1.0 / FS);
+        let mut inp = control(t, &x, 1.0 / FS);
+        if let Some(s) = steer {
+            inp.delta_s = s(t);
+        }
         trace.push(t, v, &x, inp, run(t));
-        for _ in 0..substeps {
+        for j in 0..substeps {
+            if let Some(s) = steer {
+                inp.delta_s = s(t + (j as f64 + 0.5) * h);
+            }
             x = v.step(&x, inp, h);
         }
     }
@@ -146,6 +155,7 @@ pub fn steady_state(v: &Vehicle, substeps: usize) -> Trace {
                     let target = up + (u_t - up) * tau;
                     driver.command(v, s, SpeedCommand::Hold(target), h)
                 },
+                None,
                 |t| {
                     if t - ts >= ramp + settle - 1e-9 {
                         rid
@@ -197,10 +207,11 @@ pub fn pseudo_random(
         0.0,
         n,
         substeps,
-        |t, s, h| Input {
-            delta_s: steer(t),
+        |_, s, h| Input {
+            delta_s: 0.0,
             fx: driver.drive(v, s, SpeedCommand::Hold(u0), h),
         },
+        Some(&steer),
         |_| 0.0,
         &mut trace,
     );
@@ -219,10 +230,11 @@ pub fn jturn(v: &Vehicle, level: f64, substeps: usize) -> Trace {
         0.0,
         800,
         substeps,
-        |t, s, h| Input {
-            delta_s: level * ((t - 1.0) / 0.25).clamp(0.0, 1.0),
+        |_, s, h| Input {
+            delta_s: 0.0,
             fx: driver.drive(v, s, SpeedCommand::Hold(u0), h),
         },
+        Some(&|t: f64| level * ((t - 1.0) / 0.25).clamp(0.0, 1.0)),
         |_| 0.0,
         &mut trace,
     );
@@ -263,6 +275,7 @@ pub fn lane_change(v: &Vehicle, u_entry: f64, substeps: usize) -> Trace {
                 };
                 driver.command(v, s, cmd, h)
             },
+            None,
             |_| 0.0,
             &mut trace,
         );
