@@ -14,6 +14,7 @@ pub mod plot;
 pub mod ride;
 pub mod road;
 pub mod signal;
+pub mod sim;
 pub mod synth;
 
 pub use error::{Error, Result};

@@ -5,6 +5,7 @@ mod fit;
 mod frf;
 mod halfcar;
 mod inspect;
+mod sim;
 mod synth;
 mod tyre;
 
@@ -53,6 +54,8 @@ pub enum Command {
     Road(halfcar::RoadArgs),
     /// Eigenvalues, natural frequencies and damping of the single-track models against speed.
     Eigen(frf::EigenArgs),
+    /// Simulate the manoeuvres with the fitted models against the measurement.
+    Sim(sim::Args),
 }
 
 /// Global options every command sees.
@@ -91,6 +94,7 @@ fn run(cli: Cli) -> Result<Output> {
         Command::Halfcar(a) => halfcar::exec(&g, a),
         Command::Road(a) => halfcar::road_exec(&g, a),
         Command::Eigen(a) => frf::eigen_exec(&g, a),
+        Command::Sim(a) => sim::exec(&g, a),
     }
 }
 

@@ -47,7 +47,7 @@ impl LaneChangeCourse {
     /// Exit lane: X 95-110 m, width 1.3 w + 0.25.
     pub const EXIT: (f64, f64) = (95.0, 110.0);
     /// Straight run the reference line keeps after a lane and before the next [m].
-    pub const TRANSITION_MARGIN: f64 = 2.5;
+    pub const TRANSITION_MARGIN: f64 = 2.0;
 
     /// Lanes as (X start, X end, centre y, width).
     pub fn lanes(&self) -> [(f64, f64, f64, f64); 3] {

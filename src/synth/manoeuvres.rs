@@ -218,8 +218,8 @@ pub fn pseudo_random(
     trace
 }
 
-/// J-turn at 100 km/h: straight for 1 s, a steering ramp over 0.25 s to `level` [rad],
-/// held to the end (8 s in all), speed held by the controller.
+/// J-turn at 100 km/h: straight for 2 s, a steering ramp over 0.25 s to `level` [rad],
+/// held to the end (9 s in all), speed held by the controller.
 pub fn jturn(v: &Vehicle, level: f64, substeps: usize) -> Trace {
     let u0 = 100.0 / 3.6;
     let mut driver = Driver::new(None);
@@ -228,13 +228,13 @@ pub fn jturn(v: &Vehicle, level: f64, substeps: usize) -> Trace {
         v,
         v.initial_state(u0),
         0.0,
-        800,
+        900,
         substeps,
         |_, s, h| Input {
             delta_s: 0.0,
             fx: driver.drive(v, s, SpeedCommand::Hold(u0), h),
         },
-        Some(&|t: f64| level * ((t - 1.0) / 0.25).clamp(0.0, 1.0)),
+        Some(&|t: f64| level * ((t - 2.0) / 0.25).clamp(0.0, 1.0)),
         |_| 0.0,
         &mut trace,
     );
@@ -252,7 +252,7 @@ pub fn course(width: f64) -> LaneChangeCourse {
 pub fn lane_change(v: &Vehicle, u_entry: f64, substeps: usize) -> Trace {
     let c = course(v.body.width);
     let mut driver = Driver::new(Some(Path::LaneChange(c)));
-    driver.preview_time = 0.35;
+    driver.preview_time = 0.32;
     driver.ki = 0.0;
     let mut x = v.initial_state(u_entry);
     x[ix::X] = -40.0;

@@ -30,7 +30,7 @@ pub const ROAD_DX: f64 = 0.05;
 /// Road points (600 m).
 pub const ROAD_POINTS: usize = 12000;
 /// Target lateral acceleration of the J-turn [m/s²].
-pub const JTURN_AY: f64 = 5.0;
+pub const JTURN_AY: f64 = 4.3;
 /// RMS steering-wheel angle of the pseudo-random test [rad].
 pub const RANDOM_RMS: f64 = 0.18;
 /// Duration of the pseudo-random test [s].

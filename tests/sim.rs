@@ -1,0 +1,210 @@
+//! `vdyn sim`: the discretised simulation against closed forms and a fine-step integration,
+//! the bundled manoeuvres with the truth parameters, and bad input.
+
+mod common;
+
+use common::*;
+use nalgebra::DMatrix;
+use num_complex::Complex64;
+use vdyn::lti::rk4;
+use vdyn::model::single_track::Params;
+use vdyn::sim::{simulate, Model, Speed};
+
+fn params() -> Params {
+    Params {
+        m: 1306.5,
+        a: 1.0038,
+        b: 1.5062,
+        c1: 110_000.0,
+        c2: 89_000.0,
+        izz: 2100.0,
+        is: 17.0,
+    }
+}
+
+#[test]
+fn steering_step_matches_the_closed_form_step_response() {
+    // y(t) = C V diag((e^{λt} − 1)/λ) V⁻¹ B δ + D δ from the eigen-decomposition of A.
+    let p = params();
+    let u = 27.78;
+    let ss = p.state_space(u);
+    let level = 0.05;
+    let dt = 0.01;
+    let n = 400;
+    let (ay, r) = simulate(&Model::Rigid(p), &vec![level; n], dt, &Speed::Constant(u));
+    let a = ss.a.map(|x| Complex64::new(x, 0.0));
+    let eig = ss.a.complex_eigenvalues();
+    // Eigenvectors of the 2×2 A: (a12, λ − a11).
+    let v = DMatrix::from_fn(2, 2, |i, j| {
+        if i == 0 {
+            a[(0, 1)]
+        } else {
+            eig[j] - a[(0, 0)]
+        }
+    });
+    let vinv = v.clone().try_inverse().unwrap();
+    let b = ss.b.map(|x| Complex64::new(x, 0.0));
+    let c = ss.c.map(|x| Complex64::new(x, 0.0));
+    for k in 0..n {
+        let t = k as f64 * dt;
+        let dg = DMatrix::from_fn(2, 2, |i, j| {
+            if i == j {
+                ((eig[i] * t).exp() - 1.0) / eig[i]
+            } else {
+                Complex64::new(0.0, 0.0)
+            }
+        });
+        let x = &v * dg * &vinv * &b * Complex64::new(level, 0.0);
+        let y = &c * x;
+        let ay_exact = y[(0, 0)].re + ss.d[(0, 0)] * level;
+        let r_exact = y[(1, 0)].re;
+        assert!(
+            (ay[k] - ay_exact).abs() < 1e-9,
+            "t {t}: {} vs {ay_exact}",
+            ay[k]
+        );
+        assert!((r[k] - r_exact).abs() < 1e-9);
+    }
+}
+
+#[test]
+fn relaxed_model_matches_a_fine_step_integration() {
+    let p = params();
+    let (u, k) = (25.0, 2.3e5);
+    let ss = p.state_space_relaxed(u, k);
+    let dt = 0.01;
+    let n = 300;
+    // A smooth steering input; FOH is exact for its piecewise-linear interpolant, which the
+    // RK4 reference integrates at dt/100.
+    let ds: Vec<f64> = (0..n)
+        .map(|i| 0.05 * (1.0 - (-(i as f64) * dt / 0.3).exp()))
+        .collect();
+    let (ay, r) = simulate(&Model::Relaxed(p, k), &ds, dt, &Speed::Constant(u));
+    let sub = 100;
+    let h = dt / sub as f64;
+    let dsc = ds.clone();
+    let input = move |t: f64| {
+        let i = ((t / dt).floor() as usize).min(n - 2);
+        let w = t / dt - i as f64;
+        dsc[i] * (1.0 - w) + dsc[i + 1] * w
+    };
+    let xs = rk4(
+        |t, x| {
+            let mut d = vec![0.0; 4];
+            for i in 0..4 {
+                d[i] = (0..4).map(|j| ss.a[(i, j)] * x[j]).sum::<f64>() + ss.b[(i, 0)] * input(t);
+            }
+            d
+        },
+        &[0.0; 4],
+        h,
+        (n - 1) * sub,
+    );
+    for kk in 0..n {
+        let x = &xs[kk * sub];
+        let ay_ref: f64 = (0..4).map(|j| ss.c[(0, j)] * x[j]).sum();
+        let r_ref = x[1];
+        assert!(
+            (ay[kk] - ay_ref).abs() < 1e-6,
+            "{kk}: {} vs {ay_ref}",
+            ay[kk]
+        );
+        assert!((r[kk] - r_ref).abs() < 1e-6);
+    }
+}
+
+fn truth_fit_file(w: &std::path::Path, case: &str) {
+    let t: toml::Value =
+        toml::from_str(&std::fs::read_to_string(data_dir().join("truth.toml")).unwrap()).unwrap();
+    let c = &t["cases"][case];
+    let g = |k: &str| c[k].as_float().unwrap();
+    let text = format!(
+        "[vehicle]\nmass = {}\na = {}\nb = {}\nsteering_ratio = 17.0\n[cornering]\nc1 = {}\nc2 = {}\nay_range = [0.0, 4.0]\n[yaw_inertia]\nizz = {}\n[relaxation]\nizz = {}\nk = {}\n",
+        g("m"), g("a"), g("b"), g("c1"), g("c2"), g("izz"), g("izz"), g("k")
+    );
+    std::fs::create_dir_all(w.join("fits")).unwrap();
+    std::fs::write(w.join(format!("fits/{case}.toml")), text).unwrap();
+}
+
+#[test]
+fn truth_parameters_predict_the_jturn_well_and_the_lane_change_less_well() {
+    let w = workspace();
+    for case in ["unloaded", "loaded"] {
+        for f in [
+            format!("Jturn_{case}.mat"),
+            format!("lane_change_{case}.mat"),
+        ] {
+            std::fs::copy(data_dir().join(&f), w.path().join("data").join(&f)).unwrap();
+        }
+        truth_fit_file(w.path(), case);
+        let r = vdyn(
+            w.path(),
+            &[
+                "--json",
+                "sim",
+                "lane-change",
+                "--case",
+                case,
+                "--export",
+                "lc.mat",
+            ],
+        );
+        assert_eq!(r.code, 0, "{}", r.stderr);
+        let j: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+        let jt = &j["jturn"];
+        let lc = &j["result"];
+        for m in ["rigid_ay", "rigid_r", "relaxed_ay", "relaxed_r"] {
+            let fj = jt[m]["fit_percent"].as_f64().unwrap();
+            let fl = lc[m]["fit_percent"].as_f64().unwrap();
+            assert!(fj > 90.0, "{case} {m}: J-turn fit {fj}");
+            assert!(fl < fj, "{case} {m}: lane change {fl} vs J-turn {fj}");
+        }
+        assert!(lc["peak_ay"].as_f64().unwrap() > 4.0);
+        let e = vdyn::io::mat::read(&w.path().join("lc.mat")).unwrap();
+        assert!(e.get("ay_model_relaxation").is_ok());
+        assert!(w
+            .path()
+            .join(format!("results/sim/fig_2k_lane_change_{case}.svg"))
+            .exists());
+    }
+}
+
+#[test]
+fn bad_input_for_the_simulations() {
+    let w = workspace();
+    std::fs::copy(
+        data_dir().join("Jturn_loaded.mat"),
+        w.path().join("data/Jturn_loaded.mat"),
+    )
+    .unwrap();
+    let r = vdyn(w.path(), &["sim", "jturn", "--case", "loaded"]);
+    assert_input_error(&r, "fit file not found");
+    truth_fit_file(w.path(), "loaded");
+    let f = w.path().join("fits/loaded.toml");
+    let full = std::fs::read_to_string(&f).unwrap();
+    std::fs::write(&f, full.split("[relaxation]").next().unwrap()).unwrap();
+    let r = vdyn(w.path(), &["sim", "jturn", "--case", "loaded"]);
+    assert_input_error(&r, "run `vdyn fit frf --case loaded --relaxation` first");
+    std::fs::write(&f, full.replace("k = ", "k = \"stiff\" #")).unwrap();
+    let r = vdyn(w.path(), &["sim", "jturn", "--case", "loaded"]);
+    assert_input_error(&r, "not a finite number");
+    std::fs::write(&f, &full).unwrap();
+    assert_input_error(
+        &vdyn(
+            w.path(),
+            &["sim", "jturn", "--case", "loaded", "--speed", "0"],
+        ),
+        "needs forward motion",
+    );
+    // A steering record with a gap in time.
+    let mut a = handling_arrays(500);
+    for v in a[0].data.iter_mut().skip(300) {
+        *v += 0.2;
+    }
+    write_mat(&w.path().join("data/Jturn_loaded.mat"), &a);
+    assert_input_error(
+        &vdyn(w.path(), &["sim", "jturn", "--case", "loaded"]),
+        "not uniformly sampled",
+    );
+    assert!(!w.path().join("results").exists());
+}
