@@ -90,11 +90,9 @@ fn relaxed_model_matches_a_fine_step_integration() {
     };
     let xs = rk4(
         |t, x| {
-            let mut d = vec![0.0; 4];
-            for i in 0..4 {
-                d[i] = (0..4).map(|j| ss.a[(i, j)] * x[j]).sum::<f64>() + ss.b[(i, 0)] * input(t);
-            }
-            d
+            (0..4)
+                .map(|i| (0..4).map(|j| ss.a[(i, j)] * x[j]).sum::<f64>() + ss.b[(i, 0)] * input(t))
+                .collect()
         },
         &[0.0; 4],
         h,
