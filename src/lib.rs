@@ -11,6 +11,7 @@ pub mod io;
 pub mod lti;
 pub mod model;
 pub mod plot;
+pub mod report;
 pub mod ride;
 pub mod road;
 pub mod signal;

@@ -5,6 +5,7 @@ mod fit;
 mod frf;
 mod halfcar;
 mod inspect;
+mod report;
 mod sim;
 mod synth;
 mod tyre;
@@ -56,6 +57,9 @@ pub enum Command {
     Eigen(frf::EigenArgs),
     /// Simulate the manoeuvres with the fitted models against the measurement.
     Sim(sim::Args),
+    /// Run the whole study on the data folder and write results/index.html, report.md and
+    /// summary.json (and fits/<case>.toml).
+    Report(report::Args),
 }
 
 /// Global options every command sees.
@@ -95,6 +99,7 @@ fn run(cli: Cli) -> Result<Output> {
         Command::Road(a) => halfcar::road_exec(&g, a),
         Command::Eigen(a) => frf::eigen_exec(&g, a),
         Command::Sim(a) => sim::exec(&g, a),
+        Command::Report(a) => report::exec(&g, a),
     }
 }
 

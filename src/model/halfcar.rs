@@ -37,28 +37,27 @@
 //! discretisation covers flat road, steps and measured roads. Built in one place,
 //! [`HalfCar::state_space`], and used by every command.
 //!
-//! **Signal flow** (the block diagram of item 1c; front on the left, rear on the right, body
-//! on top):
-//!
-//! ```text
-//!                 ┌────────────── body: m_s z̈_s = ΣF_s − m_s g,  I_y θ̈ = −a F_s1 + b F_s2 ──────────────┐
-//!                 │   z_1 = z_s − aθ  ▲ F_s1                                  F_s2 ▲  z_2 = z_s + bθ     │
-//!                 └──────────┬────────┼───────────────────────────────────────────┼────────┬───────────┘
-//!                            ▼        │                                           │        ▼
-//!        d_s1 = z_u1 − z_1 ─► [k_s1, d_s1] ─► F_s1                F_s2 ◄─ [k_s2, d_s2] ◄─ d_s2 = z_u2 − z_2
-//!                            ▲        │                                           │        ▲
-//!        ┌───────────────────┴────────▼──────┐                 ┌──────────────────▼────────┴───────────┐
-//!        │ front wheel: m_u1 z̈_u1 = F_t1 − F_s1 − m_u1 g │   │ rear wheel: m_u2 z̈_u2 = F_t2 − F_s2 − m_u2 g │
-//!        └───────────────────▲───────────────┘                 └──────────────────▲────────────────────┘
-//!              F_t1 = k_t (z_r1 − z_u1) [≥ 0]                        F_t2 = k_t (z_r2 − z_u2) [≥ 0]
-//!                            ▲                                                    ▲
-//!                  road z_r(x(t)) ───────────── delay L/V ──────────────► z_r(x(t) − L)
-//! ```
+//! **Signal flow** (the block diagram of item 1c): [`SIGNAL_FLOW`], laid out like the car —
+//! front on the left, rear on the right, body on top, road at the bottom.
 
 use crate::io::config::HalfCarParams;
 use crate::lti::StateSpace;
 use nalgebra::DMatrix;
 use serde::Serialize;
+
+/// The signal-flow diagram of the model (item 1c): front left, rear right, body on top.
+pub const SIGNAL_FLOW: &str = r#"                ┌────────────── body: m_s z̈_s = ΣF_s − m_s g,  I_y θ̈ = −a F_s1 + b F_s2 ──────────────┐
+                │   z_1 = z_s − aθ  ▲ F_s1                                  F_s2 ▲  z_2 = z_s + bθ     │
+                └──────────┬────────┼───────────────────────────────────────────┼────────┬───────────┘
+                           ▼        │                                           │        ▼
+       d_s1 = z_u1 − z_1 ─► [k_s1, d_s1] ─► F_s1                F_s2 ◄─ [k_s2, d_s2] ◄─ d_s2 = z_u2 − z_2
+                           ▲        │                                           │        ▲
+       ┌───────────────────┴────────▼──────┐                 ┌──────────────────▼────────┴───────────┐
+       │ front wheel: m_u1 z̈_u1 = F_t1 − F_s1 − m_u1 g │   │ rear wheel: m_u2 z̈_u2 = F_t2 − F_s2 − m_u2 g │
+       └───────────────────▲───────────────┘                 └──────────────────▲────────────────────┘
+             F_t1 = k_t (z_r1 − z_u1) [≥ 0]                        F_t2 = k_t (z_r2 − z_u2) [≥ 0]
+                           ▲                                                    ▲
+                 road z_r(x(t)) ───────────── delay L/V ──────────────► z_r(x(t) − L)"#;
 
 /// Number of states.
 pub const NX: usize = 8;

@@ -238,6 +238,7 @@ impl Figure {
             let mut enc = png::Encoder::new(&mut out, w, h);
             enc.set_color(png::ColorType::Rgb);
             enc.set_depth(png::BitDepth::Eight);
+            enc.set_compression(png::Compression::Default);
             let mut wr = enc
                 .write_header()
                 .map_err(|e| Error::Internal(format!("png: {e}")))?;
@@ -343,6 +344,33 @@ fn fmt_tick(v: f64, log: bool) -> String {
     }
 }
 
+/// Thins a long line to about `buckets` × 2 points, keeping each bucket's minimum and maximum
+/// (in order), so peaks survive and a 22 500-sample record stays a small SVG.
+fn decimate(pts: Vec<(f64, f64)>, buckets: usize) -> Vec<(f64, f64)> {
+    if pts.len() <= 2 * buckets {
+        return pts;
+    }
+    let size = pts.len().div_ceil(buckets);
+    let mut out = Vec::with_capacity(2 * buckets + 1);
+    for chunk in pts.chunks(size) {
+        let (mut lo, mut hi) = (0, 0);
+        for (i, p) in chunk.iter().enumerate() {
+            if p.1 < chunk[lo].1 {
+                lo = i;
+            }
+            if p.1 > chunk[hi].1 {
+                hi = i;
+            }
+        }
+        let (a, b) = if lo <= hi { (lo, hi) } else { (hi, lo) };
+        out.push(chunk[a]);
+        if b != a {
+            out.push(chunk[b]);
+        }
+    }
+    out
+}
+
 fn draw_panel<DB: DrawingBackend>(
     p: &Panel,
     area: &DrawingArea<DB, Shift>,
@@ -413,6 +441,12 @@ fn draw_panel<DB: DrawingBackend>(
                 .map(|(&x, &y)| (tf(x, p.xlog), tf(y, p.ylog)))
                 .filter(|(x, y)| x.is_finite() && y.is_finite())
                 .collect();
+        let pts = match s.style {
+            Style::Solid => decimate(pts, 600),
+            // Dashes of a dense line become one SVG element each: thin harder.
+            Style::Dashed | Style::Dotted | Style::LongDash => decimate(pts, 250),
+            _ => pts,
+        };
         let style = color.stroke_width(2);
         let anno = match s.style {
             Style::Solid => chart.draw_series(LineSeries::new(pts.clone(), style))?,
