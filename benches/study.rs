@@ -1,7 +1,11 @@
-//! Timings of vdyn's stages (run with `cargo bench`). Timings live here, never in tests.
+//! Timings of vdyn's stages against their budgets (run with `cargo bench`). Timings live
+//! here, never in tests.
 
 use std::path::Path;
 use std::time::Instant;
+use vdyn::io::config::{HalfCarParams, VehicleFile};
+use vdyn::io::handling::{self, FileKind};
+use vdyn::model::halfcar::HalfCar;
 
 fn time<T>(name: &str, budget_ms: f64, reps: usize, mut f: impl FnMut() -> T) {
     let _ = f();
@@ -11,14 +15,149 @@ fn time<T>(name: &str, budget_ms: f64, reps: usize, mut f: impl FnMut() -> T) {
     }
     let ms = t0.elapsed().as_secs_f64() * 1e3 / reps as f64;
     let verdict = if ms <= budget_ms { "ok" } else { "OVER BUDGET" };
-    println!("{name:<48} {ms:>10.3} ms   (budget {budget_ms} ms) {verdict}");
+    println!("{name:<56} {ms:>10.3} ms   (budget {budget_ms} ms) {verdict}");
 }
 
 fn main() {
-    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("data");
-    let out = std::env::temp_dir().join(format!("vdyn-bench-{}", std::process::id()));
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let data = root.join("data");
+    let tmp = std::env::temp_dir().join(format!("vdyn-bench-{}", std::process::id()));
+    std::fs::create_dir_all(&tmp).unwrap();
+    let vdyn_bin = root.join("target/release/vdyn");
+
     time("synth: generate all sample files", 5000.0, 2, || {
-        vdyn::synth::generate(&data, &out, vdyn::synth::DEFAULT_SEED).unwrap()
+        vdyn::synth::generate(&data, &tmp.join("synth"), vdyn::synth::DEFAULT_SEED).unwrap()
     });
-    let _ = std::fs::remove_dir_all(&out);
+
+    // Half car: the 500 m / 1 ms ride of the linear model by exact discretisation.
+    let car = HalfCar::new(
+        HalfCarParams::load(&data.join("halfcar.toml")).unwrap(),
+        true,
+    );
+    let road = vdyn::road::load(&data.join("mroad.mat")).unwrap();
+    time(
+        "halfcar: 500 m ride at 80 km/h, 1 ms output (linear)",
+        2.0,
+        20,
+        || {
+            vdyn::ride::road_ride(&car, &road.x, &road.left, 80.0 / 3.6, 500.0, 1e-3, "bench")
+                .unwrap()
+        },
+    );
+
+    // Cornering: the whole command for one case, figures included.
+    let vf = VehicleFile::load(&data.join("vehicle.toml")).unwrap();
+    let veh = vf.case(&data.join("vehicle.toml"), "loaded").unwrap();
+    let ss = handling::load(
+        &data.join("steady_state_circular_loaded.mat"),
+        FileKind::SteadyState,
+        &vf.channels,
+    )
+    .unwrap();
+    time(
+        "fit cornering: identification of one case (no I/O)",
+        150.0,
+        20,
+        || vdyn::ident::cornering::fit(&ss, &veh, Default::default()).unwrap(),
+    );
+    if vdyn_bin.exists() {
+        let ws = tmp.join("ws");
+        std::fs::create_dir_all(&ws).unwrap();
+        time(
+            "vdyn fit cornering --case loaded (process, figures)",
+            150.0,
+            5,
+            || {
+                std::process::Command::new(&vdyn_bin)
+                    .args([
+                        "--data-dir",
+                        data.to_str().unwrap(),
+                        "--fits-dir",
+                        ws.join("fits").to_str().unwrap(),
+                        "--results-dir",
+                        ws.join("results").to_str().unwrap(),
+                        "fit",
+                        "cornering",
+                        "--case",
+                        "loaded",
+                    ])
+                    .output()
+                    .unwrap()
+            },
+        );
+        time(
+            "vdyn report (whole study, every figure; process)",
+            2000.0,
+            2,
+            || {
+                std::process::Command::new(&vdyn_bin)
+                    .args([
+                        "--data-dir",
+                        data.to_str().unwrap(),
+                        "--fits-dir",
+                        ws.join("fits").to_str().unwrap(),
+                        "--results-dir",
+                        ws.join("results").to_str().unwrap(),
+                        "report",
+                        "--quiet",
+                    ])
+                    .output()
+                    .unwrap()
+            },
+        );
+    } else {
+        println!("(build `cargo build --release` first for the process benchmarks)");
+    }
+
+    // FRF fits for one case, excluding figures.
+    let pr = handling::load(
+        &data.join("pseudo_random_loaded.mat"),
+        FileKind::Dynamic,
+        &vf.channels,
+    )
+    .unwrap();
+    let res = vdyn::ident::cornering::fit(&ss, &veh, Default::default()).unwrap();
+    let base = res.params(17.0, 1.0);
+    time(
+        "fit frf: H1 estimates + Izz fit + (Izz, k) fit, one case",
+        20.0,
+        20,
+        || {
+            let w = vdyn::signal::Welch::new(pr.fs, 1024);
+            let a = w.h1(&pr.delta_s, &pr.ay, "b").unwrap();
+            let r = w.h1(&pr.delta_s, &pr.r, "b").unwrap();
+            let d = vdyn::ident::frf::FrfData::from_estimates(&a, &r);
+            vdyn::ident::frf::fit(&d, base, 27.78, Default::default(), "b").unwrap()
+        },
+    );
+
+    // One manoeuvre simulation: 10 s at 100 Hz.
+    let ds: Vec<f64> = (0..1000).map(|i| 0.02 * (i as f64 * 0.01).sin()).collect();
+    let model = vdyn::sim::Model::Relaxed(
+        vdyn::model::single_track::Params {
+            izz: 2600.0,
+            ..base
+        },
+        2.3e5,
+    );
+    time(
+        "sim: one manoeuvre, 10 s at 100 Hz (relaxation model)",
+        1.0,
+        200,
+        || vdyn::sim::simulate(&model, &ds, 0.01, &vdyn::sim::Speed::Constant(27.78)),
+    );
+
+    // Brush: 1e6 evaluations on one core.
+    let bp = vdyn::model::brush::exercise_params();
+    time("brush: 1e6 evaluations", 30.0, 3, || {
+        let mut s = 0.0;
+        for i in 0..1_000_000 {
+            let k = -1.0 + 2.0 * (i % 1000) as f64 / 1000.0;
+            let a = (i / 1000) as f64 * 1e-3;
+            let f = vdyn::model::brush::forces(k, a, 4000.0, &bp).unwrap();
+            s += f.fy;
+        }
+        s
+    });
+    let _ = std::fs::remove_dir_all(&tmp);
 }

@@ -663,6 +663,9 @@ pub fn exec(g: &Globals, a: Args) -> Result<Output> {
             }
         }
         s2g.pre(t.trim_end());
+        for w in &x.result.warnings {
+            s2h.p(format!("Warning ({}): {w}", c.case));
+        }
         summary.insert(format!("2f_{}", c.case), frf::frf_json(x, true));
     }
     let better = fr.iter().all(|x| {

@@ -537,10 +537,22 @@ pub fn read(path: &Path) -> Result<MatContents> {
     read_from_bytes(path, &bytes)
 }
 
+thread_local! {
+    static QUIET_PANIC: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// True while a panic is being caught on purpose (the third-party parser on bytes the scan
+/// accepted): the command line's panic hook stays silent then.
+pub fn panic_is_expected() -> bool {
+    QUIET_PANIC.with(|q| q.get())
+}
+
 /// [`read`] on bytes already in memory (`path` only names them in errors).
 pub fn read_from_bytes(path: &Path, bytes: &[u8]) -> Result<MatContents> {
     let vars = scan(path, bytes)?;
+    QUIET_PANIC.with(|q| q.set(true));
     let parsed = std::panic::catch_unwind(|| matfile::MatFile::parse(bytes));
+    QUIET_PANIC.with(|q| q.set(false));
     let mf = match parsed {
         Ok(Ok(m)) => m,
         _ => return Err(bad(path, "MAT file could not be parsed")),

@@ -1,0 +1,123 @@
+//! A proptest-based fuzz target for MAT parsing and channel validation: mutations of the
+//! committed seed corpus (tests/fuzz_corpus) and random bytes must give a result or an input
+//! error, never a panic. `cargo test` runs a short round; `tests/fuzz.sh SECONDS` runs it for
+//! a set time with ever new seeds.
+
+mod common;
+
+use common::*;
+use proptest::prelude::*;
+use std::path::{Path, PathBuf};
+use vdyn::io::handling::{self, FileKind};
+use vdyn::io::mat;
+
+fn corpus() -> Vec<Vec<u8>> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fuzz_corpus");
+    let mut v: Vec<(PathBuf, Vec<u8>)> = std::fs::read_dir(&dir)
+        .map(|d| {
+            d.filter_map(|e| e.ok())
+                .map(|e| (e.path(), std::fs::read(e.path()).unwrap_or_default()))
+                .collect()
+        })
+        .unwrap_or_default();
+    v.sort();
+    v.into_iter().map(|x| x.1).collect()
+}
+
+/// Parses and validates bytes the way every command does; must not panic.
+fn exercise(bytes: &[u8]) {
+    let p = Path::new("fuzz.mat");
+    if let Ok(c) = mat::read_from_bytes(p, bytes) {
+        for kind in [FileKind::SteadyState, FileKind::Dynamic] {
+            let _ = handling::from_contents(&c, kind, &Default::default());
+        }
+        let _ = c.get("mroad");
+    }
+}
+
+fn cases() -> u32 {
+    std::env::var("VDYN_FUZZ_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(300)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: cases(), failure_persistence: None, ..ProptestConfig::default() })]
+
+    #[test]
+    fn mutated_corpus_files_never_panic(pick in 0usize..64, flips in proptest::collection::vec((0usize..1_000_000, any::<u8>()), 1..16),
+                                        cut in proptest::option::of(0usize..1_000_000)) {
+        let c = corpus();
+        prop_assume!(!c.is_empty());
+        let mut b = c[pick % c.len()].clone();
+        for (pos, val) in flips {
+            if !b.is_empty() {
+                let i = pos % b.len();
+                b[i] ^= val;
+            }
+        }
+        if let Some(k) = cut {
+            let k = k % (b.len() + 1);
+            b.truncate(k);
+        }
+        exercise(&b);
+    }
+
+    #[test]
+    fn random_bytes_after_a_header_never_panic(tail in proptest::collection::vec(any::<u8>(), 0..4096)) {
+        let mut b = header();
+        b.extend(tail);
+        exercise(&b);
+    }
+}
+
+/// Writes the seed corpus (run once with `cargo test --test fuzz -- --ignored`).
+#[test]
+#[ignore]
+fn write_seed_corpus() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fuzz_corpus");
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut steady = handling_elements(64, "", None);
+    steady.push(double_var("beta", &[0.01; 64]));
+    steady.push(double_var("run", &[1.0; 64]));
+    let a = handling_arrays(64);
+    let fields: Vec<(&str, Vec<f64>)> = a
+        .iter()
+        .map(|x| (x.name.as_str(), x.data.clone()))
+        .collect();
+    let files: Vec<(&str, Vec<u8>)> = vec![
+        ("dynamic.mat", file(&handling_elements(64, "", None))),
+        ("steady.mat", file(&steady)),
+        (
+            "compressed.mat",
+            file(
+                &handling_elements(64, "", None)
+                    .iter()
+                    .map(|e| compressed(e))
+                    .collect::<Vec<_>>(),
+            ),
+        ),
+        ("struct.mat", file(&[struct_var("meas", &fields)])),
+        (
+            "complex_char.mat",
+            file(&[
+                complex_var("ay", &[1.0; 8], &[0.5; 8]),
+                char_var("vx", "fast"),
+            ]),
+        ),
+        (
+            "mroad.mat",
+            mat::encode(
+                &[mat::MatArray::from_columns(
+                    "mroad",
+                    &[&[0.0, 0.05, 0.1], &[0.0, 1e-3, 2e-3], &[0.0, -1e-3, 0.0]],
+                )],
+                "seed",
+            ),
+        ),
+    ];
+    for (n, b) in files {
+        std::fs::write(dir.join(n), b).unwrap();
+    }
+}
