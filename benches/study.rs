@@ -45,6 +45,44 @@ fn main() {
         },
     );
 
+    {
+        let ss = car.state_space();
+        time("  halfcar: discretisation (FOH, 1 ms)", 1.0, 50, || {
+            ss.discretise(1e-3, vdyn::lti::Hold::First)
+        });
+        let d = ss.discretise(1e-3, vdyn::lti::Hold::First);
+        let u: Vec<f64> = (0..22501)
+            .flat_map(|k| [1e-3 * (k as f64 * 0.01).sin(), 0.0, 1.0])
+            .collect();
+        let x0 = vec![0.0; 8];
+        time(
+            "  halfcar: 22 501 steps, 16 outputs (simulate_flat)",
+            2.0,
+            50,
+            || d.simulate_flat(&x0, &u),
+        );
+        time(
+            "  halfcar: 22 501 steps, 16 outputs (simulate_channels)",
+            2.0,
+            50,
+            || d.simulate_channels(&x0, &u),
+        );
+        time("  halfcar: road interpolation", 1.0, 50, || {
+            (0..22501)
+                .map(|k| vdyn::ride::interp(&road.x, &road.left, 2.6 + 22.22 * k as f64 * 1e-3))
+                .sum::<f64>()
+        });
+        time("  halfcar: simulate_linear", 2.0, 50, || {
+            vdyn::ride::simulate_linear(
+                &car,
+                &nalgebra::DVector::zeros(8),
+                1e-3,
+                [vec![0.0; 22501], vec![0.0; 22501]],
+                vdyn::lti::Hold::First,
+            )
+        });
+    }
+
     // Cornering: the whole command for one case, figures included.
     let vf = VehicleFile::load(&data.join("vehicle.toml")).unwrap();
     let veh = vf.case(&data.join("vehicle.toml"), "loaded").unwrap();
@@ -149,13 +187,28 @@ fn main() {
 
     // Brush: 1e6 evaluations on one core.
     let bp = vdyn::model::brush::exercise_params();
-    time("brush: 1e6 evaluations", 30.0, 3, || {
+    time(
+        "brush: 1e6 evaluations (forces, load given each call)",
+        30.0,
+        3,
+        || {
+            let mut s = 0.0;
+            for i in 0..1_000_000 {
+                let k = -1.0 + 2.0 * (i % 1000) as f64 / 1000.0;
+                let a = (i / 1000) as f64 * 1e-3;
+                let f = vdyn::model::brush::forces(k, a, 4000.0, &bp).unwrap();
+                s += f.fy;
+            }
+            s
+        },
+    );
+    let at = vdyn::model::brush::AtLoad::new(4000.0, &bp);
+    time("brush: 1e6 evaluations (AtLoad sweep)", 30.0, 3, || {
         let mut s = 0.0;
         for i in 0..1_000_000 {
             let k = -1.0 + 2.0 * (i % 1000) as f64 / 1000.0;
             let a = (i / 1000) as f64 * 1e-3;
-            let f = vdyn::model::brush::forces(k, a, 4000.0, &bp).unwrap();
-            s += f.fy;
+            s += at.forces(k, a).unwrap().fy;
         }
         s
     });

@@ -245,6 +245,179 @@ impl Discrete {
     }
 }
 
+/// A dense matrix stored row-major for tight loops.
+#[derive(Clone, Debug)]
+struct RowMajor {
+    cols: usize,
+    v: Vec<f64>,
+}
+
+impl RowMajor {
+    fn new(m: &DMatrix<f64>) -> Self {
+        let cols = m.ncols();
+        let mut v = Vec::with_capacity(m.nrows() * cols);
+        for i in 0..m.nrows() {
+            for j in 0..cols {
+                v.push(m[(i, j)]);
+            }
+        }
+        RowMajor { cols, v }
+    }
+    /// out += M x.
+    #[inline]
+    fn mul_add(&self, x: &[f64], out: &mut [f64]) {
+        if self.cols == 0 {
+            return;
+        }
+        for (o, row) in out.iter_mut().zip(self.v.chunks_exact(self.cols)) {
+            let mut acc = 0.0;
+            for (a, b) in row.iter().zip(x) {
+                acc += a * b;
+            }
+            *o += acc;
+        }
+    }
+}
+
+impl Discrete {
+    /// Fast simulation for long records: inputs `u` row-major (N × m), outputs row-major
+    /// (N × p). Same recursion as [`Discrete::simulate`] without per-sample allocation and
+    /// without storing the states.
+    pub fn simulate_flat(&self, x0: &[f64], u: &[f64]) -> Vec<f64> {
+        let n = self.phi.nrows();
+        let m = self.gamma1.ncols();
+        // Fixed-size kernels for the common sizes let the compiler unroll and vectorise.
+        match (n, m) {
+            (8, 3) => return self.simulate_fixed::<8, 3>(x0, u),
+            (4, 1) => return self.simulate_fixed::<4, 1>(x0, u),
+            (2, 1) => return self.simulate_fixed::<2, 1>(x0, u),
+            _ => {}
+        }
+        let p = self.c.nrows();
+        let nk = u.len() / m.max(1);
+        let (phi, g1, g2, c, d) = (
+            RowMajor::new(&self.phi),
+            RowMajor::new(&self.gamma1),
+            RowMajor::new(&self.gamma2),
+            RowMajor::new(&self.c),
+            RowMajor::new(&self.d),
+        );
+        let mut x = x0.to_vec();
+        let mut xn = vec![0.0; n];
+        let mut du = vec![0.0; m];
+        let mut y = vec![0.0; nk * p];
+        for k in 0..nk {
+            let uk = &u[k * m..(k + 1) * m];
+            let yk = &mut y[k * p..(k + 1) * p];
+            c.mul_add(&x, yk);
+            d.mul_add(uk, yk);
+            if k + 1 < nk {
+                for i in 0..m {
+                    du[i] = u[(k + 1) * m + i] - uk[i];
+                }
+                xn.iter_mut().for_each(|v| *v = 0.0);
+                phi.mul_add(&x, &mut xn);
+                g1.mul_add(uk, &mut xn);
+                g2.mul_add(&du, &mut xn);
+                std::mem::swap(&mut x, &mut xn);
+            }
+        }
+        y
+    }
+}
+
+impl Discrete {
+    /// Like [`Discrete::simulate_flat`] but returns one vector per output channel.
+    pub fn simulate_channels(&self, x0: &[f64], u: &[f64]) -> Vec<Vec<f64>> {
+        match (self.phi.nrows(), self.gamma1.ncols()) {
+            (8, 3) => self.channels_fixed::<8, 3>(x0, u),
+            (4, 1) => self.channels_fixed::<4, 1>(x0, u),
+            (2, 1) => self.channels_fixed::<2, 1>(x0, u),
+            _ => {
+                let p = self.c.nrows();
+                let y = self.simulate_flat(x0, u);
+                let nk = y.len() / p.max(1);
+                (0..p)
+                    .map(|o| (0..nk).map(|k| y[k * p + o]).collect())
+                    .collect()
+            }
+        }
+    }
+
+    fn channels_fixed<const N: usize, const M: usize>(
+        &self,
+        x0: &[f64],
+        u: &[f64],
+    ) -> Vec<Vec<f64>> {
+        let p = self.c.nrows();
+        let nk = u.len() / M;
+        let rows = |m: &DMatrix<f64>| -> Vec<[f64; N]> {
+            (0..m.nrows())
+                .map(|i| std::array::from_fn(|j| m[(i, j)]))
+                .collect()
+        };
+        let rows_m = |m: &DMatrix<f64>| -> Vec<[f64; M]> {
+            (0..m.nrows())
+                .map(|i| std::array::from_fn(|j| m[(i, j)]))
+                .collect()
+        };
+        let (phi, c) = (rows(&self.phi), rows(&self.c));
+        let (g1, g2, d) = (rows_m(&self.gamma1), rows_m(&self.gamma2), rows_m(&self.d));
+        let dot = |a: &[f64; N], b: &[f64; N]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+        let dotm = |a: &[f64; M], b: &[f64; M]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+        let mut x: [f64; N] = std::array::from_fn(|i| x0[i]);
+        let mut y: Vec<Vec<f64>> = (0..p).map(|_| Vec::with_capacity(nk)).collect();
+        for k in 0..nk {
+            let uk: [f64; M] = std::array::from_fn(|i| u[k * M + i]);
+            for (o, (cr, dr)) in y.iter_mut().zip(c.iter().zip(&d)) {
+                o.push(dot(cr, &x) + dotm(dr, &uk));
+            }
+            if k + 1 < nk {
+                let du: [f64; M] = std::array::from_fn(|i| u[(k + 1) * M + i] - uk[i]);
+                x = std::array::from_fn(|i| {
+                    dot(&phi[i], &x) + dotm(&g1[i], &uk) + dotm(&g2[i], &du)
+                });
+            }
+        }
+        y
+    }
+
+    fn simulate_fixed<const N: usize, const M: usize>(&self, x0: &[f64], u: &[f64]) -> Vec<f64> {
+        let p = self.c.nrows();
+        let nk = u.len() / M;
+        let rows = |m: &DMatrix<f64>| -> Vec<[f64; N]> {
+            (0..m.nrows())
+                .map(|i| std::array::from_fn(|j| m[(i, j)]))
+                .collect()
+        };
+        let rows_m = |m: &DMatrix<f64>| -> Vec<[f64; M]> {
+            (0..m.nrows())
+                .map(|i| std::array::from_fn(|j| m[(i, j)]))
+                .collect()
+        };
+        let (phi, c) = (rows(&self.phi), rows(&self.c));
+        let (g1, g2, d) = (rows_m(&self.gamma1), rows_m(&self.gamma2), rows_m(&self.d));
+        let dot = |a: &[f64; N], b: &[f64; N]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+        let dotm = |a: &[f64; M], b: &[f64; M]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+        let mut x: [f64; N] = std::array::from_fn(|i| x0[i]);
+        let mut y = vec![0.0; nk * p];
+        for k in 0..nk {
+            let uk: [f64; M] = std::array::from_fn(|i| u[k * M + i]);
+            let yk = &mut y[k * p..(k + 1) * p];
+            for (o, (cr, dr)) in yk.iter_mut().zip(c.iter().zip(&d)) {
+                *o = dot(cr, &x) + dotm(dr, &uk);
+            }
+            if k + 1 < nk {
+                let du: [f64; M] = std::array::from_fn(|i| u[(k + 1) * M + i] - uk[i]);
+                x = std::array::from_fn(|i| {
+                    dot(&phi[i], &x) + dotm(&g1[i], &uk) + dotm(&g2[i], &du)
+                });
+            }
+        }
+        y
+    }
+}
+
 /// Outputs and states of a simulation, one row per sample.
 #[derive(Clone, Debug)]
 pub struct SimResult {

@@ -133,66 +133,96 @@ pub fn exercise_params() -> BrushParams {
 /// assert_eq!((f.fx, f.fy, f.mz), (-1.2 * 4000.0, 0.0, 0.0));
 /// ```
 pub fn forces(kappa: f64, alpha: f64, fz: f64, p: &BrushParams) -> Result<Forces, BrushError> {
-    if !kappa.is_finite() {
-        return Err(BrushError::NotFinite("kappa"));
-    }
-    if !alpha.is_finite() {
-        return Err(BrushError::NotFinite("alpha"));
-    }
     if !fz.is_finite() {
         return Err(BrushError::NotFinite("Fz"));
     }
     if fz < 0.0 {
         return Err(BrushError::NegativeLoad(fz));
     }
-    if kappa < -1.0 {
-        return Err(BrushError::KappaBelowLock(kappa));
-    }
-    let half_pi = std::f64::consts::FRAC_PI_2;
-    if alpha.abs() > half_pi * (1.0 + 1e-12) {
-        return Err(BrushError::AlphaBeyond90(alpha.to_degrees()));
-    }
-    if fz == 0.0 {
-        return Ok(Forces {
-            fx: 0.0,
-            fy: 0.0,
-            mz: 0.0,
-        });
-    }
-    let (sa, ca) = alpha.sin_cos();
-    // Exactly ±90° must give cos α = 0 (sin_cos(π/2) leaves 6e-17).
-    let ca = if alpha.abs() >= half_pi { 0.0 } else { ca };
-    // Direction (vx, vy) of the theoretical slip and its scale 1/d.
-    let vx = kappa * ca;
-    let vy = sa;
-    let vn = (vx * vx + vy * vy).sqrt();
-    if vn == 0.0 {
-        return Ok(Forces {
-            fx: 0.0,
-            fy: 0.0,
-            mz: 0.0,
-        });
-    }
-    let d = (1.0 + kappa) * ca;
-    let th = theta(fz, p);
-    let mu_fz = p.mu * fz;
-    // θσ = θ |v| / d; full sliding when d ≤ θ |v| (covers d = 0: lock, 90°).
-    let (f, trail) = if d <= th * vn {
-        (mu_fz, 0.0)
-    } else {
-        let ts = th * vn / d;
-        let lam = 1.0 - ts;
-        let l3 = lam * lam * lam;
+    AtLoad::new(fz, p).forces(kappa, alpha)
+}
+
+/// The brush model at one load: a, θ and μ·Fz computed once, for slip sweeps.
+#[derive(Clone, Copy, Debug)]
+pub struct AtLoad {
+    fz: f64,
+    a: f64,
+    theta: f64,
+    mu_fz: f64,
+}
+
+impl AtLoad {
+    /// Precomputes the load-dependent quantities (`fz` ≥ 0 and finite).
+    pub fn new(fz: f64, p: &BrushParams) -> Self {
         let a = contact_half_length(fz, p);
-        (mu_fz * (1.0 - l3), a * l3 * (1.0 - lam) / (1.0 - l3))
-    };
-    let fx = f * vx / vn;
-    let fy = f * vy / vn;
-    Ok(Forces {
-        fx,
-        fy,
-        mz: if trail == 0.0 { 0.0 } else { -trail * fy },
-    })
+        let mu_fz = p.mu * fz;
+        let theta = if fz > 0.0 {
+            2.0 * p.c_p * a * a / (3.0 * mu_fz)
+        } else {
+            0.0
+        };
+        AtLoad {
+            fz,
+            a,
+            theta,
+            mu_fz,
+        }
+    }
+
+    /// [`forces`] at this load.
+    pub fn forces(&self, kappa: f64, alpha: f64) -> Result<Forces, BrushError> {
+        if !kappa.is_finite() {
+            return Err(BrushError::NotFinite("kappa"));
+        }
+        if !alpha.is_finite() {
+            return Err(BrushError::NotFinite("alpha"));
+        }
+        if kappa < -1.0 {
+            return Err(BrushError::KappaBelowLock(kappa));
+        }
+        let half_pi = std::f64::consts::FRAC_PI_2;
+        if alpha.abs() > half_pi * (1.0 + 1e-12) {
+            return Err(BrushError::AlphaBeyond90(alpha.to_degrees()));
+        }
+        let zero = Forces {
+            fx: 0.0,
+            fy: 0.0,
+            mz: 0.0,
+        };
+        if self.fz == 0.0 {
+            return Ok(zero);
+        }
+        let (sa, ca) = alpha.sin_cos();
+        // Exactly ±90° must give cos α = 0 (sin_cos(π/2) leaves 6e-17).
+        let ca = if alpha.abs() >= half_pi { 0.0 } else { ca };
+        // Direction (vx, vy) of the theoretical slip and its scale 1/d.
+        let vx = kappa * ca;
+        let vy = sa;
+        let vn = (vx * vx + vy * vy).sqrt();
+        if vn == 0.0 {
+            return Ok(zero);
+        }
+        let d = (1.0 + kappa) * ca;
+        // θσ = θ |v| / d; full sliding when d ≤ θ |v| (covers d = 0: lock, 90°).
+        let (f, trail) = if d <= self.theta * vn {
+            (self.mu_fz, 0.0)
+        } else {
+            let lam = 1.0 - self.theta * vn / d;
+            let l3 = lam * lam * lam;
+            (
+                self.mu_fz * (1.0 - l3),
+                self.a * l3 * (1.0 - lam) / (1.0 - l3),
+            )
+        };
+        let s = f / vn;
+        let fx = s * vx;
+        let fy = s * vy;
+        Ok(Forces {
+            fx,
+            fy,
+            mz: if trail == 0.0 { 0.0 } else { -trail * fy },
+        })
+    }
 }
 
 #[cfg(test)]
