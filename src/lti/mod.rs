@@ -349,72 +349,70 @@ impl Discrete {
         x0: &[f64],
         u: &[f64],
     ) -> Vec<Vec<f64>> {
-        let p = self.c.nrows();
+        let kern = Kernel::<N, M>::new(self);
         let nk = u.len() / M;
-        let rows = |m: &DMatrix<f64>| -> Vec<[f64; N]> {
-            (0..m.nrows())
-                .map(|i| std::array::from_fn(|j| m[(i, j)]))
-                .collect()
-        };
-        let rows_m = |m: &DMatrix<f64>| -> Vec<[f64; M]> {
-            (0..m.nrows())
-                .map(|i| std::array::from_fn(|j| m[(i, j)]))
-                .collect()
-        };
-        let (phi, c) = (rows(&self.phi), rows(&self.c));
-        let (g1, g2, d) = (rows_m(&self.gamma1), rows_m(&self.gamma2), rows_m(&self.d));
-        let dot = |a: &[f64; N], b: &[f64; N]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
-        let dotm = |a: &[f64; M], b: &[f64; M]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
-        let mut x: [f64; N] = std::array::from_fn(|i| x0[i]);
-        let mut y: Vec<Vec<f64>> = (0..p).map(|_| Vec::with_capacity(nk)).collect();
-        for k in 0..nk {
-            let uk: [f64; M] = std::array::from_fn(|i| u[k * M + i]);
-            for (o, (cr, dr)) in y.iter_mut().zip(c.iter().zip(&d)) {
-                o.push(dot(cr, &x) + dotm(dr, &uk));
-            }
-            if k + 1 < nk {
-                let du: [f64; M] = std::array::from_fn(|i| u[(k + 1) * M + i] - uk[i]);
-                x = std::array::from_fn(|i| {
-                    dot(&phi[i], &x) + dotm(&g1[i], &uk) + dotm(&g2[i], &du)
-                });
-            }
-        }
+        let mut y: Vec<Vec<f64>> = (0..kern.c.len()).map(|_| Vec::with_capacity(nk)).collect();
+        kern.run(x0, u, |_, o, v| y[o].push(v));
         y
     }
 
     fn simulate_fixed<const N: usize, const M: usize>(&self, x0: &[f64], u: &[f64]) -> Vec<f64> {
-        let p = self.c.nrows();
+        let kern = Kernel::<N, M>::new(self);
+        let p = kern.c.len();
+        let mut y = vec![0.0; (u.len() / M) * p];
+        kern.run(x0, u, |k, o, v| y[k * p + o] = v);
+        y
+    }
+}
+
+/// The discretised recursion with fixed state and input sizes, so the compiler can unroll
+/// and vectorise the inner products.
+struct Kernel<const N: usize, const M: usize> {
+    phi: Vec<[f64; N]>,
+    c: Vec<[f64; N]>,
+    g1: Vec<[f64; M]>,
+    g2: Vec<[f64; M]>,
+    d: Vec<[f64; M]>,
+}
+
+fn fixed_rows<const K: usize>(m: &DMatrix<f64>) -> Vec<[f64; K]> {
+    (0..m.nrows())
+        .map(|i| std::array::from_fn(|j| m[(i, j)]))
+        .collect()
+}
+
+fn dot<const K: usize>(a: &[f64; K], b: &[f64; K]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+impl<const N: usize, const M: usize> Kernel<N, M> {
+    fn new(d: &Discrete) -> Self {
+        Kernel {
+            phi: fixed_rows(&d.phi),
+            c: fixed_rows(&d.c),
+            g1: fixed_rows(&d.gamma1),
+            g2: fixed_rows(&d.gamma2),
+            d: fixed_rows(&d.d),
+        }
+    }
+
+    /// Runs the recursion over row-major inputs, handing every output (sample, channel,
+    /// value) to `emit`.
+    fn run(&self, x0: &[f64], u: &[f64], mut emit: impl FnMut(usize, usize, f64)) {
         let nk = u.len() / M;
-        let rows = |m: &DMatrix<f64>| -> Vec<[f64; N]> {
-            (0..m.nrows())
-                .map(|i| std::array::from_fn(|j| m[(i, j)]))
-                .collect()
-        };
-        let rows_m = |m: &DMatrix<f64>| -> Vec<[f64; M]> {
-            (0..m.nrows())
-                .map(|i| std::array::from_fn(|j| m[(i, j)]))
-                .collect()
-        };
-        let (phi, c) = (rows(&self.phi), rows(&self.c));
-        let (g1, g2, d) = (rows_m(&self.gamma1), rows_m(&self.gamma2), rows_m(&self.d));
-        let dot = |a: &[f64; N], b: &[f64; N]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
-        let dotm = |a: &[f64; M], b: &[f64; M]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
         let mut x: [f64; N] = std::array::from_fn(|i| x0[i]);
-        let mut y = vec![0.0; nk * p];
         for k in 0..nk {
             let uk: [f64; M] = std::array::from_fn(|i| u[k * M + i]);
-            let yk = &mut y[k * p..(k + 1) * p];
-            for (o, (cr, dr)) in yk.iter_mut().zip(c.iter().zip(&d)) {
-                *o = dot(cr, &x) + dotm(dr, &uk);
+            for (o, (cr, dr)) in self.c.iter().zip(&self.d).enumerate() {
+                emit(k, o, dot(cr, &x) + dot(dr, &uk));
             }
             if k + 1 < nk {
                 let du: [f64; M] = std::array::from_fn(|i| u[(k + 1) * M + i] - uk[i]);
                 x = std::array::from_fn(|i| {
-                    dot(&phi[i], &x) + dotm(&g1[i], &uk) + dotm(&g2[i], &du)
+                    dot(&self.phi[i], &x) + dot(&self.g1[i], &uk) + dot(&self.g2[i], &du)
                 });
             }
         }
-        y
     }
 }
 
@@ -527,6 +525,37 @@ mod tests {
         }
         let g = s.dc_gain().unwrap();
         assert!((g[(0, 0)] - 1.0 / k).abs() < 1e-14);
+    }
+
+    #[test]
+    fn fast_kernels_equal_the_general_simulation() {
+        for (n, m) in [(8usize, 3usize), (2, 1), (3, 2)] {
+            let a = DMatrix::from_fn(n, n, |i, j| {
+                if i == j {
+                    -1.0 - i as f64
+                } else {
+                    0.1 * (i as f64 - j as f64)
+                }
+            });
+            let b = DMatrix::from_fn(n, m, |i, j| 0.3 + 0.1 * (i + j) as f64);
+            let c = DMatrix::from_fn(5, n, |i, j| ((i * n + j) as f64).sin());
+            let d = DMatrix::from_fn(5, m, |i, j| 0.01 * (i + j) as f64);
+            let sys = StateSpace::new(a, b, c, d).discretise(0.01, Hold::First);
+            let u: Vec<Vec<f64>> = (0..300)
+                .map(|k| (0..m).map(|j| (0.05 * k as f64 + j as f64).cos()).collect())
+                .collect();
+            let flat_u: Vec<f64> = u.iter().flatten().copied().collect();
+            let x0: Vec<f64> = (0..n).map(|i| 0.1 * i as f64).collect();
+            let reference = sys.simulate(&DVector::from_vec(x0.clone()), &u);
+            let flat = sys.simulate_flat(&x0, &flat_u);
+            let chans = sys.simulate_channels(&x0, &flat_u);
+            for k in 0..300 {
+                for o in 0..5 {
+                    assert!((reference.y[k][o] - flat[k * 5 + o]).abs() < 1e-12);
+                    assert!((reference.y[k][o] - chans[o][k]).abs() < 1e-12);
+                }
+            }
+        }
     }
 
     #[test]
