@@ -402,6 +402,66 @@ mod tests {
     }
 
     #[test]
+    fn matches_scipy_welch_csd_and_coherence() {
+        // Reference values from scipy 1.17: welch/csd/coherence(x[, y], fs=10, nperseg=64)
+        // with the defaults (Hann, 50% overlap, constant detrend, density, one-sided).
+        let x: Vec<f64> = (0..1000)
+            .map(|i| {
+                let n = i as f64;
+                (0.3 * n).sin() + 0.5 * (1.7 * n).cos() + 0.001 * n
+            })
+            .collect();
+        let y: Vec<f64> = (0..1000)
+            .map(|i| 0.7 * x[(i + 1000 - 3) % 1000] + (0.05 * i as f64).sin())
+            .collect();
+        let w = Welch::new(10.0, 64);
+        let (_, p) = w.psd(&x, "x").unwrap();
+        let psd = [
+            (0, 0.00114869285217435),
+            (1, 0.0007362407285506821),
+            (5, 0.0002244684395725358),
+            (10, 3.188469975087527e-07),
+            (20, 0.0001367492310221001),
+            (32, 3.550255160307867e-09),
+        ];
+        for (k, v) in psd {
+            assert!(
+                (p[k] - v).abs() <= 1e-9 * v.abs(),
+                "psd[{k}] {} vs {v}",
+                p[k]
+            );
+        }
+        let c = w.csd(&x, &y, "xy").unwrap();
+        let csd = [
+            (1, -0.0001037583411473192, 0.001117392444886351),
+            (5, 9.949335600780995e-05, -0.0001226819679257358),
+            (10, 1.194168544877486e-07, 1.533101163373495e-07),
+            (20, 3.605152408473553e-05, 8.863352819038096e-05),
+        ];
+        for (k, re, im) in csd {
+            let v = Complex64::new(re, im);
+            assert!(
+                (c.p[k] - v).norm() <= 1e-9 * v.norm(),
+                "csd[{k}] {} vs {v}",
+                c.p[k]
+            );
+        }
+        let h = w.h1(&x, &y, "xy").unwrap();
+        for (k, v) in [
+            (1, 0.002578458089014803),
+            (5, 0.7504946375266224),
+            (10, 0.1808006315141089),
+            (20, 0.9998712005763076),
+        ] {
+            assert!(
+                (h.coherence[k] - v).abs() <= 1e-9,
+                "coh[{k}] {} vs {v}",
+                h.coherence[k]
+            );
+        }
+    }
+
+    #[test]
     fn too_short_record_is_an_error() {
         let e = Welch::new(100.0, 256)
             .psd(&[0.0; 100], "x.mat")
