@@ -174,7 +174,7 @@ impl Welch {
     }
 
     fn one_sided_factor(&self, k: usize) -> f64 {
-        if k == 0 || (self.nperseg % 2 == 0 && k == self.nperseg / 2) {
+        if k == 0 || (self.nperseg.is_multiple_of(2) && k == self.nperseg / 2) {
             1.0
         } else {
             2.0

@@ -77,7 +77,7 @@ fn u32le(v: u32) -> [u8; 4] {
 }
 
 fn pad(b: &mut Vec<u8>) {
-    while b.len() % 8 != 0 {
+    while !b.len().is_multiple_of(8) {
         b.push(0);
     }
 }
