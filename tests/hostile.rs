@@ -78,18 +78,8 @@ fn hostile_files() -> Vec<(&'static str, Vec<u8>, &'static str)> {
 
 /// Valid fit files from the truth, so that the simulations reach their data files.
 fn truth_fits(w: &Path) {
-    let t: toml::Value =
-        toml::from_str(&std::fs::read_to_string(data_dir().join("truth.toml")).unwrap()).unwrap();
     for case in ["unloaded", "loaded"] {
-        let c = &t["cases"][case];
-        let g = |k: &str| c[k].as_float().unwrap();
-        std::fs::create_dir_all(w.join("fits")).unwrap();
-        std::fs::write(
-            w.join(format!("fits/{case}.toml")),
-            format!("[vehicle]\nmass = {}\na = {}\nb = {}\nsteering_ratio = 17.0\n[cornering]\nc1 = {}\nc2 = {}\nay_range = [0.0, 4.0]\n[yaw_inertia]\nizz = {}\n[relaxation]\nizz = {}\nk = {}\n",
-                g("m"), g("a"), g("b"), g("c1"), g("c2"), g("izz"), g("izz"), g("k")),
-        )
-        .unwrap();
+        truth_fit_file(w, case);
     }
 }
 

@@ -111,19 +111,6 @@ fn relaxed_model_matches_a_fine_step_integration() {
     }
 }
 
-fn truth_fit_file(w: &std::path::Path, case: &str) {
-    let t: toml::Value =
-        toml::from_str(&std::fs::read_to_string(data_dir().join("truth.toml")).unwrap()).unwrap();
-    let c = &t["cases"][case];
-    let g = |k: &str| c[k].as_float().unwrap();
-    let text = format!(
-        "[vehicle]\nmass = {}\na = {}\nb = {}\nsteering_ratio = 17.0\n[cornering]\nc1 = {}\nc2 = {}\nay_range = [0.0, 4.0]\n[yaw_inertia]\nizz = {}\n[relaxation]\nizz = {}\nk = {}\n",
-        g("m"), g("a"), g("b"), g("c1"), g("c2"), g("izz"), g("izz"), g("k")
-    );
-    std::fs::create_dir_all(w.join("fits")).unwrap();
-    std::fs::write(w.join(format!("fits/{case}.toml")), text).unwrap();
-}
-
 #[test]
 fn truth_parameters_predict_the_jturn_well_and_the_lane_change_less_well() {
     let w = workspace();

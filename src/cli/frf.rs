@@ -473,33 +473,39 @@ pub struct EigenRow {
 
 /// Parameters of both models of a case from its fit file: (2-state, (4-state, k)).
 pub fn models_from_fit(fits: &Path, case: &str) -> Result<(Params, Params, f64)> {
-    let path = fitfile::path(fits, case);
-    let (t, base) = params_from_fit(&path, case)?;
+    let (p2, p4, k, _) = models_from_path(&fitfile::path(fits, case), case)?;
+    Ok((p2, p4, k))
+}
+
+/// Both models from the fit file at `path`, and the file's table: (2-state, 4-state, k,
+/// table). A missing section names the `vdyn fit` command that writes it.
+pub fn models_from_path(path: &Path, case: &str) -> Result<(Params, Params, f64, toml::Table)> {
+    let (t, base) = params_from_fit(path, case)?;
     let y = fitfile::section(
         &t,
-        &path,
+        path,
         "yaw_inertia",
         &format!("vdyn fit frf --case {case}"),
     )?;
     let r = fitfile::section(
         &t,
-        &path,
+        path,
         "relaxation",
         &format!("vdyn fit frf --case {case} --relaxation"),
     )?;
     let mut p2 = base;
-    p2.izz = fitfile::number(y, &path, "yaw_inertia", "izz")?;
+    p2.izz = fitfile::number(y, path, "yaw_inertia", "izz")?;
     let mut p4 = base;
-    p4.izz = fitfile::number(r, &path, "relaxation", "izz")?;
-    let k = fitfile::number(r, &path, "relaxation", "k")?;
+    p4.izz = fitfile::number(r, path, "relaxation", "izz")?;
+    let k = fitfile::number(r, path, "relaxation", "k")?;
     if !(p2.izz > 0.0 && p4.izz > 0.0 && k > 0.0) {
         return Err(Error::file(
-            &path,
+            path,
             "Izz and k must be positive",
             format!("re-run `vdyn fit frf --case {case} --relaxation`"),
         ));
     }
-    Ok((p2, p4, k))
+    Ok((p2, p4, k, t))
 }
 
 /// Rows, text, figure and critical speeds of `vdyn eigen`.

@@ -91,44 +91,15 @@ pub fn models(path: &Path, case: &str) -> Result<(Model, Model, f64)> {
     if !path.exists() {
         return Err(Error::file(path, "fit file not found", format!("run `vdyn fit cornering --case {case}` and `vdyn fit frf --case {case} --relaxation` first, or give --params FILE")));
     }
-    let t = fitfile::read(path)?;
-    let (_, base) = super::frf::params_from_fit(path, case)?;
-    let y = fitfile::section(
-        &t,
-        path,
-        "yaw_inertia",
-        &format!("vdyn fit frf --case {case}"),
-    )?;
-    let r = fitfile::section(
-        &t,
-        path,
-        "relaxation",
-        &format!("vdyn fit frf --case {case} --relaxation"),
-    )?;
-    let mut p2 = base;
-    p2.izz = fitfile::number(y, path, "yaw_inertia", "izz")?;
-    let mut p4 = base;
-    p4.izz = fitfile::number(r, path, "relaxation", "izz")?;
-    let k = fitfile::number(r, path, "relaxation", "k")?;
-    let c = fitfile::section(
-        &t,
-        path,
-        "cornering",
-        &format!("vdyn fit cornering --case {case}"),
-    )?;
-    let range = c
-        .get("ay_range")
+    let (p2, p4, k, t) = super::frf::models_from_path(path, case)?;
+    // [cornering] exists: params_from_fit required it.
+    let range = t
+        .get("cornering")
+        .and_then(|c| c.get("ay_range"))
         .and_then(|v| v.as_array())
         .and_then(|a| a.get(1))
         .and_then(|v| v.as_float())
         .unwrap_or(4.0);
-    if !(p2.izz > 0.0 && p4.izz > 0.0 && k > 0.0) {
-        return Err(Error::file(
-            path,
-            "Izz and k must be positive",
-            format!("re-run `vdyn fit frf --case {case} --relaxation`"),
-        ));
-    }
     Ok((Model::Rigid(p2), Model::Relaxed(p4, k), range))
 }
 
