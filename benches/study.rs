@@ -31,16 +31,16 @@ fn main() {
 
     // Half car: the 500 m / 1 ms ride of the linear model by exact discretisation.
     let car = HalfCar::new(
-        HalfCarParams::load(&data.join("halfcar.toml")).unwrap(),
+        vdyn::io::config::load_halfcar(&data.join("halfcar.toml")).unwrap(),
         true,
     );
-    let road = vdyn::road::load(&data.join("mroad.mat")).unwrap();
+    let road = vdyn::io::road::load(&data.join("mroad.mat")).unwrap();
     time(
         "halfcar: 500 m ride at 80 km/h, 1 ms output (linear)",
         2.0,
         20,
         || {
-            vdyn::ride::road_ride(&car, &road.x, &road.left, 80.0 / 3.6, 500.0, 1e-3, "bench")
+            vdyn::model::halfcar::drive::road_ride(&car, &road.x, &road.left, 80.0 / 3.6, 500.0, 1e-3, "bench")
                 .unwrap()
         },
     );
@@ -69,11 +69,11 @@ fn main() {
         );
         time("  halfcar: road interpolation", 1.0, 50, || {
             (0..22501)
-                .map(|k| vdyn::ride::interp(&road.x, &road.left, 2.6 + 22.22 * k as f64 * 1e-3))
+                .map(|k| vdyn::model::halfcar::drive::interp(&road.x, &road.left, 2.6 + 22.22 * k as f64 * 1e-3))
                 .sum::<f64>()
         });
         time("  halfcar: simulate_linear", 2.0, 50, || {
-            vdyn::ride::simulate_linear(
+            vdyn::model::halfcar::drive::simulate_linear(
                 &car,
                 &nalgebra::DVector::zeros(8),
                 1e-3,
@@ -171,7 +171,7 @@ fn main() {
 
     // One manoeuvre simulation: 10 s at 100 Hz.
     let ds: Vec<f64> = (0..1000).map(|i| 0.02 * (i as f64 * 0.01).sin()).collect();
-    let model = vdyn::sim::Model::Relaxed(
+    let model = vdyn::model::single_track::Model::Relaxed(
         vdyn::model::single_track::Params {
             izz: 2600.0,
             ..base
@@ -182,7 +182,7 @@ fn main() {
         "sim: one manoeuvre, 10 s at 100 Hz (relaxation model)",
         1.0,
         200,
-        || vdyn::sim::simulate(&model, &ds, 0.01, &vdyn::sim::Speed::Constant(27.78)),
+        || vdyn::model::single_track::simulate(&model, &ds, 0.01, &vdyn::lti::drive::Speed::Constant(27.78)),
     );
 
     // Brush: 1e6 evaluations on one core.

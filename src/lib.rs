@@ -12,10 +12,8 @@ pub mod lti;
 pub mod model;
 pub mod plot;
 pub mod report;
-pub mod ride;
-pub mod road;
 pub mod signal;
-pub mod sim;
+pub mod study;
 pub mod synth;
 
 pub use error::{Error, Result};

@@ -2,7 +2,7 @@
 //! malformed one is a clear error naming the file and the key.
 
 use std::path::Path;
-use vdyn::io::config::{parse_toml, BrushParams, HalfCarParams, VehicleFile};
+use vdyn::io::config::{parse_toml, VehicleFile};
 
 fn data(f: &str) -> std::path::PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("data").join(f)
@@ -19,10 +19,10 @@ fn bundled_configs_hold_the_exercise_numbers() {
     // a = l·m_r/m: 2.51·522.5/1306.5 = 1.00381...
     assert!((u.a() - 2.51 * 522.5 / 1306.5).abs() < 1e-15);
     assert!((u.a() + u.b() - 2.51).abs() < 1e-15);
-    let h = HalfCarParams::load(&data("halfcar.toml")).unwrap();
+    let h = vdyn::io::config::load_halfcar(&data("halfcar.toml")).unwrap();
     assert_eq!(h.corner_mass_front, 365.0);
     assert_eq!(h.tyre_stiffness, 200000.0);
-    let b = BrushParams::load(&data("brush.toml")).unwrap();
+    let b = vdyn::io::config::load_brush(&data("brush.toml")).unwrap();
     assert_eq!((b.r_f, b.c_z, b.c_p, b.mu), (0.3, 250000.0, 9e6, 1.2));
 }
 
@@ -94,7 +94,7 @@ fn halfcar_and_brush_validation() {
     let dir = tempfile::tempdir().unwrap();
     let f = dir.path().join("halfcar.toml");
     std::fs::write(&f, bad).unwrap();
-    let e = HalfCarParams::load(&f).unwrap_err().to_string();
+    let e = vdyn::io::config::load_halfcar(&f).unwrap_err().to_string();
     assert!(e.contains("halfcar.spring_front = 0"), "{e}");
     let f2 = dir.path().join("brush.toml");
     std::fs::write(
@@ -102,6 +102,6 @@ fn halfcar_and_brush_validation() {
         "[brush]\nr_f = 0.3\nc_z = 250000.0\nc_p = 9e6\nmu = nan\n",
     )
     .unwrap();
-    let e = BrushParams::load(&f2).unwrap_err().to_string();
+    let e = vdyn::io::config::load_brush(&f2).unwrap_err().to_string();
     assert!(e.contains("brush.mu = NaN"), "{e}");
 }

@@ -4,14 +4,15 @@
 mod common;
 
 use common::*;
-use vdyn::io::config::HalfCarParams;
 use vdyn::model::halfcar::{out, HalfCar};
-use vdyn::ride::{self, StepTest};
-use vdyn::road;
+use vdyn::model::halfcar::drive::{self as ride, StepTest};
+use vdyn::model::halfcar::modes::wheelbase_filter;
+use vdyn::io::road;
+use vdyn::signal::road as sroad;
 
 fn car(pre: bool) -> HalfCar {
     HalfCar::new(
-        HalfCarParams::load(&data_dir().join("halfcar.toml")).unwrap(),
+        vdyn::io::config::load_halfcar(&data_dir().join("halfcar.toml")).unwrap(),
         pre,
     )
 }
@@ -107,10 +108,11 @@ fn notches_of_the_cg_acceleration_psd_lie_at_the_wheelbase_filter_frequencies() 
     let c = car(true);
     let r = road::load(&data_dir().join("mroad.mat")).unwrap();
     let v = 80.0 / 3.6;
-    let tr = ride::road_ride(&c, &r.x, &r.left, v, 500.0, 1e-3, "mroad").unwrap();
-    let (f, ps) = ride::spectra(&tr, 4096).unwrap();
+    let s = vdyn::study::ride::ride(&c.p, &r, "mroad", vdyn::study::ride::RideOptions::default())
+        .unwrap();
+    let (f, ps) = (s.psd_f, s.psd);
     let df = f[1];
-    let (heave, pitch) = ride::wheelbase_filter(v, 2.6, 25.0);
+    let (heave, pitch) = wheelbase_filter(v, 2.6, 25.0);
     let notch = |p: &[f64], f0: f64| {
         // Deepest local minimum within ±1.2 Hz of the prediction.
         let lo = ((f0 - 1.2) / df).floor() as usize;
@@ -161,7 +163,7 @@ fn road_analysis_classifies_generated_roads_a_to_e() {
             0.05,
             &mut rng,
         );
-        let a = road::analyse("left", &z, 0.05).unwrap();
+        let a = sroad::analyse("left", &z, 0.05).unwrap();
         assert_eq!(a.class, *c, "Gd {}", a.gd_n0);
         assert!(
             (a.slope.slope + 2.0).abs() < 0.15,

@@ -8,7 +8,8 @@ use nalgebra::DMatrix;
 use num_complex::Complex64;
 use vdyn::lti::rk4;
 use vdyn::model::single_track::Params;
-use vdyn::sim::{simulate, Model, Speed};
+use vdyn::lti::drive::Speed;
+use vdyn::model::single_track::{simulate, Model};
 
 fn params() -> Params {
     Params {

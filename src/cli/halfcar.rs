@@ -1,13 +1,14 @@
 //! `vdyn halfcar ...` and `vdyn road psd`: exercise part 1.
 
-use super::{Globals, Output};
-use crate::error::{Error, Result};
-use crate::io::config::HalfCarParams;
-use crate::model::halfcar::{out, HalfCar};
+use super::{to_json, Globals, Output};
+use crate::error::Result;
+use crate::io::road;
+use crate::model::halfcar::modes::HalfCarMode;
 use crate::plot;
-use crate::ride::{self, StepTest};
-use crate::road;
-use serde_json::json;
+use crate::study::ride::{
+    self, DamperOptions, DamperStudy, FlatStudy, RideOptions, RideStudy, RoadPsdStudy,
+    StaticsStudy, StepOptions, StepStudy,
+};
 use std::fmt::Write;
 use std::path::PathBuf;
 
@@ -96,28 +97,9 @@ pub enum RoadWhat {
     },
 }
 
-fn car(g: &Globals, preload: bool) -> Result<HalfCar> {
-    Ok(HalfCar::new(
-        HalfCarParams::load(&g.data_dir.join("halfcar.toml"))?,
-        preload,
-    ))
-}
-
-fn positive(opt: &str, v: f64) -> Result<()> {
-    if v.is_finite() && v > 0.0 {
-        Ok(())
-    } else {
-        Err(Error::input(
-            opt,
-            format!("{v} must be a positive number"),
-            "give a positive value",
-        ))
-    }
-}
-
-/// Item 1a text and JSON.
-pub fn params_text(c: &HalfCar) -> (String, serde_json::Value) {
-    let s = c.statics();
+/// Item 1a text.
+pub fn params_text(st: &StaticsStudy) -> String {
+    let s = &st.statics;
     let mut t = String::new();
     let _ = writeln!(
         t,
@@ -127,7 +109,7 @@ pub fn params_text(c: &HalfCar) -> (String, serde_json::Value) {
     let _ = writeln!(
         t,
         "    CG to front axle a = {:.4} m, to rear axle b = {:.4} m (L = {} m)",
-        s.a, s.b, c.p.wheelbase
+        s.a, s.b, st.params.wheelbase
     );
     let _ = writeln!(t, "    static loads / preloads: springs front {:.1} N, rear {:.1} N; tyres front {:.1} N, rear {:.1} N", s.spring_preload_front, s.spring_preload_rear, s.tyre_preload_front, s.tyre_preload_rear);
     let _ = writeln!(
@@ -144,218 +126,69 @@ pub fn params_text(c: &HalfCar) -> (String, serde_json::Value) {
         1e3 * s.z_cg,
         s.pitch.to_degrees()
     );
-    (t, serde_json::to_value(s).unwrap_or_default())
+    t
 }
 
-/// Runs `vdyn halfcar`.
-pub fn exec(g: &Globals, a: Args) -> Result<Output> {
-    let dir = g.results_dir.join("halfcar");
-    match a.what {
-        What::Params => {
-            let (text, json) = params_text(&car(g, true)?);
-            Ok(Output { text, json })
-        }
-        What::Flat {
-            no_preload,
-            duration,
-        } => {
-            positive("--duration", duration)?;
-            let c = car(g, !no_preload)?;
-            let (text, json, fig) = flat_run(&c, duration);
-            fig.save(&dir)?;
-            Ok(Output { text, json })
-        }
-        What::Step {
-            height,
-            at,
-            speed,
-            linear,
-        } => {
-            positive("--speed", speed)?;
-            positive("--at", at)?;
-            if !height.is_finite() {
-                return Err(Error::input(
-                    "--height",
-                    "not a finite number",
-                    "e.g. --height 0.1",
-                ));
-            }
-            let c = car(g, true)?;
-            let (text, json, fig) = step_run(&c, height, at, speed, linear);
-            fig.save(&dir)?;
-            Ok(Output { text, json })
-        }
-        What::Road {
-            road: f,
-            speed,
-            length,
-        } => {
-            positive("--speed", speed)?;
-            positive("--length", length)?;
-            let path = f.unwrap_or_else(|| g.data_dir.join("mroad.mat"));
-            let r = road::load(&path)?;
-            let c = car(g, true)?;
-            let (text, json, figs) =
-                road_run(&c, &r, speed / 3.6, length, &path.display().to_string())?;
-            for f in figs {
-                f.save(&dir)?;
-            }
-            Ok(Output { text, json })
-        }
-        What::Modes => {
-            let c = car(g, true)?;
-            let (text, json) = modes_text(&c);
-            Ok(Output { text, json })
-        }
-        What::Optimise {
-            road: f,
-            speed,
-            limit,
-        } => {
-            positive("--speed", speed)?;
-            positive("--limit", limit)?;
-            let path = f.unwrap_or_else(|| g.data_dir.join("mroad.mat"));
-            let r = road::load(&path)?;
-            let c = car(g, true)?;
-            let o = ride::optimise_dampers(
-                &c,
-                &r.x,
-                &r.left,
-                speed / 3.6,
-                500.0f64.min(r.x[r.x.len() - 1] - r.x[0] - c.p.wheelbase),
-                2e-3,
-                limit,
-            )?;
-            let mut text = String::new();
-            for (name, p) in [("halfcar.toml", &o.baseline), ("optimum", &o.best)] {
-                let _ = writeln!(text, "  {name:<13} front {:>7.0} N s/m, rear {:>7.0} N s/m: a_w {:.4} m/s², tyre-load RMS/static {:.1}% / {:.1}%", p.damper_front, p.damper_rear, p.comfort_aw, 100.0 * p.tyre_load_front, 100.0 * p.tyre_load_rear);
-            }
-            let _ = writeln!(
-                text,
-                "  Nelder-Mead (argmin), {} iterations; limit {:.0}%, 2 ms steps",
-                o.evaluations,
-                100.0 * limit
-            );
-            plot::halfcar::tradeoff(&o).save(&dir)?;
-            Ok(Output {
-                text,
-                json: serde_json::to_value(&o).unwrap_or_default(),
-            })
-        }
-    }
-}
-
-/// Item 1d.
-pub fn flat_run(c: &HalfCar, duration: f64) -> (String, serde_json::Value, plot::Figure) {
-    let tr = ride::flat(c, duration, 1e-3);
-    let s = c.statics();
-    let last = |o: usize| *tr.ch(o).last().unwrap_or(&f64::NAN);
-    let maxacc = [out::ACC_CG, out::ACC_PITCH, out::ACC_U1, out::ACC_U2]
-        .iter()
-        .map(|o| tr.ch(*o).iter().fold(0.0f64, |m, v| m.max(v.abs())))
-        .fold(0.0, f64::max);
+/// Item 1d text.
+pub fn flat_text(f: &FlatStudy) -> String {
     let mut t = String::new();
-    if c.preload {
+    if f.preload {
         let _ = writeln!(
             t,
-            "1d  flat road with preload: largest acceleration {maxacc:.3e} (nothing moves)"
+            "1d  flat road with preload: largest acceleration {:.3e} (nothing moves)",
+            f.max_acceleration
         );
-    } else {
-        let _ = writeln!(
-            t,
-            "1d  flat road without preload: the car settles under gravity ({duration} s)"
-        );
-        let _ = writeln!(t, "    {:<28} {:>12} {:>12}", "", "simulated", "hand calc.");
-        for (name, sim, hand) in [
-            (
-                "front spring deflection [mm]",
-                last(out::DEF_S1),
-                s.spring_deflection_front,
-            ),
-            (
-                "rear spring deflection [mm]",
-                last(out::DEF_S2),
-                s.spring_deflection_rear,
-            ),
-            (
-                "front tyre deflection [mm]",
-                last(out::DEF_T1),
-                s.tyre_deflection_front,
-            ),
-            (
-                "rear tyre deflection [mm]",
-                last(out::DEF_T2),
-                s.tyre_deflection_rear,
-            ),
-            ("CG position [mm]", last(out::Z_CG), s.z_cg),
-        ] {
-            let _ = writeln!(t, "    {name:<28} {:>12.3} {:>12.3}", 1e3 * sim, 1e3 * hand);
-        }
-        let _ = writeln!(t, "    tyre forces settle to {:.1} / {:.1} N = (m_s,i + m_u,i) g; the hand calculation is F = m g, deflection = F/k", last(out::FT1), last(out::FT2));
+        return t;
     }
-    let json = json!({
-        "preload": c.preload, "max_acceleration": maxacc,
-        "settled": {"spring_deflection_front": last(out::DEF_S1), "spring_deflection_rear": last(out::DEF_S2),
-            "tyre_deflection_front": last(out::DEF_T1), "tyre_deflection_rear": last(out::DEF_T2),
-            "z_cg": last(out::Z_CG), "pitch": last(out::PITCH), "tyre_force_front": last(out::FT1), "tyre_force_rear": last(out::FT2)},
-        "hand": s,
-    });
-    (t, json, plot::halfcar::flat(&tr, c.preload))
+    let _ = writeln!(
+        t,
+        "1d  flat road without preload: the car settles under gravity ({} s)",
+        f.duration
+    );
+    let _ = writeln!(t, "    {:<28} {:>12} {:>12}", "", "simulated", "hand calc.");
+    let (s, h) = (&f.settled, &f.hand);
+    for (name, sim, hand) in [
+        ("front spring deflection [mm]", s.spring_deflection_front, h.spring_deflection_front),
+        ("rear spring deflection [mm]", s.spring_deflection_rear, h.spring_deflection_rear),
+        ("front tyre deflection [mm]", s.tyre_deflection_front, h.tyre_deflection_front),
+        ("rear tyre deflection [mm]", s.tyre_deflection_rear, h.tyre_deflection_rear),
+        ("CG position [mm]", s.z_cg, h.z_cg),
+    ] {
+        let _ = writeln!(t, "    {name:<28} {:>12.3} {:>12.3}", 1e3 * sim, 1e3 * hand);
+    }
+    let _ = writeln!(t, "    tyre forces settle to {:.1} / {:.1} N = (m_s,i + m_u,i) g; the hand calculation is F = m g, deflection = F/k", s.tyre_force_front, s.tyre_force_rear);
+    t
 }
 
-/// Item 1e.
-pub fn step_run(
-    c: &HalfCar,
-    height: f64,
-    at: f64,
-    speed: f64,
-    linear: bool,
-) -> (String, serde_json::Value, plot::Figure) {
-    let s = StepTest {
-        height,
-        at,
-        speed,
-        duration: (at + c.p.wheelbase) / speed + 2.0,
-        dt: 1e-3,
-    };
-    let (tr, lift) = ride::step(c, &s, !linear, 10);
-    let lin = if linear {
-        None
-    } else {
-        Some(ride::step(c, &s, false, 1).0)
-    };
-    let arr = [s.arrival(0, c.p.wheelbase), s.arrival(1, c.p.wheelbase)];
-    // The step reaches a tyre where its force jumps by a sizeable part of k_t·height
-    // (the other axle's motion changes it only gradually).
-    let jump = 0.25 * c.p.tyre_stiffness * height.abs();
-    let first_change = |o: usize| {
-        let f = tr.ch(o);
-        (1..f.len())
-            .find(|&k| (f[k] - f[k - 1]).abs() > jump)
-            .map(|k| tr.t[k])
-    };
-    let peak = |o: usize| tr.ch(o).iter().fold(0.0f64, |m, v| m.max(*v));
+/// Item 1e text.
+pub fn step_text(s: &StepStudy) -> String {
+    let o = &s.options;
     let mut t = String::new();
     let _ = writeln!(
         t,
-        "1e  {height} m step at {at} m, {speed} m/s, {} tyre contact",
-        if linear {
-            "linear (bilateral)"
-        } else {
+        "1e  {} m step at {} m, {} m/s, {} tyre contact",
+        o.height,
+        o.at,
+        o.speed,
+        if o.unilateral {
             "unilateral"
+        } else {
+            "linear (bilateral)"
         }
     );
-    let _ = writeln!(t, "    the step reaches the front tyre at t = {:.3} s (x = {:.2} m), the rear at t = {:.3} s (x = {:.2} m for the front axle): front first", first_change(out::FT1).unwrap_or(f64::NAN), first_change(out::FT1).unwrap_or(f64::NAN) * speed, first_change(out::FT2).unwrap_or(f64::NAN), first_change(out::FT2).unwrap_or(f64::NAN) * speed);
+    let f = |x: Option<f64>| x.unwrap_or(f64::NAN);
+    let _ = writeln!(t, "    the step reaches the front tyre at t = {:.3} s (x = {:.2} m), the rear at t = {:.3} s (x = {:.2} m for the front axle): {}",
+        f(s.front_first_change_s), f(s.front_first_change_s) * o.speed, f(s.rear_first_change_s), f(s.rear_first_change_s) * o.speed,
+        if s.front_first { "front first" } else { "not front first" });
     let _ = writeln!(
         t,
         "    peak tyre forces {:.0} N front, {:.0} N rear",
-        peak(out::FT1),
-        peak(out::FT2)
+        s.peak_tyre_force_front, s.peak_tyre_force_rear
     );
-    if lift.is_empty() {
+    if s.lift_off.is_empty() {
         let _ = writeln!(t, "    no lift-off");
     }
-    for l in &lift {
+    for l in &s.lift_off {
         let _ = writeln!(
             t,
             "    {} tyre off the road from {:.3} to {:.3} s ({:.0} ms)",
@@ -365,38 +198,23 @@ pub fn step_run(
             1e3 * (l.to - l.from)
         );
     }
-    let json = json!({
-        "height": height, "at": at, "speed": speed, "unilateral": !linear,
-        "front_first_change_s": first_change(out::FT1), "rear_first_change_s": first_change(out::FT2),
-        "peak_tyre_force_front": peak(out::FT1), "peak_tyre_force_rear": peak(out::FT2),
-        "lift_off": lift,
-    });
-    (t, json, plot::halfcar::step(&tr, lin.as_ref(), arr, height))
+    t
 }
 
-/// Items 1g and 1h.
-pub fn road_run(
-    c: &HalfCar,
-    r: &road::Road,
-    speed: f64,
-    length: f64,
-    what: &str,
-) -> Result<(String, serde_json::Value, Vec<plot::Figure>)> {
-    let tr = ride::road_ride(c, &r.x, &r.left, speed, length, 1e-3, what)?;
-    let (table, aw) = ride::ride_table(c, &tr);
+/// Items 1g-1h text.
+pub fn ride_text(r: &RideStudy) -> String {
     let mut t = String::new();
     let _ = writeln!(
         t,
-        "1g  ride over the left track of {what}: {:.0} km/h, {length} m, 1 ms output ({} samples)",
-        speed * 3.6,
-        tr.t.len()
+        "1g  ride over the left track of {}: {:.0} km/h, {} m, 1 ms output ({} samples)",
+        r.file, r.options.speed_kmh, r.options.length_m, r.samples
     );
     let _ = writeln!(
         t,
         "    {:<34} {:>12} {:>12} {:>9}",
         "signal (dynamic part)", "peak", "RMS", "peak/RMS"
     );
-    for row in &table {
+    for row in &r.table {
         let _ = writeln!(
             t,
             "    {:<34} {:>12.4} {:>12.4} {:>9.2}   {}",
@@ -405,16 +223,21 @@ pub fn road_run(
     }
     let _ = writeln!(
         t,
-        "    ISO 2631-1 Wk-weighted RMS of the body CG acceleration a_w = {aw:.4} m/s²"
+        "    ISO 2631-1 Wk-weighted RMS of the body CG acceleration a_w = {:.4} m/s²",
+        r.wk_rms
     );
-    let modes = ride::modes(c);
-    let (heave, pitch) = ride::wheelbase_filter(speed, c.p.wheelbase, 30.0);
-    let (f, ps) = ride::spectra(&tr, 4096)?;
+    let list = |v: &[f64]| {
+        v.iter()
+            .map(|x| format!("{x:.2}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
     let _ = writeln!(
         t,
-        "1h  spectra (Welch, 4096-point Hann, {:.3} Hz bins): modes {}",
-        f[1],
-        modes
+        "1h  spectra (Welch, {}-point Hann, {:.3} Hz bins): modes {}",
+        r.psd_segment,
+        r.psd_bin_hz,
+        r.modes
             .iter()
             .map(|m| format!("{} {:.2} Hz", m.name, m.damped_hz))
             .collect::<Vec<_>>()
@@ -423,34 +246,18 @@ pub fn road_run(
     let _ = writeln!(
         t,
         "    wheelbase filtering at {:.1} km/h: heave input cancels at {} Hz, pitch input at {} Hz",
-        speed * 3.6,
-        heave
-            .iter()
-            .map(|v| format!("{v:.2}"))
-            .collect::<Vec<_>>()
-            .join(", "),
-        pitch
-            .iter()
-            .map(|v| format!("{v:.2}"))
-            .collect::<Vec<_>>()
-            .join(", ")
+        r.options.speed_kmh,
+        list(&r.heave_notches_hz),
+        list(&r.pitch_notches_hz)
     );
-    let st = c.statics();
-    let figs = vec![
-        plot::halfcar::ride(&tr, st.tyre_preload_front, st.tyre_preload_rear),
-        plot::halfcar::spectra(&f, &ps, &modes, &heave, &pitch, 30.0),
-    ];
-    let json = json!({"speed_kmh": speed * 3.6, "length_m": length, "samples": tr.t.len(), "table": table, "wk_rms": aw,
-        "modes": modes, "heave_notches_hz": heave, "pitch_notches_hz": pitch, "psd_bin_hz": f[1]});
-    Ok((t, json, figs))
+    t
 }
 
 /// Modes text.
-pub fn modes_text(c: &HalfCar) -> (String, serde_json::Value) {
-    let ms = ride::modes(c);
+pub fn modes_text(ms: &[HalfCarMode], wheelbase: f64) -> String {
     let mut t = String::from("    mode              undamped [Hz]  damped [Hz]  damping ratio   shape (z_s, θ·L/2, z_u1, z_u2)\n");
-    for m in &ms {
-        let l = c.p.wheelbase / 2.0;
+    for m in ms {
+        let l = wheelbase / 2.0;
         let _ = writeln!(
             t,
             "    {:<17} {:>13.3} {:>12.3} {:>14.3}   ({:+.3}, {:+.3}, {:+.3}, {:+.3})",
@@ -464,50 +271,162 @@ pub fn modes_text(c: &HalfCar) -> (String, serde_json::Value) {
             m.shape[3]
         );
     }
-    (t, serde_json::to_value(&ms).unwrap_or_default())
+    t
 }
 
-/// Item 1f.
-pub fn road_psd_run(path: &std::path::Path) -> Result<(String, serde_json::Value, plot::Figure)> {
-    let r = road::load(path)?;
-    let tracks = vec![
-        road::analyse("left", &r.left, r.dx)?,
-        road::analyse("right", &r.right, r.dx)?,
-    ];
+/// Item 1f text.
+pub fn road_psd_text(r: &RoadPsdStudy) -> String {
     let mut t = format!(
         "1f  road {}: {:.1} m at {} m spacing\n",
-        path.display(),
-        r.x[r.x.len() - 1] - r.x[0],
-        r.dx
+        r.file, r.length_m, r.spacing_m
     );
-    for tr in &tracks {
-        let _ = writeln!(t, "    {:<5} slope {:+.3} ± {:.3} (95%, 1/3-octave bands {}-{} cycles/m): waviness {:.2}; Gd(n0) = {:.1}e-6 m³ → ISO 8608 class {}; IRI {:.2} m/km; RMS {:.2} mm",
-            tr.track, tr.slope.slope, tr.slope.slope_ci95, road::BAND.0, road::BAND.1, -tr.slope.slope, tr.gd_n0 * 1e6, tr.class, tr.iri, tr.rms * 1e3);
+    let (b0, b1) = r.band_cycles_per_m;
+    for (tr, shows) in r.tracks.iter().zip(&r.minus_two_slope) {
+        let _ = writeln!(t, "    {:<5} slope {:+.3} ± {:.3} (95%, 1/3-octave bands {b0}-{b1} cycles/m): waviness {:.2}; Gd(n0) = {:.1}e-6 m³ → ISO 8608 class {}; IRI {:.2} m/km; RMS {:.2} mm; the −2 slope {}",
+            tr.track, tr.slope.slope, tr.slope.slope_ci95, -tr.slope.slope, tr.gd_n0 * 1e6, tr.class, tr.iri, tr.rms * 1e3,
+            if *shows { "shows" } else { "does not show" });
     }
-    let shows = tracks
-        .iter()
-        .all(|tr| (tr.slope.slope + 2.0).abs() <= tr.slope.slope_ci95.max(0.1));
+    t
+}
+
+/// Damper optimisation text.
+pub fn dampers_text(d: &DamperStudy) -> String {
+    let o = &d.optimum;
+    let mut text = String::new();
+    for (name, p) in [("halfcar.toml", &o.baseline), ("optimum", &o.best)] {
+        let _ = writeln!(text, "  {name:<13} front {:>7.0} N s/m, rear {:>7.0} N s/m: a_w {:.4} m/s², tyre-load RMS/static {:.1}% / {:.1}%", p.damper_front, p.damper_rear, p.comfort_aw, 100.0 * p.tyre_load_front, 100.0 * p.tyre_load_rear);
+    }
     let _ = writeln!(
-        t,
-        "    the −2 slope {} (interval or ±0.1 around −2)",
-        if shows { "shows" } else { "does not show" }
+        text,
+        "  Nelder-Mead (argmin), {} iterations; limit {:.0}%, {} ms steps, {:.0} m of road",
+        o.evaluations,
+        100.0 * d.options.limit,
+        1e3 * d.options.step_s,
+        d.length_used_m
     );
-    let fig = plot::halfcar::road_psd(&tracks);
-    Ok((
-        t,
-        json!({"tracks": tracks, "minus_two_slope": shows, "band_cycles_per_m": road::BAND}),
-        fig,
-    ))
+    for w in &d.warnings {
+        let _ = writeln!(text, "  warning: {w}");
+    }
+    text
+}
+
+/// Runs `vdyn halfcar`.
+pub fn exec(g: &Globals, a: Args) -> Result<Output> {
+    let folder = g.folder();
+    let dir = g.results_dir.join("halfcar");
+    let road_of = |f: Option<PathBuf>| {
+        let path = f.unwrap_or_else(|| folder.road_path());
+        road::load(&path).map(|r| (r, path.display().to_string()))
+    };
+    match a.what {
+        What::Params => {
+            let s = ride::statics(&folder.halfcar()?);
+            Ok(Output {
+                text: params_text(&s),
+                json: to_json(&s.statics)?,
+            })
+        }
+        What::Flat {
+            no_preload,
+            duration,
+        } => {
+            let s = ride::flat(&folder.halfcar()?, !no_preload, duration)?;
+            plot::halfcar::flat(&s.trace, s.preload).save(&dir, g.png)?;
+            Ok(Output {
+                text: flat_text(&s),
+                json: to_json(&s)?,
+            })
+        }
+        What::Step {
+            height,
+            at,
+            speed,
+            linear,
+        } => {
+            let o = StepOptions {
+                height,
+                at,
+                speed,
+                unilateral: !linear,
+            };
+            let s = ride::step(&folder.halfcar()?, o)?;
+            plot::halfcar::step(&s.trace, s.linear.as_ref(), s.arrival_expected_s, height)
+                .save(&dir, g.png)?;
+            Ok(Output {
+                text: step_text(&s),
+                json: to_json(&s)?,
+            })
+        }
+        What::Road {
+            road: f,
+            speed,
+            length,
+        } => {
+            let o = RideOptions {
+                speed_kmh: speed,
+                length_m: length,
+            };
+            let p = folder.halfcar()?;
+            let (r, name) = road_of(f)?;
+            let s = ride::ride(&p, &r, &name, o)?;
+            plot::halfcar::ride(&s.trace, s.static_tyre_load[0], s.static_tyre_load[1])
+                .save(&dir, g.png)?;
+            plot::halfcar::spectra(
+                &s.psd_f,
+                &s.psd,
+                &s.modes,
+                &s.heave_notches_hz,
+                &s.pitch_notches_hz,
+                ride::SPECTRA_F_MAX,
+            )
+            .save(&dir, g.png)?;
+            Ok(Output {
+                text: ride_text(&s),
+                json: to_json(&s)?,
+            })
+        }
+        What::Modes => {
+            let p = folder.halfcar()?;
+            let ms = ride::half_car_modes(&p);
+            Ok(Output {
+                text: modes_text(&ms, p.wheelbase),
+                json: to_json(&ms)?,
+            })
+        }
+        What::Optimise {
+            road: f,
+            speed,
+            limit,
+        } => {
+            let o = DamperOptions {
+                speed_kmh: speed,
+                limit,
+                ..DamperOptions::default()
+            };
+            let p = folder.halfcar()?;
+            let (r, _) = road_of(f)?;
+            let d = ride::dampers(&p, &r, o)?;
+            plot::halfcar::tradeoff(&d.optimum).save(&dir, g.png)?;
+            Ok(Output {
+                text: dampers_text(&d),
+                json: to_json(&d)?,
+            })
+        }
+    }
 }
 
 /// Runs `vdyn road`.
 pub fn road_exec(g: &Globals, a: RoadArgs) -> Result<Output> {
     match a.what {
         RoadWhat::Psd { file } => {
-            let path = file.unwrap_or_else(|| g.data_dir.join("mroad.mat"));
-            let (text, json, fig) = road_psd_run(&path)?;
-            fig.save(&g.results_dir.join("halfcar"))?;
-            Ok(Output { text, json })
+            let path = file.unwrap_or_else(|| g.folder().road_path());
+            let r = road::load(&path)?;
+            let s = ride::road_psd(&r, &path.display().to_string())?;
+            plot::halfcar::road_psd(&s.tracks).save(&g.results_dir.join("halfcar"), g.png)?;
+            Ok(Output {
+                text: road_psd_text(&s),
+                json: to_json(&s)?,
+            })
         }
     }
 }

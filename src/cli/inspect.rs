@@ -1,11 +1,9 @@
 //! `vdyn inspect FILE.mat`: a MAT file's variables and, for a handling file, its validation.
 
-use super::{Globals, Output};
+use super::{to_json, Globals, Output};
 use crate::error::Result;
 use crate::io::config::VehicleFile;
-use crate::io::handling::{self, FileKind};
-use crate::io::mat;
-use serde_json::json;
+use crate::study::inspect::{self, Inspection};
 use std::collections::BTreeMap;
 use std::fmt::Write;
 use std::path::PathBuf;
@@ -19,81 +17,62 @@ pub struct Args {
     pub file: PathBuf,
 }
 
-/// Runs the command.
-pub fn exec(g: &Globals, a: Args) -> Result<Output> {
-    let contents = mat::read(&a.file)?;
+/// Text of an inspection.
+pub fn text(r: &Inspection) -> String {
     let mut text = String::new();
-    let _ = writeln!(text, "{}", a.file.display());
+    let _ = writeln!(text, "{}", r.file);
     let _ = writeln!(text, "  {:<16} {:>14}  class", "variable", "size");
-    let mut vars = Vec::new();
-    for v in &contents.vars {
+    for v in &r.variables {
         let class = if v.complex {
-            format!("{} (complex)", v.class.name())
+            format!("{} (complex)", v.class)
         } else {
-            v.class.name()
+            v.class.clone()
         };
-        let _ = writeln!(text, "  {:<16} {:>14}  {}", v.name, v.size_string(), class);
-        vars.push(
-            json!({"name": v.name, "size": v.dims, "class": v.class.name(), "complex": v.complex}),
-        );
+        let _ = writeln!(text, "  {:<16} {:>14}  {}", v.name, v.size_text, class);
     }
-    let vehicle_toml = g.data_dir.join("vehicle.toml");
-    let map: BTreeMap<_, _> = if vehicle_toml.exists() {
-        VehicleFile::load(&vehicle_toml)?.channels
-    } else {
-        BTreeMap::new()
-    };
-    let name_of = |c: &str| map.get(c).map_or(c.to_string(), |s| s.name().to_string());
-    let has = |c: &str| contents.vars.iter().any(|v| v.name == name_of(c));
-    let in_struct = |c: &str| contents.vars.iter().any(|v| v.fields.contains(&name_of(c)));
-    let handling_like = ["t", "ay", "r", "delta_s"]
-        .iter()
-        .any(|c| has(c) || in_struct(c));
-    let mut out = json!({"file": a.file.display().to_string(), "variables": vars});
-    if handling_like {
-        let kind = if has("run") || has("beta") && a.file.to_string_lossy().contains("steady") {
-            FileKind::SteadyState
-        } else {
-            FileKind::Dynamic
-        };
-        let d = handling::from_contents(&contents, kind, &map)?;
+    if let Some(h) = &r.handling {
         let _ = writeln!(
             text,
             "handling file ({}): valid\n  samples {}, duration {:.3} s, sample rate {:.3} Hz",
-            if kind == FileKind::SteadyState {
+            if h.kind == "steady_state" {
                 "steady-state"
             } else {
                 "dynamic"
             },
-            d.len(),
-            d.duration(),
-            d.fs
+            h.samples,
+            h.duration_s,
+            h.sample_rate_hz
         );
         let _ = writeln!(
             text,
             "  {:<8} {:>12} {:>12} {:>12}  unit",
             "channel", "min", "max", "mean"
         );
-        let sums = d.summaries();
-        for s in &sums {
+        for s in &h.channels {
             let _ = writeln!(
                 text,
                 "  {:<8} {:>12.5} {:>12.5} {:>12.5}  {}",
                 s.name, s.min, s.max, s.mean, s.unit
             );
         }
-        if let Some(run) = &d.run {
-            let k = run.iter().fold(0.0f64, |m, v| m.max(*v));
+        if let Some(k) = h.runs {
             let _ = writeln!(text, "  runs: {k}");
         }
-        out["handling"] = json!({
-            "kind": if kind == FileKind::SteadyState { "steady_state" } else { "dynamic" },
-            "valid": true,
-            "samples": d.len(),
-            "duration_s": d.duration(),
-            "sample_rate_hz": d.fs,
-            "channels": sums,
-        });
     }
-    Ok(Output { text, json: out })
+    text
+}
+
+/// Runs the command.
+pub fn exec(g: &Globals, a: Args) -> Result<Output> {
+    let vehicle_toml = g.data_dir.join("vehicle.toml");
+    let map = if vehicle_toml.exists() {
+        VehicleFile::load(&vehicle_toml)?.channels
+    } else {
+        BTreeMap::new()
+    };
+    let r = inspect::inspect(&a.file, &map)?;
+    Ok(Output {
+        text: text(&r),
+        json: to_json(&r)?,
+    })
 }

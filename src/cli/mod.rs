@@ -1,5 +1,6 @@
-//! The command line: arguments into typed options, one library call per command, output as a
-//! readable table or JSON. No physics here.
+//! The command line: arguments into typed options, one call into [`crate::study`] per
+//! command, output as a readable table or as the JSON of the typed result, then figures. No
+//! numerics here.
 
 mod fit;
 mod frf;
@@ -33,6 +34,9 @@ pub struct Cli {
     /// Print the numbers as JSON on stdout instead of a table.
     #[arg(long, global = true)]
     pub json: bool,
+    /// Also write every figure as PNG beside its SVG.
+    #[arg(long, global = true)]
+    pub png: bool,
     #[command(subcommand)]
     pub command: Command,
 }
@@ -73,6 +77,23 @@ pub struct Globals {
     pub results_dir: PathBuf,
     /// JSON output.
     pub json: bool,
+    /// PNG figures too.
+    pub png: bool,
+}
+
+impl Globals {
+    /// The study's folders.
+    pub fn folder(&self) -> crate::study::Folder {
+        crate::study::Folder {
+            data_dir: self.data_dir.clone(),
+            fits_dir: self.fits_dir.clone(),
+        }
+    }
+}
+
+/// The JSON of a typed result.
+pub fn to_json<T: serde::Serialize>(v: &T) -> Result<serde_json::Value> {
+    serde_json::to_value(v).map_err(|e| Error::Internal(format!("json: {e}")))
 }
 
 /// What a command prints: a human-readable text and the same numbers as JSON.
@@ -89,6 +110,7 @@ fn run(cli: Cli) -> Result<Output> {
         fits_dir: cli.fits_dir,
         results_dir: cli.results_dir,
         json: cli.json,
+        png: cli.png,
     };
     match cli.command {
         Command::Inspect(a) => inspect::exec(&g, a),

@@ -1,15 +1,15 @@
 //! `vdyn tyre ...`: the brush tyre model (exercise part 3) and `vdyn fit tyre`.
 
-use super::{Globals, Output};
+use super::{to_json, Globals, Output};
 use crate::error::{Error, Result};
-use crate::ident::tyre::{self as tfit, Sweep, TyrePoint};
-use crate::io::config::BrushParams;
-use crate::io::{fitfile, mat};
-use crate::model::brush;
+use crate::ident::tyre::Sweep;
+use crate::io::{fitfile, tyre_curve};
 use crate::plot;
-use serde_json::json;
+use crate::study::tyre as study;
+use crate::study::InputFile;
+use serde::Serialize;
 use std::fmt::Write;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// Arguments of `vdyn tyre`.
 #[derive(clap::Args, Debug)]
@@ -85,41 +85,41 @@ pub fn parse_values(opt: &str, spec: &str) -> Result<Vec<f64>> {
     spec.split(',').map(num).collect()
 }
 
-fn params(g: &Globals) -> Result<BrushParams> {
-    BrushParams::load(&g.data_dir.join("brush.toml"))
+#[derive(Serialize)]
+struct Points<'a> {
+    points: &'a [study::BrushPoint],
+}
+
+#[derive(Serialize)]
+struct Contact<'a> {
+    contact_length: &'a [study::ContactRow],
+}
+
+#[derive(Serialize)]
+struct FigureList {
+    figures: Vec<String>,
 }
 
 /// Runs `vdyn tyre`.
 pub fn exec(g: &Globals, a: Args) -> Result<Output> {
-    let p = params(g)?;
     let dir = g.results_dir.join("tyre");
     match a.what {
         What::ContactLength { fz_max, step } => {
-            if !(fz_max > 0.0 && step > 0.0 && fz_max.is_finite() && step.is_finite()) {
-                return Err(Error::input(
-                    "--fz-max/--step",
-                    "must be positive",
-                    "e.g. --fz-max 10000 --step 1000",
-                ));
-            }
+            let p = g.folder().brush()?;
+            let rows = study::contact_table(&p, fz_max, step)?;
             let mut text = String::from("3a  contact half-length a = 0.35 r_f (ρ/r_f + 2.25 √(ρ/r_f)), ρ = Fz/c_z\n     Fz [N]      a [mm]   C = 2 c_p a² [kN/rad]   θ [-]\n");
-            let mut rows = Vec::new();
-            let n = (fz_max / step).floor() as usize;
-            for i in 0..=n {
-                let fz = i as f64 * step;
-                let al = brush::contact_half_length(fz, &p);
-                let c = brush::slip_stiffness(fz, &p);
-                let th = brush::theta(fz, &p);
+            for r in &rows {
                 let _ = writeln!(
                     text,
-                    "  {fz:>9.0}  {:>10.3}  {:>21.2}  {th:>7.3}",
-                    al * 1e3,
-                    c / 1e3
+                    "  {:>9.0}  {:>10.3}  {:>21.2}  {:>7.3}",
+                    r.fz,
+                    r.a_m * 1e3,
+                    r.slip_stiffness / 1e3,
+                    r.theta
                 );
-                rows.push(json!({"fz": fz, "a_m": al, "slip_stiffness": c, "theta": th}));
             }
             let fig = plot::tyre::contact_length(&p);
-            fig.save(&dir)?;
+            fig.save(&dir, g.png)?;
             let _ = writeln!(
                 text,
                 "  figure: {}",
@@ -127,7 +127,9 @@ pub fn exec(g: &Globals, a: Args) -> Result<Output> {
             );
             Ok(Output {
                 text,
-                json: json!({"contact_length": rows}),
+                json: to_json(&Contact {
+                    contact_length: &rows,
+                })?,
             })
         }
         What::Brush {
@@ -139,14 +141,8 @@ pub fn exec(g: &Globals, a: Args) -> Result<Output> {
             let ks = parse_values("--kappa", &kappa)?;
             let al = parse_values("--alpha", &alpha)?;
             let fs = parse_values("--fz", &fz)?;
-            let total = ks.len() * al.len() * fs.len();
-            if total > 1_000_000 {
-                return Err(Error::input(
-                    "--kappa/--alpha/--fz",
-                    format!("{total} points (at most 1e6)"),
-                    "use coarser ranges",
-                ));
-            }
+            let p = g.folder().brush()?;
+            let rows = study::brush_table(&p, &ks, &al, &fs)?;
             let mut text = if csv {
                 String::from("kappa,alpha_deg,fz_n,fx_n,fy_n,mz_nm\n")
             } else {
@@ -154,42 +150,34 @@ pub fn exec(g: &Globals, a: Args) -> Result<Output> {
                     "     kappa   alpha [deg]     Fz [N]       Fx [N]       Fy [N]     Mz [N m]\n",
                 )
             };
-            let mut rows = Vec::with_capacity(total);
-            for &f in &fs {
-                for &a_deg in &al {
-                    for &k in &ks {
-                        let r = brush::forces(k, a_deg.to_radians(), f, &p).map_err(|e| {
-                            Error::input(
-                                "--kappa/--alpha/--fz",
-                                e.to_string(),
-                                "use κ ≥ −1, |α| ≤ 90°, Fz ≥ 0",
-                            )
-                        })?;
-                        if csv {
-                            let _ = writeln!(text, "{k},{a_deg},{f},{},{},{}", r.fx, r.fy, r.mz);
-                        } else {
-                            let _ = writeln!(
-                                text,
-                                "{k:>10.4}  {a_deg:>11.3}  {f:>9.1}  {:>11.2}  {:>11.2}  {:>11.3}",
-                                r.fx, r.fy, r.mz
-                            );
-                        }
-                        rows.push(json!({"kappa": k, "alpha_deg": a_deg, "fz": f, "fx": r.fx, "fy": r.fy, "mz": r.mz}));
-                    }
+            for r in &rows {
+                if csv {
+                    let _ = writeln!(
+                        text,
+                        "{},{},{},{},{},{}",
+                        r.kappa, r.alpha_deg, r.fz, r.fx, r.fy, r.mz
+                    );
+                } else {
+                    let _ = writeln!(
+                        text,
+                        "{:>10.4}  {:>11.3}  {:>9.1}  {:>11.2}  {:>11.2}  {:>11.3}",
+                        r.kappa, r.alpha_deg, r.fz, r.fx, r.fy, r.mz
+                    );
                 }
             }
             let json = if rows.len() == 1 {
-                rows.remove(0)
+                to_json(&rows[0])?
             } else {
-                json!({"points": rows})
+                to_json(&Points { points: &rows })?
             };
             Ok(Output { text, json })
         }
         What::Plots => {
-            let figs = all_figures(&p);
+            let p = g.folder().brush()?;
+            let figs = plot::tyre::all(&p);
             let mut text = String::new();
             for f in &figs {
-                f.save(&dir)?;
+                f.save(&dir, g.png)?;
                 let _ = writeln!(
                     text,
                     "{}: {}",
@@ -199,19 +187,14 @@ pub fn exec(g: &Globals, a: Args) -> Result<Output> {
             }
             Ok(Output {
                 text,
-                json: json!({"figures": figs.iter().map(|f| f.stem.clone()).collect::<Vec<_>>()}),
+                json: to_json(&FigureList {
+                    figures: figs.iter().map(|f| f.stem.clone()).collect(),
+                })?,
             })
         }
     }
 }
 
-/// Every figure of part 3.
-pub fn all_figures(p: &BrushParams) -> Vec<plot::Figure> {
-    let mut figs = vec![plot::tyre::contact_length(p)];
-    figs.extend(plot::tyre::pure_slip(p));
-    figs.extend(plot::tyre::combined_slip(p));
-    figs
-}
 
 /// Arguments of `vdyn fit tyre`.
 #[derive(clap::Args, Debug)]
@@ -231,90 +214,6 @@ pub struct FitArgs {
     pub fit_contact_scale: bool,
 }
 
-fn read_curve(path: &Path, sweep: Sweep) -> Result<Vec<TyrePoint>> {
-    let cols: Vec<Vec<f64>>;
-    let has_mz;
-    if path.extension().and_then(|e| e.to_str()) == Some("mat") {
-        let c = mat::read(path)?;
-        let mut v = Vec::new();
-        for n in ["slip", "force", "fz"] {
-            v.push(c.get(n)?.data.clone());
-        }
-        has_mz = c.vars.iter().any(|x| x.name == "mz");
-        if has_mz {
-            v.push(c.get("mz")?.data.clone());
-        }
-        cols = v;
-    } else {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| Error::file(path, format!("cannot read ({e})"), "check the path"))?;
-        let mut lines = text
-            .lines()
-            .filter(|l| !l.trim().is_empty() && !l.starts_with('#'));
-        let header: Vec<String> = lines
-            .next()
-            .ok_or_else(|| {
-                Error::file(
-                    path,
-                    "empty file",
-                    "give a header slip,force,fz[,mz] and rows",
-                )
-            })?
-            .split(',')
-            .map(|s| s.trim().to_lowercase())
-            .collect();
-        let idx = |n: &str| header.iter().position(|h| h == n);
-        let (Some(is), Some(ifo), Some(ifz)) = (idx("slip"), idx("force"), idx("fz")) else {
-            return Err(Error::file(
-                path,
-                format!("header '{}' lacks slip, force or fz", header.join(",")),
-                "name the columns slip,force,fz[,mz]",
-            ));
-        };
-        let imz = idx("mz");
-        has_mz = imz.is_some();
-        let mut v = vec![Vec::new(), Vec::new(), Vec::new(), Vec::new()];
-        for (ln, l) in lines.enumerate() {
-            let f: Vec<&str> = l.split(',').collect();
-            let get = |i: usize| {
-                f.get(i)
-                    .and_then(|s| s.trim().parse::<f64>().ok())
-                    .ok_or_else(|| {
-                        Error::file(
-                            path,
-                            format!("data row {}: '{l}' is not numeric in every column", ln + 1),
-                            "fix or remove the row",
-                        )
-                    })
-            };
-            v[0].push(get(is)?);
-            v[1].push(get(ifo)?);
-            v[2].push(get(ifz)?);
-            if let Some(i) = imz {
-                v[3].push(get(i)?);
-            }
-        }
-        cols = v;
-    }
-    let n = cols[0].len();
-    if cols.iter().take(3).any(|c| c.len() != n) || has_mz && cols[3].len() != n {
-        return Err(Error::file(
-            path,
-            "columns of unequal length",
-            "save slip, force, fz (and mz) of equal length",
-        ));
-    }
-    Ok((0..n)
-        .map(|i| TyrePoint {
-            sweep,
-            slip: cols[0][i],
-            force: cols[1][i],
-            fz: cols[2][i],
-            mz: has_mz.then(|| cols[3][i]),
-        })
-        .collect())
-}
-
 /// Runs `vdyn fit tyre`.
 pub fn fit_exec(g: &Globals, a: FitArgs) -> Result<Output> {
     if a.model != "brush" {
@@ -324,6 +223,11 @@ pub fn fit_exec(g: &Globals, a: FitArgs) -> Result<Output> {
             "use --model brush",
         ));
     }
+    if a.lateral.is_none() && a.longitudinal.is_none() {
+        return Err(Error::Usage(
+            "no curve given — use --lateral FILE and/or --longitudinal FILE".into(),
+        ));
+    }
     let mut pts = Vec::new();
     let mut inputs = Vec::new();
     for (f, s) in [
@@ -331,24 +235,21 @@ pub fn fit_exec(g: &Globals, a: FitArgs) -> Result<Output> {
         (&a.longitudinal, Sweep::Longitudinal),
     ] {
         if let Some(p) = f {
-            pts.extend(read_curve(p, s)?);
-            inputs.push((p.display().to_string(), fitfile::sha256(p)?));
+            pts.extend(tyre_curve::read(p, s)?);
+            inputs.push(InputFile::of(p)?);
         }
     }
-    if pts.is_empty() {
-        return Err(Error::Usage(
-            "no curve given — use --lateral FILE and/or --longitudinal FILE".into(),
-        ));
-    }
-    let base = params(g)?;
-    let what = inputs
+    let base = g.folder().brush()?;
+    let r = study::fit(pts, base, a.fit_contact_scale, inputs)?;
+    let what = r
+        .inputs
         .iter()
-        .map(|i| i.0.clone())
+        .map(|i| i.name.clone())
         .collect::<Vec<_>>()
         .join(", ");
-    let r = tfit::fit(pts, base, a.fit_contact_scale, &what)?;
-    let mut text = format!("Brush tyre fit ({what}): {} points\n", r.n_points);
-    for e in &r.fit.estimates {
+    let f = &r.fit;
+    let mut text = format!("Brush tyre fit ({what}): {} points\n", f.n_points);
+    for e in &f.fit.estimates {
         let _ = writeln!(
             text,
             "  {:<14} {:>14.6e}  95% [{:.6e}, {:.6e}]{}",
@@ -362,28 +263,20 @@ pub fn fit_exec(g: &Globals, a: FitArgs) -> Result<Output> {
     let _ = writeln!(
         text,
         "  R² {:.5}, RMS force residual {:.2} N, dof {}, cond {:.2e}",
-        r.r2_force, r.rms_force, r.fit.dof, r.fit.condition
+        f.r2_force, f.rms_force, f.fit.dof, f.fit.condition
     );
-    if r.fit.correlation.len() > 1 {
-        let _ = writeln!(text, "  correlation c_p-mu {:+.3}", r.fit.correlation[0][1]);
+    if f.fit.correlation.len() > 1 {
+        let _ = writeln!(text, "  correlation c_p-mu {:+.3}", f.fit.correlation[0][1]);
     }
-    for w in &r.fit.warnings {
+    for w in &r.warnings {
         let _ = writeln!(text, "  warning: {w}");
     }
-    let sec = fitfile::to_table(&json!({
-        "model": "brush",
-        "c_p": r.params.c_p, "mu": r.params.mu, "contact_scale": r.params.contact_scale,
-        "r_f": r.params.r_f, "c_z": r.params.c_z,
-        "estimates": r.fit.estimates, "r2": r.r2_force, "rms_force_n": r.rms_force,
-        "points": r.n_points, "dof": r.fit.dof, "warnings": r.fit.warnings,
-    }))?;
     let path = g.fits_dir.join("tyre.toml");
-    fitfile::update(&path, "tyre", &inputs, vec![("brush".into(), sec)])?;
+    let pairs: Vec<_> = r.inputs.iter().map(|i| i.pair()).collect();
+    fitfile::update(&path, "tyre", &pairs, vec![r.section()])?;
     let _ = writeln!(text, "  wrote {} ([brush])", path.display());
     Ok(Output {
         text,
-        json: json!({"c_p": r.params.c_p, "mu": r.params.mu, "contact_scale": r.params.contact_scale,
-            "estimates": r.fit.estimates, "r2": r.r2_force, "rms_force_n": r.rms_force,
-            "correlation": r.fit.correlation, "warnings": r.fit.warnings}),
+        json: to_json(&r)?,
     })
 }

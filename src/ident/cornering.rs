@@ -35,7 +35,7 @@ use crate::error::{Error, Result};
 use crate::ident::lsq::{self, FitResult, Problem};
 use crate::ident::qp;
 use crate::ident::stats::t_quantile_975;
-use crate::io::config::VehicleCase;
+use crate::model::single_track::VehicleCase;
 use crate::io::handling::HandlingData;
 use crate::model::single_track::Params;
 use crate::signal::{mean, std_dev};
@@ -325,14 +325,7 @@ impl Problem for SteadyStateProblem {
     }
 }
 
-/// A value with its 95% interval.
-#[derive(Clone, Copy, Debug, Serialize)]
-pub struct Interval {
-    /// Estimate.
-    pub value: f64,
-    /// 95% interval.
-    pub ci95: [f64; 2],
-}
+pub use crate::ident::Interval;
 
 /// The result of one formulation.
 #[derive(Clone, Debug, Serialize)]

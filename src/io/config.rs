@@ -7,8 +7,13 @@
 use crate::error::{Error, Result};
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
+use indexmap::IndexMap;
 use std::collections::BTreeMap;
 use std::path::Path;
+
+pub use crate::model::brush::BrushParams;
+pub use crate::model::halfcar::HalfCarParams;
+pub use crate::model::single_track::VehicleCase;
 
 /// Reads and deserialises a TOML file; errors name the file and the line.
 pub fn load_toml<T: DeserializeOwned>(path: &Path) -> Result<T> {
@@ -63,8 +68,9 @@ pub fn positive(path: &Path, key: &str, value: f64) -> Result<()> {
 pub struct VehicleFile {
     /// Geometry and steering.
     pub vehicle: VehicleSection,
-    /// Load cases by name (`unloaded`, `loaded`, ...).
-    pub cases: BTreeMap<String, CaseMasses>,
+    /// Load cases by name (`unloaded`, `loaded`, ...), in the order of the file: every
+    /// command and the report list them in that order.
+    pub cases: IndexMap<String, CaseMasses>,
     /// Optional mapping of channel names to the variables of the user's files.
     #[serde(default)]
     pub channels: BTreeMap<String, ChannelSpec>,
@@ -131,36 +137,6 @@ impl ChannelSpec {
 /// Channel names of the handling data contract.
 pub const CHANNELS: [&str; 7] = ["t", "vx", "ay", "r", "delta_s", "beta", "run"];
 
-/// The vehicle configuration with one case selected.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct VehicleCase {
-    /// Case name.
-    pub case: String,
-    /// Wheelbase l [m].
-    pub wheelbase: f64,
-    /// Steering ratio i_s [-].
-    pub steering_ratio: f64,
-    /// Front axle mass [kg].
-    pub front_axle_mass: f64,
-    /// Rear axle mass [kg].
-    pub rear_axle_mass: f64,
-}
-
-impl VehicleCase {
-    /// Total mass m [kg].
-    pub fn mass(&self) -> f64 {
-        self.front_axle_mass + self.rear_axle_mass
-    }
-    /// Distance front axle to CG, a = l·m_rear/m [m].
-    pub fn a(&self) -> f64 {
-        self.wheelbase * self.rear_axle_mass / self.mass()
-    }
-    /// Distance CG to rear axle, b = l·m_front/m [m].
-    pub fn b(&self) -> f64 {
-        self.wheelbase * self.front_axle_mass / self.mass()
-    }
-}
-
 impl VehicleFile {
     /// Reads and validates `vehicle.toml`.
     pub fn load(path: &Path) -> Result<Self> {
@@ -212,7 +188,7 @@ impl VehicleFile {
         Ok(())
     }
 
-    /// The names of the cases, sorted.
+    /// The names of the cases, in the order of vehicle.toml.
     pub fn case_names(&self) -> Vec<String> {
         self.cases.keys().cloned().collect()
     }
@@ -236,93 +212,43 @@ impl VehicleFile {
     }
 }
 
-/// The half-car of exercise part 1: `data/halfcar.toml`, section `[halfcar]`.
-#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct HalfCarParams {
-    /// Wheelbase L [m].
-    pub wheelbase: f64,
-    /// Mass measured under the front left tyre (sprung + unsprung) [kg].
-    pub corner_mass_front: f64,
-    /// Mass measured under the rear left tyre (sprung + unsprung) [kg].
-    pub corner_mass_rear: f64,
-    /// Pitch moment of inertia of the (half) body I_y [kg m²].
-    pub pitch_inertia: f64,
-    /// Front unsprung mass m_a1 [kg].
-    pub unsprung_mass_front: f64,
-    /// Rear unsprung mass m_a2 [kg].
-    pub unsprung_mass_rear: f64,
-    /// Front suspension spring stiffness k_s1 [N/m].
-    pub spring_front: f64,
-    /// Rear suspension spring stiffness k_s2 [N/m].
-    pub spring_rear: f64,
-    /// Front suspension damping d_s1 [N s/m].
-    pub damper_front: f64,
-    /// Rear suspension damping d_s2 [N s/m].
-    pub damper_rear: f64,
-    /// Vertical tyre stiffness k_t [N/m], front and rear.
-    pub tyre_stiffness: f64,
-    /// Gravitational acceleration g [m/s²].
-    pub gravity: f64,
-}
-
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct HalfCarFile {
     halfcar: HalfCarParams,
 }
 
-impl HalfCarParams {
-    /// Reads and validates `halfcar.toml`.
-    pub fn load(path: &Path) -> Result<Self> {
-        let f: HalfCarFile = load_toml(path)?;
-        f.halfcar.validate(path)?;
-        Ok(f.halfcar)
-    }
-
-    /// Checks every value, including that the unsprung masses are lighter than the corners.
-    pub fn validate(&self, path: &Path) -> Result<()> {
-        let p = |k: &str, v: f64| positive(path, &format!("halfcar.{k}"), v);
-        p("wheelbase", self.wheelbase)?;
-        p("corner_mass_front", self.corner_mass_front)?;
-        p("corner_mass_rear", self.corner_mass_rear)?;
-        p("pitch_inertia", self.pitch_inertia)?;
-        p("unsprung_mass_front", self.unsprung_mass_front)?;
-        p("unsprung_mass_rear", self.unsprung_mass_rear)?;
-        p("spring_front", self.spring_front)?;
-        p("spring_rear", self.spring_rear)?;
-        p("damper_front", self.damper_front)?;
-        p("damper_rear", self.damper_rear)?;
-        p("tyre_stiffness", self.tyre_stiffness)?;
-        p("gravity", self.gravity)?;
-        if self.unsprung_mass_front >= self.corner_mass_front
-            || self.unsprung_mass_rear >= self.corner_mass_rear
-        {
-            return Err(Error::file(
-                path,
-                "an unsprung mass is not lighter than its corner mass",
-                "corner masses include the unsprung mass: check halfcar.corner_mass_* and unsprung_mass_*",
-            ));
-        }
-        Ok(())
-    }
+/// Reads and validates `halfcar.toml` into the model's parameters.
+pub fn load_halfcar(path: &Path) -> Result<HalfCarParams> {
+    let f: HalfCarFile = load_toml(path)?;
+    validate_halfcar(&f.halfcar, path)?;
+    Ok(f.halfcar)
 }
 
-/// The brush tyre of exercise part 3: `data/brush.toml`, section `[brush]`.
-#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct BrushParams {
-    /// Free tyre radius r_f [m].
-    pub r_f: f64,
-    /// Tyre vertical stiffness c_z [N/m].
-    pub c_z: f64,
-    /// Tread element stiffness per unit length c_p [N/m²].
-    pub c_p: f64,
-    /// Friction coefficient μ [-].
-    pub mu: f64,
-    /// Scale of the empirical contact-length relation [-] (1 = the course sheets' 0.35).
-    #[serde(default = "one")]
-    pub contact_scale: f64,
+/// Checks every half-car value, including that the unsprung masses are lighter than the
+/// corners.
+pub fn validate_halfcar(h: &HalfCarParams, path: &Path) -> Result<()> {
+    let p = |k: &str, v: f64| positive(path, &format!("halfcar.{k}"), v);
+    p("wheelbase", h.wheelbase)?;
+    p("corner_mass_front", h.corner_mass_front)?;
+    p("corner_mass_rear", h.corner_mass_rear)?;
+    p("pitch_inertia", h.pitch_inertia)?;
+    p("unsprung_mass_front", h.unsprung_mass_front)?;
+    p("unsprung_mass_rear", h.unsprung_mass_rear)?;
+    p("spring_front", h.spring_front)?;
+    p("spring_rear", h.spring_rear)?;
+    p("damper_front", h.damper_front)?;
+    p("damper_rear", h.damper_rear)?;
+    p("tyre_stiffness", h.tyre_stiffness)?;
+    p("gravity", h.gravity)?;
+    if h.unsprung_mass_front >= h.corner_mass_front || h.unsprung_mass_rear >= h.corner_mass_rear {
+        return Err(Error::file(
+            path,
+            "an unsprung mass is not lighter than its corner mass",
+            "corner masses include the unsprung mass: check halfcar.corner_mass_* and unsprung_mass_*",
+        ));
+    }
+    Ok(())
 }
 
 #[derive(Deserialize)]
@@ -331,20 +257,18 @@ struct BrushFile {
     brush: BrushParams,
 }
 
-impl BrushParams {
-    /// Reads and validates `brush.toml`.
-    pub fn load(path: &Path) -> Result<Self> {
-        let f: BrushFile = load_toml(path)?;
-        f.brush.validate(path)?;
-        Ok(f.brush)
-    }
+/// Reads and validates `brush.toml` into the model's parameters.
+pub fn load_brush(path: &Path) -> Result<BrushParams> {
+    let f: BrushFile = load_toml(path)?;
+    validate_brush(&f.brush, path)?;
+    Ok(f.brush)
+}
 
-    /// Checks every value.
-    pub fn validate(&self, path: &Path) -> Result<()> {
-        positive(path, "brush.r_f", self.r_f)?;
-        positive(path, "brush.c_z", self.c_z)?;
-        positive(path, "brush.c_p", self.c_p)?;
-        positive(path, "brush.mu", self.mu)?;
-        positive(path, "brush.contact_scale", self.contact_scale)
-    }
+/// Checks every brush value.
+pub fn validate_brush(b: &BrushParams, path: &Path) -> Result<()> {
+    positive(path, "brush.r_f", b.r_f)?;
+    positive(path, "brush.c_z", b.c_z)?;
+    positive(path, "brush.c_p", b.c_p)?;
+    positive(path, "brush.mu", b.mu)?;
+    positive(path, "brush.contact_scale", b.contact_scale)
 }

@@ -1,63 +1,448 @@
-//! Fit files `fits/<case>.toml`: one section per identification (`[meta]`, `[vehicle]`,
-//! `[cornering]`, `[yaw_inertia]`, `[relaxation]`), each written without disturbing the
-//! others. An update takes a lock file (created exclusively, so two `vdyn fit` processes on
-//! the same case take turns), reads the current file, replaces its sections and writes the
-//! result atomically (temp file + rename).
+//! Fit files `fits/<case>.toml`: the typed schema of every section, written by `vdyn fit`
+//! and read by `sim`, `eigen`, `report` and `--params FILE` through the same types.
+//!
+//! ```text
+//!   [meta]         schema_version, case, vdyn_version, inputs (file name → SHA-256)
+//!   [vehicle]      mass, a, b, wheelbase, steering_ratio, axle masses
+//!   [cornering]    the chosen formulation's C1, C2, η, verdict, radius, range, goodness of
+//!                  fit; [cornering.free] and [cornering.fixed] hold both formulations
+//!   [yaw_inertia]  Izz with its interval, rule of thumb, band, goodness of fit
+//!   [relaxation]   k, Izz, σ1, σ2 with intervals, goodness of fit, the test against none
+//!   [brush]        (fits/tyre.toml) c_p, μ, contact scale with intervals
+//! ```
+//!
+//! Every section is a serde struct with unknown keys refused, so a hand-edited or older
+//! file gets an error naming the key. Values that are not finite are written explicitly as
+//! TOML's `nan` / `inf` rather than dropped. An update takes an exclusive lock for the whole
+//! read-modify-write, so that two `vdyn fit` processes on the same case take turns, and
+//! writes the result atomically (temp file + rename).
 
 use crate::error::{Error, Result};
+use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
+
+/// The schema version this vdyn writes and reads.
+pub const SCHEMA_VERSION: u32 = 2;
 
 /// The fit file of a case.
 pub fn path(fits_dir: &Path, case: &str) -> PathBuf {
     fits_dir.join(format!("{case}.toml"))
 }
 
-/// Reads a fit file as a TOML table.
-pub fn read(path: &Path) -> Result<toml::Table> {
-    let text = std::fs::read_to_string(path).map_err(|e| match e.kind() {
+pub use crate::ident::Interval;
+
+/// `[meta]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Meta {
+    /// Schema version ([`SCHEMA_VERSION`]).
+    pub schema_version: u32,
+    /// Case name.
+    pub case: String,
+    /// The vdyn version that wrote the file last.
+    pub vdyn_version: String,
+    /// Input file name → SHA-256 (hex).
+    #[serde(default)]
+    pub inputs: BTreeMap<String, String>,
+}
+
+/// `[vehicle]`: mass and CG of the case.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VehicleSection {
+    /// Mass m [kg].
+    pub mass: f64,
+    /// CG to front axle a [m].
+    pub a: f64,
+    /// CG to rear axle b [m].
+    pub b: f64,
+    /// Wheelbase l [m].
+    pub wheelbase: f64,
+    /// Steering ratio i_s [-].
+    pub steering_ratio: f64,
+    /// Front axle mass [kg].
+    pub front_axle_mass: f64,
+    /// Rear axle mass [kg].
+    pub rear_axle_mass: f64,
+}
+
+/// One formulation of the steady-state fit.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FormulationSection {
+    /// Front axle cornering stiffness C1 [N/rad].
+    pub c1: Interval,
+    /// Rear axle cornering stiffness C2 [N/rad].
+    pub c2: Interval,
+    /// Correlation of the C1 and C2 estimates.
+    pub correlation_c1_c2: f64,
+    /// Understeer gradient η [rad/(m/s²)], front-wheel angle.
+    pub understeer_gradient: Interval,
+    /// η [deg/g].
+    pub understeer_gradient_deg_per_g: Interval,
+    /// Estimated steering-wheel offset [rad] (free intercepts only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub steer_offset_rad: Option<Interval>,
+    /// Estimated side-slip offset [rad] (free intercepts only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub beta_offset_rad: Option<Interval>,
+    /// R² of the steering and side-slip lines.
+    pub r2_steer: f64,
+    /// R² of β.
+    pub r2_beta: f64,
+    /// Residuals, parameters' degrees of freedom and s².
+    pub n: usize,
+    /// Degrees of freedom.
+    pub dof: usize,
+    /// Residual variance factor.
+    pub s2: f64,
+    /// Largest relative difference between the QP and argmin solutions.
+    pub qp_argmin_difference: f64,
+}
+
+/// `[cornering]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CorneringSection {
+    /// The formulation whose values the top-level keys repeat ("free-intercepts").
+    pub formulation: String,
+    /// C1 [N/rad] of the chosen formulation.
+    pub c1: Interval,
+    /// C2 [N/rad] of the chosen formulation.
+    pub c2: Interval,
+    /// η [deg/g] of the chosen formulation.
+    pub understeer_gradient_deg_per_g: Interval,
+    /// "understeer", "neutral" or "oversteer".
+    pub verdict: String,
+    /// |η| below which the verdict is "neutral" [deg/g].
+    pub neutral_tolerance_deg_per_g: f64,
+    /// Characteristic (understeer) or critical (oversteer) speed [km/h]; absent when
+    /// neutral.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub characteristic_speed_kmh: Option<f64>,
+    /// Average corner radius [m].
+    pub radius_m: f64,
+    /// "average" or "per-run".
+    pub radius_mode: String,
+    /// |a_y| range of the runs used [m/s²].
+    pub ay_range: [f64; 2],
+    /// Runs used.
+    pub runs_used: Vec<usize>,
+    /// "run means" or "samples".
+    pub points: String,
+    /// Free intercepts (ISO 4138 gradient method).
+    pub free: FormulationSection,
+    /// Fixed intercepts (the exercise's formulation).
+    pub fixed: FormulationSection,
+    /// Warnings of the fit.
+    #[serde(default)]
+    pub warnings: Vec<String>,
+}
+
+/// `[yaw_inertia]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct YawInertiaSection {
+    /// Izz fitted with the 2-state model [kg m²].
+    pub izz: Interval,
+    /// Rule of thumb m·a·b [kg m²].
+    pub izz_rule_of_thumb: f64,
+    /// Izz / (m a b).
+    pub dynamic_index: f64,
+    /// Test speed (mean vx) [m/s].
+    pub speed_ms: f64,
+    /// Fit band [Hz] and coherence threshold.
+    pub band_hz: [f64; 2],
+    /// Coherence threshold of the band.
+    pub coherence_min: f64,
+    /// Frequencies in the band.
+    pub band_points: usize,
+    /// Welch window [samples].
+    pub window: usize,
+    /// Welch overlap (fraction).
+    pub overlap: f64,
+    /// Weighted residual sum of squares.
+    pub weighted_ssr: f64,
+    /// Residual variance factor.
+    pub s2: f64,
+    /// Degrees of freedom.
+    pub dof: usize,
+    /// Warnings.
+    #[serde(default)]
+    pub warnings: Vec<String>,
+}
+
+/// `[relaxation]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RelaxationSection {
+    /// Axle lateral stiffness k [N/m] (σ_i = C_i/k).
+    pub k: Interval,
+    /// Izz fitted with relaxation [kg m²].
+    pub izz: Interval,
+    /// Front relaxation length σ1 = C1/k [m].
+    pub sigma1: Interval,
+    /// Rear relaxation length σ2 = C2/k [m].
+    pub sigma2: Interval,
+    /// Correlation of the Izz and k estimates.
+    pub correlation_izz_k: f64,
+    /// Test speed [m/s].
+    pub speed_ms: f64,
+    /// Weighted residual sums without and with relaxation.
+    pub weighted_ssr_no_relaxation: f64,
+    /// With relaxation.
+    pub weighted_ssr_relaxation: f64,
+    /// F statistic of the nested comparison.
+    pub f_statistic: f64,
+    /// Its p-value.
+    pub f_test_p: f64,
+    /// False when the data carry no measurable tyre lag.
+    pub supported: bool,
+    /// Residual variance factor.
+    pub s2: f64,
+    /// Degrees of freedom.
+    pub dof: usize,
+    /// Warnings.
+    #[serde(default)]
+    pub warnings: Vec<String>,
+}
+
+/// One estimate of the brush fit.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EstimateSection {
+    /// Parameter name.
+    pub name: String,
+    /// Value and 95% interval.
+    pub value: Interval,
+    /// True when the estimate lies at a bound.
+    pub at_bound: bool,
+}
+
+/// `[brush]` of fits/tyre.toml.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BrushSection {
+    /// Tyre model ("brush").
+    pub model: String,
+    /// The fitted parameter set, ready for the brush model.
+    pub params: crate::model::brush::BrushParams,
+    /// The estimates with their intervals.
+    pub estimates: Vec<EstimateSection>,
+    /// R² of the forces.
+    pub r2: f64,
+    /// RMS force residual [N].
+    pub rms_force_n: f64,
+    /// Points fitted.
+    pub points: usize,
+    /// Degrees of freedom.
+    pub dof: usize,
+    /// Warnings.
+    #[serde(default)]
+    pub warnings: Vec<String>,
+}
+
+/// A whole fit file.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FitFile {
+    /// `[meta]`.
+    pub meta: Meta,
+    /// `[vehicle]`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vehicle: Option<VehicleSection>,
+    /// `[cornering]`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cornering: Option<CorneringSection>,
+    /// `[yaw_inertia]`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub yaw_inertia: Option<YawInertiaSection>,
+    /// `[relaxation]`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub relaxation: Option<RelaxationSection>,
+    /// `[brush]`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub brush: Option<BrushSection>,
+}
+
+/// The section an update writes.
+#[derive(Clone, Debug)]
+pub enum Section {
+    /// `[vehicle]`.
+    Vehicle(VehicleSection),
+    /// `[cornering]`.
+    Cornering(Box<CorneringSection>),
+    /// `[yaw_inertia]`.
+    YawInertia(YawInertiaSection),
+    /// `[relaxation]`.
+    Relaxation(RelaxationSection),
+    /// `[brush]`.
+    Brush(BrushSection),
+}
+
+impl FitFile {
+    /// An empty file of a case.
+    pub fn new(case: &str) -> Self {
+        FitFile {
+            meta: Meta {
+                schema_version: SCHEMA_VERSION,
+                case: case.into(),
+                vdyn_version: env!("CARGO_PKG_VERSION").into(),
+                inputs: BTreeMap::new(),
+            },
+            vehicle: None,
+            cornering: None,
+            yaw_inertia: None,
+            relaxation: None,
+            brush: None,
+        }
+    }
+
+    /// Reads a fit file; a missing file, an older schema and a bad key are errors that name
+    /// the file and the key.
+    pub fn load(path: &Path) -> Result<Self> {
+        let text = read_text(path)?;
+        parse(path, &text)
+    }
+
+    /// Sets one section.
+    pub fn set(&mut self, s: Section) {
+        match s {
+            Section::Vehicle(v) => self.vehicle = Some(v),
+            Section::Cornering(c) => self.cornering = Some(*c),
+            Section::YawInertia(y) => self.yaw_inertia = Some(y),
+            Section::Relaxation(r) => self.relaxation = Some(r),
+            Section::Brush(b) => self.brush = Some(b),
+        }
+    }
+
+    /// The TOML text of the file.
+    pub fn to_toml(&self) -> Result<String> {
+        Ok(format!(
+            "# vdyn fit file (schema {}): one section per identification, written by `vdyn fit`.\n{}",
+            SCHEMA_VERSION,
+            toml::to_string(self).map_err(|e| Error::Internal(format!("fit file: {e}")))?
+        ))
+    }
+
+    /// `[vehicle]`, or an error naming the command that writes it.
+    pub fn vehicle(&self, path: &Path) -> Result<&VehicleSection> {
+        self.vehicle.as_ref().ok_or_else(|| missing(path, "vehicle", &self.cornering_cmd()))
+    }
+
+    /// `[cornering]`, or an error naming the command that writes it.
+    pub fn cornering(&self, path: &Path) -> Result<&CorneringSection> {
+        self.cornering
+            .as_ref()
+            .ok_or_else(|| missing(path, "cornering", &self.cornering_cmd()))
+    }
+
+    /// `[yaw_inertia]`, or an error naming the command that writes it.
+    pub fn yaw_inertia(&self, path: &Path) -> Result<&YawInertiaSection> {
+        self.yaw_inertia.as_ref().ok_or_else(|| {
+            missing(path, "yaw_inertia", &format!("vdyn fit frf --case {}", self.meta.case))
+        })
+    }
+
+    /// `[relaxation]`, or an error naming the command that writes it.
+    pub fn relaxation(&self, path: &Path) -> Result<&RelaxationSection> {
+        self.relaxation.as_ref().ok_or_else(|| {
+            missing(
+                path,
+                "relaxation",
+                &format!("vdyn fit frf --case {} --relaxation", self.meta.case),
+            )
+        })
+    }
+
+    fn cornering_cmd(&self) -> String {
+        format!("vdyn fit cornering --case {}", self.meta.case)
+    }
+}
+
+fn missing(path: &Path, name: &str, cmd: &str) -> Error {
+    Error::file(path, format!("no [{name}] section"), format!("run `{cmd}` first"))
+}
+
+fn read_text(path: &Path) -> Result<String> {
+    std::fs::read_to_string(path).map_err(|e| match e.kind() {
         std::io::ErrorKind::NotFound => Error::file(
             path,
             "fit file not found",
             "run `vdyn fit cornering --case <case>` first (or give --params FILE)",
         ),
         _ => Error::file(path, format!("cannot read ({e})"), "check its permissions"),
-    })?;
-    crate::io::config::parse_toml(path, &text)
-}
-
-/// A required section of a fit file, or an error naming the command that writes it.
-pub fn section<'a>(
-    t: &'a toml::Table,
-    path: &Path,
-    name: &str,
-    command: &str,
-) -> Result<&'a toml::Table> {
-    t.get(name).and_then(|v| v.as_table()).ok_or_else(|| {
-        Error::file(
-            path,
-            format!("no [{name}] section"),
-            format!("run `{command}` first"),
-        )
     })
 }
 
-/// A required number of a section.
-pub fn number(sec: &toml::Table, path: &Path, section: &str, key: &str) -> Result<f64> {
-    match sec.get(key) {
-        Some(toml::Value::Float(f)) if f.is_finite() => Ok(*f),
-        Some(toml::Value::Integer(i)) => Ok(*i as f64),
-        Some(v) => Err(Error::file(
-            path,
-            format!("[{section}] {key} = {v} is not a finite number"),
-            "re-run the fit that writes it instead of editing the file",
-        )),
-        None => Err(Error::file(
-            path,
-            format!("[{section}] has no '{key}'"),
-            "re-run the fit that writes this section",
-        )),
+/// The schema version a fit file's text declares (None: none, an older vdyn's file).
+fn declared_version(text: &str) -> Option<i64> {
+    let t: toml::Table = toml::from_str(text).ok()?;
+    t.get("meta")?.get("schema_version")?.as_integer()
+}
+
+fn parse(path: &Path, text: &str) -> Result<FitFile> {
+    match declared_version(text) {
+        Some(v) if v == SCHEMA_VERSION as i64 => {}
+        Some(v) => {
+            return Err(Error::file(
+                path,
+                format!("[meta] schema_version = {v}, this vdyn reads {SCHEMA_VERSION}"),
+                "re-run the `vdyn fit` commands that write it (or delete the file)",
+            ))
+        }
+        None => {
+            // Either not TOML at all (the parser names the line) or an older file.
+            if toml::from_str::<toml::Table>(text).is_ok() {
+                return Err(Error::file(
+                    path,
+                    "no [meta] schema_version: written by an older vdyn",
+                    "re-run the `vdyn fit` commands that write it (or delete the file)",
+                ));
+            }
+        }
+    }
+    let f: FitFile = crate::io::config::parse_toml(path, text)?;
+    f.check(path)?;
+    Ok(f)
+}
+
+impl FitFile {
+    /// Checks the values the models need: positive masses, lengths and stiffnesses.
+    fn check(&self, path: &Path) -> Result<()> {
+        let pos = |k: &str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(Error::file(
+                    path,
+                    format!("{k} = {v} must be a positive finite number"),
+                    "re-run the fit that writes it instead of editing the file",
+                ))
+            }
+        };
+        if let Some(v) = &self.vehicle {
+            pos("vehicle.mass", v.mass)?;
+            pos("vehicle.a", v.a)?;
+            pos("vehicle.b", v.b)?;
+            pos("vehicle.wheelbase", v.wheelbase)?;
+            pos("vehicle.steering_ratio", v.steering_ratio)?;
+        }
+        if let Some(c) = &self.cornering {
+            pos("cornering.c1.value", c.c1.value)?;
+            pos("cornering.c2.value", c.c2.value)?;
+        }
+        if let Some(y) = &self.yaw_inertia {
+            pos("yaw_inertia.izz.value", y.izz.value)?;
+        }
+        if let Some(r) = &self.relaxation {
+            pos("relaxation.izz.value", r.izz.value)?;
+            pos("relaxation.k.value", r.k.value)?;
+        }
+        Ok(())
     }
 }
 
@@ -124,79 +509,35 @@ fn lock(path: &Path) -> Result<Lock> {
 }
 
 /// Replaces the given sections of the fit file (creating it if needed), keeping the others,
-/// and records `inputs` (file name → SHA-256) in `[meta]`.
+/// and records `inputs` (file name → SHA-256) in `[meta]`. A file of an older schema is
+/// replaced (its sections cannot be read back); a current file that does not parse is an
+/// error, so that a hand edit is never overwritten silently.
 pub fn update(
     path: &Path,
     case: &str,
     inputs: &[(String, String)],
-    sections: Vec<(String, toml::Table)>,
-) -> Result<()> {
+    sections: Vec<Section>,
+) -> Result<FitFile> {
     let _lock = lock(path)?;
-    let mut t = if path.exists() {
-        read(path)?
+    let mut f = if path.exists() {
+        let text = read_text(path)?;
+        match declared_version(&text) {
+            Some(v) if v == SCHEMA_VERSION as i64 => parse(path, &text)?,
+            _ if toml::from_str::<toml::Table>(&text).is_ok() => FitFile::new(case),
+            _ => parse(path, &text)?,
+        }
     } else {
-        toml::Table::new()
+        FitFile::new(case)
     };
-    let mut meta = t
-        .get("meta")
-        .and_then(|m| m.as_table())
-        .cloned()
-        .unwrap_or_default();
-    meta.insert("case".into(), toml::Value::String(case.into()));
-    meta.insert(
-        "vdyn_version".into(),
-        toml::Value::String(env!("CARGO_PKG_VERSION").into()),
-    );
-    let mut ins = meta
-        .get("inputs")
-        .and_then(|m| m.as_table())
-        .cloned()
-        .unwrap_or_default();
-    for (f, h) in inputs {
-        ins.insert(f.clone(), toml::Value::String(h.clone()));
+    f.meta.schema_version = SCHEMA_VERSION;
+    f.meta.case = case.into();
+    f.meta.vdyn_version = env!("CARGO_PKG_VERSION").into();
+    for (name, hash) in inputs {
+        f.meta.inputs.insert(name.clone(), hash.clone());
     }
-    meta.insert("inputs".into(), toml::Value::Table(ins));
-    t.insert("meta".into(), toml::Value::Table(meta));
-    for (name, s) in sections {
-        t.insert(name, toml::Value::Table(s));
+    for s in sections {
+        f.set(s);
     }
-    let text = format!(
-        "# vdyn fit file: one section per identification, written by `vdyn fit`.\n{}",
-        toml::to_string(&t).map_err(|e| Error::Internal(format!("fit file: {e}")))?
-    );
-    crate::io::atomic::write_str(path, &text)
-}
-
-/// Converts a serialisable value to a TOML table (NaN and infinities dropped: TOML readers
-/// elsewhere may not accept them).
-pub fn to_table<T: serde::Serialize>(v: &T) -> Result<toml::Table> {
-    let j = serde_json::to_value(v).map_err(|e| Error::Internal(format!("fit file: {e}")))?;
-    fn conv(v: &serde_json::Value) -> Option<toml::Value> {
-        Some(match v {
-            serde_json::Value::Null => return None,
-            serde_json::Value::Bool(b) => toml::Value::Boolean(*b),
-            serde_json::Value::Number(n) => {
-                if let Some(i) = n.as_i64() {
-                    toml::Value::Integer(i)
-                } else {
-                    let f = n.as_f64()?;
-                    if !f.is_finite() {
-                        return None;
-                    }
-                    toml::Value::Float(f)
-                }
-            }
-            serde_json::Value::String(s) => toml::Value::String(s.clone()),
-            serde_json::Value::Array(a) => toml::Value::Array(a.iter().filter_map(conv).collect()),
-            serde_json::Value::Object(o) => toml::Value::Table(
-                o.iter()
-                    .filter_map(|(k, v)| conv(v).map(|x| (k.clone(), x)))
-                    .collect(),
-            ),
-        })
-    }
-    match conv(&j) {
-        Some(toml::Value::Table(t)) => Ok(t),
-        _ => Err(Error::Internal("fit file: not a table".into())),
-    }
+    crate::io::atomic::write_str(path, &f.to_toml()?)?;
+    Ok(f)
 }

@@ -5,3 +5,5 @@ pub mod config;
 pub mod fitfile;
 pub mod handling;
 pub mod mat;
+pub mod road;
+pub mod tyre_curve;

@@ -21,6 +21,8 @@
 //! The FOH form is exact for inputs that are piecewise linear between samples, which is how a
 //! measured steering angle sampled at 100 Hz is best read.
 
+pub mod drive;
+
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 

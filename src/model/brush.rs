@@ -50,8 +50,29 @@
 //! **Fz = 0** gives zero forces and moment (no contact). Non-finite inputs, Fz < 0, κ < −1
 //! (a wheel turning backwards) and |α| > 90° (rolling backwards) are errors.
 
-use crate::io::config::BrushParams;
 use serde::Serialize;
+
+/// The brush tyre of exercise part 3: `data/brush.toml`, section `[brush]`.
+#[derive(Clone, Copy, Debug, serde::Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct BrushParams {
+    /// Free tyre radius r_f [m].
+    pub r_f: f64,
+    /// Tyre vertical stiffness c_z [N/m].
+    pub c_z: f64,
+    /// Tread element stiffness per unit length c_p [N/m²].
+    pub c_p: f64,
+    /// Friction coefficient μ [-].
+    pub mu: f64,
+    /// Scale of the empirical contact-length relation [-] (1 = the course sheets' 0.35).
+    #[serde(default = "unit_scale")]
+    pub contact_scale: f64,
+}
+
+
+fn unit_scale() -> f64 {
+    1.0
+}
 
 /// Forces and moment of the road on the tyre.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]

@@ -50,6 +50,36 @@ use crate::lti::StateSpace;
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
+/// The vehicle configuration with one case selected.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct VehicleCase {
+    /// Case name.
+    pub case: String,
+    /// Wheelbase l [m].
+    pub wheelbase: f64,
+    /// Steering ratio i_s [-].
+    pub steering_ratio: f64,
+    /// Front axle mass [kg].
+    pub front_axle_mass: f64,
+    /// Rear axle mass [kg].
+    pub rear_axle_mass: f64,
+}
+
+impl VehicleCase {
+    /// Total mass m [kg].
+    pub fn mass(&self) -> f64 {
+        self.front_axle_mass + self.rear_axle_mass
+    }
+    /// Distance front axle to CG, a = l·m_rear/m [m].
+    pub fn a(&self) -> f64 {
+        self.wheelbase * self.rear_axle_mass / self.mass()
+    }
+    /// Distance CG to rear axle, b = l·m_front/m [m].
+    pub fn b(&self) -> f64 {
+        self.wheelbase * self.front_axle_mass / self.mass()
+    }
+}
+
 /// Parameters of the linear single-track model.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Params {
@@ -164,6 +194,40 @@ impl Params {
     pub fn relaxation_lengths(&self, k: f64) -> (f64, f64) {
         (self.c1 / k, self.c2 / k)
     }
+}
+
+/// Which single-track model: without or with tyre relaxation.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub enum Model {
+    /// 2-state, no relaxation.
+    Rigid(Params),
+    /// 4-state with tyre lateral stiffness k.
+    Relaxed(Params, f64),
+}
+
+impl Model {
+    /// The state-space system at forward speed `u` [m/s].
+    pub fn system(&self, u: f64) -> crate::lti::StateSpace {
+        match self {
+            Model::Rigid(p) => p.state_space(u),
+            Model::Relaxed(p, k) => p.state_space_relaxed(u, *k),
+        }
+    }
+}
+
+
+/// Simulated (a_y, r) of `model` for a steering-wheel record `delta_s` sampled every `dt`
+/// (exact discretisation with a first-order hold, [`crate::lti::drive`]).
+pub fn simulate(
+    model: &Model,
+    delta_s: &[f64],
+    dt: f64,
+    speed: &crate::lti::drive::Speed,
+) -> (Vec<f64>, Vec<f64>) {
+    let mut y = crate::lti::drive::simulate_scheduled(|u| model.system(u), delta_s, dt, speed);
+    let r = y.remove(R);
+    let ay = y.remove(AY);
+    (ay, r)
 }
 
 #[cfg(test)]

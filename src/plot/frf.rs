@@ -2,7 +2,7 @@
 //! (exercise 2f, 2h, 2i).
 
 use super::{Figure, Panel, Series, Style};
-use crate::lti::Mode;
+use crate::study::dynamics::{EigenStudy, FrfStudy};
 use num_complex::Complex64;
 
 /// One curve of a Bode figure: label and FRFs of (a_y, r).
@@ -130,35 +130,99 @@ pub fn bode(
     fig
 }
 
-/// A label, speeds [km/h] and the modes at each speed.
-pub type SpeedCurve = (String, Vec<f64>, Vec<Vec<Mode>>);
+/// Figure 2f.1 (and with `relaxation` figure 2h.1) of an FRF study.
+pub fn frf_figures(s: &FrfStudy, relaxation: bool) -> Vec<Figure> {
+    let case = &s.case;
+    let data = &s.data;
+    let r = &s.result;
+    let c = &s.curves;
+    let meas = BodeCurve {
+        label: "measured (H1, band)".into(),
+        ay: &data.h_ay,
+        r: &data.h_r,
+    };
+    let coh = (&data.coh_ay[..], &data.coh_r[..]);
+    let izz = s.izz().value;
+    let mut figs = vec![bode(
+        &format!("fig_2f_bode_{case}"),
+        &format!("Figure 2f.1 ({case})"),
+        &format!("FRFs from random steering, 2-state model, {:.1} km/h", s.speed_ms * 3.6),
+        &data.f,
+        &c.band_idx,
+        &meas,
+        coh,
+        &[
+            BodeCurve {
+                label: format!("Izz = m a b = {:.0} kg m²", r.izz_rule_of_thumb),
+                ay: &c.rule.0,
+                r: &c.rule.1,
+            },
+            BodeCurve {
+                label: format!("fitted Izz = {izz:.0} kg m²"),
+                ay: &c.fitted.0,
+                r: &c.fitted.1,
+            },
+        ],
+    )];
+    if relaxation {
+        figs.push(bode(
+            &format!("fig_2h_bode_{case}"),
+            &format!("Figure 2h.1 ({case})"),
+            "FRFs without and with tyre relaxation",
+            &data.f,
+            &c.band_idx,
+            &meas,
+            coh,
+            &[
+                BodeCurve {
+                    label: format!("no relaxation, Izz {izz:.0}"),
+                    ay: &c.fitted.0,
+                    r: &c.fitted.1,
+                },
+                BodeCurve {
+                    label: format!(
+                        "relaxation σ1 {:.2} m, σ2 {:.2} m, Izz {:.0}",
+                        s.sigma1.value,
+                        s.sigma2.value,
+                        s.izz_relaxed().value
+                    ),
+                    ay: &c.relaxed.0,
+                    r: &c.relaxed.1,
+                },
+            ],
+        ));
+    }
+    figs
+}
 
-/// Figure 2i: natural frequency and damping ratio of every mode against speed.
-pub fn eigen_vs_speed(curves: &[SpeedCurve], critical: &[(String, f64)]) -> Figure {
+/// Figure 2i: natural frequency and damping ratio of the yaw/side-slip mode against speed.
+pub fn eigen_figure(e: &EigenStudy) -> Figure {
     let mut pf = Panel::new("forward speed [km/h]", "natural frequency [Hz]");
     let mut pz = Panel::new("forward speed [km/h]", "damping ratio ζ [-]");
-    for (label, speeds, modes) in curves {
-        // The lowest oscillatory mode (the yaw/side-slip mode) against speed.
-        let pick = |ms: &Vec<Mode>| ms.iter().find(|m| m.oscillatory).or(ms.first()).cloned();
-        let pts: Vec<(f64, Mode)> = speeds
-            .iter()
-            .zip(modes)
-            .filter_map(|(s, ms)| pick(ms).map(|m| (*s, m)))
-            .collect();
+    for c in &e.curves {
+        let label = format!(
+            "{}, {}",
+            c.case,
+            if c.relaxation {
+                "relaxation"
+            } else {
+                "no relaxation"
+            }
+        );
         pf.line(
-            label,
-            pts.iter().map(|p| p.0).collect(),
-            pts.iter().map(|p| p.1.natural_frequency_hz).collect(),
+            &label,
+            c.speeds_kmh.clone(),
+            c.yaw_mode.iter().map(|m| m.natural_frequency_hz).collect(),
         );
         pz.line(
-            label,
-            pts.iter().map(|p| p.0).collect(),
-            pts.iter().map(|p| p.1.damping_ratio).collect(),
+            &label,
+            c.speeds_kmh.clone(),
+            c.yaw_mode.iter().map(|m| m.damping_ratio).collect(),
         );
-    }
-    for (label, v) in critical {
-        pf.vlines.push((*v, format!("critical speed {label}")));
-        pz.vlines.push((*v, String::new()));
+        if let Some(v) = c.critical_kmh {
+            pf.vlines.push((v, format!("critical speed {label}")));
+            pz.vlines.push((v, String::new()));
+        }
     }
     Figure::new(
         "fig_2i_eigen_speed",

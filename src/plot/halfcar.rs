@@ -2,8 +2,10 @@
 
 use super::{Figure, Panel, Series, Style};
 use crate::model::halfcar::out;
-use crate::ride::{DamperOptimum, HalfCarMode, Trace};
-use crate::road::TrackAnalysis;
+use crate::ident::damper::{DamperOptimum, DamperPoint};
+use crate::model::halfcar::drive::Trace;
+use crate::model::halfcar::modes::HalfCarMode;
+use crate::signal::road::{TrackAnalysis, BAND};
 use crate::signal::iso8608;
 
 fn panel(tr: &Trace, ylabel: &str, chans: &[(usize, &str, f64, f64)]) -> Panel {
@@ -145,7 +147,7 @@ pub fn road_psd(tracks: &[TrackAnalysis]) -> Figure {
         p.line(&format!("{} track", t.track), n, g);
     }
     for t in tracks {
-        let n: Vec<f64> = vec![crate::road::BAND.0, crate::road::BAND.1];
+        let n: Vec<f64> = vec![BAND.0, BAND.1];
         let g: Vec<f64> = n
             .iter()
             .map(|x| 10f64.powf(t.slope.intercept + t.slope.slope * x.log10()))
@@ -282,7 +284,7 @@ pub fn tradeoff(o: &DamperOptimum) -> Figure {
         "dynamic tyre-load RMS / static load, worse axle [%]",
         "Wk-weighted body acceleration a_w [m/s²]",
     );
-    let worst = |d: &crate::ride::DamperPoint| 100.0 * d.tyre_load_front.max(d.tyre_load_rear);
+    let worst = |d: &DamperPoint| 100.0 * d.tyre_load_front.max(d.tyre_load_rear);
     p.add(Series::new(
         "baseline dampers × 0.25 … 4",
         o.tradeoff.iter().map(worst).collect(),

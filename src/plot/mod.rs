@@ -1,4 +1,4 @@
-//! Figures (plotters), written as SVG and PNG.
+//! Figures (plotters), written as SVG, and as PNG on request.
 //!
 //! A [`Figure`] is one or more stacked [`Panel`]s, each with labelled axes (units in the
 //! label), a legend, and series that differ in colour AND in dash or marker, so that they can
@@ -13,6 +13,7 @@
 pub mod cornering;
 pub mod frf;
 pub mod halfcar;
+pub mod sim;
 pub mod tyre;
 
 use crate::error::{Error, Result};
@@ -238,7 +239,7 @@ impl Figure {
             let mut enc = png::Encoder::new(&mut out, w, h);
             enc.set_color(png::ColorType::Rgb);
             enc.set_depth(png::BitDepth::Eight);
-            enc.set_compression(png::Compression::Default);
+            enc.set_compression(png::Compression::Fast);
             let mut wr = enc
                 .write_header()
                 .map_err(|e| Error::Internal(format!("png: {e}")))?;
@@ -248,20 +249,18 @@ impl Figure {
         Ok(out)
     }
 
-    /// Writes `<stem>.svg` and `<stem>.png` into `dir` atomically; returns both paths.
-    pub fn save(&self, dir: &Path) -> Result<Vec<PathBuf>> {
-        let svg = dir.join(format!("{}.svg", self.stem));
-        let png = dir.join(format!("{}.png", self.stem));
-        crate::io::atomic::write_str(&svg, &self.to_svg()?)?;
-        crate::io::atomic::write(&png, &self.to_png()?)?;
-        Ok(vec![svg, png])
-    }
-
-    /// Writes only the SVG (fast path for the report).
-    pub fn save_svg(&self, dir: &Path) -> Result<PathBuf> {
+    /// Writes `<stem>.svg` (and with `png` also `<stem>.png`) into `dir` atomically;
+    /// returns the paths written.
+    pub fn save(&self, dir: &Path, png: bool) -> Result<Vec<PathBuf>> {
         let svg = dir.join(format!("{}.svg", self.stem));
         crate::io::atomic::write_str(&svg, &self.to_svg()?)?;
-        Ok(svg)
+        let mut out = vec![svg];
+        if png {
+            let p = dir.join(format!("{}.png", self.stem));
+            crate::io::atomic::write(&p, &self.to_png()?)?;
+            out.push(p);
+        }
+        Ok(out)
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()>

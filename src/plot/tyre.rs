@@ -1,8 +1,7 @@
 //! Figures of the brush tyre model (exercise 3a, 3c, 3d).
 
 use super::{Figure, Panel, Series, Style};
-use crate::io::config::BrushParams;
-use crate::model::brush::{contact_half_length, forces, Forces};
+use crate::model::brush::{contact_half_length, forces, BrushParams, Forces};
 
 /// Loads of the pure-slip comparison [N].
 pub const LOADS: [f64; 3] = [2000.0, 4000.0, 6000.0];
@@ -152,4 +151,12 @@ pub fn combined_slip(p: &BrushParams) -> Vec<Figure> {
             vec![circ],
         ),
     ]
+}
+
+/// Every figure of part 3: 3a, the three of 3c, then those of 3d.
+pub fn all(p: &BrushParams) -> Vec<Figure> {
+    let mut figs = vec![contact_length(p)];
+    figs.extend(pure_slip(p));
+    figs.extend(combined_slip(p));
+    figs
 }

@@ -1,10 +1,16 @@
 //! The study report: a small document model (sections of paragraphs, numbered equations,
-//! tables, figures and listings) rendered as one self-contained HTML page and as Markdown.
+//! tables, figures and listings) rendered as one self-contained HTML page and as Markdown,
+//! and [`build`], which renders the typed results of the whole study into it with every
+//! conclusion chosen from the numbers.
 //!
-//! The HTML has no external resources: the style sheet is inline, figures are linked by
-//! relative path (SVG), and a short inline script checks on load that every image decoded
-//! and that no script error occurred, writing the verdict into `#vdyn-check` (what the
-//! browser check in `tests/browser_check.sh` reads).
+//! The HTML has no external resources: the style sheet is inline and every figure is inline
+//! SVG, so the page can be mailed or archived and can never disagree with its own text. A
+//! short inline script checks on load that every figure has a size, that no other file was
+//! requested and that no script error occurred, writing the verdict into `#vdyn-check`
+//! (what the browser check in `tests/browser_check.sh` reads). The Markdown links its
+//! figures as `figures/<stem>.svg`, files that only the report writes.
+
+pub mod build;
 
 use serde::Serialize;
 
@@ -17,10 +23,25 @@ pub enum Block {
     Eq(String),
     /// A table: caption, header, rows.
     Table(String, Vec<String>, Vec<Vec<String>>),
-    /// A figure: relative path of the SVG, caption.
-    Figure(String, String),
+    /// A figure: file stem, caption and the SVG text.
+    Figure(FigureBlock),
     /// Preformatted text (listings, command output).
     Pre(String),
+}
+
+/// A figure of the report.
+#[derive(Clone, Debug, Serialize)]
+pub struct FigureBlock {
+    /// File stem (`fig_2c_steer_loaded`).
+    pub stem: String,
+    /// Caption ("Figure 2c.1 (loaded): ...").
+    pub caption: String,
+    /// The SVG document.
+    #[serde(skip)]
+    pub svg: String,
+    /// The figure itself (for PNG on request).
+    #[serde(skip)]
+    pub figure: crate::plot::Figure,
 }
 
 /// A section, e.g. "1a".
@@ -63,8 +84,8 @@ impl Section {
         self
     }
     /// Adds a figure.
-    pub fn fig(&mut self, path: &str, caption: &str) -> &mut Self {
-        self.blocks.push(Block::Figure(path.into(), caption.into()));
+    pub fn fig(&mut self, f: FigureBlock) -> &mut Self {
+        self.blocks.push(Block::Figure(f));
         self
     }
     /// Adds preformatted text.
@@ -96,11 +117,24 @@ const STYLE: &str = "body{font-family:DejaVu Sans,Arial,sans-serif;max-width:100
 h1{font-size:1.7em}h2{border-bottom:1px solid #ccc;padding-bottom:.2em;margin-top:2em}\
 table{border-collapse:collapse;margin:.8em 0;font-size:.9em}td,th{border:1px solid #bbb;padding:.25em .6em;text-align:right}\
 th{background:#f0f0f0}td:first-child,th:first-child{text-align:left}caption{caption-side:top;text-align:left;font-weight:bold;padding:.3em 0}\
-figure{margin:1em 0}figure img{max-width:100%;border:1px solid #ddd}figcaption{font-size:.9em;color:#444}\
+figure{margin:1em 0}figure svg{max-width:100%;height:auto;border:1px solid #ddd}figcaption{font-size:.9em;color:#444}\
 .eq{display:flex;justify-content:space-between;font-family:DejaVu Sans Mono,monospace;background:#fafafa;padding:.4em .8em;margin:.5em 0}\
-pre{background:#f6f6f6;padding:.8em;overflow-x:auto;font-size:.85em}nav a{margin-right:.6em}#vdyn-check{display:none}";
+pre{background:#f6f6f6;padding:.8em;overflow-x:auto;font-size:.85em}nav a{display:inline-block;margin:0 .8em .2em 0}#vdyn-check{display:none}";
 
-const CHECK: &str = "<script>\nwindow.vdynErrors=[];window.addEventListener('error',function(e){window.vdynErrors.push(String(e.message||e))});\nwindow.addEventListener('load',function(){var imgs=document.images,bad=[];for(var i=0;i<imgs.length;i++){if(!imgs[i].complete||imgs[i].naturalWidth===0){bad.push(imgs[i].getAttribute('src'))}}\nvar c=document.getElementById('vdyn-check');c.textContent=(bad.length===0&&window.vdynErrors.length===0?'VDYN-CHECK-OK':'VDYN-CHECK-FAIL')+' images='+imgs.length+' broken='+bad.join(',')+' errors='+window.vdynErrors.join('|');});\n</script>";
+const CHECK: &str = "<script>\nwindow.vdynErrors=[];window.addEventListener('error',function(e){window.vdynErrors.push(String(e.message||e))});\nwindow.addEventListener('load',function(){var figs=document.querySelectorAll('figure svg'),bad=[];for(var i=0;i<figs.length;i++){var r=figs[i].getBoundingClientRect();if(!(r.width>0&&r.height>0)){bad.push(i)}}\nvar ext=(window.performance&&performance.getEntriesByType)?performance.getEntriesByType('resource').map(function(e){return e.name}):[];var imgs=document.images.length;\nvar ok=bad.length===0&&ext.length===0&&imgs===0&&window.vdynErrors.length===0&&figs.length>0;var c=document.getElementById('vdyn-check');c.textContent=(ok?'VDYN-CHECK-OK':'VDYN-CHECK-FAIL')+' figures='+figs.length+' empty='+bad.join(',')+' requests='+ext.join(',')+' img='+imgs+' errors='+window.vdynErrors.join('|');});\n</script>";
+
+/// Escapes Markdown's inline syntax in plain text (`|` breaks tables, `*` and `_` make
+/// emphasis, `[`, `]`, `<`, `>` and backticks make links, HTML and code).
+pub fn md_escape(s: &str) -> String {
+    let mut o = String::with_capacity(s.len());
+    for ch in s.chars() {
+        if matches!(ch, '\\' | '`' | '*' | '_' | '[' | ']' | '<' | '>' | '|' | '#') {
+            o.push('\\');
+        }
+        o.push(ch);
+    }
+    o
+}
 
 impl Document {
     /// Renders the HTML page.
@@ -120,7 +154,12 @@ impl Document {
         }
         h.push_str("<nav>");
         for s in &self.sections {
-            h.push_str(&format!("<a href=\"#s{}\">{}</a>", s.id, s.id));
+            h.push_str(&format!(
+                "<a href=\"#s{}\">{} {}</a>",
+                s.id,
+                s.id,
+                esc(&s.title)
+            ));
         }
         h.push_str("</nav>\n");
         let mut eq = 0;
@@ -156,12 +195,16 @@ impl Document {
                         }
                         h.push_str("</table>\n");
                     }
-                    Block::Figure(p, c) => h.push_str(&format!(
-                        "<figure><img src=\"{}\" alt=\"{}\"><figcaption>{}</figcaption></figure>\n",
-                        esc(p),
-                        esc(c),
-                        esc(c)
-                    )),
+                    Block::Figure(f) => {
+                        let svg = f.svg.find("<svg").map_or("", |i| &f.svg[i..]);
+                        h.push_str(&format!(
+                            "<figure id=\"{}\" role=\"img\" aria-label=\"{}\">{}<figcaption>{}</figcaption></figure>\n",
+                            esc(&f.stem),
+                            esc(&f.caption),
+                            svg,
+                            esc(&f.caption)
+                        ))
+                    }
                     Block::Pre(t) => h.push_str(&format!("<pre>{}</pre>\n", esc(t))),
                 }
             }
@@ -171,38 +214,111 @@ impl Document {
         h
     }
 
-    /// Renders the Markdown version (images linked by the same relative paths).
+    /// Renders the Markdown version (figures linked as `figures/<stem>.svg`); text is
+    /// escaped, listings and equations are code.
     pub fn to_markdown(&self) -> String {
-        let mut m = format!("# {}\n\n", self.title);
+        let mut m = format!("# {}\n\n", md_escape(&self.title));
         for p in &self.intro {
-            m.push_str(&format!("{p}\n\n"));
+            m.push_str(&format!("{}\n\n", md_escape(p)));
         }
         let mut eq = 0;
         for s in &self.sections {
-            m.push_str(&format!("## {} {}\n\n", s.id, s.title));
+            m.push_str(&format!("## {} {}\n\n", s.id, md_escape(&s.title)));
             for b in &s.blocks {
                 match b {
-                    Block::Para(p) => m.push_str(&format!("{p}\n\n")),
+                    Block::Para(p) => m.push_str(&format!("{}\n\n", md_escape(p))),
                     Block::Eq(e) => {
                         eq += 1;
                         m.push_str(&format!("    {e}        ({eq})\n\n"));
                     }
                     Block::Table(c, head, rows) => {
+                        let cells = |r: &[String]| {
+                            r.iter().map(|x| md_escape(x)).collect::<Vec<_>>().join(" | ")
+                        };
                         m.push_str(&format!(
-                            "**{c}**\n\n| {} |\n|{}|\n",
-                            head.join(" | "),
+                            "**{}**\n\n| {} |\n|{}|\n",
+                            md_escape(c),
+                            cells(head),
                             head.iter().map(|_| "---").collect::<Vec<_>>().join("|")
                         ));
                         for r in rows {
-                            m.push_str(&format!("| {} |\n", r.join(" | ")));
+                            m.push_str(&format!("| {} |\n", cells(r)));
                         }
                         m.push('\n');
                     }
-                    Block::Figure(p, c) => m.push_str(&format!("![{c}]({p})\n\n*{c}*\n\n")),
+                    Block::Figure(f) => m.push_str(&format!(
+                        "![{}](figures/{}.svg)\n\n*{}*\n\n",
+                        md_escape(&f.caption),
+                        f.stem,
+                        md_escape(&f.caption)
+                    )),
                     Block::Pre(t) => m.push_str(&format!("```\n{t}\n```\n\n")),
                 }
             }
         }
         m
     }
+
+    /// Every figure of the document, in order.
+    pub fn figures(&self) -> Vec<&FigureBlock> {
+        self.sections
+            .iter()
+            .flat_map(|s| s.blocks.iter())
+            .filter_map(|b| match b {
+                Block::Figure(f) => Some(f),
+                _ => None,
+            })
+            .collect()
+    }
+}
+
+/// What [`write`] wrote.
+#[derive(Clone, Debug, Serialize)]
+pub struct Written {
+    /// results/index.html.
+    pub index: String,
+    /// results/report.md.
+    pub markdown: String,
+    /// results/summary.json.
+    pub summary: String,
+    /// Figures written for the Markdown (and PNGs on request).
+    pub figures: usize,
+    /// Section identifiers.
+    pub sections: Vec<String>,
+}
+
+/// Renders the study and writes `index.html` (self-contained), `report.md` with its figures
+/// in `figures/`, and `summary.json` (the serialised study) into `dir`.
+pub fn write(
+    study: &crate::study::all::Study,
+    dir: &std::path::Path,
+    png: bool,
+) -> crate::error::Result<Written> {
+    use crate::io::atomic;
+    let doc = build::document(study)?;
+    let figdir = dir.join("figures");
+    let figs = doc.figures();
+    for f in &figs {
+        atomic::write_str(&figdir.join(format!("{}.svg", f.stem)), &f.svg)?;
+    }
+    if png {
+        for f in &figs {
+            atomic::write(&figdir.join(format!("{}.png", f.stem)), &f.figure.to_png()?)?;
+        }
+    }
+    let index = dir.join("index.html");
+    let md = dir.join("report.md");
+    let sj = dir.join("summary.json");
+    atomic::write_str(&index, &doc.to_html())?;
+    atomic::write_str(&md, &doc.to_markdown())?;
+    let json = serde_json::to_string_pretty(study)
+        .map_err(|e| crate::error::Error::Internal(format!("summary.json: {e}")))?;
+    atomic::write_str(&sj, &format!("{json}\n"))?;
+    Ok(Written {
+        index: index.display().to_string(),
+        markdown: md.display().to_string(),
+        summary: sj.display().to_string(),
+        figures: figs.len(),
+        sections: doc.sections.iter().map(|s| s.id.clone()).collect(),
+    })
 }

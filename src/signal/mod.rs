@@ -12,9 +12,12 @@
 //! (no doubling at DC and, for even `nperseg`, at Nyquist). With it the H1 estimator and the
 //! ordinary coherence are H1 = P_xy / P_xx and γ² = |P_xy|² / (P_xx P_yy).
 
+pub mod compare;
 pub mod iri;
 pub mod iso2631;
+pub mod iso7401;
 pub mod iso8608;
+pub mod road;
 
 use crate::error::{Error, Result};
 use num_complex::Complex64;

@@ -91,31 +91,47 @@ pub struct RoadTruth {
 /// truth.toml.
 #[derive(Clone, Debug, Serialize)]
 pub struct Truth {
+    /// The declaration that the folder's measurements are synthetic (what the report's
+    /// provenance line reads).
+    pub synthetic: bool,
+    /// What generated them.
+    pub generator: String,
     /// Seed used.
     pub seed: u64,
-    /// Per case.
-    pub cases: BTreeMap<String, CaseTruth>,
+    /// Per case, in the order of vehicle.toml.
+    pub cases: indexmap::IndexMap<String, CaseTruth>,
     /// The road.
     pub road: RoadTruth,
 }
 
-/// The reference vehicle of every case of vehicle.toml (`unloaded` must be one).
+/// The reference vehicle of every case of vehicle.toml. The first case listed is the base
+/// car (reference_vehicle.toml's `*_unloaded` values); every other case adds a payload, the
+/// difference of its axle masses to the base case's.
 pub fn vehicles(data_dir: &Path) -> Result<Vec<Vehicle>> {
     let vpath = data_dir.join("vehicle.toml");
     let vf = VehicleFile::load(&vpath)?;
     let rpath = data_dir.join("reference_vehicle.toml");
     let rf = ReferenceFile::load(&rpath)?;
-    let unloaded = vf.case(&vpath, "unloaded").map_err(|_| {
-        Error::file(
-            &vpath,
-            "no [cases.unloaded]: the proving ground adds payloads to the unloaded car",
-            "add the unloaded axle masses as [cases.unloaded]",
-        )
-    })?;
-    vf.case_names()
-        .iter()
-        .map(|c| Ok(Vehicle::new(&rf, &vf.case(&vpath, c)?, &unloaded)))
-        .collect()
+    let names = vf.case_names();
+    let base = vf.case(&vpath, &names[0])?;
+    let mut out = Vec::new();
+    for c in &names {
+        let case = vf.case(&vpath, c)?;
+        if case.mass() < base.mass() - 1e-9 {
+            return Err(Error::file(
+                &vpath,
+                format!(
+                    "case '{c}' ({:.1} kg) is lighter than the first case '{}' ({:.1} kg): the proving ground adds payloads to the first case",
+                    case.mass(),
+                    base.case,
+                    base.mass()
+                ),
+                "list the lightest case first",
+            ));
+        }
+        out.push(Vehicle::new(&rf, &case, &base));
+    }
+    Ok(out)
 }
 
 fn truth_of(v: &Vehicle, s: &vehicle::Sensors) -> CaseTruth {
@@ -159,8 +175,13 @@ pub fn generate(data_dir: &Path, out: &Path, seed: u64) -> Result<Vec<PathBuf>> 
     let rf = ReferenceFile::load(&data_dir.join("reference_vehicle.toml"))?;
     let vs = vehicles(data_dir)?;
     let mut written = Vec::new();
-    let mut cases = BTreeMap::new();
-    for (ci, v) in vs.iter().enumerate() {
+    let mut cases = indexmap::IndexMap::new();
+    // A case's random streams follow from its rank among the case names sorted, so that
+    // reordering vehicle.toml does not change any record.
+    let mut sorted: Vec<&str> = vs.iter().map(|v| v.case.as_str()).collect();
+    sorted.sort_unstable();
+    for v in &vs {
+        let ci = sorted.iter().position(|c| *c == v.case).unwrap_or(0);
         let base = seed
             .wrapping_mul(1_000_003)
             .wrapping_add(100 * ci as u64 + 1);
@@ -216,6 +237,8 @@ pub fn generate(data_dir: &Path, out: &Path, seed: u64) -> Result<Vec<PathBuf>> 
     )?;
     written.push(p);
     let truth = Truth {
+        synthetic: true,
+        generator: "vdyn synth (virtual proving ground)".into(),
         seed,
         cases,
         road: RoadTruth {

@@ -40,10 +40,42 @@
 //! **Signal flow** (the block diagram of item 1c): [`SIGNAL_FLOW`], laid out like the car —
 //! front on the left, rear on the right, body on top, road at the bottom.
 
-use crate::io::config::HalfCarParams;
+pub mod drive;
+pub mod modes;
+
 use crate::lti::StateSpace;
 use nalgebra::DMatrix;
 use serde::Serialize;
+
+/// The half-car of exercise part 1: `data/halfcar.toml`, section `[halfcar]`.
+#[derive(Clone, Debug, serde::Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct HalfCarParams {
+    /// Wheelbase L [m].
+    pub wheelbase: f64,
+    /// Mass measured under the front left tyre (sprung + unsprung) [kg].
+    pub corner_mass_front: f64,
+    /// Mass measured under the rear left tyre (sprung + unsprung) [kg].
+    pub corner_mass_rear: f64,
+    /// Pitch moment of inertia of the (half) body I_y [kg m²].
+    pub pitch_inertia: f64,
+    /// Front unsprung mass m_a1 [kg].
+    pub unsprung_mass_front: f64,
+    /// Rear unsprung mass m_a2 [kg].
+    pub unsprung_mass_rear: f64,
+    /// Front suspension spring stiffness k_s1 [N/m].
+    pub spring_front: f64,
+    /// Rear suspension spring stiffness k_s2 [N/m].
+    pub spring_rear: f64,
+    /// Front suspension damping d_s1 [N s/m].
+    pub damper_front: f64,
+    /// Rear suspension damping d_s2 [N s/m].
+    pub damper_rear: f64,
+    /// Vertical tyre stiffness k_t [N/m], front and rear.
+    pub tyre_stiffness: f64,
+    /// Gravitational acceleration g [m/s²].
+    pub gravity: f64,
+}
 
 /// The signal-flow diagram of the model (item 1c): front left, rear right, body on top.
 pub const SIGNAL_FLOW: &str = r#"                ┌────────────── body: m_s z̈_s = ΣF_s − m_s g,  I_y θ̈ = −a F_s1 + b F_s2 ──────────────┐
@@ -355,12 +387,23 @@ impl HalfCar {
 mod tests {
     use super::*;
 
+    /// The exercise's half car (item 1 of the study).
     fn car(pre: bool) -> HalfCar {
         HalfCar::new(
-            crate::io::config::HalfCarParams::load(
-                &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data/halfcar.toml"),
-            )
-            .unwrap(),
+            HalfCarParams {
+                wheelbase: 2.6,
+                corner_mass_front: 365.0,
+                corner_mass_rear: 240.0,
+                pitch_inertia: 1000.0,
+                unsprung_mass_front: 45.0,
+                unsprung_mass_rear: 40.0,
+                spring_front: 24000.0,
+                spring_rear: 21500.0,
+                damper_front: 1800.0,
+                damper_rear: 1500.0,
+                tyre_stiffness: 200000.0,
+                gravity: 9.81,
+            },
             pre,
         )
     }

@@ -1,4 +1,4 @@
-//! Measured road profiles (exercise 1f): displacement PSD of each track, the fitted waviness
+//! Road spectra (exercise 1f): displacement PSD of each track, the fitted waviness
 //! (log-log slope) with its 95% interval, Gd(n0) and the ISO 8608 class, and the IRI.
 //!
 //! The PSD is Welch's (Hann, 50% overlap, 2048-point segments = 102.4 m at 0.05 m spacing,
@@ -9,79 +9,16 @@
 //! frequencies and understate the interval. Gd(n0) is the fit with the waviness fixed at 2.
 
 use crate::error::{Error, Result};
-use crate::io::mat;
 use crate::signal::{self, iri, iso8608, LineFit, Welch};
 use serde::Serialize;
-use std::path::Path;
 
 /// Band of the slope fit and classification [cycles/m].
 pub const BAND: (f64, f64) = (0.02, 2.83);
 /// Welch segment length [samples].
 pub const NPERSEG: usize = 2048;
-
-/// A measured road: distance and the two tracks.
-#[derive(Clone, Debug)]
-pub struct Road {
-    /// Distance [m], uniform.
-    pub x: Vec<f64>,
-    /// Left track height [m].
-    pub left: Vec<f64>,
-    /// Right track height [m].
-    pub right: Vec<f64>,
-    /// Spacing [m].
-    pub dx: f64,
-}
-
-/// Reads `mroad` (N×3: x, left, right) from a MAT file, validated.
-pub fn load(path: &Path) -> Result<Road> {
-    let c = mat::read(path)?;
-    let m = c.get("mroad")?;
-    let (n, k) = m.shape();
-    if k != 3 {
-        return Err(Error::file(
-            path,
-            format!("mroad is {n}x{k}, not N×3"),
-            "save [x, z_left, z_right] as an N×3 matrix",
-        ));
-    }
-    if n < 2 * NPERSEG {
-        return Err(Error::file(
-            path,
-            format!(
-                "mroad has {n} points, fewer than {} for the spectra",
-                2 * NPERSEG
-            ),
-            "use a longer profile",
-        ));
-    }
-    for j in 0..3 {
-        if let Some(i) = m.col(j).iter().position(|v| !v.is_finite()) {
-            return Err(Error::file(
-                path,
-                format!("mroad column {} has a NaN/Inf at row {}", j + 1, i + 1),
-                "remove or interpolate the gap",
-            ));
-        }
-    }
-    let x = m.col(0).to_vec();
-    let dx = (x[n - 1] - x[0]) / (n - 1) as f64;
-    if let Some(i) = x
-        .windows(2)
-        .position(|w| ((w[1] - w[0]) - dx).abs() > 0.01 * dx.abs() || w[1] <= w[0])
-    {
-        return Err(Error::file(
-            path,
-            format!("distance not uniformly increasing at row {}", i + 2),
-            "resample the profile to a constant spacing",
-        ));
-    }
-    Ok(Road {
-        x,
-        left: m.col(1).to_vec(),
-        right: m.col(2).to_vec(),
-        dx,
-    })
-}
+/// Smallest half-width of the band around −2 within which a fitted slope is said to show the
+/// ISO 8608 waviness of 2 (when its own 95% interval is narrower).
+pub const SLOPE_TOLERANCE: f64 = 0.1;
 
 /// Analysis of one track.
 #[derive(Clone, Debug, Serialize)]
@@ -162,4 +99,12 @@ pub fn analyse(name: &str, z: &[f64], dx: f64) -> Result<TrackAnalysis> {
         iri: iri::iri(z, dx),
         rms: signal::stats(z).rms,
     })
+}
+
+impl TrackAnalysis {
+    /// True when −2 lies within the slope's 95% interval, or within ±[`SLOPE_TOLERANCE`] of
+    /// it when that interval is narrower.
+    pub fn shows_minus_two_slope(&self) -> bool {
+        (self.slope.slope + 2.0).abs() <= self.slope.slope_ci95.max(SLOPE_TOLERANCE)
+    }
 }

@@ -1,0 +1,223 @@
+//! The whole study on a data folder, for `vdyn report`: part 1 (ride), part 2 for every
+//! case of vehicle.toml in its order (2a-2k), part 3 (brush tyre). The handling chain of a
+//! case passes its results on directly (C1, C2 into the FRF fit, the fitted models into the
+//! manoeuvres); [`write_fits`] then writes the same sections the `vdyn fit` commands write.
+
+use super::cornering::{self as corner, CaseChange, CorneringStudy};
+use super::dynamics::{self, CaseModels, EigenStudy, FrfOptions, FrfStudy};
+use super::manoeuvres::{self, Comparison, Manoeuvre, ManoeuvreStudy, SpeedChoice};
+use super::ride::{
+    self, DamperOptions, DamperStudy, FlatStudy, RideOptions, RideStudy, RoadPsdStudy,
+    StaticsStudy, StepOptions, StepStudy,
+};
+use super::tyre::{self, TyreOptions, TyreStudy};
+use super::{Folder, InputFile, Provenance, Test};
+use crate::error::Result;
+use crate::ident::cornering::Options as CorneringOptions;
+use crate::io::{fitfile, road};
+use crate::model::halfcar::modes::HalfCarMode;
+use serde::Serialize;
+
+/// Options of the whole study (the defaults are the exercise's).
+#[derive(Clone, Debug, Serialize)]
+pub struct StudyOptions {
+    /// Cases to run (empty: every case of vehicle.toml).
+    pub cases: Vec<String>,
+    /// Flat-road duration [s].
+    pub flat_duration: f64,
+    /// The step test.
+    pub step: StepOptions,
+    /// The ride over the measured road.
+    pub ride: RideOptions,
+    /// The damper optimisation.
+    pub dampers: DamperOptions,
+    /// The steady-state fit.
+    pub cornering: CorneringOptions,
+    /// The FRF estimate and fit.
+    pub frf: FrfOptions,
+    /// Speeds of the eigenvalue table [km/h].
+    pub eigen_speeds_kmh: Vec<f64>,
+    /// Part 3.
+    pub tyre: TyreOptions,
+}
+
+impl Default for StudyOptions {
+    fn default() -> Self {
+        StudyOptions {
+            cases: Vec::new(),
+            flat_duration: 10.0,
+            step: StepOptions::default(),
+            ride: RideOptions::default(),
+            dampers: DamperOptions::default(),
+            cornering: CorneringOptions::default(),
+            frf: FrfOptions::default(),
+            eigen_speeds_kmh: vec![50.0, 100.0, 150.0],
+            tyre: TyreOptions::default(),
+        }
+    }
+}
+
+/// Part 1.
+#[derive(Clone, Debug, Serialize)]
+pub struct Part1 {
+    /// 1a.
+    pub statics: StaticsStudy,
+    /// 1d without preload.
+    pub flat_free: FlatStudy,
+    /// 1d with preload.
+    pub flat_preload: FlatStudy,
+    /// 1e.
+    pub step: StepStudy,
+    /// 1f.
+    pub road: RoadPsdStudy,
+    /// 1g-1h.
+    pub ride: RideStudy,
+    /// Modes.
+    pub modes: Vec<HalfCarMode>,
+    /// Beyond the exercise.
+    pub dampers: DamperStudy,
+}
+
+/// Part 2 of one case.
+#[derive(Clone, Debug, Serialize)]
+pub struct CaseStudy {
+    /// 2a-2e.
+    pub cornering: CorneringStudy,
+    /// 2f-2h.
+    pub frf: FrfStudy,
+    /// The fitted models.
+    pub models: CaseModels,
+    /// 2j.
+    pub jturn: ManoeuvreStudy,
+    /// 2k.
+    pub lane_change: ManoeuvreStudy,
+    /// 2k: J-turn against lane change.
+    pub comparison: Comparison,
+}
+
+/// The whole study.
+#[derive(Clone, Debug, Serialize)]
+pub struct Study {
+    /// The vdyn version.
+    pub vdyn_version: String,
+    /// Where the data came from.
+    pub provenance: Provenance,
+    /// The options.
+    pub options: StudyOptions,
+    /// Part 1.
+    pub part1: Part1,
+    /// Part 2 per case, in the order of vehicle.toml.
+    pub cases: Vec<CaseStudy>,
+    /// 2d: every case against the first.
+    pub case_changes: Vec<CaseChange>,
+    /// 2i.
+    pub eigen: EigenStudy,
+    /// Part 3.
+    pub tyre: TyreStudy,
+}
+
+impl Study {
+    /// Case names in order.
+    pub fn case_names(&self) -> Vec<String> {
+        self.cases.iter().map(|c| c.cornering.case.clone()).collect()
+    }
+}
+
+/// Runs the whole study; `stage` is told the name of each finished stage.
+pub fn run(folder: &Folder, o: &StudyOptions, stage: &mut dyn FnMut(&str)) -> Result<Study> {
+    o.frf.check()?;
+    let (vf, cases) = folder.cases(&o.cases, o.cases.is_empty())?;
+    // Part 1.
+    let hp = folder.halfcar()?;
+    let statics = ride::statics(&hp);
+    let flat_free = ride::flat(&hp, false, o.flat_duration)?;
+    let flat_preload = ride::flat(&hp, true, o.flat_duration)?;
+    let step = ride::step(&hp, o.step)?;
+    stage("half car: statics, flat road, step");
+    let road_path = folder.road_path();
+    let road_name = road_path.display().to_string();
+    let r = road::load(&road_path)?;
+    let road_psd = ride::road_psd(&r, &road_name)?;
+    let ride_s = ride::ride(&hp, &r, &road_name, o.ride)?;
+    stage("half car: road, ride, spectra");
+    let dampers = ride::dampers(&hp, &r, o.dampers)?;
+    stage("half car: damper optimisation");
+    let part1 = Part1 {
+        statics,
+        flat_free,
+        flat_preload,
+        step,
+        road: road_psd,
+        ride: ride_s,
+        modes: ride::half_car_modes(&hp),
+        dampers,
+    };
+    // Part 2.
+    let mut corners = Vec::new();
+    for c in &cases {
+        corners.push(corner::run(folder, &vf, c, o.cornering)?);
+    }
+    stage("steady-state cornering");
+    let mut frfs = Vec::new();
+    for cs in &corners {
+        let path = folder.test_path(Test::PseudoRandom, &cs.case);
+        let d = folder.load(&vf, Test::PseudoRandom, &cs.case)?;
+        frfs.push(dynamics::frf_study(
+            &cs.case,
+            cs.params(1.0),
+            &d,
+            InputFile::of(&path)?,
+            o.frf,
+        )?);
+    }
+    stage("FRFs, yaw inertia, relaxation");
+    let models: Vec<CaseModels> = frfs
+        .iter()
+        .map(|f| f.models(o.cornering.ay_max))
+        .collect();
+    let eigen = dynamics::eigen(&models, &o.eigen_speeds_kmh)?;
+    stage("eigenvalues");
+    let mut out = Vec::new();
+    for ((cs, fr), m) in corners.into_iter().zip(frfs).zip(models) {
+        let j = manoeuvres::run(folder, &vf, &m, Manoeuvre::Jturn, SpeedChoice::Default)?;
+        let l = manoeuvres::run(folder, &vf, &m, Manoeuvre::LaneChange, SpeedChoice::Default)?;
+        out.push(CaseStudy {
+            comparison: manoeuvres::compare(&j, &l),
+            cornering: cs,
+            frf: fr,
+            models: m,
+            jturn: j,
+            lane_change: l,
+        });
+    }
+    stage("J-turn and lane change");
+    let bp = folder.brush()?;
+    let tyre_s = tyre::study(&bp, o.tyre)?;
+    stage("brush tyre");
+    let corner_refs: Vec<CorneringStudy> = out.iter().map(|c| c.cornering.clone()).collect();
+    Ok(Study {
+        vdyn_version: env!("CARGO_PKG_VERSION").into(),
+        provenance: folder.provenance(),
+        options: o.clone(),
+        part1,
+        case_changes: corner::changes(&corner_refs),
+        cases: out,
+        eigen,
+        tyre: tyre_s,
+    })
+}
+
+/// Writes `[vehicle]`, `[cornering]`, `[yaw_inertia]` and `[relaxation]` of every case.
+pub fn write_fits(folder: &Folder, s: &Study) -> Result<()> {
+    for c in &s.cases {
+        let mut sections = c.cornering.sections();
+        sections.extend(c.frf.sections(true));
+        fitfile::update(
+            &folder.fit_path(&c.cornering.case),
+            &c.cornering.case,
+            &[c.cornering.input.pair(), c.frf.input.pair()],
+            sections,
+        )?;
+    }
+    Ok(())
+}

@@ -1,0 +1,324 @@
+//! Items 2a-2e: CG from the axle loads, the corner radius, the cornering stiffnesses C1, C2
+//! from the steady-state circular test, the understeer gradient with its verdict, and the
+//! yaw-velocity gain; and the comparison of the cases in the order of vehicle.toml.
+//!
+//! The verdict uses η at the front wheel in deg/g: understeer above
+//! +[`NEUTRAL_TOLERANCE_DEG_PER_G`], oversteer below its negative, neutral between. The
+//! characteristic speed √(l/η) of an understeering car and the critical speed √(−l/η) of an
+//! oversteering one use the case's own wheelbase.
+
+use super::{percent_change, Folder, InputFile, Test, Warning};
+use crate::error::Result;
+use crate::ident::cornering::{self, CorneringResult, Formulation, Options, RadiusMode};
+use crate::io::config::VehicleFile;
+use crate::io::fitfile::{CorneringSection, FormulationSection, Section, VehicleSection};
+use crate::io::handling::HandlingData;
+use crate::model::single_track::{Params, VehicleCase};
+use serde::Serialize;
+
+pub use crate::ident::cornering::NEUTRAL_TOLERANCE_DEG_PER_G;
+
+/// Steering behaviour from the understeer gradient.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Steer {
+    /// η > +tolerance.
+    Understeer,
+    /// |η| ≤ tolerance.
+    Neutral,
+    /// η < −tolerance.
+    Oversteer,
+}
+
+impl Steer {
+    /// The verdict of an understeer gradient in deg/g.
+    pub fn of(eta_deg_per_g: f64) -> Self {
+        match cornering::verdict(eta_deg_per_g) {
+            "understeer" => Steer::Understeer,
+            "oversteer" => Steer::Oversteer,
+            _ => Steer::Neutral,
+        }
+    }
+    /// "understeer", "neutral" or "oversteer".
+    pub fn word(self) -> &'static str {
+        match self {
+            Steer::Understeer => "understeer",
+            Steer::Neutral => "neutral",
+            Steer::Oversteer => "oversteer",
+        }
+    }
+}
+
+/// The characteristic or critical speed of a case.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "lowercase")]
+pub enum SpecialSpeed {
+    /// Understeer: the speed of the largest yaw-velocity gain √(l/η) [km/h].
+    Characteristic {
+        /// [km/h].
+        kmh: f64,
+    },
+    /// Oversteer: the speed where the car becomes unstable √(−l/η) [km/h].
+    Critical {
+        /// [km/h].
+        kmh: f64,
+    },
+    /// η = 0 exactly.
+    None,
+}
+
+impl SpecialSpeed {
+    /// From η [rad/(m/s²)] and the wheelbase [m].
+    pub fn of(eta: f64, wheelbase: f64) -> Self {
+        if !(eta.is_finite()) || eta == 0.0 {
+            return SpecialSpeed::None;
+        }
+        let kmh = (wheelbase / eta.abs()).sqrt() * 3.6;
+        if eta > 0.0 {
+            SpecialSpeed::Characteristic { kmh }
+        } else {
+            SpecialSpeed::Critical { kmh }
+        }
+    }
+    /// The speed [km/h], if any.
+    pub fn kmh(self) -> Option<f64> {
+        match self {
+            SpecialSpeed::Characteristic { kmh } | SpecialSpeed::Critical { kmh } => Some(kmh),
+            SpecialSpeed::None => None,
+        }
+    }
+}
+
+/// How the runs beyond the fitted a_y range depart from the linear model.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct Departure {
+    /// Largest |steering-wheel residual| of the runs inside the range [deg].
+    pub inside_max_deg: f64,
+    /// The run beyond the range with the largest |residual|: its |a_y| [m/s²].
+    pub ay: f64,
+    /// Its steering-wheel residual, measured − model [deg] (> 0: more steering than the
+    /// linear model, the understeer grows).
+    pub residual_deg: f64,
+    /// The highest |a_y| of all runs [m/s²].
+    pub ay_max_measured: f64,
+}
+
+/// Items 2a-2e of one case.
+#[derive(Clone, Debug, Serialize)]
+pub struct CorneringStudy {
+    /// Case name.
+    pub case: String,
+    /// The vehicle case (axle masses, wheelbase, steering ratio).
+    pub vehicle: VehicleCase,
+    /// The measurement file.
+    pub input: InputFile,
+    /// The identification (both formulations).
+    pub result: CorneringResult,
+    /// Verdict of the chosen formulation.
+    pub verdict: Steer,
+    /// Neutral band [deg/g].
+    pub neutral_tolerance_deg_per_g: f64,
+    /// Characteristic or critical speed.
+    pub special_speed: SpecialSpeed,
+    /// Yaw-velocity gain r/δ_s at 50 and 100 km/h [1/s].
+    pub yaw_gain_50_100: [f64; 2],
+    /// The runs beyond the fitted range, if any.
+    pub departure: Option<Departure>,
+    /// Warnings.
+    pub warnings: Vec<Warning>,
+    /// The measurement.
+    #[serde(skip)]
+    pub data: HandlingData,
+}
+
+impl CorneringStudy {
+    /// The chosen formulation.
+    pub fn chosen(&self) -> &Formulation {
+        self.result.chosen()
+    }
+
+    /// Single-track parameters with the fitted C1, C2 and a given Izz.
+    pub fn params(&self, izz: f64) -> Params {
+        self.result.params(self.vehicle.steering_ratio, izz)
+    }
+
+    /// The `[vehicle]` and `[cornering]` sections of the fit file.
+    pub fn sections(&self) -> Vec<Section> {
+        let r = &self.result;
+        let f = r.chosen();
+        let form = |f: &Formulation| FormulationSection {
+            c1: f.c1,
+            c2: f.c2,
+            correlation_c1_c2: f.correlation_c1_c2,
+            understeer_gradient: f.understeer_gradient,
+            understeer_gradient_deg_per_g: f.understeer_gradient_deg_per_g,
+            steer_offset_rad: f.steer_offset,
+            beta_offset_rad: f.beta_offset,
+            r2_steer: f.r2_steer,
+            r2_beta: f.r2_beta,
+            n: f.fit.n,
+            dof: f.fit.dof,
+            s2: f.fit.s2,
+            qp_argmin_difference: f.qp_argmin_difference,
+        };
+        vec![
+            Section::Vehicle(VehicleSection {
+                mass: r.mass,
+                a: r.a,
+                b: r.b,
+                wheelbase: self.vehicle.wheelbase,
+                steering_ratio: self.vehicle.steering_ratio,
+                front_axle_mass: self.vehicle.front_axle_mass,
+                rear_axle_mass: self.vehicle.rear_axle_mass,
+            }),
+            Section::Cornering(Box::new(CorneringSection {
+                formulation: f.name.clone(),
+                c1: f.c1,
+                c2: f.c2,
+                understeer_gradient_deg_per_g: f.understeer_gradient_deg_per_g,
+                verdict: self.verdict.word().into(),
+                neutral_tolerance_deg_per_g: NEUTRAL_TOLERANCE_DEG_PER_G,
+                characteristic_speed_kmh: self.special_speed.kmh(),
+                radius_m: r.radius.average,
+                radius_mode: match r.options.radius {
+                    RadiusMode::Average => "average".into(),
+                    RadiusMode::PerRun => "per-run".into(),
+                },
+                ay_range: [r.options.ay_min, r.options.ay_max],
+                runs_used: r.runs_used.clone(),
+                points: if r.options.samples {
+                    "samples".into()
+                } else {
+                    "run means".into()
+                },
+                free: form(&r.free),
+                fixed: form(&r.fixed),
+                warnings: self.warnings.clone(),
+            })),
+        ]
+    }
+}
+
+/// Items 2a-2e from a steady-state measurement.
+pub fn study(
+    veh: &VehicleCase,
+    data: HandlingData,
+    input: InputFile,
+    opts: Options,
+) -> Result<CorneringStudy> {
+    let result = cornering::fit(&data, veh, opts)?;
+    let f = result.chosen();
+    let eta = f.understeer_gradient.value;
+    let p = result.params(veh.steering_ratio, 1.0);
+    let departure = departure(&result, veh.steering_ratio);
+    Ok(CorneringStudy {
+        case: veh.case.clone(),
+        vehicle: veh.clone(),
+        input,
+        verdict: Steer::of(f.understeer_gradient_deg_per_g.value),
+        neutral_tolerance_deg_per_g: NEUTRAL_TOLERANCE_DEG_PER_G,
+        special_speed: SpecialSpeed::of(eta, veh.wheelbase),
+        yaw_gain_50_100: [p.yaw_gain(50.0 / 3.6), p.yaw_gain(100.0 / 3.6)],
+        departure,
+        warnings: result.warnings.clone(),
+        result,
+        data,
+    })
+}
+
+/// Reads the case's steady-state file and runs [`study`].
+pub fn run(
+    folder: &Folder,
+    vf: &VehicleFile,
+    veh: &VehicleCase,
+    opts: Options,
+) -> Result<CorneringStudy> {
+    let path = folder.test_path(Test::SteadyState, &veh.case);
+    let data = folder.load(vf, Test::SteadyState, &veh.case)?;
+    study(veh, data, InputFile::of(&path)?, opts)
+}
+
+fn departure(r: &CorneringResult, is: f64) -> Option<Departure> {
+    let f = r.chosen();
+    let l = r.a + r.b;
+    let eta = f.understeer_gradient.value;
+    let cd = f.steer_offset.map_or(0.0, |o| o.value / is);
+    let resid = |m: &cornering::RunMean| {
+        let kappa = m.direction() / r.radius.average;
+        let model = is * (l * kappa + cd + eta * m.ay);
+        // Signed so that > 0 means more steering towards the turn than the model.
+        (m.delta_s - model).to_degrees() * m.direction()
+    };
+    let inside: Vec<f64> = r
+        .runs
+        .iter()
+        .filter(|m| r.runs_used.contains(&m.run))
+        .map(|m| resid(m).abs())
+        .collect();
+    let beyond = r
+        .runs
+        .iter()
+        .filter(|m| m.ay.abs() > r.options.ay_max)
+        .max_by(|a, b| resid(a).abs().total_cmp(&resid(b).abs()))?;
+    Some(Departure {
+        inside_max_deg: inside.iter().cloned().fold(0.0, f64::max),
+        ay: beyond.ay.abs(),
+        residual_deg: resid(beyond),
+        ay_max_measured: r.runs.iter().map(|m| m.ay.abs()).fold(0.0, f64::max),
+    })
+}
+
+/// How a case differs from the first case of vehicle.toml.
+#[derive(Clone, Debug, Serialize)]
+pub struct CaseChange {
+    /// The reference case (the first of vehicle.toml).
+    pub from: String,
+    /// The case compared with it.
+    pub to: String,
+    /// Change of a, positive when the CG moves rearwards [m].
+    pub cg_shift_rearwards_m: f64,
+    /// Change of the rear axle load [%].
+    pub rear_axle_load_change_percent: f64,
+    /// Change of the front axle load [%].
+    pub front_axle_load_change_percent: f64,
+    /// Change of C1 [%].
+    pub c1_change_percent: f64,
+    /// Change of C2 [%].
+    pub c2_change_percent: f64,
+    /// Change of η [deg/g].
+    pub eta_change_deg_per_g: f64,
+    /// The case whose |η| is smaller (closer to neutral), or None when equal.
+    pub closer_to_neutral: Option<String>,
+}
+
+/// The changes of every case against the first one.
+pub fn changes(cases: &[CorneringStudy]) -> Vec<CaseChange> {
+    let Some(first) = cases.first() else {
+        return Vec::new();
+    };
+    let e = |c: &CorneringStudy| c.chosen().understeer_gradient_deg_per_g.value;
+    cases[1..]
+        .iter()
+        .map(|c| CaseChange {
+            from: first.case.clone(),
+            to: c.case.clone(),
+            cg_shift_rearwards_m: c.result.a - first.result.a,
+            rear_axle_load_change_percent: percent_change(
+                first.vehicle.rear_axle_mass,
+                c.vehicle.rear_axle_mass,
+            ),
+            front_axle_load_change_percent: percent_change(
+                first.vehicle.front_axle_mass,
+                c.vehicle.front_axle_mass,
+            ),
+            c1_change_percent: percent_change(first.chosen().c1.value, c.chosen().c1.value),
+            c2_change_percent: percent_change(first.chosen().c2.value, c.chosen().c2.value),
+            eta_change_deg_per_g: e(c) - e(first),
+            closer_to_neutral: match e(c).abs().total_cmp(&e(first).abs()) {
+                std::cmp::Ordering::Less => Some(c.case.clone()),
+                std::cmp::Ordering::Greater => Some(first.case.clone()),
+                std::cmp::Ordering::Equal => None,
+            },
+        })
+        .collect()
+}

@@ -1,0 +1,111 @@
+//! `vdyn inspect`: a MAT file's variables, and for a file that holds the handling channels,
+//! its validation against the data contract with duration, sample rate and channel ranges.
+
+use crate::error::Result;
+use crate::io::config::ChannelSpec;
+use crate::io::handling::{self, ChannelSummary, FileKind};
+use crate::io::mat;
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// A variable of the file.
+#[derive(Clone, Debug, Serialize)]
+pub struct Variable {
+    /// Name.
+    pub name: String,
+    /// Dimensions.
+    pub size: Vec<usize>,
+    /// "1000×1" and the like.
+    pub size_text: String,
+    /// MATLAB class.
+    pub class: String,
+    /// Complex data.
+    pub complex: bool,
+    /// Field names of a struct.
+    pub fields: Vec<String>,
+}
+
+/// The validation of a handling file.
+#[derive(Clone, Debug, Serialize)]
+pub struct Handling {
+    /// "steady_state" or "dynamic".
+    pub kind: String,
+    /// Always true: an invalid file is an error.
+    pub valid: bool,
+    /// Samples.
+    pub samples: usize,
+    /// Duration [s].
+    pub duration_s: f64,
+    /// Sample rate [Hz].
+    pub sample_rate_hz: f64,
+    /// Range of every channel.
+    pub channels: Vec<ChannelSummary>,
+    /// Number of runs (steady-state files).
+    pub runs: Option<usize>,
+}
+
+/// What `vdyn inspect` finds.
+#[derive(Clone, Debug, Serialize)]
+pub struct Inspection {
+    /// The file.
+    pub file: String,
+    /// Its variables.
+    pub variables: Vec<Variable>,
+    /// The handling validation, when the file holds handling channels.
+    pub handling: Option<Handling>,
+}
+
+/// Lists and (for a handling file) validates `path` with the channel mapping `map`.
+pub fn inspect(path: &Path, map: &BTreeMap<String, ChannelSpec>) -> Result<Inspection> {
+    let contents = mat::read(path)?;
+    let variables = contents
+        .vars
+        .iter()
+        .map(|v| Variable {
+            name: v.name.clone(),
+            size: v.dims.clone(),
+            size_text: v.size_string(),
+            class: v.class.name(),
+            complex: v.complex,
+            fields: v.fields.clone(),
+        })
+        .collect();
+    let name_of = |c: &str| map.get(c).map_or(c.to_string(), |s| s.name().to_string());
+    let has = |c: &str| contents.vars.iter().any(|v| v.name == name_of(c));
+    let in_struct = |c: &str| contents.vars.iter().any(|v| v.fields.contains(&name_of(c)));
+    let handling_like = ["t", "ay", "r", "delta_s"]
+        .iter()
+        .any(|c| has(c) || in_struct(c));
+    let handling = if handling_like {
+        let kind = if has("run") || has("beta") && path.to_string_lossy().contains("steady") {
+            FileKind::SteadyState
+        } else {
+            FileKind::Dynamic
+        };
+        let d = handling::from_contents(&contents, kind, map)?;
+        Some(Handling {
+            kind: if kind == FileKind::SteadyState {
+                "steady_state".into()
+            } else {
+                "dynamic".into()
+            },
+            valid: true,
+            samples: d.len(),
+            duration_s: d.duration(),
+            sample_rate_hz: d.fs,
+            channels: d.summaries(),
+            runs: d
+                .run
+                .as_ref()
+                .map(|r| r.iter().fold(0.0f64, |m, v| m.max(*v)).round() as usize),
+        })
+    } else {
+        None
+    };
+    Ok(Inspection {
+        file: path.display().to_string(),
+        variables,
+        handling,
+    })
+}

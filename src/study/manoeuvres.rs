@@ -1,0 +1,311 @@
+//! Items 2j-2k: the measured steering drives the fitted single-track models (without and with
+//! relaxation) through the J-turn and the double lane change, compared with the measured a_y
+//! and r; and the comparison of the two manoeuvres with its reasons in numbers.
+//!
+//! Whether relaxation improves a manoeuvre, and whether the lane change is predicted less
+//! well than the J-turn, are decided per case and output from the fit % values. The reasons
+//! offered for a difference are the numbers that can cause it: the peak |a_y| against the
+//! fitted linear range, the speed variation (the models run at one speed unless asked to
+//! follow the measured one), and the frequency below which 90% of the steering power lies.
+
+use super::dynamics::CaseModels;
+use super::{Folder, InputFile, Test};
+use crate::error::{Error, Result};
+use crate::io::config::VehicleFile;
+use crate::io::handling::HandlingData;
+use crate::lti::drive::Speed;
+use crate::model::single_track::simulate;
+use crate::signal::compare::{self, Metrics};
+use crate::signal::iso7401::{self, ResponseTimes};
+use crate::signal;
+use serde::Serialize;
+
+/// The J-turn's default speed [km/h] (the exercise's 100 km/h).
+pub const JTURN_SPEED_KMH: f64 = 100.0;
+/// Share of the steering power the steering-frequency number covers.
+pub const STEER_POWER_SHARE: f64 = 0.9;
+
+/// Which manoeuvre.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Manoeuvre {
+    /// Item 2j.
+    Jturn,
+    /// Item 2k.
+    LaneChange,
+}
+
+impl Manoeuvre {
+    fn test(self) -> Test {
+        match self {
+            Manoeuvre::Jturn => Test::Jturn,
+            Manoeuvre::LaneChange => Test::LaneChange,
+        }
+    }
+    /// "J-turn" or "double lane change".
+    pub fn title(self) -> &'static str {
+        match self {
+            Manoeuvre::Jturn => "J-turn",
+            Manoeuvre::LaneChange => "double lane change",
+        }
+    }
+}
+
+/// The speed the models run at.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SpeedChoice {
+    /// The manoeuvre's default: 100 km/h for the J-turn, the measured mean for the lane
+    /// change (as the exercise asks).
+    Default,
+    /// A constant speed [km/h].
+    Kmh(f64),
+    /// The mean of the measured vx.
+    Measured,
+    /// The measured vx, sample by sample.
+    Varying,
+}
+
+/// Metrics of one model.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct ModelMetrics {
+    /// a_y [m/s²].
+    pub ay: Metrics,
+    /// r [rad/s].
+    pub r: Metrics,
+}
+
+/// Response times of a record (J-turn).
+#[derive(Clone, Debug, Serialize)]
+pub struct ResponseRow {
+    /// "measured", "no relaxation" or "relaxation".
+    pub source: String,
+    /// Of a_y.
+    pub ay: ResponseTimes,
+    /// Of r.
+    pub r: ResponseTimes,
+}
+
+/// Does relaxation improve an output's fit?
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct RelaxationEffect {
+    /// Fit % change of a_y [points].
+    pub ay_fit_change: f64,
+    /// Fit % change of r [points].
+    pub r_fit_change: f64,
+    /// |model − measured| response time of a_y, without and with relaxation [s] (J-turn).
+    pub ay_response_time_error_s: Option<[f64; 2]>,
+    /// The same for r [s].
+    pub r_response_time_error_s: Option<[f64; 2]>,
+}
+
+/// One manoeuvre of one case.
+#[derive(Clone, Debug, Serialize)]
+pub struct ManoeuvreStudy {
+    /// Case.
+    pub case: String,
+    /// Which manoeuvre.
+    pub manoeuvre: Manoeuvre,
+    /// The measurement file.
+    pub input: InputFile,
+    /// Speed used: description.
+    pub speed: String,
+    /// The speed choice.
+    pub speed_choice: SpeedChoice,
+    /// Mean measured speed [m/s].
+    pub speed_mean: f64,
+    /// Smallest measured speed [m/s].
+    pub speed_min: f64,
+    /// Largest measured speed [m/s].
+    pub speed_max: f64,
+    /// (max − min)/mean of the measured speed [%].
+    pub speed_variation_percent: f64,
+    /// The 2-state model.
+    pub rigid: ModelMetrics,
+    /// The relaxation model.
+    pub relaxed: ModelMetrics,
+    /// ISO 7401 response times (J-turn).
+    pub response_times: Vec<ResponseRow>,
+    /// Relaxation against none.
+    pub relaxation_effect: RelaxationEffect,
+    /// Peak |a_y| measured [m/s²].
+    pub peak_ay: f64,
+    /// Upper end of the fitted linear range [m/s²].
+    pub linear_range: f64,
+    /// Frequency below which 90% of the steering power lies [Hz].
+    pub steer_f90_hz: f64,
+    /// The measurement.
+    #[serde(skip)]
+    pub data: HandlingData,
+    /// Simulated a_y, r without and a_y, r with relaxation.
+    #[serde(skip)]
+    pub sims: [Vec<f64>; 4],
+}
+
+/// Runs one manoeuvre with the fitted models.
+pub fn study(
+    models: &CaseModels,
+    which: Manoeuvre,
+    d: HandlingData,
+    input: InputFile,
+    speed: SpeedChoice,
+) -> Result<ManoeuvreStudy> {
+    let mean = signal::mean(&d.vx);
+    let (sp, desc) = match speed {
+        SpeedChoice::Default if which == Manoeuvre::Jturn => (
+            Speed::Constant(JTURN_SPEED_KMH / 3.6),
+            format!("{JTURN_SPEED_KMH} km/h"),
+        ),
+        SpeedChoice::Default | SpeedChoice::Measured => (
+            Speed::Constant(mean),
+            format!("measured mean {:.2} km/h", mean * 3.6),
+        ),
+        SpeedChoice::Varying => {
+            if d.vx.iter().any(|v| *v <= 0.5) {
+                return Err(Error::file(
+                    &d.path,
+                    "vx falls to zero: the model cannot be scheduled on it",
+                    "use a constant --speed",
+                ));
+            }
+            (
+                Speed::Varying(d.vx.clone()),
+                "measured vx, sample by sample".into(),
+            )
+        }
+        SpeedChoice::Kmh(v) => {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(Error::input(
+                    "--speed",
+                    format!("{v} km/h: the single-track model needs forward motion"),
+                    "give a positive speed",
+                ));
+            }
+            (Speed::Constant(v / 3.6), format!("{v} km/h"))
+        }
+    };
+    let dt = d.dt();
+    let (ay1, r1) = simulate(&models.rigid_model(), &d.delta_s, dt, &sp);
+    let (ay2, r2) = simulate(&models.relaxed_model(), &d.delta_s, dt, &sp);
+    let mut rt = Vec::new();
+    if which == Manoeuvre::Jturn {
+        for (name, a, r) in [
+            ("measured", &d.ay, &d.r),
+            ("no relaxation", &ay1, &r1),
+            ("relaxation", &ay2, &r2),
+        ] {
+            rt.push(ResponseRow {
+                source: name.into(),
+                ay: iso7401::response_times(&d.t, &d.delta_s, a),
+                r: iso7401::response_times(&d.t, &d.delta_s, r),
+            });
+        }
+    }
+    let (vmin, vmax) =
+        d.vx.iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                (a.min(*v), b.max(*v))
+            });
+    let rigid = ModelMetrics {
+        ay: compare::metrics(&d.ay, &ay1, dt),
+        r: compare::metrics(&d.r, &r1, dt),
+    };
+    let relaxed = ModelMetrics {
+        ay: compare::metrics(&d.ay, &ay2, dt),
+        r: compare::metrics(&d.r, &r2, dt),
+    };
+    let rt_err = |pick: fn(&ResponseRow) -> ResponseTimes| -> Option<[f64; 2]> {
+        let m = pick(rt.first()?).response_time?;
+        let a = pick(rt.get(1)?).response_time?;
+        let b = pick(rt.get(2)?).response_time?;
+        Some([(a - m).abs(), (b - m).abs()])
+    };
+    let relaxation_effect = RelaxationEffect {
+        ay_fit_change: relaxed.ay.fit_percent - rigid.ay.fit_percent,
+        r_fit_change: relaxed.r.fit_percent - rigid.r.fit_percent,
+        ay_response_time_error_s: rt_err(|x| x.ay),
+        r_response_time_error_s: rt_err(|x| x.r),
+    };
+    Ok(ManoeuvreStudy {
+        case: models.case.clone(),
+        manoeuvre: which,
+        input,
+        speed: desc,
+        speed_choice: speed,
+        speed_mean: mean,
+        speed_min: vmin,
+        speed_max: vmax,
+        speed_variation_percent: 100.0 * (vmax - vmin) / mean,
+        rigid,
+        relaxed,
+        response_times: rt,
+        relaxation_effect,
+        peak_ay: d.ay.iter().fold(0.0f64, |m, v| m.max(v.abs())),
+        linear_range: models.linear_range,
+        steer_f90_hz: compare::power_frequency(&d.delta_s, d.fs, STEER_POWER_SHARE),
+        data: d,
+        sims: [ay1, r1, ay2, r2],
+    })
+}
+
+/// Reads the manoeuvre's file and runs [`study`].
+pub fn run(
+    folder: &Folder,
+    vf: &VehicleFile,
+    models: &CaseModels,
+    which: Manoeuvre,
+    speed: SpeedChoice,
+) -> Result<ManoeuvreStudy> {
+    let t = which.test();
+    let path = folder.test_path(t, &models.case);
+    let d = folder.load(vf, t, &models.case)?;
+    study(models, which, d, InputFile::of(&path)?, speed)
+}
+
+/// The J-turn against the lane change of one case.
+#[derive(Clone, Debug, Serialize)]
+pub struct Comparison {
+    /// Case.
+    pub case: String,
+    /// Fit % a_y, r: J-turn, 2-state.
+    pub jturn_rigid: [f64; 2],
+    /// J-turn, relaxation.
+    pub jturn_relaxed: [f64; 2],
+    /// Lane change, 2-state.
+    pub lane_rigid: [f64; 2],
+    /// Lane change, relaxation.
+    pub lane_relaxed: [f64; 2],
+    /// Of the four (model, output) pairs, how many the lane change predicts worse.
+    pub lane_worse_count: usize,
+    /// Peak |a_y| of the J-turn and the lane change [m/s²].
+    pub peak_ay: [f64; 2],
+    /// Upper end of the fitted linear range [m/s²].
+    pub linear_range: f64,
+    /// Speed variation of the J-turn and the lane change [%].
+    pub speed_variation_percent: [f64; 2],
+    /// 90% steering-power frequency of the J-turn and the lane change [Hz].
+    pub steer_f90_hz: [f64; 2],
+}
+
+/// Compares the J-turn and the lane change of a case.
+pub fn compare(j: &ManoeuvreStudy, l: &ManoeuvreStudy) -> Comparison {
+    let f = |m: &ModelMetrics| [m.ay.fit_percent, m.r.fit_percent];
+    let pairs = [
+        (j.rigid.ay.fit_percent, l.rigid.ay.fit_percent),
+        (j.rigid.r.fit_percent, l.rigid.r.fit_percent),
+        (j.relaxed.ay.fit_percent, l.relaxed.ay.fit_percent),
+        (j.relaxed.r.fit_percent, l.relaxed.r.fit_percent),
+    ];
+    Comparison {
+        case: j.case.clone(),
+        jturn_rigid: f(&j.rigid),
+        jturn_relaxed: f(&j.relaxed),
+        lane_rigid: f(&l.rigid),
+        lane_relaxed: f(&l.relaxed),
+        lane_worse_count: pairs.iter().filter(|(a, b)| b < a).count(),
+        peak_ay: [j.peak_ay, l.peak_ay],
+        linear_range: l.linear_range,
+        speed_variation_percent: [j.speed_variation_percent, l.speed_variation_percent],
+        steer_f90_hz: [j.steer_f90_hz, l.steer_f90_hz],
+    }
+}

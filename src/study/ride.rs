@@ -1,0 +1,505 @@
+//! Part 1 of the study: the half-car ride model (items 1a-1h) and the damper optimisation.
+//!
+//! Each function takes the half-car parameters (and a road) and returns a typed result with
+//! every number a table or sentence quotes, and the simulated records for the figures
+//! (skipped in JSON). Units: SI, speeds of the results in m/s unless the name says km/h.
+
+use super::Warning;
+use crate::error::{Error, Result};
+use crate::ident::damper::{self, DamperOptimum};
+use crate::io::road::Road;
+use crate::model::halfcar::drive::{self, LiftOff, StepTest, Trace};
+use crate::model::halfcar::modes::{self, HalfCarMode};
+use crate::model::halfcar::{out, HalfCar, HalfCarParams, Static};
+use crate::signal::road::{self as sroad, TrackAnalysis};
+use crate::signal::{self, iso2631, Welch};
+use serde::Serialize;
+
+/// Output step of the flat-road, step and road rides [s] (the exercise's 1 ms).
+pub const OUTPUT_STEP: f64 = 1e-3;
+/// Welch segment of the acceleration spectra [samples] (4.096 s at 1 ms).
+pub const SPECTRA_SEGMENT: usize = 4096;
+/// Highest frequency of the spectra figure and of the wheelbase-filter marks [Hz].
+pub const SPECTRA_F_MAX: f64 = 30.0;
+/// A tyre force that changes by more than this share of k_t·height within one output step
+/// marks the step's arrival at that tyre (the other axle's motion changes it gradually).
+pub const ARRIVAL_JUMP_SHARE: f64 = 0.25;
+
+/// Item 1a: sprung mass, CG and the static loads.
+#[derive(Clone, Debug, Serialize)]
+pub struct StaticsStudy {
+    /// The parameters of halfcar.toml.
+    pub params: HalfCarParams,
+    /// The derived statics.
+    pub statics: Static,
+}
+
+/// Item 1a.
+pub fn statics(p: &HalfCarParams) -> StaticsStudy {
+    StaticsStudy {
+        params: p.clone(),
+        statics: HalfCar::new(p.clone(), true).statics(),
+    }
+}
+
+/// Settled values at the end of a flat-road run.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct Settled {
+    /// Front spring deflection [m] (compression +).
+    pub spring_deflection_front: f64,
+    /// Rear spring deflection [m].
+    pub spring_deflection_rear: f64,
+    /// Front tyre deflection [m].
+    pub tyre_deflection_front: f64,
+    /// Rear tyre deflection [m].
+    pub tyre_deflection_rear: f64,
+    /// CG displacement [m] (up +).
+    pub z_cg: f64,
+    /// Pitch angle [rad] (nose down +).
+    pub pitch: f64,
+    /// Front tyre force [N].
+    pub tyre_force_front: f64,
+    /// Rear tyre force [N].
+    pub tyre_force_rear: f64,
+}
+
+/// Item 1d: the flat road.
+#[derive(Clone, Debug, Serialize)]
+pub struct FlatStudy {
+    /// Springs and tyres preloaded (start in equilibrium).
+    pub preload: bool,
+    /// Duration [s].
+    pub duration: f64,
+    /// Largest |acceleration| of body and wheels over the run [m/s², rad/s²].
+    pub max_acceleration: f64,
+    /// Values at the end of the run.
+    pub settled: Settled,
+    /// The hand calculation (static deflection = load / stiffness).
+    pub hand: Static,
+    /// Largest |settled − hand| over the deflections and the CG [m].
+    pub hand_difference: f64,
+    /// The parameters used.
+    pub params: HalfCarParams,
+    /// The record.
+    #[serde(skip)]
+    pub trace: Trace,
+}
+
+/// Item 1d: `duration` s on a flat road from the undeflected geometry.
+pub fn flat(p: &HalfCarParams, preload: bool, duration: f64) -> Result<FlatStudy> {
+    positive("--duration", duration)?;
+    let car = HalfCar::new(p.clone(), preload);
+    let tr = drive::flat(&car, duration, OUTPUT_STEP);
+    let s = car.statics();
+    let last = |o: usize| *tr.ch(o).last().unwrap_or(&f64::NAN);
+    let max_acceleration = [out::ACC_CG, out::ACC_PITCH, out::ACC_U1, out::ACC_U2]
+        .iter()
+        .map(|o| tr.ch(*o).iter().fold(0.0f64, |m, v| m.max(v.abs())))
+        .fold(0.0, f64::max);
+    let settled = Settled {
+        spring_deflection_front: last(out::DEF_S1),
+        spring_deflection_rear: last(out::DEF_S2),
+        tyre_deflection_front: last(out::DEF_T1),
+        tyre_deflection_rear: last(out::DEF_T2),
+        z_cg: last(out::Z_CG),
+        pitch: last(out::PITCH),
+        tyre_force_front: last(out::FT1),
+        tyre_force_rear: last(out::FT2),
+    };
+    let hand_difference = [
+        settled.spring_deflection_front - s.spring_deflection_front,
+        settled.spring_deflection_rear - s.spring_deflection_rear,
+        settled.tyre_deflection_front - s.tyre_deflection_front,
+        settled.tyre_deflection_rear - s.tyre_deflection_rear,
+        settled.z_cg - s.z_cg,
+    ]
+    .iter()
+    .fold(0.0f64, |m, v| m.max(v.abs()));
+    Ok(FlatStudy {
+        preload,
+        duration,
+        max_acceleration,
+        settled,
+        hand: s,
+        hand_difference,
+        params: p.clone(),
+        trace: tr,
+    })
+}
+
+/// Options of the step test (item 1e).
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct StepOptions {
+    /// Step height [m].
+    pub height: f64,
+    /// Distance to the step [m].
+    pub at: f64,
+    /// Forward speed [m/s].
+    pub speed: f64,
+    /// Unilateral tyre contact (F_t ≥ 0); false runs the linear model.
+    pub unilateral: bool,
+}
+
+impl Default for StepOptions {
+    fn default() -> Self {
+        StepOptions {
+            height: 0.1,
+            at: 20.0,
+            speed: 10.0,
+            unilateral: true,
+        }
+    }
+}
+
+/// Item 1e: the road step.
+#[derive(Clone, Debug, Serialize)]
+pub struct StepStudy {
+    /// The options.
+    pub options: StepOptions,
+    /// When the step reaches the front and rear tyre by geometry [s].
+    pub arrival_expected_s: [f64; 2],
+    /// When the front tyre force first jumps [s].
+    pub front_first_change_s: Option<f64>,
+    /// When the rear tyre force first jumps [s].
+    pub rear_first_change_s: Option<f64>,
+    /// True when the front tyre reacts before the rear one.
+    pub front_first: bool,
+    /// Peak front tyre force [N].
+    pub peak_tyre_force_front: f64,
+    /// Peak rear tyre force [N].
+    pub peak_tyre_force_rear: f64,
+    /// Intervals of lost tyre contact.
+    pub lift_off: Vec<LiftOff>,
+    /// Wheelbase [m].
+    pub wheelbase: f64,
+    /// The record.
+    #[serde(skip)]
+    pub trace: Trace,
+    /// The linear model's record (unilateral runs only), for comparison.
+    #[serde(skip)]
+    pub linear: Option<Trace>,
+}
+
+/// Item 1e: a road step, front axle first.
+pub fn step(p: &HalfCarParams, o: StepOptions) -> Result<StepStudy> {
+    positive("--speed", o.speed)?;
+    positive("--at", o.at)?;
+    if !o.height.is_finite() {
+        return Err(Error::input(
+            "--height",
+            "not a finite number",
+            "e.g. --height 0.1",
+        ));
+    }
+    let car = HalfCar::new(p.clone(), true);
+    let s = StepTest {
+        height: o.height,
+        at: o.at,
+        speed: o.speed,
+        duration: (o.at + p.wheelbase) / o.speed + 2.0,
+        dt: OUTPUT_STEP,
+    };
+    let (tr, lift) = drive::step(&car, &s, o.unilateral, 10);
+    let linear = o.unilateral.then(|| drive::step(&car, &s, false, 1).0);
+    let jump = ARRIVAL_JUMP_SHARE * p.tyre_stiffness * o.height.abs();
+    let first_change = |ch: usize| {
+        let f = tr.ch(ch);
+        (1..f.len())
+            .find(|&k| (f[k] - f[k - 1]).abs() > jump)
+            .map(|k| tr.t[k])
+    };
+    let peak = |ch: usize| tr.ch(ch).iter().fold(0.0f64, |m, v| m.max(*v));
+    let (ff, rf) = (first_change(out::FT1), first_change(out::FT2));
+    Ok(StepStudy {
+        options: o,
+        arrival_expected_s: [s.arrival(0, p.wheelbase), s.arrival(1, p.wheelbase)],
+        front_first_change_s: ff,
+        rear_first_change_s: rf,
+        front_first: matches!((ff, rf), (Some(a), Some(b)) if a < b) || (ff.is_some() && rf.is_none()),
+        peak_tyre_force_front: peak(out::FT1),
+        peak_tyre_force_rear: peak(out::FT2),
+        lift_off: lift,
+        wheelbase: p.wheelbase,
+        trace: tr,
+        linear,
+    })
+}
+
+/// Item 1f: the road spectrum.
+#[derive(Clone, Debug, Serialize)]
+pub struct RoadPsdStudy {
+    /// The road file.
+    pub file: String,
+    /// Length of the profile [m].
+    pub length_m: f64,
+    /// Sample spacing [m].
+    pub spacing_m: f64,
+    /// Both tracks.
+    pub tracks: Vec<TrackAnalysis>,
+    /// Band of the slope fit [cycles/m].
+    pub band_cycles_per_m: (f64, f64),
+    /// Half-width around −2 within which a slope "shows" it when its own interval is
+    /// narrower.
+    pub slope_tolerance: f64,
+    /// Per track: does the −2 slope hold within its interval (or the tolerance)?
+    pub minus_two_slope: Vec<bool>,
+    /// True when both tracks fall in the same ISO 8608 class.
+    pub same_class: bool,
+}
+
+/// Item 1f.
+pub fn road_psd(road: &Road, file: &str) -> Result<RoadPsdStudy> {
+    let tracks = vec![
+        sroad::analyse("left", &road.left, road.dx)?,
+        sroad::analyse("right", &road.right, road.dx)?,
+    ];
+    Ok(RoadPsdStudy {
+        file: file.into(),
+        length_m: road.x[road.x.len() - 1] - road.x[0],
+        spacing_m: road.dx,
+        minus_two_slope: tracks.iter().map(|t| t.shows_minus_two_slope()).collect(),
+        same_class: tracks.windows(2).all(|w| w[0].class == w[1].class),
+        tracks,
+        band_cycles_per_m: sroad::BAND,
+        slope_tolerance: sroad::SLOPE_TOLERANCE,
+    })
+}
+
+/// One row of the item 1g table.
+#[derive(Clone, Debug, Serialize)]
+pub struct StatRow {
+    /// Signal.
+    pub signal: String,
+    /// Unit.
+    pub unit: String,
+    /// Peak |x| of the dynamic part (static value removed).
+    pub peak: f64,
+    /// RMS of the dynamic part.
+    pub rms: f64,
+    /// Peak / RMS.
+    pub crest: f64,
+}
+
+/// Options of the ride over the measured road (items 1g-1h).
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct RideOptions {
+    /// Speed [km/h].
+    pub speed_kmh: f64,
+    /// Length [m].
+    pub length_m: f64,
+}
+
+impl Default for RideOptions {
+    fn default() -> Self {
+        RideOptions {
+            speed_kmh: 80.0,
+            length_m: 500.0,
+        }
+    }
+}
+
+/// The crest factor range of a Gaussian random response, for the verdict on item 1g.
+pub const GAUSSIAN_CREST: (f64, f64) = (3.0, 4.5);
+
+/// Items 1g-1h: the ride over the left track.
+#[derive(Clone, Debug, Serialize)]
+pub struct RideStudy {
+    /// The road file.
+    pub file: String,
+    /// The options.
+    pub options: RideOptions,
+    /// Output step [s].
+    pub output_step_s: f64,
+    /// Samples.
+    pub samples: usize,
+    /// Peak/RMS table.
+    pub table: Vec<StatRow>,
+    /// Smallest and largest peak/RMS of the table.
+    pub crest_range: [f64; 2],
+    /// Crest-factor range of a Gaussian response used for the verdict.
+    pub gaussian_crest: (f64, f64),
+    /// ISO 2631-1 Wk-weighted RMS of the body CG acceleration [m/s²].
+    pub wk_rms: f64,
+    /// Modes of the half car.
+    pub modes: Vec<HalfCarMode>,
+    /// Time between front and rear wheel on the same road point, L/V [s].
+    pub wheelbase_delay_s: f64,
+    /// Heave-input cancellation frequencies (2k+1)·V/(2L) [Hz].
+    pub heave_notches_hz: Vec<f64>,
+    /// Pitch-input cancellation frequencies k·V/L [Hz].
+    pub pitch_notches_hz: Vec<f64>,
+    /// Frequency resolution of the spectra [Hz].
+    pub psd_bin_hz: f64,
+    /// Welch segment [samples].
+    pub psd_segment: usize,
+    /// Static tyre loads front / rear [N].
+    pub static_tyre_load: [f64; 2],
+    /// The record.
+    #[serde(skip)]
+    pub trace: Trace,
+    /// PSD frequencies [Hz].
+    #[serde(skip)]
+    pub psd_f: Vec<f64>,
+    /// PSDs of CG, pitch, front and rear unsprung accelerations.
+    #[serde(skip)]
+    pub psd: Vec<Vec<f64>>,
+}
+
+/// Items 1g-1h.
+pub fn ride(p: &HalfCarParams, road: &Road, file: &str, o: RideOptions) -> Result<RideStudy> {
+    positive("--speed", o.speed_kmh)?;
+    positive("--length", o.length_m)?;
+    let car = HalfCar::new(p.clone(), true);
+    let speed = o.speed_kmh / 3.6;
+    let tr = drive::road_ride(&car, &road.x, &road.left, speed, o.length_m, OUTPUT_STEP, file)?;
+    let st = car.statics();
+    let rows = [
+        (out::ACC_CG, "body CG vertical acceleration", "m/s²", 0.0),
+        (out::ACC_PITCH, "body pitch acceleration", "rad/s²", 0.0),
+        (out::ACC_U1, "front unsprung acceleration", "m/s²", 0.0),
+        (out::ACC_U2, "rear unsprung acceleration", "m/s²", 0.0),
+        (out::DEF_S1, "front suspension deflection", "m", 0.0),
+        (out::DEF_S2, "rear suspension deflection", "m", 0.0),
+        (out::FT1, "front dynamic tyre force", "N", st.tyre_preload_front),
+        (out::FT2, "rear dynamic tyre force", "N", st.tyre_preload_rear),
+    ];
+    let table: Vec<StatRow> = rows
+        .iter()
+        .map(|&(ch, name, unit, stat)| {
+            let x: Vec<f64> = tr.ch(ch).iter().map(|v| v - stat).collect();
+            let s = signal::stats(&x);
+            StatRow {
+                signal: name.into(),
+                unit: unit.into(),
+                peak: s.peak,
+                rms: s.rms,
+                crest: s.crest,
+            }
+        })
+        .collect();
+    let crest_range = [
+        table.iter().map(|r| r.crest).fold(f64::INFINITY, f64::min),
+        table.iter().map(|r| r.crest).fold(0.0, f64::max),
+    ];
+    let wk_rms = iso2631::weighted_rms(tr.ch(out::ACC_CG), OUTPUT_STEP);
+    let (heave, pitch) = modes::wheelbase_filter(speed, p.wheelbase, SPECTRA_F_MAX);
+    let w = Welch::new(1.0 / OUTPUT_STEP, SPECTRA_SEGMENT);
+    let mut psd = Vec::new();
+    let mut psd_f = Vec::new();
+    for ch in [out::ACC_CG, out::ACC_PITCH, out::ACC_U1, out::ACC_U2] {
+        let (f, v) = w.psd(tr.ch(ch), file)?;
+        psd_f = f;
+        psd.push(v);
+    }
+    Ok(RideStudy {
+        file: file.into(),
+        options: o,
+        output_step_s: OUTPUT_STEP,
+        samples: tr.t.len(),
+        table,
+        crest_range,
+        gaussian_crest: GAUSSIAN_CREST,
+        wk_rms,
+        modes: modes::modes(&car),
+        wheelbase_delay_s: p.wheelbase / speed,
+        heave_notches_hz: heave,
+        pitch_notches_hz: pitch,
+        psd_bin_hz: psd_f.get(1).copied().unwrap_or(f64::NAN),
+        psd_segment: SPECTRA_SEGMENT,
+        static_tyre_load: [st.tyre_preload_front, st.tyre_preload_rear],
+        trace: tr,
+        psd_f,
+        psd,
+    })
+}
+
+/// The modes of the half car.
+pub fn half_car_modes(p: &HalfCarParams) -> Vec<HalfCarMode> {
+    modes::modes(&HalfCar::new(p.clone(), true))
+}
+
+/// Options of the damper optimisation.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct DamperOptions {
+    /// Speed [km/h].
+    pub speed_kmh: f64,
+    /// Largest length of road used [m].
+    pub length_m: f64,
+    /// Tyre-load limit: dynamic RMS / static load.
+    pub limit: f64,
+    /// Simulation step [s] (coarser than the ride's 1 ms: the cost is evaluated often).
+    pub step_s: f64,
+}
+
+impl Default for DamperOptions {
+    fn default() -> Self {
+        DamperOptions {
+            speed_kmh: 80.0,
+            length_m: 500.0,
+            limit: 0.3,
+            step_s: 2e-3,
+        }
+    }
+}
+
+/// The damper optimisation.
+#[derive(Clone, Debug, Serialize)]
+pub struct DamperStudy {
+    /// The options.
+    pub options: DamperOptions,
+    /// Road length used [m].
+    pub length_used_m: f64,
+    /// The optimum, the baseline of halfcar.toml and the trade-off curve.
+    pub optimum: DamperOptimum,
+    /// a_w at the optimum relative to the baseline [%].
+    pub comfort_change_percent: f64,
+    /// Warnings (a limit that the optimum violates).
+    pub warnings: Vec<Warning>,
+}
+
+/// Front/rear damping minimising a_w with the dynamic tyre load limited.
+pub fn dampers(p: &HalfCarParams, road: &Road, o: DamperOptions) -> Result<DamperStudy> {
+    positive("--speed", o.speed_kmh)?;
+    positive("--limit", o.limit)?;
+    let car = HalfCar::new(p.clone(), true);
+    let length = o
+        .length_m
+        .min(road.x[road.x.len() - 1] - road.x[0] - p.wheelbase);
+    let opt = damper::optimise_dampers(
+        &car,
+        &road.x,
+        &road.left,
+        o.speed_kmh / 3.6,
+        length,
+        o.step_s,
+        o.limit,
+    )?;
+    let mut warnings = Vec::new();
+    let worst = opt.best.tyre_load_front.max(opt.best.tyre_load_rear);
+    if worst > o.limit * 1.01 {
+        warnings.push(format!(
+            "the optimum's dynamic tyre load {:.1}% exceeds the {:.0}% limit",
+            100.0 * worst,
+            100.0 * o.limit
+        ));
+    }
+    Ok(DamperStudy {
+        options: o,
+        length_used_m: length,
+        comfort_change_percent: super::percent_change(opt.baseline.comfort_aw, opt.best.comfort_aw),
+        optimum: opt,
+        warnings,
+    })
+}
+
+fn positive(opt: &str, v: f64) -> Result<()> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(Error::input(
+            opt,
+            format!("{v} must be a positive number"),
+            "give a positive value",
+        ))
+    }
+}
