@@ -3,7 +3,7 @@
 
 use std::path::Path;
 use std::time::Instant;
-use vdyn::io::config::{HalfCarParams, VehicleFile};
+use vdyn::io::config::VehicleFile;
 use vdyn::io::handling::{self, FileKind};
 use vdyn::model::halfcar::HalfCar;
 
@@ -40,8 +40,16 @@ fn main() {
         2.0,
         20,
         || {
-            vdyn::model::halfcar::drive::road_ride(&car, &road.x, &road.left, 80.0 / 3.6, 500.0, 1e-3, "bench")
-                .unwrap()
+            vdyn::model::halfcar::drive::road_ride(
+                &car,
+                &road.x,
+                &road.left,
+                80.0 / 3.6,
+                500.0,
+                1e-3,
+                "bench",
+            )
+            .unwrap()
         },
     );
 
@@ -69,7 +77,13 @@ fn main() {
         );
         time("  halfcar: road interpolation", 1.0, 50, || {
             (0..22501)
-                .map(|k| vdyn::model::halfcar::drive::interp(&road.x, &road.left, 2.6 + 22.22 * k as f64 * 1e-3))
+                .map(|k| {
+                    vdyn::model::halfcar::drive::interp(
+                        &road.x,
+                        &road.left,
+                        2.6 + 22.22 * k as f64 * 1e-3,
+                    )
+                })
                 .sum::<f64>()
         });
         time("  halfcar: simulate_linear", 2.0, 50, || {
@@ -182,7 +196,14 @@ fn main() {
         "sim: one manoeuvre, 10 s at 100 Hz (relaxation model)",
         1.0,
         200,
-        || vdyn::model::single_track::simulate(&model, &ds, 0.01, &vdyn::lti::drive::Speed::Constant(27.78)),
+        || {
+            vdyn::model::single_track::simulate(
+                &model,
+                &ds,
+                0.01,
+                &vdyn::lti::drive::Speed::Constant(27.78),
+            )
+        },
     );
 
     // Brush: 1e6 evaluations on one core.

@@ -192,26 +192,31 @@ fn bundled_data_give_the_truth_within_5_percent() {
     let j: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
     for c in j["cases"].as_array().unwrap() {
         let case = c["case"].as_str().unwrap();
+        let free = &c["result"]["free"];
         for (k, t) in [("c1", "c1"), ("c2", "c2")] {
-            let got = c[k].as_f64().unwrap();
+            let got = free[k]["value"].as_f64().unwrap();
             let want = truth(case, t);
             assert!(
                 (got / want - 1.0).abs() < 0.05,
                 "{case} {k}: {got} vs {want}"
             );
         }
-        let eta = c["understeer_gradient_deg_per_g"].as_f64().unwrap();
+        let eta = free["understeer_gradient_deg_per_g"]["value"]
+            .as_f64()
+            .unwrap();
         let want = truth(case, "understeer_gradient_deg_per_g");
         assert!((eta - want).abs() < 0.15, "{case}: eta {eta} vs {want}");
         assert_eq!(c["verdict"], "understeer");
-        assert!(c["qp_argmin_difference"].as_f64().unwrap() < 1e-6);
-        for key in ["mass", "a", "b", "radius_m", "c1_ci95", "c2_ci95"] {
-            assert!(!c[key].is_null(), "{key}");
+        assert!(free["qp_argmin_difference"].as_f64().unwrap() < 1e-6);
+        for key in ["mass", "a", "b", "radius"] {
+            assert!(!c["result"][key].is_null(), "{key}");
         }
+        assert_eq!(free["c1"]["ci95"].as_array().unwrap().len(), 2);
     }
     let fit_file = std::fs::read_to_string(w.path().join("fits/loaded.toml")).unwrap();
     let t: toml::Table = toml::from_str(&fit_file).unwrap();
-    assert!(t["cornering"]["c1"].as_float().is_some());
+    assert!(t["cornering"]["c1"]["value"].as_float().is_some());
+    assert_eq!(t["meta"]["schema_version"].as_integer(), Some(2));
     assert_eq!(t["vehicle"]["mass"].as_float(), Some(1649.5));
     assert_eq!(
         t["meta"]["inputs"]["steady_state_circular_loaded.mat"]
@@ -222,7 +227,7 @@ fn bundled_data_give_the_truth_within_5_percent() {
     );
     for f in [
         "fig_2b_radius_loaded.svg",
-        "fig_2c_steer_loaded.png",
+        "fig_2c_steer_loaded.svg",
         "fig_2e_yaw_gain_cases.svg",
     ] {
         assert!(w.path().join("results/cornering").join(f).exists(), "{f}");

@@ -126,7 +126,8 @@ fn bundled_workspace() -> tempfile::TempDir {
 fn bundled_data_give_izz_and_k_and_relaxation_helps() {
     let w = bundled_workspace();
     let r = vdyn(w.path(), &["fit", "frf", "--all"]);
-    assert_input_error(&r, "run `vdyn fit cornering --case loaded` first");
+    // Cases run in the order of vehicle.toml: the first one has no fit file yet.
+    assert_input_error(&r, "run `vdyn fit cornering --case unloaded` first");
     assert_eq!(
         vdyn(w.path(), &["fit", "cornering", "--all", "--no-figures"]).code,
         0
@@ -146,30 +147,29 @@ fn bundled_data_give_izz_and_k_and_relaxation_helps() {
     let j: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
     for c in j["cases"].as_array().unwrap() {
         let case = c["case"].as_str().unwrap();
-        let izz = c["izz_relaxation"].as_f64().unwrap();
+        let res = &c["result"];
+        let izz = res["relax"]["estimates"][0]["value"].as_f64().unwrap();
         assert!(
             (izz / truth(case, "izz") - 1.0).abs() < 0.10,
             "{case}: Izz {izz}"
         );
-        let izz2 = c["izz"].as_f64().unwrap();
+        let izz2 = res["yaw"]["estimates"][0]["value"].as_f64().unwrap();
         assert!(
             (izz2 / truth(case, "izz") - 1.0).abs() < 0.10,
             "{case}: Izz (2-state) {izz2}"
         );
-        let k = c["k"].as_f64().unwrap();
+        let k = res["relax"]["estimates"][1]["value"].as_f64().unwrap();
         assert!((k / truth(case, "k") - 1.0).abs() < 0.20, "{case}: k {k}");
-        let s_no = c["metrics_no_relaxation"]["weighted_ssr"].as_f64().unwrap();
-        let s_re = c["metrics_relaxation"]["weighted_ssr"].as_f64().unwrap();
+        let s_no = res["yaw_metrics"]["weighted_ssr"].as_f64().unwrap();
+        let s_re = res["relax_metrics"]["weighted_ssr"].as_f64().unwrap();
         assert!(s_re < s_no);
-        assert!(c["f_test_p"].as_f64().unwrap() < 0.01);
-        for key in [
-            "izz_ci95",
-            "izz_rule_of_thumb",
-            "k_ci95",
-            "sigma1",
-            "sigma2",
-        ] {
-            assert!(!c[key].is_null(), "{key}");
+        assert!(res["f_test_p"].as_f64().unwrap() < 0.01);
+        assert_eq!(c["relaxation_improves"], true);
+        for key in ["izz_rule_of_thumb", "sigma"] {
+            assert!(!res[key].is_null(), "{key}");
+        }
+        for key in ["sigma1", "sigma2"] {
+            assert!(c[key]["value"].as_f64().unwrap() > 0.0, "{key}");
         }
         assert_eq!(c["matrices"]["a"].as_array().unwrap().len(), 4);
     }

@@ -4,10 +4,10 @@
 mod common;
 
 use common::*;
-use vdyn::model::halfcar::{out, HalfCar};
+use vdyn::io::road;
 use vdyn::model::halfcar::drive::{self as ride, StepTest};
 use vdyn::model::halfcar::modes::wheelbase_filter;
-use vdyn::io::road;
+use vdyn::model::halfcar::{out, HalfCar};
 use vdyn::signal::road as sroad;
 
 fn car(pre: bool) -> HalfCar {
@@ -186,14 +186,15 @@ fn road_and_ride_commands_write_figures_and_refuse_bad_input() {
     let j: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
     assert_eq!(j["tracks"][0]["class"], "B");
     assert!(j["tracks"][0]["iri"].as_f64().unwrap() > 0.5);
-    let r = vdyn(w.path(), &["--json", "halfcar", "road"]);
+    let r = vdyn(w.path(), &["--json", "--png", "halfcar", "road"]);
     assert_eq!(r.code, 0, "{}", r.stderr);
     let j: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
     assert_eq!(j["samples"], 22501);
     assert_eq!(j["table"].as_array().unwrap().len(), 8);
+    assert!(w.path().join("results/halfcar/fig_1g_ride.png").exists());
     for f in [
         "fig_1f_road_psd.svg",
-        "fig_1g_ride.png",
+        "fig_1g_ride.svg",
         "fig_1h_spectra.svg",
     ] {
         assert!(w.path().join("results/halfcar").join(f).exists(), "{f}");

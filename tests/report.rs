@@ -1,5 +1,7 @@
 //! `vdyn report`: every exercise item present with its figures, the committed report up to
-//! date, and the page clean in a headless browser.
+//! date, the page self-contained and clean in a headless browser, and, on a second vehicle
+//! made by `vdyn synth` (tests/fixtures/other_car), a report whose every statement is true
+//! for that vehicle.
 
 mod common;
 
@@ -54,42 +56,73 @@ fn same(a: &Value, b: &Value, path: &str, diffs: &mut Vec<String>) {
     }
 }
 
+const ITEMS: [&str; 23] = [
+    "1a", "1b", "1c", "1d", "1e", "1f", "1g", "1h", "2a", "2b", "2c", "2d", "2e", "2f", "2g", "2h",
+    "2i", "2j", "2k", "3a", "3b", "3c", "3d",
+];
+const WITH_FIGURES: [&str; 16] = [
+    "1d", "1e", "1f", "1g", "1h", "2b", "2c", "2e", "2f", "2h", "2i", "2j", "2k", "3a", "3c", "3d",
+];
+
+/// Every item is present, figures are inline SVG, and the page names no other file.
+fn check_page(res: &Path) {
+    let html = std::fs::read_to_string(res.join("index.html")).unwrap();
+    for id in ITEMS {
+        let start = html
+            .find(&format!("<section id=\"s{id}\">"))
+            .unwrap_or_else(|| panic!("section {id} missing"));
+        let end = html[start..].find("</section>").unwrap() + start;
+        let body = &html[start..end];
+        if WITH_FIGURES.contains(&id) {
+            assert!(body.contains("<svg"), "section {id} has no inline figure");
+        }
+        assert!(
+            html.contains(&format!("<a href=\"#s{id}\">{id} ")),
+            "navigation names item {id}"
+        );
+    }
+    // Self-contained: no image element, no source or link to another file.
+    assert!(!html.contains("<img"), "an <img> element");
+    assert!(!html.contains(" src="), "a src attribute");
+    for (i, _) in html.match_indices("href=\"") {
+        assert!(
+            html[i + 6..].starts_with('#'),
+            "link to another file: {}",
+            &html[i..(i + 60).min(html.len())]
+        );
+    }
+    assert!(!html.contains("url("), "a url() in the page");
+    assert!(
+        html.contains("pub fn forces("),
+        "3b lists the brush function"
+    );
+    let md = std::fs::read_to_string(res.join("report.md")).unwrap();
+    assert!(md.contains("## 3d"));
+    for line in md.lines().filter(|l| l.starts_with('|')) {
+        // A row's cells are separated by unescaped bars only: every row of a table has as
+        // many cells as its header (an `|a_y|` in a cell would add two).
+        let cells = line.replace("\\|", "").matches('|').count();
+        assert!(cells >= 3, "{line}");
+    }
+    for l in md.lines().filter(|l| l.starts_with("![")) {
+        let p = &l[l.find("](").unwrap() + 2..l.len() - 1];
+        assert!(res.join(p).exists(), "report.md figure {p} missing");
+    }
+}
+
 #[test]
 fn report_has_every_item_is_up_to_date_and_passes_the_browser_check() {
     let w = full_workspace();
     let r = vdyn(w.path(), &["report", "--quiet"]);
     assert_eq!(r.code, 0, "{}", r.stderr);
     let res = w.path().join("results");
-    let html = std::fs::read_to_string(res.join("index.html")).unwrap();
-    let items = [
-        "1a", "1b", "1c", "1d", "1e", "1f", "1g", "1h", "2a", "2b", "2c", "2d", "2e", "2f", "2g",
-        "2h", "2i", "2j", "2k", "3a", "3b", "3c", "3d",
-    ];
-    let with_figures = [
-        "1d", "1e", "1f", "1g", "1h", "2b", "2c", "2e", "2f", "2h", "2i", "2j", "2k", "3a", "3c",
-        "3d",
-    ];
-    for id in items {
-        let start = html
-            .find(&format!("<section id=\"s{id}\">"))
-            .unwrap_or_else(|| panic!("section {id} missing"));
-        let end = html[start..].find("</section>").unwrap() + start;
-        let body = &html[start..end];
-        if with_figures.contains(&id) {
-            assert!(body.contains("<img src="), "section {id} has no figure");
-            for src in body.split("<img src=\"").skip(1) {
-                let p = &src[..src.find('"').unwrap()];
-                assert!(res.join(p).exists(), "{id}: figure {p} missing");
-            }
-        }
-    }
-    assert!(
-        html.contains("pub fn forces("),
-        "3b lists the brush function"
-    );
-    assert!(std::fs::read_to_string(res.join("report.md"))
+    check_page(&res);
+    // No PNG unless asked for.
+    assert!(!std::fs::read_dir(res.join("figures")).unwrap().any(|e| e
         .unwrap()
-        .contains("## 3d"));
+        .path()
+        .extension()
+        .is_some_and(|x| x == "png")));
     // Determinism and the committed report: summary.json matches results/summary.json.
     let fresh: Value =
         serde_json::from_str(&std::fs::read_to_string(res.join("summary.json")).unwrap()).unwrap();
@@ -102,6 +135,11 @@ fn report_has_every_item_is_up_to_date_and_passes_the_browser_check() {
         diffs.is_empty(),
         "results/summary.json is stale (run `cargo run --release -- report`): {:?}",
         &diffs[..diffs.len().min(5)]
+    );
+    let md = std::fs::read_to_string(res.join("report.md")).unwrap();
+    assert!(
+        md.contains("are synthetic"),
+        "bundled data declare themselves synthetic"
     );
     // Browser check: required in CI (which installs Chromium), skipped with a note elsewhere.
     let chromium = ["chromium", "chromium-browser"].iter().any(|b| {
@@ -129,4 +167,233 @@ fn report_has_every_item_is_up_to_date_and_passes_the_browser_check() {
         String::from_utf8_lossy(&out.stderr)
     );
     assert!(res.join("screenshot.png").exists());
+}
+
+fn numbers(v: &Value, out: &mut Vec<f64>) {
+    match v {
+        Value::Number(n) => out.push(n.as_f64().unwrap()),
+        Value::Array(a) => a.iter().for_each(|x| numbers(x, out)),
+        Value::Object(o) => o.values().for_each(|x| numbers(x, out)),
+        _ => {}
+    }
+}
+
+/// The plain sentences of report.md: paragraphs, not tables, equations, code or captions.
+fn sentences(md: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut code = false;
+    for l in md.lines() {
+        if l.starts_with("```") {
+            code = !code;
+            continue;
+        }
+        if code
+            || l.is_empty()
+            || l.starts_with('|')
+            || l.starts_with("    ")
+            || l.starts_with('#')
+            || l.starts_with("![")
+            || l.starts_with('*')
+        {
+            continue;
+        }
+        out.push(l.replace('\\', ""));
+    }
+    out
+}
+
+/// Decimal numbers of a text (tokens with a decimal point, optionally with an exponent),
+/// with the half-unit of their last printed digit.
+fn decimals(text: &str) -> Vec<(String, f64, f64)> {
+    let b = text.as_bytes();
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < b.len() {
+        let start = i;
+        let neg = b[i] == b'-' && i + 1 < b.len() && b[i + 1].is_ascii_digit();
+        if neg || b[i].is_ascii_digit() {
+            if i > 0 && (b[i - 1].is_ascii_alphanumeric() || b[i - 1] == b'_') {
+                i += 1;
+                continue;
+            }
+            i += usize::from(neg);
+            while i < b.len() && b[i].is_ascii_digit() {
+                i += 1;
+            }
+            if i + 1 < b.len() && b[i] == b'.' && b[i + 1].is_ascii_digit() {
+                i += 1;
+                let d0 = i;
+                while i < b.len() && b[i].is_ascii_digit() {
+                    i += 1;
+                }
+                let digits = i - d0;
+                let mut exp = 0i32;
+                if i + 1 < b.len() && b[i] == b'e' {
+                    let e0 = i + 1;
+                    let mut j = e0;
+                    if j < b.len() && b[j] == b'-' {
+                        j += 1;
+                    }
+                    while j < b.len() && b[j].is_ascii_digit() {
+                        j += 1;
+                    }
+                    if j > e0 {
+                        exp = text[e0..j].parse().unwrap_or(0);
+                        i = j;
+                    }
+                }
+                let tok = &text[start..i];
+                if let Ok(v) = tok.parse::<f64>() {
+                    out.push((
+                        tok.to_string(),
+                        v,
+                        0.5 * 10f64.powi(exp - digits as i32) * 1.0001,
+                    ));
+                }
+            }
+        } else {
+            i += 1;
+        }
+    }
+    out
+}
+
+#[test]
+fn report_of_another_vehicle_is_true_for_that_vehicle() {
+    let w = workspace();
+    let fx = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/other_car");
+    for f in [
+        "vehicle.toml",
+        "reference_vehicle.toml",
+        "halfcar.toml",
+        "brush.toml",
+    ] {
+        std::fs::copy(fx.join(f), w.path().join("data").join(f)).unwrap();
+    }
+    let r = vdyn(w.path(), &["synth", "--seed", "7"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let r = vdyn(w.path(), &["report", "--quiet"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let res = w.path().join("results");
+    check_page(&res);
+    let md = std::fs::read_to_string(res.join("report.md")).unwrap();
+    let summary: Value =
+        serde_json::from_str(&std::fs::read_to_string(res.join("summary.json")).unwrap()).unwrap();
+
+    // Cases appear in the order of vehicle.toml, not alphabetically.
+    let names: Vec<&str> = summary["cases"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["cornering"]["case"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, ["solo", "family", "cargo"]);
+    assert!(md.contains("Cases in the order of vehicle.toml: solo, family and cargo."));
+
+    // (a) Every decimal number a sentence quotes is a number of summary.json, in its own unit
+    // or a display unit (mm, km/h, %, deg, kN, 1e-6 m³).
+    let mut all = Vec::new();
+    numbers(&summary, &mut all);
+    let scales = [
+        1.0,
+        1e3,
+        1e-3,
+        3.6,
+        100.0,
+        180.0 / std::f64::consts::PI,
+        1e6,
+    ];
+    let mut missing = Vec::new();
+    let mut checked = 0;
+    for s in sentences(&md) {
+        for (tok, v, tol) in decimals(&s) {
+            checked += 1;
+            let found = all.iter().any(|x| {
+                scales
+                    .iter()
+                    .any(|k| ((x * k) - v).abs() <= tol || ((x * k).abs() - v.abs()).abs() <= tol)
+            });
+            if !found {
+                missing.push(format!("{tok} in: {}", &s[..s.len().min(120)]));
+            }
+        }
+    }
+    assert!(
+        checked > 150,
+        "only {checked} numbers found in the sentences"
+    );
+    assert!(
+        missing.is_empty(),
+        "numbers not in summary.json: {missing:#?}"
+    );
+
+    // (b) Each verdict word matches the sign and size of the η it describes.
+    for c in summary["cases"].as_array().unwrap() {
+        let cs = &c["cornering"];
+        let name = cs["case"].as_str().unwrap();
+        let eta = cs["result"]["free"]["understeer_gradient_deg_per_g"]["value"]
+            .as_f64()
+            .unwrap();
+        let tol = cs["neutral_tolerance_deg_per_g"].as_f64().unwrap();
+        let word = if eta > tol {
+            "understeered"
+        } else if eta < -tol {
+            "oversteered"
+        } else {
+            "neutral"
+        };
+        assert!(
+            md.contains(&format!("{name} is {word} (")),
+            "{name}: η = {eta} should read '{word}'"
+        );
+        for other in ["understeered", "oversteered", "neutral"] {
+            if other != word {
+                assert!(
+                    !md.contains(&format!("{name} is {other} (")),
+                    "{name} {other}"
+                );
+            }
+        }
+    }
+    let verdicts: Vec<&str> = summary["cases"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["cornering"]["verdict"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        verdicts,
+        ["understeer", "neutral", "oversteer"],
+        "the fixture's intent"
+    );
+    assert!(!md.contains("Every case is understeered"));
+
+    // (c) No parameter value of the bundled vehicle, half car or tyre appears.
+    let tokens: Vec<&str> = md
+        .split(|c: char| !(c.is_ascii_digit() || c == '.'))
+        .filter(|t| !t.is_empty())
+        .collect();
+    for bundled in [
+        "2.51", "784.0", "522.5", "809.5", "840.0", "1306.5", "1649.5", "3139.2", "1962.0",
+        "24000", "21500", "1800", "1500", "200000", "250000", "520.0", "0.3",
+    ] {
+        assert!(
+            !tokens.contains(&bundled),
+            "the bundled value {bundled} appears in the other car's report"
+        );
+    }
+    // The synthetic banner is there because this folder declares itself synthetic.
+    assert!(md.contains("are synthetic"));
+}
+
+#[test]
+fn report_of_undeclared_data_has_no_synthetic_banner() {
+    let w = full_workspace();
+    std::fs::remove_file(w.path().join("data/truth.toml")).unwrap();
+    let r = vdyn(w.path(), &["report", "--quiet"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let md = std::fs::read_to_string(w.path().join("results/report.md")).unwrap();
+    assert!(!md.contains("synthetic"), "banner on undeclared data");
+    assert!(!md.contains("## 2+"), "truth table on undeclared data");
+    assert!(md.contains("from the measurement files of the data folder"));
 }

@@ -6,9 +6,9 @@ mod common;
 use common::*;
 use nalgebra::DMatrix;
 use num_complex::Complex64;
+use vdyn::lti::drive::Speed;
 use vdyn::lti::rk4;
 use vdyn::model::single_track::Params;
-use vdyn::lti::drive::Speed;
 use vdyn::model::single_track::{simulate, Model};
 
 fn params() -> Params {
@@ -139,9 +139,14 @@ fn truth_parameters_predict_the_jturn_well_and_the_lane_change_less_well() {
         let j: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
         let jt = &j["jturn"];
         let lc = &j["result"];
-        for m in ["rigid_ay", "rigid_r", "relaxed_ay", "relaxed_r"] {
-            let fj = jt[m]["fit_percent"].as_f64().unwrap();
-            let fl = lc[m]["fit_percent"].as_f64().unwrap();
+        for (m, o) in [
+            ("rigid", "ay"),
+            ("rigid", "r"),
+            ("relaxed", "ay"),
+            ("relaxed", "r"),
+        ] {
+            let fj = jt[m][o]["fit_percent"].as_f64().unwrap();
+            let fl = lc[m][o]["fit_percent"].as_f64().unwrap();
             assert!(fj > 90.0, "{case} {m}: J-turn fit {fj}");
             assert!(fl < fj, "{case} {m}: lane change {fl} vs J-turn {fj}");
         }
@@ -171,9 +176,23 @@ fn bad_input_for_the_simulations() {
     std::fs::write(&f, full.split("[relaxation]").next().unwrap()).unwrap();
     let r = vdyn(w.path(), &["sim", "jturn", "--case", "loaded"]);
     assert_input_error(&r, "run `vdyn fit frf --case loaded --relaxation` first");
-    std::fs::write(&f, full.replace("k = ", "k = \"stiff\" #")).unwrap();
+    std::fs::write(
+        &f,
+        full.replace(
+            "[relaxation.k]\nvalue = ",
+            "[relaxation.k]\nvalue = \"stiff\" #",
+        ),
+    )
+    .unwrap();
     let r = vdyn(w.path(), &["sim", "jturn", "--case", "loaded"]);
-    assert_input_error(&r, "not a finite number");
+    assert_input_error(&r, "value = \"stiff\"");
+    std::fs::write(
+        &f,
+        full.replace("[relaxation.k]\nvalue = ", "[relaxation.k]\nvalue = -"),
+    )
+    .unwrap();
+    let r = vdyn(w.path(), &["sim", "jturn", "--case", "loaded"]);
+    assert_input_error(&r, "relaxation.k.value");
     std::fs::write(&f, &full).unwrap();
     assert_input_error(
         &vdyn(

@@ -92,11 +92,11 @@ fn brush_fit_on_a_magic_formula_curve_is_sensible() {
     );
     assert_eq!(r.code, 0, "{}", r.stderr);
     let j: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
-    let mu = j["mu"].as_f64().unwrap();
+    let mu = j["fit"]["params"]["mu"].as_f64().unwrap();
     // The MF peak friction at these loads is mu0 (1 - 0.1 (Fz - fz0)/fz0) = 0.975 .. 1.025;
     // the brush reaches μ only in full sliding, so its μ lies near the MF peak.
     assert!((0.85..1.15).contains(&mu), "mu {mu}");
-    let cp = j["c_p"].as_f64().unwrap();
+    let cp = j["fit"]["params"]["c_p"].as_f64().unwrap();
     let p = vdyn::io::config::BrushParams {
         c_p: cp,
         mu,
@@ -111,10 +111,10 @@ fn brush_fit_on_a_magic_formula_curve_is_sensible() {
         (c_brush / c_mf - 1.0).abs() < 0.35,
         "C {c_brush} vs MF {c_mf}"
     );
-    assert!(j["r2"].as_f64().unwrap() > 0.98);
+    assert!(j["fit"]["r2_force"].as_f64().unwrap() > 0.98);
     let f: toml::Table =
         toml::from_str(&std::fs::read_to_string(w.path().join("fits/tyre.toml")).unwrap()).unwrap();
-    assert!(f["brush"]["c_p"].as_float().is_some());
+    assert!(f["brush"]["params"]["c_p"].as_float().is_some());
 }
 
 #[test]
@@ -162,7 +162,7 @@ fn tyre_commands_work_and_refuse_bad_input() {
         &vdyn(w.path(), &["tyre", "brush", "--alpha", "120"]),
         "beyond ±90°",
     );
-    let r = vdyn(w.path(), &["tyre", "plots"]);
+    let r = vdyn(w.path(), &["--png", "tyre", "plots"]);
     assert_eq!(r.code, 0, "{}", r.stderr);
     for f in [
         "fig_3a_contact_length",

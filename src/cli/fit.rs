@@ -312,8 +312,14 @@ fn side_by_side(runs: &[CorneringStudy], changes: &[cornering::CaseChange]) -> S
             "a / b [m]",
             Box::new(|r| format!("{:.3} / {:.3}", r.result.a, r.result.b)),
         ),
-        ("C1 [N/rad]", Box::new(|r| format!("{:.0}", r.chosen().c1.value))),
-        ("C2 [N/rad]", Box::new(|r| format!("{:.0}", r.chosen().c2.value))),
+        (
+            "C1 [N/rad]",
+            Box::new(|r| format!("{:.0}", r.chosen().c1.value)),
+        ),
+        (
+            "C2 [N/rad]",
+            Box::new(|r| format!("{:.0}", r.chosen().c2.value)),
+        ),
         (
             "eta [deg/g]",
             Box::new(|r| format!("{:.3}", r.chosen().understeer_gradient_deg_per_g.value)),

@@ -226,7 +226,11 @@ pub fn eigen_text(e: &EigenStudy) -> String {
         }
     }
     let (s0, s1, _) = e.sweep_kmh;
-    let crit: Vec<_> = e.curves.iter().filter(|c| c.critical_kmh.is_some()).collect();
+    let crit: Vec<_> = e
+        .curves
+        .iter()
+        .filter(|c| c.critical_kmh.is_some())
+        .collect();
     if crit.is_empty() {
         let _ = writeln!(
             t,
@@ -238,7 +242,11 @@ pub fn eigen_text(e: &EigenStudy) -> String {
             t,
             "    {}, {}: unstable from about {:.0} km/h (critical speed)",
             c.case,
-            if c.relaxation { "relaxation" } else { "no relaxation" },
+            if c.relaxation {
+                "relaxation"
+            } else {
+                "no relaxation"
+            },
             c.critical_kmh.unwrap_or(f64::NAN)
         );
     }

@@ -148,10 +148,26 @@ pub fn flat_text(f: &FlatStudy) -> String {
     let _ = writeln!(t, "    {:<28} {:>12} {:>12}", "", "simulated", "hand calc.");
     let (s, h) = (&f.settled, &f.hand);
     for (name, sim, hand) in [
-        ("front spring deflection [mm]", s.spring_deflection_front, h.spring_deflection_front),
-        ("rear spring deflection [mm]", s.spring_deflection_rear, h.spring_deflection_rear),
-        ("front tyre deflection [mm]", s.tyre_deflection_front, h.tyre_deflection_front),
-        ("rear tyre deflection [mm]", s.tyre_deflection_rear, h.tyre_deflection_rear),
+        (
+            "front spring deflection [mm]",
+            s.spring_deflection_front,
+            h.spring_deflection_front,
+        ),
+        (
+            "rear spring deflection [mm]",
+            s.spring_deflection_rear,
+            h.spring_deflection_rear,
+        ),
+        (
+            "front tyre deflection [mm]",
+            s.tyre_deflection_front,
+            h.tyre_deflection_front,
+        ),
+        (
+            "rear tyre deflection [mm]",
+            s.tyre_deflection_rear,
+            h.tyre_deflection_rear,
+        ),
         ("CG position [mm]", s.z_cg, h.z_cg),
     ] {
         let _ = writeln!(t, "    {name:<28} {:>12.3} {:>12.3}", 1e3 * sim, 1e3 * hand);

@@ -186,7 +186,14 @@ pub fn exec(g: &Globals, a: Args) -> Result<Output> {
     let mut t = text(&res);
     // The lane change is compared with the J-turn of the same case when that file exists.
     let jt = if which == Manoeuvre::LaneChange {
-        manoeuvres::run(&folder, &vf, &models, Manoeuvre::Jturn, SpeedChoice::Default).ok()
+        manoeuvres::run(
+            &folder,
+            &vf,
+            &models,
+            Manoeuvre::Jturn,
+            SpeedChoice::Default,
+        )
+        .ok()
     } else {
         None
     };

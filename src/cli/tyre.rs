@@ -195,7 +195,6 @@ pub fn exec(g: &Globals, a: Args) -> Result<Output> {
     }
 }
 
-
 /// Arguments of `vdyn fit tyre`.
 #[derive(clap::Args, Debug)]
 pub struct FitArgs {

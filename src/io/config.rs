@@ -5,9 +5,9 @@
 //! the file and the key.
 
 use crate::error::{Error, Result};
+use indexmap::IndexMap;
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
-use indexmap::IndexMap;
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -35,10 +35,21 @@ pub fn load_toml<T: DeserializeOwned>(path: &Path) -> Result<T> {
 /// Deserialises TOML text; `path` names it in errors.
 pub fn parse_toml<T: DeserializeOwned>(path: &Path, text: &str) -> Result<T> {
     toml::from_str(text).map_err(|e| {
+        // The line number and the line itself, so that the key at fault is named.
         let line = e
             .span()
-            .map(|s| text[..s.start.min(text.len())].lines().count().max(1))
-            .map(|l| format!("line {l}: "))
+            .map(|s| {
+                let start = s.start.min(text.len());
+                let n = text[..start].lines().count().max(1);
+                let from = text[..start].rfind('\n').map_or(0, |i| i + 1);
+                let to = text[from..].find('\n').map_or(text.len(), |i| from + i);
+                let l = text.get(from..to).unwrap_or("").trim();
+                if l.is_empty() || l.chars().count() > 80 {
+                    format!("line {n}: ")
+                } else {
+                    format!("line {n} ({l}): ")
+                }
+            })
             .unwrap_or_default();
         let msg = e.message().replace('\n', " ");
         Error::file(

@@ -330,7 +330,9 @@ impl FitFile {
 
     /// `[vehicle]`, or an error naming the command that writes it.
     pub fn vehicle(&self, path: &Path) -> Result<&VehicleSection> {
-        self.vehicle.as_ref().ok_or_else(|| missing(path, "vehicle", &self.cornering_cmd()))
+        self.vehicle
+            .as_ref()
+            .ok_or_else(|| missing(path, "vehicle", &self.cornering_cmd()))
     }
 
     /// `[cornering]`, or an error naming the command that writes it.
@@ -343,7 +345,11 @@ impl FitFile {
     /// `[yaw_inertia]`, or an error naming the command that writes it.
     pub fn yaw_inertia(&self, path: &Path) -> Result<&YawInertiaSection> {
         self.yaw_inertia.as_ref().ok_or_else(|| {
-            missing(path, "yaw_inertia", &format!("vdyn fit frf --case {}", self.meta.case))
+            missing(
+                path,
+                "yaw_inertia",
+                &format!("vdyn fit frf --case {}", self.meta.case),
+            )
         })
     }
 
@@ -364,7 +370,11 @@ impl FitFile {
 }
 
 fn missing(path: &Path, name: &str, cmd: &str) -> Error {
-    Error::file(path, format!("no [{name}] section"), format!("run `{cmd}` first"))
+    Error::file(
+        path,
+        format!("no [{name}] section"),
+        format!("run `{cmd}` first"),
+    )
 }
 
 fn read_text(path: &Path) -> Result<String> {
@@ -385,6 +395,13 @@ fn declared_version(text: &str) -> Option<i64> {
 }
 
 fn parse(path: &Path, text: &str) -> Result<FitFile> {
+    if text.trim().is_empty() {
+        return Err(Error::file(
+            path,
+            "empty file",
+            "re-run the `vdyn fit` commands that write it (or delete the file)",
+        ));
+    }
     match declared_version(text) {
         Some(v) if v == SCHEMA_VERSION as i64 => {}
         Some(v) => {

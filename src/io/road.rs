@@ -69,4 +69,3 @@ pub fn load(path: &Path) -> Result<Road> {
         dx,
     })
 }
-

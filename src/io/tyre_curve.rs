@@ -91,4 +91,3 @@ pub fn read(path: &Path, sweep: Sweep) -> Result<Vec<TyrePoint>> {
         })
         .collect())
 }
-

@@ -69,7 +69,6 @@ pub struct BrushParams {
     pub contact_scale: f64,
 }
 
-
 fn unit_scale() -> f64 {
     1.0
 }

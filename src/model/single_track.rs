@@ -215,7 +215,6 @@ impl Model {
     }
 }
 
-
 /// Simulated (a_y, r) of `model` for a steering-wheel record `delta_s` sampled every `dt`
 /// (exact discretisation with a first-order hold, [`crate::lti::drive`]).
 pub fn simulate(

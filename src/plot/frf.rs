@@ -146,7 +146,10 @@ pub fn frf_figures(s: &FrfStudy, relaxation: bool) -> Vec<Figure> {
     let mut figs = vec![bode(
         &format!("fig_2f_bode_{case}"),
         &format!("Figure 2f.1 ({case})"),
-        &format!("FRFs from random steering, 2-state model, {:.1} km/h", s.speed_ms * 3.6),
+        &format!(
+            "FRFs from random steering, 2-state model, {:.1} km/h",
+            s.speed_ms * 3.6
+        ),
         &data.f,
         &c.band_idx,
         &meas,

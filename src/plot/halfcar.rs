@@ -1,12 +1,12 @@
 //! Figures of the half-car ride model and the road (exercise 1d-1h).
 
 use super::{Figure, Panel, Series, Style};
-use crate::model::halfcar::out;
 use crate::ident::damper::{DamperOptimum, DamperPoint};
 use crate::model::halfcar::drive::Trace;
 use crate::model::halfcar::modes::HalfCarMode;
-use crate::signal::road::{TrackAnalysis, BAND};
+use crate::model::halfcar::out;
 use crate::signal::iso8608;
+use crate::signal::road::{TrackAnalysis, BAND};
 
 fn panel(tr: &Trace, ylabel: &str, chans: &[(usize, &str, f64, f64)]) -> Panel {
     let mut p = Panel::new("time t [s]", ylabel);

@@ -76,4 +76,3 @@ pub fn manoeuvre(res: &ManoeuvreStudy) -> Figure {
         vec![pa, pr],
     )
 }
-

@@ -128,7 +128,10 @@ const CHECK: &str = "<script>\nwindow.vdynErrors=[];window.addEventListener('err
 pub fn md_escape(s: &str) -> String {
     let mut o = String::with_capacity(s.len());
     for ch in s.chars() {
-        if matches!(ch, '\\' | '`' | '*' | '_' | '[' | ']' | '<' | '>' | '|' | '#') {
+        if matches!(
+            ch,
+            '\\' | '`' | '*' | '_' | '[' | ']' | '<' | '>' | '|' | '#'
+        ) {
             o.push('\\');
         }
         o.push(ch);
@@ -233,7 +236,10 @@ impl Document {
                     }
                     Block::Table(c, head, rows) => {
                         let cells = |r: &[String]| {
-                            r.iter().map(|x| md_escape(x)).collect::<Vec<_>>().join(" | ")
+                            r.iter()
+                                .map(|x| md_escape(x))
+                                .collect::<Vec<_>>()
+                                .join(" | ")
                         };
                         m.push_str(&format!(
                             "**{}**\n\n| {} |\n|{}|\n",

@@ -42,4 +42,3 @@ pub fn response_times(t: &[f64], delta_s: &[f64], y: &[f64]) -> ResponseTimes {
         peak_response_time: kp.map(|k| t[k] - t[k50]),
     }
 }
-

@@ -119,7 +119,10 @@ pub struct Study {
 impl Study {
     /// Case names in order.
     pub fn case_names(&self) -> Vec<String> {
-        self.cases.iter().map(|c| c.cornering.case.clone()).collect()
+        self.cases
+            .iter()
+            .map(|c| c.cornering.case.clone())
+            .collect()
     }
 }
 
@@ -171,10 +174,7 @@ pub fn run(folder: &Folder, o: &StudyOptions, stage: &mut dyn FnMut(&str)) -> Re
         )?);
     }
     stage("FRFs, yaw inertia, relaxation");
-    let models: Vec<CaseModels> = frfs
-        .iter()
-        .map(|f| f.models(o.cornering.ay_max))
-        .collect();
+    let models: Vec<CaseModels> = frfs.iter().map(|f| f.models(o.cornering.ay_max)).collect();
     let eigen = dynamics::eigen(&models, &o.eigen_speeds_kmh)?;
     stage("eigenvalues");
     let mut out = Vec::new();

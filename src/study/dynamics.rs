@@ -336,7 +336,12 @@ pub fn frf_study(
 
 /// Reads the fit file's `[vehicle]` and `[cornering]` and the random-steer file of a case,
 /// and runs [`frf_study`].
-pub fn run(folder: &Folder, vf: &VehicleFile, veh: &VehicleCase, o: FrfOptions) -> Result<FrfStudy> {
+pub fn run(
+    folder: &Folder,
+    vf: &VehicleFile,
+    veh: &VehicleCase,
+    o: FrfOptions,
+) -> Result<FrfStudy> {
     o.check()?;
     let fit_path = folder.fit_path(&veh.case);
     let base = base_params(&fit_path, &veh.case)?;

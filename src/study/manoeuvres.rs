@@ -15,9 +15,9 @@ use crate::io::config::VehicleFile;
 use crate::io::handling::HandlingData;
 use crate::lti::drive::Speed;
 use crate::model::single_track::simulate;
+use crate::signal;
 use crate::signal::compare::{self, Metrics};
 use crate::signal::iso7401::{self, ResponseTimes};
-use crate::signal;
 use serde::Serialize;
 
 /// The J-turn's default speed [km/h] (the exercise's 100 km/h).

@@ -215,7 +215,8 @@ pub fn step(p: &HalfCarParams, o: StepOptions) -> Result<StepStudy> {
         arrival_expected_s: [s.arrival(0, p.wheelbase), s.arrival(1, p.wheelbase)],
         front_first_change_s: ff,
         rear_first_change_s: rf,
-        front_first: matches!((ff, rf), (Some(a), Some(b)) if a < b) || (ff.is_some() && rf.is_none()),
+        front_first: matches!((ff, rf), (Some(a), Some(b)) if a < b)
+            || (ff.is_some() && rf.is_none()),
         peak_tyre_force_front: peak(out::FT1),
         peak_tyre_force_rear: peak(out::FT2),
         lift_off: lift,
@@ -351,7 +352,15 @@ pub fn ride(p: &HalfCarParams, road: &Road, file: &str, o: RideOptions) -> Resul
     positive("--length", o.length_m)?;
     let car = HalfCar::new(p.clone(), true);
     let speed = o.speed_kmh / 3.6;
-    let tr = drive::road_ride(&car, &road.x, &road.left, speed, o.length_m, OUTPUT_STEP, file)?;
+    let tr = drive::road_ride(
+        &car,
+        &road.x,
+        &road.left,
+        speed,
+        o.length_m,
+        OUTPUT_STEP,
+        file,
+    )?;
     let st = car.statics();
     let rows = [
         (out::ACC_CG, "body CG vertical acceleration", "m/s²", 0.0),
@@ -360,8 +369,18 @@ pub fn ride(p: &HalfCarParams, road: &Road, file: &str, o: RideOptions) -> Resul
         (out::ACC_U2, "rear unsprung acceleration", "m/s²", 0.0),
         (out::DEF_S1, "front suspension deflection", "m", 0.0),
         (out::DEF_S2, "rear suspension deflection", "m", 0.0),
-        (out::FT1, "front dynamic tyre force", "N", st.tyre_preload_front),
-        (out::FT2, "rear dynamic tyre force", "N", st.tyre_preload_rear),
+        (
+            out::FT1,
+            "front dynamic tyre force",
+            "N",
+            st.tyre_preload_front,
+        ),
+        (
+            out::FT2,
+            "rear dynamic tyre force",
+            "N",
+            st.tyre_preload_rear,
+        ),
     ];
     let table: Vec<StatRow> = rows
         .iter()

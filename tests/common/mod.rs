@@ -195,17 +195,91 @@ pub fn handling_elements(n: usize, skip: &str, replace: Option<(&str, Vec<f64>)>
         .collect()
 }
 
-/// A fit file of `case` in `w/fits/` holding the truth of data/truth.toml, as `vdyn fit`
-/// would write it (the sections the simulations read).
+/// A fit file of `case` in `w/fits/` holding the truth of data/truth.toml, written through
+/// the fit file's own types (the sections the simulations read).
 pub fn truth_fit_file(w: &std::path::Path, case: &str) {
+    use vdyn::io::fitfile::*;
     let t: toml::Value =
         toml::from_str(&std::fs::read_to_string(data_dir().join("truth.toml")).unwrap()).unwrap();
     let c = &t["cases"][case];
     let g = |k: &str| c[k].as_float().unwrap();
-    let text = format!(
-        "[vehicle]\nmass = {}\na = {}\nb = {}\nsteering_ratio = 17.0\n[cornering]\nc1 = {}\nc2 = {}\nay_range = [0.0, 4.0]\n[yaw_inertia]\nizz = {}\n[relaxation]\nizz = {}\nk = {}\n",
-        g("m"), g("a"), g("b"), g("c1"), g("c2"), g("izz"), g("izz"), g("k")
-    );
+    let iv = |v: f64| Interval {
+        value: v,
+        ci95: [v, v],
+    };
+    let form = FormulationSection {
+        c1: iv(g("c1")),
+        c2: iv(g("c2")),
+        correlation_c1_c2: 0.0,
+        understeer_gradient: iv(g("understeer_gradient")),
+        understeer_gradient_deg_per_g: iv(g("understeer_gradient_deg_per_g")),
+        steer_offset_rad: None,
+        beta_offset_rad: None,
+        r2_steer: 1.0,
+        r2_beta: 1.0,
+        n: 0,
+        dof: 0,
+        s2: 1.0,
+        qp_argmin_difference: 0.0,
+    };
+    let mut f = FitFile::new(case);
+    f.vehicle = Some(VehicleSection {
+        mass: g("m"),
+        a: g("a"),
+        b: g("b"),
+        wheelbase: g("a") + g("b"),
+        steering_ratio: 17.0,
+        front_axle_mass: g("m") * g("b") / (g("a") + g("b")),
+        rear_axle_mass: g("m") * g("a") / (g("a") + g("b")),
+    });
+    f.cornering = Some(CorneringSection {
+        formulation: "truth".into(),
+        c1: iv(g("c1")),
+        c2: iv(g("c2")),
+        understeer_gradient_deg_per_g: iv(g("understeer_gradient_deg_per_g")),
+        verdict: "understeer".into(),
+        neutral_tolerance_deg_per_g: 0.1,
+        characteristic_speed_kmh: None,
+        radius_m: 40.0,
+        radius_mode: "average".into(),
+        ay_range: [0.0, 4.0],
+        runs_used: vec![],
+        points: "truth".into(),
+        free: form.clone(),
+        fixed: form,
+        warnings: vec![],
+    });
+    f.yaw_inertia = Some(YawInertiaSection {
+        izz: iv(g("izz")),
+        izz_rule_of_thumb: g("m") * g("a") * g("b"),
+        dynamic_index: g("izz") / (g("m") * g("a") * g("b")),
+        speed_ms: 100.0 / 3.6,
+        band_hz: [0.1, 3.0],
+        coherence_min: 0.8,
+        band_points: 0,
+        window: 1024,
+        overlap: 0.5,
+        weighted_ssr: 0.0,
+        s2: 1.0,
+        dof: 0,
+        warnings: vec![],
+    });
+    f.relaxation = Some(RelaxationSection {
+        k: iv(g("k")),
+        izz: iv(g("izz")),
+        sigma1: iv(g("sigma1")),
+        sigma2: iv(g("sigma2")),
+        correlation_izz_k: 0.0,
+        speed_ms: 100.0 / 3.6,
+        weighted_ssr_no_relaxation: 0.0,
+        weighted_ssr_relaxation: 0.0,
+        f_statistic: 0.0,
+        f_test_p: 0.0,
+        supported: true,
+        s2: 1.0,
+        dof: 0,
+        warnings: vec![],
+    });
     std::fs::create_dir_all(w.join("fits")).unwrap();
-    std::fs::write(w.join(format!("fits/{case}.toml")), text).unwrap();
+    std::fs::write(w.join(format!("fits/{case}.toml")), f.to_toml().unwrap()).unwrap();
 }

@@ -252,4 +252,3 @@ pub fn road_ride(
     let xe = equilibrium(car, [road[0][0], road[1][0]]);
     Ok(simulate_linear(car, &xe, dt, road, Hold::First))
 }
-

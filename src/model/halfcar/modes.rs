@@ -118,4 +118,3 @@ pub fn wheelbase_filter(speed: f64, wheelbase: f64, f_max: f64) -> (Vec<f64>, Ve
         .collect();
     (heave, pitch)
 }
-
