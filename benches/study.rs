@@ -233,5 +233,128 @@ fn main() {
         }
         s
     });
+    if vdyn_bin.exists() {
+        untrusted_input(&vdyn_bin, &tmp);
+    }
     let _ = std::fs::remove_dir_all(&tmp);
+}
+
+/// Peak resident memory of the children waited for so far [MB] (the largest of them).
+fn children_max_rss_mb() -> f64 {
+    // SAFETY: getrusage only writes into the struct it is given.
+    let mut u: libc::rusage = unsafe { std::mem::zeroed() };
+    unsafe { libc::getrusage(libc::RUSAGE_CHILDREN, &mut u) };
+    u.ru_maxrss as f64 / 1024.0
+}
+
+fn mat_element(ty: u32, data: &[u8]) -> Vec<u8> {
+    let mut b = Vec::new();
+    b.extend_from_slice(&ty.to_le_bytes());
+    b.extend_from_slice(&(data.len() as u32).to_le_bytes());
+    b.extend_from_slice(data);
+    while b.len() % 8 != 0 {
+        b.push(0);
+    }
+    b
+}
+
+/// A compressed double column of `n` zeros, streamed through zlib (what scipy's savemat
+/// with do_compression=True writes), without holding the data in memory.
+fn compressed_zeros(name: &str, n: u64) -> Vec<u8> {
+    use std::io::Write;
+    let mut body = Vec::new();
+    body.extend(mat_element(6, &[6, 0, 0, 0, 0, 0, 0, 0]));
+    let dims: Vec<u8> = [n as i32, 1].iter().flat_map(|d| d.to_le_bytes()).collect();
+    body.extend(mat_element(5, &dims));
+    body.extend(mat_element(1, name.as_bytes()));
+    let mut z = flate2::write::ZlibEncoder::new(Vec::new(), flate2::Compression::fast());
+    let total = body.len() as u64 + 8 + 8 * n;
+    z.write_all(&14u32.to_le_bytes()).unwrap();
+    z.write_all(&(total as u32).to_le_bytes()).unwrap();
+    z.write_all(&body).unwrap();
+    z.write_all(&9u32.to_le_bytes()).unwrap();
+    z.write_all(&((8 * n) as u32).to_le_bytes()).unwrap();
+    let chunk = vec![0u8; 1 << 20];
+    let mut left = 8 * n;
+    while left > 0 {
+        let k = left.min(chunk.len() as u64) as usize;
+        z.write_all(&chunk[..k]).unwrap();
+        left -= k as u64;
+    }
+    let data = z.finish().unwrap();
+    let mut out = Vec::new();
+    out.extend_from_slice(&15u32.to_le_bytes());
+    out.extend_from_slice(&(data.len() as u32).to_le_bytes());
+    out.extend(data);
+    out
+}
+
+fn mat_file(elements: &[Vec<u8>]) -> Vec<u8> {
+    let mut h = b"MATLAB 5.0 MAT-file, vdyn bench".to_vec();
+    h.resize(116, b' ');
+    h.extend_from_slice(&[0; 8]);
+    h.extend_from_slice(&0x0100u16.to_le_bytes());
+    h.extend_from_slice(b"IM");
+    for e in elements {
+        h.extend_from_slice(e);
+    }
+    h
+}
+
+/// The decompression bomb (two 200-million-sample zero columns, 3 MB compressed) and a
+/// 5-million-sample handling file: wall time and peak memory of `vdyn inspect` as a process.
+fn untrusted_input(bin: &Path, tmp: &Path) {
+    let run = |args: &[&str]| {
+        let t0 = Instant::now();
+        let out = std::process::Command::new(bin).args(args).output().unwrap();
+        (t0.elapsed().as_secs_f64() * 1e3, out.status.code())
+    };
+    let bomb = tmp.join("bomb.mat");
+    std::fs::write(
+        &bomb,
+        mat_file(&[
+            compressed_zeros("t", 200_000_000),
+            compressed_zeros("ay", 200_000_000),
+        ]),
+    )
+    .unwrap();
+    let size = std::fs::metadata(&bomb).unwrap().len() as f64 / 1e6;
+    let (ms, code) = run(&["inspect", bomb.to_str().unwrap()]);
+    println!(
+        "{:<56} {ms:>10.3} ms   (budget 1000 ms, exit {code:?}, {size:.1} MB file, peak {:.0} MB of 200)",
+        "untrusted: refuse the 2 x 200e6-sample bomb",
+        children_max_rss_mb()
+    );
+    let n = 5_000_000usize;
+    let t: Vec<f64> = (0..n).map(|i| i as f64 * 1e-3).collect();
+    let cols = ["t", "vx", "ay", "r", "delta_s"];
+    let els: Vec<Vec<u8>> = cols
+        .iter()
+        .map(|c| {
+            let x: Vec<f64> = if *c == "t" {
+                t.clone()
+            } else if *c == "vx" {
+                vec![20.0; n]
+            } else {
+                t.iter().map(|v| 0.01 * (v * 0.7).sin()).collect()
+            };
+            let mut body = Vec::new();
+            body.extend(mat_element(6, &[6, 0, 0, 0, 0, 0, 0, 0]));
+            let dims: Vec<u8> = [n as i32, 1].iter().flat_map(|d| d.to_le_bytes()).collect();
+            body.extend(mat_element(5, &dims));
+            body.extend(mat_element(1, c.as_bytes()));
+            let raw: Vec<u8> = x.iter().flat_map(|v| v.to_le_bytes()).collect();
+            body.extend(mat_element(9, &raw));
+            mat_element(14, &body)
+        })
+        .collect();
+    let big = tmp.join("big.mat");
+    std::fs::write(&big, mat_file(&els)).unwrap();
+    let (ms, code) = run(&["inspect", big.to_str().unwrap()]);
+    println!(
+        "{:<56} {ms:>10.3} ms   (exit {code:?}; {:.0} MB of channels, peak {:.0} MB)",
+        "untrusted: inspect a 5e6-sample handling file",
+        5.0 * 8.0 * n as f64 / 1e6,
+        children_max_rss_mb()
+    );
 }

@@ -73,6 +73,20 @@ fn hostile_files() -> Vec<(&'static str, Vec<u8>, &'static str)> {
             file(&elems(400, "", Some(("delta_s", deg)))),
             "degrees",
         ),
+        (
+            "bomb",
+            file(&[declared_bomb("t", 200_000_000)]),
+            "declares 200000000 elements",
+        ),
+        (
+            "overflow",
+            {
+                let mut body = matrix_header(6, false, &[i32::MAX, i32::MAX, i32::MAX], "t");
+                body.extend(element(9, &[0u8; 8]));
+                file(&[element(14, &body)])
+            },
+            "product overflows",
+        ),
     ]
 }
 

@@ -15,6 +15,10 @@ pub struct Args {
     /// measurement (with beta and run as a steady-state file); the [channels] mapping of
     /// <data-dir>/vehicle.toml applies when that file exists.
     pub file: PathBuf,
+    /// Only list names, classes and sizes from the variables' headers (nothing is inflated
+    /// beyond them, nothing validated).
+    #[arg(long)]
+    pub headers_only: bool,
 }
 
 /// Text of an inspection.
@@ -70,7 +74,7 @@ pub fn exec(g: &Globals, a: Args) -> Result<Output> {
     } else {
         BTreeMap::new()
     };
-    let r = inspect::inspect(&a.file, &map)?;
+    let r = inspect::inspect(&a.file, &map, a.headers_only)?;
     Ok(Output {
         text: text(&r),
         json: to_json(&r)?,

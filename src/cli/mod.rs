@@ -37,6 +37,14 @@ pub struct Cli {
     /// Also write every figure as PNG beside its SVG.
     #[arg(long, global = true)]
     pub png: bool,
+    /// Largest size one MAT file may hold or inflate to, e.g. 512MiB, 2GiB (default 2GiB, or
+    /// [limits] max_input_bytes of vehicle.toml).
+    #[arg(long, global = true, value_parser = parse_size)]
+    pub max_input: Option<u64>,
+    /// Largest number of elements of one MAT variable (default 50000000, or [limits]
+    /// max_samples of vehicle.toml).
+    #[arg(long, global = true)]
+    pub max_samples: Option<u64>,
     #[command(subcommand)]
     pub command: Command,
 }
@@ -104,7 +112,55 @@ pub struct Output {
     pub json: serde_json::Value,
 }
 
+/// Parses a byte count: a number with an optional unit (B, kB, MB, GB, KiB, MiB, GiB).
+fn parse_size(s: &str) -> std::result::Result<u64, String> {
+    let t = s.trim();
+    let split = t
+        .find(|c: char| !(c.is_ascii_digit() || c == '.'))
+        .unwrap_or(t.len());
+    let (num, unit) = t.split_at(split);
+    let v: f64 = num
+        .parse()
+        .map_err(|_| format!("'{s}' is not a size: give e.g. 512MiB or 2GiB"))?;
+    let k = match unit.trim().to_ascii_lowercase().as_str() {
+        "" | "b" => 1.0,
+        "kb" => 1e3,
+        "mb" => 1e6,
+        "gb" => 1e9,
+        "kib" => 1024.0,
+        "mib" => 1024.0 * 1024.0,
+        "gib" => 1024.0 * 1024.0 * 1024.0,
+        u => {
+            return Err(format!(
+                "unknown unit '{u}': use B, kB, MB, GB, KiB, MiB or GiB"
+            ))
+        }
+    };
+    let n = v * k;
+    if !(n.is_finite() && (1.0..1.8e19).contains(&n)) {
+        return Err(format!("'{s}' is out of range"));
+    }
+    Ok(n as u64)
+}
+
+/// The reading limits: the defaults, then `[limits]` of vehicle.toml, then the options.
+fn set_limits(cli: &Cli) {
+    use crate::io::mat::{self, Limits};
+    let mut l = Limits::default();
+    let vt = cli.data_dir.join("vehicle.toml");
+    if let Ok(vf) = crate::io::config::VehicleFile::load(&vt) {
+        if let Some(s) = vf.limits {
+            l.max_input_bytes = s.max_input_bytes.unwrap_or(l.max_input_bytes);
+            l.max_samples = s.max_samples.unwrap_or(l.max_samples);
+        }
+    }
+    l.max_input_bytes = cli.max_input.unwrap_or(l.max_input_bytes);
+    l.max_samples = cli.max_samples.unwrap_or(l.max_samples);
+    mat::set_limits(l);
+}
+
 fn run(cli: Cli) -> Result<Output> {
+    set_limits(&cli);
     let g = Globals {
         data_dir: cli.data_dir,
         fits_dir: cli.fits_dir,

@@ -17,6 +17,7 @@ pub use crate::model::single_track::VehicleCase;
 
 /// Reads and deserialises a TOML file; errors name the file and the line.
 pub fn load_toml<T: DeserializeOwned>(path: &Path) -> Result<T> {
+    check_size(path)?;
     let text = std::fs::read_to_string(path).map_err(|e| match e.kind() {
         std::io::ErrorKind::NotFound => Error::file(
             path,
@@ -30,6 +31,25 @@ pub fn load_toml<T: DeserializeOwned>(path: &Path) -> Result<T> {
         ),
     })?;
     parse_toml(path, &text)
+}
+
+/// Largest configuration or fit file vdyn reads [bytes]: a real one is a few kilobytes.
+pub const MAX_TOML_BYTES: u64 = 4 << 20;
+
+/// Refuses a TOML file larger than [`MAX_TOML_BYTES`] before reading it.
+pub fn check_size(path: &Path) -> Result<()> {
+    match std::fs::metadata(path) {
+        Ok(m) if m.len() > MAX_TOML_BYTES => Err(Error::file(
+            path,
+            format!(
+                "{} is too large for a configuration file (at most {})",
+                crate::io::mat::bytes_text(m.len()),
+                crate::io::mat::bytes_text(MAX_TOML_BYTES)
+            ),
+            "check that it is the right file",
+        )),
+        _ => Ok(()),
+    }
 }
 
 /// Deserialises TOML text; `path` names it in errors.
@@ -85,6 +105,20 @@ pub struct VehicleFile {
     /// Optional mapping of channel names to the variables of the user's files.
     #[serde(default)]
     pub channels: BTreeMap<String, ChannelSpec>,
+    /// Optional limits on what one measurement file may make vdyn read.
+    #[serde(default)]
+    pub limits: Option<LimitsSection>,
+}
+
+/// `[limits]` of vehicle.toml (each key optional; the command line's `--max-input` and
+/// `--max-samples` take precedence).
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct LimitsSection {
+    /// Largest number of bytes one MAT file may hold or inflate to.
+    pub max_input_bytes: Option<u64>,
+    /// Largest number of elements of one variable.
+    pub max_samples: Option<u64>,
 }
 
 /// `[vehicle]` of vehicle.toml.
@@ -167,7 +201,13 @@ impl VehicleFile {
                 "add at least one case with front_axle_mass and rear_axle_mass",
             ));
         }
+        let src = path.display().to_string();
         for (name, c) in &self.cases {
+            crate::io::names::check(
+                &src,
+                &format!("[cases.{}]: case name", name.escape_debug()),
+                name,
+            )?;
             positive(
                 path,
                 &format!("cases.{name}.front_axle_mass"),
@@ -187,6 +227,7 @@ impl VehicleFile {
                     format!("use one of {}", CHANNELS.join(", ")),
                 ));
             }
+            crate::io::names::check(&src, &format!("channels.{key}: variable"), spec.name())?;
             let s = spec.scale();
             if !(s.is_finite() && s != 0.0) {
                 return Err(Error::file(

@@ -27,9 +27,16 @@ use std::time::{Duration, Instant};
 /// The schema version this vdyn writes and reads.
 pub const SCHEMA_VERSION: u32 = 2;
 
-/// The fit file of a case.
+/// The fit file of a case. Case names are checked where they enter
+/// ([`crate::io::names`]); a name that would leave `fits_dir` never reaches a path here
+/// (it maps to a file name that cannot be written, `invalid-case-name.toml`, and
+/// [`update`] refuses it).
 pub fn path(fits_dir: &Path, case: &str) -> PathBuf {
-    fits_dir.join(format!("{case}.toml"))
+    if crate::io::names::is_valid(case) {
+        fits_dir.join(format!("{case}.toml"))
+    } else {
+        fits_dir.join("invalid-case-name.toml")
+    }
 }
 
 pub use crate::ident::Interval;
@@ -378,6 +385,7 @@ fn missing(path: &Path, name: &str, cmd: &str) -> Error {
 }
 
 fn read_text(path: &Path) -> Result<String> {
+    crate::io::config::check_size(path)?;
     std::fs::read_to_string(path).map_err(|e| match e.kind() {
         std::io::ErrorKind::NotFound => Error::file(
             path,
@@ -430,6 +438,7 @@ fn parse(path: &Path, text: &str) -> Result<FitFile> {
 impl FitFile {
     /// Checks the values the models need: positive masses, lengths and stiffnesses.
     fn check(&self, path: &Path) -> Result<()> {
+        crate::io::names::check(&path.display().to_string(), "[meta] case", &self.meta.case)?;
         let pos = |k: &str, v: f64| {
             if v.is_finite() && v > 0.0 {
                 Ok(())
@@ -535,6 +544,7 @@ pub fn update(
     inputs: &[(String, String)],
     sections: Vec<Section>,
 ) -> Result<FitFile> {
+    crate::io::names::check(&path.display().to_string(), "case", case)?;
     let _lock = lock(path)?;
     let mut f = if path.exists() {
         let text = read_text(path)?;

@@ -1,11 +1,15 @@
 //! MAT-file Level 5 reading and writing.
 //!
-//! Reading is done in two passes. First [`scan`] walks the file's top-level data elements with
-//! its own bounds-checked parser and lists every variable (name, dimensions, class, complex
-//! flag), so that vdyn can say exactly what is wrong with a file: a v7.3 (HDF5) file, a
-//! truncated one, a struct, cell or char variable, complex data. The `matfile` crate silently
-//! skips struct/cell/char variables and silently drops the tail of a truncated file, so it is
-//! only asked for the numbers once the scan has accepted the file ([`read`]).
+//! Reading walks the file's top-level data elements with vdyn's own bounds-checked parser,
+//! lists every variable (name, dimensions, class, complex flag) and decodes the real numeric
+//! ones, so that vdyn can say exactly what is wrong with a file: a v7.3 (HDF5) file, a
+//! truncated one, a struct, cell or char variable, complex data. A file is untrusted input:
+//! its size and every variable's declared size are checked against [`Limits`] before
+//! anything is inflated, each compressed variable is inflated once and never beyond its
+//! declared size, and [`scan`] lists a file from the headers alone. (The `matfile` crate,
+//! which vdyn read the numbers with before, inflates every variable in full and silently
+//! skips struct/cell/char variables and the tail of a truncated file; it stays as the
+//! independent decoder the tests compare vdyn's with.)
 //!
 //! Writing ([`write`]) produces uncompressed Level 5 files holding real double matrices, the
 //! format MATLAB `-v6`, Octave and scipy `savemat` read. It is short enough to own: the one
@@ -187,8 +191,6 @@ const MI_DOUBLE: u32 = 9;
 const MI_MATRIX: u32 = 14;
 const MI_COMPRESSED: u32 = 15;
 const HDF5_SIGNATURE: &[u8] = b"\x89HDF\r\n\x1a\n";
-/// Largest decompressed size of one variable vdyn accepts (guards against zip bombs).
-const MAX_VARIABLE_BYTES: u64 = 1 << 31;
 
 fn bad(path: &Path, what: impl Into<String>) -> Error {
     Error::file(
@@ -257,8 +259,85 @@ fn i32s(data: &[u8], big: bool) -> Vec<i64> {
         .collect()
 }
 
-/// Parses the body of a miMATRIX element into a [`VarInfo`]. `None` means malformed.
-fn parse_matrix(body: &[u8], big: bool) -> Option<VarInfo> {
+/// Limits on what one MAT file may make vdyn read: a file is untrusted input, and a small
+/// compressed file can declare (or inflate to) gigabytes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Limits {
+    /// Largest number of bytes one file may hold or inflate to, over all its variables.
+    pub max_input_bytes: u64,
+    /// Largest number of elements of one variable (samples of a channel).
+    pub max_samples: u64,
+}
+
+/// Default [`Limits::max_input_bytes`]: 2 GiB.
+pub const DEFAULT_MAX_INPUT_BYTES: u64 = 2 << 30;
+/// Default [`Limits::max_samples`]: 50 million (400 MB of doubles; 14 h at 1 kHz).
+pub const DEFAULT_MAX_SAMPLES: u64 = 50_000_000;
+
+impl Default for Limits {
+    fn default() -> Self {
+        Limits {
+            max_input_bytes: DEFAULT_MAX_INPUT_BYTES,
+            max_samples: DEFAULT_MAX_SAMPLES,
+        }
+    }
+}
+
+static LIMITS: std::sync::Mutex<Limits> = std::sync::Mutex::new(Limits {
+    max_input_bytes: DEFAULT_MAX_INPUT_BYTES,
+    max_samples: DEFAULT_MAX_SAMPLES,
+});
+
+/// Sets the limits every later [`read`] uses (the command line sets them from
+/// `--max-input`, `--max-samples` or `[limits]` of vehicle.toml).
+pub fn set_limits(l: Limits) {
+    if let Ok(mut g) = LIMITS.lock() {
+        *g = l;
+    }
+}
+
+/// The limits in force.
+pub fn limits() -> Limits {
+    LIMITS.lock().map(|g| *g).unwrap_or_default()
+}
+
+/// A byte count for messages: "1.6 GB", "512 MiB".
+pub fn bytes_text(n: u64) -> String {
+    if n >= 1 << 30 && n.is_multiple_of(1 << 30) {
+        format!("{} GiB", n >> 30)
+    } else if n >= 1 << 20 && n.is_multiple_of(1 << 20) {
+        format!("{} MiB", n >> 20)
+    } else if n >= 1_000_000_000 {
+        format!("{:.1} GB", n as f64 / 1e9)
+    } else if n >= 1_000_000 {
+        format!("{:.1} MB", n as f64 / 1e6)
+    } else {
+        format!("{n} bytes")
+    }
+}
+
+fn over_limit(path: &Path, what: String, limit: String, option: &str) -> Error {
+    Error::file(
+        path,
+        format!("{what} (limit {limit})"),
+        format!("raise it with {option} or [limits] in vehicle.toml if the file is trusted"),
+    )
+}
+
+/// The header of a miMATRIX element: flags, dimensions, name (and a struct's field names),
+/// and where the real part starts.
+struct Header {
+    info: VarInfo,
+    /// Offset of the data after the name (or the field names) in the body.
+    rest: usize,
+    /// Number of elements, when the dimensions multiply without overflow.
+    numel: Option<usize>,
+}
+
+/// Parses the header of a miMATRIX body (which may be cut short after the header). `None`
+/// means malformed.
+fn parse_header(body: &[u8], big: bool) -> Option<Header> {
     let mut c = Cursor {
         b: body,
         pos: 0,
@@ -284,6 +363,7 @@ fn parse_matrix(body: &[u8], big: bool) -> Option<VarInfo> {
         return None;
     }
     let dims: Vec<usize> = dims.into_iter().map(|d| d as usize).collect();
+    let numel = dims.iter().try_fold(1usize, |a, &d| a.checked_mul(d));
     let (ty, name) = c.element()?;
     if ty != MI_INT8 && ty != 2 {
         return None;
@@ -308,33 +388,72 @@ fn parse_matrix(body: &[u8], big: bool) -> Option<VarInfo> {
                     .collect();
             }
         }
-    } else if class.is_numeric() {
-        // The real part must be present and hold as many values as the dimensions say.
-        let numel = dims.iter().try_fold(1usize, |a, &d| a.checked_mul(d))?;
-        let (ty, real) = c.element()?;
-        let width = match ty {
-            1 | 2 => 1,
-            3 | 4 => 2,
-            5..=7 => 4,
-            9 | 12 | 13 => 8,
-            _ => return None,
-        };
-        if real.len() != numel.checked_mul(width)? {
-            return None;
-        }
     }
-    Some(VarInfo {
-        name,
-        dims,
-        class,
-        complex,
-        fields,
+    Some(Header {
+        info: VarInfo {
+            name,
+            dims,
+            class,
+            complex,
+            fields,
+        },
+        rest: c.pos,
+        numel,
     })
 }
 
-/// Reads a file's bytes, mapping I/O errors to input errors that name the file.
+/// Decodes the real part of a numeric miMATRIX body as f64. `None` means malformed (a real
+/// part of the wrong size or type).
+fn decode_real(body: &[u8], h: &Header, big: bool) -> Option<Vec<f64>> {
+    let numel = h.numel?;
+    let mut c = Cursor {
+        b: body,
+        pos: h.rest,
+        big,
+    };
+    let (ty, real) = c.element()?;
+    let width = match ty {
+        1 | 2 => 1,
+        3 | 4 => 2,
+        5..=7 => 4,
+        9 | 12 | 13 => 8,
+        _ => return None,
+    };
+    if real.len() != numel.checked_mul(width)? {
+        return None;
+    }
+    macro_rules! conv {
+        ($t:ty, $n:expr) => {
+            real.chunks_exact($n)
+                .map(|ch| {
+                    let a: [u8; $n] = ch.try_into().unwrap_or([0; $n]);
+                    (if big {
+                        <$t>::from_be_bytes(a)
+                    } else {
+                        <$t>::from_le_bytes(a)
+                    }) as f64
+                })
+                .collect()
+        };
+    }
+    Some(match ty {
+        1 => real.iter().map(|&b| b as i8 as f64).collect(),
+        2 => real.iter().map(|&b| b as f64).collect(),
+        3 => conv!(i16, 2),
+        4 => conv!(u16, 2),
+        5 => conv!(i32, 4),
+        6 => conv!(u32, 4),
+        7 => conv!(f32, 4),
+        9 => conv!(f64, 8),
+        12 => conv!(i64, 8),
+        _ => conv!(u64, 8),
+    })
+}
+
+/// Reads a file's bytes, mapping I/O errors to input errors that name the file; a file
+/// larger than the input limit is refused before it is read.
 pub fn read_bytes(path: &Path) -> Result<Vec<u8>> {
-    std::fs::read(path).map_err(|e| match e.kind() {
+    let io_err = |e: std::io::Error| match e.kind() {
         std::io::ErrorKind::NotFound => Error::file(
             path,
             "file not found",
@@ -345,11 +464,125 @@ pub fn read_bytes(path: &Path) -> Result<Vec<u8>> {
             format!("cannot read file ({e})"),
             "check its permissions",
         ),
-    })
+    };
+    let lim = limits();
+    let len = std::fs::metadata(path).map_err(io_err)?.len();
+    if len > lim.max_input_bytes {
+        return Err(over_limit(
+            path,
+            format!("the file holds {}", bytes_text(len)),
+            bytes_text(lim.max_input_bytes),
+            "--max-input",
+        ));
+    }
+    std::fs::read(path).map_err(io_err)
 }
 
-/// Lists the variables of a MAT-file Level 5 file, checking its structure.
-pub fn scan(path: &Path, bytes: &[u8]) -> Result<Vec<VarInfo>> {
+/// One variable of a file: its header and, when read, its numbers.
+struct Scanned {
+    info: VarInfo,
+    data: Option<Vec<f64>>,
+}
+
+/// Inflates a compressed element: first its tag, whose declared size is checked against the
+/// budget, then its header, whose dimensions are checked against the samples limit, and
+/// only then (with `data`) the rest, bounded by the declared size. Each variable is
+/// inflated at most once.
+fn inflate(
+    path: &Path,
+    body: &[u8],
+    big: bool,
+    data: bool,
+    budget: &mut u64,
+    lim: &Limits,
+    vars: &[VarInfo],
+) -> Result<Option<Scanned>> {
+    let mut z = flate2::read::ZlibDecoder::new(body);
+    let mut tag = [0u8; 8];
+    if z.read_exact(&mut tag).is_err() {
+        return Err(truncated(path, vars));
+    }
+    let word = |k: usize| {
+        let a = [tag[k], tag[k + 1], tag[k + 2], tag[k + 3]];
+        if big {
+            u32::from_be_bytes(a)
+        } else {
+            u32::from_le_bytes(a)
+        }
+    };
+    if word(0) != MI_MATRIX {
+        return Ok(None);
+    }
+    let declared = word(4) as u64;
+    // The header: flags, dimensions and name lie within the first few hundred bytes.
+    let head_len = declared.min(4096);
+    let mut head = Vec::with_capacity(head_len as usize);
+    // A short read is judged by the header parse; the declared size is checked below.
+    let _ = (&mut z).take(head_len).read_to_end(&mut head);
+    let Some(h) = parse_header(&head, big) else {
+        return Err(truncated(path, vars));
+    };
+    check_header(path, &h, declared, budget, lim)?;
+    if !data || !h.info.class.is_numeric() || h.info.complex {
+        return Ok(Some(Scanned {
+            info: h.info,
+            data: None,
+        }));
+    }
+    let have = head.len() as u64;
+    let mut full = head;
+    full.reserve_exact((declared - have) as usize);
+    if (&mut z)
+        .take(declared - have)
+        .read_to_end(&mut full)
+        .is_err()
+        || (full.len() as u64) < declared
+    {
+        return Err(truncated(path, vars));
+    }
+    let Some(values) = decode_real(&full, &h, big) else {
+        return Err(truncated(path, vars));
+    };
+    Ok(Some(Scanned {
+        info: h.info,
+        data: Some(values),
+    }))
+}
+
+/// Checks a variable's declared size against the limits before its data is touched.
+fn check_header(path: &Path, h: &Header, bytes: u64, budget: &mut u64, lim: &Limits) -> Result<()> {
+    let name = &h.info.name;
+    let Some(numel) = h.numel else {
+        return Err(bad(
+            path,
+            format!(
+                "variable '{name}' declares dimensions {} whose product overflows",
+                h.info.size_string()
+            ),
+        ));
+    };
+    if numel as u64 > lim.max_samples {
+        return Err(over_limit(
+            path,
+            format!("variable '{name}' declares {numel} elements"),
+            format!("{} elements", lim.max_samples),
+            "--max-samples",
+        ));
+    }
+    if bytes > *budget {
+        return Err(over_limit(
+            path,
+            format!("variable '{name}' would inflate to {}", bytes_text(bytes)),
+            bytes_text(lim.max_input_bytes),
+            "--max-input",
+        ));
+    }
+    *budget -= bytes;
+    Ok(())
+}
+
+/// Walks the file's elements; with `data`, decodes the real numeric variables too.
+fn walk(path: &Path, bytes: &[u8], data: bool) -> Result<Vec<Scanned>> {
     if bytes.is_empty() {
         return Err(bad(path, "empty file (0 bytes), not a MAT file"));
     }
@@ -374,53 +607,73 @@ pub fn scan(path: &Path, bytes: &[u8]) -> Result<Vec<VarInfo>> {
         b"MI" => true,
         _ => return Err(bad(path, "MAT header has no valid endian indicator")),
     };
+    let lim = limits();
+    let mut budget = lim.max_input_bytes;
     let mut c = Cursor {
         b: bytes,
         pos: 128,
         big,
     };
-    let mut vars = Vec::new();
+    let mut out: Vec<Scanned> = Vec::new();
+    let mut infos: Vec<VarInfo> = Vec::new();
     while c.pos < bytes.len() {
         if bytes.len() - c.pos < 8 {
             // Trailing padding after the last element.
             if bytes[c.pos..].iter().all(|&b| b == 0) {
                 break;
             }
-            return Err(truncated(path, &vars));
+            return Err(truncated(path, &infos));
         }
         let Some((ty, body)) = c.element() else {
-            return Err(truncated(path, &vars));
+            return Err(truncated(path, &infos));
         };
-        let info = match ty {
+        let scanned = match ty {
             MI_MATRIX if body.is_empty() => continue,
-            MI_MATRIX => parse_matrix(body, big),
-            MI_COMPRESSED => {
-                let mut out = Vec::new();
-                let ok = flate2::read::ZlibDecoder::new(body)
-                    .take(MAX_VARIABLE_BYTES)
-                    .read_to_end(&mut out)
-                    .is_ok();
-                if !ok {
-                    return Err(truncated(path, &vars));
-                }
-                let mut ic = Cursor {
-                    b: &out,
-                    pos: 0,
-                    big,
+            MI_MATRIX => {
+                let Some(h) = parse_header(body, big) else {
+                    return Err(truncated(path, &infos));
                 };
-                match ic.element() {
-                    Some((MI_MATRIX, inner)) => parse_matrix(inner, big),
-                    _ => None,
+                check_header(path, &h, body.len() as u64, &mut budget, &lim)?;
+                let values = if h.info.class.is_numeric() {
+                    // The real part must be present and hold as many values as declared.
+                    let Some(v) = decode_real(body, &h, big) else {
+                        return Err(truncated(path, &infos));
+                    };
+                    (data && !h.info.complex).then_some(v)
+                } else {
+                    None
+                };
+                Scanned {
+                    info: h.info,
+                    data: values,
                 }
             }
+            MI_COMPRESSED => match inflate(path, body, big, data, &mut budget, &lim, &infos)? {
+                Some(s) => s,
+                None => return Err(truncated(path, &infos)),
+            },
             _ => continue,
         };
-        match info {
-            Some(v) => vars.push(v),
-            None => return Err(truncated(path, &vars)),
-        }
+        infos.push(scanned.info.clone());
+        out.push(scanned);
     }
-    Ok(vars)
+    Ok(out)
+}
+
+/// Lists the variables of a MAT-file Level 5 file from their headers: names, classes and
+/// sizes come from the declared dimensions, and compressed variables are inflated only as
+/// far as their headers.
+pub fn scan(path: &Path, bytes: &[u8]) -> Result<Vec<VarInfo>> {
+    Ok(walk(path, bytes, false)?
+        .into_iter()
+        .map(|s| s.info)
+        .collect())
+}
+
+/// Lists the variables of a file on disk from their headers ([`scan`]).
+pub fn list(path: &Path) -> Result<Vec<VarInfo>> {
+    let bytes = read_bytes(path)?;
+    scan(path, &bytes)
 }
 
 fn truncated(path: &Path, vars: &[VarInfo]) -> Error {
@@ -510,64 +763,31 @@ impl MatContents {
     }
 }
 
-fn to_f64(d: &matfile::NumericData) -> (Vec<f64>, bool) {
-    use matfile::NumericData::*;
-    macro_rules! conv {
-        ($r:expr, $i:expr) => {
-            ($r.iter().map(|&x| x as f64).collect(), $i.is_some())
-        };
-    }
-    match d {
-        Int8 { real, imag } => conv!(real, imag),
-        UInt8 { real, imag } => conv!(real, imag),
-        Int16 { real, imag } => conv!(real, imag),
-        UInt16 { real, imag } => conv!(real, imag),
-        Int32 { real, imag } => conv!(real, imag),
-        UInt32 { real, imag } => conv!(real, imag),
-        Int64 { real, imag } => conv!(real, imag),
-        UInt64 { real, imag } => conv!(real, imag),
-        Single { real, imag } => conv!(real, imag),
-        Double { real, imag } => (real.clone(), imag.is_some()),
-    }
-}
-
-/// Reads a MAT file: scans it, then reads its numeric variables.
+/// Reads a MAT file: scans it and decodes its real numeric variables, each inflated once.
 pub fn read(path: &Path) -> Result<MatContents> {
     let bytes = read_bytes(path)?;
     read_from_bytes(path, &bytes)
 }
 
-thread_local! {
-    static QUIET_PANIC: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
-}
-
-/// True while a panic is being caught on purpose (the third-party parser on bytes the scan
-/// accepted): the command line's panic hook stays silent then.
+/// Always false: vdyn's own decoder does not panic. Kept for the command line's panic hook.
 pub fn panic_is_expected() -> bool {
-    QUIET_PANIC.with(|q| q.get())
+    false
 }
 
 /// [`read`] on bytes already in memory (`path` only names them in errors).
 pub fn read_from_bytes(path: &Path, bytes: &[u8]) -> Result<MatContents> {
-    let vars = scan(path, bytes)?;
-    QUIET_PANIC.with(|q| q.set(true));
-    let parsed = std::panic::catch_unwind(|| matfile::MatFile::parse(bytes));
-    QUIET_PANIC.with(|q| q.set(false));
-    let mf = match parsed {
-        Ok(Ok(m)) => m,
-        _ => return Err(bad(path, "MAT file could not be parsed")),
-    };
+    let scanned = walk(path, bytes, true)?;
+    let mut vars = Vec::with_capacity(scanned.len());
     let mut arrays = Vec::new();
-    for a in mf.arrays() {
-        let (data, complex) = to_f64(a.data());
-        if complex {
-            continue;
+    for s in scanned {
+        if let Some(data) = s.data {
+            arrays.push(MatArray {
+                name: s.info.name.clone(),
+                dims: s.info.dims.clone(),
+                data,
+            });
         }
-        arrays.push(MatArray {
-            name: a.name().to_string(),
-            dims: a.size().clone(),
-            data,
-        });
+        vars.push(s.info);
     }
     Ok(MatContents {
         path: path.to_path_buf(),

@@ -5,5 +5,6 @@ pub mod config;
 pub mod fitfile;
 pub mod handling;
 pub mod mat;
+pub mod names;
 pub mod road;
 pub mod tyre_curve;

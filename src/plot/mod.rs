@@ -252,6 +252,7 @@ impl Figure {
     /// Writes `<stem>.svg` (and with `png` also `<stem>.png`) into `dir` atomically;
     /// returns the paths written.
     pub fn save(&self, dir: &Path, png: bool) -> Result<Vec<PathBuf>> {
+        crate::io::names::check("figure", "stem", &self.stem)?;
         let svg = dir.join(format!("{}.svg", self.stem));
         crate::io::atomic::write_str(&svg, &self.to_svg()?)?;
         let mut out = vec![svg];

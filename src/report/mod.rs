@@ -305,6 +305,7 @@ pub fn write(
     let figdir = dir.join("figures");
     let figs = doc.figures();
     for f in &figs {
+        crate::io::names::check("figure", "stem", &f.stem)?;
         atomic::write_str(&figdir.join(format!("{}.svg", f.stem)), &f.svg)?;
     }
     if png {

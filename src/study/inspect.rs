@@ -56,11 +56,15 @@ pub struct Inspection {
     pub handling: Option<Handling>,
 }
 
-/// Lists and (for a handling file) validates `path` with the channel mapping `map`.
-pub fn inspect(path: &Path, map: &BTreeMap<String, ChannelSpec>) -> Result<Inspection> {
-    let contents = mat::read(path)?;
-    let variables = contents
-        .vars
+/// Lists `path` from its headers and, for a handling file unless `headers_only`, reads
+/// and validates its channels with the mapping `map`.
+pub fn inspect(
+    path: &Path,
+    map: &BTreeMap<String, ChannelSpec>,
+    headers_only: bool,
+) -> Result<Inspection> {
+    let vars = mat::list(path)?;
+    let variables = vars
         .iter()
         .map(|v| Variable {
             name: v.name.clone(),
@@ -72,12 +76,13 @@ pub fn inspect(path: &Path, map: &BTreeMap<String, ChannelSpec>) -> Result<Inspe
         })
         .collect();
     let name_of = |c: &str| map.get(c).map_or(c.to_string(), |s| s.name().to_string());
-    let has = |c: &str| contents.vars.iter().any(|v| v.name == name_of(c));
-    let in_struct = |c: &str| contents.vars.iter().any(|v| v.fields.contains(&name_of(c)));
+    let has = |c: &str| vars.iter().any(|v| v.name == name_of(c));
+    let in_struct = |c: &str| vars.iter().any(|v| v.fields.contains(&name_of(c)));
     let handling_like = ["t", "ay", "r", "delta_s"]
         .iter()
         .any(|c| has(c) || in_struct(c));
-    let handling = if handling_like {
+    let handling = if handling_like && !headers_only {
+        let contents = mat::read(path)?;
         let kind = if has("run") || has("beta") && path.to_string_lossy().contains("steady") {
             FileKind::SteadyState
         } else {

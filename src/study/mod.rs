@@ -100,6 +100,7 @@ impl Folder {
         } else {
             // Named cases keep the order of vehicle.toml; unknown ones are errors.
             for n in names {
+                crate::io::names::check("--case", "case", n)?;
                 vf.case(&path, n)?;
             }
             vf.case_names()

@@ -82,7 +82,8 @@ fn pad(b: &mut Vec<u8>) {
     }
 }
 
-fn element(ty: u32, data: &[u8]) -> Vec<u8> {
+/// A data element: tag and payload, padded to 8 bytes.
+pub fn element(ty: u32, data: &[u8]) -> Vec<u8> {
     let mut b = Vec::new();
     b.extend_from_slice(&u32le(ty));
     b.extend_from_slice(&u32le(data.len() as u32));
@@ -91,7 +92,8 @@ fn element(ty: u32, data: &[u8]) -> Vec<u8> {
     b
 }
 
-fn matrix_header(class: u8, complex: bool, dims: &[i32], name: &str) -> Vec<u8> {
+/// Array flags, dimensions and name of a miMATRIX body.
+pub fn matrix_header(class: u8, complex: bool, dims: &[i32], name: &str) -> Vec<u8> {
     let mut flags = Vec::new();
     let f = class as u32 | if complex { 0x0800 } else { 0 };
     flags.extend_from_slice(&u32le(f));
@@ -282,4 +284,27 @@ pub fn truth_fit_file(w: &std::path::Path, case: &str) {
     });
     std::fs::create_dir_all(w.join("fits")).unwrap();
     std::fs::write(w.join(format!("fits/{case}.toml")), f.to_toml().unwrap()).unwrap();
+}
+
+/// A zip bomb as scipy writes one, cut to its header: a compressed double column whose
+/// miMATRIX tag declares `n` samples (8·n bytes of data) while the stream holds only the
+/// header. A reader that trusts the declaration before checking it would allocate 8·n bytes.
+pub fn declared_bomb(name: &str, n: u64) -> Vec<u8> {
+    let mut body = matrix_header(6, false, &[n.min(i32::MAX as u64) as i32, 1], name);
+    let data_len = 8 * n;
+    body.extend_from_slice(&9u32.to_le_bytes());
+    body.extend_from_slice(&(data_len.min(u32::MAX as u64) as u32).to_le_bytes());
+    let declared = (body.len() as u64 + data_len).min(u32::MAX as u64) as u32;
+    let mut el = Vec::new();
+    el.extend_from_slice(&14u32.to_le_bytes());
+    el.extend_from_slice(&declared.to_le_bytes());
+    el.extend(body);
+    let mut z = flate2::write::ZlibEncoder::new(Vec::new(), flate2::Compression::default());
+    z.write_all(&el).unwrap();
+    let data = z.finish().unwrap();
+    let mut b = Vec::new();
+    b.extend_from_slice(&15u32.to_le_bytes());
+    b.extend_from_slice(&(data.len() as u32).to_le_bytes());
+    b.extend(data);
+    b
 }
