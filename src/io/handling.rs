@@ -137,11 +137,11 @@ pub fn load(
     map: &BTreeMap<String, ChannelSpec>,
 ) -> Result<HandlingData> {
     let contents = mat::read(path)?;
-    from_contents(&contents, kind, map)
+    from_owned(contents, kind, map)
 }
 
 fn channel(
-    c: &MatContents,
+    c: &mut MatContents,
     name: &str,
     map: &BTreeMap<String, ChannelSpec>,
 ) -> Result<Option<Vec<f64>>> {
@@ -165,11 +165,23 @@ fn channel(
             "save each channel as an N×1 vector",
         ));
     }
-    Ok(Some(a.data.iter().map(|x| x * scale).collect()))
+    if a.data.is_empty() && a.dims.iter().all(|d| *d > 0) {
+        return Err(Error::file(
+            &c.path,
+            format!("variable '{var}' is mapped to two channels"),
+            "map each channel of [channels] to its own variable",
+        ));
+    }
+    // The channel takes the decoded numbers over instead of copying them.
+    let mut v = c.take(&var).unwrap_or_default();
+    if scale != 1.0 {
+        v.iter_mut().for_each(|x| *x *= scale);
+    }
+    Ok(Some(v))
 }
 
 fn require(
-    c: &MatContents,
+    c: &mut MatContents,
     name: &str,
     map: &BTreeMap<String, ChannelSpec>,
     why: &str,
@@ -194,13 +206,24 @@ fn require(
     }
 }
 
-/// Validates the contents of a handling file.
+/// Validates the contents of a handling file (a copy of them: see [`from_owned`]).
 pub fn from_contents(
     c: &MatContents,
     kind: FileKind,
     map: &BTreeMap<String, ChannelSpec>,
 ) -> Result<HandlingData> {
-    let path = &c.path;
+    from_owned(c.clone(), kind, map)
+}
+
+/// Validates the contents of a handling file, taking its channels over without a copy.
+pub fn from_owned(
+    mut c: MatContents,
+    kind: FileKind,
+    map: &BTreeMap<String, ChannelSpec>,
+) -> Result<HandlingData> {
+    let c = &mut c;
+    let path = c.path.clone();
+    let path = &path;
     let t = require(c, "t", map, "time, s")?;
     let vx = require(c, "vx", map, "forward speed, m/s")?;
     let ay = require(c, "ay", map, "lateral acceleration, m/s²")?;

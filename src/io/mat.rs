@@ -698,6 +698,7 @@ pub fn describe(vars: &[VarInfo]) -> String {
 /// Reads every numeric variable of a MAT file as real f64 arrays. Struct, cell, char,
 /// sparse and complex variables are reported as errors only when [`read`]'s caller asks for
 /// them by name ([`MatContents::get`]); here they are listed in `vars`.
+#[derive(Clone, Debug)]
 pub struct MatContents {
     /// The file the contents came from.
     pub path: std::path::PathBuf,
@@ -760,6 +761,15 @@ impl MatContents {
     /// The readable numeric arrays.
     pub fn arrays(&self) -> &[MatArray] {
         &self.arrays
+    }
+
+    /// Takes the numbers of the numeric variable `name` out (leaving it empty), so that a
+    /// reader keeps one copy of them.
+    pub fn take(&mut self, name: &str) -> Option<Vec<f64>> {
+        self.arrays
+            .iter_mut()
+            .find(|a| a.name == name)
+            .map(|a| std::mem::take(&mut a.data))
     }
 }
 

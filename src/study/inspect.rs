@@ -88,7 +88,7 @@ pub fn inspect(
         } else {
             FileKind::Dynamic
         };
-        let d = handling::from_contents(&contents, kind, map)?;
+        let d = handling::from_owned(contents, kind, map)?;
         Some(Handling {
             kind: if kind == FileKind::SteadyState {
                 "steady_state".into()
