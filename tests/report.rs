@@ -110,6 +110,46 @@ fn check_page(res: &Path) {
     }
 }
 
+/// Every figure of the report on the data folder of `w`: its title fits its frame at a
+/// readable size, and no title repeats the case name of its number.
+fn check_titles(w: &Path) {
+    let folder = vdyn::study::Folder {
+        data_dir: w.join("data"),
+        fits_dir: w.join("fits-titles"),
+    };
+    let study = vdyn::study::all::run(
+        &folder,
+        &vdyn::study::all::StudyOptions::default(),
+        &mut |_| {},
+    )
+    .unwrap();
+    let doc = vdyn::report::build::document(&study).unwrap();
+    let figs = doc.figures();
+    assert!(figs.len() > 20);
+    for f in figs {
+        let fig = &f.figure;
+        assert!(
+            fig.title_fits() && fig.title_font_size() >= 14,
+            "{}: '{}' is {} px wide at {} px in a {} px frame",
+            fig.stem,
+            fig.caption(),
+            fig.title_width(fig.title_font_size()),
+            fig.title_font_size(),
+            fig.size.0
+        );
+        for case in study.case_names() {
+            if fig.number.contains(&format!("({case})")) {
+                assert!(
+                    !fig.title.contains(&case),
+                    "{}: the title repeats the case: {}",
+                    fig.stem,
+                    fig.caption()
+                );
+            }
+        }
+    }
+}
+
 #[test]
 fn report_has_every_item_is_up_to_date_and_passes_the_browser_check() {
     let w = full_workspace();
@@ -117,6 +157,7 @@ fn report_has_every_item_is_up_to_date_and_passes_the_browser_check() {
     assert_eq!(r.code, 0, "{}", r.stderr);
     let res = w.path().join("results");
     check_page(&res);
+    check_titles(w.path());
     // No PNG unless asked for.
     assert!(!std::fs::read_dir(res.join("figures")).unwrap().any(|e| e
         .unwrap()
@@ -276,6 +317,7 @@ fn report_of_another_vehicle_is_true_for_that_vehicle() {
     assert_eq!(r.code, 0, "{}", r.stderr);
     let res = w.path().join("results");
     check_page(&res);
+    check_titles(w.path());
     let md = std::fs::read_to_string(res.join("report.md")).unwrap();
     let summary: Value =
         serde_json::from_str(&std::fs::read_to_string(res.join("summary.json")).unwrap()).unwrap();

@@ -62,6 +62,14 @@ pub fn text(r: &Inspection) -> String {
         if let Some(k) = h.runs {
             let _ = writeln!(text, "  runs: {k}");
         }
+        let _ = writeln!(
+            text,
+            "  peak steering-wheel rate {:.0} °/s, peak |a_y| {:.2} m/s²",
+            h.peak_steering_rate_deg_s, h.peak_ay
+        );
+        for w in &h.warnings {
+            let _ = writeln!(text, "  warning: {w}");
+        }
     }
     text
 }

@@ -44,7 +44,7 @@ pub fn radius(res: &CorneringResult, num: &str) -> Figure {
     Figure::new(
         &format!("fig_2b_radius_{}", res.case),
         num,
-        &format!("corner radius per run, three ways ({})", res.case),
+        "corner radius per run, three ways",
         vec![p],
     )
 }
@@ -146,9 +146,13 @@ pub fn steady_state(
         let (x, y) = model_line(res, f, is, beta, 1.0);
         p.add(Series::new(label, x, y, style, color));
     }
-    p.vlines.push((
+    p.bands.push((
+        res.options.ay_min,
         res.options.ay_max,
-        format!("fit range |a_y| ≤ {}", res.options.ay_max),
+        format!(
+            "fit range {}-{} m/s²",
+            res.options.ay_min, res.options.ay_max
+        ),
     ));
     Figure::new(
         &format!(
@@ -157,7 +161,7 @@ pub fn steady_state(
             res.case
         ),
         num,
-        &format!("{name} against lateral acceleration ({})", res.case),
+        &format!("{name} against lateral acceleration"),
         vec![p],
     )
 }
@@ -198,16 +202,21 @@ pub fn residuals(res: &CorneringResult, is: f64, num: &str) -> Figure {
             Style::Dotted,
             0,
         ));
-        p.vlines.push((res.options.ay_max, "fit range".into()));
-        p.vlines.push((-res.options.ay_max, String::new()));
+        p.bands.push((
+            -res.options.ay_max,
+            -res.options.ay_min,
+            format!(
+                "fit range {}-{} m/s²",
+                res.options.ay_min, res.options.ay_max
+            ),
+        ));
+        p.bands
+            .push((res.options.ay_min, res.options.ay_max, String::new()));
     }
     Figure::new(
         &format!("fig_2c_residuals_{}", res.case),
         num,
-        &format!(
-            "residuals of the steady-state model, free intercepts ({})",
-            res.case
-        ),
+        "residuals of the steady-state model, free intercepts",
         vec![p1, p2],
     )
 }

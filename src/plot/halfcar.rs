@@ -271,7 +271,7 @@ pub fn spectra(
     let mut fig = Figure::new(
         "fig_1h_spectra",
         "Figure 1h.1",
-        "acceleration spectra, 80 km/h over the measured road",
+        "acceleration spectra over the measured road",
         panels,
     );
     fig.size.1 = 1100;

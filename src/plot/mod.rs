@@ -123,6 +123,8 @@ pub struct Panel {
     pub vlines: Vec<(f64, String)>,
     /// Legend in the upper left corner instead of the upper right.
     pub legend_left: bool,
+    /// Shaded x ranges (from, to, legend label), drawn behind the data.
+    pub bands: Vec<(f64, f64, String)>,
 }
 
 impl Panel {
@@ -210,6 +212,30 @@ impl Figure {
         format!("{}: {}", self.number, self.title)
     }
 
+    /// Width of the caption in pixels at a font size, measured with the embedded font.
+    pub fn title_width(&self, size: u32) -> u32 {
+        register_font();
+        ("sans-serif", size as f64)
+            .into_font()
+            .box_size(&self.caption())
+            .map(|b| b.0)
+            .unwrap_or(u32::MAX)
+    }
+
+    /// The title's font size: 20 px, or smaller (down to 12 px) so that the caption fits
+    /// the frame with 10 px to spare on each side.
+    pub fn title_font_size(&self) -> u32 {
+        (12..=20)
+            .rev()
+            .find(|&s| self.title_width(s) + 20 <= self.size.0)
+            .unwrap_or(12)
+    }
+
+    /// True when the caption fits the frame at [`Figure::title_font_size`].
+    pub fn title_fits(&self) -> bool {
+        self.title_width(self.title_font_size()) + 20 <= self.size.0
+    }
+
     /// Renders the figure to an SVG string.
     pub fn to_svg(&self) -> Result<String> {
         register_font();
@@ -271,7 +297,7 @@ impl Figure {
         let err = |e: DrawingAreaErrorKind<DB::ErrorType>| Error::Internal(format!("plot: {e:?}"));
         root.fill(&WHITE).map_err(err)?;
         let root = root
-            .titled(&self.caption(), ("sans-serif", 20))
+            .titled(&self.caption(), ("sans-serif", self.title_font_size()))
             .map_err(err)?;
         let areas = root.split_evenly((self.panels.len().max(1), 1));
         for (panel, area) in self.panels.iter().zip(areas.iter()) {
@@ -412,6 +438,24 @@ fn draw_panel<DB: DrawingBackend>(
         mesh.y_labels(((y1 - y0).round() as usize + 1).clamp(2, 12));
     }
     mesh.draw()?;
+    let mut has_legend = false;
+    for (a, b, label) in &p.bands {
+        let (xa, xb) = (tf(*a, p.xlog).max(x0), tf(*b, p.xlog).min(x1));
+        if xb.partial_cmp(&xa) != Some(std::cmp::Ordering::Greater) {
+            continue;
+        }
+        let shade = RGBColor(120, 120, 120).mix(0.15);
+        let anno = chart.draw_series(std::iter::once(Rectangle::new(
+            [(xa, y0), (xb, y1)],
+            shade.filled(),
+        )))?;
+        if !label.is_empty() {
+            has_legend = true;
+            anno.label(label.as_str()).legend(move |(x, y)| {
+                Rectangle::new([(x, y - 5), (x + 22, y + 5)], shade.filled())
+            });
+        }
+    }
     for (x, label) in &p.vlines {
         let xv = tf(*x, p.xlog);
         if !(xv >= x0 && xv <= x1) {
@@ -432,7 +476,6 @@ fn draw_panel<DB: DrawingBackend>(
             )))?;
         }
     }
-    let mut has_legend = false;
     for s in &p.series {
         let color = PALETTE[s.color % PALETTE.len()];
         let pts: Vec<(f64, f64)> =

@@ -69,10 +69,7 @@ pub fn manoeuvre(res: &ManoeuvreStudy) -> Figure {
     Figure::new(
         &stem,
         &num,
-        &format!(
-            "{what}: measurement and fitted models ({}, {})",
-            res.case, res.speed
-        ),
+        &format!("{what}: measurement and fitted models at {}", res.speed),
         vec![pa, pr],
     )
 }

@@ -43,7 +43,18 @@ pub struct Handling {
     pub channels: Vec<ChannelSummary>,
     /// Number of runs (steady-state files).
     pub runs: Option<usize>,
+    /// Largest steering-wheel rate between two samples [deg/s].
+    pub peak_steering_rate_deg_s: f64,
+    /// Largest |a_y| [m/s²].
+    pub peak_ay: f64,
+    /// What looks implausible, with its number.
+    pub warnings: Vec<String>,
 }
+
+/// Steering-wheel rates above this are beyond what a driver or a steering robot can do
+/// [deg/s] (human drivers reach 400-800 °/s at most; steering robots about 1000 °/s at
+/// the largest, and ISO 7401 asks for much less).
+pub const PLAUSIBLE_STEERING_RATE_DEG_S: f64 = 800.0;
 
 /// What `vdyn inspect` finds.
 #[derive(Clone, Debug, Serialize)]
@@ -89,7 +100,23 @@ pub fn inspect(
             FileKind::Dynamic
         };
         let d = handling::from_owned(contents, kind, map)?;
+        let dt = d.dt();
+        let rate = d
+            .delta_s
+            .windows(2)
+            .map(|w| (w[1] - w[0]).abs() / dt)
+            .fold(0.0, f64::max)
+            .to_degrees();
+        let mut warnings = Vec::new();
+        if rate > PLAUSIBLE_STEERING_RATE_DEG_S {
+            warnings.push(format!(
+                "steering rate {rate:.0} °/s exceeds what a driver or robot can do ({PLAUSIBLE_STEERING_RATE_DEG_S:.0} °/s): check the time base or the sampling"
+            ));
+        }
         Some(Handling {
+            peak_steering_rate_deg_s: rate,
+            peak_ay: d.ay.iter().fold(0.0f64, |m, v| m.max(v.abs())),
+            warnings,
             kind: if kind == FileKind::SteadyState {
                 "steady_state".into()
             } else {

@@ -11,10 +11,29 @@
 //! curvature there. The proportional gain is the small-angle pure-pursuit gain; the integral
 //! removes the steady error an understeering car leaves on a circle.
 //!
+//! The command then reaches the steering wheel as a person's hands and a steering system
+//! deliver it: through a first-order lag τ dδ_f/dt = δ_cmd − δ_f with τ = [`STEERING_LAG`]
+//! (10 ms by default, a steering system's actuator lag; `[driver]` of
+//! reference_vehicle.toml sets it), and a steering-
+//! wheel rate limit of [`STEERING_RATE_LIMIT`] (500 °/s, inside the 400-800 °/s usually
+//! given as the limit of human steering; lane-change peaks of real drivers are typically
+//! 200-400 °/s). With the corner-free paths below, the steering is continuous with a bounded,
+//! continuous rate except where the rate limit holds it.
+//!
+//! A longer, neuromuscular lag (0.1 s in McRuer's driver models, and already 20 ms for the
+//! loaded car) made this preview driver lose the car in the lane change at 80 km/h: a real
+//! driver compensates for such a lag with lead, which this driver does not model, so only a
+//! short steering-system lag is kept.
+//!
 //! Speed: F_x = m (K_v (u_ref − u) + K_vi ∫ (u_ref − u) dt) + F_res(u), with the rolling and
 //! aerodynamic resistance fed forward, or a commanded deceleration.
 
 use super::vehicle::{ix, Input, State, Vehicle, G};
+
+/// Lag of the steering between the driver's command and the wheel [s].
+pub const STEERING_LAG: f64 = 0.01;
+/// Largest steering-wheel rate of the driver [rad/s] (500 °/s).
+pub const STEERING_RATE_LIMIT: f64 = 500.0 * std::f64::consts::PI / 180.0;
 
 /// A path in the ground plane.
 #[derive(Clone, Debug)]
@@ -47,7 +66,7 @@ impl LaneChangeCourse {
     /// Exit lane: X 95-110 m, width 1.3 w + 0.25.
     pub const EXIT: (f64, f64) = (95.0, 110.0);
     /// Straight run the reference line keeps after a lane and before the next [m].
-    pub const TRANSITION_MARGIN: f64 = 2.0;
+    pub const TRANSITION_MARGIN: f64 = 0.0;
 
     /// Lanes as (X start, X end, centre y, width).
     pub fn lanes(&self) -> [(f64, f64, f64, f64); 3] {
@@ -59,31 +78,27 @@ impl LaneChangeCourse {
         ]
     }
 
-    /// Reference line: straight in the lanes, cosine transitions across the gaps, each
-    /// starting `TRANSITION_MARGIN` after one lane and ending as much before the next (a
-    /// driver aims to be straight at the gates). Returns (y, dy/dX, d²y/dX²).
+    /// Reference line: straight in the lanes and, across the gaps, a quintic (minimum-jerk)
+    /// transition y = h·(10s³ − 15s⁴ + 6s⁵), s ∈ [0, 1], whose slope and curvature vanish at
+    /// both ends: the path has no corners and no curvature steps, so the driver's feed-forward
+    /// steering l·κ is continuous (the cosine transitions used before had curvature steps at
+    /// their ends, which made the steering jump). Each transition spans the whole gap between
+    /// two lanes (`TRANSITION_MARGIN` = 0). Returns (y, dy/dX, d²y/dX²).
     pub fn reference(&self, x: f64) -> (f64, f64, f64) {
         let h = self.offset;
         let m = Self::TRANSITION_MARGIN;
         let tr = |x0: f64, x1: f64, up: bool| {
             let len = x1 - x0 - 2.0 * m;
-            let s = (std::f64::consts::PI * (x - x0 - m) / len).clamp(0.0, std::f64::consts::PI);
-            let inside = x > x0 + m && x < x1 - m;
+            let s = ((x - x0 - m) / len).clamp(0.0, 1.0);
+            let p = 10.0 * s.powi(3) - 15.0 * s.powi(4) + 6.0 * s.powi(5);
+            let dp = 30.0 * s.powi(2) - 60.0 * s.powi(3) + 30.0 * s.powi(4);
+            let ddp = 60.0 * s - 180.0 * s.powi(2) + 120.0 * s.powi(3);
             let sign = if up { 1.0 } else { -1.0 };
             let base = if up { 0.0 } else { h };
-            let k = std::f64::consts::PI / len;
             (
-                base + sign * h * (1.0 - s.cos()) / 2.0,
-                if inside {
-                    sign * h * k * s.sin() / 2.0
-                } else {
-                    0.0
-                },
-                if inside {
-                    sign * h * k * k * s.cos() / 2.0
-                } else {
-                    0.0
-                },
+                base + sign * h * p,
+                sign * h * dp / len,
+                sign * h * ddp / (len * len),
             )
         };
         if x < Self::ENTRY.1 {
@@ -137,6 +152,13 @@ pub struct Driver {
     /// Integral gain of the speed controller.
     pub kvi: f64,
     vintegral: f64,
+    /// Steering lag [s] (0: none).
+    pub lag: f64,
+    /// Steering-wheel rate limit [rad/s].
+    pub rate_limit: f64,
+    /// Lagged command and the steering-wheel angle the hands deliver [rad]; `None` before
+    /// the first step (they start at the first command).
+    hands: Option<(f64, f64)>,
 }
 
 /// What the speed controller is asked for.
@@ -149,6 +171,14 @@ pub enum SpeedCommand {
 }
 
 impl Driver {
+    /// A driver of `v` following `path`, with the vehicle's `[driver]` steering.
+    pub fn of(v: &Vehicle, path: Option<Path>) -> Self {
+        let mut d = Self::new(path);
+        d.lag = v.driver.steering_lag;
+        d.rate_limit = v.driver.steering_rate_limit_deg_s.to_radians();
+        d
+    }
+
     /// A driver following `path`.
     pub fn new(path: Option<Path>) -> Self {
         Driver {
@@ -160,6 +190,9 @@ impl Driver {
             kv: 1.5,
             kvi: 0.3,
             vintegral: 0.0,
+            lag: STEERING_LAG,
+            rate_limit: STEERING_RATE_LIMIT,
+            hands: None,
         }
     }
 
@@ -182,7 +215,21 @@ impl Driver {
         let l = v.l();
         self.integral += self.ki * e * h;
         let delta = l * kappa + 2.0 * l / (look * look) * e + self.integral;
-        v.is * delta
+        self.hands(v.is * delta, h)
+    }
+
+    /// The neuromuscular lag and the rate limit acting on a steering-wheel command over `h`.
+    fn hands(&mut self, cmd: f64, h: f64) -> f64 {
+        let (mut f, mut out) = self.hands.unwrap_or((cmd, cmd));
+        f += if self.lag > 0.0 {
+            (cmd - f) * (1.0 - (-h / self.lag).exp())
+        } else {
+            cmd - f
+        };
+        let step = self.rate_limit * h;
+        out += (f - out).clamp(-step, step);
+        self.hands = Some((f, out));
+        out
     }
 
     /// Drive/brake force for a speed command, updating the integrator over `h`.

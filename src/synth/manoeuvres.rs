@@ -118,22 +118,59 @@ pub const STEADY_RIGHT: [f64; 7] = [1.0, 2.0, 3.0, 4.0, 5.5, 7.0, 8.0];
 /// Radius of the circle [m].
 pub const CIRCLE_RADIUS: f64 = 40.0;
 
+/// Duration of the slow-down on the left circle before the right-hand session [s].
+pub const SESSION_TRANSITION: f64 = 6.0;
+
 /// Steady-state circular test on a 40 m circle: for each direction, constant-speed runs at
 /// rising lateral acceleration, each 8 s recorded (run = k) after a 4 s speed ramp and 5 s
-/// settling (run = 0). The right-hand session follows the left one after a transition at low
-/// speed.
+/// settling (run = 0). The right-hand session follows the left one without a break in the
+/// record: the car slows down on the left circle to the first right-hand speed over
+/// [`SESSION_TRANSITION`], then the driver steers onto a right-hand circle tangent to its
+/// course (run = 0 throughout), at the driver's own steering rate.
 pub fn steady_state(v: &Vehicle, substeps: usize) -> Trace {
     let mut trace = Trace::default();
     let mut t0 = 0.0;
     let mut run_id = 0.0;
+    let mut carry: Option<(State, Driver, f64)> = None;
     for (dir, targets) in [(1.0, &STEADY_LEFT[..]), (-1.0, &STEADY_RIGHT[..])] {
         let kappa = dir / CIRCLE_RADIUS;
-        // Start on the circle, heading +X, centre to the side.
-        let centre = (0.0, dir * CIRCLE_RADIUS);
         let u_first = (targets[0] * CIRCLE_RADIUS).sqrt();
-        let mut x = v.initial_state(u_first);
-        x[ix::R] = u_first * kappa;
-        let mut driver = Driver::new(Some(Path::Circle { centre, kappa }));
+        let (mut x, mut driver) = match carry.take() {
+            None => {
+                // Start on the circle, heading +X, centre to the side.
+                let centre = (0.0, dir * CIRCLE_RADIUS);
+                let mut x = v.initial_state(u_first);
+                x[ix::R] = u_first * kappa;
+                (x, Driver::of(v, Some(Path::Circle { centre, kappa })))
+            }
+            Some((x, mut driver, u_last)) => {
+                // Slow down on the previous circle, then a circle tangent to the course.
+                let (ts, n) = (t0, (SESSION_TRANSITION * FS).round() as usize);
+                let x = simulate(
+                    v,
+                    x,
+                    t0,
+                    n,
+                    substeps,
+                    |t, s, h| {
+                        let tau = ((t - ts) / SESSION_TRANSITION).clamp(0.0, 1.0);
+                        let target = u_last + (u_first - u_last) * tau;
+                        driver.command(v, s, SpeedCommand::Hold(target), h)
+                    },
+                    None,
+                    |_| 0.0,
+                    &mut trace,
+                );
+                t0 += n as f64 / FS;
+                let course = x[ix::PSI] + x[ix::V].atan2(x[ix::U]);
+                let centre = (
+                    x[ix::X] - dir * CIRCLE_RADIUS * course.sin(),
+                    x[ix::Y] + dir * CIRCLE_RADIUS * course.cos(),
+                );
+                driver.path = Some(Path::Circle { centre, kappa });
+                (x, driver)
+            }
+        };
         driver.set_integral(0.0);
         let mut u_prev = u_first;
         for (i, &ay) in targets.iter().enumerate() {
@@ -168,6 +205,7 @@ pub fn steady_state(v: &Vehicle, substeps: usize) -> Trace {
             t0 += n as f64 / FS;
             u_prev = u_t;
         }
+        carry = Some((x, driver, u_prev));
     }
     trace
 }
@@ -218,8 +256,13 @@ pub fn pseudo_random(
     trace
 }
 
-/// J-turn at 100 km/h: straight for 2 s, a steering ramp over 0.25 s to `level` [rad],
-/// held to the end (9 s in all), speed held by the controller.
+/// Duration of the J-turn's linear steering ramp [s]: its 10-90% rise time is 0.8 of it,
+/// 0.144 s, within the 0.15 s that ISO 7401 asks of a step-steer input (a steering robot's
+/// rate of about 100 °/s at this level).
+pub const JTURN_RAMP: f64 = 0.18;
+
+/// J-turn at 100 km/h: straight for 2 s, a steering ramp over [`JTURN_RAMP`] to `level`
+/// [rad], held to the end (9 s in all), speed held by the controller.
 pub fn jturn(v: &Vehicle, level: f64, substeps: usize) -> Trace {
     let u0 = 100.0 / 3.6;
     let mut driver = Driver::new(None);
@@ -234,7 +277,7 @@ pub fn jturn(v: &Vehicle, level: f64, substeps: usize) -> Trace {
             delta_s: 0.0,
             fx: driver.drive(v, s, SpeedCommand::Hold(u0), h),
         },
-        Some(&|t: f64| level * ((t - 2.0) / 0.25).clamp(0.0, 1.0)),
+        Some(&|t: f64| level * ((t - 2.0) / JTURN_RAMP).clamp(0.0, 1.0)),
         |_| 0.0,
         &mut trace,
     );
@@ -250,9 +293,17 @@ pub fn course(width: f64) -> LaneChangeCourse {
 /// then lift off and brake gently (1 m/s² with drag) through the course, following the lanes'
 /// centre line with the preview driver; recorded until 30 m past the exit lane.
 pub fn lane_change(v: &Vehicle, u_entry: f64, substeps: usize) -> Trace {
+    lane_change_with(v, u_entry, substeps, LANE_CHANGE_PREVIEW)
+}
+
+/// Preview time of the lane-change driver [s].
+pub const LANE_CHANGE_PREVIEW: f64 = 0.3;
+
+/// [`lane_change`] with a given preview time [s].
+pub fn lane_change_with(v: &Vehicle, u_entry: f64, substeps: usize, preview: f64) -> Trace {
     let c = course(v.body.width);
-    let mut driver = Driver::new(Some(Path::LaneChange(c)));
-    driver.preview_time = 0.32;
+    let mut driver = Driver::of(v, Some(Path::LaneChange(c)));
+    driver.preview_time = preview;
     driver.ki = 0.0;
     let mut x = v.initial_state(u_entry);
     x[ix::X] = -40.0;
@@ -319,6 +370,17 @@ mod tests {
                 tr.vx.last().unwrap() * 3.6
             );
             assert!(viol <= 0.0, "{}: {viol} m outside a lane", v.case);
+            let rate = tr
+                .delta_s
+                .windows(2)
+                .map(|w| ((w[1] - w[0]) * FS).abs())
+                .fold(0.0, f64::max);
+            assert!(
+                rate <= crate::synth::driver::STEERING_RATE_LIMIT * 1.0001,
+                "{}: steering rate {} deg/s",
+                v.case,
+                rate.to_degrees()
+            );
             assert!(peak > 5.0, "{}: peak ay {peak}", v.case);
         }
     }

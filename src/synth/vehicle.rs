@@ -104,6 +104,29 @@ pub struct ReferenceFile {
     pub tyre: Tyre,
     /// Sensors.
     pub sensors: Sensors,
+    /// The test driver's steering (optional; defaults below).
+    #[serde(default)]
+    pub driver: DriverParams,
+}
+
+/// `[driver]` of reference_vehicle.toml: how the path-following driver's steering command
+/// reaches the wheel ([`super::driver`]).
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct DriverParams {
+    /// First-order steering lag [s].
+    pub steering_lag: f64,
+    /// Steering-wheel rate limit [deg/s].
+    pub steering_rate_limit_deg_s: f64,
+}
+
+impl Default for DriverParams {
+    fn default() -> Self {
+        DriverParams {
+            steering_lag: super::driver::STEERING_LAG,
+            steering_rate_limit_deg_s: super::driver::STEERING_RATE_LIMIT.to_degrees(),
+        }
+    }
 }
 
 impl ReferenceFile {
@@ -168,6 +191,8 @@ pub struct Vehicle {
     pub body: Body,
     /// Tyres.
     pub tyre: Tyre,
+    /// The test driver's steering.
+    pub driver: DriverParams,
 }
 
 /// Number of states.
@@ -249,6 +274,7 @@ impl Vehicle {
             is: case.steering_ratio,
             body: rf.body.clone(),
             tyre: rf.tyre,
+            driver: rf.driver,
         }
     }
 
