@@ -287,3 +287,42 @@ fn usage_errors_are_one_line_exit_2() {
     assert_eq!(v.code, 0);
     assert!(v.stdout.contains(env!("CARGO_PKG_VERSION")));
 }
+
+#[test]
+fn inspect_prints_the_peak_steering_rate_and_warns_when_no_driver_could_steer_so() {
+    // Every bundled handling file is within what a driver or robot can do.
+    let w = workspace();
+    for e in std::fs::read_dir(data_dir()).unwrap() {
+        let p = e.unwrap().path();
+        let name = p.file_name().unwrap().to_string_lossy().to_string();
+        if !name.ends_with(".mat") || name == "mroad.mat" {
+            continue;
+        }
+        let r = vdyn(w.path(), &["--json", "inspect", p.to_str().unwrap()]);
+        assert_eq!(r.code, 0, "{name}: {}", r.stderr);
+        let v: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+        let rate = v["handling"]["peak_steering_rate_deg_s"].as_f64().unwrap();
+        assert!(rate <= 800.0, "{name}: {rate} deg/s");
+        assert!(v["handling"]["warnings"].as_array().unwrap().is_empty());
+        assert!(v["handling"]["peak_ay"].as_f64().unwrap() > 1.0);
+    }
+    // A steering step of 0.5 rad in one 10 ms sample: 2 865 deg/s.
+    let mut a = handling_arrays(500);
+    for (i, x) in a[4].data.iter_mut().enumerate() {
+        *x = if i < 250 { 0.0 } else { 0.5 };
+    }
+    write_mat(&w.path().join("step.mat"), &a);
+    let r = vdyn(w.path(), &["inspect", "step.mat"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(
+        r.stdout.contains("peak steering-wheel rate 2865 °/s"),
+        "{}",
+        r.stdout
+    );
+    assert!(
+        r.stdout
+            .contains("warning: steering rate 2865 °/s exceeds what a driver or robot can do"),
+        "{}",
+        r.stdout
+    );
+}
