@@ -236,6 +236,8 @@ impl Default for Options {
 /// One data point of the fit.
 #[derive(Clone, Copy, Debug, Serialize)]
 pub struct Point {
+    /// The run the point belongs to.
+    pub run: usize,
     /// Lateral acceleration [m/s²].
     pub ay: f64,
     /// Signed curvature [1/m].
@@ -358,9 +360,20 @@ pub struct Formulation {
     pub qp_c1_c2: [f64; 2],
     /// Largest relative difference between the QP and argmin solutions.
     pub qp_argmin_difference: f64,
+    /// C1, C2 and η [deg/g] with every interval: noise-only (Jacobian), jackknife over the
+    /// runs, and the default (the wider of the two). `c1`, `c2` and the η intervals above
+    /// are the defaults.
+    pub uncertainty: Vec<crate::ident::Uncertain>,
+    /// Covariance of (C1, C2) behind the default intervals [(N/rad)²]: the noise-only
+    /// covariance scaled to the default variances, its correlation kept.
+    pub covariance_c1_c2: [[f64; 2]; 2],
     /// The full fit statistics (argmin).
     pub fit: FitResult,
 }
+
+/// Largest relative difference between the QP (clarabel) and argmin solutions before a
+/// warning.
+pub const QP_ARGMIN_TOLERANCE: f64 = 1e-6;
 
 /// Understeer verdict.
 pub fn verdict(eta_deg_per_g: f64) -> &'static str {
@@ -446,11 +459,10 @@ fn formulation(prob: &SteadyStateProblem, is: f64, what: &str) -> Result<Formula
     for k in 0..2 {
         diff = diff.max((p[k] / qp_c[k] - 1.0).abs());
     }
-    let t = t_quantile_975(fit.dof);
-    let iv = |k: usize| Interval {
-        value: p[k],
-        ci95: fit.estimates[k].ci95,
-    };
+    let beta_offset = prob.free.then(|| Interval {
+        value: p[3],
+        ci95: fit.estimates[3].ci95,
+    });
     let l = prob.a + prob.b;
     let eta = prob.m / l * (prob.b / p[0] - prob.a / p[1]);
     let g = [
@@ -481,34 +493,105 @@ fn formulation(prob: &SteadyStateProblem, is: f64, what: &str) -> Result<Formula
         (o.iter().zip(q).map(|(a, b)| (a - b).powi(2)).sum::<f64>() / o.len() as f64).sqrt()
     };
     let _ = np;
+    // Jackknife over the runs: the QP without each run in turn (the problem is linear in
+    // 1/C1, 1/C2, so the QP gives each leave-one-run-out estimate exactly).
+    let mut runs: Vec<usize> = prob.points.iter().map(|p| p.run).collect();
+    runs.sort_unstable();
+    runs.dedup();
+    let mut jc1 = Vec::new();
+    let mut jc2 = Vec::new();
+    let mut jeta = Vec::new();
+    if runs.len() >= 4 {
+        for &r in &runs {
+            let sub = SteadyStateProblem {
+                points: prob.points.iter().filter(|p| p.run != r).copied().collect(),
+                ..prob.clone()
+            };
+            let (am, y) = sub.linear_form();
+            if let Ok(x) = qp::bounded_lsq(&am, &y, &lo, &hi) {
+                let (a, b) = (1.0 / x[0], 1.0 / x[1]);
+                jc1.push(a);
+                jc2.push(b);
+                jeta.push(prob.m / l * (prob.b / a - prob.a / b) * 9.81_f64.to_degrees());
+            }
+        }
+    }
+    let noise_se = |k: usize| fit.estimates[k].std_err;
+    let u_c1 = crate::ident::Uncertain::new("C1", p[0], noise_se(0), fit.dof, &jc1, 0.0);
+    let u_c2 = crate::ident::Uncertain::new("C2", p[1], noise_se(1), fit.dof, &jc2, 0.0);
+    let u_eta = crate::ident::Uncertain::new(
+        "understeer gradient [deg/g]",
+        eta * 9.81_f64.to_degrees(),
+        se * 9.81_f64.to_degrees(),
+        fit.dof,
+        &jeta,
+        0.0,
+    );
+    let t = t_quantile_975(fit.dof);
+    let sd = |u: &crate::ident::Uncertain| (u.default.ci95[1] - u.default.ci95[0]) / 2.0;
+    let scale = |k: usize, u: &crate::ident::Uncertain| {
+        let n = noise_se(k) * t;
+        if n > 0.0 {
+            sd(u) / n
+        } else {
+            1.0
+        }
+    };
+    let (s1, s2) = (scale(0, &u_c1), scale(1, &u_c2));
+    let covariance_c1_c2 = [
+        [
+            fit.covariance[0][0] * s1 * s1,
+            fit.covariance[0][1] * s1 * s2,
+        ],
+        [
+            fit.covariance[1][0] * s1 * s2,
+            fit.covariance[1][1] * s2 * s2,
+        ],
+    ];
+    let mut fit = fit;
+    if diff > QP_ARGMIN_TOLERANCE {
+        fit.warnings.push(format!(
+            "the QP (clarabel) and argmin solutions differ by {diff:.1e}, more than {QP_ARGMIN_TOLERANCE:.0e}"
+        ));
+    }
+    let eta_default = u_eta.default;
+    let half = (eta_default.ci95[1] - eta_default.ci95[0]) / 2.0;
+    if half > eta_default.value.abs() {
+        fit.warnings.push(format!(
+            "the 95% interval of the understeer gradient ({:.3} ± {:.3} deg/g) is wider than its value: its sign is not established",
+            eta_default.value, half
+        ));
+    }
     Ok(Formulation {
         name: if prob.free {
             "free-intercepts".into()
         } else {
             "fixed-intercepts".into()
         },
-        c1: iv(0),
-        c2: iv(1),
+        c1: u_c1.default,
+        c2: u_c2.default,
         correlation_c1_c2: fit.correlation[0][1],
         understeer_gradient: Interval {
             value: eta,
-            ci95: [eta - t * se, eta + t * se],
+            ci95: [
+                eta_default.ci95[0] / to_deg_g,
+                eta_default.ci95[1] / to_deg_g,
+            ],
         },
-        understeer_gradient_deg_per_g: Interval {
-            value: eta * to_deg_g,
-            ci95: [(eta - t * se) * to_deg_g, (eta + t * se) * to_deg_g],
-        },
+        understeer_gradient_deg_per_g: eta_default,
         steer_offset: prob.free.then(|| Interval {
             value: p[2] * is,
             ci95: [fit.estimates[2].ci95[0] * is, fit.estimates[2].ci95[1] * is],
         }),
-        beta_offset: prob.free.then(|| iv(3)),
+        beta_offset,
         r2_steer: r2(&od, &pd),
         r2_beta: r2(&ob, &pb),
         rms_steer: rms(&od, &pd) * is,
         rms_beta: rms(&ob, &pb),
         qp_c1_c2: qp_c,
         qp_argmin_difference: diff,
+        uncertainty: vec![u_c1, u_c2, u_eta],
+        covariance_c1_c2,
         fit,
     })
 }
@@ -588,6 +671,7 @@ pub fn fit(d: &HandlingData, veh: &VehicleCase, opts: Options) -> Result<Corneri
             for i in 0..d.len() {
                 if run[i].round() as usize == r.run {
                     points.push(Point {
+                        run: r.run,
                         ay: d.ay[i],
                         kappa: k,
                         delta: d.delta_s[i] / is,
@@ -602,6 +686,7 @@ pub fn fit(d: &HandlingData, veh: &VehicleCase, opts: Options) -> Result<Corneri
         for r in &used {
             let sq = (r.n as f64).sqrt();
             points.push(Point {
+                run: r.run,
                 ay: r.ay,
                 kappa: kappa_of(r),
                 delta: r.delta_s / is,

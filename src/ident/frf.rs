@@ -226,8 +226,69 @@ pub struct FrfResult {
     pub relaxation_supported: bool,
     /// Band used: frequencies [Hz].
     pub band_f: Vec<f64>,
+    /// Indices of the band in the data's grid.
+    pub band_idx: Vec<usize>,
+    /// Effectively independent frequency points: the band's points over the Hann window's
+    /// equivalent noise bandwidth (neighbouring bins are correlated).
+    pub n_eff: f64,
+    /// Reduced χ² (weighted residual over its degrees of freedom) without and with
+    /// relaxation: about 1 when the model explains the data within their noise.
+    pub reduced_chi2: [f64; 2],
+    /// Runs test over frequency of the residual signs (smallest p of the four residual
+    /// components), without and with relaxation: a small p means structured residuals.
+    pub runs_test_p: [f64; 2],
+    /// True when σ1 and σ2 lie in the plausible range of a passenger-car tyre and k is not at
+    /// a bound.
+    pub relaxation_plausible: bool,
     /// Warnings.
     pub warnings: Vec<String>,
+}
+
+/// Plausible relaxation lengths of a passenger-car tyre [m]: a few tenths of a metre up to
+/// about a metre.
+pub const SIGMA_PLAUSIBLE: (f64, f64) = (0.1, 1.0);
+/// Reduced χ² above which a fit is said not to explain the data within their noise.
+pub const CHI2_TOO_LARGE: f64 = 2.0;
+/// Runs-test p below which the residuals are said to be structured.
+pub const RUNS_P_STRUCTURED: f64 = 0.01;
+/// The message for a lag that tyre relaxation does not explain.
+pub const NOT_RELAXATION: &str = "the lag in these data is not tyre relaxation (likely roll or suspension compliance, which the model does not contain)";
+
+/// Smallest runs-test p of the four residual components (a_y and r, real and imaginary)
+/// along the band.
+fn runs_p(r: &[f64]) -> f64 {
+    (0..4)
+        .map(|c| {
+            let s: Vec<f64> = r.iter().skip(c).step_by(4).copied().collect();
+            crate::ident::stats::runs_test_p(&s)
+        })
+        .fold(1.0, f64::min)
+}
+
+/// Refits Izz (or Izz and k with `relaxation`) on other data of the same grid and band,
+/// from `start`: the resampling and propagation refits.
+pub fn refit(
+    d: &FrfData,
+    base: Params,
+    u: f64,
+    idx: &[usize],
+    start: &[f64],
+    relaxation: bool,
+    what: &str,
+) -> Result<Vec<f64>> {
+    let p = FrfProblem {
+        data: d,
+        idx: idx.to_vec(),
+        base,
+        u,
+        relaxation,
+    };
+    let bounds: Vec<(f64, f64)> = if relaxation {
+        vec![IZZ_BOUNDS, K_BOUNDS]
+    } else {
+        vec![IZZ_BOUNDS]
+    };
+    Ok(lsq::solve(&p, start, &bounds, what)?.values())
 }
 
 /// Fits Izz, then (Izz, k), to measured FRFs. `base` carries m, a, b, C1, C2, i_s.
@@ -276,25 +337,81 @@ pub fn fit(d: &FrfData, base: Params, u: f64, band: Band, what: &str) -> Result<
     let relax = lsq::solve(&p2, &[yaw.values()[0], k0], &[IZZ_BOUNDS, K_BOUNDS], what)?;
     let rv = relax.values();
     let relax_metrics = metrics(&p2, &rv);
-    let n = p2.residuals(&rv).len();
+    let r1 = p1.residuals(&yaw.values());
+    let r2 = p2.residuals(&rv);
+    let n = r2.len();
     let (s1, s2) = (yaw_metrics.weighted_ssr, relax_metrics.weighted_ssr);
-    let fstat = (s1 - s2) / (s2 / (n - 2) as f64);
-    let p = f_test_p(fstat, 1, n - 2);
-    // Supported: a significant improvement with a physical relaxation length (≥ 1 cm) that
-    // did not run to the bound.
-    let supported = !relax.estimates[1].at_bound && base.c1 / rv[1] >= 0.01 && p < 0.05;
+    // Four residuals per frequency point; neighbouring points are correlated by the window.
+    let n_eff = n as f64 / crate::signal::HANN_ENBW_BINS;
+    let d2 = ((n_eff - 2.0).floor() as usize).max(1);
+    let fstat = (s1 - s2) / (s2 / (n - 2) as f64) / crate::signal::HANN_ENBW_BINS;
+    let p = f_test_p(fstat, 1, d2);
+    let sigma = [base.c1 / rv[1], base.c2 / rv[1]];
+    let runs = [runs_p(&r1), runs_p(&r2)];
+    let chi2 = [yaw.s2, relax.s2];
+    let plausible = relax.converged
+        && !relax.estimates[1].at_bound
+        && sigma
+            .iter()
+            .all(|s| (SIGMA_PLAUSIBLE.0..=SIGMA_PLAUSIBLE.1).contains(s));
+    // The relaxation model must also explain what it is credited with: a large reduced χ²
+    // with structured residuals means the lag has another shape.
+    let explains = !(chi2[1] > CHI2_TOO_LARGE && runs[1] < RUNS_P_STRUCTURED);
+    // Supported: a significant improvement with plausible relaxation lengths by a model that
+    // explains the data.
+    let supported = plausible && explains && p < 0.05;
     let mut warnings: Vec<String> = yaw
         .warnings
         .iter()
         .map(|w| format!("yaw inertia: {w}"))
         .collect();
     warnings.extend(relax.warnings.iter().map(|w| format!("relaxation: {w}")));
-    if !supported {
+    if p < 0.05 && !(plausible && explains) {
+        let why = if !relax.converged {
+            "the relaxation fit did not converge".to_string()
+        } else if !explains {
+            format!(
+                "the relaxation model leaves structured residuals with a reduced χ² of {:.1}",
+                chi2[1]
+            )
+        } else {
+            format!(
+                "σ1 = {:.3} m, σ2 = {:.3} m{} lie outside the {}-{} m of a passenger-car tyre",
+                sigma[0],
+                sigma[1],
+                if relax.estimates[1].at_bound {
+                    " (k at its bound)"
+                } else {
+                    ""
+                },
+                SIGMA_PLAUSIBLE.0,
+                SIGMA_PLAUSIBLE.1
+            )
+        };
+        warnings.push(format!("{NOT_RELAXATION}: {why}"));
+    } else if !supported {
         warnings.push(format!(
-            "relaxation not supported by these data: k runs towards its bound (σ1 = {:.4} m) or brings no significant improvement (F-test p = {:.3}); the tyre lag is not measurable",
-            base.c1 / rv[1],
+            "relaxation not supported by these data: σ1 = {:.4} m{}, F-test p = {:.3}; the tyre lag is not measurable",
+            sigma[0],
+            if relax.estimates[1].at_bound { " (k at its bound)" } else { "" },
             p
         ));
+    }
+    for (name, c, rp) in [
+        ("without relaxation", chi2[0], runs[0]),
+        ("with relaxation", chi2[1], runs[1]),
+    ] {
+        if c > CHI2_TOO_LARGE {
+            warnings.push(format!(
+                "the model {name} does not explain the data within their noise: reduced χ² = {c:.1} (the intervals are widened by √χ² = {:.1})",
+                c.sqrt()
+            ));
+        }
+        if rp < RUNS_P_STRUCTURED {
+            warnings.push(format!(
+                "the residuals {name} are structured over frequency (runs test p = {rp:.1e})"
+            ));
+        }
     }
     Ok(FrfResult {
         u,
@@ -302,13 +419,18 @@ pub fn fit(d: &FrfData, base: Params, u: f64, band: Band, what: &str) -> Result<
         rule_metrics,
         yaw,
         yaw_metrics,
-        sigma: [base.c1 / rv[1], base.c2 / rv[1]],
+        sigma,
         relax,
         relax_metrics,
         f_statistic: fstat,
         f_test_p: p,
         relaxation_supported: supported,
         band_f: idx.iter().map(|&i| d.f[i]).collect(),
+        band_idx: idx.clone(),
+        n_eff,
+        reduced_chi2: chi2,
+        runs_test_p: runs,
+        relaxation_plausible: plausible,
         warnings,
     })
 }

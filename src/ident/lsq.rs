@@ -18,7 +18,9 @@
 use crate::error::{Error, Result};
 use crate::ident::stats::t_quantile_975;
 use argmin::core::{CostFunction, Executor, Gradient, Jacobian, Operator, State};
-use argmin::solver::gaussnewton::GaussNewton;
+use argmin::solver::gaussnewton::{GaussNewton, GaussNewtonLS};
+use argmin::solver::linesearch::condition::ArmijoCondition;
+use argmin::solver::linesearch::BacktrackingLineSearch;
 use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 
@@ -68,8 +70,10 @@ pub struct FitResult {
     pub iterations: u64,
     /// Why the solver stopped.
     pub termination: String,
-    /// Warnings (non-identifiable, ill-conditioned, bound active).
+    /// Warnings (non-identifiable, ill-conditioned, bound active, solver failure).
     pub warnings: Vec<String>,
+    /// False when the solver failed and the values are its starting point.
+    pub converged: bool,
 }
 
 impl FitResult {
@@ -84,7 +88,9 @@ pub fn jacobian(prob: &dyn Problem, p: &[f64]) -> DMatrix<f64> {
     let r0 = prob.residuals(p);
     let mut j = DMatrix::zeros(r0.len(), p.len());
     for k in 0..p.len() {
-        let h = 1e-6 * p[k].abs().max(1e-12);
+        // Relative step with an absolute floor: a parameter at or near zero (an offset)
+        // still gets a step the residuals resolve.
+        let h = 1e-6 * p[k].abs() + 1e-9;
         let mut pp = p.to_vec();
         let mut pm = p.to_vec();
         pp[k] += h;
@@ -197,6 +203,26 @@ impl Gradient for Bounded<'_> {
     }
 }
 
+/// The best parameter, iterations and termination reason of a solver's final state.
+trait BestOf {
+    fn best(&self, th0: &DVector<f64>) -> (DVector<f64>, u64, String);
+}
+
+impl<S: State<Param = DVector<f64>>> BestOf for S {
+    fn best(&self, th0: &DVector<f64>) -> (DVector<f64>, u64, String) {
+        (
+            self.get_best_param()
+                .cloned()
+                .or_else(|| self.get_param().cloned())
+                .unwrap_or(th0.clone()),
+            self.get_iter(),
+            self.get_termination_reason()
+                .map(|t| t.text().to_string())
+                .unwrap_or_default(),
+        )
+    }
+}
+
 /// Minimises the problem from `p0` within `bounds` (lo < hi; positive bounds are searched on
 /// a log scale). `what` names the data in errors.
 pub fn solve(
@@ -221,34 +247,85 @@ pub fn solve(
             .map(|r| r.norm_squared())
             .unwrap_or(f64::INFINITY);
     let tol = (cost0.abs() * 1e-15).max(1e-300);
+    let fresh = || Bounded {
+        prob,
+        lo: mapper.lo.clone(),
+        hi: mapper.hi.clone(),
+    };
+    let best = |st: &dyn BestOf| st.best(&th0);
+    // Plain Gauss-Newton first (in the bounded, transformed parameters it cannot run off);
+    // where it fails or ends above its starting cost, Gauss-Newton with a backtracking
+    // (Armijo) line search, which cannot step uphill. (argmin's line-search variant seeds
+    // its line search with ‖r‖ rather than the cost ½‖r‖², which makes it stop early on
+    // large residuals; it is therefore the fallback, not the default.)
+    let cost_of = |th: &DVector<f64>| {
+        fresh()
+            .apply(th)
+            .map(|r| 0.5 * r.norm_squared())
+            .unwrap_or(f64::INFINITY)
+    };
     let solver = GaussNewton::<f64>::new()
         .with_tolerance(tol)
         .map_err(|e| Error::Internal(format!("argmin: {e}")))?;
-    let res = Executor::new(b, solver)
+    let plain = Executor::new(b, solver)
         .configure(|s| s.param(th0.clone()).max_iters(60))
         .run();
-    let (th, iterations, termination) = match res {
+    let mut failure = None;
+    let mut candidates = Vec::new();
+    let mut why_plain = String::new();
+    match plain {
         Ok(r) => {
-            let st = r.state();
-            let th = st
-                .get_best_param()
-                .cloned()
-                .or_else(|| st.get_param().cloned())
-                .unwrap_or(th0.clone());
-            (
-                th,
-                st.get_iter(),
-                st.get_termination_reason()
-                    .map(|t| t.text().to_string())
-                    .unwrap_or_default(),
-            )
+            let (t, i, why) = best(r.state());
+            candidates.push((cost_of(&t), t, i, why));
         }
-        // A singular JᵀJ in a step (a parameter running to a bound): keep the start and
-        // let the statistics below say what is wrong.
-        Err(e) => (th0.clone(), 0, format!("stopped: {e}")),
+        Err(e) => why_plain = e.to_string(),
+    }
+    let plain_ok = candidates.first().is_some_and(|c| c.0 <= cost0);
+    if !plain_ok {
+        let ls = BacktrackingLineSearch::new(
+            ArmijoCondition::new(1e-4).map_err(|e| Error::Internal(format!("argmin: {e}")))?,
+        );
+        match Executor::new(fresh(), GaussNewtonLS::new(ls))
+            .configure(|s| s.param(th0.clone()).max_iters(60))
+            .run()
+        {
+            Ok(r) => {
+                let (t, i, why) = best(r.state());
+                candidates.push((
+                    cost_of(&t),
+                    t,
+                    i,
+                    format!(
+                        "{why} (Gauss-Newton with line search; plain Gauss-Newton: {})",
+                        if why_plain.is_empty() {
+                            "ended above its start".to_string()
+                        } else {
+                            why_plain.clone()
+                        }
+                    ),
+                ));
+            }
+            Err(e) => {
+                if candidates.is_empty() {
+                    failure = Some(format!(
+                        "the solver failed (Gauss-Newton: {why_plain}; with line search: {e}): the values are the starting point, not an estimate"
+                    ));
+                }
+            }
+        }
+    }
+    candidates.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let (th, iterations, termination) = match candidates.into_iter().next() {
+        Some((_, t, i, why)) => (t, i, why),
+        None => (th0.clone(), 0, "failed".to_string()),
     };
     let p = mapper.to_p(th.as_slice());
-    finish(prob, &p, bounds, iterations, termination, what)
+    let mut r = finish(prob, &p, bounds, iterations, termination, what)?;
+    if let Some(f) = failure {
+        r.converged = false;
+        r.warnings.insert(0, f);
+    }
+    Ok(r)
 }
 
 /// Statistics of an estimate `p` (from any solver).
@@ -382,6 +459,7 @@ pub fn finish(
         iterations,
         termination,
         warnings,
+        converged: true,
     })
 }
 

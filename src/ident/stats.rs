@@ -28,6 +28,28 @@ pub fn f_test_p(f: f64, d1: usize, d2: usize) -> f64 {
         .unwrap_or(f64::NAN)
 }
 
+/// Two-sided p-value of the Wald-Wolfowitz runs test on the signs of `x` (zeros dropped):
+/// too few runs (residuals that stay on one side over stretches) give a small p.
+pub fn runs_test_p(x: &[f64]) -> f64 {
+    let s: Vec<bool> = x.iter().filter(|v| **v != 0.0).map(|v| *v > 0.0).collect();
+    let n1 = s.iter().filter(|b| **b).count() as f64;
+    let n2 = s.len() as f64 - n1;
+    if n1 < 2.0 || n2 < 2.0 {
+        return 1.0;
+    }
+    let runs = 1.0 + s.windows(2).filter(|w| w[0] != w[1]).count() as f64;
+    let n = n1 + n2;
+    let mu = 2.0 * n1 * n2 / n + 1.0;
+    let var = 2.0 * n1 * n2 * (2.0 * n1 * n2 - n) / (n * n * (n - 1.0));
+    if var <= 0.0 {
+        return 1.0;
+    }
+    let z = (runs - mu) / var.sqrt();
+    statrs::distribution::Normal::new(0.0, 1.0)
+        .map(|d| 2.0 * d.sf(z.abs()))
+        .unwrap_or(f64::NAN)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -46,6 +68,26 @@ mod tests {
             let q = t_quantile_975(dof);
             assert!((q / t - 1.0).abs() < 5e-5, "dof {dof}: {q} vs {t}");
         }
+    }
+
+    #[test]
+    fn runs_test_tells_structure_from_alternation() {
+        // Long stretches of one sign: far too few runs.
+        let blocks: Vec<f64> = (0..100)
+            .map(|i| if (i / 25) % 2 == 0 { 1.0 } else { -1.0 })
+            .collect();
+        assert!(runs_test_p(&blocks) < 1e-6);
+        // A pseudo-random sign sequence: no evidence of structure.
+        let mut r = crate::synth::rng::Rng::new(3);
+        let noise: Vec<f64> = (0..200).map(|_| r.normal()).collect();
+        assert!(runs_test_p(&noise) > 0.01);
+        // The closed form for 10 alternating signs: 10 runs, n1 = n2 = 5, mean 6, var 20/9.
+        let alt: Vec<f64> = (0..10)
+            .map(|i| if i % 2 == 0 { 1.0 } else { -1.0 })
+            .collect();
+        let z: f64 = (10.0 - 6.0) / (20.0f64 / 9.0).sqrt();
+        let want = 2.0 * statrs::distribution::Normal::new(0.0, 1.0).unwrap().sf(z);
+        assert!((runs_test_p(&alt) - want).abs() < 1e-12);
     }
 
     #[test]

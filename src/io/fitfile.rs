@@ -25,7 +25,7 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 /// The schema version this vdyn writes and reads.
-pub const SCHEMA_VERSION: u32 = 2;
+pub const SCHEMA_VERSION: u32 = 3;
 
 /// The fit file of a case. Case names are checked where they enter
 /// ([`crate::io::names`]); a name that would leave `fits_dir` never reaches a path here
@@ -122,6 +122,11 @@ pub struct CorneringSection {
     pub c2: Interval,
     /// η [deg/g] of the chosen formulation.
     pub understeer_gradient_deg_per_g: Interval,
+    /// Covariance of (C1, C2) behind their default intervals [(N/rad)²] (what the FRF fit
+    /// propagates into Izz and k).
+    pub covariance_c1_c2: [[f64; 2]; 2],
+    /// What the default intervals are made of ("noise", "jackknife").
+    pub interval_kind: String,
     /// "understeer", "neutral" or "oversteer".
     pub verdict: String,
     /// |η| below which the verdict is "neutral" [deg/g].

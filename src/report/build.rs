@@ -438,14 +438,22 @@ fn part1(s: &Study, doc: &mut Document) -> Result<()> {
 
 fn gof_rows(cases: &[CaseStudy], pick: fn(&CaseStudy) -> &Formulation) -> Vec<Vec<String>> {
     vec![
-        row("C1 [N/rad], 95%", cases, |c| iv(&pick(c).c1, 0)),
-        row("C2 [N/rad], 95%", cases, |c| iv(&pick(c).c2, 0)),
+        row("C1 [N/rad], default 95%", cases, |c| iv(&pick(c).c1, 0)),
+        row("C2 [N/rad], default 95%", cases, |c| iv(&pick(c).c2, 0)),
+        row("C1 / C2 noise-only 95%", cases, |c| {
+            let u = &pick(c).uncertainty;
+            format!("{} / {}", ci(u[0].noise.ci95, 0), ci(u[1].noise.ci95, 0))
+        }),
+        row("default interval from", cases, |c| {
+            pick(c).uncertainty[0].default_kind.clone()
+        }),
         row("correlation C1-C2", cases, |c| {
             f(pick(c).correlation_c1_c2, 3)
         }),
-        row("η [deg/g], 95%", cases, |c| {
+        row("η [deg/g], default 95%", cases, |c| {
             iv(&pick(c).understeer_gradient_deg_per_g, 3)
         }),
+        row("reduced χ² (s²)", cases, |c| f(pick(c).fit.s2, 2)),
         row("R² steering / side slip", cases, |c| {
             format!("{} / {}", f(pick(c).r2_steer, 4), f(pick(c).r2_beta, 4))
         }),
@@ -792,6 +800,12 @@ fn part2_dynamics(s: &Study, doc: &mut Document, head: &[&str]) -> Result<()> {
             f(m.phase_err_deg_r, 1)
         )
     };
+    if let Some(c) = cases.first() {
+        s2f.p(format!(
+            "Intervals: {}. The noise-only interval assumes the weights are right; the jackknife sees what they miss; C1 and C2 come from item 2c with their own uncertainty.",
+            c.frf.interval_method
+        ));
+    }
     s2f.table(
         "Table 2f.1: yaw inertia",
         head,
@@ -800,7 +814,27 @@ fn part2_dynamics(s: &Study, doc: &mut Document, head: &[&str]) -> Result<()> {
             row("Izz rule of thumb m·a·b [kg m²]", cases, |c| {
                 f(c.frf.result.izz_rule_of_thumb, 0)
             }),
-            row("Izz fitted, 95% [kg m²]", cases, |c| iv(&c.frf.izz(), 0)),
+            row("Izz fitted, default 95% [kg m²]", cases, |c| {
+                iv(&c.frf.izz(), 0)
+            }),
+            row("Izz noise-only 95% / jackknife 95%", cases, |c| {
+                let u = &c.frf.izz_u;
+                format!(
+                    "{} / {}",
+                    ci(u.noise.ci95, 0),
+                    u.resampled.map_or("-".into(), |r| ci(r.ci95, 0))
+                )
+            }),
+            row("default interval from", cases, |c| {
+                c.frf.izz_u.default_kind.clone()
+            }),
+            row("reduced χ², runs test p (2-state)", cases, |c| {
+                format!(
+                    "{}, {:.1e}",
+                    f(c.frf.result.reduced_chi2[0], 2),
+                    c.frf.result.runs_test_p[0]
+                )
+            }),
             row("band: points, Hz", cases, |c| {
                 let b = &c.frf.result.band_f;
                 format!(
@@ -827,12 +861,43 @@ fn part2_dynamics(s: &Study, doc: &mut Document, head: &[&str]) -> Result<()> {
         "Table 2h.1: relaxation fit",
         head,
         vec![
-            row("k, 95% [N/m]", cases, |c| {
+            row("k, default 95% [N/m]", cases, |c| {
                 let k = c.frf.k();
                 format!("{:.3e} [{:.3e}, {:.3e}]", k.value, k.ci95[0], k.ci95[1])
             }),
-            row("Izz with relaxation, 95% [kg m²]", cases, |c| {
+            row("k noise-only 95% [N/m]", cases, |c| {
+                let k = c.frf.k_u.noise;
+                format!("[{:.3e}, {:.3e}]", k.ci95[0], k.ci95[1])
+            }),
+            row("Izz with relaxation, default 95% [kg m²]", cases, |c| {
                 iv(&c.frf.izz_relaxed(), 0)
+            }),
+            row("Izz with relaxation, noise-only 95%", cases, |c| {
+                ci(c.frf.izz_relaxed_u.noise.ci95, 0)
+            }),
+            row("default intervals from", cases, |c| {
+                c.frf.k_u.default_kind.clone()
+            }),
+            row("reduced χ², runs test p (relaxation)", cases, |c| {
+                format!(
+                    "{}, {:.1e}",
+                    f(c.frf.result.reduced_chi2[1], 2),
+                    c.frf.result.runs_test_p[1]
+                )
+            }),
+            row("adequacy", cases, |c| {
+                let r = &c.frf.result;
+                if r.relaxation_supported {
+                    "tyre relaxation".into()
+                } else if r
+                    .warnings
+                    .iter()
+                    .any(|w| w.contains(crate::ident::frf::NOT_RELAXATION))
+                {
+                    "not tyre relaxation".into()
+                } else {
+                    "no measurable lag".into()
+                }
             }),
             row("σ1 / σ2 [m]", cases, |c| {
                 format!(
@@ -897,6 +962,12 @@ fn part2_dynamics(s: &Study, doc: &mut Document, head: &[&str]) -> Result<()> {
             let r = &c.frf.result;
             let verdict = if c.frf.relaxation_improves {
                 "relaxation makes the model more accurate"
+            } else if r
+                .warnings
+                .iter()
+                .any(|w| w.contains(crate::ident::frf::NOT_RELAXATION))
+            {
+                crate::ident::frf::NOT_RELAXATION
             } else if !r.relaxation_supported {
                 "the data do not support a tyre lag"
             } else {
@@ -1335,7 +1406,7 @@ fn truth_section(s: &Study, doc: &mut Document) {
             ]);
         }
     }
-    t.p("The synthetic data record the reference vehicle's effective linear parameters (C1, C2 at the static axle loads, Izz, k). The intervals here are noise-only; where the truth lies outside them, the difference is a bias of the linear model on the nonlinear reference vehicle, not noise.");
+    t.p("The synthetic data record the reference vehicle's effective linear parameters (C1, C2 at the static axle loads, Izz, k). The intervals are the default ones; where the truth lies outside them, the deviation is a bias of the linear model on the nonlinear reference vehicle (its tyres are already non-linear inside the fitted a_y range), not noise: its size is the deviation column.");
     t.table(
         "Table 2+.1: identified against true values",
         &[
@@ -1349,6 +1420,14 @@ fn truth_section(s: &Study, doc: &mut Document) {
         ],
         rows,
     );
+    if let Some(cov) = &s.provenance.coverage {
+        t.p(format!("Coverage of the default intervals over {} seeds of this proving ground (data/coverage.md, written by `cargo run --release --example coverage`): how often they contain the truth, and how often they contain the target that the same pipeline reaches on noise-free data of the same vehicle. The last column is that target's bias against the truth: the intervals measure the noise honestly, and the shortfall against the truth is this bias of the linear model, not noise.", cov.seeds));
+        t.table(
+            "Table 2+.2: coverage of the default 95% intervals",
+            &cov.header.iter().map(|h| h.as_str()).collect::<Vec<_>>(),
+            cov.rows.clone(),
+        );
+    }
     doc.sections.push(t);
 }
 

@@ -59,6 +59,74 @@ pub struct FrfEstimate {
     pub segments: usize,
 }
 
+/// Unscaled auto- and cross-spectra of every Welch segment: the H1 estimate and the
+/// coherence of any subset of segments follow from their sums (the scale factors cancel).
+#[derive(Clone, Debug)]
+pub struct SegmentSpectra {
+    /// Frequencies [Hz].
+    pub f: Vec<f64>,
+    /// |X_j(f)|² per segment j.
+    pub pxx: Vec<Vec<f64>>,
+    /// |Y_oj(f)|² per output o and segment j.
+    pub pyy: Vec<Vec<Vec<f64>>>,
+    /// conj(X_j) Y_oj per output o and segment j.
+    pub pxy: Vec<Vec<Vec<Complex64>>>,
+}
+
+impl SegmentSpectra {
+    /// Number of segments.
+    pub fn segments(&self) -> usize {
+        self.pxx.len()
+    }
+
+    /// H1 and coherence of every output from all segments but `skip` (None: all).
+    pub fn h1(&self, skip: Option<usize>) -> Vec<FrfEstimate> {
+        let nf = self.f.len();
+        let used = |j: usize| Some(j) != skip;
+        let nseg = (0..self.segments()).filter(|&j| used(j)).count();
+        let mut pxx = vec![0.0; nf];
+        for (j, s) in self.pxx.iter().enumerate().filter(|(j, _)| used(*j)) {
+            let _ = j;
+            for k in 0..nf {
+                pxx[k] += s[k];
+            }
+        }
+        (0..self.pyy.len())
+            .map(|o| {
+                let mut pyy = vec![0.0; nf];
+                let mut pxy = vec![Complex64::new(0.0, 0.0); nf];
+                for j in (0..self.segments()).filter(|&j| used(j)) {
+                    for k in 0..nf {
+                        pyy[k] += self.pyy[o][j][k];
+                        pxy[k] += self.pxy[o][j][k];
+                    }
+                }
+                let (mut h, mut coh) = (Vec::with_capacity(nf), Vec::with_capacity(nf));
+                for k in 0..nf {
+                    if pxx[k] > 0.0 && pyy[k] > 0.0 {
+                        h.push(pxy[k] / pxx[k]);
+                        coh.push((pxy[k].norm_sqr() / (pxx[k] * pyy[k])).clamp(0.0, 1.0));
+                    } else {
+                        h.push(Complex64::new(0.0, 0.0));
+                        coh.push(0.0);
+                    }
+                }
+                FrfEstimate {
+                    f: self.f.clone(),
+                    h,
+                    coherence: coh,
+                    segments: nseg,
+                }
+            })
+            .collect()
+    }
+}
+
+/// Equivalent noise bandwidth of the Hann window in bins: neighbouring bins of a Hann-
+/// windowed spectrum are correlated, so n bins carry the information of about n/1.5
+/// independent ones.
+pub const HANN_ENBW_BINS: f64 = 1.5;
+
 impl Welch {
     /// Half-overlapping segments of `nperseg` samples.
     pub fn new(fs: f64, nperseg: usize) -> Self {
@@ -169,6 +237,32 @@ impl Welch {
             coherence: coh,
             segments: specs.len(),
         })
+    }
+
+    /// The per-segment spectra of an input `x` and outputs `ys`, for estimates that leave
+    /// segments out (the jackknife over segments).
+    pub fn segments(&self, x: &[f64], ys: &[&[f64]], what: &str) -> Result<SegmentSpectra> {
+        let n = ys.iter().map(|y| y.len()).fold(x.len(), usize::min);
+        self.check(n, what)?;
+        let mut sigs: Vec<&[f64]> = vec![x];
+        sigs.extend_from_slice(ys);
+        let specs = self.segment_spectra(&sigs);
+        let nf = self.nperseg / 2 + 1;
+        let mut out = SegmentSpectra {
+            f: self.freqs(),
+            pxx: Vec::with_capacity(specs.len()),
+            pyy: vec![Vec::with_capacity(specs.len()); ys.len()],
+            pxy: vec![Vec::with_capacity(specs.len()); ys.len()],
+        };
+        for seg in &specs {
+            out.pxx
+                .push((0..nf).map(|k| seg[0][k].norm_sqr()).collect());
+            for o in 0..ys.len() {
+                out.pyy[o].push((0..nf).map(|k| seg[o + 1][k].norm_sqr()).collect());
+                out.pxy[o].push((0..nf).map(|k| seg[0][k].conj() * seg[o + 1][k]).collect());
+            }
+        }
+        Ok(out)
     }
 
     fn density_scale(&self) -> f64 {

@@ -168,6 +168,7 @@ pub fn run(folder: &Folder, o: &StudyOptions, stage: &mut dyn FnMut(&str)) -> Re
         frfs.push(dynamics::frf_study(
             &cs.case,
             cs.params(1.0),
+            cs.chosen().covariance_c1_c2,
             &d,
             InputFile::of(&path)?,
             o.frf,

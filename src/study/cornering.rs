@@ -176,6 +176,13 @@ impl CorneringStudy {
                 c1: f.c1,
                 c2: f.c2,
                 understeer_gradient_deg_per_g: f.understeer_gradient_deg_per_g,
+                covariance_c1_c2: f.covariance_c1_c2,
+                interval_kind: f
+                    .uncertainty
+                    .iter()
+                    .map(|u| u.default_kind.clone())
+                    .collect::<Vec<_>>()
+                    .join(", "),
                 verdict: self.verdict.word().into(),
                 neutral_tolerance_deg_per_g: NEUTRAL_TOLERANCE_DEG_PER_G,
                 characteristic_speed_kmh: self.special_speed.kmh(),

@@ -10,7 +10,7 @@
 use super::{Folder, InputFile, Test, Warning};
 use crate::error::{Error, Result};
 use crate::ident::frf::{self, Band, FrfData, FrfProblem, FrfResult};
-use crate::ident::Interval;
+use crate::ident::{Interval, Uncertain};
 use crate::io::config::VehicleFile;
 use crate::io::fitfile::{FitFile, RelaxationSection, Section, YawInertiaSection};
 use crate::io::handling::HandlingData;
@@ -136,6 +136,16 @@ pub struct FrfStudy {
     pub base: Params,
     /// Both fits and their comparison.
     pub result: FrfResult,
+    /// Izz of the 2-state fit, with every interval.
+    pub izz_u: Uncertain,
+    /// Izz of the relaxation fit, with every interval.
+    pub izz_relaxed_u: Uncertain,
+    /// k of the relaxation fit, with every interval.
+    pub k_u: Uncertain,
+    /// Covariance of (C1, C2) propagated into Izz and k [(N/rad)²].
+    pub c_covariance: [[f64; 2]; 2],
+    /// How the default intervals were made.
+    pub interval_method: String,
     /// Relaxation lengths with the intervals that follow from k's [m].
     pub sigma1: Interval,
     /// Rear.
@@ -157,29 +167,17 @@ pub struct FrfStudy {
 }
 
 impl FrfStudy {
-    /// Izz of the 2-state fit.
+    /// Izz of the 2-state fit, default interval.
     pub fn izz(&self) -> Interval {
-        let e = &self.result.yaw.estimates[0];
-        Interval {
-            value: e.value,
-            ci95: e.ci95,
-        }
+        self.izz_u.default
     }
-    /// Izz of the relaxation fit.
+    /// Izz of the relaxation fit, default interval.
     pub fn izz_relaxed(&self) -> Interval {
-        let e = &self.result.relax.estimates[0];
-        Interval {
-            value: e.value,
-            ci95: e.ci95,
-        }
+        self.izz_relaxed_u.default
     }
-    /// k of the relaxation fit [N/m].
+    /// k of the relaxation fit [N/m], default interval.
     pub fn k(&self) -> Interval {
-        let e = &self.result.relax.estimates[1];
-        Interval {
-            value: e.value,
-            ci95: e.ci95,
-        }
+        self.k_u.default
     }
 
     /// The `[yaw_inertia]` and (with `relaxation`) `[relaxation]` sections.
@@ -242,6 +240,7 @@ impl FrfStudy {
 pub fn frf_study(
     case: &str,
     base: Params,
+    c_cov: [[f64; 2]; 2],
     d: &HandlingData,
     input: InputFile,
     o: FrfOptions,
@@ -253,9 +252,9 @@ pub fn frf_study(
         noverlap: (o.window as f64 * o.overlap).round() as usize,
     };
     let what = d.path.display().to_string();
-    let eay = welch.h1(&d.delta_s, &d.ay, &what)?;
-    let er = welch.h1(&d.delta_s, &d.r, &what)?;
-    let data = FrfData::from_estimates(&eay, &er);
+    let seg = welch.segments(&d.delta_s, &[&d.ay, &d.r], &what)?;
+    let est = seg.h1(None);
+    let data = FrfData::from_estimates(&est[0], &est[1]);
     let u = signal::mean(&d.vx);
     let sd = signal::std_dev(&d.vx);
     let (vmin, vmax) =
@@ -279,7 +278,8 @@ pub fn frf_study(
             vmax * 3.6
         ));
     }
-    let k = &result.relax.estimates[1];
+    let (izz_u, izz_relaxed_u, k_u) = uncertainties(&result, &seg, base, c_cov, u, &what)?;
+    let k = k_u.default;
     let sig = |c: f64| Interval {
         value: c / k.value,
         ci95: [c / k.ci95[1], c / k.ci95[0].max(1.0)],
@@ -287,6 +287,11 @@ pub fn frf_study(
     let mut p4 = base;
     p4.izz = result.relax.estimates[0].value;
     let ss = p4.state_space_relaxed(u, k.value);
+    let interval_method = format!(
+        "default intervals: the wider of the noise-only interval (Jacobian covariance scaled by the reduced χ², bins correlated over the Hann window's {} bins) and a jackknife over the {} Welch segments, with the covariance of C1, C2 propagated by refits",
+        crate::signal::HANN_ENBW_BINS,
+        seg.segments()
+    );
     let band_idx: Vec<usize> = (0..data.f.len())
         .filter(|&i| result.band_f.contains(&data.f[i]))
         .collect();
@@ -329,9 +334,102 @@ pub fn frf_study(
         },
         warnings: result.warnings.clone(),
         result,
+        izz_u,
+        izz_relaxed_u,
+        k_u,
+        c_covariance: c_cov,
+        interval_method,
         data,
         curves,
     })
+}
+
+/// Izz (2-state), Izz and k (relaxation) with their noise-only, jackknife and propagated
+/// intervals.
+fn uncertainties(
+    r: &FrfResult,
+    seg: &crate::signal::SegmentSpectra,
+    base: Params,
+    c_cov: [[f64; 2]; 2],
+    u: f64,
+    what: &str,
+) -> Result<(Uncertain, Uncertain, Uncertain)> {
+    let idx = &r.band_idx;
+    let (y0, r0) = (r.yaw.values(), r.relax.values());
+    // Leave one Welch segment out, re-estimate H1, refit.
+    let mut jy = Vec::new();
+    let mut jri = Vec::new();
+    let mut jrk = Vec::new();
+    for j in 0..seg.segments() {
+        let e = seg.h1(Some(j));
+        let dj = FrfData::from_estimates(&e[0], &e[1]);
+        jy.push(frf::refit(&dj, base, u, idx, &y0, false, what)?[0]);
+        let v = frf::refit(&dj, base, u, idx, &r0, true, what)?;
+        jri.push(v[0]);
+        jrk.push(v[1]);
+    }
+    // d(Izz, k)/d(C1, C2) by central differences of refits on the same data.
+    let data = {
+        let e = seg.h1(None);
+        FrfData::from_estimates(&e[0], &e[1])
+    };
+    let mut g = [[0.0; 2]; 3];
+    for c in 0..2 {
+        let h = 1e-3 * if c == 0 { base.c1 } else { base.c2 };
+        let at = |sign: f64| {
+            let mut b = base;
+            if c == 0 {
+                b.c1 += sign * h;
+            } else {
+                b.c2 += sign * h;
+            }
+            let y = frf::refit(&data, b, u, idx, &y0, false, what)?;
+            let v = frf::refit(&data, b, u, idx, &r0, true, what)?;
+            Ok::<_, crate::error::Error>([y[0], v[0], v[1]])
+        };
+        let (p, m) = (at(1.0)?, at(-1.0)?);
+        for (q, row) in g.iter_mut().enumerate() {
+            row[c] = (p[q] - m[q]) / (2.0 * h);
+        }
+    }
+    let prop = |q: usize| {
+        let mut v = 0.0;
+        for a in 0..2 {
+            for b in 0..2 {
+                v += g[q][a] * c_cov[a][b] * g[q][b];
+            }
+        }
+        v.max(0.0).sqrt()
+    };
+    // Noise-only: the Jacobian covariance, widened for the window's bin correlation.
+    let enbw = crate::signal::HANN_ENBW_BINS.sqrt();
+    let dof = |np: usize| ((r.n_eff - np as f64).floor() as usize).max(1);
+    Ok((
+        Uncertain::new(
+            "Izz",
+            y0[0],
+            r.yaw.estimates[0].std_err * enbw,
+            dof(1),
+            &jy,
+            prop(0),
+        ),
+        Uncertain::new(
+            "Izz (relaxation)",
+            r0[0],
+            r.relax.estimates[0].std_err * enbw,
+            dof(2),
+            &jri,
+            prop(1),
+        ),
+        Uncertain::new(
+            "k",
+            r0[1],
+            r.relax.estimates[1].std_err * enbw,
+            dof(2),
+            &jrk,
+            prop(2),
+        ),
+    ))
 }
 
 /// Reads the fit file's `[vehicle]` and `[cornering]` and the random-steer file of a case,
@@ -345,9 +443,12 @@ pub fn run(
     o.check()?;
     let fit_path = folder.fit_path(&veh.case);
     let base = base_params(&fit_path, &veh.case)?;
+    let c_cov = FitFile::load(&fit_path)?
+        .cornering(&fit_path)?
+        .covariance_c1_c2;
     let path = folder.test_path(Test::PseudoRandom, &veh.case);
     let d = folder.load(vf, Test::PseudoRandom, &veh.case)?;
-    frf_study(&veh.case, base, &d, InputFile::of(&path)?, o)
+    frf_study(&veh.case, base, c_cov, &d, InputFile::of(&path)?, o)
 }
 
 fn fit_file(path: &Path, case: &str) -> Result<FitFile> {

@@ -239,6 +239,8 @@ pub fn truth_fit_file(w: &std::path::Path, case: &str) {
         c1: iv(g("c1")),
         c2: iv(g("c2")),
         understeer_gradient_deg_per_g: iv(g("understeer_gradient_deg_per_g")),
+        covariance_c1_c2: [[0.0; 2]; 2],
+        interval_kind: "truth".into(),
         verdict: "understeer".into(),
         neutral_tolerance_deg_per_g: 0.1,
         characteristic_speed_kmh: None,

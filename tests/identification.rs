@@ -1,0 +1,195 @@
+//! Honest identification: the uncertainty of C1, C2 propagates into Izz and k, the adequacy
+//! checks tell a lag that is not tyre relaxation from one that is, and a solver failure is
+//! never a silently returned start.
+
+mod common;
+
+use common::*;
+use num_complex::Complex64;
+use vdyn::ident::frf::{self, Band, FrfData, NOT_RELAXATION};
+use vdyn::ident::lsq::{self, Problem};
+use vdyn::model::single_track::{Params, AY, R};
+use vdyn::study::{cornering, dynamics, Folder, InputFile, Test};
+
+#[test]
+fn intervals_of_izz_and_k_widen_when_c1_c2_are_uncertain() {
+    let folder = Folder {
+        data_dir: data_dir(),
+        fits_dir: tempfile::tempdir().unwrap().path().to_path_buf(),
+    };
+    let (vf, cases) = folder.cases(&["loaded".to_string()], false).unwrap();
+    let cs = cornering::run(&folder, &vf, &cases[0], Default::default()).unwrap();
+    let d = folder.load(&vf, Test::PseudoRandom, "loaded").unwrap();
+    let input = InputFile::of(&folder.test_path(Test::PseudoRandom, "loaded")).unwrap();
+    let cov = cs.chosen().covariance_c1_c2;
+    assert!(cov[0][0] > 0.0 && cov[1][1] > 0.0);
+    let run = |c| {
+        dynamics::frf_study(
+            "loaded",
+            cs.params(1.0),
+            c,
+            &d,
+            input.clone(),
+            Default::default(),
+        )
+        .unwrap()
+    };
+    let (exact, uncertain) = (run([[0.0; 2]; 2]), run(cov));
+    let w = |i: vdyn::ident::Interval| i.ci95[1] - i.ci95[0];
+    for (a, b) in [
+        (&exact.izz_relaxed_u, &uncertain.izz_relaxed_u),
+        (&exact.k_u, &uncertain.k_u),
+        (&exact.izz_u, &uncertain.izz_u),
+    ] {
+        assert_eq!(a.propagated_std, 0.0);
+        assert!(b.propagated_std > 0.0, "{}", b.name);
+        assert!(
+            w(b.default) > w(a.default),
+            "{}: {:?} vs {:?}",
+            b.name,
+            b.default,
+            a.default
+        );
+        assert!(b.default_kind.contains("propagated"));
+        // The noise-only interval does not depend on C1, C2's uncertainty.
+        assert_eq!(a.noise.ci95, b.noise.ci95);
+    }
+    // The jackknife over the Welch segments is there for every FRF parameter.
+    assert!(uncertain.k_u.resampled.is_some());
+    // And over the runs for the steady-state parameters.
+    assert!(cs
+        .chosen()
+        .uncertainty
+        .iter()
+        .all(|u| u.resampled.is_some()));
+}
+
+fn params() -> Params {
+    Params {
+        m: 1300.0,
+        a: 1.0,
+        b: 1.5,
+        c1: 110_000.0,
+        c2: 90_000.0,
+        izz: 2100.0,
+        is: 17.0,
+    }
+}
+
+/// FRFs on a 0.05-3 Hz grid from a model response times an extra factor `extra(f)`.
+fn frfs(resp: impl Fn(f64) -> (Complex64, Complex64), extra: impl Fn(f64) -> Complex64) -> FrfData {
+    let f: Vec<f64> = (1..=60).map(|k| 0.05 * k as f64).collect();
+    let (h_ay, h_r): (Vec<_>, Vec<_>) = f
+        .iter()
+        .map(|&x| {
+            let (a, r) = resp(x);
+            (a * extra(x), r * extra(x))
+        })
+        .unzip();
+    FrfData {
+        coh_ay: vec![0.99; f.len()],
+        coh_r: vec![0.99; f.len()],
+        f,
+        h_ay,
+        h_r,
+        segments: 20,
+    }
+}
+
+#[test]
+fn a_second_order_lag_is_not_reported_as_tyre_relaxation_and_true_relaxation_is() {
+    let p = params();
+    let u = 100.0 / 3.6;
+    let relaxed = |f: f64| {
+        let h = p.state_space_relaxed(u, 240_000.0).freq_response(f);
+        (h[(AY, 0)], h[(R, 0)])
+    };
+    let rigid = |f: f64| {
+        let h = p.state_space(u).freq_response(f);
+        (h[(AY, 0)], h[(R, 0)])
+    };
+    // A roll-like second-order lag at 1.5 Hz, damping 0.7.
+    let lag = |f: f64| {
+        let w = 2.0 * std::f64::consts::PI * 1.5;
+        let s = Complex64::new(0.0, 2.0 * std::f64::consts::PI * f);
+        w * w / (s * s + 2.0 * 0.7 * w * s + w * w)
+    };
+    let one = |_: f64| Complex64::new(1.0, 0.0);
+    let mut base = p;
+    base.izz = 1.0;
+    let band = Band {
+        f_min: 0.05,
+        f_max: 3.0,
+        coherence: 0.8,
+    };
+    let true_relaxation = frf::fit(&frfs(relaxed, one), base, u, band, "relaxed").unwrap();
+    assert!(true_relaxation.relaxation_supported);
+    assert!(true_relaxation.relaxation_plausible);
+    assert!(
+        !true_relaxation
+            .warnings
+            .iter()
+            .any(|w| w.contains(NOT_RELAXATION)),
+        "{:?}",
+        true_relaxation.warnings
+    );
+    assert!((true_relaxation.sigma[0] / (110_000.0 / 240_000.0) - 1.0).abs() < 1e-3);
+    let other_lag = frf::fit(&frfs(rigid, lag), base, u, band, "lagged").unwrap();
+    assert!(!other_lag.relaxation_supported);
+    assert!(!other_lag.relaxation_plausible);
+    assert!(
+        other_lag
+            .warnings
+            .iter()
+            .any(|w| w.contains(NOT_RELAXATION)),
+        "{:?}",
+        other_lag.warnings
+    );
+    assert!(!other_lag
+        .warnings
+        .iter()
+        .any(|w| w.contains("improves the fit significantly")));
+    // The model that cannot follow the lag leaves structured residuals and a large χ².
+    assert!(other_lag.reduced_chi2[0] > frf::CHI2_TOO_LARGE);
+    assert!(other_lag.runs_test_p[0] < frf::RUNS_P_STRUCTURED);
+}
+
+/// Residuals that do not depend on the parameters: a singular problem.
+struct Flat;
+impl Problem for Flat {
+    fn names(&self) -> Vec<String> {
+        vec!["x".into()]
+    }
+    fn residuals(&self, _p: &[f64]) -> Vec<f64> {
+        vec![1.0, -2.0, 0.5]
+    }
+}
+
+/// r = p − 1: near zero the finite-difference step must not collapse.
+struct Offset;
+impl Problem for Offset {
+    fn names(&self) -> Vec<String> {
+        vec!["offset".into()]
+    }
+    fn residuals(&self, p: &[f64]) -> Vec<f64> {
+        vec![p[0] - 1e-3, p[0] - 2e-3, p[0]]
+    }
+}
+
+#[test]
+fn a_failed_solve_is_a_warning_never_a_silent_start() {
+    let r = lsq::solve(&Flat, &[3.0], &[(1.0, 10.0)], "flat").unwrap();
+    assert!(!r.converged);
+    assert!(
+        r.warnings[0].contains("the solver failed") && r.warnings[0].contains("starting point"),
+        "{:?}",
+        r.warnings
+    );
+    assert!(r.warnings.iter().any(|w| w.contains("rank-deficient")));
+    // A parameter at zero still gets a Jacobian.
+    let j = lsq::jacobian(&Offset, &[0.0]);
+    assert!((j[(0, 0)] - 1.0).abs() < 1e-6, "{j}");
+    let fit = lsq::solve(&Offset, &[0.05], &[(-0.1, 0.1)], "offset").unwrap();
+    assert!(fit.converged);
+    assert!((fit.values()[0] - 1e-3).abs() < 1e-9);
+}
