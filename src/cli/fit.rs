@@ -81,11 +81,22 @@ fn fmt_iv(v: &Interval, scale: f64, prec: usize) -> String {
 fn formulation_lines(t: &mut String, f: &Formulation) {
     let _ = writeln!(
         t,
-        "  {:<17} C1 {} N/rad   C2 {} N/rad   corr {:+.3}",
+        "  {:<17} C1 {} N/rad   C2 {} N/rad   corr {:+.3}   (default 95%: {})",
         f.name,
         fmt_iv(&f.c1, 1.0, 0),
         fmt_iv(&f.c2, 1.0, 0),
-        f.correlation_c1_c2
+        f.correlation_c1_c2,
+        f.uncertainty[0].default_kind
+    );
+    let _ = writeln!(
+        t,
+        "  {:<17} noise-only 95%: C1 [{:.0}, {:.0}], C2 [{:.0}, {:.0}]; reduced χ² {:.2}",
+        "",
+        f.uncertainty[0].noise.ci95[0],
+        f.uncertainty[0].noise.ci95[1],
+        f.uncertainty[1].noise.ci95[0],
+        f.uncertainty[1].noise.ci95[1],
+        f.fit.s2
     );
     let _ = writeln!(
         t,

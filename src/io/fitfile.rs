@@ -158,8 +158,12 @@ pub struct CorneringSection {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct YawInertiaSection {
-    /// Izz fitted with the 2-state model [kg m²].
+    /// Izz fitted with the 2-state model [kg m²], default interval.
     pub izz: Interval,
+    /// Its noise-only interval.
+    pub izz_noise_only: Interval,
+    /// What the default interval is made of.
+    pub interval_kind: String,
     /// Rule of thumb m·a·b [kg m²].
     pub izz_rule_of_thumb: f64,
     /// Izz / (m a b).
@@ -191,10 +195,20 @@ pub struct YawInertiaSection {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RelaxationSection {
-    /// Axle lateral stiffness k [N/m] (σ_i = C_i/k).
+    /// Axle lateral stiffness k [N/m] (σ_i = C_i/k), default interval.
     pub k: Interval,
-    /// Izz fitted with relaxation [kg m²].
+    /// Its noise-only interval.
+    pub k_noise_only: Interval,
+    /// Izz fitted with relaxation [kg m²], default interval.
     pub izz: Interval,
+    /// Its noise-only interval.
+    pub izz_noise_only: Interval,
+    /// What the default intervals are made of.
+    pub interval_kind: String,
+    /// Reduced χ² with relaxation.
+    pub reduced_chi2: f64,
+    /// Runs-test p of the residuals with relaxation.
+    pub runs_test_p: f64,
     /// Front relaxation length σ1 = C1/k [m].
     pub sigma1: Interval,
     /// Rear relaxation length σ2 = C2/k [m].

@@ -185,6 +185,8 @@ impl FrfStudy {
         let r = &self.result;
         let mut v = vec![Section::YawInertia(YawInertiaSection {
             izz: self.izz(),
+            izz_noise_only: self.izz_u.noise,
+            interval_kind: self.izz_u.default_kind.clone(),
             izz_rule_of_thumb: r.izz_rule_of_thumb,
             dynamic_index: self.izz().value / r.izz_rule_of_thumb,
             speed_ms: self.speed_ms,
@@ -201,7 +203,12 @@ impl FrfStudy {
         if relaxation {
             v.push(Section::Relaxation(RelaxationSection {
                 k: self.k(),
+                k_noise_only: self.k_u.noise,
                 izz: self.izz_relaxed(),
+                izz_noise_only: self.izz_relaxed_u.noise,
+                interval_kind: self.k_u.default_kind.clone(),
+                reduced_chi2: r.reduced_chi2[1],
+                runs_test_p: r.runs_test_p[1],
                 sigma1: self.sigma1,
                 sigma2: self.sigma2,
                 correlation_izz_k: r.relax.correlation[0][1],

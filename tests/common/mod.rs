@@ -255,6 +255,8 @@ pub fn truth_fit_file(w: &std::path::Path, case: &str) {
     });
     f.yaw_inertia = Some(YawInertiaSection {
         izz: iv(g("izz")),
+        izz_noise_only: iv(g("izz")),
+        interval_kind: "truth".into(),
         izz_rule_of_thumb: g("m") * g("a") * g("b"),
         dynamic_index: g("izz") / (g("m") * g("a") * g("b")),
         speed_ms: 100.0 / 3.6,
@@ -270,7 +272,12 @@ pub fn truth_fit_file(w: &std::path::Path, case: &str) {
     });
     f.relaxation = Some(RelaxationSection {
         k: iv(g("k")),
+        k_noise_only: iv(g("k")),
         izz: iv(g("izz")),
+        izz_noise_only: iv(g("izz")),
+        interval_kind: "truth".into(),
+        reduced_chi2: 1.0,
+        runs_test_p: 1.0,
         sigma1: iv(g("sigma1")),
         sigma2: iv(g("sigma2")),
         correlation_izz_k: 0.0,
