@@ -11,6 +11,13 @@ use std::path::Path;
 
 fn full_workspace() -> tempfile::TempDir {
     let w = workspace();
+    // The committed fit files, as a fresh clone has them: `vdyn report` must update them.
+    let fits = Path::new(env!("CARGO_MANIFEST_DIR")).join("fits");
+    std::fs::create_dir_all(w.path().join("fits")).unwrap();
+    for e in std::fs::read_dir(&fits).unwrap() {
+        let e = e.unwrap();
+        std::fs::copy(e.path(), w.path().join("fits").join(e.file_name())).unwrap();
+    }
     for e in std::fs::read_dir(data_dir()).unwrap() {
         let e = e.unwrap();
         let n = e.file_name();

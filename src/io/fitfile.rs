@@ -25,7 +25,7 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 /// The schema version this vdyn writes and reads.
-pub const SCHEMA_VERSION: u32 = 3;
+pub const SCHEMA_VERSION: u32 = 4;
 
 /// The fit file of a case. Case names are checked where they enter
 /// ([`crate::io::names`]); a name that would leave `fits_dir` never reaches a path here
