@@ -13,41 +13,18 @@
 //! nonlinear reference vehicle, whose size the last column gives.
 
 use std::path::Path;
-use vdyn::study::all::StudyOptions;
-use vdyn::study::{cornering, dynamics, Folder, InputFile, Test};
+use vdyn::study::{coverage, Folder};
 
-/// (case, parameter) -> (value, interval) for one data folder.
 fn fit(dir: &Path) -> Vec<(String, &'static str, f64, [f64; 2])> {
     let folder = Folder {
         data_dir: dir.to_path_buf(),
         fits_dir: dir.join("fits"),
     };
-    let o = StudyOptions::default();
-    let (vf, cases) = folder.cases(&[], true).unwrap();
-    let mut out = Vec::new();
-    for c in &cases {
-        let cs = cornering::run(&folder, &vf, c, o.cornering).unwrap();
-        let d = folder.load(&vf, Test::PseudoRandom, &c.case).unwrap();
-        let input = InputFile::of(&folder.test_path(Test::PseudoRandom, &c.case)).unwrap();
-        let f = dynamics::frf_study(
-            &c.case,
-            cs.params(1.0),
-            cs.chosen().covariance_c1_c2,
-            &d,
-            input,
-            o.frf,
-        )
-        .unwrap();
-        for (name, iv) in [
-            ("C1", cs.chosen().c1),
-            ("C2", cs.chosen().c2),
-            ("Izz", f.izz_relaxed()),
-            ("k", f.k()),
-        ] {
-            out.push((c.case.clone(), name, iv.value, iv.ci95));
-        }
-    }
-    out
+    coverage::estimates(&folder)
+        .unwrap()
+        .into_iter()
+        .map(|e| (e.case, e.parameter, e.interval.value, e.interval.ci95))
+        .collect()
 }
 
 fn main() {
@@ -66,17 +43,12 @@ fn main() {
     let clean = tmp.join("clean");
     std::fs::create_dir_all(&clean).unwrap();
     std::fs::copy(data.join("vehicle.toml"), clean.join("vehicle.toml")).unwrap();
-    let mut rf: toml::Table =
-        toml::from_str(&std::fs::read_to_string(data.join("reference_vehicle.toml")).unwrap())
-            .unwrap();
-    if let Some(toml::Value::Table(s)) = rf.get_mut("sensors") {
-        for (_, v) in s.iter_mut() {
-            *v = toml::Value::Float(0.0);
-        }
-    }
     std::fs::write(
         clean.join("reference_vehicle.toml"),
-        toml::to_string(&rf).unwrap(),
+        coverage::noise_free(
+            &std::fs::read_to_string(data.join("reference_vehicle.toml")).unwrap(),
+        )
+        .unwrap(),
     )
     .unwrap();
     vdyn::synth::generate(&clean, &clean, 1).unwrap();

@@ -13,10 +13,12 @@
 //! | [`manoeuvres`] | 2j-2k |
 //! | [`tyre`] | 3a-3d and the brush fit |
 //! | [`inspect`] | `vdyn inspect` |
+//! | [`coverage`] | the coverage study of the intervals on the proving ground |
 //! | [`all`] | the whole study, for `vdyn report` |
 
 pub mod all;
 pub mod cornering;
+pub mod coverage;
 pub mod dynamics;
 pub mod inspect;
 pub mod manoeuvres;
