@@ -233,6 +233,55 @@ fn main() {
         }
         s
     });
+    // Beyond the linear range: the axle fit and the nonlinear model on both manoeuvres.
+    {
+        use vdyn::study::{axle, cornering, dynamics, manoeuvres, Folder, InputFile, Test};
+        let folder = Folder {
+            data_dir: data.clone(),
+            fits_dir: tmp.join("fits-axle"),
+        };
+        let (vf, cases) = folder.cases(&["loaded".to_string()], false).unwrap();
+        let cs = cornering::run(&folder, &vf, &cases[0], Default::default()).unwrap();
+        let tyre = folder.brush().unwrap();
+        let d = folder.load(&vf, Test::PseudoRandom, "loaded").unwrap();
+        let input = InputFile::of(&folder.test_path(Test::PseudoRandom, "loaded")).unwrap();
+        let f = dynamics::frf_study(
+            "loaded",
+            cs.params(1.0),
+            cs.chosen().covariance_c1_c2,
+            &d,
+            input,
+            Default::default(),
+        )
+        .unwrap();
+        let m = f.models(4.0);
+        let j = manoeuvres::run(
+            &folder,
+            &vf,
+            &m,
+            manoeuvres::Manoeuvre::Jturn,
+            manoeuvres::SpeedChoice::Default,
+        )
+        .unwrap();
+        let l = manoeuvres::run(
+            &folder,
+            &vf,
+            &m,
+            manoeuvres::Manoeuvre::LaneChange,
+            manoeuvres::SpeedChoice::Default,
+        )
+        .unwrap();
+        time(
+            "fit axle + nonlinear J-turn and lane change, one case",
+            50.0,
+            10,
+            || {
+                let ax = axle::study(&cs, &tyre).unwrap();
+                let nl = ax.model(&f, true);
+                (axle::nonlinear_run(&nl, &j), axle::nonlinear_run(&nl, &l))
+            },
+        );
+    }
     if vdyn_bin.exists() {
         untrusted_input(&vdyn_bin, &tmp);
     }

@@ -64,12 +64,13 @@ fn same(a: &Value, b: &Value, path: &str, diffs: &mut Vec<String>) {
     }
 }
 
-const ITEMS: [&str; 23] = [
+const ITEMS: [&str; 24] = [
     "1a", "1b", "1c", "1d", "1e", "1f", "1g", "1h", "2a", "2b", "2c", "2d", "2e", "2f", "2g", "2h",
-    "2i", "2j", "2k", "3a", "3b", "3c", "3d",
+    "2i", "2j", "2k", "2l", "3a", "3b", "3c", "3d",
 ];
-const WITH_FIGURES: [&str; 16] = [
-    "1d", "1e", "1f", "1g", "1h", "2b", "2c", "2e", "2f", "2h", "2i", "2j", "2k", "3a", "3c", "3d",
+const WITH_FIGURES: [&str; 17] = [
+    "1d", "1e", "1f", "1g", "1h", "2b", "2c", "2e", "2f", "2h", "2i", "2j", "2k", "2l", "3a", "3c",
+    "3d",
 ];
 
 /// Every item is present, figures are inline SVG, and the page names no other file.

@@ -29,6 +29,24 @@ pub enum What {
     /// Yaw inertia Izz (and with --relaxation the tyre lateral stiffness k) from the
     /// random-steer FRFs of pseudo_random_<case>.mat; needs [cornering] of fits/<case>.toml.
     Frf(super::frf::FrfArgs),
+    /// Nonlinear axle characteristics Fy(α) (Magic Formula and brush axle, chosen by AIC)
+    /// and the small-signal C1, C2 from every steady-state run; writes [axle] of
+    /// fits/<case>.toml and the handling diagram to results/axle/.
+    Axle(AxleArgs),
+}
+
+/// Arguments of `vdyn fit axle`.
+#[derive(clap::Args, Debug)]
+pub struct AxleArgs {
+    /// Load case(s) of vehicle.toml.
+    #[arg(long)]
+    pub case: Vec<String>,
+    /// Every case of vehicle.toml.
+    #[arg(long)]
+    pub all: bool,
+    /// Do not write figures.
+    #[arg(long)]
+    pub no_figures: bool,
 }
 
 /// Arguments of `vdyn fit cornering`.
@@ -65,7 +83,77 @@ pub fn exec(g: &Globals, a: Args) -> Result<Output> {
         What::Cornering(c) => cornering_cmd(g, c),
         What::Tyre(t) => super::tyre::fit_exec(g, t),
         What::Frf(f) => super::frf::frf_exec(g, f),
+        What::Axle(a) => axle_cmd(g, a),
     }
+}
+
+/// Text of one axle study.
+pub fn axle_text(s: &crate::study::axle::AxleStudy) -> String {
+    let mut t = format!("Axle characteristics, case {}\n", s.case);
+    for a in &s.axles {
+        let _ = writeln!(
+            t,
+            "  {:<5}  Magic Formula AIC {:.1} (R² {:.5}), brush axle AIC {:.1} (R² {:.5}) → {:?}; tangent {} N/rad; secant at the largest α {:.0} N/rad; saturation {}",
+            a.axle,
+            a.aic(crate::ident::axle::CurveKind::MagicFormula),
+            a.magic_formula.as_ref().map_or(f64::NAN, |c| c.r2),
+            a.aic(crate::ident::axle::CurveKind::Brush),
+            a.brush.as_ref().map_or(f64::NAN, |c| c.r2),
+            a.chosen,
+            fmt_iv(&a.best().tangent.default, 1.0, 0),
+            a.secant_at_max,
+            if a.saturation_visible { "visible" } else { "not visible" }
+        );
+    }
+    let _ = writeln!(
+        t,
+        "  small-signal C1 {} N/rad, C2 {} N/rad (secant of the linear range: {:.0}, {:.0}; {:+.1}% / {:+.1}%)",
+        fmt_iv(&s.small_signal[0], 1.0, 0),
+        fmt_iv(&s.small_signal[1], 1.0, 0),
+        s.secant[0].value,
+        s.secant[1].value,
+        s.tangent_vs_secant_percent[0],
+        s.tangent_vs_secant_percent[1]
+    );
+    for w in &s.warnings {
+        let _ = writeln!(t, "  warning: {w}");
+    }
+    t
+}
+
+fn axle_cmd(g: &Globals, a: AxleArgs) -> Result<Output> {
+    let folder = g.folder();
+    let (vf, cases) = folder.cases(&a.case, a.all)?;
+    let tyre = folder.brush()?;
+    let mut text = String::new();
+    let mut all = Vec::new();
+    for c in &cases {
+        let cs = cornering::run(&folder, &vf, c, Options::default())?;
+        let s = crate::study::axle::study(&cs, &tyre)?;
+        fitfile::update(
+            &folder.fit_path(&c.case),
+            &c.case,
+            &[cs.input.pair()],
+            vec![s.section()],
+        )?;
+        if !a.no_figures {
+            plot::cornering::handling_diagram(&s).save(&g.results_dir.join("axle"), g.png)?;
+            plot::cornering::axle_curves(&s).save(&g.results_dir.join("axle"), g.png)?;
+        }
+        text.push_str(&axle_text(&s));
+        let _ = writeln!(
+            text,
+            "  wrote {} ([axle])",
+            folder.fit_path(&c.case).display()
+        );
+        all.push(s);
+    }
+    let json = if all.len() == 1 {
+        super::to_json(&all[0])?
+    } else {
+        super::to_json(&all)?
+    };
+    Ok(Output { text, json })
 }
 
 fn fmt_iv(v: &Interval, scale: f64, prec: usize) -> String {

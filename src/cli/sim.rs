@@ -42,12 +42,27 @@ pub struct SimArgs {
     /// Default: 100 km/h for the J-turn, the measured mean for the lane change.
     #[arg(long, value_parser = parse_speed)]
     pub speed: Option<SpeedChoice>,
+    /// Which models: the linear ones (with and without relaxation), the nonlinear one (axle
+    /// characteristics of [axle], with relaxation), or all.
+    #[arg(long, value_enum, default_value_t = ModelChoice::Linear)]
+    pub model: ModelChoice,
     /// Write time, inputs, measured and simulated outputs to this MAT file.
     #[arg(long)]
     pub export: Option<PathBuf>,
     /// Do not write figures.
     #[arg(long)]
     pub no_figures: bool,
+}
+
+/// The models a simulation runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum ModelChoice {
+    /// The linear models without and with relaxation.
+    Linear,
+    /// The nonlinear model (needs `vdyn fit axle`).
+    Nonlinear,
+    /// Both.
+    All,
 }
 
 fn parse_speed(s: &str) -> std::result::Result<SpeedChoice, String> {
@@ -166,6 +181,8 @@ struct SimOutput<'a> {
     jturn: Option<&'a ManoeuvreStudy>,
     #[serde(skip_serializing_if = "Option::is_none")]
     comparison: Option<Comparison>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    nonlinear: Option<crate::study::axle::NonlinearRun>,
 }
 
 /// Runs `vdyn sim`.
@@ -201,6 +218,18 @@ pub fn exec(g: &Globals, a: Args) -> Result<Output> {
     if let Some(c) = &comparison {
         t.push_str(&comparison_text(c));
     }
+    let nonlinear = if args.model != ModelChoice::Linear {
+        let nl = crate::study::axle::model_from_fit(&fit, &args.case, &folder.brush()?)?;
+        let run = crate::study::axle::nonlinear_run(&nl, &res);
+        let _ = writeln!(
+            t,
+            "    nonlinear model (axle characteristics, relaxation): fit % a_y / r {:.1} / {:.1} at constant speed, {:.1} / {:.1} at the measured speed (linear with relaxation {:.1} / {:.1})",
+            run.ay_fit[1], run.r_fit[1], run.ay_fit[2], run.r_fit[2], run.ay_fit[0], run.r_fit[0]
+        );
+        Some(run)
+    } else {
+        None
+    };
     if !args.no_figures {
         plot::sim::manoeuvre(&res).save(&g.results_dir.join("sim"), g.png)?;
     }
@@ -215,6 +244,7 @@ pub fn exec(g: &Globals, a: Args) -> Result<Output> {
         result: &res,
         jturn: jt.as_ref(),
         comparison,
+        nonlinear,
     })?;
     Ok(Output { text: t, json })
 }

@@ -2,6 +2,7 @@
 //! squares (argmin; clarabel where the problem is a bounded QP), returning estimates with
 //! covariance, intervals and goodness of fit.
 
+pub mod axle;
 pub mod cornering;
 pub mod damper;
 pub mod frf;

@@ -236,6 +236,48 @@ pub struct RelaxationSection {
     pub warnings: Vec<String>,
 }
 
+/// One axle of `[axle]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AxleCurveSection {
+    /// "magicformula" or "brush": the characteristic with the smaller AIC.
+    pub chosen: String,
+    /// Its parameters by name (B, C, D, E or c_p, mu).
+    pub parameters: BTreeMap<String, f64>,
+    /// Load of one tyre of the brush axle [N].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fz_tyre: Option<f64>,
+    /// Small-signal stiffness (tangent at α = 0) [N/rad].
+    pub tangent: Interval,
+    /// AIC of the Magic Formula fit.
+    pub aic_magic_formula: f64,
+    /// AIC of the brush fit.
+    pub aic_brush: f64,
+    /// R² of the chosen fit.
+    pub r2: f64,
+    /// RMS force residual [N].
+    pub rms_n: f64,
+    /// True when the runs reach visibly into saturation.
+    pub saturation_visible: bool,
+}
+
+/// `[axle]`: the nonlinear axle characteristics and the small-signal stiffnesses.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AxleSection {
+    /// Front axle.
+    pub front: AxleCurveSection,
+    /// Rear axle.
+    pub rear: AxleCurveSection,
+    /// Small-signal C1 [N/rad].
+    pub small_signal_c1: Interval,
+    /// Small-signal C2 [N/rad].
+    pub small_signal_c2: Interval,
+    /// Warnings.
+    #[serde(default)]
+    pub warnings: Vec<String>,
+}
+
 /// One estimate of the brush fit.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -292,6 +334,9 @@ pub struct FitFile {
     /// `[brush]`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub brush: Option<BrushSection>,
+    /// `[axle]`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub axle: Option<AxleSection>,
 }
 
 /// The section an update writes.
@@ -307,6 +352,8 @@ pub enum Section {
     Relaxation(RelaxationSection),
     /// `[brush]`.
     Brush(BrushSection),
+    /// `[axle]`.
+    Axle(Box<AxleSection>),
 }
 
 impl FitFile {
@@ -324,6 +371,7 @@ impl FitFile {
             yaw_inertia: None,
             relaxation: None,
             brush: None,
+            axle: None,
         }
     }
 
@@ -342,6 +390,7 @@ impl FitFile {
             Section::YawInertia(y) => self.yaw_inertia = Some(y),
             Section::Relaxation(r) => self.relaxation = Some(r),
             Section::Brush(b) => self.brush = Some(b),
+            Section::Axle(a) => self.axle = Some(*a),
         }
     }
 

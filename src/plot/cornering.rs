@@ -255,3 +255,86 @@ pub fn yaw_gain(results: &[&CorneringResult], is: f64, stem: &str, num: &str) ->
         vec![p],
     )
 }
+
+/// Figure 2l.1: the handling diagram δ − l/R against |a_y| with the measured runs, the
+/// linear model and the nonlinear axle characteristics.
+pub fn handling_diagram(s: &crate::study::axle::AxleStudy) -> Figure {
+    let mut p = Panel::new(
+        "lateral acceleration |a_y| [m/s²]",
+        "δ − l/R, front wheel [deg]",
+    );
+    p.legend_left = true;
+    p.add(Series::new(
+        "measured runs",
+        s.diagram_measured.iter().map(|q| q.ay).collect(),
+        s.diagram_measured.iter().map(|q| q.value_deg).collect(),
+        Style::Points,
+        0,
+    ));
+    p.line(
+        "linear model (η from 2c)",
+        s.diagram_linear.iter().map(|q| q.ay).collect(),
+        s.diagram_linear.iter().map(|q| q.value_deg).collect(),
+    );
+    p.line(
+        "nonlinear axle characteristics",
+        s.diagram_nonlinear.iter().map(|q| q.ay).collect(),
+        s.diagram_nonlinear.iter().map(|q| q.value_deg).collect(),
+    );
+    Figure::new(
+        &format!("fig_2l_handling_{}", s.case),
+        &format!("Figure 2l.1 ({})", s.case),
+        "handling diagram: measured, linear and nonlinear",
+        vec![p],
+    )
+}
+
+/// Figure 2l.2: the axle characteristics Fy(α) with the runs' points.
+pub fn axle_curves(s: &crate::study::axle::AxleStudy) -> Figure {
+    let mut panels = Vec::new();
+    for ax in &s.axles {
+        let mut p = Panel::new(
+            &format!("{} axle slip angle α [deg]", ax.axle),
+            &format!("{} axle force Fy [kN]", ax.axle),
+        );
+        p.legend_left = true;
+        p.add(Series::new(
+            "runs",
+            ax.points.iter().map(|q| q.alpha.to_degrees()).collect(),
+            ax.points.iter().map(|q| q.force / 1e3).collect(),
+            Style::Points,
+            0,
+        ));
+        let top = ax.points.iter().map(|q| q.alpha.abs()).fold(0.0, f64::max) * 1.3;
+        let grid: Vec<f64> = (-60..=60).map(|i| top * i as f64 / 60.0).collect();
+        for (label, c) in [
+            ("Magic Formula", ax.magic_formula.as_ref()),
+            ("brush axle", ax.brush.as_ref()),
+        ] {
+            let Some(c) = c else { continue };
+            p.line(
+                &format!(
+                    "{label}{}",
+                    if c.kind == ax.chosen { " (chosen)" } else { "" }
+                ),
+                grid.iter().map(|a| a.to_degrees()).collect(),
+                grid.iter().map(|a| c.curve.force(*a) / 1e3).collect(),
+            );
+        }
+        p.line(
+            "tangent at α = 0",
+            vec![-top.to_degrees() * 0.5, top.to_degrees() * 0.5],
+            vec![
+                -ax.best().tangent.value * top * 0.5 / 1e3,
+                ax.best().tangent.value * top * 0.5 / 1e3,
+            ],
+        );
+        panels.push(p);
+    }
+    Figure::new(
+        &format!("fig_2l_axles_{}", s.case),
+        &format!("Figure 2l.2 ({})", s.case),
+        "axle characteristics from the steady-state runs",
+        panels,
+    )
+}

@@ -3,6 +3,7 @@
 //! case passes its results on directly (C1, C2 into the FRF fit, the fitted models into the
 //! manoeuvres); [`write_fits`] then writes the same sections the `vdyn fit` commands write.
 
+use super::axle::{self as axle_study, AxleStudy, NonlinearRun};
 use super::cornering::{self as corner, CaseChange, CorneringStudy};
 use super::dynamics::{self, CaseModels, EigenStudy, FrfOptions, FrfStudy};
 use super::manoeuvres::{self, Comparison, Manoeuvre, ManoeuvreStudy, SpeedChoice};
@@ -93,6 +94,14 @@ pub struct CaseStudy {
     pub lane_change: ManoeuvreStudy,
     /// 2k: J-turn against lane change.
     pub comparison: Comparison,
+    /// Beyond the exercise: axle characteristics and small-signal stiffnesses.
+    pub axle: AxleStudy,
+    /// The nonlinear model on the J-turn.
+    pub jturn_nonlinear: NonlinearRun,
+    /// The nonlinear model on the lane change.
+    pub lane_nonlinear: NonlinearRun,
+    /// What explains the lane change's poorer fit.
+    pub lane_gap: axle_study::GapExplanation,
 }
 
 /// The whole study.
@@ -178,11 +187,22 @@ pub fn run(folder: &Folder, o: &StudyOptions, stage: &mut dyn FnMut(&str)) -> Re
     let models: Vec<CaseModels> = frfs.iter().map(|f| f.models(o.cornering.ay_max)).collect();
     let eigen = dynamics::eigen(&models, &o.eigen_speeds_kmh)?;
     stage("eigenvalues");
+    let bp = folder.brush()?;
     let mut out = Vec::new();
     for ((cs, fr), m) in corners.into_iter().zip(frfs).zip(models) {
         let j = manoeuvres::run(folder, &vf, &m, Manoeuvre::Jturn, SpeedChoice::Default)?;
         let l = manoeuvres::run(folder, &vf, &m, Manoeuvre::LaneChange, SpeedChoice::Default)?;
+        let ax = axle_study::study(&cs, &bp)?;
+        let nl = ax.model(&fr, true);
+        let (jn, ln) = (
+            axle_study::nonlinear_run(&nl, &j),
+            axle_study::nonlinear_run(&nl, &l),
+        );
         out.push(CaseStudy {
+            lane_gap: axle_study::gap(&jn, &ln),
+            jturn_nonlinear: jn,
+            lane_nonlinear: ln,
+            axle: ax,
             comparison: manoeuvres::compare(&j, &l),
             cornering: cs,
             frf: fr,
@@ -191,8 +211,7 @@ pub fn run(folder: &Folder, o: &StudyOptions, stage: &mut dyn FnMut(&str)) -> Re
             lane_change: l,
         });
     }
-    stage("J-turn and lane change");
-    let bp = folder.brush()?;
+    stage("J-turn and lane change, axle characteristics, nonlinear model");
     let tyre_s = tyre::study(&bp, o.tyre)?;
     stage("brush tyre");
     let corner_refs: Vec<CorneringStudy> = out.iter().map(|c| c.cornering.clone()).collect();
@@ -213,6 +232,7 @@ pub fn write_fits(folder: &Folder, s: &Study) -> Result<()> {
     for c in &s.cases {
         let mut sections = c.cornering.sections();
         sections.extend(c.frf.sections(true));
+        sections.push(c.axle.section());
         fitfile::update(
             &folder.fit_path(&c.cornering.case),
             &c.cornering.case,

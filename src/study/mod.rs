@@ -17,6 +17,7 @@
 //! | [`all`] | the whole study, for `vdyn report` |
 
 pub mod all;
+pub mod axle;
 pub mod cornering;
 pub mod coverage;
 pub mod dynamics;

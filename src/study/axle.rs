@@ -1,0 +1,324 @@
+//! Beyond the exercise: the axle characteristics from the steady-state test, the
+//! small-signal cornering stiffnesses, and the nonlinear single-track model that uses them
+//! for the manoeuvres ([`crate::ident::axle`], [`crate::model::axle`]).
+//!
+//! Which stiffness the other items use: 2c-2k use the linear-range secant C1, C2 of 2c, as
+//! the exercise asks (they are what a linear model fitted to 0-4 m/s² is); the small-signal
+//! tangents are reported beside them, and the nonlinear model uses the whole
+//! characteristics.
+
+use super::cornering::CorneringStudy;
+use super::dynamics::FrfStudy;
+use super::manoeuvres::{ManoeuvreStudy, ModelMetrics};
+use super::Warning;
+use crate::error::Result;
+use crate::ident::axle::{self, AxleFit};
+use crate::ident::Interval;
+use crate::io::fitfile::{AxleCurveSection, AxleSection, Section};
+use crate::model::axle::{AxleCurve, Nonlinear};
+use crate::model::brush::BrushParams;
+use crate::signal::compare;
+use serde::Serialize;
+
+/// Gravity used for the static axle loads [m/s²].
+pub const G: f64 = 9.81;
+
+/// One point of the handling diagram.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct DiagramPoint {
+    /// |a_y| [m/s²].
+    pub ay: f64,
+    /// δ − l/R [deg] (front wheel, turn direction positive).
+    pub value_deg: f64,
+}
+
+/// The axle study of one case.
+#[derive(Clone, Debug, Serialize)]
+pub struct AxleStudy {
+    /// Case.
+    pub case: String,
+    /// Front and rear.
+    pub axles: [AxleFit; 2],
+    /// Small-signal C1, C2 of the chosen characteristics [N/rad].
+    pub small_signal: [Interval; 2],
+    /// Linear-range secant C1, C2 of item 2c [N/rad].
+    pub secant: [Interval; 2],
+    /// Tangent against secant [%].
+    pub tangent_vs_secant_percent: [f64; 2],
+    /// True when neither axle shows saturation.
+    pub no_saturation: bool,
+    /// Handling diagram: measured runs.
+    pub diagram_measured: Vec<DiagramPoint>,
+    /// Handling diagram of the linear model.
+    pub diagram_linear: Vec<DiagramPoint>,
+    /// Handling diagram of the nonlinear characteristics (up to the front or rear peak).
+    pub diagram_nonlinear: Vec<DiagramPoint>,
+    /// Warnings.
+    pub warnings: Vec<Warning>,
+}
+
+impl AxleStudy {
+    /// The `[axle]` section.
+    pub fn section(&self) -> Section {
+        let curve = |f: &AxleFit| {
+            let b = f.best();
+            AxleCurveSection {
+                chosen: format!("{:?}", f.chosen).to_lowercase(),
+                parameters: b
+                    .fit
+                    .estimates
+                    .iter()
+                    .map(|e| (e.name.clone(), e.value))
+                    .collect(),
+                fz_tyre: match b.curve {
+                    AxleCurve::Brush { fz_tyre, .. } => Some(fz_tyre),
+                    _ => None,
+                },
+                tangent: b.tangent.default,
+                aic_magic_formula: f.aic(crate::ident::axle::CurveKind::MagicFormula),
+                aic_brush: f.aic(crate::ident::axle::CurveKind::Brush),
+                r2: b.r2,
+                rms_n: b.rms_n,
+                saturation_visible: f.saturation_visible,
+            }
+        };
+        Section::Axle(Box::new(AxleSection {
+            front: curve(&self.axles[0]),
+            rear: curve(&self.axles[1]),
+            small_signal_c1: self.small_signal[0],
+            small_signal_c2: self.small_signal[1],
+            warnings: self.warnings.clone(),
+        }))
+    }
+
+    /// The nonlinear model with the chosen characteristics, Izz of the relaxation fit and,
+    /// with `relaxation`, its relaxation lengths.
+    pub fn model(&self, frf: &FrfStudy, relaxation: bool) -> Nonlinear {
+        let mut p = frf.base;
+        p.izz = frf.izz_relaxed().value;
+        Nonlinear {
+            p,
+            front: self.axles[0].best().curve,
+            rear: self.axles[1].best().curve,
+            sigma: relaxation.then_some([frf.sigma1.value, frf.sigma2.value]),
+        }
+    }
+}
+
+/// The axle characteristics of a case from its cornering study.
+pub fn study(cs: &CorneringStudy, tyre: &BrushParams) -> Result<AxleStudy> {
+    let r = &cs.result;
+    let f = r.chosen();
+    let is = cs.vehicle.steering_ratio;
+    let offsets = (
+        f.steer_offset.map_or(0.0, |o| o.value),
+        f.beta_offset.map_or(0.0, |o| o.value),
+    );
+    let pts = axle::points(&r.runs, r.mass, r.a, r.b, is, offsets);
+    let loads = [
+        cs.vehicle.front_axle_mass * G,
+        cs.vehicle.rear_axle_mass * G,
+    ];
+    let what = cs.input.name.clone();
+    let axles = axle::fit(pts, loads, *tyre, &what)?;
+    let small = axle::small_signal(&axles);
+    let secant = [f.c1, f.c2];
+    let mut warnings: Vec<String> = axles.iter().flat_map(|a| a.warnings.clone()).collect();
+    let no_saturation = !axles.iter().any(|a| a.saturation_visible);
+    if no_saturation {
+        warnings.push(format!(
+            "no saturation is visible up to |a_y| = {:.2} m/s²: the characteristics are the linear stiffness",
+            r.runs.iter().map(|m| m.ay.abs()).fold(0.0, f64::max)
+        ));
+    }
+    // Handling diagram δ − l/R against a_y (turn direction positive), front wheel.
+    let l = r.a + r.b;
+    let measured = r
+        .runs
+        .iter()
+        .map(|m| {
+            let dir = m.direction();
+            DiagramPoint {
+                ay: m.ay.abs(),
+                value_deg: ((m.delta_s - offsets.0) / is * dir - l / r.radius.average).to_degrees(),
+            }
+        })
+        .collect();
+    let top = r.runs.iter().map(|m| m.ay.abs()).fold(0.0, f64::max);
+    let eta = f.understeer_gradient.value;
+    let grid: Vec<f64> = (0..=60).map(|i| top * i as f64 / 60.0).collect();
+    let linear = grid
+        .iter()
+        .map(|&ay| DiagramPoint {
+            ay,
+            value_deg: (eta * ay).to_degrees(),
+        })
+        .collect();
+    let nonlinear = grid
+        .iter()
+        .map_while(|&ay| {
+            let (f1, f2) = (r.mass * ay * r.b / l, r.mass * ay * r.a / l);
+            let a1 = axles[0].best().curve.slip_for(f1)?;
+            let a2 = axles[1].best().curve.slip_for(f2)?;
+            Some(DiagramPoint {
+                ay,
+                value_deg: (a1 - a2).to_degrees(),
+            })
+        })
+        .collect();
+    Ok(AxleStudy {
+        case: cs.case.clone(),
+        tangent_vs_secant_percent: [
+            super::percent_change(secant[0].value, small[0].value),
+            super::percent_change(secant[1].value, small[1].value),
+        ],
+        small_signal: small,
+        secant,
+        no_saturation,
+        diagram_measured: measured,
+        diagram_linear: linear,
+        diagram_nonlinear: nonlinear,
+        axles,
+        warnings,
+    })
+}
+
+/// The nonlinear model on one manoeuvre, at the linear runs' speed and on the measured
+/// speed, against the linear models' fits.
+#[derive(Clone, Debug, Serialize)]
+pub struct NonlinearRun {
+    /// Nonlinear with relaxation, at the manoeuvre's constant speed.
+    pub constant_speed: ModelMetrics,
+    /// Nonlinear with relaxation, scheduled on the measured speed.
+    pub varying_speed: ModelMetrics,
+    /// a_y fit % of the linear relaxation model, the nonlinear one at constant speed and the
+    /// nonlinear one at the measured speed.
+    pub ay_fit: [f64; 3],
+    /// The same for r.
+    pub r_fit: [f64; 3],
+    /// Simulated a_y, r of the nonlinear model at the measured speed.
+    #[serde(skip)]
+    pub sims: [Vec<f64>; 2],
+}
+
+/// Runs the nonlinear model (with relaxation) on a manoeuvre.
+pub fn nonlinear_run(nl: &Nonlinear, m: &ManoeuvreStudy) -> NonlinearRun {
+    let d = &m.data;
+    let dt = d.dt();
+    let constant = match m.speed_choice {
+        super::manoeuvres::SpeedChoice::Kmh(v) => v / 3.6,
+        super::manoeuvres::SpeedChoice::Default
+            if m.manoeuvre == super::manoeuvres::Manoeuvre::Jturn =>
+        {
+            super::manoeuvres::JTURN_SPEED_KMH / 3.6
+        }
+        _ => m.speed_mean,
+    };
+    let (ay1, r1) = nl.simulate(&d.delta_s, dt, &[constant]);
+    let (ay2, r2) = nl.simulate(&d.delta_s, dt, &d.vx);
+    let c = ModelMetrics {
+        ay: compare::metrics(&d.ay, &ay1, dt),
+        r: compare::metrics(&d.r, &r1, dt),
+    };
+    let v = ModelMetrics {
+        ay: compare::metrics(&d.ay, &ay2, dt),
+        r: compare::metrics(&d.r, &r2, dt),
+    };
+    NonlinearRun {
+        ay_fit: [m.relaxed.ay.fit_percent, c.ay.fit_percent, v.ay.fit_percent],
+        r_fit: [m.relaxed.r.fit_percent, c.r.fit_percent, v.r.fit_percent],
+        constant_speed: c,
+        varying_speed: v,
+        sims: [ay2, r2],
+    }
+}
+
+/// How much of the lane change's poorer a_y fit the non-linearity and the speed variation
+/// explain [fit % points].
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct GapExplanation {
+    /// Linear model: J-turn fit − lane-change fit.
+    pub linear_gap: f64,
+    /// Lane change: nonlinear at constant speed − linear.
+    pub from_nonlinearity: f64,
+    /// Lane change: nonlinear at measured speed − nonlinear at constant speed.
+    pub from_speed_variation: f64,
+    /// Nonlinear at measured speed: J-turn fit − lane-change fit.
+    pub remaining_gap: f64,
+}
+
+/// The gap explanation of one case from its two nonlinear runs.
+pub fn gap(j: &NonlinearRun, l: &NonlinearRun) -> GapExplanation {
+    GapExplanation {
+        linear_gap: j.ay_fit[0] - l.ay_fit[0],
+        from_nonlinearity: l.ay_fit[1] - l.ay_fit[0],
+        from_speed_variation: l.ay_fit[2] - l.ay_fit[1],
+        remaining_gap: j.ay_fit[2] - l.ay_fit[2],
+    }
+}
+
+/// The nonlinear model of a case from its fit file: `[axle]` for the characteristics,
+/// `[relaxation]` for Izz and σ1, σ2, `[vehicle]` for the rest; a missing section names the
+/// command that writes it. `tyre` gives r_f and c_z of a brush axle.
+pub fn model_from_fit(path: &std::path::Path, case: &str, tyre: &BrushParams) -> Result<Nonlinear> {
+    use crate::error::Error;
+    let f = crate::io::fitfile::FitFile::load(path)?;
+    let ax = f.axle.as_ref().ok_or_else(|| {
+        Error::file(
+            path,
+            "no [axle] section",
+            format!("run `vdyn fit axle --case {case}` first"),
+        )
+    })?;
+    let rel = f.relaxation(path)?;
+    let v = f.vehicle(path)?;
+    let curve = |c: &AxleCurveSection| -> Result<AxleCurve> {
+        let p = |k: &str| {
+            c.parameters.get(k).copied().ok_or_else(|| {
+                Error::file(
+                    path,
+                    format!("[axle] has no parameter '{k}'"),
+                    format!("re-run `vdyn fit axle --case {case}`"),
+                )
+            })
+        };
+        Ok(match c.chosen.as_str() {
+            "magicformula" => AxleCurve::MagicFormula {
+                b: p("B")?,
+                c: p("C")?,
+                d: p("D")?,
+                e: p("E")?,
+            },
+            "linear" => AxleCurve::Linear { c: p("C")? },
+            "brush" => AxleCurve::Brush {
+                tyre: BrushParams {
+                    c_p: p("c_p")?,
+                    mu: p("mu")?,
+                    ..*tyre
+                },
+                fz_tyre: c.fz_tyre.unwrap_or(0.0),
+            },
+            other => {
+                return Err(Error::file(
+                    path,
+                    format!("[axle] chosen = '{other}' is not a characteristic"),
+                    format!("re-run `vdyn fit axle --case {case}`"),
+                ))
+            }
+        })
+    };
+    Ok(Nonlinear {
+        p: crate::model::single_track::Params {
+            m: v.mass,
+            a: v.a,
+            b: v.b,
+            c1: ax.small_signal_c1.value,
+            c2: ax.small_signal_c2.value,
+            izz: rel.izz.value,
+            is: v.steering_ratio,
+        },
+        front: curve(&ax.front)?,
+        rear: curve(&ax.rear)?,
+        sigma: Some([rel.sigma1.value, rel.sigma2.value]),
+    })
+}

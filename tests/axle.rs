@@ -1,0 +1,248 @@
+//! Beyond the linear range: axle characteristics from the steady-state runs, the small-signal
+//! stiffness against the proving ground's truth, the nonlinear model on the manoeuvres, the
+//! linear limit, and bad input.
+
+mod common;
+
+use common::*;
+use std::path::PathBuf;
+use vdyn::io::handling::HandlingData;
+use vdyn::model::single_track::{Params, VehicleCase};
+use vdyn::study::manoeuvres::{self, Manoeuvre, SpeedChoice};
+use vdyn::study::{axle, cornering, dynamics, Folder, InputFile, Test};
+
+fn truth(case: &str, key: &str) -> f64 {
+    let t: toml::Value =
+        toml::from_str(&std::fs::read_to_string(data_dir().join("truth.toml")).unwrap()).unwrap();
+    t["cases"][case][key].as_float().unwrap()
+}
+
+#[test]
+fn small_signal_stiffness_and_the_nonlinear_model_on_the_bundled_data() {
+    let folder = Folder {
+        data_dir: data_dir(),
+        fits_dir: tempfile::tempdir().unwrap().path().to_path_buf(),
+    };
+    let (vf, cases) = folder.cases(&[], true).unwrap();
+    let tyre = folder.brush().unwrap();
+    for c in &cases {
+        let cs = cornering::run(&folder, &vf, c, Default::default()).unwrap();
+        let ax = axle::study(&cs, &tyre).unwrap();
+        // The tangent at α = 0 is the reference vehicle's small-signal stiffness, within 1.5%
+        // (the secant of the linear range lies further off).
+        for (i, key) in ["c1", "c2"].iter().enumerate() {
+            let t = truth(&c.case, key);
+            let dev = ax.small_signal[i].value / t - 1.0;
+            assert!(dev.abs() < 0.015, "{} {key}: {dev:+.4}", c.case);
+            assert!(ax.axles[i].saturation_visible, "{} {key}", c.case);
+        }
+        let d = folder.load(&vf, Test::PseudoRandom, &c.case).unwrap();
+        let input = InputFile::of(&folder.test_path(Test::PseudoRandom, &c.case)).unwrap();
+        let f = dynamics::frf_study(
+            &c.case,
+            cs.params(1.0),
+            cs.chosen().covariance_c1_c2,
+            &d,
+            input,
+            Default::default(),
+        )
+        .unwrap();
+        let models = f.models(4.0);
+        let nl = ax.model(&f, true);
+        let j = manoeuvres::run(
+            &folder,
+            &vf,
+            &models,
+            Manoeuvre::Jturn,
+            SpeedChoice::Default,
+        )
+        .unwrap();
+        let l = manoeuvres::run(
+            &folder,
+            &vf,
+            &models,
+            Manoeuvre::LaneChange,
+            SpeedChoice::Default,
+        )
+        .unwrap();
+        let (jn, ln) = (axle::nonlinear_run(&nl, &j), axle::nonlinear_run(&nl, &l));
+        // At the measured speed: J-turn a_y ≥ 95%, lane change ≥ 90%, both better than the
+        // linear relaxation model.
+        assert!(jn.ay_fit[2] >= 95.0, "{}: J-turn {:?}", c.case, jn.ay_fit);
+        assert!(
+            ln.ay_fit[2] >= 90.0,
+            "{}: lane change {:?}",
+            c.case,
+            ln.ay_fit
+        );
+        assert!(ln.ay_fit[2] > ln.ay_fit[0] && jn.ay_fit[2] > jn.ay_fit[0]);
+    }
+}
+
+fn case() -> VehicleCase {
+    VehicleCase {
+        case: "lin".into(),
+        wheelbase: 2.6,
+        steering_ratio: 16.0,
+        front_axle_mass: 820.0,
+        rear_axle_mass: 600.0,
+    }
+}
+
+/// Run means of a linear-model steady-state test on a 40 m circle (noise-free), left and
+/// right, at the given |a_y|.
+fn linear_record(p: &Params, ays: &[f64]) -> HandlingData {
+    let mut d = HandlingData {
+        path: PathBuf::from("linear.mat"),
+        t: vec![],
+        vx: vec![],
+        ay: vec![],
+        r: vec![],
+        delta_s: vec![],
+        beta: Some(vec![]),
+        run: Some(vec![]),
+        fs: 100.0,
+    };
+    let mut t = 0.0;
+    for (k, &ay) in ays.iter().enumerate() {
+        let rr = ay.signum() * 40.0;
+        let v = (ay.abs() * 40.0).sqrt();
+        for _ in 0..20 {
+            d.t.push(t);
+            t += 0.01;
+            d.vx.push(v);
+            d.ay.push(ay);
+            d.r.push(v / rr);
+            d.delta_s.push(p.steer_ss(rr, ay));
+            d.beta.as_mut().unwrap().push(p.beta_ss(rr, ay));
+            d.run.as_mut().unwrap().push((k + 1) as f64);
+        }
+    }
+    d
+}
+
+fn params(v: &VehicleCase) -> Params {
+    Params {
+        m: v.mass(),
+        a: v.a(),
+        b: v.b(),
+        c1: 105_000.0,
+        c2: 98_000.0,
+        izz: 2000.0,
+        is: v.steering_ratio,
+    }
+}
+
+#[test]
+fn on_linear_data_the_axle_fit_returns_the_linear_stiffness_and_sees_no_saturation() {
+    let v = case();
+    let p = params(&v);
+    let d = linear_record(&p, &[0.5, 1.5, 3.0, 4.5, 6.0, 7.5, -1.0, -2.5, -4.0, -6.5]);
+    let input = InputFile {
+        name: "linear.mat".into(),
+        sha256: String::new(),
+    };
+    let cs = cornering::study(&v, d, input, Default::default()).unwrap();
+    let ax = axle::study(&cs, &vdyn::model::brush::exercise_params()).unwrap();
+    assert!(
+        ax.no_saturation,
+        "{:?}",
+        ax.axles.iter().map(|a| a.secant_at_max).collect::<Vec<_>>()
+    );
+    assert!(ax
+        .warnings
+        .iter()
+        .any(|w| w.contains("no saturation is visible")));
+    for (i, c) in [p.c1, p.c2].iter().enumerate() {
+        let dev = ax.small_signal[i].value / c - 1.0;
+        assert!(dev.abs() < 2e-3, "axle {i}: {dev:+.5}");
+    }
+}
+
+#[test]
+fn runs_below_2_m_s2_or_slip_beyond_15_degrees_are_refused() {
+    let v = case();
+    let p = params(&v);
+    let input = || InputFile {
+        name: "low.mat".into(),
+        sha256: String::new(),
+    };
+    let low = linear_record(&p, &[0.3, 0.8, 1.2, 1.6, 1.9, -0.5, -1.0, -1.5]);
+    let cs = cornering::study(&v, low, input(), Default::default()).unwrap();
+    let e = axle::study(&cs, &vdyn::model::brush::exercise_params()).unwrap_err();
+    assert!(
+        e.is_input() && e.to_string().contains("every run lies below 2 m/s²"),
+        "{e}"
+    );
+    // A run whose side slip is 20°: no steady state of this model.
+    let mut d = linear_record(&p, &[0.5, 1.5, 3.0, 4.5, -1.0, -2.5, -4.0]);
+    let n = d.len();
+    let beta = d.beta.as_mut().unwrap();
+    for b in &mut beta[n - 20..n] {
+        *b = 20f64.to_radians();
+    }
+    let cs = cornering::study(&v, d, input(), Default::default()).unwrap();
+    let e = axle::study(&cs, &vdyn::model::brush::exercise_params()).unwrap_err();
+    assert!(e.is_input() && e.to_string().contains("beyond 15°"), "{e}");
+}
+
+#[test]
+fn fit_axle_and_sim_with_the_nonlinear_model_from_the_command_line() {
+    let w = workspace();
+    for f in [
+        "steady_state_circular_loaded.mat",
+        "pseudo_random_loaded.mat",
+        "lane_change_loaded.mat",
+        "Jturn_loaded.mat",
+    ] {
+        std::fs::copy(data_dir().join(f), w.path().join("data").join(f)).unwrap();
+    }
+    let run = |a: &[&str]| vdyn(w.path(), a);
+    assert_input_error(
+        &{
+            assert_eq!(
+                run(&["fit", "cornering", "--case", "loaded", "--no-figures"]).code,
+                0
+            );
+            assert_eq!(
+                run(&[
+                    "fit",
+                    "frf",
+                    "--case",
+                    "loaded",
+                    "--relaxation",
+                    "--no-figures"
+                ])
+                .code,
+                0
+            );
+            run(&["sim", "jturn", "--case", "loaded", "--model", "nonlinear"])
+        },
+        "run `vdyn fit axle --case loaded` first",
+    );
+    let r = run(&["--json", "fit", "axle", "--case", "loaded"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let j: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    assert!(j["small_signal"][0]["value"].as_f64().unwrap() > 1e4);
+    assert!(w
+        .path()
+        .join("results/axle/fig_2l_handling_loaded.svg")
+        .exists());
+    let t: toml::Table =
+        toml::from_str(&std::fs::read_to_string(w.path().join("fits/loaded.toml")).unwrap())
+            .unwrap();
+    assert!(t.contains_key("axle") && t.contains_key("cornering"));
+    let r = run(&[
+        "--json",
+        "sim",
+        "lane-change",
+        "--case",
+        "loaded",
+        "--model",
+        "all",
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let j: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    let f = j["nonlinear"]["ay_fit"].as_array().unwrap();
+    assert!(f[2].as_f64().unwrap() > f[0].as_f64().unwrap());
+}
