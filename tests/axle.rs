@@ -246,3 +246,126 @@ fn fit_axle_and_sim_with_the_nonlinear_model_from_the_command_line() {
     let f = j["nonlinear"]["ay_fit"].as_array().unwrap();
     assert!(f[2].as_f64().unwrap() > f[0].as_f64().unwrap());
 }
+
+#[test]
+fn output_error_recovers_izz_and_k_from_the_models_own_time_histories() {
+    use vdyn::lti::drive::Speed;
+    use vdyn::model::single_track::{simulate, Model};
+    use vdyn::study::dynamics::CaseModels;
+    use vdyn::study::timedomain::{self, Record};
+    let v = case();
+    let p = Params {
+        izz: 2300.0,
+        ..params(&v)
+    };
+    let k = 210_000.0;
+    let dt = 0.01;
+    let n = 1200;
+    let u = 25.0;
+    let ds: Vec<f64> = (0..n)
+        .map(|i| {
+            let t = i as f64 * dt;
+            0.06 * (1.3 * t).sin() + 0.03 * (4.1 * t).sin() * (t / 2.0).min(1.0)
+        })
+        .collect();
+    let (ay, r) = simulate(&Model::Relaxed(p, k), &ds, dt, &Speed::Constant(u));
+    let rec = Record {
+        name: "synthetic".into(),
+        data: HandlingData {
+            path: PathBuf::from("synthetic.mat"),
+            t: (0..n).map(|i| i as f64 * dt).collect(),
+            vx: vec![u; n],
+            ay,
+            r,
+            delta_s: ds,
+            beta: None,
+            run: None,
+            fs: 100.0,
+        },
+        speed: u,
+    };
+    // Start 20% off in both.
+    let start = CaseModels {
+        case: "x".into(),
+        rigid: Params {
+            izz: 1.2 * p.izz,
+            ..p
+        },
+        relaxed: Params {
+            izz: 1.2 * p.izz,
+            ..p
+        },
+        k: 0.8 * k,
+        linear_range: 4.0,
+    };
+    let f = timedomain::fit(&start, &rec, false).unwrap();
+    let (izz, kk) = (f.estimates[0].value, f.estimates[1].value);
+    assert!((izz / p.izz - 1.0).abs() < 1e-5, "Izz {izz}");
+    assert!((kk / k - 1.0).abs() < 1e-5, "k {kk}");
+}
+
+#[test]
+fn fit_timedomain_from_the_command_line() {
+    let w = workspace();
+    for f in [
+        "steady_state_circular_unloaded.mat",
+        "pseudo_random_unloaded.mat",
+        "Jturn_unloaded.mat",
+    ] {
+        std::fs::copy(data_dir().join(f), w.path().join("data").join(f)).unwrap();
+    }
+    assert_eq!(
+        vdyn(
+            w.path(),
+            &["fit", "cornering", "--case", "unloaded", "--no-figures"]
+        )
+        .code,
+        0
+    );
+    assert_eq!(
+        vdyn(
+            w.path(),
+            &[
+                "fit",
+                "frf",
+                "--case",
+                "unloaded",
+                "--relaxation",
+                "--no-figures"
+            ]
+        )
+        .code,
+        0
+    );
+    let r = vdyn(
+        w.path(),
+        &[
+            "--json",
+            "fit",
+            "timedomain",
+            "--case",
+            "unloaded",
+            "--test",
+            "jturn",
+        ],
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let j: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    let izz = j["estimates"][0]["value"].as_f64().unwrap();
+    assert!(
+        (izz / truth("unloaded", "izz") - 1.0).abs() < 0.05,
+        "Izz {izz}"
+    );
+    let r = vdyn(
+        w.path(),
+        &[
+            "fit",
+            "timedomain",
+            "--case",
+            "unloaded",
+            "--test",
+            "sideways",
+        ],
+    );
+    assert_eq!(r.code, 2);
+}

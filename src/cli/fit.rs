@@ -33,6 +33,35 @@ pub enum What {
     /// and the small-signal C1, C2 from every steady-state run; writes [axle] of
     /// fits/<case>.toml and the handling diagram to results/axle/.
     Axle(AxleArgs),
+    /// Izz and k (with --stiffness also C1, C2) fitted to the measured a_y and r time
+    /// histories of one test by output error; needs [cornering] and [relaxation] of
+    /// fits/<case>.toml for the start and the other parameters.
+    Timedomain(TimeDomainArgs),
+}
+
+/// The tests a time-domain fit can use.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum TdTest {
+    /// Jturn_<case>.mat at 100 km/h.
+    Jturn,
+    /// lane_change_<case>.mat at its mean speed.
+    LaneChange,
+    /// pseudo_random_<case>.mat at its mean speed (the first 16 s).
+    PseudoRandom,
+}
+
+/// Arguments of `vdyn fit timedomain`.
+#[derive(clap::Args, Debug)]
+pub struct TimeDomainArgs {
+    /// Load case.
+    #[arg(long)]
+    pub case: String,
+    /// The test whose time histories are fitted.
+    #[arg(long, value_enum)]
+    pub test: TdTest,
+    /// Also fit C1 and C2.
+    #[arg(long)]
+    pub stiffness: bool,
 }
 
 /// Arguments of `vdyn fit axle`.
@@ -84,6 +113,7 @@ pub fn exec(g: &Globals, a: Args) -> Result<Output> {
         What::Tyre(t) => super::tyre::fit_exec(g, t),
         What::Frf(f) => super::frf::frf_exec(g, f),
         What::Axle(a) => axle_cmd(g, a),
+        What::Timedomain(a) => timedomain_cmd(g, a),
     }
 }
 
@@ -450,4 +480,56 @@ fn side_by_side(runs: &[CorneringStudy], changes: &[cornering::CaseChange]) -> S
         );
     }
     text
+}
+
+fn timedomain_cmd(g: &Globals, a: TimeDomainArgs) -> Result<Output> {
+    use crate::study::dynamics::CaseModels;
+    use crate::study::manoeuvres::{self, Manoeuvre, SpeedChoice};
+    use crate::study::timedomain::{self, Record};
+    use crate::study::Test;
+    let folder = g.folder();
+    let (vf, _) = folder.cases(std::slice::from_ref(&a.case), false)?;
+    let models = CaseModels::from_fit(&folder.fit_path(&a.case), &a.case)?;
+    let rec = match a.test {
+        TdTest::Jturn => Record::of(&manoeuvres::run(
+            &folder,
+            &vf,
+            &models,
+            Manoeuvre::Jturn,
+            SpeedChoice::Default,
+        )?),
+        TdTest::LaneChange => Record::of(&manoeuvres::run(
+            &folder,
+            &vf,
+            &models,
+            Manoeuvre::LaneChange,
+            SpeedChoice::Default,
+        )?),
+        TdTest::PseudoRandom => {
+            Record::pseudo_random(&folder.load(&vf, Test::PseudoRandom, &a.case)?)
+        }
+    };
+    let f = timedomain::fit(&models, &rec, a.stiffness)?;
+    let mut text = format!(
+        "Time-domain (output-error) fit, case {}, {} ({} samples)\n",
+        a.case, f.test, f.samples
+    );
+    for e in &f.estimates {
+        let _ = writeln!(
+            text,
+            "  {:<4} {:>12.5e}  noise-only 95% [{:.5e}, {:.5e}]{}",
+            e.name,
+            e.value,
+            e.ci95[0],
+            e.ci95[1],
+            if e.at_bound { "  (at bound)" } else { "" }
+        );
+    }
+    for w in &f.warnings {
+        let _ = writeln!(text, "  warning: {w}");
+    }
+    Ok(Output {
+        text,
+        json: super::to_json(&f)?,
+    })
 }

@@ -780,6 +780,7 @@ fn part2(s: &Study, doc: &mut Document) -> Result<()> {
     part2_dynamics(s, doc, &head)?;
     part2_manoeuvres(s, doc)?;
     part2_nonlinear(s, doc, &head)?;
+    part2_timedomain(s, doc);
     if s.provenance.synthetic {
         truth_section(s, doc);
     }
@@ -1482,6 +1483,74 @@ fn part2_nonlinear(s: &Study, doc: &mut Document, head: &[&str]) -> Result<()> {
     sec.p(format!("{}.", parts.join("; ")));
     doc.sections.push(sec);
     Ok(())
+}
+
+fn part2_timedomain(s: &Study, doc: &mut Document) {
+    let mut sec = Section::new(
+        "2m",
+        "Beyond the exercise: time-domain grey-box fits and cross-validation",
+    );
+    sec.p(format!("Izz and k of the relaxation model fitted by output error to the measured a_y and r of each test (argmin; both outputs normalised by their standard deviation; at most {} samples), with C1, C2 of 2c. The intervals of a time-domain fit are noise-only and too narrow, since its residuals are correlated from sample to sample; the cross-validation below is the honest check: each parameter set predicts every test.", crate::study::timedomain::MAX_SAMPLES));
+    let mut rows = Vec::new();
+    for c in &s.cases {
+        for fit in &c.timedomain.fits {
+            rows.push(vec![
+                c.cornering.case.clone(),
+                fit.test.clone(),
+                fit.estimates.first().map_or("-".into(), |e| f(e.value, 0)),
+                fit.estimates
+                    .get(1)
+                    .map_or("-".into(), |e| format!("{:.3e}", e.value)),
+            ]);
+        }
+    }
+    sec.table(
+        "Table 2m.1: Izz and k from each test's time histories",
+        &["case", "test", "Izz [kg m²]", "k [N/m]"],
+        rows,
+    );
+    let mut rows = Vec::new();
+    for c in &s.cases {
+        for p in &c.timedomain.cross_validation {
+            rows.push(vec![
+                c.cornering.case.clone(),
+                p.parameters_from.clone(),
+                p.test.clone(),
+                format!("{} / {}", f(p.fit_percent[0], 1), f(p.fit_percent[1], 1)),
+            ]);
+        }
+    }
+    sec.table(
+        "Table 2m.2: cross-validation, fit % a_y / r of every parameter set on every test",
+        &["case", "parameters from", "test predicted", "fit % a_y / r"],
+        rows,
+    );
+    // Which test's parameters predict the other tests best, from the numbers.
+    for c in &s.cases {
+        let cv = &c.timedomain.cross_validation;
+        let sources: Vec<&String> = {
+            let mut v: Vec<&String> = cv.iter().map(|p| &p.parameters_from).collect();
+            v.dedup();
+            v
+        };
+        let score = |src: &String| {
+            let others: Vec<f64> = cv
+                .iter()
+                .filter(|p| &p.parameters_from == src && !src.starts_with(&p.test))
+                .map(|p| 0.5 * (p.fit_percent[0] + p.fit_percent[1]))
+                .collect();
+            others.iter().sum::<f64>() / others.len().max(1) as f64
+        };
+        let best = sources.iter().max_by(|a, b| score(a).total_cmp(&score(b)));
+        let worst = sources.iter().min_by(|a, b| score(a).total_cmp(&score(b)));
+        if let (Some(best), Some(worst)) = (best, worst) {
+            sec.p(format!(
+                "{}: on the tests they were not fitted to, the parameters from {} predict best and those from {} worst.",
+                c.cornering.case, best, worst
+            ));
+        }
+    }
+    doc.sections.push(sec);
 }
 
 fn truth_section(s: &Study, doc: &mut Document) {

@@ -102,6 +102,8 @@ pub struct CaseStudy {
     pub lane_nonlinear: NonlinearRun,
     /// What explains the lane change's poorer fit.
     pub lane_gap: axle_study::GapExplanation,
+    /// Time-domain grey-box fits and their cross-validation.
+    pub timedomain: super::timedomain::TimeDomainStudy,
 }
 
 /// The whole study.
@@ -198,7 +200,18 @@ pub fn run(folder: &Folder, o: &StudyOptions, stage: &mut dyn FnMut(&str)) -> Re
             axle_study::nonlinear_run(&nl, &j),
             axle_study::nonlinear_run(&nl, &l),
         );
+        let pr = folder.load(&vf, Test::PseudoRandom, &m.case)?;
+        let td = super::timedomain::study(
+            &m.case,
+            &m,
+            &[
+                super::timedomain::Record::of(&j),
+                super::timedomain::Record::of(&l),
+                super::timedomain::Record::pseudo_random(&pr),
+            ],
+        )?;
         out.push(CaseStudy {
+            timedomain: td,
             lane_gap: axle_study::gap(&jn, &ln),
             jturn_nonlinear: jn,
             lane_nonlinear: ln,
