@@ -369,3 +369,50 @@ fn fit_timedomain_from_the_command_line() {
     );
     assert_eq!(r.code, 2);
 }
+
+#[test]
+fn at_0_1_m_s2_the_nonlinear_model_is_the_linear_one_with_the_tangent_stiffnesses() {
+    use vdyn::lti::drive::Speed;
+    use vdyn::model::single_track::{simulate, Model};
+    let folder = Folder {
+        data_dir: data_dir(),
+        fits_dir: tempfile::tempdir().unwrap().path().to_path_buf(),
+    };
+    let (vf, cases) = folder.cases(&["unloaded".to_string()], false).unwrap();
+    let cs = cornering::run(&folder, &vf, &cases[0], Default::default()).unwrap();
+    let ax = axle::study(&cs, &folder.brush().unwrap()).unwrap();
+    let mut p = cs.params(2100.0);
+    p.c1 = ax.small_signal[0].value;
+    p.c2 = ax.small_signal[1].value;
+    let (k, sigma) = (240_000.0, [p.c1 / 240_000.0, p.c2 / 240_000.0]);
+    let nl = vdyn::model::axle::Nonlinear {
+        p,
+        front: ax.axles[0].best().curve,
+        rear: ax.axles[1].best().curve,
+        sigma: Some(sigma),
+    };
+    // A steering ramp to the steady a_y of 0.1 m/s² at 100 km/h.
+    let u = 100.0 / 3.6;
+    let level = p.steer_ss(u * u / 0.1, 0.1);
+    let ds: Vec<f64> = (0..600)
+        .map(|i| level * ((i as f64 * 0.01 - 1.0) / 0.2).clamp(0.0, 1.0))
+        .collect();
+    let (ay1, r1) = nl.simulate(&ds, 0.01, &[u]);
+    let (ay2, r2) = simulate(&Model::Relaxed(p, k), &ds, 0.01, &Speed::Constant(u));
+    let peak = ay2.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    assert!((peak - 0.1).abs() < 0.01, "peak {peak}");
+    let eay = ay1
+        .iter()
+        .zip(&ay2)
+        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+    let er = r1
+        .iter()
+        .zip(&r2)
+        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+    // The difference is the characteristics' curvature, not the integration (which agrees
+    // to 1e-6 with straight characteristics, see model::axle): at α ≈ 7e-4 rad the Magic
+    // Formula's cubic term is about 1.7e-5 of the force, so a_y differs by 1.7e-6 m/s².
+    assert!(eay < 2e-6, "a_y differs by {eay:.2e} m/s²");
+    assert!(eay / peak < 2e-5);
+    assert!(er < 2e-7, "r differs by {er:.2e} rad/s");
+}
