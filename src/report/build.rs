@@ -1374,7 +1374,7 @@ fn part2_nonlinear(s: &Study, doc: &mut Document, head: &[&str]) -> Result<()> {
         "2l",
         "Beyond the exercise: axle characteristics and a nonlinear single-track model",
     );
-    sec.p("Each steady-state run gives the axle forces Fy1 = m a_y b/l, Fy2 = m a_y a/l and the axle slip angles α1 = δ − β − a r/u, α2 = −β + b r/u at its own a_y, up to the last run (sensor offsets of 2c removed). Each axle's Fy(α) is fitted with a Magic-Formula curve (B, C, D, E) and with the brush model of part 3 as an axle of two tyres (c_p, μ), each with a free force offset, by argmin; Akaike's criterion AIC = n ln(SSR/n) + 2k chooses. The tangent at α = 0 is the small-signal cornering stiffness. Items 2f-2k use the linear-range (secant) C1, C2 of 2c, as the exercise asks; the small-signal values are what a linear model valid at small inputs would use.");
+    sec.p("Each steady-state run gives the axle forces Fy1 = m a_y b/l, Fy2 = m a_y a/l and the axle slip angles α1 = δ − β − a r/u, α2 = −β + b r/u at its own a_y, up to the last run (sensor offsets of 2c removed). Each axle's Fy(α) is fitted with a Magic-Formula curve (B, C, D, E), with the brush model of part 3 as an axle of two tyres (c_p, μ) and with a straight line, each with a free force offset, by argmin; Akaike's criterion AIC = n ln(SSR/n) + 2k chooses. The tangent at α = 0 is the small-signal cornering stiffness. Items 2f-2k use the linear-range (secant) C1, C2 of 2c, as the exercise asks; the small-signal values are what a linear model valid at small inputs would use.");
     sec.eq("Fy = D sin(C atan(Bα − E(Bα − atan Bα))),   C_α = B·C·D");
     let axle_row = |label: &str, i: usize| {
         row(label, cases, move |c| {
@@ -1471,9 +1471,10 @@ fn part2_nonlinear(s: &Study, doc: &mut Document, head: &[&str]) -> Result<()> {
                 g.remaining_gap,
             );
             format!(
-                "{}: the linear model's a_y fit is {} points lower in the lane change than in the J-turn; the non-linear characteristics change the lane change's fit by {:+.1} points and following the measured speed by {:+.1} more, leaving a gap of {:.1} points between the nonlinear model's J-turn and lane change",
+                "{}: the linear model's a_y fit is {} points {} in the lane change than in the J-turn; the non-linear characteristics change the lane change's fit by {:+.1} points and following the measured speed by {:+.1} more, leaving a gap of {:.1} points between the nonlinear model's J-turn and lane change",
                 c.cornering.case,
-                f(gap, 1),
+                f(gap.abs(), 1),
+                if gap >= 0.0 { "lower" } else { "higher" },
                 nonlin,
                 speed,
                 left
