@@ -448,3 +448,26 @@ fn report_of_undeclared_data_has_no_synthetic_banner() {
     assert!(!md.contains("## 2+"), "truth table on undeclared data");
     assert!(md.contains("from the measurement files of the data folder"));
 }
+
+#[test]
+fn parallel_and_serial_reports_are_byte_identical() {
+    let (a, b) = (full_workspace(), full_workspace());
+    assert_eq!(
+        vdyn(a.path(), &["report", "--quiet", "--jobs", "1"]).code,
+        0
+    );
+    assert_eq!(
+        vdyn(b.path(), &["report", "--quiet", "--jobs", "2"]).code,
+        0
+    );
+    for f in ["index.html", "report.md", "summary.json"] {
+        let x = std::fs::read(a.path().join("results").join(f)).unwrap();
+        let y = std::fs::read(b.path().join("results").join(f)).unwrap();
+        assert!(x == y, "{f} differs between --jobs 1 and --jobs 2");
+    }
+    for f in ["unloaded.toml", "loaded.toml"] {
+        let x = std::fs::read(a.path().join("fits").join(f)).unwrap();
+        let y = std::fs::read(b.path().join("fits").join(f)).unwrap();
+        assert!(x == y, "fits/{f} differs");
+    }
+}

@@ -18,6 +18,10 @@ pub struct Args {
     /// Print the time of every stage.
     #[arg(long)]
     pub timings: bool,
+    /// Threads (default: the machine's cores): part 1 runs beside part 2. The output is the
+    /// same byte for byte.
+    #[arg(long)]
+    pub jobs: Option<usize>,
 }
 
 fn bar(n: u64, quiet: bool) -> indicatif::ProgressBar {
@@ -35,8 +39,21 @@ fn bar(n: u64, quiet: bool) -> indicatif::ProgressBar {
 /// Runs `vdyn report`.
 pub fn exec(g: &Globals, a: Args) -> Result<Output> {
     let folder = g.folder();
+    let jobs = a.jobs.unwrap_or_else(|| {
+        std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1)
+    });
+    if jobs == 0 {
+        return Err(crate::error::Error::input(
+            "--jobs",
+            "0 threads",
+            "give at least 1",
+        ));
+    }
     let opts = StudyOptions {
         cases: a.case.clone(),
+        jobs,
         ..StudyOptions::default()
     };
     let pb = bar(9, a.quiet);

@@ -40,6 +40,10 @@ pub struct StudyOptions {
     pub eigen_speeds_kmh: Vec<f64>,
     /// Part 3.
     pub tyre: TyreOptions,
+    /// Threads: with more than one, part 1 (the half car) runs beside part 2. The results
+    /// do not depend on it (tested byte for byte).
+    #[serde(skip)]
+    pub jobs: usize,
 }
 
 impl Default for StudyOptions {
@@ -54,6 +58,7 @@ impl Default for StudyOptions {
             frf: FrfOptions::default(),
             eigen_speeds_kmh: vec![50.0, 100.0, 150.0],
             tyre: TyreOptions::default(),
+            jobs: 1,
         }
     }
 }
@@ -141,34 +146,56 @@ impl Study {
 pub fn run(folder: &Folder, o: &StudyOptions, stage: &mut dyn FnMut(&str)) -> Result<Study> {
     o.frf.check()?;
     let (vf, cases) = folder.cases(&o.cases, o.cases.is_empty())?;
-    // Part 1.
-    let hp = folder.halfcar()?;
-    let statics = ride::statics(&hp);
-    let flat_free = ride::flat(&hp, false, o.flat_duration)?;
-    let flat_preload = ride::flat(&hp, true, o.flat_duration)?;
-    let step = ride::step(&hp, o.step)?;
-    stage("half car: statics, flat road, step");
-    let road_path = folder.road_path();
-    let road_name = road_path.display().to_string();
-    let r = road::load(&road_path)?;
-    let road_psd = ride::road_psd(&r, &road_name)?;
-    let ride_s = ride::ride(&hp, &r, &road_name, o.ride)?;
-    stage("half car: road, ride, spectra");
-    let dampers = ride::dampers(&hp, &r, o.dampers)?;
-    stage("half car: damper optimisation");
-    let part1 = Part1 {
-        statics,
-        flat_free,
-        flat_preload,
-        step,
-        road: road_psd,
-        ride: ride_s,
-        modes: ride::half_car_modes(&hp),
-        dampers,
+    // Part 1 (independent of part 2: on its own thread when jobs > 1).
+    let part1_of = || -> Result<Part1> {
+        let hp = folder.halfcar()?;
+        let road_path = folder.road_path();
+        let road_name = road_path.display().to_string();
+        let r = road::load(&road_path)?;
+        Ok(Part1 {
+            statics: ride::statics(&hp),
+            flat_free: ride::flat(&hp, false, o.flat_duration)?,
+            flat_preload: ride::flat(&hp, true, o.flat_duration)?,
+            step: ride::step(&hp, o.step)?,
+            road: ride::road_psd(&r, &road_name)?,
+            ride: ride::ride(&hp, &r, &road_name, o.ride)?,
+            modes: ride::half_car_modes(&hp),
+            dampers: ride::dampers(&hp, &r, o.dampers)?,
+        })
     };
+    if o.jobs > 1 {
+        let (p1, p2) = std::thread::scope(|sc| {
+            let h = sc.spawn(part1_of);
+            let p2 = part2(folder, &vf, &cases, o, &mut |_| {});
+            let p1 = h
+                .join()
+                .unwrap_or_else(|_| Err(crate::error::Error::Internal("part 1 panicked".into())));
+            (p1, p2)
+        });
+        let part1 = p1?;
+        stage("part 1: half car (in parallel with part 2)");
+        let (cases, eigen) = p2?;
+        stage("part 2: single track");
+        return finish(folder, o, part1, cases, eigen, stage);
+    }
+    let part1 = part1_of()?;
+    stage("part 1: half car");
+    let (cases, eigen) = part2(folder, &vf, &cases, o, stage)?;
+    finish(folder, o, part1, cases, eigen, stage)
+}
+
+/// Part 2 of every case and the eigenvalues.
+fn part2(
+    folder: &Folder,
+    vf: &crate::io::config::VehicleFile,
+    cases: &[crate::model::single_track::VehicleCase],
+    o: &StudyOptions,
+    stage: &mut dyn FnMut(&str),
+) -> Result<(Vec<CaseStudy>, EigenStudy)> {
+    let vf = vf.clone();
     // Part 2.
     let mut corners = Vec::new();
-    for c in &cases {
+    for c in cases {
         corners.push(corner::run(folder, &vf, c, o.cornering)?);
     }
     stage("steady-state cornering");
@@ -225,6 +252,18 @@ pub fn run(folder: &Folder, o: &StudyOptions, stage: &mut dyn FnMut(&str)) -> Re
         });
     }
     stage("J-turn and lane change, axle characteristics, nonlinear model");
+    Ok((out, eigen))
+}
+
+fn finish(
+    folder: &Folder,
+    o: &StudyOptions,
+    part1: Part1,
+    out: Vec<CaseStudy>,
+    eigen: EigenStudy,
+    stage: &mut dyn FnMut(&str),
+) -> Result<Study> {
+    let bp = folder.brush()?;
     let tyre_s = tyre::study(&bp, o.tyre)?;
     stage("brush tyre");
     let corner_refs: Vec<CorneringStudy> = out.iter().map(|c| c.cornering.clone()).collect();
