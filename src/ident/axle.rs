@@ -15,7 +15,8 @@
 //! an accelerometer bias b_ay shifts every run's force by m·b_ay·b/l (front) and m·b_ay·a/l
 //! (rear), which would otherwise bend the characteristic at its small forces, where the
 //! tangent is read. The model of each axle is chosen by
-//! Akaike's criterion AIC = n ln(SSR/n) + 2 k (k parameters): the extra parameters of the
+//! Akaike's criterion AIC = n ln(SSR/n) + 2 k (k parameters); the tangent's default interval
+//! is the wider of the delta-method one and a jackknife over the runs. The extra parameters of the
 //! Magic Formula must buy their keep; a straight line C·α (+ F0) competes too, so that runs
 //! without curvature return the linear stiffness. The small-signal cornering stiffness is the tangent
 //! at α = 0, with its interval by the delta method.
@@ -124,8 +125,12 @@ pub struct CurveFit {
     pub r2: f64,
     /// RMS force residual [N].
     pub rms_n: f64,
-    /// Small-signal stiffness with its interval [N/rad].
+    /// Small-signal stiffness with its intervals [N/rad]: noise-only by the delta method,
+    /// and for the chosen curve a jackknife over the runs.
     pub tangent: Uncertain,
+    /// The bounds of the fit (for the jackknife refits).
+    #[serde(skip)]
+    pub bounds: Vec<(f64, f64)>,
 }
 
 /// Both characteristics of one axle and the chosen one.
@@ -315,6 +320,7 @@ fn fit_curve(
     let se = lsq::delta_variance(&fit.covariance, &grad).max(0.0).sqrt();
     let tangent = Uncertain::new("tangent", curve.tangent(), se, fit.dof, &[], 0.0);
     Ok(CurveFit {
+        bounds: bounds.clone(),
         kind,
         curve,
         aic,
@@ -405,12 +411,50 @@ pub fn fit(
                 alpha: 1.0,
                 force: 0.0,
             });
+        let (mut mf, mut br, mut li) = (mf, br, li);
         let best = match chosen {
-            CurveKind::MagicFormula => mf.as_ref(),
-            CurveKind::Brush => br.as_ref(),
-            CurveKind::Linear => li.as_ref(),
+            CurveKind::MagicFormula => mf.as_mut(),
+            CurveKind::Brush => br.as_mut(),
+            CurveKind::Linear => li.as_mut(),
         }
         .ok_or_else(|| Error::Internal("axle fit".into()))?;
+        // Jackknife over the runs for the chosen curve: each run left out, refitted from the
+        // full fit's values.
+        let start = best.fit.values();
+        let mut jack = Vec::new();
+        for k in 0..p.len() {
+            let sub: Vec<AxlePoint> = p
+                .iter()
+                .enumerate()
+                .filter(|(j, _)| *j != k)
+                .map(|(_, q)| *q)
+                .collect();
+            let prob = CurveProblem {
+                pts: &sub,
+                kind: chosen,
+                tyre,
+                fz_tyre: fz,
+            };
+            if let Ok(f) = lsq::solve(&prob, &start, &best.bounds, what) {
+                if f.converged {
+                    jack.push(prob.curve(&f.values()).tangent());
+                }
+            }
+        }
+        let noise_sd = {
+            let t = &best.tangent;
+            let half = (t.noise.ci95[1] - t.noise.ci95[0]) / 2.0;
+            half / crate::ident::stats::t_quantile_975(best.fit.dof.max(1))
+        };
+        best.tangent = Uncertain::new(
+            "tangent",
+            best.curve.tangent(),
+            noise_sd,
+            best.fit.dof,
+            &jack,
+            0.0,
+        );
+        let best = &*best;
         let secant = far.force / far.alpha;
         out.push(AxleFit {
             axle: ["front", "rear"][i].into(),
