@@ -19,17 +19,7 @@ fn default_intervals_cover_the_noise_free_target_on_a_few_seeds() {
     )
     .unwrap();
     let clean = w.path().join("clean");
-    std::fs::create_dir_all(&clean).unwrap();
-    std::fs::copy(data.join("vehicle.toml"), clean.join("vehicle.toml")).unwrap();
-    std::fs::write(
-        clean.join("reference_vehicle.toml"),
-        coverage::noise_free(
-            &std::fs::read_to_string(data.join("reference_vehicle.toml")).unwrap(),
-        )
-        .unwrap(),
-    )
-    .unwrap();
-    vdyn::synth::generate(&clean, &clean, 1).unwrap();
+    coverage::noise_free_twin(&data, &clean).unwrap();
     let folder = |d: &std::path::Path| Folder {
         data_dir: d.to_path_buf(),
         fits_dir: d.join("fits"),

@@ -24,7 +24,7 @@ fn full_workspace() -> tempfile::TempDir {
         if n.to_string_lossy().ends_with(".mat")
             || n == "reference_vehicle.toml"
             || n == "truth.toml"
-            || n == "coverage.md"
+            || n == "coverage.toml"
         {
             std::fs::copy(e.path(), w.path().join("data").join(&n)).unwrap();
         }

@@ -1609,11 +1609,41 @@ fn truth_section(s: &Study, doc: &mut Document) {
         rows,
     );
     if let Some(cov) = &s.provenance.coverage {
-        t.p(format!("Coverage of the default intervals over {} seeds of this proving ground (data/coverage.md, written by `cargo run --release --example coverage`): how often they contain the truth, and how often they contain the target that the same pipeline reaches on noise-free data of the same vehicle. The last column is that target's bias against the truth: the intervals measure the noise honestly, and the shortfall against the truth is this bias of the linear model, not noise.", cov.seeds));
+        t.p(format!("Coverage of the default intervals over {} seeds of this proving ground (data/coverage.toml, written by `cargo run --release --example coverage`): how often they contain the truth, and how often they contain the target that the same pipeline reaches on noise-free data of the same vehicle. The last column is that target's bias against the truth: the intervals measure the noise honestly, and the shortfall against the truth is this bias of the linear model, not noise.", cov.seeds));
+        let n = cov.seeds as f64;
         t.table(
             "Table 2+.2: coverage of the default 95% intervals",
-            &cov.header.iter().map(|h| h.as_str()).collect::<Vec<_>>(),
-            cov.rows.clone(),
+            &[
+                "case",
+                "parameter",
+                "mean half-width",
+                "covers the truth",
+                "covers the noise-free target",
+                "bias: target vs truth",
+            ],
+            cov.rows
+                .iter()
+                .map(|r| {
+                    vec![
+                        r.case.clone(),
+                        r.parameter.clone(),
+                        format!("±{:.2}%", r.mean_half_width_percent),
+                        format!(
+                            "{}/{} ({:.0}%)",
+                            r.covers_truth,
+                            cov.seeds,
+                            100.0 * r.covers_truth as f64 / n
+                        ),
+                        format!(
+                            "{}/{} ({:.0}%)",
+                            r.covers_target,
+                            cov.seeds,
+                            100.0 * r.covers_target as f64 / n
+                        ),
+                        format!("{:+.2}%", r.bias_percent),
+                    ]
+                })
+                .collect(),
         );
     }
     doc.sections.push(t);

@@ -223,52 +223,8 @@ pub struct Provenance {
     pub seed: Option<u64>,
     /// The truth per case (synthetic data only).
     pub truth: BTreeMap<String, TruthCase>,
-    /// The coverage study of the generator (data/coverage.md), when the folder holds one.
-    pub coverage: Option<Coverage>,
-}
-
-/// A coverage study's table, as `cargo run --example coverage` writes it to coverage.md.
-#[derive(Clone, Debug, Serialize)]
-pub struct Coverage {
-    /// Number of seeds.
-    pub seeds: usize,
-    /// Column names.
-    pub header: Vec<String>,
-    /// Rows.
-    pub rows: Vec<Vec<String>>,
-}
-
-impl Coverage {
-    /// Reads the Markdown table of `path` (None: absent or not a coverage table).
-    fn read(path: &Path) -> Option<Self> {
-        crate::io::config::check_size(path).ok()?;
-        let text = std::fs::read_to_string(path).ok()?;
-        let seeds = text
-            .split_whitespace()
-            .skip_while(|w| *w != "over")
-            .nth(1)?
-            .parse()
-            .ok()?;
-        let cells = |l: &str| -> Vec<String> {
-            l.trim()
-                .trim_matches('|')
-                .split('|')
-                .map(|c| c.trim().to_string())
-                .collect()
-        };
-        let mut lines = text.lines().filter(|l| l.starts_with('|'));
-        let header = cells(lines.next()?);
-        let rows: Vec<Vec<String>> = lines
-            .filter(|l| !l.starts_with("|---"))
-            .map(cells)
-            .filter(|r| r.len() == header.len())
-            .collect();
-        (!rows.is_empty()).then_some(Coverage {
-            seeds,
-            header,
-            rows,
-        })
-    }
+    /// The coverage study of the generator (data/coverage.toml), when the folder holds one.
+    pub coverage: Option<coverage::CoverageTable>,
 }
 
 impl Provenance {
@@ -285,7 +241,7 @@ impl Provenance {
                 generator: t.generator,
                 seed: t.seed,
                 truth: t.cases,
-                coverage: Coverage::read(&data_dir.join("coverage.md")),
+                coverage: coverage::CoverageTable::read(&data_dir.join("coverage.toml")),
             },
             None => Provenance {
                 data_dir: data_dir.display().to_string(),
