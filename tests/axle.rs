@@ -89,38 +89,6 @@ fn case() -> VehicleCase {
     }
 }
 
-/// Run means of a linear-model steady-state test on a 40 m circle (noise-free), left and
-/// right, at the given |a_y|.
-fn linear_record(p: &Params, ays: &[f64]) -> HandlingData {
-    let mut d = HandlingData {
-        path: PathBuf::from("linear.mat"),
-        t: vec![],
-        vx: vec![],
-        ay: vec![],
-        r: vec![],
-        delta_s: vec![],
-        beta: Some(vec![]),
-        run: Some(vec![]),
-        fs: 100.0,
-    };
-    let mut t = 0.0;
-    for (k, &ay) in ays.iter().enumerate() {
-        let rr = ay.signum() * 40.0;
-        let v = (ay.abs() * 40.0).sqrt();
-        for _ in 0..20 {
-            d.t.push(t);
-            t += 0.01;
-            d.vx.push(v);
-            d.ay.push(ay);
-            d.r.push(v / rr);
-            d.delta_s.push(p.steer_ss(rr, ay));
-            d.beta.as_mut().unwrap().push(p.beta_ss(rr, ay));
-            d.run.as_mut().unwrap().push((k + 1) as f64);
-        }
-    }
-    d
-}
-
 fn params(v: &VehicleCase) -> Params {
     Params {
         m: v.mass(),
@@ -137,7 +105,14 @@ fn params(v: &VehicleCase) -> Params {
 fn on_linear_data_the_axle_fit_returns_the_linear_stiffness_and_sees_no_saturation() {
     let v = case();
     let p = params(&v);
-    let d = linear_record(&p, &[0.5, 1.5, 3.0, 4.5, 6.0, 7.5, -1.0, -2.5, -4.0, -6.5]);
+    let d = linear_record(
+        &p,
+        &[0.5, 1.5, 3.0, 4.5, 6.0, 7.5, -1.0, -2.5, -4.0, -6.5],
+        20,
+        0.0,
+        [0.0; 2],
+        1,
+    );
     let input = InputFile {
         name: "linear.mat".into(),
         sha256: String::new(),
@@ -167,7 +142,14 @@ fn runs_below_2_m_s2_or_slip_beyond_15_degrees_are_refused() {
         name: "low.mat".into(),
         sha256: String::new(),
     };
-    let low = linear_record(&p, &[0.3, 0.8, 1.2, 1.6, 1.9, -0.5, -1.0, -1.5]);
+    let low = linear_record(
+        &p,
+        &[0.3, 0.8, 1.2, 1.6, 1.9, -0.5, -1.0, -1.5],
+        20,
+        0.0,
+        [0.0; 2],
+        1,
+    );
     let cs = cornering::study(&v, low, input(), Default::default()).unwrap();
     let e = axle::study(&cs, &vdyn::model::brush::exercise_params()).unwrap_err();
     assert!(
@@ -175,7 +157,14 @@ fn runs_below_2_m_s2_or_slip_beyond_15_degrees_are_refused() {
         "{e}"
     );
     // A run whose side slip is 20°: no steady state of this model.
-    let mut d = linear_record(&p, &[0.5, 1.5, 3.0, 4.5, -1.0, -2.5, -4.0]);
+    let mut d = linear_record(
+        &p,
+        &[0.5, 1.5, 3.0, 4.5, -1.0, -2.5, -4.0],
+        20,
+        0.0,
+        [0.0; 2],
+        1,
+    );
     let n = d.len();
     let beta = d.beta.as_mut().unwrap();
     for b in &mut beta[n - 20..n] {
