@@ -286,6 +286,7 @@ fn output_error_recovers_izz_and_k_from_the_models_own_time_histories() {
         },
         k: 0.8 * k,
         linear_range: 4.0,
+        c_cov: [[0.0; 2]; 2],
     };
     let f = timedomain::fit(&start, &rec, false).unwrap();
     let (izz, kk) = (f.estimates[0].value, f.estimates[1].value);
@@ -380,28 +381,36 @@ fn at_0_1_m_s2_the_nonlinear_model_is_the_linear_one_with_the_tangent_stiffnesse
         rear: ax.axles[1].best().curve,
         sigma: Some(sigma),
     };
-    // A steering ramp to the steady a_y of 0.1 m/s² at 100 km/h.
+    // A steering ramp to the steady a_y `target` at 100 km/h; the largest differences in
+    // a_y and r between the models, and the linear model's peak a_y.
     let u = 100.0 / 3.6;
-    let level = p.steer_ss(u * u / 0.1, 0.1);
-    let ds: Vec<f64> = (0..600)
-        .map(|i| level * ((i as f64 * 0.01 - 1.0) / 0.2).clamp(0.0, 1.0))
-        .collect();
-    let (ay1, r1) = nl.simulate(&ds, 0.01, &[u]);
-    let (ay2, r2) = simulate(&Model::Relaxed(p, k), &ds, 0.01, &Speed::Constant(u));
-    let peak = ay2.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let run = |target: f64| {
+        let level = p.steer_ss(u * u / target, target);
+        let ds: Vec<f64> = (0..600)
+            .map(|i| level * ((i as f64 * 0.01 - 1.0) / 0.2).clamp(0.0, 1.0))
+            .collect();
+        let (ay1, r1) = nl.simulate(&ds, 0.01, &[u]);
+        let (ay2, r2) = simulate(&Model::Relaxed(p, k), &ds, 0.01, &Speed::Constant(u));
+        let diff = |a: &[f64], b: &[f64]| {
+            a.iter()
+                .zip(b)
+                .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
+        };
+        let peak = ay2.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        (diff(&ay1, &ay2), diff(&r1, &r2), peak)
+    };
+    let (eay, er, peak) = run(0.1);
     assert!((peak - 0.1).abs() < 0.01, "peak {peak}");
-    let eay = ay1
-        .iter()
-        .zip(&ay2)
-        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
-    let er = r1
-        .iter()
-        .zip(&r2)
-        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
     // The difference is the characteristics' curvature, not the integration (which agrees
-    // to 1e-6 with straight characteristics, see model::axle): at α ≈ 7e-4 rad the Magic
-    // Formula's cubic term is about 1.7e-5 of the force, so a_y differs by 1.7e-6 m/s².
+    // to 1e-6 of the peak with straight characteristics, see model::axle): at α ≈ 7e-4 rad
+    // the Magic Formula's cubic term is about 1.7e-5 of the force, so a_y differs by
+    // 1.7e-6 m/s², 1.7e-5 of the response.
     assert!(eay < 2e-6, "a_y differs by {eay:.2e} m/s²");
     assert!(eay / peak < 2e-5);
     assert!(er < 2e-7, "r differs by {er:.2e} rad/s");
+    // A second check that it is the curvature: the cubic term's difference scales with the
+    // cube of the level (halving the level divides it by 8), an integration error linearly.
+    let (eay_half, _, _) = run(0.05);
+    let ratio = eay / eay_half;
+    assert!((ratio / 8.0 - 1.0).abs() < 0.1, "ratio {ratio}");
 }

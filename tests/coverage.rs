@@ -25,8 +25,8 @@ fn default_intervals_cover_the_noise_free_target_on_a_few_seeds() {
         fits_dir: d.join("fits"),
     };
     let target = coverage::estimates(&folder(&clean)).unwrap();
-    let mut checks = 0;
-    let mut misses = Vec::new();
+    let (mut checks, mut checks_td) = (0, 0);
+    let (mut misses, mut misses_td) = (Vec::new(), Vec::new());
     for seed in [11, 12] {
         vdyn::synth::generate(&data, &data, seed).unwrap();
         for (e, t) in coverage::estimates(&folder(&data))
@@ -34,13 +34,27 @@ fn default_intervals_cover_the_noise_free_target_on_a_few_seeds() {
             .iter()
             .zip(&target)
         {
-            checks += 1;
+            let td = e.parameter.contains("time domain");
+            if td {
+                checks_td += 1;
+            } else {
+                checks += 1;
+            }
             if !e.covers(t.interval.value) {
-                misses.push(format!("seed {seed} {} {}", e.case, e.parameter));
+                let m = format!("seed {seed} {} {}", e.case, e.parameter);
+                if td {
+                    misses_td.push(m);
+                } else {
+                    misses.push(m);
+                }
             }
         }
     }
-    assert_eq!(checks, 16);
+    assert_eq!((checks, checks_td), (16, 24));
     // At 95% nominal, 16 checks miss 0.8 on average; more than one miss fails the test.
     assert!(misses.len() <= 1, "{misses:?}");
+    // The time-domain intervals (sandwich + propagated C1, C2): 24 checks miss 1.2 on
+    // average at 95%; the 20-seed study finds the J-turn's k of the unloaded car too narrow
+    // (65%), which adds 0.7. More than three misses fails the test.
+    assert!(misses_td.len() <= 3, "{misses_td:?}");
 }

@@ -514,17 +514,31 @@ fn timedomain_cmd(g: &Globals, a: TimeDomainArgs) -> Result<Output> {
         "Time-domain (output-error) fit, case {}, {} ({} samples)\n",
         a.case, f.test, f.samples
     );
-    for e in &f.estimates {
+    for (u, e) in f.uncertain.iter().zip(&f.estimates) {
         let _ = writeln!(
             text,
-            "  {:<4} {:>12.5e}  noise-only 95% [{:.5e}, {:.5e}]{}",
-            e.name,
-            e.value,
-            e.ci95[0],
-            e.ci95[1],
+            "  {:<4} {:>12.5e}  95% [{:.5e}, {:.5e}] ({}){}",
+            u.name,
+            u.value,
+            u.default.ci95[0],
+            u.default.ci95[1],
+            u.default_kind,
             if e.at_bound { "  (at bound)" } else { "" }
         );
     }
+    let _ = writeln!(
+        text,
+        "  sensor offsets {}; sandwich bandwidth {} samples",
+        match f.zeroed_on_lead_in {
+            Some(t) => format!("zeroed on the {t:.2} s straight lead-in"),
+            None => format!(
+                "fitted: a_y {:.4} m/s², r {:.5} rad/s",
+                f.estimates[f.estimates.len() - 2].value,
+                f.estimates[f.estimates.len() - 1].value
+            ),
+        },
+        f.sandwich_lag
+    );
     for w in &f.warnings {
         let _ = writeln!(text, "  warning: {w}");
     }

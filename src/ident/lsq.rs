@@ -474,6 +474,86 @@ pub fn delta_variance(cov: &[Vec<f64>], grad: &[f64]) -> f64 {
     v
 }
 
+/// A covariance for correlated residuals: the Newey–West sandwich.
+pub struct Sandwich {
+    /// Covariance of the parameters (n_p × n_p).
+    pub covariance: DMatrix<f64>,
+    /// Bartlett bandwidth L, in time steps.
+    pub lag: usize,
+    /// Degrees of freedom for the t quantile: independent blocks of L + 1 steps, less n_p.
+    pub dof: usize,
+}
+
+/// The heteroscedasticity- and autocorrelation-consistent covariance of a least-squares
+/// estimate whose residuals are correlated in time (output error):
+///
+/// ```text
+///   Cov(p) = (JᵀJ)⁻¹ S (JᵀJ)⁻¹,   S = Σ_{|l|≤L} (1 − |l|/(L+1)) Σ_t g_t g_{t+l}ᵀ,
+///   g_t = Σ_{i in step t} J_iᵀ r_i
+/// ```
+///
+/// `group` residuals belong to one time step (2 for a_y and r interleaved). The bandwidth L
+/// is chosen from the data: twice the first lag at which every component of the score g
+/// has decorrelated (|ρ| below 2/√N), at most a third of the record. The noise-only
+/// s²(JᵀJ)⁻¹ is the case L = 0 with uncorrelated residuals; with correlated ones it is too
+/// narrow by about √(1 + 2Σρ_l). `j` is the Jacobian and `r` the residuals at the estimate.
+/// Returns None when JᵀJ is singular.
+pub fn sandwich(j: &DMatrix<f64>, r: &[f64], group: usize) -> Option<Sandwich> {
+    let np = j.ncols();
+    let group = group.max(1);
+    let steps = r.len() / group;
+    if steps <= np + 1 {
+        return None;
+    }
+    // Score per time step.
+    let mut g = vec![vec![0.0; np]; steps];
+    for (t, gt) in g.iter_mut().enumerate() {
+        for i in t * group..(t + 1) * group {
+            for (k, gk) in gt.iter_mut().enumerate() {
+                *gk += j[(i, k)] * r[i];
+            }
+        }
+    }
+    let gamma = |l: usize| -> DMatrix<f64> {
+        let mut m = DMatrix::zeros(np, np);
+        for t in 0..steps - l {
+            for a in 0..np {
+                for b in 0..np {
+                    m[(a, b)] += g[t][a] * g[t + l][b];
+                }
+            }
+        }
+        m
+    };
+    let g0 = gamma(0);
+    let limit = 2.0 / (steps as f64).sqrt();
+    let max_lag = steps / 3;
+    let mut decorrelated = max_lag;
+    for l in 1..=max_lag {
+        let gl = gamma(l);
+        if (0..np).all(|a| g0[(a, a)] <= 0.0 || (gl[(a, a)] / g0[(a, a)]).abs() < limit) {
+            decorrelated = l;
+            break;
+        }
+    }
+    let lag = (2 * decorrelated).min(max_lag);
+    let mut s = g0;
+    for l in 1..=lag {
+        let w = 1.0 - l as f64 / (lag as f64 + 1.0);
+        let gl = gamma(l);
+        s += (&gl + gl.transpose()) * w;
+    }
+    let scale = r.len() as f64 / (r.len() - np) as f64;
+    let inv = (j.transpose() * j).try_inverse()?;
+    let covariance = &inv * s * &inv * scale;
+    let dof = (steps / (lag + 1)).saturating_sub(np).max(1);
+    Some(Sandwich {
+        covariance,
+        lag,
+        dof,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -527,5 +607,47 @@ mod tests {
             w.contains("rank-deficient") || w.contains("ill-conditioned"),
             "{w}"
         );
+    }
+
+    #[test]
+    fn sandwich_covers_the_mean_of_correlated_noise() {
+        // y_t = μ + e_t with AR(1) noise e_t = ρ e_{t−1} + w_t: the least-squares mean has
+        // Var = σ_w²/(1−ρ)²/N asymptotically, (1+ρ)/(1−ρ) = 9 times the noise-only s²/N at
+        // ρ = 0.8. Over 400 records the sandwich's 95% interval must contain μ about 95% of
+        // the time (binomial 2σ band: 92.8-97.2%; allowed 90-99% for the bandwidth's
+        // finite-sample bias), the noise-only interval far less often.
+        struct Mean(Vec<f64>);
+        impl Problem for Mean {
+            fn names(&self) -> Vec<String> {
+                vec!["mu".into()]
+            }
+            fn residuals(&self, p: &[f64]) -> Vec<f64> {
+                self.0.iter().map(|y| y - p[0]).collect()
+            }
+        }
+        let mut rng = crate::synth::rng::Rng::new(7);
+        let (mut hac, mut naive) = (0, 0);
+        let reps = 400;
+        for _ in 0..reps {
+            let mut e = 0.0;
+            let y: Vec<f64> = (0..1000)
+                .map(|_| {
+                    e = 0.8 * e + rng.normal();
+                    1.0 + e
+                })
+                .collect();
+            let prob = Mean(y);
+            let mu = crate::signal::mean(&prob.0);
+            let j = jacobian(&prob, &[mu]);
+            let r = prob.residuals(&[mu]);
+            let sw = sandwich(&j, &r, 1).unwrap();
+            let t = t_quantile_975(sw.dof);
+            hac += usize::from((mu - 1.0).abs() <= t * sw.covariance[(0, 0)].sqrt());
+            let s2 = r.iter().map(|v| v * v).sum::<f64>() / 999.0;
+            naive += usize::from((mu - 1.0).abs() <= 1.96 * (s2 / 1000.0).sqrt());
+        }
+        let (hac, naive) = (hac as f64 / reps as f64, naive as f64 / reps as f64);
+        assert!((0.90..=0.99).contains(&hac), "sandwich coverage {hac}");
+        assert!(naive < 0.75, "noise-only coverage {naive}");
     }
 }

@@ -15,6 +15,15 @@ pub fn t_quantile_975(dof: usize) -> f64 {
         .unwrap_or(1.959964)
 }
 
+/// P(X ≤ k) for X ~ Binomial(n, p): how likely `k` or fewer of `n` nominal-`p` intervals
+/// contain their target (a coverage count below the 2.5% tail means too narrow intervals).
+pub fn binomial_cdf(k: usize, n: usize, p: f64) -> f64 {
+    use statrs::distribution::{Binomial, DiscreteCDF};
+    Binomial::new(p, n as u64)
+        .map(|b| b.cdf(k as u64))
+        .unwrap_or(f64::NAN)
+}
+
 /// Upper tail probability P(F > f) of Fisher's F(d1, d2).
 pub fn f_test_p(f: f64, d1: usize, d2: usize) -> f64 {
     if !(f.is_finite()) || d1 == 0 || d2 == 0 {
@@ -52,6 +61,14 @@ pub fn runs_test_p(x: &[f64]) -> f64 {
 
 #[cfg(test)]
 mod tests {
+
+    #[test]
+    fn binomial_tail_against_the_closed_form() {
+        // P(X ≤ 18 | 20, 0.95) = 1 − P(19) − P(20) = 1 − 20·0.95¹⁹·0.05 − 0.95²⁰.
+        let exact = 1.0 - 20.0 * 0.95f64.powi(19) * 0.05 - 0.95f64.powi(20);
+        assert!((binomial_cdf(18, 20, 0.95) - exact).abs() < 1e-9);
+        assert!((binomial_cdf(20, 20, 0.95) - 1.0).abs() < 1e-12);
+    }
     use super::*;
 
     #[test]

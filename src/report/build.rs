@@ -1491,25 +1491,79 @@ fn part2_timedomain(s: &Study, doc: &mut Document) {
         "2m",
         "Beyond the exercise: time-domain grey-box fits and cross-validation",
     );
-    sec.p(format!("Izz and k of the relaxation model fitted by output error to the measured a_y and r of each test (argmin; both outputs normalised by their standard deviation; at most {} samples), with C1, C2 of 2c. The intervals of a time-domain fit are noise-only and too narrow, since its residuals are correlated from sample to sample; the cross-validation below is the honest check: each parameter set predicts every test.", crate::study::timedomain::MAX_SAMPLES));
+    sec.p(format!("Izz and k of the relaxation model fitted by output error to the measured a_y and r of each test (argmin; both outputs normalised by their standard deviation; at most {} samples), with C1, C2 of 2c. The sensors are zeroed on the straight lead-in where a record has one, else constant output offsets are fitted with Izz and k; input and outputs are prefiltered alike at {} Hz (the same causal Butterworth on both sides), which removes the steering-sensor noise that would otherwise bias an output-error fit. The residuals of a time history are correlated from sample to sample, so the 95% intervals are the Newey–West sandwich with the bandwidth of the residuals' decorrelation, plus what the uncertainty of C1, C2 adds.", crate::study::timedomain::MAX_SAMPLES, crate::study::timedomain::PREFILTER_HZ));
     let mut rows = Vec::new();
+    let iv = |u: &crate::ident::Uncertain, sci: bool| {
+        let d = &u.default;
+        if sci {
+            format!("{:.3e} [{:.3e}, {:.3e}]", d.value, d.ci95[0], d.ci95[1])
+        } else {
+            format!(
+                "{} [{}, {}]",
+                f(d.value, 0),
+                f(d.ci95[0], 0),
+                f(d.ci95[1], 0)
+            )
+        }
+    };
     for c in &s.cases {
         for fit in &c.timedomain.fits {
             rows.push(vec![
                 c.cornering.case.clone(),
                 fit.test.clone(),
-                fit.estimates.first().map_or("-".into(), |e| f(e.value, 0)),
-                fit.estimates
-                    .get(1)
-                    .map_or("-".into(), |e| format!("{:.3e}", e.value)),
+                fit.uncertain.first().map_or("-".into(), |u| iv(u, false)),
+                fit.uncertain.get(1).map_or("-".into(), |u| iv(u, true)),
+                match fit.zeroed_on_lead_in {
+                    Some(t) => format!("zeroed on {} s lead-in", f(t, 2)),
+                    None => "fitted".into(),
+                },
+                format!("{}", fit.sandwich_lag),
             ]);
         }
     }
     sec.table(
-        "Table 2m.1: Izz and k from each test's time histories",
-        &["case", "test", "Izz [kg m²]", "k [N/m]"],
+        "Table 2m.1: Izz and k from each test's time histories, with 95% intervals",
+        &[
+            "case",
+            "test",
+            "Izz [kg m²]",
+            "k [N/m]",
+            "sensor offsets",
+            "sandwich bandwidth [samples]",
+        ],
         rows,
     );
+    // Which test determines which parameter: the narrowest relative interval of each.
+    for c in &s.cases {
+        let mut parts = Vec::new();
+        for (q, name) in [(0, "Izz"), (1, "k")] {
+            let by: Vec<(&str, f64)> = c
+                .timedomain
+                .fits
+                .iter()
+                .filter_map(|fit| {
+                    fit.half_width_percent
+                        .get(q)
+                        .map(|h| (fit.test.as_str(), *h))
+                })
+                .filter(|(_, r)| r.is_finite())
+                .collect();
+            let best = by.iter().min_by(|a, b| a.1.total_cmp(&b.1));
+            let worst = by.iter().max_by(|a, b| a.1.total_cmp(&b.1));
+            if let (Some(b), Some(w)) = (best, worst) {
+                parts.push(format!(
+                    "{name} is determined best by the {} (±{}%) and worst by the {} (±{}%)",
+                    b.0,
+                    f(b.1, 1),
+                    w.0,
+                    f(w.1, 1)
+                ));
+            }
+        }
+        if !parts.is_empty() {
+            sec.p(format!("{}: {}.", c.cornering.case, parts.join("; ")));
+        }
+    }
     let mut rows = Vec::new();
     for c in &s.cases {
         for p in &c.timedomain.cross_validation {
@@ -1609,7 +1663,24 @@ fn truth_section(s: &Study, doc: &mut Document) {
         rows,
     );
     if let Some(cov) = &s.provenance.coverage {
-        t.p(format!("Coverage of the default intervals over {} seeds of this proving ground (data/coverage.toml, written by `cargo run --release --example coverage`): how often they contain the truth, and how often they contain the target that the same pipeline reaches on noise-free data of the same vehicle. The last column is that target's bias against the truth: the intervals measure the noise honestly, and the shortfall against the truth is this bias of the linear model, not noise.", cov.seeds));
+        let n_seeds = cov.seeds;
+        let narrow: Vec<String> = cov
+            .rows
+            .iter()
+            .filter(|r| crate::ident::stats::binomial_cdf(r.covers_target, n_seeds, 0.95) < 0.025)
+            .map(|r| {
+                format!(
+                    "{} {} ({}/{})",
+                    r.case, r.parameter, r.covers_target, n_seeds
+                )
+            })
+            .collect();
+        let verdict = if narrow.is_empty() {
+            "Every interval contains the noise-free target as often as a 95% interval should (no count lies in the binomial distribution's lower 2.5% tail): they measure the noise honestly, and the shortfall against the truth is the bias of the last column, of the linear model, not noise.".to_string()
+        } else {
+            format!("These intervals contain the noise-free target less often than a 95% interval may (a count in the binomial distribution's lower 2.5% tail), so they are too narrow: {}. The others measure the noise honestly, and their shortfall against the truth is the bias of the last column, of the linear model, not noise.", narrow.join(", "))
+        };
+        t.p(format!("Coverage of the default intervals over {} seeds of this proving ground (data/coverage.toml, written by `cargo run --release --example coverage`): how often they contain the truth, and how often they contain the target that the same pipeline reaches on noise-free data of the same vehicle. The last column is that target's bias against the truth. {verdict}", cov.seeds));
         let n = cov.seeds as f64;
         t.table(
             "Table 2+.2: coverage of the default 95% intervals",

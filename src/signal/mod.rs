@@ -13,6 +13,7 @@
 //! ordinary coherence are H1 = P_xy / P_xx and γ² = |P_xy|² / (P_xx P_yy).
 
 pub mod compare;
+pub mod filter;
 pub mod iri;
 pub mod iso2631;
 pub mod iso7401;

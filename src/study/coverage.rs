@@ -1,10 +1,11 @@
 //! The coverage study of the default intervals on the virtual proving ground (the
 //! `coverage` example runs it over many seeds; a test over a few): the default pipeline's
-//! C1, C2 (steady state) and Izz, k (FRFs with relaxation) of every case of a data folder,
-//! and the noise-free twin of a reference vehicle whose fit gives the target the intervals
-//! should contain.
+//! C1, C2 (steady state), Izz, k (FRFs with relaxation) and the time-domain Izz, k of each
+//! test (output error, 2m) of every case of a data folder, and the noise-free twin of a
+//! reference vehicle whose fit gives the target the intervals should contain.
 
-use super::{cornering, dynamics, Folder, InputFile, Provenance, Test, TruthCase};
+use super::manoeuvres::{self, Manoeuvre, SpeedChoice};
+use super::{cornering, dynamics, timedomain, Folder, InputFile, Provenance, Test, TruthCase};
 use crate::error::{Error, Result};
 use crate::ident::Interval;
 use serde::{Deserialize, Serialize};
@@ -15,8 +16,9 @@ use std::path::Path;
 pub struct Estimate {
     /// Case.
     pub case: String,
-    /// "C1", "C2", "Izz" (relaxation model) or "k".
-    pub parameter: &'static str,
+    /// "C1", "C2", "Izz" (relaxation model), "k", or "Izz"/"k" of a time-domain fit
+    /// ("Izz, time domain, J-turn").
+    pub parameter: String,
     /// Value and default 95% interval.
     pub interval: Interval,
 }
@@ -24,7 +26,7 @@ pub struct Estimate {
 impl Estimate {
     /// The key of truth.toml's `[cases.<case>]` that holds this parameter's truth.
     pub fn truth_key(&self) -> &'static str {
-        match self.parameter {
+        match self.parameter.split(',').next().unwrap_or_default() {
             "C1" => "c1",
             "C2" => "c2",
             "Izz" => "izz",
@@ -33,10 +35,10 @@ impl Estimate {
     }
     /// The truth of this estimate's parameter.
     pub fn truth(&self, t: &TruthCase) -> f64 {
-        match self.parameter {
-            "C1" => t.c1,
-            "C2" => t.c2,
-            "Izz" => t.izz,
+        match self.truth_key() {
+            "c1" => t.c1,
+            "c2" => t.c2,
+            "izz" => t.izz,
             _ => t.k,
         }
     }
@@ -71,9 +73,26 @@ pub fn estimates(folder: &Folder) -> Result<Vec<Estimate>> {
         ] {
             out.push(Estimate {
                 case: c.case.clone(),
-                parameter,
+                parameter: parameter.into(),
                 interval,
             });
+        }
+        let models = f.models(o.cornering.ay_max);
+        let mut recs = Vec::new();
+        for m in [Manoeuvre::Jturn, Manoeuvre::LaneChange] {
+            let ms = manoeuvres::run(folder, &vf, &models, m, SpeedChoice::Default)?;
+            recs.push(timedomain::Record::of(&ms));
+        }
+        recs.push(timedomain::Record::pseudo_random(&d));
+        for rec in &recs {
+            let fit = timedomain::fit(&models, rec, false)?;
+            for u in &fit.uncertain {
+                out.push(Estimate {
+                    case: c.case.clone(),
+                    parameter: format!("{}, time domain, {}", u.name, rec.name),
+                    interval: u.default,
+                });
+            }
         }
     }
     Ok(out)
@@ -110,7 +129,7 @@ pub fn noise_free_twin(data: &Path, out: &Path) -> Result<()> {
 pub struct CoverageRow {
     /// Case.
     pub case: String,
-    /// "C1", "C2", "Izz" or "k".
+    /// "C1", "C2", "Izz", "k" or a time-domain estimate ("k, time domain, J-turn").
     pub parameter: String,
     /// Mean half-width of the default 95% interval [% of the estimate].
     pub mean_half_width_percent: f64,
@@ -170,7 +189,7 @@ pub fn run(data: &Path, seeds: usize, work: &Path) -> Result<CoverageTable> {
         .map(|t| {
             Ok(CoverageRow {
                 case: t.case.clone(),
-                parameter: t.parameter.into(),
+                parameter: t.parameter.clone(),
                 mean_half_width_percent: 0.0,
                 covers_truth: 0,
                 covers_target: 0,

@@ -239,6 +239,7 @@ impl FrfStudy {
             relaxed,
             k: self.k().value,
             linear_range,
+            c_cov: self.c_covariance,
         }
     }
 }
@@ -499,6 +500,9 @@ pub struct CaseModels {
     pub k: f64,
     /// Upper end of the steady-state fit's a_y range [m/s²].
     pub linear_range: f64,
+    /// Covariance of C1, C2 of the steady-state fit [(N/rad)²], for what their uncertainty
+    /// adds to fits that hold them fixed.
+    pub c_cov: [[f64; 2]; 2],
 }
 
 impl CaseModels {
@@ -512,6 +516,7 @@ impl CaseModels {
         let base = base_params(path, case)?;
         let y = f.yaw_inertia(path)?;
         let r = f.relaxation(path)?;
+        let c = f.cornering(path)?;
         let mut rigid = base;
         rigid.izz = y.izz.value;
         let mut relaxed = base;
@@ -521,7 +526,8 @@ impl CaseModels {
             rigid,
             relaxed,
             k: r.k.value,
-            linear_range: f.cornering(path)?.ay_range[1],
+            linear_range: c.ay_range[1],
+            c_cov: c.covariance_c1_c2,
         })
     }
 

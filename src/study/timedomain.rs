@@ -10,16 +10,22 @@
 //! ```
 //!
 //! with s_ay, s_r the standard deviations of the measured outputs, so that both outputs count
-//! alike. The intervals are noise-only and too narrow: the residuals of a time history are
-//! strongly correlated. The cross-validation table is what tells which test determines
-//! which parameter: the parameters of each test (and of the FRF fit) predict every test, as
-//! fit % per output.
+//! alike. The residuals of a time history are strongly correlated from sample to sample, so
+//! the Jacobian's s²(JᵀJ)⁻¹ would be far too narrow; the intervals use the Newey–West
+//! sandwich instead ([`lsq::sandwich`], bandwidth from the residuals' decorrelation) with
+//! the t quantile of the number of independent blocks, plus what the uncertainty of the
+//! fixed C1, C2 adds (refits at C ± h, by the delta method with the 2c covariance). What
+//! neither sees is a bias of the linear model itself (a lane change beyond the linear
+//! range); against the truth of synthetic data the report names it. The cross-validation
+//! table is what tells which test determines which parameter: the parameters of each test
+//! (and of the FRF fit) predict every test, as fit % per output.
 
 use super::dynamics::CaseModels;
 use super::manoeuvres::{Manoeuvre, ManoeuvreStudy};
 use crate::error::{Error, Result};
 use crate::ident::frf::{IZZ_BOUNDS, K_BOUNDS};
 use crate::ident::lsq::{self, Problem};
+use crate::ident::Uncertain;
 use crate::io::handling::HandlingData;
 use crate::lti::drive::Speed;
 use crate::model::single_track::{simulate, Model, Params};
@@ -67,6 +73,8 @@ struct OutputError<'a> {
     rec: &'a Record,
     base: Params,
     stiffness: bool,
+    /// Output offsets are parameters (no lead-in to zero them on).
+    offsets: bool,
     n: usize,
     s: (f64, f64),
 }
@@ -89,6 +97,9 @@ impl Problem for OutputError<'_> {
         if self.stiffness {
             v.extend(["C1".to_string(), "C2".to_string()]);
         }
+        if self.offsets {
+            v.extend(["a_y offset".to_string(), "r offset".to_string()]);
+        }
         v
     }
     fn residuals(&self, p: &[f64]) -> Vec<f64> {
@@ -99,13 +110,66 @@ impl Problem for OutputError<'_> {
             d.dt(),
             &Speed::Constant(self.rec.speed),
         );
+        let (b_ay, b_r) = if self.offsets {
+            (p[p.len() - 2], p[p.len() - 1])
+        } else {
+            (0.0, 0.0)
+        };
         let mut out = Vec::with_capacity(2 * self.n);
         for k in 0..self.n {
-            out.push((d.ay[k] - ay[k]) / self.s.0);
-            out.push((d.r[k] - r[k]) / self.s.1);
+            out.push((d.ay[k] - ay[k] - b_ay) / self.s.0);
+            out.push((d.r[k] - r[k] - b_r) / self.s.1);
         }
         out
     }
+}
+
+/// Cut-off of the causal prefilter applied alike to δ_s, a_y and r [Hz].
+///
+/// Output error with a noisy measured input is biased: the fit also minimises the model's
+/// response to the input noise, and so prefers parameters that filter it (a lower k). The
+/// prefilter removes the white sensor noise above the handling band (the FRF fits end at
+/// 3 Hz; the manoeuvres' inputs lie below this too) without changing the input-output
+/// relation, since the same linear filter acts on both sides.
+pub const PREFILTER_HZ: f64 = 5.0;
+
+/// Shortest straight lead-in the sensors are zeroed on [s].
+pub const LEAD_IN_MIN: f64 = 0.5;
+
+/// The straight lead-in of a record: the samples before the steering's 0.1 s moving mean
+/// first leaves its starting value by 5% of the record's steering range, less one window so
+/// that no part of the steering input is included (the mean keeps sensor noise below the
+/// threshold). None: shorter than [`LEAD_IN_MIN`].
+pub fn lead_in(d: &HandlingData) -> Option<usize> {
+    let w = ((0.1 * d.fs).round() as usize).clamp(1, d.len());
+    let s0 = signal::mean(&d.delta_s[..w]);
+    let range = d.delta_s.iter().fold(0.0f64, |m, v| m.max((v - s0).abs()));
+    let mut sum: f64 = d.delta_s[..w].iter().sum();
+    let mut end = d.len();
+    for i in w..d.len() {
+        sum += d.delta_s[i] - d.delta_s[i - w];
+        if (sum / w as f64 - s0).abs() > 0.05 * range {
+            end = i + 1 - w;
+            break;
+        }
+    }
+    let end = end.saturating_sub(w);
+    (end as f64 >= LEAD_IN_MIN * d.fs).then_some(end)
+}
+
+/// A record with a_y, r and δ_s zeroed on their means over the first `m` samples (if any),
+/// then prefiltered at [`PREFILTER_HZ`].
+fn prepared(rec: &Record, m: Option<usize>) -> Record {
+    let mut z = rec.clone();
+    let fs = z.data.fs;
+    for x in [&mut z.data.ay, &mut z.data.r, &mut z.data.delta_s] {
+        if let Some(m) = m {
+            let b = signal::mean(&x[..m]);
+            x.iter_mut().for_each(|v| *v -= b);
+        }
+        *x = signal::filter::lowpass(x, PREFILTER_HZ, fs);
+    }
+    z
 }
 
 /// One output-error fit.
@@ -115,8 +179,19 @@ pub struct TimeDomainFit {
     pub test: String,
     /// Samples used.
     pub samples: usize,
-    /// Izz [kg m²], k [N/m] (and C1, C2 [N/rad]) with noise-only intervals.
+    /// Izz [kg m²], k [N/m] (and C1, C2 [N/rad]), then the a_y [m/s²] and r [rad/s] offsets,
+    /// with the solver's noise-only intervals.
     pub estimates: Vec<crate::ident::lsq::Estimate>,
+    /// The same with the default intervals: the sandwich for correlated residuals, plus what
+    /// the fixed C1, C2 add (not when they are fitted).
+    pub uncertain: Vec<Uncertain>,
+    /// Half-width of each default interval [% of its estimate].
+    pub half_width_percent: Vec<f64>,
+    /// Bandwidth of the sandwich [samples].
+    pub sandwich_lag: usize,
+    /// Duration of the straight lead-in the sensors were zeroed on [s]; None: the output
+    /// offsets were fitted instead.
+    pub zeroed_on_lead_in: Option<f64>,
     /// Reduced χ² of the normalised residuals.
     pub reduced_chi2: f64,
     /// The fitted parameters as a case's models (2-state model with the same Izz).
@@ -128,6 +203,13 @@ pub struct TimeDomainFit {
 
 /// Fits Izz and k (and with `stiffness` C1, C2) to a record, from the FRF models' values.
 pub fn fit(models: &CaseModels, rec: &Record, stiffness: bool) -> Result<TimeDomainFit> {
+    // Sensor offsets: zeroed on the straight lead-in where the record has one (the test
+    // engineer's habit), else fitted as constant output offsets (a steering offset acts on
+    // the linear model as output offsets too). Fitting them where a lead-in exists would let
+    // them absorb the linear model's steady-state error instead.
+    let lead = lead_in(&rec.data);
+    let prep = prepared(rec, lead);
+    let rec = &prep;
     let d = &rec.data;
     let n = d.len().min(MAX_SAMPLES);
     let s = (signal::std_dev(&d.ay[..n]), signal::std_dev(&d.r[..n]));
@@ -142,6 +224,7 @@ pub fn fit(models: &CaseModels, rec: &Record, stiffness: bool) -> Result<TimeDom
         rec,
         base: models.relaxed,
         stiffness,
+        offsets: lead.is_none(),
         n,
         s,
     };
@@ -151,9 +234,89 @@ pub fn fit(models: &CaseModels, rec: &Record, stiffness: bool) -> Result<TimeDom
         p0.extend([models.relaxed.c1, models.relaxed.c2]);
         bounds.extend([crate::ident::cornering::C_BOUNDS; 2]);
     }
+    // Output offsets (sensor biases; a steering-angle offset acts on the linear model as
+    // constant output offsets too), bounded by the outputs' own ranges.
+    let range = |x: &[f64]| x.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(1e-9);
+    if prob.offsets {
+        p0.extend([0.0, 0.0]);
+        bounds.extend([
+            (-range(&d.ay[..n]), range(&d.ay[..n])),
+            (-range(&d.r[..n]), range(&d.r[..n])),
+        ]);
+    }
     let what = d.path.display().to_string();
     let r = lsq::solve(&prob, &p0, &bounds, &what)?;
     let v = r.values();
+    let m0 = models.relaxed;
+    let mut warnings = r.warnings.clone();
+    // One Jacobian in Izz, k, C1, C2 and the offsets at the estimate: without the C columns
+    // it gives the sandwich, the C columns what the fixed C1, C2 add.
+    let full = OutputError {
+        stiffness: true,
+        ..prob
+    };
+    let p4 = if stiffness {
+        v.clone()
+    } else {
+        let mut p = vec![v[0], v[1], m0.c1, m0.c2];
+        p.extend(&v[2..]);
+        p
+    };
+    let j4 = lsq::jacobian(&full, &p4);
+    let res = prob.residuals(&v);
+    let np = v.len();
+    let j = if stiffness {
+        j4.clone()
+    } else {
+        let cols: Vec<usize> = (0..p4.len()).filter(|&c| c != 2 && c != 3).collect();
+        j4.select_columns(&cols)
+    };
+    let (sw_std, sw_dof, lag) = match lsq::sandwich(&j, &res, 2) {
+        Some(sw) => (
+            (0..np)
+                .map(|k| sw.covariance[(k, k)].max(0.0).sqrt())
+                .collect::<Vec<_>>(),
+            sw.dof,
+            sw.lag,
+        ),
+        None => {
+            warnings.push(format!(
+                "{}: the sandwich covariance is singular; the intervals are noise-only and too narrow",
+                rec.name
+            ));
+            (r.estimates.iter().map(|e| e.std_err).collect(), r.dof, 0)
+        }
+    };
+    // With C1, C2 fixed, the estimate moves with them as dp/dC = −(JᵀJ)⁻¹ Jᵀ ∂r/∂C (the
+    // implicit-function theorem at the optimum, Gauss-Newton form); its variance follows by
+    // the delta method with the 2c covariance.
+    let mut prop = vec![0.0; np];
+    if !stiffness {
+        if let Some(inv) = (j.transpose() * &j).try_inverse() {
+            let dpdc = -(inv * j.transpose() * j4.columns(2, 2));
+            for (q, pq) in prop.iter_mut().enumerate() {
+                let mut var = 0.0;
+                for a in 0..2 {
+                    for b in 0..2 {
+                        var += dpdc[(q, a)] * models.c_cov[a][b] * dpdc[(q, b)];
+                    }
+                }
+                *pq = var.max(0.0).sqrt();
+            }
+        }
+    }
+    let physical = if stiffness { 4 } else { 2 };
+    let uncertain: Vec<Uncertain> = r
+        .estimates
+        .iter()
+        .take(physical)
+        .enumerate()
+        .map(|(k, e)| Uncertain::new(&e.name, e.value, sw_std[k], sw_dof, &[], prop[k]))
+        .map(|mut u| {
+            u.default_kind = u.default_kind.replace("noise", "sandwich");
+            u
+        })
+        .collect();
     let mut m = models.clone();
     m.relaxed.izz = v[0];
     m.rigid.izz = v[0];
@@ -164,15 +327,17 @@ pub fn fit(models: &CaseModels, rec: &Record, stiffness: bool) -> Result<TimeDom
             q.c2 = v[3];
         }
     }
-    let mut warnings = r.warnings.clone();
-    warnings.push(format!(
-        "time-domain residuals are correlated from sample to sample: these noise-only intervals of {} are too narrow",
-        rec.name
-    ));
     Ok(TimeDomainFit {
         test: rec.name.clone(),
         samples: n,
         estimates: r.estimates,
+        half_width_percent: uncertain
+            .iter()
+            .map(|u| 50.0 * (u.default.ci95[1] - u.default.ci95[0]) / u.value.abs())
+            .collect(),
+        uncertain,
+        sandwich_lag: lag,
+        zeroed_on_lead_in: lead.map(|m| m as f64 / d.fs),
         reduced_chi2: r.s2,
         models: m,
         warnings,
