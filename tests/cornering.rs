@@ -239,8 +239,10 @@ fn bad_input_is_a_clear_error_and_writes_nothing() {
     let r = vdyn(w.path(), &["fit", "cornering", "--case", "heavy"]);
     assert_input_error(&r, "unknown case 'heavy'");
     nothing_written(w.path());
+    // A usage error: clap's whole message, with the choice it wants.
     let r = vdyn(w.path(), &["fit", "cornering"]);
-    assert_input_error(&r, "--case");
+    assert_eq!(r.code, 2);
+    assert!(r.stderr.contains("<--case <CASE>|--all>"), "{}", r.stderr);
     steady_file(w.path(), &d, "beta");
     let r = vdyn(w.path(), &["fit", "cornering", "--case", "loaded"]);
     assert_input_error(&r, "required variable 'beta'");

@@ -274,12 +274,40 @@ fn random_bytes_never_panic() {
 }
 
 #[test]
-fn usage_errors_are_one_line_exit_2() {
+fn usage_errors_are_clap_s_whole_message_exit_2() {
     let w = workspace();
     let r = vdyn(w.path(), &["frobnicate"]);
     assert_eq!(r.code, 2);
-    assert_eq!(r.stderr.lines().count(), 1, "{}", r.stderr);
-    assert!(r.stderr.starts_with("error: "));
+    assert!(r.stderr.starts_with("error: "), "{}", r.stderr);
+    assert!(r.stderr.contains("Usage: vdyn"), "{}", r.stderr);
+    // Clap's tip survives.
+    let r = vdyn(w.path(), &["fit", "cornering", "--cas", "loaded"]);
+    assert_eq!(r.code, 2);
+    assert!(
+        r.stderr.contains("unexpected argument '--cas'"),
+        "{}",
+        r.stderr
+    );
+    assert!(
+        r.stderr.contains("tip:") && r.stderr.contains("--case"),
+        "{}",
+        r.stderr
+    );
+    // With --json the error is one JSON object on stderr, for usage and for input errors.
+    for args in [
+        &["--json", "fit", "cornering", "--cas", "loaded"][..],
+        &["--json", "inspect", "missing.mat"][..],
+    ] {
+        let r = vdyn(w.path(), args);
+        assert_eq!(r.code, 2);
+        let v: serde_json::Value = serde_json::from_str(r.stderr.trim())
+            .unwrap_or_else(|e| panic!("{args:?}: {e}: {}", r.stderr));
+        assert!(v["error"].as_str().is_some_and(|s| !s.is_empty()), "{v}");
+        assert!(v["hint"].as_str().is_some_and(|s| !s.is_empty()), "{v}");
+    }
+    let r = vdyn(w.path(), &["--json", "inspect", "missing.mat"]);
+    let v: serde_json::Value = serde_json::from_str(r.stderr.trim()).unwrap();
+    assert!(v["file"].as_str().unwrap().contains("missing.mat"), "{v}");
     let h = vdyn(w.path(), &["--help"]);
     assert_eq!(h.code, 0);
     assert!(h.stdout.contains("inspect"));

@@ -66,6 +66,7 @@ pub struct TimeDomainArgs {
 
 /// Arguments of `vdyn fit axle`.
 #[derive(clap::Args, Debug)]
+#[command(group(clap::ArgGroup::new("cases").required(true).args(["case", "all"])))]
 pub struct AxleArgs {
     /// Load case(s) of vehicle.toml.
     #[arg(long)]
@@ -80,6 +81,7 @@ pub struct AxleArgs {
 
 /// Arguments of `vdyn fit cornering`.
 #[derive(clap::Args, Debug)]
+#[command(group(clap::ArgGroup::new("cases").required(true).args(["case", "all"])))]
 pub struct CorneringArgs {
     /// Load case(s) of vehicle.toml; repeat for several (a side-by-side table follows).
     #[arg(long)]

@@ -12,6 +12,7 @@ use std::path::Path;
 
 /// Arguments of `vdyn fit frf`.
 #[derive(clap::Args, Debug)]
+#[command(group(clap::ArgGroup::new("cases").required(true).args(["case", "all"])))]
 pub struct FrfArgs {
     /// Load case(s).
     #[arg(long)]
@@ -25,11 +26,11 @@ pub struct FrfArgs {
     /// Print the A, B, C, D matrices of the relaxation model at the test speed.
     #[arg(long)]
     pub show_matrices: bool,
-    /// Welch window length [samples] (Hann).
-    #[arg(long, default_value_t = 1024)]
-    pub window: usize,
-    /// Window overlap (fraction).
-    #[arg(long, default_value_t = 0.5)]
+    /// Welch window length [samples] (Hann), at least 8.
+    #[arg(long, default_value_t = 1024, value_parser = clap::value_parser!(u32).range(8..))]
+    pub window: u32,
+    /// Window overlap, a fraction in [0, 0.95).
+    #[arg(long, default_value_t = 0.5, value_parser = super::fraction(0.95))]
     pub overlap: f64,
     /// Lowest frequency of the fit band [Hz].
     #[arg(long, default_value_t = 0.1)]
@@ -37,8 +38,8 @@ pub struct FrfArgs {
     /// Highest frequency of the fit band [Hz].
     #[arg(long, default_value_t = 3.0)]
     pub f_max: f64,
-    /// Coherence threshold of the fit band.
-    #[arg(long, default_value_t = 0.8)]
+    /// Coherence threshold of the fit band, in [0, 1).
+    #[arg(long, default_value_t = 0.8, value_parser = super::fraction(1.0))]
     pub coherence: f64,
     /// Do not write figures.
     #[arg(long)]
@@ -150,7 +151,7 @@ struct FrfOutput<'a> {
 pub fn frf_exec(g: &Globals, a: FrfArgs) -> Result<Output> {
     let folder = g.folder();
     let o = FrfOptions {
-        window: a.window,
+        window: a.window as usize,
         overlap: a.overlap,
         band: Band {
             f_min: a.f_min,

@@ -42,9 +42,10 @@ pub enum What {
         /// Distance to the step [m].
         #[arg(long, default_value_t = 20.0)]
         at: f64,
-        /// Forward speed [m/s].
-        #[arg(long, default_value_t = 10.0)]
-        speed: f64,
+        /// Forward speed [km/h], as in every other command (before vdyn 0.2 this flag alone
+        /// took m/s). Default 36 km/h.
+        #[arg(long)]
+        speed: Option<f64>,
         /// Run the unconstrained linear model (tyres may pull the road).
         #[arg(long)]
         linear: bool,
@@ -182,10 +183,11 @@ pub fn step_text(s: &StepStudy) -> String {
     let mut t = String::new();
     let _ = writeln!(
         t,
-        "1e  {} m step at {} m, {} m/s, {} tyre contact",
+        "1e  {} m step at {} m, {} km/h ({:.2} m/s), {} tyre contact",
         o.height,
         o.at,
-        o.speed,
+        o.speed_kmh,
+        o.speed_kmh / 3.6,
         if o.unilateral {
             "unilateral"
         } else {
@@ -194,7 +196,7 @@ pub fn step_text(s: &StepStudy) -> String {
     );
     let f = |x: Option<f64>| x.unwrap_or(f64::NAN);
     let _ = writeln!(t, "    the step reaches the front tyre at t = {:.3} s (x = {:.2} m), the rear at t = {:.3} s (x = {:.2} m for the front axle): {}",
-        f(s.front_first_change_s), f(s.front_first_change_s) * o.speed, f(s.rear_first_change_s), f(s.rear_first_change_s) * o.speed,
+        f(s.front_first_change_s), f(s.front_first_change_s) * o.speed_kmh / 3.6, f(s.rear_first_change_s), f(s.rear_first_change_s) * o.speed_kmh / 3.6,
         if s.front_first { "front first" } else { "not front first" });
     let _ = writeln!(
         t,
@@ -362,10 +364,13 @@ pub fn exec(g: &Globals, a: Args) -> Result<Output> {
             let o = StepOptions {
                 height,
                 at,
-                speed,
+                speed_kmh: speed.unwrap_or(StepOptions::default().speed_kmh),
                 unilateral: !linear,
             };
             let s = ride::step(&folder.halfcar()?, o)?;
+            if let Some(v) = speed {
+                eprintln!("note: halfcar step --speed is in km/h since vdyn 0.2, as in every other command (it was m/s): {v} km/h = {:.2} m/s", v / 3.6);
+            }
             plot::halfcar::step(&s.trace, s.linear.as_ref(), s.arrival_expected_s, height)
                 .save(&dir, g.png)?;
             Ok(Output {

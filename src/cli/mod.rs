@@ -72,6 +72,12 @@ pub enum Command {
     /// Run the whole study on the data folder and write results/index.html, report.md and
     /// summary.json (and fits/<case>.toml).
     Report(report::Args),
+    /// Print a shell-completion script, e.g. `vdyn completions bash > ~/.local/share/bash-completion/completions/vdyn`.
+    Completions {
+        /// The shell.
+        #[arg(value_enum)]
+        shell: clap_complete::Shell,
+    },
 }
 
 /// Global options every command sees.
@@ -110,6 +116,15 @@ pub struct Output {
     pub text: String,
     /// Machine-readable numbers.
     pub json: serde_json::Value,
+}
+
+/// A clap value parser for a fraction in [0, max).
+fn fraction(max: f64) -> impl Fn(&str) -> std::result::Result<f64, String> + Clone {
+    move |s: &str| match s.trim().parse::<f64>() {
+        Ok(v) if (0.0..max).contains(&v) => Ok(v),
+        Ok(v) => Err(format!("{v} is not in [0, {max})")),
+        Err(_) => Err(format!("'{s}' is not a number")),
+    }
 }
 
 /// Parses a byte count: a number with an optional unit (B, kB, MB, GB, KiB, MiB, GiB).
@@ -178,6 +193,15 @@ fn run(cli: Cli) -> Result<Output> {
         Command::Eigen(a) => frf::eigen_exec(&g, a),
         Command::Sim(a) => sim::exec(&g, a),
         Command::Report(a) => report::exec(&g, a),
+        Command::Completions { shell } => {
+            use clap::CommandFactory;
+            let mut out = Vec::new();
+            clap_complete::generate(shell, &mut Cli::command(), "vdyn", &mut out);
+            Ok(Output {
+                text: String::from_utf8_lossy(&out).into_owned(),
+                json: serde_json::json!({ "shell": shell.to_string() }),
+            })
+        }
     }
 }
 
@@ -213,10 +237,25 @@ pub fn main() -> i32 {
                     }
                 }
                 _ => {
-                    let text = e.to_string();
-                    let first = text.lines().next().unwrap_or("bad usage");
-                    let first = first.strip_prefix("error: ").unwrap_or(first);
-                    eprintln!("error: {first} — see `vdyn --help`");
+                    // Clap's whole message: the error, its tips ("a similar argument exists")
+                    // and the usage line.
+                    if json_requested() {
+                        let text = e.render().to_string();
+                        let first = text.lines().next().unwrap_or("bad usage");
+                        let first = first.strip_prefix("error: ").unwrap_or(first);
+                        let hint: Vec<&str> = text
+                            .lines()
+                            .skip(1)
+                            .map(str::trim)
+                            .filter(|l| !l.is_empty())
+                            .collect();
+                        eprintln!(
+                            "{}",
+                            serde_json::json!({"error": first, "file": null, "hint": hint.join(" ")})
+                        );
+                    } else {
+                        let _ = e.print();
+                    }
                     2
                 }
             };
@@ -225,21 +264,56 @@ pub fn main() -> i32 {
     let json = cli.json;
     match std::panic::catch_unwind(move || run(cli)) {
         Ok(Ok(out)) => {
-            if json {
-                println!(
+            // A closed pipe (`vdyn … | head`) is not an error of vdyn's: write, ignore it.
+            use std::io::Write;
+            let mut so = std::io::stdout().lock();
+            let _ = if json {
+                writeln!(
+                    so,
                     "{}",
                     serde_json::to_string_pretty(&out.json).unwrap_or_else(|_| "{}".into())
-                );
+                )
             } else {
-                print!("{}", out.text);
-            }
+                write!(so, "{}", out.text)
+            };
+            let _ = so.flush();
             0
         }
         Ok(Err(e)) => {
-            eprintln!("error: {}", one_line(&e));
+            if json {
+                eprintln!("{}", error_json(&e));
+            } else {
+                eprintln!("error: {}", one_line(&e));
+            }
             e.exit_code()
         }
         Err(_) => 1,
+    }
+}
+
+/// True when the process arguments ask for JSON output (also for errors clap reports
+/// before the arguments are parsed).
+fn json_requested() -> bool {
+    std::env::args_os().skip(1).any(|a| a == "--json")
+}
+
+/// An error as one JSON object: `{"error": what, "file": the file or option, "hint": what
+/// to do}` (file and hint null where the error has none).
+fn error_json(e: &Error) -> serde_json::Value {
+    match e {
+        Error::Input {
+            source_name,
+            what,
+            todo,
+        } => serde_json::json!({"error": what, "file": source_name, "hint": todo}),
+        Error::Usage(m) => {
+            serde_json::json!({"error": m, "file": null, "hint": "see `vdyn --help`"})
+        }
+        Error::Internal(m) => serde_json::json!({
+            "error": format!("internal error: {m}"),
+            "file": null,
+            "hint": "this is a bug in vdyn, please report it"
+        }),
     }
 }
 

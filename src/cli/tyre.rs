@@ -35,20 +35,32 @@ pub enum What {
     /// --alpha (degrees) and --fz takes a value, a list "a,b,c" or a range "start:step:end".
     Brush {
         /// Longitudinal slip κ [-] (−1 = locked wheel).
-        #[arg(long, allow_hyphen_values = true, default_value = "0")]
-        kappa: String,
+        #[arg(long, allow_hyphen_values = true, default_value = "0", value_parser = values_parser("--kappa"))]
+        kappa: Values,
         /// Side-slip angle α [deg].
-        #[arg(long, allow_hyphen_values = true, default_value = "0")]
-        alpha: String,
+        #[arg(long, allow_hyphen_values = true, default_value = "0", value_parser = values_parser("--alpha"))]
+        alpha: Values,
         /// Vertical load Fz [N].
-        #[arg(long, allow_hyphen_values = true, default_value = "4000")]
-        fz: String,
+        #[arg(long, allow_hyphen_values = true, default_value = "4000", value_parser = values_parser("--fz"))]
+        fz: Values,
         /// Print CSV instead of a table.
-        #[arg(long)]
+        #[arg(long, conflicts_with = "json")]
         csv: bool,
     },
     /// The figures of 3a, 3c and 3d into results/tyre/.
     Plots,
+}
+
+/// The values of one list-or-range option (one command-line value).
+#[derive(Clone, Debug)]
+pub struct Values(pub Vec<f64>);
+
+/// A clap value parser of [`parse_values`] for the option `opt`, so that a bad list is a
+/// usage error before any file is read.
+fn values_parser(
+    opt: &'static str,
+) -> impl Fn(&str) -> std::result::Result<Values, String> + Clone {
+    move |s: &str| parse_values(opt, s).map(Values).map_err(|e| e.to_string())
 }
 
 /// Parses "v", "a,b,c" or "start:step:end" (end included within a tenth of a step).
@@ -138,9 +150,14 @@ pub fn exec(g: &Globals, a: Args) -> Result<Output> {
             fz,
             csv,
         } => {
-            let ks = parse_values("--kappa", &kappa)?;
-            let al = parse_values("--alpha", &alpha)?;
-            let fs = parse_values("--fz", &fz)?;
+            let (ks, al, fs) = (kappa.0, alpha.0, fz.0);
+            // clap declares the conflict, but does not see a global --json given before the
+            // subcommand; the same message then comes from here, still before any file.
+            if csv && g.json {
+                return Err(Error::Usage(
+                    "the argument '--csv' cannot be used with '--json' — choose one output".into(),
+                ));
+            }
             let p = g.folder().brush()?;
             let rows = study::brush_table(&p, &ks, &al, &fs)?;
             let mut text = if csv {
@@ -195,15 +212,22 @@ pub fn exec(g: &Globals, a: Args) -> Result<Output> {
     }
 }
 
+/// The tyre models `vdyn fit tyre` fits.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum TyreModel {
+    /// The brush model of part 3 (c_p, μ, optionally the contact-length scale).
+    Brush,
+}
+
 /// Arguments of `vdyn fit tyre`.
 #[derive(clap::Args, Debug)]
 pub struct FitArgs {
-    /// Tyre model to fit (only `brush`).
-    #[arg(long, default_value = "brush")]
-    pub model: String,
+    /// Tyre model to fit.
+    #[arg(long, value_enum, default_value_t = TyreModel::Brush)]
+    pub model: TyreModel,
     /// Pure side-slip sweep: CSV (header slip,force,fz[,mz]; slip = α in rad) or MAT
     /// (variables slip, force, fz[, mz]).
-    #[arg(long)]
+    #[arg(long, required_unless_present = "longitudinal")]
     pub lateral: Option<PathBuf>,
     /// Pure longitudinal-slip sweep: same layout, slip = κ, force = Fx.
     #[arg(long)]
@@ -215,18 +239,7 @@ pub struct FitArgs {
 
 /// Runs `vdyn fit tyre`.
 pub fn fit_exec(g: &Globals, a: FitArgs) -> Result<Output> {
-    if a.model != "brush" {
-        return Err(Error::input(
-            "--model",
-            format!("unknown tyre model '{}'", a.model),
-            "use --model brush",
-        ));
-    }
-    if a.lateral.is_none() && a.longitudinal.is_none() {
-        return Err(Error::Usage(
-            "no curve given — use --lateral FILE and/or --longitudinal FILE".into(),
-        ));
-    }
+    let TyreModel::Brush = a.model;
     let mut pts = Vec::new();
     let mut inputs = Vec::new();
     for (f, s) in [

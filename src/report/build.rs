@@ -190,10 +190,10 @@ fn part1(s: &Study, doc: &mut Document) -> Result<()> {
     let so = &sp.options;
     let opt_t = |x: Option<f64>| x.map_or("never".to_string(), |v| format!("t = {} s", f(v, 3)));
     s1e.p(format!(
-        "A {} m step after {} m at {} m/s; tyre contact is {}. The front tyre force jumps at {} and the rear one at {} (geometry: {} s and {} s): {}. Peak tyre forces {} N front and {} N rear.",
+        "A {} m step after {} m at {} km/h; tyre contact is {}. The front tyre force jumps at {} and the rear one at {} (geometry: {} s and {} s): {}. Peak tyre forces {} N front and {} N rear.",
         so.height,
         so.at,
-        so.speed,
+        so.speed_kmh,
         if so.unilateral { "unilateral (a tyre cannot pull the road)" } else { "linear (bilateral)" },
         opt_t(sp.front_first_change_s),
         opt_t(sp.rear_first_change_s),

@@ -134,8 +134,8 @@ pub struct StepOptions {
     pub height: f64,
     /// Distance to the step [m].
     pub at: f64,
-    /// Forward speed [m/s].
-    pub speed: f64,
+    /// Forward speed [km/h] (km/h as every speed vdyn takes; the step test itself runs in SI).
+    pub speed_kmh: f64,
     /// Unilateral tyre contact (F_t ≥ 0); false runs the linear model.
     pub unilateral: bool,
 }
@@ -145,7 +145,7 @@ impl Default for StepOptions {
         StepOptions {
             height: 0.1,
             at: 20.0,
-            speed: 10.0,
+            speed_kmh: 36.0,
             unilateral: true,
         }
     }
@@ -182,8 +182,9 @@ pub struct StepStudy {
 
 /// Item 1e: a road step, front axle first.
 pub fn step(p: &HalfCarParams, o: StepOptions) -> Result<StepStudy> {
-    positive("--speed", o.speed)?;
+    positive("--speed", o.speed_kmh)?;
     positive("--at", o.at)?;
+    let speed = o.speed_kmh / 3.6;
     if !o.height.is_finite() {
         return Err(Error::input(
             "--height",
@@ -195,8 +196,8 @@ pub fn step(p: &HalfCarParams, o: StepOptions) -> Result<StepStudy> {
     let s = StepTest {
         height: o.height,
         at: o.at,
-        speed: o.speed,
-        duration: (o.at + p.wheelbase) / o.speed + 2.0,
+        speed,
+        duration: (o.at + p.wheelbase) / speed + 2.0,
         dt: OUTPUT_STEP,
     };
     let (tr, lift) = drive::step(&car, &s, o.unilateral, 10);

@@ -29,11 +29,25 @@ pub fn vdyn(dir: &Path, args: &[&str]) -> Run {
     }
 }
 
-/// Asserts a run failed as bad input: exit 2, one line `error: ...` naming `needle`.
+/// Asserts a run failed as bad input: exit 2, one line `error: ...` naming `needle`. A
+/// usage error caught by clap may follow that line with clap's own trailer (tips, the usage
+/// line, possible values), and nothing else.
 pub fn assert_input_error(r: &Run, needle: &str) {
     assert_eq!(r.code, 2, "exit code; stderr: {}", r.stderr);
     let lines: Vec<&str> = r.stderr.lines().collect();
-    assert_eq!(lines.len(), 1, "one line expected: {}", r.stderr);
+    let clap_trailer = |l: &&str| {
+        let t = l.trim();
+        t.is_empty()
+            || t.starts_with("tip:")
+            || t.starts_with("Usage:")
+            || t.starts_with("For more information")
+            || t.starts_with("[possible values")
+    };
+    assert!(
+        !lines.is_empty() && lines[1..].iter().all(clap_trailer),
+        "one line expected: {}",
+        r.stderr
+    );
     assert!(lines[0].starts_with("error: "), "{}", r.stderr);
     assert!(lines[0].contains(needle), "'{needle}' not in: {}", lines[0]);
     assert!(!r.stderr.contains("panicked") && !r.stderr.contains("backtrace"));
