@@ -1,6 +1,7 @@
 //! A proptest-based fuzz target for MAT parsing and channel validation: mutations of the
-//! committed seed corpus (tests/fuzz_corpus) and random bytes must give a result or an input
-//! error, never a panic. `cargo test` runs a short round; `tests/fuzz.sh SECONDS` runs it for
+//! committed seed corpus (tests/fuzz_corpus: Level 5 plain, compressed and struct files, v7.3
+//! and Octave HDF5 files) and random bytes must give a result or an input error, never an
+//! internal error or a panic. `cargo test` runs a short round; `tests/fuzz.sh SECONDS` runs it for
 //! a set time with ever new seeds.
 
 mod common;
@@ -24,14 +25,33 @@ fn corpus() -> Vec<Vec<u8>> {
     v.into_iter().map(|x| x.1).collect()
 }
 
-/// Parses and validates bytes the way every command does; must not panic.
+/// A result must be a value or an input error (exit 2): an internal error is a bug.
+fn clean<T>(what: &str, r: vdyn::error::Result<T>) -> Option<T> {
+    match r {
+        Ok(v) => Some(v),
+        Err(e) => {
+            assert!(e.is_input(), "{what}: not an input error: {e}");
+            let line = e.to_string();
+            assert!(!line.contains('\n'), "{what}: not one line: {line}");
+            None
+        }
+    }
+}
+
+/// Parses and validates bytes the way every command does: every result is Ok or an input
+/// error, never an internal error or a panic (proptest reports a panic as a failure).
 fn exercise(bytes: &[u8]) {
     let p = Path::new("fuzz.mat");
-    if let Ok(c) = mat::read_from_bytes(p, bytes) {
+    let _ = clean("scan", mat::scan(p, bytes));
+    if let Some(c) = clean("read", mat::read_from_bytes(p, bytes)) {
         for kind in [FileKind::SteadyState, FileKind::Dynamic] {
-            let _ = handling::from_contents(&c, kind, &Default::default());
+            clean(
+                "channels",
+                handling::from_contents(&c, kind, &Default::default()),
+            );
         }
-        let _ = c.get("mroad");
+        clean("mroad", c.get("mroad"));
+        clean("struct lookup", c.resolve("ay"));
     }
 }
 

@@ -25,8 +25,11 @@ fn hostile_files() -> Vec<(&'static str, Vec<u8>, &'static str)> {
     let mut back: Vec<f64> = (0..400).map(|i| i as f64 * 0.01).collect();
     back.swap(100, 101);
     let a = handling_arrays(100);
+    // A struct of channels that lacks a_y (a struct of channels is read; a missing one
+    // is still an error, which lists the struct's fields).
     let fields: Vec<(&str, Vec<f64>)> = a
         .iter()
+        .filter(|x| x.name != "ay")
         .map(|x| (x.name.as_str(), x.data.clone()))
         .collect();
     let mut cplx = elems(400, "ay", None);
@@ -45,11 +48,7 @@ fn hostile_files() -> Vec<(&'static str, Vec<u8>, &'static str)> {
         ),
         ("truncated", full[..full.len() / 2].to_vec(), "truncated"),
         ("hdf5", v73, "v7.3"),
-        (
-            "struct",
-            file(&[struct_var("data", &fields)]),
-            "field of struct",
-        ),
+        ("struct", file(&[struct_var("data", &fields)]), "'ay'"),
         ("complex", file(&cplx), "complex"),
         ("missing-ay", file(&elems(400, "ay", None)), "'ay'"),
         (

@@ -126,7 +126,12 @@ fn hdf5_v73_file() {
     b.resize(512, b' ');
     b.extend_from_slice(b"\x89HDF\r\n\x1a\n");
     b.resize(2048, 0);
-    bad_file("v73.mat", &b, "re-save it with save(..., '-v7')");
+    // A MAT header and an HDF5 signature with nothing behind them.
+    bad_file(
+        "v73.mat",
+        &b,
+        "corrupt or unsupported MATLAB v7.3 (HDF5) file",
+    );
 }
 
 #[test]
@@ -146,17 +151,38 @@ fn truncated_compressed_file() {
 }
 
 #[test]
-fn struct_variables() {
+fn struct_of_channels_is_read_and_its_fields_listed() {
     let a = handling_arrays(100);
     let fields: Vec<(&str, Vec<f64>)> = a
         .iter()
         .map(|x| (x.name.as_str(), x.data.clone()))
         .collect();
-    bad_file(
-        "struct.mat",
-        &file(&[struct_var("meas", &fields)]),
-        "field of struct 'meas'",
+    let w = workspace();
+    std::fs::write(
+        w.path().join("struct.mat"),
+        file(&[struct_var("meas", &fields)]),
+    )
+    .unwrap();
+    let r = vdyn(w.path(), &["inspect", "struct.mat"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(
+        r.stdout.contains("meas.ay                   100x1  double"),
+        "{}",
+        r.stdout
     );
+    assert!(
+        r.stdout.contains("handling file (dynamic): valid"),
+        "{}",
+        r.stdout
+    );
+    // The same from the headers alone, and compressed.
+    let r = vdyn(w.path(), &["inspect", "--headers-only", "struct.mat"]);
+    assert!(r.stdout.contains("meas.t"), "{}", r.stdout);
+    let z = compressed(&struct_var("meas", &fields));
+    std::fs::write(w.path().join("zstruct.mat"), file(&[z])).unwrap();
+    let r = vdyn(w.path(), &["inspect", "zstruct.mat"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(r.stdout.contains("meas.delta_s"), "{}", r.stdout);
 }
 
 #[test]

@@ -149,10 +149,10 @@ fn channel(
         Some(s) => (s.name().to_string(), s.scale()),
         None => (name.to_string(), 1.0),
     };
-    let present = c.vars.iter().any(|v| v.name == var);
-    if !present {
+    // The variable itself, or the field of the file's one struct of channels.
+    let Some(var) = c.resolve(&var)? else {
         return Ok(None);
-    }
+    };
     let a = c.get(&var)?;
     if !a.is_vector() {
         return Err(Error::file(
@@ -190,10 +190,6 @@ fn require(
         Some(v) => Ok(v),
         None => {
             let var = map.get(name).map_or(name, |s| s.name());
-            if c.vars.iter().any(|v| v.fields.iter().any(|f| f == var)) {
-                // The struct-field explanation of MatContents::get.
-                c.get(var)?;
-            }
             Err(Error::file(
                 &c.path,
                 format!(

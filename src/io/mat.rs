@@ -1,9 +1,11 @@
-//! MAT-file Level 5 reading and writing.
+//! MAT-file reading (Level 5 here, v7.3 HDF5 in [`super::mat73`]) and Level 5 writing.
 //!
 //! Reading walks the file's top-level data elements with vdyn's own bounds-checked parser,
 //! lists every variable (name, dimensions, class, complex flag) and decodes the real numeric
-//! ones, so that vdyn can say exactly what is wrong with a file: a v7.3 (HDF5) file, a
-//! truncated one, a struct, cell or char variable, complex data. A file is untrusted input:
+//! ones, with the fields of a 1×1 struct as `struct.field` variables, so that vdyn can say
+//! exactly what is wrong with a file: a truncated one, a cell or char variable, complex
+//! data. A file with an HDF5 signature (at 0 or behind the 512-byte MAT header) goes to
+//! [`super::mat73`]. A file is untrusted input:
 //! its size and every variable's declared size are checked against [`Limits`] before
 //! anything is inflated, each compressed variable is inflated once and never beyond its
 //! declared size, and [`scan`] lists a file from the headers alone. (The `matfile` crate,
@@ -482,6 +484,8 @@ pub fn read_bytes(path: &Path) -> Result<Vec<u8>> {
 struct Scanned {
     info: VarInfo,
     data: Option<Vec<f64>>,
+    /// The fields of a 1×1 struct, named `struct.field`.
+    fields: Vec<Scanned>,
 }
 
 /// Inflates a compressed element: first its tag, whose declared size is checked against the
@@ -523,10 +527,13 @@ fn inflate(
         return Err(truncated(path, vars));
     };
     check_header(path, &h, declared, budget, lim)?;
-    if !data || !h.info.class.is_numeric() || h.info.complex {
+    // A struct is inflated in full (within its declared size) to list its fields.
+    let is_struct = h.info.class == MatClass::Struct && h.numel == Some(1);
+    if !is_struct && (!data || !h.info.class.is_numeric() || h.info.complex) {
         return Ok(Some(Scanned {
             info: h.info,
             data: None,
+            fields: Vec::new(),
         }));
     }
     let have = head.len() as u64;
@@ -540,12 +547,23 @@ fn inflate(
     {
         return Err(truncated(path, vars));
     }
+    if is_struct {
+        // The struct's own size was charged to the budget; its fields are within it.
+        let mut unlimited = u64::MAX;
+        let fields = struct_fields(path, &full, &h, big, data, &mut unlimited, lim, 0)?;
+        return Ok(Some(Scanned {
+            info: h.info,
+            data: None,
+            fields,
+        }));
+    }
     let Some(values) = decode_real(&full, &h, big) else {
         return Err(truncated(path, vars));
     };
     Ok(Some(Scanned {
         info: h.info,
         data: Some(values),
+        fields: Vec::new(),
     }))
 }
 
@@ -590,11 +608,14 @@ fn walk(path: &Path, bytes: &[u8], data: bool) -> Result<Vec<Scanned>> {
         || bytes.get(512..520) == Some(HDF5_SIGNATURE)
         || bytes.starts_with(b"MATLAB 7.3")
     {
-        return Err(Error::file(
-            path,
-            "MATLAB v7.3 (HDF5) file, which vdyn does not read",
-            "re-save it with save(..., '-v7') in MATLAB",
-        ));
+        return Ok(super::mat73::read(path, bytes, data)?
+            .into_iter()
+            .map(|v| Scanned {
+                info: v.info,
+                data: v.data,
+                fields: Vec::new(),
+            })
+            .collect());
     }
     if bytes.len() < 128 || !bytes.starts_with(b"MATLAB 5.0 MAT-file") {
         return Err(bad(
@@ -643,9 +664,11 @@ fn walk(path: &Path, bytes: &[u8], data: bool) -> Result<Vec<Scanned>> {
                 } else {
                     None
                 };
+                let fields = struct_fields(path, body, &h, big, data, &mut budget, &lim, 0)?;
                 Scanned {
                     info: h.info,
                     data: values,
+                    fields,
                 }
             }
             MI_COMPRESSED => match inflate(path, body, big, data, &mut budget, &lim, &infos)? {
@@ -655,7 +678,91 @@ fn walk(path: &Path, bytes: &[u8], data: bool) -> Result<Vec<Scanned>> {
             _ => continue,
         };
         infos.push(scanned.info.clone());
-        out.push(scanned);
+        flatten(scanned, &mut out);
+    }
+    Ok(out)
+}
+
+/// A variable followed by its struct fields (depth first), each as its own entry.
+fn flatten(mut s: Scanned, out: &mut Vec<Scanned>) {
+    let fields = std::mem::take(&mut s.fields);
+    out.push(s);
+    for f in fields {
+        flatten(f, out);
+    }
+}
+
+/// Deepest struct nesting read.
+const MAX_STRUCT_DEPTH: usize = 4;
+
+/// The fields of a 1×1 struct variable whose header is `h` (empty for anything else): each
+/// field's miMATRIX follows the field names, in their order; fields are named
+/// `struct.field`, nested structs recursively to [`MAX_STRUCT_DEPTH`]. Struct arrays (more
+/// than one element) are listed without fields: their channels are not vectors.
+#[allow(clippy::too_many_arguments)]
+fn struct_fields(
+    path: &Path,
+    body: &[u8],
+    h: &Header,
+    big: bool,
+    data: bool,
+    budget: &mut u64,
+    lim: &Limits,
+    depth: usize,
+) -> Result<Vec<Scanned>> {
+    if h.info.class != MatClass::Struct || h.numel != Some(1) || depth >= MAX_STRUCT_DEPTH {
+        return Ok(Vec::new());
+    }
+    let mut c = Cursor {
+        b: body,
+        pos: h.rest,
+        big,
+    };
+    let mut out = Vec::new();
+    for field in &h.info.fields {
+        let name = format!("{}.{field}", h.info.name);
+        let what = format!("struct field '{name}' is truncated or corrupt");
+        let bad_field = || bad(path, what.clone());
+        let Some((ty, fb)) = c.element() else {
+            return Err(bad_field());
+        };
+        if ty != MI_MATRIX {
+            return Err(bad_field());
+        }
+        if fb.is_empty() {
+            // An empty field ([]) is a 0x0 double.
+            out.push(Scanned {
+                info: VarInfo {
+                    name,
+                    dims: vec![0, 0],
+                    class: MatClass::Double,
+                    complex: false,
+                    fields: Vec::new(),
+                },
+                data: data.then(Vec::new),
+                fields: Vec::new(),
+            });
+            continue;
+        }
+        let Some(mut fh) = parse_header(fb, big) else {
+            return Err(bad_field());
+        };
+        fh.info.name = name;
+        check_header(path, &fh, 0, budget, lim)?;
+        let values = if fh.info.class.is_numeric() {
+            let Some(v) = decode_real(fb, &fh, big) else {
+                return Err(bad_field());
+            };
+            (data && !fh.info.complex).then_some(v)
+        } else {
+            None
+        };
+        let sub = struct_fields(path, fb, &fh, big, data, budget, lim, depth + 1)?;
+        out.push(Scanned {
+            info: fh.info,
+            data: values,
+            fields: sub,
+        });
     }
     Ok(out)
 }
@@ -710,6 +817,44 @@ pub struct MatContents {
 impl MatContents {
     /// The numeric variable `name`, or a clear error when it is absent or not plain numeric.
     pub fn get(&self, name: &str) -> Result<&MatArray> {
+        match self.resolve(name)? {
+            Some(var) => self.get_plain(&var),
+            None => self.get_plain(name),
+        }
+    }
+
+    /// The variable that holds `name`: `name` itself, or the field `s.name` of the file's one
+    /// top-level struct `s` that has such a field (MATLAB's habit of saving a struct of
+    /// channels). None: neither exists. Several structs with the field are an error: the
+    /// choice is the user's, through [channels] with a dotted name.
+    pub fn resolve(&self, name: &str) -> Result<Option<String>> {
+        if self.vars.iter().any(|v| v.name == name) {
+            return Ok(Some(name.to_string()));
+        }
+        let holders: Vec<String> = self
+            .vars
+            .iter()
+            .filter(|v| v.class == MatClass::Struct && !v.name.contains('.'))
+            .filter(|v| v.fields.iter().any(|f| f == name))
+            .map(|v| format!("{}.{name}", v.name))
+            .collect();
+        match holders.len() {
+            0 => Ok(None),
+            1 => Ok(holders.into_iter().next()),
+            _ => Err(Error::file(
+                &self.path,
+                format!("'{name}' is a field of several structs ({})", holders.join(", ")),
+                format!(
+                    "choose one in the [channels] table of vehicle.toml, e.g. {name} = {{ name = \"{}\" }}",
+                    holders[0]
+                ),
+            )),
+        }
+    }
+
+    /// [`get`](Self::get) without the struct lookup: the variable itself or why it is not
+    /// readable.
+    fn get_plain(&self, name: &str) -> Result<&MatArray> {
         if let Some(a) = self.arrays.iter().find(|a| a.name == name) {
             return Ok(a);
         }
@@ -729,32 +874,14 @@ impl MatContents {
                 ),
                 "vdyn reads plain numeric vectors; save each channel as its own double variable",
             )),
-            None => {
-                let structs: Vec<&VarInfo> = self
-                    .vars
-                    .iter()
-                    .filter(|v| v.class == MatClass::Struct)
-                    .collect();
-                if let Some(s) = structs.iter().find(|s| s.fields.iter().any(|f| f == name)) {
-                    return Err(Error::file(
-                        path,
-                        format!(
-                            "'{name}' is a field of struct '{}' (fields: {}); vdyn reads plain numeric vectors",
-                            s.name,
-                            s.fields.join(", ")
-                        ),
-                        format!("save the fields as variables: save(file, '-struct', '{}', '-v7')", s.name),
-                    ));
-                }
-                Err(Error::file(
-                    path,
-                    format!(
-                        "required variable '{name}' missing (the file has: {})",
-                        describe(&self.vars)
-                    ),
-                    "add it, or map another variable to it in the [channels] table of vehicle.toml",
-                ))
-            }
+            None => Err(Error::file(
+                path,
+                format!(
+                    "required variable '{name}' missing (the file has: {})",
+                    describe(&self.vars)
+                ),
+                "add it, or map another variable to it in the [channels] table of vehicle.toml",
+            )),
         }
     }
 

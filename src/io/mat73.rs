@@ -1,0 +1,242 @@
+//! MATLAB v7.3 MAT files (`save -v7.3`, MATLAB's default for large data): HDF5 behind a
+//! 512-byte MAT header, read with the pure-Rust `hdf5-pure` crate.
+//!
+//! MATLAB's layout: every variable is a dataset of the root group with a `MATLAB_class`
+//! attribute (`double`, `single`, `int32`, …, `char`, `logical`, `cell`); a struct is a
+//! group with `MATLAB_class = "struct"` whose members are its fields. HDF5 stores the
+//! dimensions in C order, so MATLAB's N×1 column is the HDF5 shape [1, N]: the dimensions are
+//! reversed and the data, read in HDF5's row-major order, is already MATLAB's column-major
+//! order. Octave's `save -hdf5` layout (each variable a group holding `type` and `value`) is
+//! read too: its `value` is the variable.
+//!
+//! Fields of a struct are listed and read as `struct.field` (nested structs as
+//! `a.b.c`, at most [`MAX_DEPTH`] deep). The reading limits of [`super::mat::Limits`] apply
+//! to every dataset's declared size before it is read.
+
+use super::mat::{limits, MatClass, VarInfo};
+use crate::error::{Error, Result};
+use hdf5_pure::{AttrValue, File, Group};
+use std::path::Path;
+
+/// Deepest struct nesting read.
+pub const MAX_DEPTH: usize = 4;
+
+/// One variable: its listing and, when read, its numbers.
+pub struct Variable {
+    /// Name (dotted for struct fields), dimensions, class.
+    pub info: VarInfo,
+    /// Column-major values of a real numeric variable, when read.
+    pub data: Option<Vec<f64>>,
+}
+
+fn corrupt(path: &Path, e: impl std::fmt::Display) -> Error {
+    Error::file(
+        path,
+        format!("corrupt or unsupported MATLAB v7.3 (HDF5) file ({e})"),
+        "re-save it from MATLAB/Octave with save(..., '-v7') or check that it was copied completely",
+    )
+}
+
+fn class_of(attrs: &std::collections::HashMap<String, AttrValue>) -> Option<String> {
+    match attrs.get("MATLAB_class")? {
+        AttrValue::String(s) | AttrValue::AsciiString(s) => Some(s.clone()),
+        other => Some(format!("{other:?}")),
+    }
+}
+
+fn matlab_class(name: &str) -> MatClass {
+    use MatClass::*;
+    match name {
+        "double" => Double,
+        "single" => Single,
+        "int8" => Int8,
+        "uint8" | "logical" => UInt8,
+        "int16" => Int16,
+        "uint16" => UInt16,
+        "int32" => Int32,
+        "uint32" => UInt32,
+        "int64" => Int64,
+        "uint64" => UInt64,
+        "char" => Char,
+        "cell" => Cell,
+        "struct" => Struct,
+        _ => Other(0),
+    }
+}
+
+/// Lists (and with `data` reads) every variable of an HDF5 MAT file.
+pub fn read(path: &Path, bytes: &[u8], data: bool) -> Result<Vec<Variable>> {
+    let file = File::from_bytes(bytes.to_vec()).map_err(|e| corrupt(path, e))?;
+    let mut out = Vec::new();
+    let mut budget = limits().max_input_bytes;
+    walk_group(path, &file.root(), "", data, 0, &mut budget, &mut out)?;
+    Ok(out)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn walk_group(
+    path: &Path,
+    g: &Group,
+    prefix: &str,
+    data: bool,
+    depth: usize,
+    budget: &mut u64,
+    out: &mut Vec<Variable>,
+) -> Result<()> {
+    let mut datasets = g.datasets().map_err(|e| corrupt(path, e))?;
+    datasets.sort();
+    let mut groups = g.groups().map_err(|e| corrupt(path, e))?;
+    groups.sort();
+    // MATLAB keeps cell contents and references in "#refs#"; they are not variables.
+    groups.retain(|n| !n.starts_with('#'));
+    for name in &datasets {
+        let ds = g.dataset(name).map_err(|e| corrupt(path, e))?;
+        let full = format!("{prefix}{name}");
+        out.push(dataset(path, &ds, &full, data, budget)?);
+    }
+    for name in &groups {
+        let sub = g.group(name).map_err(|e| corrupt(path, e))?;
+        let full = format!("{prefix}{name}");
+        let attrs = sub.attrs().map_err(|e| corrupt(path, e))?;
+        let mut members = sub.datasets().map_err(|e| corrupt(path, e))?;
+        members.sort();
+        // Octave's layout: a group with `type` and `value` is one variable.
+        if class_of(&attrs).is_none()
+            && members.iter().any(|m| m == "value")
+            && members.iter().any(|m| m == "type")
+        {
+            let ds = sub.dataset("value").map_err(|e| corrupt(path, e))?;
+            let mut v = dataset(path, &ds, &full, data, budget)?;
+            if v.info.class == MatClass::Other(0) {
+                v.info.class = MatClass::Double;
+            }
+            out.push(v);
+            continue;
+        }
+        let mut fields = members.clone();
+        fields.extend(sub.groups().map_err(|e| corrupt(path, e))?);
+        fields.sort();
+        out.push(Variable {
+            info: VarInfo {
+                name: full.clone(),
+                dims: vec![1, 1],
+                class: MatClass::Struct,
+                complex: false,
+                fields: fields.clone(),
+            },
+            data: None,
+        });
+        if depth + 1 < MAX_DEPTH {
+            walk_group(
+                path,
+                &sub,
+                &format!("{full}."),
+                data,
+                depth + 1,
+                budget,
+                out,
+            )?;
+        }
+    }
+    Ok(())
+}
+
+fn dataset(
+    path: &Path,
+    ds: &hdf5_pure::Dataset,
+    name: &str,
+    data: bool,
+    budget: &mut u64,
+) -> Result<Variable> {
+    let shape = ds.shape().map_err(|e| corrupt(path, e))?;
+    let attrs = ds.attrs().map_err(|e| corrupt(path, e))?;
+    let mut dims: Vec<usize> = shape.iter().rev().map(|&d| d as usize).collect();
+    if dims.len() == 1 {
+        dims.push(1);
+    }
+    if dims.is_empty() {
+        dims = vec![1, 1];
+    }
+    let numel = dims.iter().try_fold(1usize, |a, &d| a.checked_mul(d));
+    let lim = limits();
+    let Some(numel) = numel else {
+        return Err(corrupt(
+            path,
+            format!("variable '{name}' declares dimensions whose product overflows"),
+        ));
+    };
+    if numel as u64 > lim.max_samples {
+        return Err(Error::file(
+            path,
+            format!(
+                "variable '{name}' declares {numel} elements (limit {} elements)",
+                lim.max_samples
+            ),
+            "raise it with --max-samples N or [limits] max_samples in vehicle.toml if the file is trusted",
+        ));
+    }
+    let bytes = 8 * numel as u64;
+    if bytes > *budget {
+        return Err(Error::file(
+            path,
+            format!("variable '{name}' would take {}", super::mat::bytes_text(bytes)),
+            "raise it with --max-input or [limits] max_input_bytes in vehicle.toml if the file is trusted",
+        ));
+    }
+    *budget -= bytes;
+    // A MATLAB empty array is stored as its dimensions with MATLAB_empty set.
+    let empty = matches!(
+        attrs.get("MATLAB_empty"),
+        Some(AttrValue::U8(1) | AttrValue::U64(1) | AttrValue::I32(1) | AttrValue::U32(1))
+    );
+    let class_name = class_of(&attrs);
+    let dtype = ds.dtype().map_err(|e| corrupt(path, e))?;
+    use hdf5_pure::DType;
+    let numeric_dtype = matches!(
+        dtype,
+        DType::F32
+            | DType::F64
+            | DType::I8
+            | DType::I16
+            | DType::I32
+            | DType::I64
+            | DType::U8
+            | DType::U16
+            | DType::U32
+            | DType::U64
+    );
+    let complex = matches!(dtype, DType::Compound(ref f) if f.iter().any(|(n, _)| n == "real" || n == "imag"));
+    let class = match &class_name {
+        Some(c) => matlab_class(c),
+        None if numeric_dtype => MatClass::Double,
+        None => MatClass::Other(0),
+    };
+    if empty {
+        dims = vec![0, 0];
+    }
+    let values = if data && class.is_numeric() && numeric_dtype && !empty {
+        let v = ds.read_f64().map_err(|e| corrupt(path, e))?;
+        if v.len() != numel {
+            return Err(corrupt(
+                path,
+                format!(
+                    "variable '{name}' holds {} values for dimensions of {numel}",
+                    v.len()
+                ),
+            ));
+        }
+        Some(v)
+    } else {
+        None
+    };
+    Ok(Variable {
+        info: VarInfo {
+            name: name.to_string(),
+            dims,
+            class,
+            complex,
+            fields: Vec::new(),
+        },
+        data: values,
+    })
+}
