@@ -1,6 +1,6 @@
 //! Hostile input for every command that reads it: each gives exit code 2 and one line
 //! `error: <file>: <what> — <what to do>`, no panic, and nothing written to fits/ or
-//! results/. Also: a 5-million-sample file, hand-edited TOML, and two fits at once.
+//! results/. Also: a 5-million-sample file, hand-edited TOML, and eight fits at once.
 
 mod common;
 
@@ -245,7 +245,7 @@ fn hand_edited_toml_is_refused_by_the_commands() {
 }
 
 #[test]
-fn two_fits_at_once_leave_a_valid_fit_file_with_both_sections() {
+fn eight_fits_at_once_leave_a_valid_fit_file_with_every_section() {
     let w = workspace();
     for f in [
         "steady_state_circular_loaded.mat",
@@ -261,7 +261,7 @@ fn two_fits_at_once_leave_a_valid_fit_file_with_both_sections() {
         .code,
         0
     );
-    for _ in 0..4 {
+    for _ in 0..2 {
         let spawn = |args: &[&str]| {
             std::process::Command::new(env!("CARGO_BIN_EXE_vdyn"))
                 .args(args)
@@ -271,32 +271,90 @@ fn two_fits_at_once_leave_a_valid_fit_file_with_both_sections() {
                 .spawn()
                 .unwrap()
         };
-        let a = spawn(&["fit", "cornering", "--case", "loaded", "--no-figures"]);
-        let b = spawn(&[
-            "fit",
-            "frf",
-            "--case",
-            "loaded",
-            "--relaxation",
-            "--no-figures",
-        ]);
-        let (oa, ob) = (a.wait_with_output().unwrap(), b.wait_with_output().unwrap());
-        assert!(
-            oa.status.success(),
-            "{}",
-            String::from_utf8_lossy(&oa.stderr)
-        );
-        assert!(
-            ob.status.success(),
-            "{}",
-            String::from_utf8_lossy(&ob.stderr)
-        );
+        // Eight processes, four sections' commands twice each, on one case.
+        let cmds: [&[&str]; 4] = [
+            &["fit", "cornering", "--case", "loaded", "--no-figures"],
+            &["fit", "frf", "--case", "loaded", "--no-figures"],
+            &[
+                "fit",
+                "frf",
+                "--case",
+                "loaded",
+                "--relaxation",
+                "--no-figures",
+            ],
+            &["fit", "axle", "--case", "loaded", "--no-figures"],
+        ];
+        let children: Vec<_> = cmds.iter().chain(cmds.iter()).map(|c| spawn(c)).collect();
+        for (ch, c) in children.into_iter().zip(cmds.iter().chain(cmds.iter())) {
+            let o = ch.wait_with_output().unwrap();
+            assert!(
+                o.status.success(),
+                "{c:?}: {}",
+                String::from_utf8_lossy(&o.stderr)
+            );
+        }
         let t: toml::Table =
             toml::from_str(&std::fs::read_to_string(w.path().join("fits/loaded.toml")).unwrap())
                 .unwrap();
-        for s in ["meta", "vehicle", "cornering", "yaw_inertia", "relaxation"] {
+        for s in [
+            "meta",
+            "vehicle",
+            "cornering",
+            "yaw_inertia",
+            "relaxation",
+            "axle",
+        ] {
             assert!(t.contains_key(s), "section {s} lost");
         }
-        assert!(!w.path().join("fits/loaded.toml.lock").exists());
+        // No temporary file is left behind.
+        let left: Vec<_> = std::fs::read_dir(w.path().join("fits"))
+            .unwrap()
+            .filter_map(|e| e.ok())
+            .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
+            .collect();
+        assert!(left.is_empty(), "{left:?}");
+    }
+}
+
+#[test]
+fn eight_writers_of_different_sections_lose_none_twenty_times_over() {
+    // The read-modify-write of fitfile::update under File::lock, from 8 threads at once
+    // (flock locks are per open file, so threads contend as processes do), 20 rounds.
+    use vdyn::io::fitfile::{self, FitFile, Section};
+    let full =
+        FitFile::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("fits/unloaded.toml")).unwrap();
+    let sections = || -> Vec<Section> {
+        vec![
+            Section::Vehicle(full.vehicle.clone().unwrap()),
+            Section::Cornering(Box::new(full.cornering.clone().unwrap())),
+            Section::YawInertia(full.yaw_inertia.clone().unwrap()),
+            Section::Relaxation(full.relaxation.clone().unwrap()),
+            Section::Axle(Box::new(full.axle.clone().unwrap())),
+            Section::Vehicle(full.vehicle.clone().unwrap()),
+            Section::YawInertia(full.yaw_inertia.clone().unwrap()),
+            Section::Cornering(Box::new(full.cornering.clone().unwrap())),
+        ]
+    };
+    let dir = tempfile::tempdir().unwrap();
+    for round in 0..20 {
+        let path = dir.path().join(format!("round{round}.toml"));
+        std::thread::scope(|s| {
+            for sec in sections() {
+                let path = &path;
+                s.spawn(move || {
+                    fitfile::update(path, "unloaded", &[], vec![sec]).unwrap();
+                });
+            }
+        });
+        let f = FitFile::load(&path).unwrap();
+        assert!(
+            f.vehicle.is_some()
+                && f.cornering.is_some()
+                && f.yaw_inertia.is_some()
+                && f.relaxation.is_some()
+                && f.axle.is_some(),
+            "round {round}: a section was lost"
+        );
     }
 }

@@ -1,5 +1,9 @@
-//! Atomic file writes: a temporary file in the same folder, then a rename, so that a reader
-//! never sees half a file and an interrupted run leaves the old file in place.
+//! Atomic, durable file writes: a temporary file with a unique name in the same folder,
+//! written and fsynced, then renamed over the target, then the folder fsynced, so that a
+//! reader never sees half a file, an interrupted run leaves the old file in place, and a
+//! power loss after the call returns keeps the new one. The temporary name holds the
+//! process id, a per-process counter and the time, and is created exclusively, so that two
+//! writers (threads or processes) never share one.
 
 use crate::error::{Error, Result};
 use std::io::Write;
@@ -22,12 +26,28 @@ pub fn write(path: &Path, bytes: &[u8]) -> Result<()> {
         .file_name()
         .map(|n| n.to_string_lossy().to_string())
         .unwrap_or_else(|| "out".into());
-    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
+    static COUNTER: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    let n = COUNTER.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let nanos = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.subsec_nanos());
+    let tmp = dir.join(format!(
+        ".{name}.{}-{n}-{nanos:08x}.tmp",
+        std::process::id()
+    ));
     let result = (|| -> std::io::Result<()> {
-        let mut f = std::fs::File::create(&tmp)?;
+        let mut f = std::fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&tmp)?;
         f.write_all(bytes)?;
         f.sync_all()?;
-        std::fs::rename(&tmp, path)
+        drop(f);
+        std::fs::rename(&tmp, path)?;
+        // The rename is durable once the folder's entry is on disk.
+        #[cfg(unix)]
+        std::fs::File::open(&dir)?.sync_all()?;
+        Ok(())
     })();
     result.map_err(|e| {
         let _ = std::fs::remove_file(&tmp);

@@ -546,56 +546,52 @@ pub fn sha256(path: &Path) -> Result<String> {
     Ok(format!("{:x}", Sha256::digest(&bytes)))
 }
 
-struct Lock(PathBuf);
-
-impl Drop for Lock {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_file(&self.0);
-    }
-}
+/// An exclusive lock on `<case>.toml.lock` beside the fit file, held for the whole
+/// read-modify-write and released when the file handle closes (also when the process dies,
+/// so no lock is ever left behind). The lock file itself stays: deleting it would let a
+/// second process lock a new file while a third still holds the old one.
+struct Lock(#[allow(dead_code)] std::fs::File);
 
 fn lock(path: &Path) -> Result<Lock> {
     let lp = path.with_extension("toml.lock");
     if let Some(d) = lp.parent() {
-        std::fs::create_dir_all(d).map_err(|e| {
-            Error::file(d, format!("cannot create folder ({e})"), "check --fits-dir")
-        })?;
+        if !d.as_os_str().is_empty() {
+            std::fs::create_dir_all(d).map_err(|e| {
+                Error::file(d, format!("cannot create folder ({e})"), "check --fits-dir")
+            })?;
+        }
     }
+    let f = std::fs::OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(&lp)
+        .map_err(|e| {
+            Error::file(
+                &lp,
+                format!("cannot open the lock ({e})"),
+                "check --fits-dir",
+            )
+        })?;
     let t0 = Instant::now();
     loop {
-        match std::fs::OpenOptions::new()
-            .write(true)
-            .create_new(true)
-            .open(&lp)
-        {
-            Ok(_) => return Ok(Lock(lp)),
-            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
-                // A lock older than a minute is a leftover of a killed process.
-                let stale = std::fs::metadata(&lp)
-                    .and_then(|m| m.modified())
-                    .map(|m| m.elapsed().unwrap_or_default() > Duration::from_secs(60))
-                    .unwrap_or(false);
-                if stale {
-                    let _ = std::fs::remove_file(&lp);
-                    continue;
-                }
-                if t0.elapsed() > Duration::from_secs(20) {
+        match f.try_lock() {
+            Ok(()) => return Ok(Lock(f)),
+            Err(std::fs::TryLockError::WouldBlock) => {
+                if t0.elapsed() > Duration::from_secs(60) {
                     return Err(Error::file(
                         path,
-                        "another vdyn process holds the fit file's lock",
-                        format!(
-                            "wait for it, or remove {} if no vdyn is running",
-                            lp.display()
-                        ),
+                        "another vdyn process has held the fit file's lock for a minute",
+                        "wait for it to finish, then run the command again",
                     ));
                 }
-                std::thread::sleep(Duration::from_millis(20));
+                std::thread::sleep(Duration::from_millis(5));
             }
-            Err(e) => {
+            Err(std::fs::TryLockError::Error(e)) => {
                 return Err(Error::file(
-                    path,
+                    &lp,
                     format!("cannot lock ({e})"),
-                    "check --fits-dir",
+                    "check that --fits-dir is on a local file system",
                 ))
             }
         }

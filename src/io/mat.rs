@@ -370,9 +370,7 @@ fn parse_header(body: &[u8], big: bool) -> Option<Header> {
     if ty != MI_INT8 && ty != 2 {
         return None;
     }
-    let name = String::from_utf8_lossy(name)
-        .trim_end_matches('\0')
-        .to_string();
+    let name = printable(String::from_utf8_lossy(name).trim_end_matches('\0'));
     let mut fields = Vec::new();
     if class == MatClass::Struct {
         // Field name length, then the names, fixed width.
@@ -381,11 +379,7 @@ fn parse_header(body: &[u8], big: bool) -> Option<Header> {
             if let Some((_, names)) = c.element() {
                 fields = names
                     .chunks(len)
-                    .map(|n| {
-                        String::from_utf8_lossy(n)
-                            .trim_end_matches('\0')
-                            .to_string()
-                    })
+                    .map(|n| printable(String::from_utf8_lossy(n).trim_end_matches('\0')))
                     .filter(|n| !n.is_empty())
                     .collect();
             }
@@ -789,6 +783,12 @@ fn truncated(path: &Path, vars: &[VarInfo]) -> Error {
         None => String::new(),
     };
     bad(path, format!("truncated or corrupt MAT file{after}"))
+}
+
+/// A name from a file as it may be printed: control characters (a newline in a corrupt
+/// name would break the one-line error) become `?`.
+pub(crate) fn printable(s: &str) -> String {
+    s.chars().map(|c| if c.is_control() { '?' } else { c }).collect()
 }
 
 /// Describes the variables of a file in one line: `t 3000x1 double, ay 3000x1 double`.

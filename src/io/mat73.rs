@@ -32,7 +32,10 @@ pub struct Variable {
 fn corrupt(path: &Path, e: impl std::fmt::Display) -> Error {
     Error::file(
         path,
-        format!("corrupt or unsupported MATLAB v7.3 (HDF5) file ({e})"),
+        format!(
+            "corrupt or unsupported MATLAB v7.3 (HDF5) file ({})",
+            super::mat::printable(&e.to_string())
+        ),
         "re-save it from MATLAB/Octave with save(..., '-v7') or check that it was copied completely",
     )
 }
@@ -91,12 +94,12 @@ fn walk_group(
     groups.retain(|n| !n.starts_with('#'));
     for name in &datasets {
         let ds = g.dataset(name).map_err(|e| corrupt(path, e))?;
-        let full = format!("{prefix}{name}");
+        let full = format!("{prefix}{}", super::mat::printable(name));
         out.push(dataset(path, &ds, &full, data, budget)?);
     }
     for name in &groups {
         let sub = g.group(name).map_err(|e| corrupt(path, e))?;
-        let full = format!("{prefix}{name}");
+        let full = format!("{prefix}{}", super::mat::printable(name));
         let attrs = sub.attrs().map_err(|e| corrupt(path, e))?;
         let mut members = sub.datasets().map_err(|e| corrupt(path, e))?;
         members.sort();
@@ -116,6 +119,7 @@ fn walk_group(
         let mut fields = members.clone();
         fields.extend(sub.groups().map_err(|e| corrupt(path, e))?);
         fields.sort();
+        let fields: Vec<String> = fields.iter().map(|f| super::mat::printable(f)).collect();
         out.push(Variable {
             info: VarInfo {
                 name: full.clone(),
