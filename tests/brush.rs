@@ -224,3 +224,59 @@ fn matches_a_table_computed_by_hand_from_the_formulas() {
         );
     }
 }
+
+#[test]
+fn tyre_csv_dialects_read_to_the_same_points() {
+    use vdyn::ident::tyre::Sweep;
+    use vdyn::io::tyre_curve;
+    let dir = tempfile::tempdir().unwrap();
+    let rows = [
+        (0.0, 0.0, 4000.0),
+        (0.01, 1234.5, 4000.0),
+        (-0.02, -2200.25, 4100.0),
+    ];
+    let text = |d: &str, quote: bool, bom: bool| {
+        let q = |s: &str| {
+            if quote {
+                format!("\"{s}\"")
+            } else {
+                s.to_string()
+            }
+        };
+        let mut t = String::new();
+        if bom {
+            t.push('\u{feff}');
+        }
+        t.push_str("# a comment line\n");
+        t.push_str(&[q("slip"), q("Force"), q("fz")].join(d));
+        t.push('\n');
+        for (s, f, z) in rows {
+            t.push_str(&format!("{s}{d}{f}{d}{z}\n"));
+        }
+        t
+    };
+    let read = |name: &str, body: String| {
+        let p = dir.path().join(name);
+        std::fs::write(&p, body).unwrap();
+        tyre_curve::read(&p, Sweep::Lateral).unwrap_or_else(|e| panic!("{name}: {e}"))
+    };
+    let base = read("plain.csv", text(",", false, false));
+    assert_eq!(base.len(), 3);
+    assert_eq!(base[1].force, 1234.5);
+    for (name, body) in [
+        ("excel.csv", text(",", true, true)),
+        ("semicolon.csv", text(";", false, true)),
+        ("tab.tsv", text("\t", true, false)),
+    ] {
+        let p = read(name, body);
+        assert_eq!(p.len(), 3, "{name}");
+        for (a, b) in p.iter().zip(&base) {
+            assert_eq!((a.slip, a.force, a.fz), (b.slip, b.force, b.fz), "{name}");
+        }
+    }
+    // A non-numeric cell is an input error naming the row.
+    let p = dir.path().join("bad.csv");
+    std::fs::write(&p, "slip,force,fz\n0,1,2\n0.1,x,3\n").unwrap();
+    let e = tyre_curve::read(&p, Sweep::Lateral).unwrap_err();
+    assert!(e.is_input() && e.to_string().contains("data row 2"), "{e}");
+}

@@ -1,15 +1,21 @@
 #!/usr/bin/env bash
 # Runs the MAT parsing / channel validation fuzz target (tests/fuzz.rs) for SECONDS seconds
-# (default 600), in rounds of fresh random cases, and fails at the first panic.
+# (default 600), in rounds of fresh random cases, and fails at the first failure. The test
+# binary is built once and copied, so that editing the sources meanwhile does not change
+# what is being fuzzed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 budget="${1:-600}"
 per_round="${VDYN_FUZZ_CASES:-20000}"
-cargo build --release --tests --quiet
+bin=$(cargo test --release --test fuzz --no-run --message-format=json 2>/dev/null \
+  | grep -o '"executable":"[^"]*"' | tail -1 | cut -d'"' -f4)
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+cp "$bin" "$tmp/fuzz"
 start=$(date +%s)
 rounds=0
 while (( $(date +%s) - start < budget )); do
-  VDYN_FUZZ_CASES="$per_round" cargo test --release --quiet --test fuzz >/dev/null
+  VDYN_FUZZ_CASES="$per_round" CARGO_MANIFEST_DIR="$PWD" "$tmp/fuzz" --quiet >/dev/null
   rounds=$((rounds + 1))
 done
-echo "fuzz: $rounds rounds of 2×$per_round cases in $(( $(date +%s) - start )) s without a crash"
+echo "fuzz: $rounds rounds of 2×$per_round cases ($((rounds * 2 * per_round)) inputs) in $(( $(date +%s) - start )) s without a failure"

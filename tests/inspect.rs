@@ -380,3 +380,76 @@ fn inspect_prints_the_peak_steering_rate_and_warns_when_no_driver_could_steer_so
         r.stdout
     );
 }
+
+#[test]
+fn a_channel_in_a_wrong_unit_is_named_with_the_scale_that_fixes_it() {
+    // The kinematics a_y ≈ vx·r of handling_arrays hold in SI; each wrong unit shows as its
+    // factor, and the message names the unit and the [channels] scale.
+    let w = workspace();
+    let ok = handling_arrays(500);
+    write_mat(&w.path().join("si.mat"), &ok);
+    let r = vdyn(w.path(), &["inspect", "si.mat"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let with = |name: &str, f: &dyn Fn(f64) -> f64| {
+        let mut a = ok.clone();
+        for x in a.iter_mut().filter(|x| x.name == name) {
+            x.data.iter_mut().for_each(|v| *v = f(*v));
+        }
+        a
+    };
+    let deg = 180.0 / std::f64::consts::PI;
+    let mut beta_deg = ok.clone();
+    beta_deg.push(vdyn::io::mat::MatArray::column("beta", vec![1.5; 500]));
+    let mut fast = ok.clone();
+    fast[1].data = vec![27.78 * 3.6 * 1.2; 500];
+    fast[2].data.iter_mut().for_each(|v| *v = 0.0);
+    for (file, arrays, unit, scale) in [
+        (
+            "r_deg.mat",
+            with("r", &|v| v * deg),
+            "r looks like deg/s",
+            "scale = 0.017453292519943295",
+        ),
+        (
+            "vx_kmh.mat",
+            {
+                // 20 m/s recorded as 72 (km/h), below the absolute limit: the kinematics tell.
+                let mut a = with("vx", &|_| 72.0);
+                a[3].data = a[2].data.iter().map(|ay| ay / 20.0).collect();
+                a
+            },
+            "vx looks like km/h",
+            "scale = 0.2777777777777778",
+        ),
+        (
+            "ay_g.mat",
+            with("ay", &|v| v / 9.80665),
+            "ay looks like g",
+            "scale = 9.80665",
+        ),
+        (
+            "ay_sign.mat",
+            with("ay", &|v| -v),
+            "opposite signs",
+            "scale = -1.0",
+        ),
+        (
+            "beta_deg.mat",
+            beta_deg,
+            "it looks like degrees",
+            "beta = { name = \"beta\", scale = 0.017453292519943295 }",
+        ),
+        (
+            "fast.mat",
+            fast,
+            "more than 360 km/h",
+            "scale = 0.2777777777777778",
+        ),
+    ] {
+        write_mat(&w.path().join(file), &arrays);
+        let r = vdyn(w.path(), &["inspect", file]);
+        assert_eq!(r.code, 2, "{file}: {}", r.stdout);
+        assert_input_error(&r, unit);
+        assert!(r.stderr.contains(scale), "{file}: {}", r.stderr);
+    }
+}

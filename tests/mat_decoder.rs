@@ -30,6 +30,11 @@ fn vdyn_and_matfile_decode_the_same_numbers() {
     let mut compared = 0;
     for p in files {
         let bytes = std::fs::read(&p).unwrap();
+        // matfile reads Level 5 only; the HDF5 (v7.3) corpus files are checked against the
+        // h5py-written twins in tests/matlab_files.rs.
+        if !bytes.starts_with(b"MATLAB 5.0") {
+            continue;
+        }
         let Ok(ours) = vdyn::io::mat::read_from_bytes(&p, &bytes) else {
             continue;
         };

@@ -6,9 +6,12 @@
 //!
 //! Checks, each an error naming the file and the variable: missing variable, not a vector,
 //! unequal lengths, too few samples, NaN/Inf (count and first index), time not strictly
-//! increasing or not uniform (1% of the median step), and angles that look like degrees
-//! (|delta_s| above 540° worth of radians — more than any steering wheel turns in these
-//! tests — or |beta| above 90°).
+//! increasing or not uniform (1% of the median step), and units that look wrong: angles in
+//! degrees (|delta_s| above 540° worth of radians — more than any steering wheel turns in
+//! these tests — or |beta| above 20°), vx in km/h (above 360 km/h as m/s), and r in deg/s,
+//! vx in km/h, ay in g or a flipped sign found from the kinematics a_y ≈ vx·r where the car
+//! corners (the factor between them names the unit). Each message names the likely unit and
+//! the `[channels]` scale that fixes it.
 
 use crate::error::{Error, Result};
 use crate::io::config::ChannelSpec;
@@ -21,8 +24,73 @@ use std::path::{Path, PathBuf};
 pub const MIN_SAMPLES: usize = 16;
 /// Largest plausible |delta_s| in radians (1.5 steering-wheel turns = 540°).
 pub const MAX_STEERING_RAD: f64 = 3.0 * std::f64::consts::PI;
-/// Largest plausible |beta| in radians (90°).
-pub const MAX_BETA_RAD: f64 = std::f64::consts::FRAC_PI_2;
+/// Largest plausible |beta| in radians (20°: more than a car slides in these tests; β in
+/// degrees passes it already at 0.35°).
+pub const MAX_BETA_RAD: f64 = 0.35;
+/// Largest plausible forward speed [m/s] (360 km/h).
+pub const MAX_SPEED: f64 = 100.0;
+
+/// The units a channel is commonly recorded in by mistake, as the factor by which r·vx then
+/// differs from a_y (kinematics: a_y = vx·(r + β̇) ≈ vx·r wherever the car corners steadily),
+/// with the fix.
+const UNIT_SUSPECTS: [(f64, &str, &str); 5] = [
+    (
+        180.0 / std::f64::consts::PI,
+        "r looks like deg/s",
+        "convert r to rad/s, or set [channels] r = { name = \"r\", scale = 0.017453292519943295 }",
+    ),
+    (
+        3.6,
+        "vx looks like km/h",
+        "convert vx to m/s, or set [channels] vx = { name = \"vx\", scale = 0.2777777777777778 }",
+    ),
+    (
+        3.6 * 180.0 / std::f64::consts::PI,
+        "r looks like deg/s and vx like km/h",
+        "set [channels] r = { name = \"r\", scale = 0.017453292519943295 } and vx = { name = \"vx\", scale = 0.2777777777777778 }",
+    ),
+    (
+        9.80665,
+        "ay looks like g",
+        "convert ay to m/s², or set [channels] ay = { name = \"ay\", scale = 9.80665 }",
+    ),
+    (
+        -1.0,
+        "ay and r have opposite signs: one of them does not follow ISO 8855 (y left, z up)",
+        "flip the sign of the wrong one, e.g. [channels] ay = { name = \"ay\", scale = -1.0 }",
+    ),
+];
+
+/// The least-squares factor k of r·vx ≈ k·a_y over the samples that corner (|a_y| above a
+/// fifth of its peak), in any units; None when the record does not corner clearly (r·vx and
+/// a_y correlate by less than 0.9 in magnitude, as on a straight or in noise).
+pub fn kinematic_ratio(vx: &[f64], ay: &[f64], r: &[f64]) -> Option<f64> {
+    let rv: Vec<f64> = r.iter().zip(vx).map(|(r, v)| r * v).collect();
+    let n = ay.len().min(rv.len()) as f64;
+    if n < 10.0 {
+        return None;
+    }
+    let (ma, mr) = (ay.iter().sum::<f64>() / n, rv.iter().sum::<f64>() / n);
+    let (mut sab, mut saa, mut sbb) = (0.0, 0.0, 0.0);
+    for (a, b) in ay.iter().zip(&rv) {
+        sab += (a - ma) * (b - mr);
+        saa += (a - ma) * (a - ma);
+        sbb += (b - mr) * (b - mr);
+    }
+    if !(saa > 0.0 && sbb > 0.0) || (sab / (saa * sbb).sqrt()).abs() < 0.9 {
+        return None;
+    }
+    let peak = ay.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let (mut num, mut den, mut k) = (0.0, 0.0, 0usize);
+    for (a, b) in ay.iter().zip(&rv) {
+        if a.abs() > 0.2 * peak {
+            num += b * a;
+            den += a * a;
+            k += 1;
+        }
+    }
+    (k >= 10 && den > 0.0).then(|| num / den)
+}
 
 /// Which file of the test programme: decides the required channels.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -302,9 +370,34 @@ pub fn from_owned(
         if mb > MAX_BETA_RAD {
             return Err(Error::file(
                 path,
-                format!("beta reaches {mb:.3}, more than 90° as radians: it looks like degrees"),
+                format!("beta reaches {mb:.3}, which as radians is more than a car slides in these tests (20°): it looks like degrees"),
                 "convert to radians, or set [channels] beta = { name = \"beta\", scale = 0.017453292519943295 }",
             ));
+        }
+    }
+    let max_vx = vx.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    if max_vx > MAX_SPEED {
+        return Err(Error::file(
+            path,
+            format!("vx reaches {max_vx:.1}, which as m/s is more than 360 km/h: it looks like km/h"),
+            "convert vx to m/s, or set [channels] vx = { name = \"vx\", scale = 0.2777777777777778 }",
+        ));
+    }
+    // The channels against each other: a wrong unit of r, vx or ay shows as a known factor.
+    if let Some(k) = kinematic_ratio(&vx, &ay, &r) {
+        if !(0.6..=1.6).contains(&k) {
+            let suspect = UNIT_SUSPECTS
+                .iter()
+                .find(|(f, _, _)| (k / f - 1.0).abs() < 0.25 && k * f > 0.0);
+            if let Some((_, what, fix)) = suspect {
+                return Err(Error::file(
+                    path,
+                    format!(
+                        "r·vx is {k:.3} times ay where the car corners (1 in SI units): {what}"
+                    ),
+                    *fix,
+                ));
+            }
         }
     }
     Ok(HandlingData {

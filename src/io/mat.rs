@@ -788,7 +788,9 @@ fn truncated(path: &Path, vars: &[VarInfo]) -> Error {
 /// A name from a file as it may be printed: control characters (a newline in a corrupt
 /// name would break the one-line error) become `?`.
 pub(crate) fn printable(s: &str) -> String {
-    s.chars().map(|c| if c.is_control() { '?' } else { c }).collect()
+    s.chars()
+        .map(|c| if c.is_control() { '?' } else { c })
+        .collect()
 }
 
 /// Describes the variables of a file in one line: `t 3000x1 double, ay 3000x1 double`.

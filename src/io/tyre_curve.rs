@@ -23,23 +23,45 @@ pub fn read(path: &Path, sweep: Sweep) -> Result<Vec<TyrePoint>> {
         }
         cols = v;
     } else {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| Error::file(path, format!("cannot read ({e})"), "check the path"))?;
-        let mut lines = text
-            .lines()
-            .filter(|l| !l.trim().is_empty() && !l.starts_with('#'));
-        let header: Vec<String> = lines
-            .next()
-            .ok_or_else(|| {
-                Error::file(
-                    path,
-                    "empty file",
-                    "give a header slip,force,fz[,mz] and rows",
-                )
-            })?
-            .split(',')
-            .map(|s| s.trim().to_lowercase())
+        let bytes = crate::io::mat::read_bytes(path)?;
+        // A byte-order mark (Excel's UTF-8 CSV) is not part of the first column's name.
+        let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(&bytes);
+        // The delimiter is the one of comma, semicolon or tab that the header line holds
+        // (semicolons are the comma of locales with a decimal comma).
+        let first = bytes
+            .split(|&c| c == b'\n')
+            .find(|l| !l.iter().all(u8::is_ascii_whitespace) && !l.starts_with(b"#"))
+            .unwrap_or_default();
+        let delimiter = [b',', b';', b'\t']
+            .into_iter()
+            .max_by_key(|d| first.iter().filter(|c| *c == d).count())
+            .unwrap_or(b',');
+        let mut rd = csv::ReaderBuilder::new()
+            .delimiter(delimiter)
+            .comment(Some(b'#'))
+            .trim(csv::Trim::All)
+            .flexible(true)
+            .from_reader(bytes);
+        let bad_csv = |e: csv::Error| {
+            Error::file(
+                path,
+                format!("not a readable CSV file ({e})"),
+                "save it as CSV with a header slip,force,fz[,mz]",
+            )
+        };
+        let header: Vec<String> = rd
+            .headers()
+            .map_err(bad_csv)?
+            .iter()
+            .map(|s| s.to_lowercase())
             .collect();
+        if header.iter().all(|h| h.is_empty()) {
+            return Err(Error::file(
+                path,
+                "empty file",
+                "give a header slip,force,fz[,mz] and rows",
+            ));
+        }
         let idx = |n: &str| header.iter().position(|h| h == n);
         let (Some(is), Some(ifo), Some(ifz)) = (idx("slip"), idx("force"), idx("fz")) else {
             return Err(Error::file(
@@ -51,15 +73,26 @@ pub fn read(path: &Path, sweep: Sweep) -> Result<Vec<TyrePoint>> {
         let imz = idx("mz");
         has_mz = imz.is_some();
         let mut v = vec![Vec::new(), Vec::new(), Vec::new(), Vec::new()];
-        for (ln, l) in lines.enumerate() {
-            let f: Vec<&str> = l.split(',').collect();
+        for (ln, rec) in rd.records().enumerate() {
+            let rec = rec.map_err(bad_csv)?;
+            if rec.iter().all(str::is_empty) {
+                continue;
+            }
             let get = |i: usize| {
-                f.get(i)
-                    .and_then(|s| s.trim().parse::<f64>().ok())
+                rec.get(i)
+                    .and_then(|s| s.parse::<f64>().ok())
+                    .filter(|x| x.is_finite())
                     .ok_or_else(|| {
+                        let row: Vec<&str> = rec.iter().collect();
                         Error::file(
                             path,
-                            format!("data row {}: '{l}' is not numeric in every column", ln + 1),
+                            format!(
+                                "data row {}: '{}' is not a finite number in every column",
+                                ln + 1,
+                                crate::io::mat::printable(
+                                    &row.join(&(delimiter as char).to_string())
+                                )
+                            ),
                             "fix or remove the row",
                         )
                     })
