@@ -90,6 +90,16 @@ fn check_page(res: &Path) {
             "navigation names item {id}"
         );
     }
+    // Every equation is MathML converted from its LaTeX (none fell back to plain text), and
+    // no paragraph shows Markdown backticks.
+    let eqs = html.matches("class=\"eq\"").count();
+    assert!(eqs >= 18, "{eqs} equations");
+    assert_eq!(html.matches("class=\"eq\"><math").count(), eqs);
+    assert!(!html.contains("eqtext"));
+    for p in html.split("<p>").skip(1) {
+        let p = &p[..p.find("</p>").unwrap_or(p.len())];
+        assert!(!p.contains('`'), "a backtick in: {p}");
+    }
     // Self-contained: no image element, no source or link to another file.
     assert!(!html.contains("<img"), "an <img> element");
     assert!(!html.contains(" src="), "a src attribute");
@@ -216,7 +226,10 @@ fn report_has_every_item_is_up_to_date_and_passes_the_browser_check() {
         String::from_utf8_lossy(&out.stdout),
         String::from_utf8_lossy(&out.stderr)
     );
+    // The screenshot (with the rendered equations) stays as the test's artefact.
     assert!(res.join("screenshot.png").exists());
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("zero-size= "), "{text}");
 }
 
 fn numbers(v: &Value, out: &mut Vec<f64>) {

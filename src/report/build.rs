@@ -122,7 +122,10 @@ fn part1(s: &Study, doc: &mut Document) -> Result<()> {
     let hp = &p1.statics.params;
     let st = &p1.statics.statics;
     let mut s1a = Section::new("1a", "Sprung mass and centre of gravity");
-    s1a.eq("m_s = (m_FL − m_a1) + (m_RL − m_a2),   a = L·(m_RL − m_a2)/m_s,   b = L − a");
+    s1a.eq(
+        "m_s = (m_FL − m_a1) + (m_RL − m_a2),   a = L·(m_RL − m_a2)/m_s,   b = L − a",
+        r"m_s = (m_{FL} - m_{a1}) + (m_{RL} - m_{a2}), \quad a = \frac{L\,(m_{RL} - m_{a2})}{m_s}, \quad b = L - a",
+    );
     s1a.table(
         "Table 1a.1: half-car statics",
         &["quantity", "value"],
@@ -152,10 +155,22 @@ fn part1(s: &Study, doc: &mut Document) -> Result<()> {
     doc.sections.push(s1a);
     let mut s1b = Section::new("1b", "Equations of motion with gravity");
     s1b.p("States: body CG heave z_s (up), pitch θ (nose down), unsprung displacements z_u1, z_u2 (up), all from the geometry at t = 0. Deflections are positive in compression: d_si = z_ui − z_i with z_1 = z_s − aθ, z_2 = z_s + bθ; d_ti = z_ri − z_ui. Forces F_si = P_si + k_si d_si + d_si ḋ_si and F_ti = P_ti + k_t d_ti (P: preloads, zero without preload).");
-    s1b.eq("m_s z̈_s = F_s1 + F_s2 − m_s g");
-    s1b.eq("I_y θ̈ = −a F_s1 + b F_s2");
-    s1b.eq("m_a1 z̈_u1 = F_t1 − F_s1 − m_a1 g");
-    s1b.eq("m_a2 z̈_u2 = F_t2 − F_s2 − m_a2 g");
+    s1b.eq(
+        "m_s z̈_s = F_s1 + F_s2 − m_s g",
+        r"m_s \ddot{z}_s = F_{s1} + F_{s2} - m_s g",
+    );
+    s1b.eq(
+        "I_y θ̈ = −a F_s1 + b F_s2",
+        r"I_y \ddot{\theta} = -a F_{s1} + b F_{s2}",
+    );
+    s1b.eq(
+        "m_a1 z̈_u1 = F_t1 − F_s1 − m_a1 g",
+        r"m_{a1} \ddot{z}_{u1} = F_{t1} - F_{s1} - m_{a1} g",
+    );
+    s1b.eq(
+        "m_a2 z̈_u2 = F_t2 − F_s2 − m_a2 g",
+        r"m_{a2} \ddot{z}_{u2} = F_{t2} - F_{s2} - m_{a2} g",
+    );
     s1b.p("In state-space form ẋ = A x + B (z_r1, z_r2, 1): the third input carries gravity and the preloads, so one exact discretisation covers every test (src/model/halfcar).");
     doc.sections.push(s1b);
     let mut s1c = Section::new("1c", "Block diagram");
@@ -233,7 +248,10 @@ fn part1(s: &Study, doc: &mut Document) -> Result<()> {
 
     let rd = &p1.road;
     let mut s1f = Section::new("1f", "Road spectrum and ISO 8608 class");
-    s1f.eq("Gd(n) = Gd(n0)·(n/n0)^(−w),   n0 = 0.1 cycles/m,   w = 2");
+    s1f.eq(
+        "Gd(n) = Gd(n0)·(n/n0)^(−w),   n0 = 0.1 cycles/m,   w = 2",
+        r"G_d(n) = G_d(n_0) \left(\frac{n}{n_0}\right)^{-w}, \quad n_0 = 0.1\ \text{cycles/m}, \quad w = 2",
+    );
     let (b0, b1) = rd.band_cycles_per_m;
     s1f.table(
         "Table 1f.1: road tracks",
@@ -504,14 +522,24 @@ fn part2(s: &Study, doc: &mut Document) -> Result<()> {
         .map(|c| c.cornering.vehicle.wheelbase)
         .collect();
     let same_l = wheelbases.windows(2).all(|w| w[0] == w[1]);
-    s2a.eq(if same_l {
-        format!(
-            "a = l·m_rear/m,   b = l·m_front/m,   l = {} m",
-            wheelbases[0]
+    let (text, tex) = if same_l {
+        (
+            format!(
+                "a = l·m_rear/m,   b = l·m_front/m,   l = {} m",
+                wheelbases[0]
+            ),
+            format!(
+                r"a = \frac{{l\, m_{{rear}}}}{{m}}, \quad b = \frac{{l\, m_{{front}}}}{{m}}, \quad l = {}\ \text{{m}}",
+                wheelbases[0]
+            ),
         )
     } else {
-        "a = l·m_rear/m,   b = l·m_front/m".into()
-    });
+        (
+            "a = l·m_rear/m,   b = l·m_front/m".into(),
+            r"a = \frac{l\, m_{rear}}{m}, \quad b = \frac{l\, m_{front}}{m}".to_string(),
+        )
+    };
+    s2a.eq(text, tex);
     s2a.table(
         "Table 2a.1: CG location of every case",
         &head,
@@ -564,8 +592,14 @@ fn part2(s: &Study, doc: &mut Document) -> Result<()> {
         "2c",
         "Cornering stiffness from the steady-state circular test",
     );
-    s2c.eq("δ_s/i_s = l/R + c_δ + (m/l)(b/C1 − a/C2)·a_y");
-    s2c.eq("β = b/R + c_β − (m·a/(l·C2))·a_y");
+    s2c.eq(
+        "δ_s/i_s = l/R + c_δ + (m/l)(b/C1 − a/C2)·a_y",
+        r"\frac{\delta_s}{i_s} = \frac{l}{R} + c_\delta + \frac{m}{l}\left(\frac{b}{C_1} - \frac{a}{C_2}\right) a_y",
+    );
+    s2c.eq(
+        "β = b/R + c_β − (m·a/(l·C2))·a_y",
+        r"\beta = \frac{b}{R} + c_\beta - \frac{m\,a}{l\,C_2}\, a_y",
+    );
     let o = &s.options.cornering;
     s2c.p(format!("Fitted over the runs with {} ≤ |a_y| ≤ {} m/s² (run means, weighted by each channel's noise level estimated from the data), as a bounded QP in 1/C1, 1/C2 (clarabel) and by argmin in C1, C2; their agreement is listed. Free intercepts c_δ, c_β (default, ISO 4138 gradient method) absorb sensor offsets; the exercise's fixed intercepts (c = 0) are listed beside them.", o.ay_min, o.ay_max));
     s2c.table(
@@ -634,7 +668,10 @@ fn part2(s: &Study, doc: &mut Document) -> Result<()> {
 
     // 2d
     let mut s2d = Section::new("2d", "Understeer gradient");
-    s2d.eq("η = (m/l)·(b/C1 − a/C2)   [rad per m/s², front wheel];   v_ch = √(l/η) (understeer),   v_crit = √(−l/η) (oversteer)");
+    s2d.eq(
+        "η = (m/l)·(b/C1 − a/C2)   [rad per m/s², front wheel];   v_ch = √(l/η) (understeer),   v_crit = √(−l/η) (oversteer)",
+        r"\eta = \frac{m}{l}\left(\frac{b}{C_1} - \frac{a}{C_2}\right), \quad v_{ch} = \sqrt{l/\eta}\ (\eta > 0), \quad v_{crit} = \sqrt{-l/\eta}\ (\eta < 0)",
+    );
     let tol = cases
         .first()
         .map(|c| c.cornering.neutral_tolerance_deg_per_g)
@@ -735,7 +772,10 @@ fn part2(s: &Study, doc: &mut Document) -> Result<()> {
 
     // 2e
     let mut s2e = Section::new("2e", "Yaw-velocity gain");
-    s2e.eq("r/δ_s = u / (i_s·(l + η·u²))");
+    s2e.eq(
+        "r/δ_s = u / (i_s·(l + η·u²))",
+        r"\frac{r}{\delta_s} = \frac{u}{i_s\,(l + \eta u^2)}",
+    );
     let refs: Vec<_> = cases.iter().map(|c| &c.cornering.result).collect();
     if let Some(c0) = cases.first() {
         fig(
@@ -855,9 +895,18 @@ fn part2_dynamics(s: &Study, doc: &mut Document, head: &[&str]) -> Result<()> {
         ],
     );
     let mut s2g = Section::new("2g", "State space with tyre relaxation");
-    s2g.eq("(σ_i/u)·dFy_i/dt + Fy_i = C_i·α_i,   σ_i = C_i/k,   α1 = δ − (v + a r)/u,   α2 = −(v − b r)/u");
-    s2g.eq("A = [0, −u, 1/m, 1/m; 0, 0, a/Izz, −b/Izz; −k, −k·a, −u·k/C1, 0; −k, k·b, 0, −u·k/C2]");
-    s2g.eq("B = [0; 0; u·k/i_s; 0],   C = [0, 0, 1/m, 1/m; 0, 1, 0, 0],   D = [0; 0]   (states v, r, Fy1, Fy2; outputs a_y, r)");
+    s2g.eq(
+        "(σ_i/u)·dFy_i/dt + Fy_i = C_i·α_i,   σ_i = C_i/k,   α1 = δ − (v + a r)/u,   α2 = −(v − b r)/u",
+        r"\frac{\sigma_i}{u} \dot{F}_{y,i} + F_{y,i} = C_i \alpha_i, \quad \sigma_i = \frac{C_i}{k}, \quad \alpha_1 = \delta - \frac{v + a r}{u}, \quad \alpha_2 = -\frac{v - b r}{u}",
+    );
+    s2g.eq(
+        "A = [0, −u, 1/m, 1/m; 0, 0, a/Izz, −b/Izz; −k, −k·a, −u·k/C1, 0; −k, k·b, 0, −u·k/C2]",
+        r"A = \begin{bmatrix} 0 & -u & 1/m & 1/m \\ 0 & 0 & a/I_{zz} & -b/I_{zz} \\ -k & -k a & -u k/C_1 & 0 \\ -k & k b & 0 & -u k/C_2 \end{bmatrix}",
+    );
+    s2g.eq(
+        "B = [0; 0; u·k/i_s; 0],   C = [0, 0, 1/m, 1/m; 0, 1, 0, 0],   D = [0; 0]   (states v, r, Fy1, Fy2; outputs a_y, r)",
+        r"B = \begin{bmatrix} 0 \\ 0 \\ u k/i_s \\ 0 \end{bmatrix}, \quad C = \begin{bmatrix} 0 & 0 & 1/m & 1/m \\ 0 & 1 & 0 & 0 \end{bmatrix}, \quad D = \begin{bmatrix} 0 \\ 0 \end{bmatrix}, \quad x = (v, r, F_{y1}, F_{y2}), \quad y = (a_y, r)",
+    );
     let mut s2h = Section::new("2h", "Tyre relaxation fitted");
     s2h.table(
         "Table 2h.1: relaxation fit",
@@ -1375,7 +1424,10 @@ fn part2_nonlinear(s: &Study, doc: &mut Document, head: &[&str]) -> Result<()> {
         "Beyond the exercise: axle characteristics and a nonlinear single-track model",
     );
     sec.p("Each steady-state run gives the axle forces Fy1 = m a_y b/l, Fy2 = m a_y a/l and the axle slip angles α1 = δ − β − a r/u, α2 = −β + b r/u at its own a_y, up to the last run (sensor offsets of 2c removed). Each axle's Fy(α) is fitted with a Magic-Formula curve (B, C, D, E), with the brush model of part 3 as an axle of two tyres (c_p, μ) and with a straight line, each with a free force offset, by argmin; Akaike's criterion AIC = n ln(SSR/n) + 2k chooses. The tangent at α = 0 is the small-signal cornering stiffness. Items 2f-2k use the linear-range (secant) C1, C2 of 2c, as the exercise asks; the small-signal values are what a linear model valid at small inputs would use.");
-    sec.eq("Fy = D sin(C atan(Bα − E(Bα − atan Bα))),   C_α = B·C·D");
+    sec.eq(
+        "Fy = D sin(C atan(Bα − E(Bα − atan Bα))),   C_α = B·C·D",
+        r"F_y = D \sin\left(C \arctan\left(B\alpha - E\,(B\alpha - \arctan B\alpha)\right)\right), \quad C_\alpha = B C D",
+    );
     let axle_row = |label: &str, i: usize| {
         row(label, cases, move |c| {
             let a = &c.axle.axles[i];
@@ -1727,7 +1779,10 @@ fn part3(s: &Study, doc: &mut Document) -> Result<()> {
     let figs = crate::plot::tyre::all(bp);
     let mut it = figs.into_iter();
     let mut s3a = Section::new("3a", "Contact length");
-    s3a.eq("ρ = Fz/c_z,   a = 0.35·r_f·(ρ/r_f + 2.25·√(ρ/r_f))   (VD sheets p. 181)");
+    s3a.eq(
+        "ρ = Fz/c_z,   a = 0.35·r_f·(ρ/r_f + 2.25·√(ρ/r_f))   (VD sheets p. 181)",
+        r"\rho = \frac{F_z}{c_z}, \quad a = 0.35\, r_f \left(\frac{\rho}{r_f} + 2.25 \sqrt{\frac{\rho}{r_f}}\right)",
+    );
     s3a.p(format!(
         "With r_f = {} m and c_z = {} N/m, at {} N: ρ = {} mm, a = {} mm. The half-length grows steeply at small loads (the √ term) and almost linearly beyond.",
         bp.r_f,
@@ -1740,8 +1795,14 @@ fn part3(s: &Study, doc: &mut Document) -> Result<()> {
         fig(&mut s3a, x)?;
     }
     let mut s3b = Section::new("3b", "The brush model function");
-    s3b.eq("σx = κ/(1+κ),   σy = tan α/(1+κ),   σ = √(σx² + σy²),   θ = 2·c_p·a²/(3·μ·Fz)");
-    s3b.eq("θσ < 1: F = μFz·(1 − λ³), λ = 1 − θσ;   θσ ≥ 1: F = μFz;   Fx = F·σx/σ, Fy = F·σy/σ,   Mz = −a·λ³(1−λ)/(1−λ³)·Fy");
+    s3b.eq(
+        "σx = κ/(1+κ),   σy = tan α/(1+κ),   σ = √(σx² + σy²),   θ = 2·c_p·a²/(3·μ·Fz)",
+        r"\sigma_x = \frac{\kappa}{1+\kappa}, \quad \sigma_y = \frac{\tan\alpha}{1+\kappa}, \quad \sigma = \sqrt{\sigma_x^2 + \sigma_y^2}, \quad \theta = \frac{2 c_p a^2}{3 \mu F_z}",
+    );
+    s3b.eq(
+        "θσ < 1: F = μFz·(1 − λ³), λ = 1 − θσ;   θσ ≥ 1: F = μFz;   Fx = F·σx/σ, Fy = F·σy/σ,   Mz = −a·λ³(1−λ)/(1−λ³)·Fy",
+        r"F = \mu F_z (1 - \lambda^3),\ \lambda = 1 - \theta\sigma\ (\theta\sigma < 1); \quad F = \mu F_z\ (\theta\sigma \geq 1); \quad F_x = F \frac{\sigma_x}{\sigma}, \quad F_y = F \frac{\sigma_y}{\sigma}, \quad M_z = -a \frac{\lambda^3 (1-\lambda)}{1-\lambda^3} F_y",
+    );
     s3b.p(
         "Listing of the function (src/model/brush.rs, taken from the source when vdyn is built):",
     );

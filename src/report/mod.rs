@@ -5,8 +5,9 @@
 //!
 //! The HTML has no external resources: the style sheet is inline and every figure is inline
 //! SVG, so the page can be mailed or archived and can never disagree with its own text. A
-//! short inline script checks on load that every figure has a size, that no other file was
-//! requested and that no script error occurred, writing the verdict into `#vdyn-check`
+//! short inline script checks on load that every figure has a size, that every equation is
+//! MathML (converted from its LaTeX by latex2mathml, which Chromium renders natively) with a
+//! size, that no other file was requested and that no script error occurred, writing the verdict into `#vdyn-check`
 //! (what the browser check in `tests/browser_check.sh` reads). The Markdown links its
 //! figures as `figures/<stem>.svg`, files that only the report writes.
 
@@ -14,13 +15,29 @@ pub mod build;
 
 use serde::Serialize;
 
+/// A numbered equation in two forms.
+#[derive(Clone, Debug, Serialize)]
+pub struct Equation {
+    /// Plain-text mathematics (report.md; the fallback where the LaTeX does not convert).
+    pub text: String,
+    /// LaTeX source of the same equation.
+    pub tex: String,
+}
+
+/// The MathML of a LaTeX equation (display style), or None when latex2mathml cannot
+/// convert it.
+pub fn mathml(tex: &str) -> Option<String> {
+    latex2mathml::latex_to_mathml(tex, latex2mathml::DisplayStyle::Block).ok()
+}
+
 /// A block of a section.
 #[derive(Clone, Debug, Serialize)]
 pub enum Block {
     /// A paragraph (plain text; `**x**` is not interpreted).
     Para(String),
-    /// A numbered equation (plain-text mathematics).
-    Eq(String),
+    /// A numbered equation: plain text (report.md) and LaTeX, rendered to MathML in
+    /// index.html.
+    Eq(Equation),
     /// A table: caption, header, rows.
     Table(String, Vec<String>, Vec<Vec<String>>),
     /// A figure: file stem, caption and the SVG text.
@@ -69,9 +86,12 @@ impl Section {
         self.blocks.push(Block::Para(s.into()));
         self
     }
-    /// Adds an equation.
-    pub fn eq(&mut self, s: impl Into<String>) -> &mut Self {
-        self.blocks.push(Block::Eq(s.into()));
+    /// Adds an equation: its plain text and its LaTeX.
+    pub fn eq(&mut self, text: impl Into<String>, tex: impl Into<String>) -> &mut Self {
+        self.blocks.push(Block::Eq(Equation {
+            text: text.into(),
+            tex: tex.into(),
+        }));
         self
     }
     /// Adds a table.
@@ -106,6 +126,30 @@ pub struct Document {
     pub sections: Vec<Section>,
 }
 
+/// `text` between backticks as `<code>` (after escaping), as Markdown shows it; an unpaired
+/// backtick stays as it is.
+fn code_spans(s: &str) -> String {
+    let parts: Vec<&str> = s.split('`').collect();
+    if parts.len() < 3 {
+        return s.to_string();
+    }
+    let mut out = String::new();
+    let pairs = (parts.len() - 1) / 2 * 2;
+    for (i, p) in parts.iter().enumerate() {
+        if i > 0 {
+            out.push_str(if i > pairs {
+                "`"
+            } else if i % 2 == 1 {
+                "<code>"
+            } else {
+                "</code>"
+            });
+        }
+        out.push_str(p);
+    }
+    out
+}
+
 fn esc(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
@@ -121,7 +165,7 @@ figure{margin:1em 0}figure svg{max-width:100%;height:auto;border:1px solid #ddd}
 .eq{display:flex;justify-content:space-between;font-family:DejaVu Sans Mono,monospace;background:#fafafa;padding:.4em .8em;margin:.5em 0}\
 pre{background:#f6f6f6;padding:.8em;overflow-x:auto;font-size:.85em}nav a{display:inline-block;margin:0 .8em .2em 0}#vdyn-check{display:none}";
 
-const CHECK: &str = "<script>\nwindow.vdynErrors=[];window.addEventListener('error',function(e){window.vdynErrors.push(String(e.message||e))});\nwindow.addEventListener('load',function(){var figs=document.querySelectorAll('figure svg'),bad=[];for(var i=0;i<figs.length;i++){var r=figs[i].getBoundingClientRect();if(!(r.width>0&&r.height>0)){bad.push(i)}}\nvar ext=(window.performance&&performance.getEntriesByType)?performance.getEntriesByType('resource').map(function(e){return e.name}):[];var imgs=document.images.length;\nvar ok=bad.length===0&&ext.length===0&&imgs===0&&window.vdynErrors.length===0&&figs.length>0;var c=document.getElementById('vdyn-check');c.textContent=(ok?'VDYN-CHECK-OK':'VDYN-CHECK-FAIL')+' figures='+figs.length+' empty='+bad.join(',')+' requests='+ext.join(',')+' img='+imgs+' errors='+window.vdynErrors.join('|');});\n</script>";
+const CHECK: &str = "<script>\nwindow.vdynErrors=[];window.addEventListener('error',function(e){window.vdynErrors.push(String(e.message||e))});\nwindow.addEventListener('load',function(){var figs=document.querySelectorAll('figure svg'),bad=[];for(var i=0;i<figs.length;i++){var r=figs[i].getBoundingClientRect();if(!(r.width>0&&r.height>0)){bad.push(i)}}\nvar ext=(window.performance&&performance.getEntriesByType)?performance.getEntriesByType('resource').map(function(e){return e.name}):[];var imgs=document.images.length;\nvar eqs=document.querySelectorAll('.eq'),maths=document.querySelectorAll('.eq math'),flat=[];for(var j=0;j<maths.length;j++){var q=maths[j].getBoundingClientRect();if(!(q.width>0&&q.height>0)){flat.push(j)}}\nvar ok=bad.length===0&&ext.length===0&&imgs===0&&window.vdynErrors.length===0&&figs.length>0&&maths.length===eqs.length&&flat.length===0;var c=document.getElementById('vdyn-check');c.textContent=(ok?'VDYN-CHECK-OK':'VDYN-CHECK-FAIL')+' figures='+figs.length+' empty='+bad.join(',')+' equations='+eqs.length+' mathml='+maths.length+' zero-size='+flat.join(',')+' requests='+ext.join(',')+' img='+imgs+' errors='+window.vdynErrors.join('|');});\n</script>";
 
 /// Escapes Markdown's inline syntax in plain text (`|` breaks tables, `*` and `_` make
 /// emphasis, `[`, `]`, `<`, `>` and backticks make links, HTML and code).
@@ -153,7 +197,7 @@ impl Document {
         h.push_str(&esc(&self.title));
         h.push_str("</h1>\n");
         for p in &self.intro {
-            h.push_str(&format!("<p>{}</p>\n", esc(p)));
+            h.push_str(&format!("<p>{}</p>\n", code_spans(&esc(p))));
         }
         h.push_str("<nav>");
         for s in &self.sections {
@@ -175,12 +219,14 @@ impl Document {
             ));
             for b in &s.blocks {
                 match b {
-                    Block::Para(p) => h.push_str(&format!("<p>{}</p>\n", esc(p))),
+                    Block::Para(p) => h.push_str(&format!("<p>{}</p>\n", code_spans(&esc(p)))),
                     Block::Eq(e) => {
                         eq += 1;
+                        let body = mathml(&e.tex).unwrap_or_else(|| {
+                            format!("<span class=\"eqtext\">{}</span>", esc(&e.text))
+                        });
                         h.push_str(&format!(
-                            "<div class=\"eq\"><span>{}</span><span>({eq})</span></div>\n",
-                            esc(e)
+                            "<div class=\"eq\">{body}<span>({eq})</span></div>\n"
                         ));
                     }
                     Block::Table(c, head, rows) => {
@@ -232,7 +278,7 @@ impl Document {
                     Block::Para(p) => m.push_str(&format!("{}\n\n", md_escape(p))),
                     Block::Eq(e) => {
                         eq += 1;
-                        m.push_str(&format!("    {e}        ({eq})\n\n"));
+                        m.push_str(&format!("    {}        ({eq})\n\n", e.text));
                     }
                     Block::Table(c, head, rows) => {
                         let cells = |r: &[String]| {
@@ -328,4 +374,28 @@ pub fn write(
         figures: figs.len(),
         sections: doc.sections.iter().map(|s| s.id.clone()).collect(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn code_spans_pair_backticks_and_leave_an_odd_one() {
+        assert_eq!(
+            code_spans("run `vdyn report` now"),
+            "run <code>vdyn report</code> now"
+        );
+        assert_eq!(code_spans("a `b` c `d"), "a <code>b</code> c `d");
+        assert_eq!(code_spans("no ticks"), "no ticks");
+    }
+
+    #[test]
+    fn equations_become_mathml() {
+        let m = mathml(r"\frac{r}{\delta_s} = \frac{u}{i_s\,(l + \eta u^2)}").unwrap();
+        assert!(
+            m.starts_with("<math") && m.contains("<mfrac>") && m.contains("δ"),
+            "{m}"
+        );
+    }
 }
