@@ -93,3 +93,35 @@ fn halfcar_step_takes_km_h_like_every_other_command() {
         assert!(!h.stdout.contains("[m/s]"), "{cmd:?}: {}", h.stdout);
     }
 }
+
+#[test]
+fn report_timings_name_every_case_s_stages() {
+    // What --timings prints (no time is asserted: timings belong in benchmarks).
+    let w = workspace();
+    for e in std::fs::read_dir(data_dir()).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|x| x == "mat") {
+            std::fs::copy(&p, w.path().join("data").join(p.file_name().unwrap())).unwrap();
+        }
+    }
+    let r = vdyn(w.path(), &["report", "--quiet", "--timings"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    for case in ["unloaded", "loaded"] {
+        for stage in [
+            "steady-state cornering",
+            "FRFs, yaw inertia, relaxation",
+            "J-turn, lane change",
+        ] {
+            assert!(
+                r.stdout.contains(&format!("ms  {case}: {stage}")),
+                "{case} {stage}: {}",
+                r.stdout
+            );
+        }
+    }
+    assert!(
+        r.stdout.contains("ms  part 1: half car") && r.stdout.contains("ms  total"),
+        "{}",
+        r.stdout
+    );
+}

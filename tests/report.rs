@@ -139,7 +139,7 @@ fn check_titles(w: &Path) {
     let study = vdyn::study::all::run(
         &folder,
         &vdyn::study::all::StudyOptions::default(),
-        &mut |_| {},
+        &mut |_, _| {},
     )
     .unwrap();
     let doc = vdyn::report::build::document(&study).unwrap();

@@ -58,19 +58,17 @@ pub fn exec(g: &Globals, a: Args) -> Result<Output> {
     };
     let pb = bar(9, a.quiet);
     let t0 = Instant::now();
-    let mut last = Instant::now();
     let mut times: Vec<(String, f64)> = Vec::new();
-    let mut stage = |name: &str| {
-        let now = Instant::now();
-        times.push((name.into(), (now - last).as_secs_f64()));
-        last = now;
+    let mut stage = |name: &str, d: std::time::Duration| {
+        times.push((name.into(), d.as_secs_f64()));
         pb.set_message(name.to_string());
         pb.inc(1);
     };
     let study = all::run(&folder, &opts, &mut stage)?;
+    let t_write = Instant::now();
     all::write_fits(&folder, &study)?;
     let w = crate::report::write(&study, &g.results_dir, g.png)?;
-    stage("report written");
+    stage("report written", t_write.elapsed());
     pb.finish_and_clear();
     let total = t0.elapsed().as_secs_f64();
     let mut text = format!("wrote {}, {}, {}\n", w.index, w.markdown, w.summary);

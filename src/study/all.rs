@@ -142,8 +142,29 @@ impl Study {
     }
 }
 
-/// Runs the whole study; `stage` is told the name of each finished stage.
-pub fn run(folder: &Folder, o: &StudyOptions, stage: &mut dyn FnMut(&str)) -> Result<Study> {
+/// Told the name and the duration of each finished stage (per case where a stage runs per
+/// case); with jobs > 1 the stages of part 2 are reported after part 1's, each with its own
+/// duration on its own thread.
+pub type Stage<'a> = &'a mut dyn FnMut(&str, std::time::Duration);
+
+/// Times the stages of one thread.
+struct Lap(std::time::Instant);
+
+impl Lap {
+    fn new() -> Self {
+        Lap(std::time::Instant::now())
+    }
+    /// The time since the last lap.
+    fn lap(&mut self) -> std::time::Duration {
+        let now = std::time::Instant::now();
+        let d = now - self.0;
+        self.0 = now;
+        d
+    }
+}
+
+/// Runs the whole study; `stage` is told the name and duration of each finished stage.
+pub fn run(folder: &Folder, o: &StudyOptions, stage: Stage) -> Result<Study> {
     o.frf.check()?;
     let (vf, cases) = folder.cases(&o.cases, o.cases.is_empty())?;
     // Part 1 (independent of part 2: on its own thread when jobs > 1).
@@ -164,22 +185,31 @@ pub fn run(folder: &Folder, o: &StudyOptions, stage: &mut dyn FnMut(&str)) -> Re
         })
     };
     if o.jobs > 1 {
+        let mut stages2: Vec<(String, std::time::Duration)> = Vec::new();
         let (p1, p2) = std::thread::scope(|sc| {
-            let h = sc.spawn(part1_of);
-            let p2 = part2(folder, &vf, &cases, o, &mut |_| {});
+            let h = sc.spawn(|| {
+                let mut lap = Lap::new();
+                part1_of().map(|p| (p, lap.lap()))
+            });
+            let p2 = part2(folder, &vf, &cases, o, &mut |n, d| {
+                stages2.push((n.to_string(), d))
+            });
             let p1 = h
                 .join()
                 .unwrap_or_else(|_| Err(crate::error::Error::Internal("part 1 panicked".into())));
             (p1, p2)
         });
-        let part1 = p1?;
-        stage("part 1: half car (in parallel with part 2)");
+        let (part1, d1) = p1?;
+        stage("part 1: half car (own thread, beside part 2)", d1);
+        for (n, d) in &stages2 {
+            stage(n, *d);
+        }
         let (cases, eigen) = p2?;
-        stage("part 2: single track");
         return finish(folder, o, part1, cases, eigen, stage);
     }
+    let mut lap = Lap::new();
     let part1 = part1_of()?;
-    stage("part 1: half car");
+    stage("part 1: half car", lap.lap());
     let (cases, eigen) = part2(folder, &vf, &cases, o, stage)?;
     finish(folder, o, part1, cases, eigen, stage)
 }
@@ -190,15 +220,16 @@ fn part2(
     vf: &crate::io::config::VehicleFile,
     cases: &[crate::model::single_track::VehicleCase],
     o: &StudyOptions,
-    stage: &mut dyn FnMut(&str),
+    stage: Stage,
 ) -> Result<(Vec<CaseStudy>, EigenStudy)> {
     let vf = vf.clone();
-    // Part 2.
+    let mut lap = Lap::new();
+    // Part 2, timed per case.
     let mut corners = Vec::new();
     for c in cases {
         corners.push(corner::run(folder, &vf, c, o.cornering)?);
+        stage(&format!("{}: steady-state cornering", c.case), lap.lap());
     }
-    stage("steady-state cornering");
     let mut frfs = Vec::new();
     for cs in &corners {
         let path = folder.test_path(Test::PseudoRandom, &cs.case);
@@ -211,11 +242,14 @@ fn part2(
             InputFile::of(&path)?,
             o.frf,
         )?);
+        stage(
+            &format!("{}: FRFs, yaw inertia, relaxation", cs.case),
+            lap.lap(),
+        );
     }
-    stage("FRFs, yaw inertia, relaxation");
     let models: Vec<CaseModels> = frfs.iter().map(|f| f.models(o.cornering.ay_max)).collect();
     let eigen = dynamics::eigen(&models, &o.eigen_speeds_kmh)?;
-    stage("eigenvalues");
+    stage("eigenvalues", lap.lap());
     let bp = folder.brush()?;
     let mut out = Vec::new();
     for ((cs, fr), m) in corners.into_iter().zip(frfs).zip(models) {
@@ -250,8 +284,15 @@ fn part2(
             jturn: j,
             lane_change: l,
         });
+        stage(
+            &format!(
+                "{}: J-turn, lane change, axle characteristics, nonlinear model, time-domain fits",
+                out.last()
+                    .map_or("", |c: &CaseStudy| c.cornering.case.as_str())
+            ),
+            lap.lap(),
+        );
     }
-    stage("J-turn and lane change, axle characteristics, nonlinear model");
     Ok((out, eigen))
 }
 
@@ -261,11 +302,12 @@ fn finish(
     part1: Part1,
     out: Vec<CaseStudy>,
     eigen: EigenStudy,
-    stage: &mut dyn FnMut(&str),
+    stage: Stage,
 ) -> Result<Study> {
+    let mut lap = Lap::new();
     let bp = folder.brush()?;
     let tyre_s = tyre::study(&bp, o.tyre)?;
-    stage("brush tyre");
+    stage("brush tyre", lap.lap());
     let corner_refs: Vec<CorneringStudy> = out.iter().map(|c| c.cornering.clone()).collect();
     Ok(Study {
         vdyn_version: env!("CARGO_PKG_VERSION").into(),
