@@ -76,7 +76,12 @@ fn a_j_turn_in_every_layout_fits_to_the_same_numbers() {
         "Jturn_struct_v73.mat",
     ] {
         let f = fit(name);
-        for (a, b) in f.uncertain.iter().zip(&base.uncertain) {
+        for (a, b) in f
+            .parameters()
+            .into_iter()
+            .zip(base.parameters())
+            .map(|(a, b)| (&a.uncertain, &b.uncertain))
+        {
             for (x, y) in [
                 (a.value, b.value),
                 (a.default.ci95[0], b.default.ci95[0]),

@@ -516,7 +516,8 @@ fn timedomain_cmd(g: &Globals, a: TimeDomainArgs) -> Result<Output> {
         "Time-domain (output-error) fit, case {}, {} ({} samples)\n",
         a.case, f.test, f.samples
     );
-    for (u, e) in f.uncertain.iter().zip(&f.estimates) {
+    for (p, e) in f.parameters().into_iter().zip(&f.estimates) {
+        let u = &p.uncertain;
         let _ = writeln!(
             text,
             "  {:<4} {:>12.5e}  95% [{:.5e}, {:.5e}] ({}){}",
@@ -531,13 +532,10 @@ fn timedomain_cmd(g: &Globals, a: TimeDomainArgs) -> Result<Output> {
     let _ = writeln!(
         text,
         "  sensor offsets {}; sandwich bandwidth {} samples",
-        match f.zeroed_on_lead_in {
-            Some(t) => format!("zeroed on the {t:.2} s straight lead-in"),
-            None => format!(
-                "fitted: a_y {:.4} m/s², r {:.5} rad/s",
-                f.estimates[f.estimates.len() - 2].value,
-                f.estimates[f.estimates.len() - 1].value
-            ),
+        match (f.zeroed_on_lead_in, f.offsets) {
+            (Some(t), _) => format!("zeroed on the {t:.2} s straight lead-in"),
+            (None, Some(o)) => format!("fitted: a_y {:.4} m/s², r {:.5} rad/s", o.ay, o.r),
+            (None, None) => "not corrected".into(),
         },
         f.sandwich_lag
     );

@@ -1563,8 +1563,8 @@ fn part2_timedomain(s: &Study, doc: &mut Document) {
             rows.push(vec![
                 c.cornering.case.clone(),
                 fit.test.clone(),
-                fit.uncertain.first().map_or("-".into(), |u| iv(u, false)),
-                fit.uncertain.get(1).map_or("-".into(), |u| iv(u, true)),
+                iv(&fit.izz.uncertain, false),
+                iv(&fit.k.uncertain, true),
                 match fit.zeroed_on_lead_in {
                     Some(t) => format!("zeroed on {} s lead-in", f(t, 2)),
                     None => "fitted".into(),
@@ -1588,16 +1588,17 @@ fn part2_timedomain(s: &Study, doc: &mut Document) {
     // Which test determines which parameter: the narrowest relative interval of each.
     for c in &s.cases {
         let mut parts = Vec::new();
-        for (q, name) in [(0, "Izz"), (1, "k")] {
+        type Pick = fn(&crate::study::timedomain::TimeDomainFit) -> f64;
+        let picks: [(Pick, &str); 2] = [
+            (|fit| fit.izz.half_width_percent, "Izz"),
+            (|fit| fit.k.half_width_percent, "k"),
+        ];
+        for (pick, name) in picks {
             let by: Vec<(&str, f64)> = c
                 .timedomain
                 .fits
                 .iter()
-                .filter_map(|fit| {
-                    fit.half_width_percent
-                        .get(q)
-                        .map(|h| (fit.test.as_str(), *h))
-                })
+                .map(|fit| (fit.test.as_str(), pick(fit)))
                 .filter(|(_, r)| r.is_finite())
                 .collect();
             let best = by.iter().min_by(|a, b| a.1.total_cmp(&b.1));

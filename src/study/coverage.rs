@@ -86,11 +86,11 @@ pub fn estimates(folder: &Folder) -> Result<Vec<Estimate>> {
         recs.push(timedomain::Record::pseudo_random(&d));
         for rec in &recs {
             let fit = timedomain::fit(&models, rec, false)?;
-            for u in &fit.uncertain {
+            for p in fit.parameters() {
                 out.push(Estimate {
                     case: c.case.clone(),
-                    parameter: format!("{}, time domain, {}", u.name, rec.name),
-                    interval: u.default,
+                    parameter: format!("{}, time domain, {}", p.uncertain.name, rec.name),
+                    interval: p.uncertain.default,
                 });
             }
         }

@@ -172,6 +172,35 @@ fn prepared(rec: &Record, m: Option<usize>) -> Record {
     z
 }
 
+/// One parameter of a time-domain fit with its default interval.
+#[derive(Clone, Debug, Serialize)]
+pub struct TdEstimate {
+    /// Value and intervals: the sandwich for correlated residuals, plus what the fixed C1,
+    /// C2 add (not when they are fitted).
+    pub uncertain: Uncertain,
+    /// Half-width of the default interval [% of the estimate].
+    pub half_width_percent: f64,
+}
+
+impl TdEstimate {
+    fn of(uncertain: Uncertain) -> Self {
+        let d = &uncertain.default;
+        TdEstimate {
+            half_width_percent: 50.0 * (d.ci95[1] - d.ci95[0]) / uncertain.value.abs(),
+            uncertain,
+        }
+    }
+}
+
+/// Constant output offsets fitted where a record has no straight lead-in.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct OutputOffsets {
+    /// a_y offset [m/s²].
+    pub ay: f64,
+    /// r offset [rad/s].
+    pub r: f64,
+}
+
 /// One output-error fit.
 #[derive(Clone, Debug, Serialize)]
 pub struct TimeDomainFit {
@@ -182,11 +211,14 @@ pub struct TimeDomainFit {
     /// Izz [kg m²], k [N/m] (and C1, C2 [N/rad]), then the a_y [m/s²] and r [rad/s] offsets,
     /// with the solver's noise-only intervals.
     pub estimates: Vec<crate::ident::lsq::Estimate>,
-    /// The same with the default intervals: the sandwich for correlated residuals, plus what
-    /// the fixed C1, C2 add (not when they are fitted).
-    pub uncertain: Vec<Uncertain>,
-    /// Half-width of each default interval [% of its estimate].
-    pub half_width_percent: Vec<f64>,
+    /// Yaw inertia Izz [kg m²] with its default interval.
+    pub izz: TdEstimate,
+    /// Tyre lateral stiffness k [N/m] with its default interval.
+    pub k: TdEstimate,
+    /// C1, C2 [N/rad] with their intervals, when they were fitted too.
+    pub stiffness: Option<[TdEstimate; 2]>,
+    /// The fitted output offsets; None: zeroed on the lead-in.
+    pub offsets: Option<OutputOffsets>,
     /// Bandwidth of the sandwich [samples].
     pub sandwich_lag: usize,
     /// Duration of the straight lead-in the sensors were zeroed on [s]; None: the output
@@ -199,6 +231,17 @@ pub struct TimeDomainFit {
     pub models: CaseModels,
     /// Warnings.
     pub warnings: Vec<String>,
+}
+
+impl TimeDomainFit {
+    /// Izz, k (and C1, C2 when fitted), in that order.
+    pub fn parameters(&self) -> Vec<&TdEstimate> {
+        let mut v = vec![&self.izz, &self.k];
+        if let Some(c) = &self.stiffness {
+            v.extend(c.iter());
+        }
+        v
+    }
 }
 
 /// Fits Izz and k (and with `stiffness` C1, C2) to a record, from the FRF models' values.
@@ -305,18 +348,13 @@ pub fn fit(models: &CaseModels, rec: &Record, stiffness: bool) -> Result<TimeDom
             }
         }
     }
+    let estimate = |k: usize| {
+        let e = &r.estimates[k];
+        let mut u = Uncertain::new(&e.name, e.value, sw_std[k], sw_dof, &[], prop[k]);
+        u.default_kind = u.default_kind.replace("noise", "sandwich");
+        TdEstimate::of(u)
+    };
     let physical = if stiffness { 4 } else { 2 };
-    let uncertain: Vec<Uncertain> = r
-        .estimates
-        .iter()
-        .take(physical)
-        .enumerate()
-        .map(|(k, e)| Uncertain::new(&e.name, e.value, sw_std[k], sw_dof, &[], prop[k]))
-        .map(|mut u| {
-            u.default_kind = u.default_kind.replace("noise", "sandwich");
-            u
-        })
-        .collect();
     let mut m = models.clone();
     m.relaxed.izz = v[0];
     m.rigid.izz = v[0];
@@ -330,12 +368,14 @@ pub fn fit(models: &CaseModels, rec: &Record, stiffness: bool) -> Result<TimeDom
     Ok(TimeDomainFit {
         test: rec.name.clone(),
         samples: n,
+        izz: estimate(0),
+        k: estimate(1),
+        stiffness: stiffness.then(|| [estimate(2), estimate(3)]),
+        offsets: prob.offsets.then(|| OutputOffsets {
+            ay: v[physical],
+            r: v[physical + 1],
+        }),
         estimates: r.estimates,
-        half_width_percent: uncertain
-            .iter()
-            .map(|u| 50.0 * (u.default.ci95[1] - u.default.ci95[0]) / u.value.abs())
-            .collect(),
-        uncertain,
         sandwich_lag: lag,
         zeroed_on_lead_in: lead.map(|m| m as f64 / d.fs),
         reduced_chi2: r.s2,
