@@ -235,7 +235,7 @@ fn main() {
     });
     // Beyond the linear range: the axle fit and the nonlinear model on both manoeuvres.
     {
-        use vdyn::study::{axle, cornering, dynamics, manoeuvres, Folder, InputFile, Test};
+        use vdyn::study::{axle, cornering, dynamics, manoeuvres, Folder};
         let folder = Folder {
             data_dir: data.clone(),
             fits_dir: tmp.join("fits-axle"),
@@ -243,17 +243,7 @@ fn main() {
         let (vf, cases) = folder.cases(&["loaded".to_string()], false).unwrap();
         let cs = cornering::run(&folder, &vf, &cases[0], Default::default()).unwrap();
         let tyre = folder.brush().unwrap();
-        let d = folder.load(&vf, Test::PseudoRandom, "loaded").unwrap();
-        let input = InputFile::of(&folder.test_path(Test::PseudoRandom, "loaded")).unwrap();
-        let f = dynamics::frf_study(
-            "loaded",
-            cs.params(1.0),
-            cs.chosen().covariance_c1_c2,
-            &d,
-            input,
-            Default::default(),
-        )
-        .unwrap();
+        let f = dynamics::after_cornering(&folder, &vf, &cs, Default::default()).unwrap();
         let m = f.models(4.0);
         let j = manoeuvres::run(
             &folder,

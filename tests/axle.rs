@@ -9,7 +9,7 @@ use std::path::PathBuf;
 use vdyn::io::handling::HandlingData;
 use vdyn::model::single_track::{Params, VehicleCase};
 use vdyn::study::manoeuvres::{self, Manoeuvre, SpeedChoice};
-use vdyn::study::{axle, cornering, dynamics, Folder, InputFile, Test};
+use vdyn::study::{axle, cornering, dynamics, Folder, InputFile};
 
 fn truth(case: &str, key: &str) -> f64 {
     let t: toml::Value =
@@ -36,17 +36,7 @@ fn small_signal_stiffness_and_the_nonlinear_model_on_the_bundled_data() {
             assert!(dev.abs() < 0.015, "{} {key}: {dev:+.4}", c.case);
             assert!(ax.axles[i].saturation_visible, "{} {key}", c.case);
         }
-        let d = folder.load(&vf, Test::PseudoRandom, &c.case).unwrap();
-        let input = InputFile::of(&folder.test_path(Test::PseudoRandom, &c.case)).unwrap();
-        let f = dynamics::frf_study(
-            &c.case,
-            cs.params(1.0),
-            cs.chosen().covariance_c1_c2,
-            &d,
-            input,
-            Default::default(),
-        )
-        .unwrap();
+        let f = dynamics::after_cornering(&folder, &vf, &cs, Default::default()).unwrap();
         let models = f.models(4.0);
         let nl = ax.model(&f, true);
         let j = manoeuvres::run(

@@ -12,7 +12,7 @@ use super::ride::{
     StaticsStudy, StepOptions, StepStudy,
 };
 use super::tyre::{self, TyreOptions, TyreStudy};
-use super::{Folder, InputFile, Provenance, Test};
+use super::{Folder, Provenance, Test};
 use crate::error::Result;
 use crate::ident::cornering::Options as CorneringOptions;
 use crate::io::{fitfile, road};
@@ -232,16 +232,7 @@ fn part2(
     }
     let mut frfs = Vec::new();
     for cs in &corners {
-        let path = folder.test_path(Test::PseudoRandom, &cs.case);
-        let d = folder.load(&vf, Test::PseudoRandom, &cs.case)?;
-        frfs.push(dynamics::frf_study(
-            &cs.case,
-            cs.params(1.0),
-            cs.chosen().covariance_c1_c2,
-            &d,
-            InputFile::of(&path)?,
-            o.frf,
-        )?);
+        frfs.push(dynamics::after_cornering(folder, &vf, cs, o.frf)?);
         stage(
             &format!("{}: FRFs, yaw inertia, relaxation", cs.case),
             lap.lap(),

@@ -5,7 +5,7 @@
 //! reference vehicle whose fit gives the target the intervals should contain.
 
 use super::manoeuvres::{self, Manoeuvre, SpeedChoice};
-use super::{cornering, dynamics, timedomain, Folder, InputFile, Provenance, Test, TruthCase};
+use super::{cornering, dynamics, timedomain, Folder, Provenance, Test, TruthCase};
 use crate::error::{Error, Result};
 use crate::ident::Interval;
 use serde::{Deserialize, Serialize};
@@ -55,16 +55,7 @@ pub fn estimates(folder: &Folder) -> Result<Vec<Estimate>> {
     let mut out = Vec::new();
     for c in &cases {
         let cs = cornering::run(folder, &vf, c, o.cornering)?;
-        let d = folder.load(&vf, Test::PseudoRandom, &c.case)?;
-        let input = InputFile::of(&folder.test_path(Test::PseudoRandom, &c.case))?;
-        let f = dynamics::frf_study(
-            &c.case,
-            cs.params(1.0),
-            cs.chosen().covariance_c1_c2,
-            &d,
-            input,
-            o.frf,
-        )?;
+        let f = dynamics::after_cornering(folder, &vf, &cs, o.frf)?;
         for (parameter, interval) in [
             ("C1", cs.chosen().c1),
             ("C2", cs.chosen().c2),
@@ -83,6 +74,7 @@ pub fn estimates(folder: &Folder) -> Result<Vec<Estimate>> {
             let ms = manoeuvres::run(folder, &vf, &models, m, SpeedChoice::Default)?;
             recs.push(timedomain::Record::of(&ms));
         }
+        let d = folder.load(&vf, Test::PseudoRandom, &c.case)?;
         recs.push(timedomain::Record::pseudo_random(&d));
         for rec in &recs {
             let fit = timedomain::fit(&models, rec, false)?;

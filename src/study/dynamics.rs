@@ -440,6 +440,26 @@ fn uncertainties(
     ))
 }
 
+/// Runs [`frf_study`] on the random-steer file of the case of a steady-state study held in
+/// memory (its C1, C2 and their covariance; the fit file is not read).
+pub fn after_cornering(
+    folder: &Folder,
+    vf: &VehicleFile,
+    cs: &super::cornering::CorneringStudy,
+    o: FrfOptions,
+) -> Result<FrfStudy> {
+    let path = folder.test_path(Test::PseudoRandom, &cs.case);
+    let d = folder.load(vf, Test::PseudoRandom, &cs.case)?;
+    frf_study(
+        &cs.case,
+        cs.params(1.0),
+        cs.chosen().covariance_c1_c2,
+        &d,
+        InputFile::of(&path)?,
+        o,
+    )
+}
+
 /// Reads the fit file's `[vehicle]` and `[cornering]` and the random-steer file of a case,
 /// and runs [`frf_study`].
 pub fn run(
