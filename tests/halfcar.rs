@@ -213,3 +213,42 @@ fn road_and_ride_commands_write_figures_and_refuse_bad_input() {
     );
     assert_input_error(&vdyn(w.path(), &["road", "psd", "bad.mat"]), "not N×3");
 }
+
+#[test]
+fn damper_search_ride_equals_the_full_ride_and_its_weighting() {
+    // The damper search's ride (three outputs, road interpolated once, the Wk filter streamed)
+    // against the general path: the 16-output `road_ride`, `iso2631::weighted_rms` and the
+    // RMS of the dynamic tyre load. The same recursion in another order of evaluation:
+    // agreement to 1e-12 relative (rounding only).
+    use vdyn::ident::damper::DamperRide;
+    use vdyn::signal::{iso2631, stats};
+    let c = car(true);
+    let r = road::load(&data_dir().join("mroad.mat")).unwrap();
+    let (speed, length, dt) = (80.0 / 3.6, 300.0, 2e-3);
+    let ride = DamperRide::new(&c, &r.x, &r.left, speed, length, dt).unwrap();
+    for d in [(900.0, 700.0), (2500.0, 3100.0)] {
+        let p = ride.point(&c, d);
+        let mut c2 = c.clone();
+        c2.p.damper_front = d.0;
+        c2.p.damper_rear = d.1;
+        let tr = ride::road_ride(&c2, &r.x, &r.left, speed, length, dt, "road").unwrap();
+        let st = c2.statics();
+        let dyn_rms = |o: usize, s: f64| {
+            let v: Vec<f64> = tr.ch(o).iter().map(|f| f - s).collect();
+            stats(&v).rms / s
+        };
+        let close = |a: f64, b: f64| (a / b - 1.0).abs() < 1e-12;
+        assert!(close(
+            p.comfort_aw,
+            iso2631::weighted_rms(tr.ch(out::ACC_CG), dt)
+        ));
+        assert!(close(
+            p.tyre_load_front,
+            dyn_rms(out::FT1, st.tyre_preload_front)
+        ));
+        assert!(close(
+            p.tyre_load_rear,
+            dyn_rms(out::FT2, st.tyre_preload_rear)
+        ));
+    }
+}

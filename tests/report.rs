@@ -464,23 +464,42 @@ fn report_of_undeclared_data_has_no_synthetic_banner() {
 
 #[test]
 fn parallel_and_serial_reports_are_byte_identical() {
-    let (a, b) = (full_workspace(), full_workspace());
+    // --jobs 2 shares three tasks (part 1, two cases) and 37 figures over two threads;
+    // --jobs 5 gives every task its own thread.
+    let serial = full_workspace();
     assert_eq!(
-        vdyn(a.path(), &["report", "--quiet", "--jobs", "1"]).code,
+        vdyn(serial.path(), &["report", "--quiet", "--jobs", "1"]).code,
         0
     );
-    assert_eq!(
-        vdyn(b.path(), &["report", "--quiet", "--jobs", "2"]).code,
-        0
-    );
-    for f in ["index.html", "report.md", "summary.json"] {
-        let x = std::fs::read(a.path().join("results").join(f)).unwrap();
-        let y = std::fs::read(b.path().join("results").join(f)).unwrap();
-        assert!(x == y, "{f} differs between --jobs 1 and --jobs 2");
-    }
-    for f in ["unloaded.toml", "loaded.toml"] {
-        let x = std::fs::read(a.path().join("fits").join(f)).unwrap();
-        let y = std::fs::read(b.path().join("fits").join(f)).unwrap();
-        assert!(x == y, "fits/{f} differs");
+    for jobs in ["2", "5"] {
+        let b = full_workspace();
+        assert_eq!(
+            vdyn(b.path(), &["report", "--quiet", "--jobs", jobs]).code,
+            0
+        );
+        for f in ["index.html", "report.md", "summary.json"] {
+            let x = std::fs::read(serial.path().join("results").join(f)).unwrap();
+            let y = std::fs::read(b.path().join("results").join(f)).unwrap();
+            assert!(x == y, "{f} differs between --jobs 1 and --jobs {jobs}");
+        }
+        for f in ["unloaded.toml", "loaded.toml"] {
+            let x = std::fs::read(serial.path().join("fits").join(f)).unwrap();
+            let y = std::fs::read(b.path().join("fits").join(f)).unwrap();
+            assert!(x == y, "fits/{f} differs with --jobs {jobs}");
+        }
+        let figs = |p: &std::path::Path| {
+            let mut v: Vec<_> = std::fs::read_dir(p.join("results/figures"))
+                .unwrap()
+                .map(|e| e.unwrap().path())
+                .collect();
+            v.sort();
+            v.iter()
+                .map(|f| std::fs::read(f).unwrap())
+                .collect::<Vec<_>>()
+        };
+        assert!(
+            figs(serial.path()) == figs(b.path()),
+            "figures differ with --jobs {jobs}"
+        );
     }
 }

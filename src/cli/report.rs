@@ -18,8 +18,8 @@ pub struct Args {
     /// Print the time of every stage.
     #[arg(long)]
     pub timings: bool,
-    /// Threads (default: the machine's cores): part 1 runs beside part 2. The output is the
-    /// same byte for byte.
+    /// Threads (default: the machine's cores): part 1 and each case's handling chain are
+    /// shared out over them, then the figures. The output is the same byte for byte.
     #[arg(long)]
     pub jobs: Option<usize>,
 }

@@ -4,9 +4,10 @@
 //! penalty on the constraint) over the half-car forward model.
 
 use crate::error::{Error, Result};
-use crate::model::halfcar::drive::road_ride;
+use crate::lti::Hold;
+use crate::model::halfcar::drive::{equilibrium, road_inputs};
 use crate::model::halfcar::{out, HalfCar};
-use crate::signal::{self, iso2631};
+use crate::signal::iso2631;
 use nalgebra::DVector;
 use serde::Serialize;
 
@@ -25,32 +26,77 @@ pub struct DamperPoint {
     pub tyre_load_rear: f64,
 }
 
-/// Evaluates a damper setting on a track.
-pub fn damper_point(
-    car: &HalfCar,
-    d: (f64, f64),
-    x: &[f64],
-    z: &[f64],
-    speed: f64,
-    length: f64,
+/// One ride of the damper search: the road under both wheels interpolated once (as
+/// [`road_ride`] does it), the Wk filter discretised once, and the body-acceleration buffer
+/// kept between evaluations, so that an evaluation allocates nothing per sample. Only the
+/// three outputs the cost needs (body acceleration and both tyre forces) are computed.
+pub struct DamperRide {
+    /// Road heights front/rear and the gravity input, row-major (N × 3).
+    u: Vec<f64>,
+    /// Road heights under the wheels at t = 0 (the car starts in equilibrium on them).
+    start: [f64; 2],
     dt: f64,
-) -> Result<DamperPoint> {
-    let mut c = car.clone();
-    c.p.damper_front = d.0;
-    c.p.damper_rear = d.1;
-    let tr = road_ride(&c, x, z, speed, length, dt, "road")?;
-    let st = c.statics();
-    let rms_dyn = |o: usize, s: f64| {
-        let v: Vec<f64> = tr.ch(o).iter().map(|f| f - s).collect();
-        signal::stats(&v).rms / s
-    };
-    Ok(DamperPoint {
-        damper_front: d.0,
-        damper_rear: d.1,
-        comfort_aw: iso2631::weighted_rms(tr.ch(out::ACC_CG), dt),
-        tyre_load_front: rms_dyn(out::FT1, st.tyre_preload_front),
-        tyre_load_rear: rms_dyn(out::FT2, st.tyre_preload_rear),
-    })
+    wk: crate::lti::Discrete,
+    acc: std::cell::RefCell<Vec<f64>>,
+}
+
+impl DamperRide {
+    /// The ride over the track `z(x)` at `speed` [m/s] for `length` [m] with output step
+    /// `dt` [s]; the same checks as [`road_ride`].
+    pub fn new(
+        car: &HalfCar,
+        x: &[f64],
+        z: &[f64],
+        speed: f64,
+        length: f64,
+        dt: f64,
+    ) -> Result<Self> {
+        let road = road_inputs(car, x, z, speed, length, dt, "road")?;
+        let u: Vec<f64> = road[0]
+            .iter()
+            .zip(&road[1])
+            .flat_map(|(a, b)| [*a, *b, 1.0])
+            .collect();
+        Ok(DamperRide {
+            start: [road[0][0], road[1][0]],
+            acc: std::cell::RefCell::new(Vec::with_capacity(road[0].len())),
+            u,
+            dt,
+            wk: iso2631::wk_system().discretise(dt, Hold::First),
+        })
+    }
+
+    /// Comfort and road-holding with the front/rear damping `d` [N s/m].
+    pub fn point(&self, car: &HalfCar, d: (f64, f64)) -> DamperPoint {
+        let mut c = car.clone();
+        c.p.damper_front = d.0;
+        c.p.damper_rear = d.1;
+        let st = c.statics();
+        let disc = c
+            .state_space()
+            .discretise(self.dt, Hold::First)
+            .select_outputs(&[out::ACC_CG, out::FT1, out::FT2]);
+        let x0 = equilibrium(&c, self.start);
+        let s = [st.tyre_preload_front, st.tyre_preload_rear];
+        let mut acc = self.acc.borrow_mut();
+        acc.clear();
+        let mut sq = [0.0; 2];
+        disc.for_each_output(x0.as_slice(), &self.u, |_, o, v| match o {
+            0 => acc.push(v),
+            _ => sq[o - 1] += (v - s[o - 1]) * (v - s[o - 1]),
+        });
+        let n = acc.len().max(1) as f64;
+        let mut w2 = 0.0;
+        self.wk
+            .for_each_output(&[0.0; 8], &acc, |_, _, v| w2 += v * v);
+        DamperPoint {
+            damper_front: d.0,
+            damper_rear: d.1,
+            comfort_aw: (w2 / n).sqrt(),
+            tyre_load_front: (sq[0] / n).sqrt() / s[0],
+            tyre_load_rear: (sq[1] / n).sqrt() / s[1],
+        }
+    }
 }
 
 /// Result of the damper optimisation.
@@ -70,11 +116,7 @@ pub struct DamperOptimum {
 
 struct DamperCost<'a> {
     car: &'a HalfCar,
-    x: &'a [f64],
-    z: &'a [f64],
-    speed: f64,
-    length: f64,
-    dt: f64,
+    ride: &'a DamperRide,
     limit: f64,
 }
 
@@ -83,16 +125,7 @@ impl argmin::core::CostFunction for DamperCost<'_> {
     type Output = f64;
     fn cost(&self, th: &DVector<f64>) -> std::result::Result<f64, argmin::core::Error> {
         let d = (th[0].exp(), th[1].exp());
-        let p = damper_point(
-            self.car,
-            d,
-            self.x,
-            self.z,
-            self.speed,
-            self.length,
-            self.dt,
-        )
-        .map_err(|e| argmin::core::Error::msg(e.to_string()))?;
+        let p = self.ride.point(self.car, d);
         let viol = (p.tyre_load_front - self.limit).max(0.0).powi(2)
             + (p.tyre_load_rear - self.limit).max(0.0).powi(2);
         Ok(p.comfort_aw + 1e3 * viol)
@@ -114,13 +147,10 @@ pub fn optimise_dampers(
     use argmin::core::{Executor, State};
     use argmin::solver::neldermead::NelderMead;
     let (c1, c2) = (car.p.damper_front, car.p.damper_rear);
+    let ride = DamperRide::new(car, x, z, speed, length, dt)?;
     let cost = DamperCost {
         car,
-        x,
-        z,
-        speed,
-        length,
-        dt,
+        ride: &ride,
         limit,
     };
     let simplex = vec![
@@ -141,12 +171,12 @@ pub fn optimise_dampers(
         .cloned()
         .unwrap_or_else(|| DVector::from_vec(vec![c1.ln(), c2.ln()]));
     let evaluations = res.state().get_iter();
-    let best = damper_point(car, (th[0].exp(), th[1].exp()), x, z, speed, length, dt)?;
-    let baseline = damper_point(car, (c1, c2), x, z, speed, length, dt)?;
+    let best = ride.point(car, (th[0].exp(), th[1].exp()));
+    let baseline = ride.point(car, (c1, c2));
     let tradeoff = [0.25, 0.35, 0.5, 0.7, 1.0, 1.4, 2.0, 2.8, 4.0]
         .iter()
-        .map(|s| damper_point(car, (c1 * s, c2 * s), x, z, speed, length, dt))
-        .collect::<Result<Vec<_>>>()?;
+        .map(|s| ride.point(car, (c1 * s, c2 * s)))
+        .collect();
     Ok(DamperOptimum {
         best,
         baseline,

@@ -29,9 +29,7 @@ pub fn simulate_scheduled(
         Speed::Constant(u) => {
             let sys = system(*u);
             let d = sys.discretise(dt, Hold::First);
-            let inp: Vec<Vec<f64>> = input.iter().map(|v| vec![*v]).collect();
-            let r = d.simulate(&DVector::zeros(sys.n_states()), &inp);
-            (0..sys.n_outputs()).map(|o| r.output(o)).collect()
+            d.simulate_channels(&vec![0.0; sys.n_states()], input)
         }
         Speed::Varying(us) => {
             let nx = system(10.0).n_states();

@@ -147,7 +147,7 @@ impl StateSpace {
                 let mut big = DMatrix::zeros(n + m, n + m);
                 big.view_mut((0, 0), (n, n)).copy_from(&(&self.a * h));
                 big.view_mut((0, n), (n, m)).copy_from(&(&self.b * h));
-                let e = big.exp();
+                let e = expm(&big);
                 Discrete {
                     h,
                     phi: e.view((0, 0), (n, n)).into_owned(),
@@ -165,7 +165,7 @@ impl StateSpace {
                 for i in 0..m {
                     big[(n + i, n + m + i)] = h;
                 }
-                let e = big.exp();
+                let e = expm(&big);
                 Discrete {
                     h,
                     phi: e.view((0, 0), (n, n)).into_owned(),
@@ -181,6 +181,31 @@ impl StateSpace {
     /// Modes, one per real root and one per complex pair, sorted by natural frequency.
     pub fn modes(&self) -> Vec<Mode> {
         modes_of(&self.a)
+    }
+}
+
+/// The matrix exponential, on the stack for the augmented sizes vdyn discretises (the
+/// single-track models 2 and 4 states, the IRI quarter car 4, the Wk filter 8 with one input;
+/// the half car 8 states with 3 inputs), else on the heap. Same algorithm (nalgebra's Padé
+/// approximant with scaling and squaring) either way; the fixed sizes only avoid its
+/// temporaries' allocations, which dominate at these sizes.
+fn expm(m: &DMatrix<f64>) -> DMatrix<f64> {
+    macro_rules! fixed {
+        ($k:literal) => {{
+            let e = nalgebra::SMatrix::<f64, $k, $k>::from_fn(|i, j| m[(i, j)]).exp();
+            DMatrix::from_fn($k, $k, |i, j| e[(i, j)])
+        }};
+    }
+    match m.nrows() {
+        3 => fixed!(3),
+        4 => fixed!(4),
+        5 => fixed!(5),
+        6 => fixed!(6),
+        9 => fixed!(9),
+        10 => fixed!(10),
+        11 => fixed!(11),
+        14 => fixed!(14),
+        _ => m.clone().exp(),
     }
 }
 
@@ -265,36 +290,82 @@ impl RowMajor {
         }
         RowMajor { cols, v }
     }
-    /// out += M x.
+    /// Row `i` times `x`.
     #[inline]
-    fn mul_add(&self, x: &[f64], out: &mut [f64]) {
+    fn row_dot(&self, i: usize, x: &[f64]) -> f64 {
         if self.cols == 0 {
-            return;
+            return 0.0;
         }
-        for (o, row) in out.iter_mut().zip(self.v.chunks_exact(self.cols)) {
-            let mut acc = 0.0;
-            for (a, b) in row.iter().zip(x) {
-                acc += a * b;
-            }
-            *o += acc;
-        }
+        self.v[i * self.cols..(i + 1) * self.cols]
+            .iter()
+            .zip(x)
+            .map(|(a, b)| a * b)
+            .sum()
     }
 }
 
 impl Discrete {
+    /// The same system with only the outputs `rows`, in that order (a caller that needs
+    /// three of sixteen outputs pays for three).
+    pub fn select_outputs(&self, rows: &[usize]) -> Discrete {
+        Discrete {
+            h: self.h,
+            phi: self.phi.clone(),
+            gamma1: self.gamma1.clone(),
+            gamma2: self.gamma2.clone(),
+            c: self.c.select_rows(rows),
+            d: self.d.select_rows(rows),
+        }
+    }
+
     /// Fast simulation for long records: inputs `u` row-major (N × m), outputs row-major
     /// (N × p). Same recursion as [`Discrete::simulate`] without per-sample allocation and
     /// without storing the states.
     pub fn simulate_flat(&self, x0: &[f64], u: &[f64]) -> Vec<f64> {
+        let p = self.c.nrows();
+        let m = self.gamma1.ncols().max(1);
+        let mut y = vec![0.0; (u.len() / m) * p];
+        self.for_each_output(x0, u, |k, o, v| y[k * p + o] = v);
+        y
+    }
+
+    /// Like [`Discrete::simulate_flat`] but returns one vector per output channel.
+    pub fn simulate_channels(&self, x0: &[f64], u: &[f64]) -> Vec<Vec<f64>> {
+        let mut out = vec![Vec::new(); self.c.nrows()];
+        self.simulate_into(x0, u, &mut out);
+        out
+    }
+
+    /// Like [`Discrete::simulate_channels`] into `out`, one vector per output: each is
+    /// cleared and refilled, so a caller that keeps `out` between runs (an optimiser's cost
+    /// function, a resampling loop) allocates nothing once the capacity is there.
+    pub fn simulate_into(&self, x0: &[f64], u: &[f64], out: &mut [Vec<f64>]) {
+        assert_eq!(out.len(), self.c.nrows(), "one output vector per output");
+        let nk = u.len() / self.gamma1.ncols().max(1);
+        for ch in out.iter_mut() {
+            ch.clear();
+            ch.reserve(nk);
+        }
+        self.for_each_output(x0, u, |_, o, v| out[o].push(v));
+    }
+
+    /// Runs the recursion from `x0` over row-major inputs `u` (N × m), handing every output
+    /// (sample, channel, value) to `emit`. Fixed-size kernels for the state and input sizes
+    /// vdyn uses let the compiler unroll and vectorise the inner products; other sizes take
+    /// the general loop. Nothing is allocated per sample.
+    pub fn for_each_output(&self, x0: &[f64], u: &[f64], emit: impl FnMut(usize, usize, f64)) {
+        match (self.phi.nrows(), self.gamma1.ncols()) {
+            (8, 3) => Kernel::<8, 3>::new(self).run(x0, u, emit),
+            (8, 1) => Kernel::<8, 1>::new(self).run(x0, u, emit),
+            (4, 1) => Kernel::<4, 1>::new(self).run(x0, u, emit),
+            (2, 1) => Kernel::<2, 1>::new(self).run(x0, u, emit),
+            _ => self.run_general(x0, u, emit),
+        }
+    }
+
+    fn run_general(&self, x0: &[f64], u: &[f64], mut emit: impl FnMut(usize, usize, f64)) {
         let n = self.phi.nrows();
         let m = self.gamma1.ncols();
-        // Fixed-size kernels for the common sizes let the compiler unroll and vectorise.
-        match (n, m) {
-            (8, 3) => return self.simulate_fixed::<8, 3>(x0, u),
-            (4, 1) => return self.simulate_fixed::<4, 1>(x0, u),
-            (2, 1) => return self.simulate_fixed::<2, 1>(x0, u),
-            _ => {}
-        }
         let p = self.c.nrows();
         let nk = u.len() / m.max(1);
         let (phi, g1, g2, c, d) = (
@@ -307,63 +378,21 @@ impl Discrete {
         let mut x = x0.to_vec();
         let mut xn = vec![0.0; n];
         let mut du = vec![0.0; m];
-        let mut y = vec![0.0; nk * p];
         for k in 0..nk {
             let uk = &u[k * m..(k + 1) * m];
-            let yk = &mut y[k * p..(k + 1) * p];
-            c.mul_add(&x, yk);
-            d.mul_add(uk, yk);
+            for o in 0..p {
+                emit(k, o, c.row_dot(o, &x) + d.row_dot(o, uk));
+            }
             if k + 1 < nk {
                 for i in 0..m {
                     du[i] = u[(k + 1) * m + i] - uk[i];
                 }
-                xn.iter_mut().for_each(|v| *v = 0.0);
-                phi.mul_add(&x, &mut xn);
-                g1.mul_add(uk, &mut xn);
-                g2.mul_add(&du, &mut xn);
+                for (i, v) in xn.iter_mut().enumerate() {
+                    *v = phi.row_dot(i, &x) + g1.row_dot(i, uk) + g2.row_dot(i, &du);
+                }
                 std::mem::swap(&mut x, &mut xn);
             }
         }
-        y
-    }
-}
-
-impl Discrete {
-    /// Like [`Discrete::simulate_flat`] but returns one vector per output channel.
-    pub fn simulate_channels(&self, x0: &[f64], u: &[f64]) -> Vec<Vec<f64>> {
-        match (self.phi.nrows(), self.gamma1.ncols()) {
-            (8, 3) => self.channels_fixed::<8, 3>(x0, u),
-            (4, 1) => self.channels_fixed::<4, 1>(x0, u),
-            (2, 1) => self.channels_fixed::<2, 1>(x0, u),
-            _ => {
-                let p = self.c.nrows();
-                let y = self.simulate_flat(x0, u);
-                let nk = y.len() / p.max(1);
-                (0..p)
-                    .map(|o| (0..nk).map(|k| y[k * p + o]).collect())
-                    .collect()
-            }
-        }
-    }
-
-    fn channels_fixed<const N: usize, const M: usize>(
-        &self,
-        x0: &[f64],
-        u: &[f64],
-    ) -> Vec<Vec<f64>> {
-        let kern = Kernel::<N, M>::new(self);
-        let nk = u.len() / M;
-        let mut y: Vec<Vec<f64>> = (0..kern.c.len()).map(|_| Vec::with_capacity(nk)).collect();
-        kern.run(x0, u, |_, o, v| y[o].push(v));
-        y
-    }
-
-    fn simulate_fixed<const N: usize, const M: usize>(&self, x0: &[f64], u: &[f64]) -> Vec<f64> {
-        let kern = Kernel::<N, M>::new(self);
-        let p = kern.c.len();
-        let mut y = vec![0.0; (u.len() / M) * p];
-        kern.run(x0, u, |k, o, v| y[k * p + o] = v);
-        y
     }
 }
 

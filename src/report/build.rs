@@ -62,13 +62,63 @@ fn and_list(items: &[String]) -> String {
     }
 }
 
+/// Adds a figure; its SVG is rendered by [`document`] once every section is built.
 fn fig(sec: &mut Section, figure: Figure) -> Result<()> {
     sec.fig(FigureBlock {
         stem: figure.stem.clone(),
         caption: figure.caption(),
-        svg: figure.to_svg()?,
+        svg: String::new(),
         figure,
     });
+    Ok(())
+}
+
+/// Renders the SVG of every figure of `doc` on `jobs` threads, each taking the next figure
+/// in order. Each SVG is a pure function of its figure, so the page does not depend on
+/// the number of threads.
+fn render_figures(doc: &mut Document, jobs: usize) -> Result<()> {
+    let mut figs: Vec<&mut FigureBlock> = doc
+        .sections
+        .iter_mut()
+        .flat_map(|s| s.blocks.iter_mut())
+        .filter_map(|b| match b {
+            crate::report::Block::Figure(f) => Some(f),
+            _ => None,
+        })
+        .collect();
+    let jobs = jobs.clamp(1, figs.len().max(1));
+    if jobs == 1 {
+        for f in figs {
+            f.svg = f.figure.to_svg()?;
+        }
+        return Ok(());
+    }
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let svgs: Vec<std::sync::Mutex<Option<Result<String>>>> =
+        figs.iter().map(|_| std::sync::Mutex::new(None)).collect();
+    {
+        let shared: Vec<&FigureBlock> = figs.iter().map(|f| &**f).collect();
+        std::thread::scope(|sc| {
+            for _ in 0..jobs {
+                sc.spawn(|| loop {
+                    let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                    let Some(f) = shared.get(i) else { break };
+                    let svg = f.figure.to_svg();
+                    if let Ok(mut slot) = svgs[i].lock() {
+                        *slot = Some(svg);
+                    }
+                });
+            }
+        });
+    }
+    for (f, svg) in figs.iter_mut().zip(svgs) {
+        f.svg = svg.into_inner().ok().flatten().unwrap_or_else(|| {
+            Err(crate::error::Error::Internal(format!(
+                "{}: rendering panicked",
+                f.stem
+            )))
+        })?;
+    }
     Ok(())
 }
 
@@ -89,6 +139,7 @@ pub fn document(s: &Study) -> Result<Document> {
     part1(s, &mut doc)?;
     part2(s, &mut doc)?;
     part3(s, &mut doc)?;
+    render_figures(&mut doc, s.options.jobs)?;
     Ok(doc)
 }
 

@@ -352,21 +352,45 @@ pub fn write(
     let figs = doc.figures();
     for f in &figs {
         crate::io::names::check("figure", "stem", &f.stem)?;
-        atomic::write_str(&figdir.join(format!("{}.svg", f.stem)), &f.svg)?;
-    }
-    if png {
-        for f in &figs {
-            atomic::write(&figdir.join(format!("{}.png", f.stem)), &f.figure.to_png()?)?;
-        }
     }
     let index = dir.join("index.html");
     let md = dir.join("report.md");
     let sj = dir.join("summary.json");
-    atomic::write_str(&index, &doc.to_html())?;
-    atomic::write_str(&md, &doc.to_markdown())?;
-    let json = serde_json::to_string_pretty(study)
-        .map_err(|e| crate::error::Error::Internal(format!("summary.json: {e}")))?;
-    atomic::write_str(&sj, &format!("{json}\n"))?;
+    // Three independent writers: the page, the Markdown with its figure files, the JSON.
+    let page = || atomic::write_str(&index, &doc.to_html());
+    let markdown = || -> crate::error::Result<()> {
+        for f in &figs {
+            atomic::write_str(&figdir.join(format!("{}.svg", f.stem)), &f.svg)?;
+            if png {
+                atomic::write(&figdir.join(format!("{}.png", f.stem)), &f.figure.to_png()?)?;
+            }
+        }
+        atomic::write_str(&md, &doc.to_markdown())
+    };
+    let summary = || -> crate::error::Result<()> {
+        let json = serde_json::to_string_pretty(study)
+            .map_err(|e| crate::error::Error::Internal(format!("summary.json: {e}")))?;
+        atomic::write_str(&sj, &format!("{json}\n"))
+    };
+    if study.options.jobs > 1 {
+        let joined = |h: std::thread::ScopedJoinHandle<'_, crate::error::Result<()>>| {
+            h.join().unwrap_or_else(|_| {
+                Err(crate::error::Error::Internal(
+                    "a report writer panicked".into(),
+                ))
+            })
+        };
+        std::thread::scope(|sc| {
+            let h1 = sc.spawn(page);
+            let h2 = sc.spawn(summary);
+            let r3 = markdown();
+            joined(h1).and(joined(h2)).and(r3)
+        })?;
+    } else {
+        page()?;
+        markdown()?;
+        summary()?;
+    }
     Ok(Written {
         index: index.display().to_string(),
         markdown: md.display().to_string(),

@@ -75,8 +75,10 @@ pub fn iri(z: &[f64], dx: f64) -> f64 {
     let lead = ((LEAD_IN / dx).round() as usize).min(zs.len() - 1).max(1);
     let slope = (zs[lead] - zs[0]) / (lead as f64 * dx);
     let x0 = DVector::from_vec(vec![zs[0], slope * SPEED, zs[0], slope * SPEED]);
-    let u: Vec<Vec<f64>> = zs.iter().map(|v| vec![*v]).collect();
-    let y = d.simulate(&x0, &u).output(0);
+    let y = d
+        .select_outputs(&[0])
+        .simulate_channels(x0.as_slice(), &zs)
+        .swap_remove(0);
     let mean_abs = y.iter().map(|v| v.abs()).sum::<f64>() / y.len() as f64;
     1000.0 * mean_abs / SPEED
 }

@@ -14,7 +14,7 @@
 //! discretisation and its weighted RMS a_w follows.
 
 use crate::lti::{Hold, StateSpace};
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DMatrix;
 use num_complex::Complex64;
 
 /// Numerator and denominator (highest power first) of the 2nd-order sections.
@@ -84,8 +84,7 @@ pub fn wk_system() -> StateSpace {
 /// Wk-weighted signal of an acceleration sampled every `dt` s.
 pub fn weight(acc: &[f64], dt: f64) -> Vec<f64> {
     let d = wk_system().discretise(dt, Hold::First);
-    let u: Vec<Vec<f64>> = acc.iter().map(|v| vec![*v]).collect();
-    d.simulate(&DVector::zeros(8), &u).output(0)
+    d.simulate_channels(&[0.0; 8], acc).swap_remove(0)
 }
 
 /// Weighted RMS a_w [m/s²].

@@ -40,8 +40,8 @@ pub struct StudyOptions {
     pub eigen_speeds_kmh: Vec<f64>,
     /// Part 3.
     pub tyre: TyreOptions,
-    /// Threads: with more than one, part 1 (the half car) runs beside part 2. The results
-    /// do not depend on it (tested byte for byte).
+    /// Threads: part 1 (the half car) and each case's handling chain are tasks shared out
+    /// over this many threads. The results do not depend on it (tested byte for byte).
     #[serde(skip)]
     pub jobs: usize,
 }
@@ -143,8 +143,7 @@ impl Study {
 }
 
 /// Told the name and the duration of each finished stage (per case where a stage runs per
-/// case); with jobs > 1 the stages of part 2 are reported after part 1's, each with its own
-/// duration on its own thread.
+/// case), in task order; with jobs > 1 each is the stage's own duration on its thread.
 pub type Stage<'a> = &'a mut dyn FnMut(&str, std::time::Duration);
 
 /// Times the stages of one thread.
@@ -163,128 +162,176 @@ impl Lap {
     }
 }
 
+/// One unit of work of the study: part 1, or the whole handling chain of one case.
+enum Task {
+    Part1,
+    Case(usize),
+}
+
+/// What a task produced.
+enum Done {
+    Part1(Box<Part1>),
+    Case(Box<CaseStudy>),
+}
+
+/// A task's result with the names and durations of its stages.
+type Finished = (Result<Done>, Vec<(String, std::time::Duration)>);
+
 /// Runs the whole study; `stage` is told the name and duration of each finished stage.
+///
+/// Part 1 and the handling chain of every case are independent tasks; with `jobs` > 1 they
+/// run on that many scoped threads, each taking the next task in order. The results are
+/// put back in task order and each task is a pure function of its inputs, so the study is
+/// the same whatever the number of threads (a test checks the written files byte for byte).
+/// Stage durations are each task's own, reported in task order.
 pub fn run(folder: &Folder, o: &StudyOptions, stage: Stage) -> Result<Study> {
     o.frf.check()?;
     let (vf, cases) = folder.cases(&o.cases, o.cases.is_empty())?;
-    // Part 1 (independent of part 2: on its own thread when jobs > 1).
-    let part1_of = || -> Result<Part1> {
-        let hp = folder.halfcar()?;
-        let road_path = folder.road_path();
-        let road_name = road_path.display().to_string();
-        let r = road::load(&road_path)?;
-        Ok(Part1 {
-            statics: ride::statics(&hp),
-            flat_free: ride::flat(&hp, false, o.flat_duration)?,
-            flat_preload: ride::flat(&hp, true, o.flat_duration)?,
-            step: ride::step(&hp, o.step)?,
-            road: ride::road_psd(&r, &road_name)?,
-            ride: ride::ride(&hp, &r, &road_name, o.ride)?,
-            modes: ride::half_car_modes(&hp),
-            dampers: ride::dampers(&hp, &r, o.dampers)?,
-        })
+    let bp = folder.brush()?;
+    let mut tasks = vec![Task::Part1];
+    tasks.extend((0..cases.len()).map(Task::Case));
+    let run_task = |t: &Task| -> Finished {
+        let mut stages = Vec::new();
+        let mut lap = Lap::new();
+        let r = match t {
+            Task::Part1 => part1(folder, o).map(|p| {
+                stages.push(("part 1: half car".to_string(), lap.lap()));
+                Done::Part1(Box::new(p))
+            }),
+            Task::Case(i) => case_chain(folder, &vf, &cases[*i], o, &bp, &mut |n, d| {
+                stages.push((n.to_string(), d))
+            })
+            .map(|c| Done::Case(Box::new(c))),
+        };
+        (r, stages)
     };
-    if o.jobs > 1 {
-        let mut stages2: Vec<(String, std::time::Duration)> = Vec::new();
-        let (p1, p2) = std::thread::scope(|sc| {
-            let h = sc.spawn(|| {
-                let mut lap = Lap::new();
-                part1_of().map(|p| (p, lap.lap()))
-            });
-            let p2 = part2(folder, &vf, &cases, o, &mut |n, d| {
-                stages2.push((n.to_string(), d))
-            });
-            let p1 = h
-                .join()
-                .unwrap_or_else(|_| Err(crate::error::Error::Internal("part 1 panicked".into())));
-            (p1, p2)
+    let jobs = o.jobs.clamp(1, tasks.len());
+    let done: Vec<Finished> = if jobs == 1 {
+        tasks.iter().map(run_task).collect()
+    } else {
+        let next = std::sync::atomic::AtomicUsize::new(0);
+        let slots: Vec<std::sync::Mutex<Option<_>>> =
+            tasks.iter().map(|_| std::sync::Mutex::new(None)).collect();
+        std::thread::scope(|sc| {
+            for _ in 0..jobs {
+                sc.spawn(|| loop {
+                    let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                    let Some(t) = tasks.get(i) else { break };
+                    let r = run_task(t);
+                    if let Ok(mut slot) = slots[i].lock() {
+                        *slot = Some(r);
+                    }
+                });
+            }
         });
-        let (part1, d1) = p1?;
-        stage("part 1: half car (own thread, beside part 2)", d1);
-        for (n, d) in &stages2 {
+        slots
+            .into_iter()
+            .map(|m| {
+                m.into_inner().ok().flatten().unwrap_or_else(|| {
+                    (
+                        Err(crate::error::Error::Internal(
+                            "a study task panicked".into(),
+                        )),
+                        Vec::new(),
+                    )
+                })
+            })
+            .collect()
+    };
+    let mut part1_done = None;
+    let mut out = Vec::new();
+    for (r, stages) in done {
+        for (n, d) in &stages {
             stage(n, *d);
         }
-        let (cases, eigen) = p2?;
-        return finish(folder, o, part1, cases, eigen, stage);
+        match r? {
+            Done::Part1(p) => part1_done = Some(*p),
+            Done::Case(c) => out.push(*c),
+        }
     }
+    let part1 = part1_done.ok_or_else(|| crate::error::Error::Internal("no part 1".into()))?;
     let mut lap = Lap::new();
-    let part1 = part1_of()?;
-    stage("part 1: half car", lap.lap());
-    let (cases, eigen) = part2(folder, &vf, &cases, o, stage)?;
-    finish(folder, o, part1, cases, eigen, stage)
-}
-
-/// Part 2 of every case and the eigenvalues.
-fn part2(
-    folder: &Folder,
-    vf: &crate::io::config::VehicleFile,
-    cases: &[crate::model::single_track::VehicleCase],
-    o: &StudyOptions,
-    stage: Stage,
-) -> Result<(Vec<CaseStudy>, EigenStudy)> {
-    let vf = vf.clone();
-    let mut lap = Lap::new();
-    // Part 2, timed per case.
-    let mut corners = Vec::new();
-    for c in cases {
-        corners.push(corner::run(folder, &vf, c, o.cornering)?);
-        stage(&format!("{}: steady-state cornering", c.case), lap.lap());
-    }
-    let mut frfs = Vec::new();
-    for cs in &corners {
-        frfs.push(dynamics::after_cornering(folder, &vf, cs, o.frf)?);
-        stage(
-            &format!("{}: FRFs, yaw inertia, relaxation", cs.case),
-            lap.lap(),
-        );
-    }
-    let models: Vec<CaseModels> = frfs.iter().map(|f| f.models(o.cornering.ay_max)).collect();
+    let models: Vec<CaseModels> = out.iter().map(|c| c.models.clone()).collect();
     let eigen = dynamics::eigen(&models, &o.eigen_speeds_kmh)?;
     stage("eigenvalues", lap.lap());
-    let bp = folder.brush()?;
-    let mut out = Vec::new();
-    for ((cs, fr), m) in corners.into_iter().zip(frfs).zip(models) {
-        let j = manoeuvres::run(folder, &vf, &m, Manoeuvre::Jturn, SpeedChoice::Default)?;
-        let l = manoeuvres::run(folder, &vf, &m, Manoeuvre::LaneChange, SpeedChoice::Default)?;
-        let ax = axle_study::study(&cs, &bp)?;
-        let nl = ax.model(&fr, true);
-        let (jn, ln) = (
-            axle_study::nonlinear_run(&nl, &j),
-            axle_study::nonlinear_run(&nl, &l),
-        );
-        let pr = folder.load(&vf, Test::PseudoRandom, &m.case)?;
-        let td = super::timedomain::study(
-            &m.case,
-            &m,
-            &[
-                super::timedomain::Record::of(&j),
-                super::timedomain::Record::of(&l),
-                super::timedomain::Record::pseudo_random(&pr),
-            ],
-        )?;
-        out.push(CaseStudy {
-            timedomain: td,
-            lane_gap: axle_study::gap(&jn, &ln),
-            jturn_nonlinear: jn,
-            lane_nonlinear: ln,
-            axle: ax,
-            comparison: manoeuvres::compare(&j, &l),
-            cornering: cs,
-            frf: fr,
-            models: m,
-            jturn: j,
-            lane_change: l,
-        });
-        stage(
-            &format!(
-                "{}: J-turn, lane change, axle characteristics, nonlinear model, time-domain fits",
-                out.last()
-                    .map_or("", |c: &CaseStudy| c.cornering.case.as_str())
-            ),
-            lap.lap(),
-        );
-    }
-    Ok((out, eigen))
+    finish(folder, o, part1, out, eigen, &bp, stage)
+}
+
+/// Part 1: the half car on the exercise's tests and the measured road.
+fn part1(folder: &Folder, o: &StudyOptions) -> Result<Part1> {
+    let hp = folder.halfcar()?;
+    let road_path = folder.road_path();
+    let road_name = road_path.display().to_string();
+    let r = road::load(&road_path)?;
+    Ok(Part1 {
+        statics: ride::statics(&hp),
+        flat_free: ride::flat(&hp, false, o.flat_duration)?,
+        flat_preload: ride::flat(&hp, true, o.flat_duration)?,
+        step: ride::step(&hp, o.step)?,
+        road: ride::road_psd(&r, &road_name)?,
+        ride: ride::ride(&hp, &r, &road_name, o.ride)?,
+        modes: ride::half_car_modes(&hp),
+        dampers: ride::dampers(&hp, &r, o.dampers)?,
+    })
+}
+
+/// Part 2 of one case: the steady-state fit passes C1, C2 to the FRF fit, whose models drive
+/// the manoeuvres, the axle characteristics, the nonlinear model and the time-domain fits.
+fn case_chain(
+    folder: &Folder,
+    vf: &crate::io::config::VehicleFile,
+    case: &crate::model::single_track::VehicleCase,
+    o: &StudyOptions,
+    bp: &crate::model::brush::BrushParams,
+    stage: Stage,
+) -> Result<CaseStudy> {
+    let mut lap = Lap::new();
+    let cs = corner::run(folder, vf, case, o.cornering)?;
+    stage(&format!("{}: steady-state cornering", case.case), lap.lap());
+    let fr = dynamics::after_cornering(folder, vf, &cs, o.frf)?;
+    stage(
+        &format!("{}: FRFs, yaw inertia, relaxation", case.case),
+        lap.lap(),
+    );
+    let m = fr.models(o.cornering.ay_max);
+    let j = manoeuvres::run(folder, vf, &m, Manoeuvre::Jturn, SpeedChoice::Default)?;
+    let l = manoeuvres::run(folder, vf, &m, Manoeuvre::LaneChange, SpeedChoice::Default)?;
+    let ax = axle_study::study(&cs, bp)?;
+    let nl = ax.model(&fr, true);
+    let (jn, ln) = (
+        axle_study::nonlinear_run(&nl, &j),
+        axle_study::nonlinear_run(&nl, &l),
+    );
+    let pr = folder.load(vf, Test::PseudoRandom, &m.case)?;
+    let td = super::timedomain::study(
+        &m.case,
+        &m,
+        &[
+            super::timedomain::Record::of(&j),
+            super::timedomain::Record::of(&l),
+            super::timedomain::Record::pseudo_random(&pr),
+        ],
+    )?;
+    stage(
+        &format!(
+            "{}: J-turn, lane change, axle characteristics, nonlinear model, time-domain fits",
+            case.case
+        ),
+        lap.lap(),
+    );
+    Ok(CaseStudy {
+        timedomain: td,
+        lane_gap: axle_study::gap(&jn, &ln),
+        jturn_nonlinear: jn,
+        lane_nonlinear: ln,
+        axle: ax,
+        comparison: manoeuvres::compare(&j, &l),
+        cornering: cs,
+        frf: fr,
+        models: m,
+        jturn: j,
+        lane_change: l,
+    })
 }
 
 fn finish(
@@ -293,11 +340,11 @@ fn finish(
     part1: Part1,
     out: Vec<CaseStudy>,
     eigen: EigenStudy,
+    bp: &crate::model::brush::BrushParams,
     stage: Stage,
 ) -> Result<Study> {
     let mut lap = Lap::new();
-    let bp = folder.brush()?;
-    let tyre_s = tyre::study(&bp, o.tyre)?;
+    let tyre_s = tyre::study(bp, o.tyre)?;
     stage("brush tyre", lap.lap());
     let corner_refs: Vec<CorneringStudy> = out.iter().map(|c| c.cornering.clone()).collect();
     Ok(Study {

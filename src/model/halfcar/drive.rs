@@ -62,14 +62,14 @@ pub fn simulate_linear(
 ) -> Trace {
     let ss = car.state_space();
     let d = ss.discretise(dt, hold);
-    let u: Vec<Vec<f64>> = road[0]
+    let u: Vec<f64> = road[0]
         .iter()
         .zip(&road[1])
-        .map(|(a, b)| vec![*a, *b, 1.0])
+        .flat_map(|(a, b)| [*a, *b, 1.0])
         .collect();
-    let r = d.simulate(x0, &u);
-    let t = (0..u.len()).map(|k| k as f64 * dt).collect();
-    Trace::from_rows(t, r.y, road)
+    let y = d.simulate_channels(x0.as_slice(), &u);
+    let t = (0..road[0].len()).map(|k| k as f64 * dt).collect();
+    Trace { t, y, road }
 }
 
 /// Item 1d: flat road for `t_end` s from the undeflected geometry.
@@ -223,6 +223,21 @@ pub fn road_ride(
     dt: f64,
     what: &str,
 ) -> Result<Trace> {
+    let road = road_inputs(car, x, z, speed, length, dt, what)?;
+    let xe = equilibrium(car, [road[0][0], road[1][0]]);
+    Ok(simulate_linear(car, &xe, dt, road, Hold::First))
+}
+
+/// The road heights under the front and rear tyre for [`road_ride`], checked.
+pub fn road_inputs(
+    car: &HalfCar,
+    x: &[f64],
+    z: &[f64],
+    speed: f64,
+    length: f64,
+    dt: f64,
+    what: &str,
+) -> Result<[Vec<f64>; 2]> {
     let l = car.p.wheelbase;
     let x0 = x[0] + l;
     let avail = x[x.len() - 1] - x0;
@@ -249,6 +264,5 @@ pub fn road_ride(
             .map(|k| interp(x, z, x0 - l + speed * k as f64 * dt))
             .collect(),
     ];
-    let xe = equilibrium(car, [road[0][0], road[1][0]]);
-    Ok(simulate_linear(car, &xe, dt, road, Hold::First))
+    Ok(road)
 }
