@@ -21,7 +21,7 @@
 use crate::error::{Error, Result};
 use crate::ident::lsq::{self, FitResult, Problem};
 use crate::ident::stats::f_test_p;
-use crate::model::single_track::{Params, AY, R};
+use crate::model::single_track::Params;
 use crate::signal::FrfEstimate;
 use num_complex::Complex64;
 use serde::Serialize;
@@ -115,13 +115,7 @@ impl FrfProblem<'_> {
     fn model(&self, p: &[f64], f: f64) -> (Complex64, Complex64) {
         let mut par = self.base;
         par.izz = p[0];
-        let ss = if self.relaxation {
-            par.state_space_relaxed(self.u, p[1])
-        } else {
-            par.state_space(self.u)
-        };
-        let h = ss.freq_response(f);
-        (h[(AY, 0)], h[(R, 0)])
+        par.frequency_response(self.u, self.relaxation.then(|| p[1]), f)
     }
 
     fn sigma(&self, h: Complex64, coh: f64) -> f64 {

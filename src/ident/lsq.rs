@@ -246,7 +246,13 @@ pub fn solve(
         * b.apply(&th0)
             .map(|r| r.norm_squared())
             .unwrap_or(f64::INFINITY);
-    let tol = (cost0.abs() * 1e-15).max(1e-300);
+    // argmin's Gauss-Newton stops when the residual norm ‖r‖ changes by less than `tol`
+    // between iterations. 1e-12 of the starting norm: near the optimum the norm changes by
+    // the square of the parameter error, so when it stalls at this level the step just
+    // taken (quadratically convergent) has left the parameters far below any printed
+    // digit. (A tolerance at rounding level never triggers: the norm jitters by more, and
+    // every fit ran to the iteration limit.)
+    let tol = ((2.0 * cost0).sqrt() * 1e-12).max(1e-300);
     let fresh = || Bounded {
         prob,
         lo: mapper.lo.clone(),

@@ -396,6 +396,108 @@ impl Discrete {
     }
 }
 
+/// Preallocated storage of [`Discrete::simulate_block`]: the states and inputs of every
+/// sample side by side (N × (n + m)) and the outputs (N × p), both column-major, so that
+/// output channel `o` is one contiguous column. Kept between runs, it is reused whenever
+/// the sizes match.
+#[derive(Clone, Debug, Default)]
+pub struct Block {
+    z: DMatrix<f64>,
+    w: DMatrix<f64>,
+    /// The outputs, one column per output channel.
+    pub y: DMatrix<f64>,
+}
+
+impl Block {
+    /// An empty block (storage comes with the first run).
+    pub fn new() -> Self {
+        Block::default()
+    }
+    /// Output channel `o` of the last run.
+    pub fn ch(&self, o: usize) -> &[f64] {
+        let n = self.y.nrows();
+        &self.y.as_slice()[o * n..(o + 1) * n]
+    }
+    /// Number of samples of the last run.
+    pub fn len(&self) -> usize {
+        self.y.nrows()
+    }
+    /// True before the first run or after an empty one.
+    pub fn is_empty(&self) -> bool {
+        self.y.nrows() == 0
+    }
+}
+
+impl Discrete {
+    /// Simulation for many outputs over long records: the state recursion alone, storing
+    /// each sample's state beside its input, then every output at once as one matrix
+    /// product Y = [X U] [C D]ᵀ (a cache-blocked, vectorised GEMM), into `block`'s
+    /// preallocated storage. The same outputs as [`Discrete::simulate_channels`] up to
+    /// rounding (another order of summation).
+    pub fn simulate_block(&self, x0: &[f64], u: &[f64], block: &mut Block) {
+        let n = self.phi.nrows();
+        let m = self.gamma1.ncols();
+        let p = self.c.nrows();
+        let nk = u.len() / m.max(1);
+        if block.z.shape() != (nk, n + m) {
+            block.z = DMatrix::zeros(nk, n + m);
+        }
+        if block.y.shape() != (nk, p) {
+            block.y = DMatrix::zeros(nk, p);
+        }
+        if block.w.shape() != (n + m, p) {
+            block.w = DMatrix::zeros(n + m, p);
+        }
+        block.w.view_mut((0, 0), (n, p)).tr_copy_from(&self.c);
+        block.w.view_mut((n, 0), (m, p)).tr_copy_from(&self.d);
+        let z = &mut block.z;
+        for k in 0..nk {
+            for j in 0..m {
+                z[(k, n + j)] = u[k * m + j];
+            }
+        }
+        let mut put = |k: usize, x: &[f64]| {
+            for (i, v) in x.iter().enumerate() {
+                z[(k, i)] = *v;
+            }
+        };
+        match (n, m) {
+            (8, 3) => Kernel::<8, 3>::new(self).states(x0, u, |k, x| put(k, x)),
+            (4, 1) => Kernel::<4, 1>::new(self).states(x0, u, |k, x| put(k, x)),
+            (2, 1) => Kernel::<2, 1>::new(self).states(x0, u, |k, x| put(k, x)),
+            _ => self.states_general(x0, u, put),
+        }
+        block.y.gemm(1.0, &block.z, &block.w, 0.0);
+    }
+
+    fn states_general(&self, x0: &[f64], u: &[f64], mut put: impl FnMut(usize, &[f64])) {
+        let n = self.phi.nrows();
+        let m = self.gamma1.ncols();
+        let nk = u.len() / m.max(1);
+        let (phi, g1, g2) = (
+            RowMajor::new(&self.phi),
+            RowMajor::new(&self.gamma1),
+            RowMajor::new(&self.gamma2),
+        );
+        let mut x = x0.to_vec();
+        let mut xn = vec![0.0; n];
+        let mut du = vec![0.0; m];
+        for k in 0..nk {
+            put(k, &x);
+            if k + 1 < nk {
+                let uk = &u[k * m..(k + 1) * m];
+                for i in 0..m {
+                    du[i] = u[(k + 1) * m + i] - uk[i];
+                }
+                for (i, v) in xn.iter_mut().enumerate() {
+                    *v = phi.row_dot(i, &x) + g1.row_dot(i, uk) + g2.row_dot(i, &du);
+                }
+                std::mem::swap(&mut x, &mut xn);
+            }
+        }
+    }
+}
+
 /// The discretised recursion with fixed state and input sizes, so the compiler can unroll
 /// and vectorise the inner products.
 struct Kernel<const N: usize, const M: usize> {
@@ -424,6 +526,22 @@ impl<const N: usize, const M: usize> Kernel<N, M> {
             g1: fixed_rows(&d.gamma1),
             g2: fixed_rows(&d.gamma2),
             d: fixed_rows(&d.d),
+        }
+    }
+
+    /// Runs the state recursion over row-major inputs, handing every state to `put`.
+    fn states(&self, x0: &[f64], u: &[f64], mut put: impl FnMut(usize, &[f64; N])) {
+        let nk = u.len() / M;
+        let mut x: [f64; N] = std::array::from_fn(|i| x0[i]);
+        for k in 0..nk {
+            put(k, &x);
+            if k + 1 < nk {
+                let uk: [f64; M] = std::array::from_fn(|i| u[k * M + i]);
+                let du: [f64; M] = std::array::from_fn(|i| u[(k + 1) * M + i] - uk[i]);
+                x = std::array::from_fn(|i| {
+                    dot(&self.phi[i], &x) + dot(&self.g1[i], &uk) + dot(&self.g2[i], &du)
+                });
+            }
         }
     }
 
@@ -580,10 +698,15 @@ mod tests {
             let reference = sys.simulate(&DVector::from_vec(x0.clone()), &u);
             let flat = sys.simulate_flat(&x0, &flat_u);
             let chans = sys.simulate_channels(&x0, &flat_u);
+            let mut block = Block::new();
+            // Run twice into the same block: the second run reuses its storage.
+            sys.simulate_block(&x0, &flat_u, &mut block);
+            sys.simulate_block(&x0, &flat_u, &mut block);
             for k in 0..300 {
                 for o in 0..5 {
                     assert!((reference.y[k][o] - flat[k * 5 + o]).abs() < 1e-12);
                     assert!((reference.y[k][o] - chans[o][k]).abs() < 1e-12);
+                    assert!((reference.y[k][o] - block.ch(o)[k]).abs() < 1e-12);
                 }
             }
         }

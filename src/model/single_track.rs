@@ -190,6 +190,55 @@ impl Params {
         )
     }
 
+    /// The frequency responses (a_y/δ_s, r/δ_s) at `f_hz` [Hz] and speed `u` [m/s], with
+    /// tyre relaxation when `k` [N/m] is given, in closed form: with s = j2πf, the axle
+    /// forces are F_i = G_i α_i with G_i = C_i / (1 + s σ_i/u) (G_i = C_i without
+    /// relaxation), and the equations of motion in (v, r) are the 2 × 2 complex system
+    ///
+    /// ```text
+    ///   [ m s + (G1+G2)/u        m u + (a G1 − b G2)/u   ] [v]   [ G1 ]
+    ///   [ (a G1 − b G2)/u        Izz s + (a² G1 + b² G2)/u ] [r] = [ a G1 ] δ,   δ = δ_s / i_s
+    /// ```
+    ///
+    /// solved by Cramer's rule; a_y = (F1 + F2)/m. The same transfer functions as
+    /// [`Params::state_space`] and [`Params::state_space_relaxed`] (tested to 1e-10), without
+    /// a matrix: this is what the FRF fits evaluate thousands of times.
+    pub fn frequency_response(
+        &self,
+        u: f64,
+        k: Option<f64>,
+        f_hz: f64,
+    ) -> (num_complex::Complex64, num_complex::Complex64) {
+        use num_complex::Complex64 as C;
+        let Params {
+            m,
+            a,
+            b,
+            c1,
+            c2,
+            izz,
+            is,
+        } = *self;
+        let s = C::new(0.0, 2.0 * std::f64::consts::PI * f_hz);
+        let g = |c: f64| match k {
+            Some(k) => C::from(c) / (1.0 + s * (c / (k * u))),
+            None => C::from(c),
+        };
+        let (g1, g2) = (g(c1), g(c2));
+        let m11 = s * m + (g1 + g2) / u;
+        let m12 = (g1 * a - g2 * b) / u + m * u;
+        let m21 = (g1 * a - g2 * b) / u;
+        let m22 = s * izz + (g1 * (a * a) + g2 * (b * b)) / u;
+        let delta = 1.0 / is;
+        let (r1, r2) = (g1 * delta, g1 * (a * delta));
+        let det = m11 * m22 - m12 * m21;
+        let v = (r1 * m22 - m12 * r2) / det;
+        let r = (m11 * r2 - m21 * r1) / det;
+        let f1 = g1 * (delta - (v + r * a) / u);
+        let f2 = -g2 * ((v - r * b) / u);
+        ((f1 + f2) / m, r)
+    }
+
     /// Relaxation lengths (σ1, σ2) = (C1/k, C2/k) [m].
     pub fn relaxation_lengths(&self, k: f64) -> (f64, f64) {
         (self.c1 / k, self.c2 / k)
@@ -257,6 +306,29 @@ mod tests {
         let r = g[(R, 0)];
         let rad = u / r;
         assert!((p.steer_ss(rad, u * r) - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn closed_form_frequency_response_equals_the_state_space_one() {
+        let p = p();
+        for u in [5.0, 20.0, 45.0] {
+            for f in [0.0, 0.05, 0.4, 1.3, 3.0, 12.0] {
+                for k in [None, Some(2e5), Some(1e7)] {
+                    let ss = match k {
+                        None => p.state_space(u),
+                        Some(k) => p.state_space_relaxed(u, k),
+                    };
+                    let h = ss.freq_response(f);
+                    let (ay, r) = p.frequency_response(u, k, f);
+                    for (got, want) in [(ay, h[(AY, 0)]), (r, h[(R, 0)])] {
+                        assert!(
+                            (got - want).norm() < 1e-10 * want.norm(),
+                            "u={u} f={f} k={k:?}: {got} vs {want}"
+                        );
+                    }
+                }
+            }
+        }
     }
 
     #[test]

@@ -12,7 +12,7 @@
 
 use super::{out, HalfCar, NX, OUTPUTS};
 use crate::error::{Error, Result};
-use crate::lti::{rk4, Hold};
+use crate::lti::{rk4, Block, Hold};
 use nalgebra::DVector;
 use serde::Serialize;
 
@@ -60,16 +60,54 @@ pub fn simulate_linear(
     road: [Vec<f64>; 2],
     hold: Hold,
 ) -> Trace {
-    let ss = car.state_space();
-    let d = ss.discretise(dt, hold);
-    let u: Vec<f64> = road[0]
-        .iter()
-        .zip(&road[1])
-        .flat_map(|(a, b)| [*a, *b, 1.0])
-        .collect();
-    let y = d.simulate_channels(x0.as_slice(), &u);
+    let mut u = Vec::new();
+    let mut out = Block::new();
+    run_linear(car, x0.as_slice(), dt, &road, hold, &mut u, &mut out);
     let t = (0..road[0].len()).map(|k| k as f64 * dt).collect();
+    let y = (0..OUTPUTS.len()).map(|o| out.ch(o).to_vec()).collect();
     Trace { t, y, road }
+}
+
+/// The exact discretisation driven by `road`, into the preallocated inputs `u` and outputs.
+fn run_linear(
+    car: &HalfCar,
+    x0: &[f64],
+    dt: f64,
+    road: &[Vec<f64>; 2],
+    hold: Hold,
+    u: &mut Vec<f64>,
+    out: &mut Block,
+) {
+    let d = car.state_space().discretise(dt, hold);
+    u.clear();
+    u.extend(
+        road[0]
+            .iter()
+            .zip(&road[1])
+            .flat_map(|(a, b)| [*a, *b, 1.0]),
+    );
+    d.simulate_block(x0, u, out);
+}
+
+/// Storage of [`road_ride_into`], kept between rides: the road heights under both tyres,
+/// the inputs and the outputs ([`RideBuffers::ch`]).
+#[derive(Clone, Debug, Default)]
+pub struct RideBuffers {
+    /// Road heights under the front and rear tyre [m].
+    pub road: [Vec<f64>; 2],
+    u: Vec<f64>,
+    out: Block,
+}
+
+impl RideBuffers {
+    /// Empty buffers (storage comes with the first ride).
+    pub fn new() -> Self {
+        RideBuffers::default()
+    }
+    /// Output channel `o` of [`OUTPUTS`] of the last ride.
+    pub fn ch(&self, o: usize) -> &[f64] {
+        self.out.ch(o)
+    }
 }
 
 /// Item 1d: flat road for `t_end` s from the undeflected geometry.
@@ -228,6 +266,34 @@ pub fn road_ride(
     Ok(simulate_linear(car, &xe, dt, road, Hold::First))
 }
 
+/// [`road_ride`] into buffers kept by the caller: the road is interpolated into them and
+/// the outputs written into them, so that repeated rides (a parameter sweep, a benchmark)
+/// allocate nothing once the buffers have grown. Output channel `o` is `buf.ch(o)`.
+#[allow(clippy::too_many_arguments)]
+pub fn road_ride_into(
+    car: &HalfCar,
+    x: &[f64],
+    z: &[f64],
+    speed: f64,
+    length: f64,
+    dt: f64,
+    what: &str,
+    buf: &mut RideBuffers,
+) -> Result<()> {
+    fill_road(car, x, z, speed, length, dt, what, &mut buf.road)?;
+    let xe = equilibrium(car, [buf.road[0][0], buf.road[1][0]]);
+    run_linear(
+        car,
+        xe.as_slice(),
+        dt,
+        &buf.road,
+        Hold::First,
+        &mut buf.u,
+        &mut buf.out,
+    );
+    Ok(())
+}
+
 /// The road heights under the front and rear tyre for [`road_ride`], checked.
 pub fn road_inputs(
     car: &HalfCar,
@@ -238,6 +304,22 @@ pub fn road_inputs(
     dt: f64,
     what: &str,
 ) -> Result<[Vec<f64>; 2]> {
+    let mut road = [Vec::new(), Vec::new()];
+    fill_road(car, x, z, speed, length, dt, what, &mut road)?;
+    Ok(road)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn fill_road(
+    car: &HalfCar,
+    x: &[f64],
+    z: &[f64],
+    speed: f64,
+    length: f64,
+    dt: f64,
+    what: &str,
+    road: &mut [Vec<f64>; 2],
+) -> Result<()> {
     let l = car.p.wheelbase;
     let x0 = x[0] + l;
     let avail = x[x.len() - 1] - x0;
@@ -256,13 +338,10 @@ pub fn road_inputs(
         ));
     }
     let n = (length / speed / dt).round() as usize + 1;
-    let road: [Vec<f64>; 2] = [
-        (0..n)
-            .map(|k| interp(x, z, x0 + speed * k as f64 * dt))
-            .collect(),
-        (0..n)
-            .map(|k| interp(x, z, x0 - l + speed * k as f64 * dt))
-            .collect(),
-    ];
-    Ok(road)
+    for (w, r) in road.iter_mut().enumerate() {
+        let start = x0 - w as f64 * l;
+        r.clear();
+        r.extend((0..n).map(|k| interp(x, z, start + speed * k as f64 * dt)));
+    }
+    Ok(())
 }
