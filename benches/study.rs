@@ -7,15 +7,66 @@ use vdyn::io::config::VehicleFile;
 use vdyn::io::handling::{self, FileKind};
 use vdyn::model::halfcar::HalfCar;
 
-fn time<T>(name: &str, budget_ms: f64, reps: usize, mut f: impl FnMut() -> T) {
+/// Times `f` `reps` times after one warm-up run and prints the median with its budget, as
+/// a row of the README's benchmark table.
+fn time<T>(name: &str, budget_ms: f64, reps: usize, mut f: impl FnMut() -> T) -> f64 {
     let _ = f();
-    let t0 = Instant::now();
-    for _ in 0..reps {
-        std::hint::black_box(f());
-    }
-    let ms = t0.elapsed().as_secs_f64() * 1e3 / reps as f64;
+    let mut ms: Vec<f64> = (0..reps)
+        .map(|_| {
+            let t0 = Instant::now();
+            std::hint::black_box(f());
+            t0.elapsed().as_secs_f64() * 1e3
+        })
+        .collect();
+    ms.sort_by(f64::total_cmp);
+    let med = ms[ms.len() / 2];
+    row(name, med, budget_ms, &format!("median of {reps}"));
+    med
+}
+
+fn row(name: &str, ms: f64, budget_ms: f64, how: &str) {
     let verdict = if ms <= budget_ms { "ok" } else { "OVER BUDGET" };
-    println!("{name:<56} {ms:>10.3} ms   (budget {budget_ms} ms) {verdict}");
+    let shown = if ms < 1.0 {
+        format!("{ms:.3} ms")
+    } else if ms < 1000.0 {
+        format!("{ms:.1} ms")
+    } else {
+        format!("{:.2} s", ms / 1e3)
+    };
+    let budget = if budget_ms < 1000.0 {
+        format!("{budget_ms} ms")
+    } else {
+        format!("{} s", budget_ms / 1e3)
+    };
+    println!("| {name} | {shown} | {budget} | {how} | {verdict} |");
+}
+
+/// Runs the release binary with `args`, returning wall time [ms], the exit code and the
+/// child's own peak resident memory [MB] (wait4's rusage of that child alone).
+fn process_rss(bin: &Path, args: &[&str]) -> (f64, Option<i32>, f64) {
+    use std::process::Stdio;
+    let t0 = Instant::now();
+    let mut child = std::process::Command::new(bin)
+        .args(args)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let mut status = 0;
+    // SAFETY: wait4 writes only into the status and rusage it is given.
+    let mut ru: libc::rusage = unsafe { std::mem::zeroed() };
+    unsafe { libc::wait4(child.id() as libc::pid_t, &mut status, 0, &mut ru) };
+    // Already reaped: std's wait returns at once (ECHILD), and the handle is done.
+    let _ = child.wait();
+    let ms = t0.elapsed().as_secs_f64() * 1e3;
+    let code = libc::WIFEXITED(status).then(|| libc::WEXITSTATUS(status));
+    (ms, code, ru.ru_maxrss as f64 / 1024.0)
+}
+
+/// [`process_rss`] without the memory.
+fn process(bin: &Path, args: &[&str]) -> (f64, Option<i32>) {
+    let (ms, code, _) = process_rss(bin, args);
+    (ms, code)
 }
 
 fn main() {
@@ -24,8 +75,10 @@ fn main() {
     let tmp = std::env::temp_dir().join(format!("vdyn-bench-{}", std::process::id()));
     std::fs::create_dir_all(&tmp).unwrap();
     let vdyn_bin = root.join("target/release/vdyn");
+    println!("| stage | measured | budget | how | verdict |");
+    println!("|---|---|---|---|---|");
 
-    time("synth: generate all sample files", 5000.0, 2, || {
+    time("`vdyn synth`: all sample files", 5000.0, 3, || {
         vdyn::synth::generate(&data, &tmp.join("synth"), vdyn::synth::DEFAULT_SEED).unwrap()
     });
 
@@ -35,9 +88,29 @@ fn main() {
         true,
     );
     let road = vdyn::io::road::load(&data.join("mroad.mat")).unwrap();
+    let mut buf = vdyn::model::halfcar::drive::RideBuffers::new();
     time(
-        "halfcar: 500 m ride at 80 km/h, 1 ms output (linear)",
-        2.0,
+        "half car: 500 m at 80 km/h, 1 ms output (22 501 steps, 16 outputs), road interpolation included, into preallocated buffers (`road_ride_into`)",
+        1.5,
+        50,
+        || {
+            vdyn::model::halfcar::drive::road_ride_into(
+                &car,
+                &road.x,
+                &road.left,
+                80.0 / 3.6,
+                500.0,
+                1e-3,
+                "bench",
+                &mut buf,
+            )
+            .unwrap();
+            buf.ch(0)[buf.ch(0).len() - 1]
+        },
+    );
+    time(
+        "the same into fresh output vectors (`road_ride`, first touch of 3 MB)",
+        10.0,
         20,
         || {
             vdyn::model::halfcar::drive::road_ride(
@@ -52,50 +125,13 @@ fn main() {
             .unwrap()
         },
     );
-
-    {
-        let ss = car.state_space();
-        time("  halfcar: discretisation (FOH, 1 ms)", 1.0, 50, || {
-            ss.discretise(1e-3, vdyn::lti::Hold::First)
-        });
-        let d = ss.discretise(1e-3, vdyn::lti::Hold::First);
-        let u: Vec<f64> = (0..22501)
-            .flat_map(|k| [1e-3 * (k as f64 * 0.01).sin(), 0.0, 1.0])
-            .collect();
-        let x0 = vec![0.0; 8];
-        time(
-            "  halfcar: 22 501 steps, 16 outputs (simulate_flat)",
-            2.0,
-            50,
-            || d.simulate_flat(&x0, &u),
-        );
-        time(
-            "  halfcar: 22 501 steps, 16 outputs (simulate_channels)",
-            2.0,
-            50,
-            || d.simulate_channels(&x0, &u),
-        );
-        time("  halfcar: road interpolation", 1.0, 50, || {
-            (0..22501)
-                .map(|k| {
-                    vdyn::model::halfcar::drive::interp(
-                        &road.x,
-                        &road.left,
-                        2.6 + 22.22 * k as f64 * 1e-3,
-                    )
-                })
-                .sum::<f64>()
-        });
-        time("  halfcar: simulate_linear", 2.0, 50, || {
-            vdyn::model::halfcar::drive::simulate_linear(
-                &car,
-                &nalgebra::DVector::zeros(8),
-                1e-3,
-                [vec![0.0; 22501], vec![0.0; 22501]],
-                vdyn::lti::Hold::First,
-            )
-        });
-    }
+    let hp = vdyn::io::config::load_halfcar(&data.join("halfcar.toml")).unwrap();
+    time(
+        "damper optimisation: Nelder-Mead on the Wk-weighted ride, 500 m at 2 ms, trade-off curve included",
+        60.0,
+        10,
+        || vdyn::study::ride::dampers(&hp, &road, Default::default()).unwrap(),
+    );
 
     // Cornering: the whole command for one case, figures included.
     let vf = VehicleFile::load(&data.join("vehicle.toml")).unwrap();
@@ -112,54 +148,6 @@ fn main() {
         20,
         || vdyn::ident::cornering::fit(&ss, &veh, Default::default()).unwrap(),
     );
-    if vdyn_bin.exists() {
-        let ws = tmp.join("ws");
-        std::fs::create_dir_all(&ws).unwrap();
-        time(
-            "vdyn fit cornering --case loaded (process, figures)",
-            150.0,
-            5,
-            || {
-                std::process::Command::new(&vdyn_bin)
-                    .args([
-                        "--data-dir",
-                        data.to_str().unwrap(),
-                        "--fits-dir",
-                        ws.join("fits").to_str().unwrap(),
-                        "--results-dir",
-                        ws.join("results").to_str().unwrap(),
-                        "fit",
-                        "cornering",
-                        "--case",
-                        "loaded",
-                    ])
-                    .output()
-                    .unwrap()
-            },
-        );
-        time(
-            "vdyn report (whole study, every figure; process)",
-            2000.0,
-            2,
-            || {
-                std::process::Command::new(&vdyn_bin)
-                    .args([
-                        "--data-dir",
-                        data.to_str().unwrap(),
-                        "--fits-dir",
-                        ws.join("fits").to_str().unwrap(),
-                        "--results-dir",
-                        ws.join("results").to_str().unwrap(),
-                        "report",
-                        "--quiet",
-                    ])
-                    .output()
-                    .unwrap()
-            },
-        );
-    } else {
-        println!("(build `cargo build --release` first for the process benchmarks)");
-    }
 
     // FRF fits for one case, excluding figures.
     let pr = handling::load(
@@ -170,6 +158,7 @@ fn main() {
     .unwrap();
     let res = vdyn::ident::cornering::fit(&ss, &veh, Default::default()).unwrap();
     let base = res.params(17.0, 1.0);
+    let u = vdyn::signal::mean(&pr.vx);
     time(
         "fit frf: H1 estimates + Izz fit + (Izz, k) fit, one case",
         20.0,
@@ -179,9 +168,31 @@ fn main() {
             let a = w.h1(&pr.delta_s, &pr.ay, "b").unwrap();
             let r = w.h1(&pr.delta_s, &pr.r, "b").unwrap();
             let d = vdyn::ident::frf::FrfData::from_estimates(&a, &r);
-            vdyn::ident::frf::fit(&d, base, 27.78, Default::default(), "b").unwrap()
+            vdyn::ident::frf::fit(&d, base, u, Default::default(), "b").unwrap()
         },
     );
+    {
+        // One step of the jackknife: H1 from the stored segment spectra without one segment,
+        // then the (Izz, k) refit from the full-data estimate.
+        let w = vdyn::signal::Welch::new(pr.fs, 1024);
+        let seg = w.segments(&pr.delta_s, &[&pr.ay, &pr.r], "b").unwrap();
+        let e = seg.h1(None);
+        let d = vdyn::ident::frf::FrfData::from_estimates(&e[0], &e[1]);
+        let full = vdyn::ident::frf::fit(&d, base, u, Default::default(), "b").unwrap();
+        let start = full.relax.values();
+        let mut j = 0;
+        time(
+            "one FRF refit in the jackknife loop: leave-one-segment-out H1 + (Izz, k) refit",
+            0.2,
+            200,
+            || {
+                j = (j + 1) % seg.segments();
+                let e = seg.h1(Some(j));
+                let dj = vdyn::ident::frf::FrfData::from_estimates(&e[0], &e[1]);
+                vdyn::ident::frf::refit(&dj, base, u, &full.band_idx, &start, true, "b").unwrap()
+            },
+        );
+    }
 
     // One manoeuvre simulation: 10 s at 100 Hz.
     let ds: Vec<f64> = (0..1000).map(|i| 0.02 * (i as f64 * 0.01).sin()).collect();
@@ -206,33 +217,42 @@ fn main() {
         },
     );
 
-    // Brush: 1e6 evaluations on one core.
+    // Brush: 1e6 evaluations on one core. Both slips change at every call (incommensurate
+    // steps through κ ∈ [−1, 1) and α ∈ [0, 1) rad), so nothing of one evaluation can be
+    // hoisted out of the loop and reused by the next.
     let bp = vdyn::model::brush::exercise_params();
-    time(
-        "brush: 1e6 evaluations (forces, load given each call)",
-        30.0,
-        3,
-        || {
-            let mut s = 0.0;
-            for i in 0..1_000_000 {
-                let k = -1.0 + 2.0 * (i % 1000) as f64 / 1000.0;
-                let a = (i / 1000) as f64 * 1e-3;
-                let f = vdyn::model::brush::forces(k, a, 4000.0, &bp).unwrap();
-                s += f.fy;
+    let grid = |mut f: Box<dyn FnMut(f64, f64) -> f64 + '_>| {
+        let (mut s, mut k, mut a) = (0.0, -1.0, 0.0);
+        for _ in 0..1_000_000 {
+            s += f(k, a);
+            k += 0.001_732_050_8;
+            if k >= 1.0 {
+                k -= 2.0;
             }
-            s
+            a += 0.000_414_213_56;
+            if a >= 1.0 {
+                a -= 1.0;
+            }
+        }
+        s
+    };
+    time(
+        "brush: 10⁶ evaluations of `forces` (load given each call)",
+        20.0,
+        9,
+        || {
+            grid(Box::new(|k, a| {
+                vdyn::model::brush::forces(k, a, 4000.0, &bp).unwrap().fy
+            }))
         },
     );
     let at = vdyn::model::brush::AtLoad::new(4000.0, &bp);
-    time("brush: 1e6 evaluations (AtLoad sweep)", 30.0, 3, || {
-        let mut s = 0.0;
-        for i in 0..1_000_000 {
-            let k = -1.0 + 2.0 * (i % 1000) as f64 / 1000.0;
-            let a = (i / 1000) as f64 * 1e-3;
-            s += at.forces(k, a).unwrap().fy;
-        }
-        s
-    });
+    time(
+        "brush: 10⁶ evaluations at one load (`AtLoad`)",
+        20.0,
+        9,
+        || grid(Box::new(|k, a| at.forces(k, a).unwrap().fy)),
+    );
     // Beyond the linear range: the axle fit and the nonlinear model on both manoeuvres.
     {
         use vdyn::study::{axle, cornering, dynamics, manoeuvres, Folder};
@@ -273,17 +293,93 @@ fn main() {
         );
     }
     if vdyn_bin.exists() {
+        processes(&vdyn_bin, &data, &tmp);
         untrusted_input(&vdyn_bin, &tmp);
+    } else {
+        println!("(build `cargo build --release` first for the process benchmarks)");
     }
     let _ = std::fs::remove_dir_all(&tmp);
 }
 
-/// Peak resident memory of the children waited for so far [MB] (the largest of them).
-fn children_max_rss_mb() -> f64 {
-    // SAFETY: getrusage only writes into the struct it is given.
-    let mut u: libc::rusage = unsafe { std::mem::zeroed() };
-    unsafe { libc::getrusage(libc::RUSAGE_CHILDREN, &mut u) };
-    u.ru_maxrss as f64 / 1024.0
+/// The commands as whole processes: `fit cornering`, the report (median of 5, and its peak
+/// memory), and the 50-case campaign against the 2-case report's memory.
+fn processes(bin: &Path, data: &Path, tmp: &Path) {
+    let ws = tmp.join("ws");
+    let s = |p: &Path| p.to_str().unwrap().to_string();
+    let dirs = |d: &Path| {
+        vec![
+            "--data-dir".to_string(),
+            s(d),
+            "--fits-dir".into(),
+            s(&ws.join("fits")),
+            "--results-dir".into(),
+            s(&ws.join("results")),
+        ]
+    };
+    // Median wall time of n runs and the largest peak memory among them.
+    let median_rss = |args: Vec<String>, n: usize| {
+        let a: Vec<&str> = args.iter().map(|x| x.as_str()).collect();
+        let runs: Vec<(f64, Option<i32>, f64)> = (0..n).map(|_| process_rss(bin, &a)).collect();
+        let mut t: Vec<f64> = runs.iter().map(|r| r.0).collect();
+        t.sort_by(f64::total_cmp);
+        (t[n / 2], runs.iter().map(|r| r.2).fold(0.0, f64::max))
+    };
+    let median = |args: Vec<String>, n: usize| median_rss(args, n).0;
+    let mut a = dirs(data);
+    a.extend(["fit", "cornering", "--case", "loaded"].map(String::from));
+    row(
+        "`vdyn fit cornering --case loaded` as a process, figures included",
+        median(a, 5),
+        150.0,
+        "process, median of 5",
+    );
+    let mut a = dirs(data);
+    a.extend(["report", "--quiet"].map(String::from));
+    let _ = median(a.clone(), 1);
+    let (report_ms, rss2) = median_rss(a, 5);
+    row(
+        "`vdyn report`: the whole study on the bundled data (2 cases) with the jackknife and sandwich intervals, every figure (SVG)",
+        report_ms,
+        300.0,
+        &format!("process, median of 5; peak memory {rss2:.0} MB"),
+    );
+    // The campaign: 50 cases generated next to the bundled ones.
+    let camp = tmp.join("campaign");
+    let (ms, code) = process(
+        bin,
+        &[
+            "--data-dir",
+            &s(data),
+            "synth",
+            "--campaign",
+            "50",
+            "--out",
+            &s(&camp),
+        ],
+    );
+    if code != Some(0) {
+        println!("(synth --campaign failed: exit {code:?})");
+        return;
+    }
+    row(
+        "`vdyn synth --campaign 50`: 50 load and tyre variants",
+        ms,
+        10000.0,
+        "process, once",
+    );
+    let mut a = dirs(&camp);
+    a.extend(["report", "--quiet"].map(String::from));
+    let args: Vec<&str> = a.iter().map(|x| x.as_str()).collect();
+    let (ms, code, rss50) = process_rss(bin, &args);
+    row(
+        "`vdyn report` on the 50-case campaign",
+        ms,
+        5000.0,
+        &format!(
+            "process, once (exit {code:?}); peak memory {rss50:.0} MB = {:.2}× the 2-case report (budget 2×)",
+            rss50 / rss2
+        ),
+    );
 }
 
 fn mat_element(ty: u32, data: &[u8]) -> Vec<u8> {
@@ -343,11 +439,6 @@ fn mat_file(elements: &[Vec<u8>]) -> Vec<u8> {
 /// The decompression bomb (two 200-million-sample zero columns, 3 MB compressed) and a
 /// 5-million-sample handling file: wall time and peak memory of `vdyn inspect` as a process.
 fn untrusted_input(bin: &Path, tmp: &Path) {
-    let run = |args: &[&str]| {
-        let t0 = Instant::now();
-        let out = std::process::Command::new(bin).args(args).output().unwrap();
-        (t0.elapsed().as_secs_f64() * 1e3, out.status.code())
-    };
     let bomb = tmp.join("bomb.mat");
     std::fs::write(
         &bomb,
@@ -358,11 +449,14 @@ fn untrusted_input(bin: &Path, tmp: &Path) {
     )
     .unwrap();
     let size = std::fs::metadata(&bomb).unwrap().len() as f64 / 1e6;
-    let (ms, code) = run(&["inspect", bomb.to_str().unwrap()]);
-    println!(
-        "{:<56} {ms:>10.3} ms   (budget 1000 ms, exit {code:?}, {size:.1} MB file, peak {:.0} MB of 200)",
-        "untrusted: refuse the 2 x 200e6-sample bomb",
-        children_max_rss_mb()
+    let (ms, code, rss) = process_rss(bin, &["inspect", bomb.to_str().unwrap()]);
+    row(
+        "untrusted: refuse the 2 × 200e6-sample decompression bomb (`vdyn inspect`)",
+        ms,
+        1000.0,
+        &format!(
+            "process, once (exit {code:?}, {size:.1} MB file, peak memory {rss:.0} MB of 200)"
+        ),
     );
     let n = 5_000_000usize;
     let t: Vec<f64> = (0..n).map(|i| i as f64 * 1e-3).collect();
@@ -389,11 +483,14 @@ fn untrusted_input(bin: &Path, tmp: &Path) {
         .collect();
     let big = tmp.join("big.mat");
     std::fs::write(&big, mat_file(&els)).unwrap();
-    let (ms, code) = run(&["inspect", big.to_str().unwrap()]);
-    println!(
-        "{:<56} {ms:>10.3} ms   (exit {code:?}; {:.0} MB of channels, peak {:.0} MB)",
-        "untrusted: inspect a 5e6-sample handling file",
-        5.0 * 8.0 * n as f64 / 1e6,
-        children_max_rss_mb()
+    let (ms, code, rss) = process_rss(bin, &["inspect", big.to_str().unwrap()]);
+    row(
+        "untrusted: `vdyn inspect` a 5e6-sample handling file",
+        ms,
+        2000.0,
+        &format!(
+            "process, once (exit {code:?}; {:.0} MB of channels, peak memory {rss:.0} MB)",
+            5.0 * 8.0 * n as f64 / 1e6
+        ),
     );
 }

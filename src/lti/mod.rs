@@ -396,13 +396,13 @@ impl Discrete {
     }
 }
 
-/// Preallocated storage of [`Discrete::simulate_block`]: the states and inputs of every
-/// sample side by side (N × (n + m)) and the outputs (N × p), both column-major, so that
-/// output channel `o` is one contiguous column. Kept between runs, it is reused whenever
-/// the sizes match.
+/// Preallocated storage of [`Discrete::simulate_block`]: the state and input of every
+/// sample side by side (row-major, N × (n + m), written in order by the recursion) and
+/// the outputs (N × p, column-major, so that output channel `o` is one contiguous
+/// column). Kept between runs, it is reused whenever the sizes match.
 #[derive(Clone, Debug, Default)]
 pub struct Block {
-    z: DMatrix<f64>,
+    z: Vec<f64>,
     w: DMatrix<f64>,
     /// The outputs, one column per output channel.
     pub y: DMatrix<f64>,
@@ -438,28 +438,22 @@ impl Discrete {
         let n = self.phi.nrows();
         let m = self.gamma1.ncols();
         let p = self.c.nrows();
+        let w = n + m;
         let nk = u.len() / m.max(1);
-        if block.z.shape() != (nk, n + m) {
-            block.z = DMatrix::zeros(nk, n + m);
-        }
+        block.z.resize(nk * w, 0.0);
         if block.y.shape() != (nk, p) {
             block.y = DMatrix::zeros(nk, p);
         }
-        if block.w.shape() != (n + m, p) {
-            block.w = DMatrix::zeros(n + m, p);
+        if block.w.shape() != (w, p) {
+            block.w = DMatrix::zeros(w, p);
         }
         block.w.view_mut((0, 0), (n, p)).tr_copy_from(&self.c);
         block.w.view_mut((n, 0), (m, p)).tr_copy_from(&self.d);
         let z = &mut block.z;
-        for k in 0..nk {
-            for j in 0..m {
-                z[(k, n + j)] = u[k * m + j];
-            }
-        }
         let mut put = |k: usize, x: &[f64]| {
-            for (i, v) in x.iter().enumerate() {
-                z[(k, i)] = *v;
-            }
+            let row = &mut z[k * w..(k + 1) * w];
+            row[..n].copy_from_slice(x);
+            row[n..].copy_from_slice(&u[k * m..(k + 1) * m]);
         };
         match (n, m) {
             (8, 3) => Kernel::<8, 3>::new(self).states(x0, u, |k, x| put(k, x)),
@@ -467,7 +461,35 @@ impl Discrete {
             (2, 1) => Kernel::<2, 1>::new(self).states(x0, u, |k, x| put(k, x)),
             _ => self.states_general(x0, u, put),
         }
-        block.y.gemm(1.0, &block.z, &block.w, 0.0);
+        // Y (nk × p, column-major) = Z (nk × w, row-major) · W (w × p, column-major), by
+        // matrixmultiply's GEMM (runtime-selected SIMD kernels), which takes any strides.
+        // (nalgebra's gemm on a row-major view of Z mis-indexes in its small-size path.)
+        let (zs, ws, ys) = (
+            block.z.as_slice(),
+            block.w.as_slice(),
+            block.y.as_mut_slice(),
+        );
+        assert!(zs.len() == nk * w && ws.len() == w * p && ys.len() == nk * p);
+        // SAFETY: the three slices hold exactly the nk × w, w × p and nk × p elements the
+        // strides address (checked above); the output does not alias the inputs.
+        unsafe {
+            matrixmultiply::dgemm(
+                nk,
+                w,
+                p,
+                1.0,
+                zs.as_ptr(),
+                w as isize,
+                1,
+                ws.as_ptr(),
+                1,
+                w as isize,
+                0.0,
+                ys.as_mut_ptr(),
+                1,
+                nk as isize,
+            );
+        }
     }
 
     fn states_general(&self, x0: &[f64], u: &[f64], mut put: impl FnMut(usize, &[f64])) {
@@ -498,13 +520,17 @@ impl Discrete {
     }
 }
 
-/// The discretised recursion with fixed state and input sizes, so the compiler can unroll
-/// and vectorise the inner products.
+/// The discretised recursion with fixed state and input sizes. The state update is formed
+/// column by column, x⁺ = Σ_j Φ[:, j] x_j + Σ_i Γ1[:, i] u_i + Σ_i Γ2[:, i] Δu_i, so that
+/// each term is one fixed-length vector operation the compiler vectorises, rather than N
+/// serial dot products.
 struct Kernel<const N: usize, const M: usize> {
-    phi: Vec<[f64; N]>,
+    /// Columns of Φ, Γ1 and Γ2.
+    phi: [[f64; N]; N],
+    g1: [[f64; N]; M],
+    g2: [[f64; N]; M],
+    /// Rows of C and D.
     c: Vec<[f64; N]>,
-    g1: Vec<[f64; M]>,
-    g2: Vec<[f64; M]>,
     d: Vec<[f64; M]>,
 }
 
@@ -514,6 +540,10 @@ fn fixed_rows<const K: usize>(m: &DMatrix<f64>) -> Vec<[f64; K]> {
         .collect()
 }
 
+fn fixed_cols<const R: usize, const C: usize>(m: &DMatrix<f64>) -> [[f64; R]; C] {
+    std::array::from_fn(|j| std::array::from_fn(|i| m[(i, j)]))
+}
+
 fn dot<const K: usize>(a: &[f64; K], b: &[f64; K]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
@@ -521,12 +551,29 @@ fn dot<const K: usize>(a: &[f64; K], b: &[f64; K]) -> f64 {
 impl<const N: usize, const M: usize> Kernel<N, M> {
     fn new(d: &Discrete) -> Self {
         Kernel {
-            phi: fixed_rows(&d.phi),
+            phi: fixed_cols(&d.phi),
+            g1: fixed_cols(&d.gamma1),
+            g2: fixed_cols(&d.gamma2),
             c: fixed_rows(&d.c),
-            g1: fixed_rows(&d.gamma1),
-            g2: fixed_rows(&d.gamma2),
             d: fixed_rows(&d.d),
         }
+    }
+
+    /// One step: the state after `x` with input `uk` and increment `du`.
+    #[inline(always)]
+    fn step(&self, x: &[f64; N], uk: &[f64; M], du: &[f64; M]) -> [f64; N] {
+        let mut xn = [0.0; N];
+        for (col, xj) in self.phi.iter().zip(x) {
+            for (o, a) in xn.iter_mut().zip(col) {
+                *o += a * xj;
+            }
+        }
+        for ((c1, c2), (ui, di)) in self.g1.iter().zip(&self.g2).zip(uk.iter().zip(du)) {
+            for ((o, a), b) in xn.iter_mut().zip(c1).zip(c2) {
+                *o += a * ui + b * di;
+            }
+        }
+        xn
     }
 
     /// Runs the state recursion over row-major inputs, handing every state to `put`.
@@ -538,9 +585,7 @@ impl<const N: usize, const M: usize> Kernel<N, M> {
             if k + 1 < nk {
                 let uk: [f64; M] = std::array::from_fn(|i| u[k * M + i]);
                 let du: [f64; M] = std::array::from_fn(|i| u[(k + 1) * M + i] - uk[i]);
-                x = std::array::from_fn(|i| {
-                    dot(&self.phi[i], &x) + dot(&self.g1[i], &uk) + dot(&self.g2[i], &du)
-                });
+                x = self.step(&x, &uk, &du);
             }
         }
     }
@@ -557,9 +602,7 @@ impl<const N: usize, const M: usize> Kernel<N, M> {
             }
             if k + 1 < nk {
                 let du: [f64; M] = std::array::from_fn(|i| u[(k + 1) * M + i] - uk[i]);
-                x = std::array::from_fn(|i| {
-                    dot(&self.phi[i], &x) + dot(&self.g1[i], &uk) + dot(&self.g2[i], &du)
-                });
+                x = self.step(&x, &uk, &du);
             }
         }
     }

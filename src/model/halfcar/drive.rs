@@ -243,8 +243,16 @@ pub fn step(
 pub fn interp(x: &[f64], z: &[f64], xq: f64) -> f64 {
     let n = x.len();
     let dx = (x[n - 1] - x[0]) / (n - 1) as f64;
-    let f = ((xq - x[0]) / dx).clamp(0.0, (n - 1) as f64);
-    let i = (f.floor() as usize).min(n - 2);
+    interp_uniform(x[0], dx, z, xq)
+}
+
+/// [`interp`] with the grid's start `x0` and spacing `dx` given.
+#[inline]
+fn interp_uniform(x0: f64, dx: f64, z: &[f64], xq: f64) -> f64 {
+    let n = z.len();
+    let f = ((xq - x0) / dx).clamp(0.0, (n - 1) as f64);
+    // f ≥ 0, so truncation is the floor (and no libm call on targets without SSE4.1).
+    let i = (f as usize).min(n - 2);
     let w = f - i as f64;
     z[i] * (1.0 - w) + z[i + 1] * w
 }
@@ -338,10 +346,12 @@ fn fill_road(
         ));
     }
     let n = (length / speed / dt).round() as usize + 1;
+    let np = x.len();
+    let dx = (x[np - 1] - x[0]) / (np - 1) as f64;
     for (w, r) in road.iter_mut().enumerate() {
         let start = x0 - w as f64 * l;
         r.clear();
-        r.extend((0..n).map(|k| interp(x, z, start + speed * k as f64 * dt)));
+        r.extend((0..n).map(|k| interp_uniform(x[0], dx, z, start + speed * k as f64 * dt)));
     }
     Ok(())
 }
