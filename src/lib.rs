@@ -10,6 +10,7 @@ pub mod ident;
 pub mod io;
 pub mod lti;
 pub mod model;
+pub mod parallel;
 pub mod plot;
 pub mod report;
 pub mod signal;

@@ -3,7 +3,7 @@
 
 use super::{to_json, Globals, Output};
 use crate::error::Result;
-use crate::study::all::{self, StudyOptions};
+use crate::study::all::StudyOptions;
 use std::time::Instant;
 
 /// Arguments of `vdyn report`.
@@ -64,14 +64,17 @@ pub fn exec(g: &Globals, a: Args) -> Result<Output> {
         pb.set_message(name.to_string());
         pb.inc(1);
     };
-    let study = all::run(&folder, &opts, &mut stage)?;
-    let t_write = Instant::now();
-    all::write_fits(&folder, &study)?;
-    let w = crate::report::write(&study, &g.results_dir, g.png)?;
-    stage("report written", t_write.elapsed());
+    let w = crate::report::run(&folder, &opts, &g.results_dir, g.png, &mut stage)?;
     pb.finish_and_clear();
     let total = t0.elapsed().as_secs_f64();
     let mut text = format!("wrote {}, {}, {}\n", w.index, w.markdown, w.summary);
+    if w.case_pages > 0 {
+        text.push_str(&format!(
+            "wrote {} case pages in {}\n",
+            w.case_pages,
+            g.results_dir.join("cases").display()
+        ));
+    }
     if a.timings {
         for (n, t) in &times {
             text.push_str(&format!("  {:>8.1} ms  {n}\n", 1e3 * t));

@@ -15,17 +15,32 @@ pub struct Args {
     /// Seed of the random steering, sensor noise and road.
     #[arg(long, default_value_t = synth::DEFAULT_SEED)]
     pub seed: u64,
+    /// Generate a test campaign of N load and tyre variants of the reference vehicle as one
+    /// new data folder (needs --out): vehicle.toml with cases c01..cN, every measurement file
+    /// and truth.toml.
+    #[arg(long, value_name = "N", requires = "out", value_parser = clap::value_parser!(u64).range(1..=synth::CAMPAIGN_MAX as u64))]
+    pub campaign: Option<u64>,
 }
 
 /// Runs the command.
 pub fn exec(g: &Globals, a: Args) -> Result<Output> {
     let out = a.out.unwrap_or_else(|| g.data_dir.clone());
-    let files = synth::generate(&g.data_dir, &out, a.seed)?;
-    let mut text = format!(
-        "synthetic data (seed {}) from the reference vehicle of {}:\n",
-        a.seed,
-        g.data_dir.join("reference_vehicle.toml").display()
-    );
+    let files = match a.campaign {
+        Some(n) => synth::campaign(&g.data_dir, &out, n as usize, a.seed)?,
+        None => synth::generate(&g.data_dir, &out, a.seed)?,
+    };
+    let mut text = match a.campaign {
+        Some(n) => format!(
+            "synthetic test campaign of {n} cases (seed {}) from the reference vehicle of {}:\n",
+            a.seed,
+            g.data_dir.join("reference_vehicle.toml").display()
+        ),
+        None => format!(
+            "synthetic data (seed {}) from the reference vehicle of {}:\n",
+            a.seed,
+            g.data_dir.join("reference_vehicle.toml").display()
+        ),
+    };
     for f in &files {
         text.push_str(&format!("  wrote {}\n", f.display()));
     }

@@ -17,8 +17,14 @@ pub use crate::model::single_track::VehicleCase;
 
 /// Reads and deserialises a TOML file; errors name the file and the line.
 pub fn load_toml<T: DeserializeOwned>(path: &Path) -> Result<T> {
+    let text = read_text(path)?;
+    parse_toml(path, &text)
+}
+
+/// The text of a configuration file, size-checked; errors name the file.
+pub fn read_text(path: &Path) -> Result<String> {
     check_size(path)?;
-    let text = std::fs::read_to_string(path).map_err(|e| match e.kind() {
+    std::fs::read_to_string(path).map_err(|e| match e.kind() {
         std::io::ErrorKind::NotFound => Error::file(
             path,
             "file not found",
@@ -29,8 +35,7 @@ pub fn load_toml<T: DeserializeOwned>(path: &Path) -> Result<T> {
             format!("cannot read file ({e})"),
             "check its permissions",
         ),
-    })?;
-    parse_toml(path, &text)
+    })
 }
 
 /// Largest configuration or fit file vdyn reads [bytes]: a real one is a few kilobytes.

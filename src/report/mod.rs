@@ -44,6 +44,21 @@ pub enum Block {
     Figure(FigureBlock),
     /// Preformatted text (listings, command output).
     Pre(String),
+    /// A table the reader can sort by clicking a column header.
+    Sortable(SortTable),
+}
+
+/// A sortable table: like [`Block::Table`], with an optional link per row on its first cell.
+#[derive(Clone, Debug, Serialize)]
+pub struct SortTable {
+    /// Caption.
+    pub caption: String,
+    /// Column headers.
+    pub head: Vec<String>,
+    /// Rows of cells.
+    pub rows: Vec<Vec<String>>,
+    /// Per row: the page its first cell links to (relative), or None.
+    pub links: Vec<Option<String>>,
 }
 
 /// A figure of the report.
@@ -108,6 +123,11 @@ impl Section {
         self.blocks.push(Block::Figure(f));
         self
     }
+    /// Adds a sortable table.
+    pub fn sortable(&mut self, t: SortTable) -> &mut Self {
+        self.blocks.push(Block::Sortable(t));
+        self
+    }
     /// Adds preformatted text.
     pub fn pre(&mut self, s: impl Into<String>) -> &mut Self {
         self.blocks.push(Block::Pre(s.into()));
@@ -163,9 +183,9 @@ table{border-collapse:collapse;margin:.8em 0;font-size:.9em}td,th{border:1px sol
 th{background:#f0f0f0}td:first-child,th:first-child{text-align:left}caption{caption-side:top;text-align:left;font-weight:bold;padding:.3em 0}\
 figure{margin:1em 0}figure svg{max-width:100%;height:auto;border:1px solid #ddd}figcaption{font-size:.9em;color:#444}\
 .eq{display:flex;justify-content:space-between;font-family:DejaVu Sans Mono,monospace;background:#fafafa;padding:.4em .8em;margin:.5em 0}\
-pre{background:#f6f6f6;padding:.8em;overflow-x:auto;font-size:.85em}nav a{display:inline-block;margin:0 .8em .2em 0}#vdyn-check{display:none}";
+pre{background:#f6f6f6;padding:.8em;overflow-x:auto;font-size:.85em}nav a{display:inline-block;margin:0 .8em .2em 0}#vdyn-check{display:none}table.sortable th{cursor:pointer}table.sortable th:after{content:\" \\2195\";color:#999}";
 
-const CHECK: &str = "<script>\nwindow.vdynErrors=[];window.addEventListener('error',function(e){window.vdynErrors.push(String(e.message||e))});\nwindow.addEventListener('load',function(){var figs=document.querySelectorAll('figure svg'),bad=[];for(var i=0;i<figs.length;i++){var r=figs[i].getBoundingClientRect();if(!(r.width>0&&r.height>0)){bad.push(i)}}\nvar ext=(window.performance&&performance.getEntriesByType)?performance.getEntriesByType('resource').map(function(e){return e.name}):[];var imgs=document.images.length;\nvar eqs=document.querySelectorAll('.eq'),maths=document.querySelectorAll('.eq math'),flat=[];for(var j=0;j<maths.length;j++){var q=maths[j].getBoundingClientRect();if(!(q.width>0&&q.height>0)){flat.push(j)}}\nvar ok=bad.length===0&&ext.length===0&&imgs===0&&window.vdynErrors.length===0&&figs.length>0&&maths.length===eqs.length&&flat.length===0;var c=document.getElementById('vdyn-check');c.textContent=(ok?'VDYN-CHECK-OK':'VDYN-CHECK-FAIL')+' figures='+figs.length+' empty='+bad.join(',')+' equations='+eqs.length+' mathml='+maths.length+' zero-size='+flat.join(',')+' requests='+ext.join(',')+' img='+imgs+' errors='+window.vdynErrors.join('|');});\n</script>";
+const CHECK: &str = "<script>\nfunction vdynKey(c){var t=c.textContent.trim(),v=parseFloat(t);return isNaN(v)?t:v}\nfunction vdynSort(th){var tr=th.parentNode,i=Array.prototype.indexOf.call(tr.children,th),tb=tr.parentNode.parentNode.tBodies[0],rows=Array.prototype.slice.call(tb.rows),up=th.getAttribute('data-sorted')!=='up';for(var j=0;j<tr.children.length;j++){tr.children[j].removeAttribute('data-sorted')}th.setAttribute('data-sorted',up?'up':'down');rows.sort(function(a,b){var x=vdynKey(a.cells[i]),y=vdynKey(b.cells[i]);var c=(typeof x==='number'&&typeof y==='number')?x-y:String(x).localeCompare(String(y));return up?c:-c});for(var k=0;k<rows.length;k++){tb.appendChild(rows[k])}}\nfunction vdynSortCheck(){var t=document.querySelector('table.sortable');if(!t){return 'none'}var th=t.tHead.rows[0].cells,col=-1;for(var i=1;i<th.length;i++){if(typeof vdynKey(t.tBodies[0].rows[0].cells[i])==='number'){col=i;break}}if(col<0){return 'no-numeric-column'}var ok=true;for(var pass=0;pass<2;pass++){vdynSort(th[col]);var v=Array.prototype.map.call(t.tBodies[0].rows,function(r){return vdynKey(r.cells[col])});for(var k=1;k<v.length;k++){if(pass===0?v[k]<v[k-1]:v[k]>v[k-1]){ok=false}}}return ok?'ok':'wrong-order'}\nwindow.vdynErrors=[];window.addEventListener('error',function(e){window.vdynErrors.push(String(e.message||e))});\nwindow.addEventListener('load',function(){var figs=document.querySelectorAll('figure svg'),bad=[];for(var i=0;i<figs.length;i++){var r=figs[i].getBoundingClientRect();if(!(r.width>0&&r.height>0)){bad.push(i)}}\nvar ext=(window.performance&&performance.getEntriesByType)?performance.getEntriesByType('resource').map(function(e){return e.name}):[];var imgs=document.images.length;\nvar eqs=document.querySelectorAll('.eq'),maths=document.querySelectorAll('.eq math'),flat=[];for(var j=0;j<maths.length;j++){var q=maths[j].getBoundingClientRect();if(!(q.width>0&&q.height>0)){flat.push(j)}}\nvar sorted=vdynSortCheck();var ok=(sorted==='ok'||sorted==='none')&&bad.length===0&&ext.length===0&&imgs===0&&window.vdynErrors.length===0&&figs.length>0&&maths.length===eqs.length&&flat.length===0;var c=document.getElementById('vdyn-check');c.textContent=(ok?'VDYN-CHECK-OK':'VDYN-CHECK-FAIL')+' figures='+figs.length+' empty='+bad.join(',')+' equations='+eqs.length+' mathml='+maths.length+' zero-size='+flat.join(',')+' sorted='+sorted+' requests='+ext.join(',')+' img='+imgs+' errors='+window.vdynErrors.join('|');});\n</script>";
 
 /// Escapes Markdown's inline syntax in plain text (`|` breaks tables, `*` and `_` make
 /// emphasis, `[`, `]`, `<`, `>` and backticks make links, HTML and code).
@@ -255,6 +275,34 @@ impl Document {
                         ))
                     }
                     Block::Pre(t) => h.push_str(&format!("<pre>{}</pre>\n", esc(t))),
+                    Block::Sortable(t) => {
+                        h.push_str(&format!(
+                            "<table class=\"sortable\"><caption>{}</caption><thead><tr>",
+                            esc(&t.caption)
+                        ));
+                        for x in &t.head {
+                            h.push_str(&format!(
+                                "<th onclick=\"vdynSort(this)\" title=\"sort\">{}</th>",
+                                esc(x)
+                            ));
+                        }
+                        h.push_str("</tr></thead><tbody>\n");
+                        for (r, link) in t.rows.iter().zip(&t.links) {
+                            h.push_str("<tr>");
+                            for (i, x) in r.iter().enumerate() {
+                                match link {
+                                    Some(l) if i == 0 => h.push_str(&format!(
+                                        "<td><a href=\"{}\">{}</a></td>",
+                                        esc(l),
+                                        esc(x)
+                                    )),
+                                    _ => h.push_str(&format!("<td>{}</td>", esc(x))),
+                                }
+                            }
+                            h.push_str("</tr>\n");
+                        }
+                        h.push_str("</tbody></table>\n");
+                    }
                 }
             }
             h.push_str("</section>\n");
@@ -305,6 +353,36 @@ impl Document {
                         md_escape(&f.caption)
                     )),
                     Block::Pre(t) => m.push_str(&format!("```\n{t}\n```\n\n")),
+                    Block::Sortable(t) => {
+                        let cells = |r: &[String]| {
+                            r.iter()
+                                .map(|x| md_escape(x))
+                                .collect::<Vec<_>>()
+                                .join(" | ")
+                        };
+                        m.push_str(&format!(
+                            "**{}**\n\n| {} |\n|{}|\n",
+                            md_escape(&t.caption),
+                            cells(&t.head),
+                            t.head.iter().map(|_| "---").collect::<Vec<_>>().join("|")
+                        ));
+                        for (r, link) in t.rows.iter().zip(&t.links) {
+                            let mut r = r.clone();
+                            if let (Some(l), Some(first)) = (link, r.first_mut()) {
+                                *first = format!(
+                                    "[{}]({})",
+                                    md_escape(first),
+                                    l.replace(".html", ".md")
+                                );
+                                let rest: Vec<String> =
+                                    r[1..].iter().map(|x| md_escape(x)).collect();
+                                m.push_str(&format!("| {} | {} |\n", r[0], rest.join(" | ")));
+                            } else {
+                                m.push_str(&format!("| {} |\n", cells(&r)));
+                            }
+                        }
+                        m.push('\n');
+                    }
                 }
             }
         }
@@ -337,6 +415,80 @@ pub struct Written {
     pub figures: usize,
     /// Section identifiers.
     pub sections: Vec<String>,
+    /// Case pages written (`cases/<case>.html`), 0 for a single-page report.
+    pub case_pages: usize,
+}
+
+/// From this many cases on, each case's part 2 gets a page of its own, written as soon as
+/// the case is done, and the study keeps only the case's row of the side-by-side table: the
+/// report's memory then stays that of part 1 and the cases in flight, whatever the number
+/// of cases (a test campaign), and index.html stays a page a browser opens at once. Below it,
+/// one page holds everything.
+pub const CASE_PAGES_FROM: usize = 5;
+
+/// The whole `vdyn report`: runs the study on `folder`, writes the fit files of every case,
+/// and the report into `dir` ([`write`]; with [`CASE_PAGES_FROM`] cases or more, also
+/// `cases/<case>.html`, `.md`, `.json` and their figures, case by case).
+pub fn run(
+    folder: &crate::study::Folder,
+    o: &crate::study::all::StudyOptions,
+    dir: &std::path::Path,
+    png: bool,
+    stage: crate::study::all::Stage,
+) -> crate::error::Result<Written> {
+    use crate::study::all;
+    let (_, cases) = folder.cases(&o.cases, o.cases.is_empty())?;
+    if cases.len() < CASE_PAGES_FROM {
+        let study = all::run(folder, o, stage)?;
+        let t = std::time::Instant::now();
+        all::write_fits(folder, &study)?;
+        let w = write(&study, dir, png)?;
+        stage("report written", t.elapsed());
+        return Ok(w);
+    }
+    let provenance = folder.provenance();
+    let sink = |c: &all::CaseStudy| -> crate::error::Result<()> {
+        all::write_case_fits(folder, c)?;
+        write_case_page(c, o, &provenance, dir, png)
+    };
+    let study = all::run_streaming(folder, o, stage, Some(&sink))?;
+    let t = std::time::Instant::now();
+    let mut w = write(&study, dir, png)?;
+    w.case_pages = study.rows.len();
+    stage("report written", t.elapsed());
+    Ok(w)
+}
+
+/// Writes the page of one case: `cases/<case>.html` (self-contained), `cases/<case>.md`
+/// with its figures in `cases/figures/`, and `cases/<case>.json` (the case's results).
+fn write_case_page(
+    c: &crate::study::all::CaseStudy,
+    o: &crate::study::all::StudyOptions,
+    provenance: &crate::study::Provenance,
+    dir: &std::path::Path,
+    png: bool,
+) -> crate::error::Result<()> {
+    use crate::io::atomic;
+    let case = &c.cornering.case;
+    crate::io::names::check("case", "name", case)?;
+    let eigen =
+        crate::study::dynamics::eigen(std::slice::from_ref(&c.models), &o.eigen_speeds_kmh)?;
+    let doc = build::case_document(c, &eigen, o, provenance)?;
+    let cdir = dir.join("cases");
+    let figdir = cdir.join("figures");
+    for f in doc.figures() {
+        crate::io::names::check("figure", "stem", &f.stem)?;
+        atomic::write_str(&figdir.join(format!("{}.svg", f.stem)), &f.svg)?;
+        if png {
+            atomic::write(&figdir.join(format!("{}.png", f.stem)), &f.figure.to_png()?)?;
+        }
+    }
+    atomic::write_str(&cdir.join(format!("{case}.html")), &doc.to_html())?;
+    atomic::write_str(&cdir.join(format!("{case}.md")), &doc.to_markdown())?;
+    let json = serde_json::to_string_pretty(c)
+        .map_err(|e| crate::error::Error::Internal(format!("{case}.json: {e}")))?;
+    atomic::write_str(&cdir.join(format!("{case}.json")), &format!("{json}\n"))?;
+    Ok(())
 }
 
 /// Renders the study and writes `index.html` (self-contained), `report.md` with its figures
@@ -397,6 +549,7 @@ pub fn write(
         summary: sj.display().to_string(),
         figures: figs.len(),
         sections: doc.sections.iter().map(|s| s.id.clone()).collect(),
+        case_pages: 0,
     })
 }
 

@@ -122,8 +122,13 @@ pub struct Study {
     pub options: StudyOptions,
     /// Part 1.
     pub part1: Part1,
-    /// Part 2 per case, in the order of vehicle.toml.
+    /// Part 2 per case, in the order of vehicle.toml (empty when every case got its own
+    /// page as it finished: a campaign).
     pub cases: Vec<CaseStudy>,
+    /// Every case side by side, in the order of vehicle.toml.
+    pub rows: Vec<super::summary::CaseRow>,
+    /// True when each case's part 2 was handed to the case sink and dropped (a campaign).
+    pub case_pages: bool,
     /// 2d: every case against the first.
     pub case_changes: Vec<CaseChange>,
     /// 2i.
@@ -135,12 +140,13 @@ pub struct Study {
 impl Study {
     /// Case names in order.
     pub fn case_names(&self) -> Vec<String> {
-        self.cases
-            .iter()
-            .map(|c| c.cornering.case.clone())
-            .collect()
+        self.rows.iter().map(|c| c.case.clone()).collect()
     }
 }
+
+/// What is done with each case's full results on the thread that computed them, before
+/// they are dropped (a campaign: write the case's page and fit file, keep only its row).
+pub type CaseSink<'a> = &'a (dyn Fn(&CaseStudy) -> Result<()> + Sync);
 
 /// Told the name and the duration of each finished stage (per case where a stage runs per
 /// case), in task order; with jobs > 1 each is the stage's own duration on its thread.
@@ -168,10 +174,12 @@ enum Task {
     Case(usize),
 }
 
-/// What a task produced.
+/// What a task produced: part 1, a whole case, or (with a case sink) the case's row and
+/// models only.
 enum Done {
     Part1(Box<Part1>),
     Case(Box<CaseStudy>),
+    Row(Box<(super::summary::CaseRow, CaseModels)>),
 }
 
 /// A task's result with the names and durations of its stages.
@@ -185,6 +193,18 @@ type Finished = (Result<Done>, Vec<(String, std::time::Duration)>);
 /// the same whatever the number of threads (a test checks the written files byte for byte).
 /// Stage durations are each task's own, reported in task order.
 pub fn run(folder: &Folder, o: &StudyOptions, stage: Stage) -> Result<Study> {
+    run_streaming(folder, o, stage, None)
+}
+
+/// [`run`], handing each case to `sink` as soon as its chain is done (on its thread) and
+/// keeping only its [`CaseRow`](super::summary::CaseRow) and models: memory stays that of
+/// the cases in flight, whatever the number of cases.
+pub fn run_streaming(
+    folder: &Folder,
+    o: &StudyOptions,
+    stage: Stage,
+    sink: Option<CaseSink>,
+) -> Result<Study> {
     o.frf.check()?;
     let (vf, cases) = folder.cases(&o.cases, o.cases.is_empty())?;
     let bp = folder.brush()?;
@@ -201,60 +221,66 @@ pub fn run(folder: &Folder, o: &StudyOptions, stage: Stage) -> Result<Study> {
             Task::Case(i) => case_chain(folder, &vf, &cases[*i], o, &bp, &mut |n, d| {
                 stages.push((n.to_string(), d))
             })
-            .map(|c| Done::Case(Box::new(c))),
+            .and_then(|c| match sink {
+                None => Ok(Done::Case(Box::new(c))),
+                Some(f) => {
+                    f(&c)?;
+                    stages.push((
+                        format!("{}: case page written", c.cornering.case),
+                        lap.lap(),
+                    ));
+                    Ok(Done::Row(Box::new((
+                        super::summary::CaseRow::of(&c),
+                        c.models.clone(),
+                    ))))
+                }
+            }),
         };
         (r, stages)
     };
-    let jobs = o.jobs.clamp(1, tasks.len());
-    let done: Vec<Finished> = if jobs == 1 {
-        tasks.iter().map(run_task).collect()
-    } else {
-        let next = std::sync::atomic::AtomicUsize::new(0);
-        let slots: Vec<std::sync::Mutex<Option<_>>> =
-            tasks.iter().map(|_| std::sync::Mutex::new(None)).collect();
-        std::thread::scope(|sc| {
-            for _ in 0..jobs {
-                sc.spawn(|| loop {
-                    let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                    let Some(t) = tasks.get(i) else { break };
-                    let r = run_task(t);
-                    if let Ok(mut slot) = slots[i].lock() {
-                        *slot = Some(r);
-                    }
-                });
-            }
-        });
-        slots
-            .into_iter()
-            .map(|m| {
-                m.into_inner().ok().flatten().unwrap_or_else(|| {
-                    (
-                        Err(crate::error::Error::Internal(
-                            "a study task panicked".into(),
-                        )),
-                        Vec::new(),
-                    )
-                })
+    let done: Vec<Finished> = crate::parallel::map_in_order(&tasks, o.jobs, run_task)
+        .into_iter()
+        .map(|r| {
+            r.unwrap_or_else(|| {
+                (
+                    Err(crate::error::Error::Internal(
+                        "a study task panicked".into(),
+                    )),
+                    Vec::new(),
+                )
             })
-            .collect()
-    };
+        })
+        .collect();
     let mut part1_done = None;
     let mut out = Vec::new();
+    let mut rows = Vec::new();
+    let mut models = Vec::new();
     for (r, stages) in done {
         for (n, d) in &stages {
             stage(n, *d);
         }
         match r? {
             Done::Part1(p) => part1_done = Some(*p),
-            Done::Case(c) => out.push(*c),
+            Done::Case(c) => {
+                rows.push(super::summary::CaseRow::of(&c));
+                models.push(c.models.clone());
+                out.push(*c);
+            }
+            Done::Row(b) => {
+                let (row, m) = *b;
+                rows.push(row);
+                models.push(m);
+            }
         }
     }
     let part1 = part1_done.ok_or_else(|| crate::error::Error::Internal("no part 1".into()))?;
     let mut lap = Lap::new();
-    let models: Vec<CaseModels> = out.iter().map(|c| c.models.clone()).collect();
     let eigen = dynamics::eigen(&models, &o.eigen_speeds_kmh)?;
     stage("eigenvalues", lap.lap());
-    finish(folder, o, part1, out, eigen, &bp, stage)
+    let mut study = finish(folder, o, part1, out, eigen, &bp, stage)?;
+    study.rows = rows;
+    study.case_pages = sink.is_some();
+    Ok(study)
 }
 
 /// Part 1: the half car on the exercise's tests and the measured road.
@@ -354,23 +380,32 @@ fn finish(
         part1,
         case_changes: corner::changes(&corner_refs),
         cases: out,
+        rows: Vec::new(),
+        case_pages: false,
         eigen,
         tyre: tyre_s,
     })
 }
 
-/// Writes `[vehicle]`, `[cornering]`, `[yaw_inertia]` and `[relaxation]` of every case.
+/// Writes `[vehicle]`, `[cornering]`, `[yaw_inertia]`, `[relaxation]` and `[axle]` of
+/// every case.
 pub fn write_fits(folder: &Folder, s: &Study) -> Result<()> {
     for c in &s.cases {
-        let mut sections = c.cornering.sections();
-        sections.extend(c.frf.sections(true));
-        sections.push(c.axle.section());
-        fitfile::update(
-            &folder.fit_path(&c.cornering.case),
-            &c.cornering.case,
-            &[c.cornering.input.pair(), c.frf.input.pair()],
-            sections,
-        )?;
+        write_case_fits(folder, c)?;
     }
+    Ok(())
+}
+
+/// [`write_fits`] of one case.
+pub fn write_case_fits(folder: &Folder, c: &CaseStudy) -> Result<()> {
+    let mut sections = c.cornering.sections();
+    sections.extend(c.frf.sections(true));
+    sections.push(c.axle.section());
+    fitfile::update(
+        &folder.fit_path(&c.cornering.case),
+        &c.cornering.case,
+        &[c.cornering.input.pair(), c.frf.input.pair()],
+        sections,
+    )?;
     Ok(())
 }

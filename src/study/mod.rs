@@ -24,6 +24,7 @@ pub mod dynamics;
 pub mod inspect;
 pub mod manoeuvres;
 pub mod ride;
+pub mod summary;
 pub mod timedomain;
 pub mod tyre;
 

@@ -180,45 +180,53 @@ pub fn generate(data_dir: &Path, out: &Path, seed: u64) -> Result<Vec<PathBuf>> 
     // reordering vehicle.toml does not change any record.
     let mut sorted: Vec<&str> = vs.iter().map(|v| v.case.as_str()).collect();
     sorted.sort_unstable();
-    for v in &vs {
+    // Every case's records are independent (their own random streams), so the cases are
+    // simulated on the machine's cores, each thread taking the next case; the files are
+    // written afterwards in case order, identical to a serial run.
+    let records = |v: &Vehicle| -> Vec<(String, Vec<MatArray>)> {
         let ci = sorted.iter().position(|c| *c == v.case).unwrap_or(0);
         let base = seed
             .wrapping_mul(1_000_003)
             .wrapping_add(100 * ci as u64 + 1);
+        let mut r1 = rng::Rng::new(base + 1);
+        let ss =
+            manoeuvres::steady_state(v, manoeuvres::SUBSTEPS).measured(&rf.sensors, &mut r1, true);
+        let mut r2 = rng::Rng::new(base + 2);
+        let pr = manoeuvres::pseudo_random(
+            v,
+            &mut r2,
+            RANDOM_DURATION,
+            RANDOM_RMS,
+            manoeuvres::SUBSTEPS,
+        )
+        .measured(&rf.sensors, &mut r2, false);
+        let mut r3 = rng::Rng::new(base + 3);
+        let jt = manoeuvres::jturn(v, jturn_level(v), manoeuvres::SUBSTEPS).measured(
+            &rf.sensors,
+            &mut r3,
+            false,
+        );
+        let mut r4 = rng::Rng::new(base + 4);
+        let lc = manoeuvres::lane_change(v, LANE_CHANGE_ENTRY, manoeuvres::SUBSTEPS).measured(
+            &rf.sensors,
+            &mut r4,
+            false,
+        );
+        vec![
+            (format!("steady_state_circular_{}.mat", v.case), ss),
+            (format!("pseudo_random_{}.mat", v.case), pr),
+            (format!("Jturn_{}.mat", v.case), jt),
+            (format!("lane_change_{}.mat", v.case), lc),
+        ]
+    };
+    let jobs = std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1);
+    let slots = crate::parallel::map_in_order(&vs, jobs, records);
+    for (v, slot) in vs.iter().zip(slots) {
+        let files =
+            slot.ok_or_else(|| Error::Internal(format!("case {}: simulation panicked", v.case)))?;
         let desc = format!("vdyn synth, synthetic data, case {}, seed {seed}", v.case);
-        let files: Vec<(String, Vec<MatArray>)> =
-            {
-                let mut r1 = rng::Rng::new(base + 1);
-                let ss = manoeuvres::steady_state(v, manoeuvres::SUBSTEPS).measured(
-                    &rf.sensors,
-                    &mut r1,
-                    true,
-                );
-                let mut r2 = rng::Rng::new(base + 2);
-                let pr = manoeuvres::pseudo_random(
-                    v,
-                    &mut r2,
-                    RANDOM_DURATION,
-                    RANDOM_RMS,
-                    manoeuvres::SUBSTEPS,
-                )
-                .measured(&rf.sensors, &mut r2, false);
-                let mut r3 = rng::Rng::new(base + 3);
-                let jt = manoeuvres::jturn(v, jturn_level(v), manoeuvres::SUBSTEPS).measured(
-                    &rf.sensors,
-                    &mut r3,
-                    false,
-                );
-                let mut r4 = rng::Rng::new(base + 4);
-                let lc = manoeuvres::lane_change(v, LANE_CHANGE_ENTRY, manoeuvres::SUBSTEPS)
-                    .measured(&rf.sensors, &mut r4, false);
-                vec![
-                    (format!("steady_state_circular_{}.mat", v.case), ss),
-                    (format!("pseudo_random_{}.mat", v.case), pr),
-                    (format!("Jturn_{}.mat", v.case), jt),
-                    (format!("lane_change_{}.mat", v.case), lc),
-                ]
-            };
         for (name, arrays) in files {
             let p = out.join(name);
             mat::write(&p, &arrays, &desc)?;
@@ -261,5 +269,112 @@ pub fn generate(data_dir: &Path, out: &Path, seed: u64) -> Result<Vec<PathBuf>> 
     let p = out.join("truth.toml");
     crate::io::atomic::write_str(&p, &text)?;
     written.push(p);
+    Ok(written)
+}
+
+/// Largest number of cases `vdyn synth --campaign` generates.
+pub const CAMPAIGN_MAX: usize = 500;
+
+/// Payload of the heaviest campaign case [kg].
+pub const CAMPAIGN_PAYLOAD_MAX: f64 = 450.0;
+
+/// The campaign's tyre sets: factors on the reference tyres' front and rear cornering
+/// stiffness: the reference set; a softer front, as a worn or lower-pressure front set; a
+/// stiffer rear, as higher rear pressures for a loaded car. A softer rear is left out: with
+/// the heaviest rear payloads it makes the car oversteer past what the proving ground's
+/// driver holds in the lane change (8% softer already spins the car at 400 kg).
+pub const CAMPAIGN_TYRE_SETS: [(&str, f64, f64); 3] = [
+    ("reference", 1.0, 1.0),
+    ("soft front", 0.88, 1.0),
+    ("stiff rear", 1.0, 1.08),
+];
+
+/// A test campaign of `n` load and tyre variants of the reference vehicle of `data_dir`,
+/// written as one complete data folder `out`: vehicle.toml with cases `c01` … (case 1 is
+/// the first case of the data folder's vehicle.toml with the reference tyres; case i
+/// carries a payload rising evenly to [`CAMPAIGN_PAYLOAD_MAX`], placed alternately at the
+/// middle, the rear and the front of the wheelbase, on the tyre sets of
+/// [`CAMPAIGN_TYRE_SETS`] in turn), the reference vehicle with the tyre set of every case,
+/// halfcar.toml and brush.toml copied, then every measurement file and truth.toml as
+/// [`generate`] writes them.
+pub fn campaign(data_dir: &Path, out: &Path, n: usize, seed: u64) -> Result<Vec<PathBuf>> {
+    if n == 0 || n > CAMPAIGN_MAX {
+        return Err(Error::input(
+            "--campaign",
+            format!("{n} cases"),
+            format!("give 1 to {CAMPAIGN_MAX} cases"),
+        ));
+    }
+    let same = |a: &Path, b: &Path| match (a.canonicalize(), b.canonicalize()) {
+        (Ok(x), Ok(y)) => x == y,
+        _ => false,
+    };
+    if same(data_dir, out) {
+        return Err(Error::input(
+            "--out",
+            "the campaign would overwrite the data folder's vehicle.toml",
+            "give another folder with --out",
+        ));
+    }
+    let vpath = data_dir.join("vehicle.toml");
+    let vf = VehicleFile::load(&vpath)?;
+    let names = vf.case_names();
+    let base = vf.case(&vpath, &names[0])?;
+    let rpath = data_dir.join("reference_vehicle.toml");
+    let reference = crate::io::config::read_text(&rpath)?;
+    ReferenceFile::load(&rpath)?;
+    std::fs::create_dir_all(out)
+        .map_err(|e| Error::file(out, e.to_string(), "check the --out folder"))?;
+    let l = base.wheelbase;
+    let mut vt = format!(
+        "# A test campaign of {n} load and tyre variants of the reference vehicle of {} (vdyn synth\n\
+         # --campaign {n}, seed {seed}): synthetic data, not measured. Axle masses per case [kg].\n\n\
+         [vehicle]\nwheelbase = {l:?}\nsteering_ratio = {:?}\n",
+        data_dir.display(),
+        base.steering_ratio
+    );
+    let mut variants = String::from(
+        "\n# Tyre sets of the campaign's cases (vdyn synth --campaign): factors on [tyre]\n# front_scale and rear_scale.\n",
+    );
+    for i in 0..n {
+        let name = format!("c{:0w$}", i + 1, w = if n < 100 { 2 } else { 3 });
+        let payload = if n > 1 {
+            CAMPAIGN_PAYLOAD_MAX * i as f64 / (n - 1) as f64
+        } else {
+            0.0
+        };
+        // Payload position behind the front axle: middle, rear, front of the wheelbase.
+        let x = [0.5, 0.85, 0.2][i % 3] * l;
+        let rear = payload * x / l;
+        let set = CAMPAIGN_TYRE_SETS[if i == 0 { 0 } else { (i / 3) % 3 }];
+        vt.push_str(&format!(
+            "\n[cases.{name}]          # payload {payload:.0} kg at {x:.2} m behind the front axle, {} tyres\nfront_axle_mass = {:.1}\nrear_axle_mass = {:.1}\n",
+            set.0,
+            base.front_axle_mass + (payload - rear),
+            base.rear_axle_mass + rear
+        ));
+        variants.push_str(&format!(
+            "\n[variants.{name}]   # {}\nfront = {}\nrear = {}\n",
+            set.0, set.1, set.2
+        ));
+    }
+    let mut written = Vec::new();
+    let w = |name: &str, text: &str, written: &mut Vec<PathBuf>| -> Result<()> {
+        let p = out.join(name);
+        crate::io::atomic::write_str(&p, text)?;
+        written.push(p);
+        Ok(())
+    };
+    w("vehicle.toml", &vt, &mut written)?;
+    w(
+        "reference_vehicle.toml",
+        &format!("{}\n{variants}", reference.trim_end()),
+        &mut written,
+    )?;
+    for f in ["halfcar.toml", "brush.toml"] {
+        let text = crate::io::config::read_text(&data_dir.join(f))?;
+        w(f, &text, &mut written)?;
+    }
+    written.extend(generate(out, out, seed)?);
     Ok(written)
 }

@@ -23,6 +23,7 @@ use crate::error::Result;
 use crate::io::config::{load_toml, VehicleCase};
 use crate::model::single_track;
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 use std::path::Path;
 
 /// Gravity [m/s²].
@@ -107,6 +108,20 @@ pub struct ReferenceFile {
     /// The test driver's steering (optional; defaults below).
     #[serde(default)]
     pub driver: DriverParams,
+    /// Tyre sets per case (optional): factors on `[tyre]` front_scale and rear_scale, as
+    /// written by `vdyn synth --campaign`. A case without an entry has the `[tyre]` tyres.
+    #[serde(default)]
+    pub variants: BTreeMap<String, TyreSet>,
+}
+
+/// One tyre set of a test campaign: factors on the front and rear cornering-stiffness scale.
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct TyreSet {
+    /// Factor on `[tyre]` front_scale [-].
+    pub front: f64,
+    /// Factor on `[tyre]` rear_scale [-].
+    pub rear: f64,
 }
 
 /// `[driver]` of reference_vehicle.toml: how the path-following driver's steering command
@@ -273,7 +288,14 @@ impl Vehicle {
             h_cg,
             is: case.steering_ratio,
             body: rf.body.clone(),
-            tyre: rf.tyre,
+            tyre: match rf.variants.get(&case.case) {
+                Some(t) => Tyre {
+                    front_scale: rf.tyre.front_scale * t.front,
+                    rear_scale: rf.tyre.rear_scale * t.rear,
+                    ..rf.tyre
+                },
+                None => rf.tyre,
+            },
             driver: rf.driver,
         }
     }

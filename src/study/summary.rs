@@ -1,0 +1,72 @@
+//! One row per case: the handling numbers a test campaign is compared on, side by side
+//! (the report's sortable table and, in a campaign, all that is kept of a case once its own
+//! page is written).
+//!
+//! Every value is taken from the case's typed results; the intervals are the same 95%
+//! intervals the case's items report.
+
+use super::all::CaseStudy;
+use crate::ident::Interval;
+use serde::Serialize;
+
+/// The side-by-side numbers of one case.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct CaseRow {
+    /// Case name.
+    pub case: String,
+    /// Front / rear axle mass [kg].
+    pub axle_masses: [f64; 2],
+    /// CG to front axle a [m].
+    pub a: f64,
+    /// Front axle cornering stiffness C1 [N/rad] (2c, linear range).
+    pub c1: Interval,
+    /// Rear axle cornering stiffness C2 [N/rad].
+    pub c2: Interval,
+    /// Understeer gradient [deg/g].
+    pub understeer_gradient_deg_per_g: Interval,
+    /// "understeer", "neutral" or "oversteer" (2d's verdict from η and its tolerance).
+    pub verdict: String,
+    /// Characteristic (understeer) or critical (oversteer) speed [km/h]; None when neutral.
+    pub special_speed_kmh: Option<f64>,
+    /// Yaw inertia of the relaxation model [kg m²] (2h).
+    pub izz: Interval,
+    /// Tyre lateral stiffness k [N/m] (2h).
+    pub k: Interval,
+    /// J-turn: a_y fit % of the relaxation model (2j).
+    pub jturn_ay_fit_percent: f64,
+    /// Lane change: a_y fit % of the linear relaxation model and of the nonlinear model at
+    /// the measured speed (2k and beyond).
+    pub lane_ay_fit_percent: [f64; 2],
+    /// Peak |a_y| of the lane change [m/s²].
+    pub lane_peak_ay: f64,
+}
+
+impl CaseRow {
+    /// The row of a finished case.
+    pub fn of(c: &CaseStudy) -> Self {
+        let ch = c.cornering.chosen();
+        let special = match c.cornering.special_speed {
+            super::cornering::SpecialSpeed::Characteristic { kmh }
+            | super::cornering::SpecialSpeed::Critical { kmh } => Some(kmh),
+            super::cornering::SpecialSpeed::None => None,
+        };
+        CaseRow {
+            case: c.cornering.case.clone(),
+            axle_masses: [
+                c.cornering.vehicle.front_axle_mass,
+                c.cornering.vehicle.rear_axle_mass,
+            ],
+            a: c.cornering.result.a,
+            c1: ch.c1,
+            c2: ch.c2,
+            understeer_gradient_deg_per_g: ch.understeer_gradient_deg_per_g,
+            verdict: c.cornering.verdict.word().to_string(),
+            special_speed_kmh: special,
+            izz: c.frf.izz_relaxed(),
+            k: c.frf.k(),
+            jturn_ay_fit_percent: c.jturn.relaxed.ay.fit_percent,
+            lane_ay_fit_percent: [c.lane_nonlinear.ay_fit[0], c.lane_nonlinear.ay_fit[2]],
+            lane_peak_ay: c.lane_change.peak_ay,
+        }
+    }
+}

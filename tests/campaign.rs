@@ -1,0 +1,152 @@
+//! Test campaigns: `vdyn synth --campaign N` from another car's data folder, and the report
+//! on it, which writes a page per case and keeps one sortable row per case in index.html.
+//! The identified stiffnesses are checked against the campaign's own truth; the variants
+//! the campaign declares (payloads, a softer front tyre set) must show in the numbers.
+
+mod common;
+
+use common::*;
+use std::path::Path;
+
+fn other_car() -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/other_car")
+}
+
+#[test]
+fn a_campaign_report_has_a_page_and_a_row_per_case_true_to_its_truth() {
+    let w = tempfile::tempdir().unwrap();
+    let camp = w.path().join("camp");
+    let src = other_car();
+    let r = vdyn(
+        w.path(),
+        &[
+            "--data-dir",
+            src.to_str().unwrap(),
+            "synth",
+            "--campaign",
+            "6",
+            "--out",
+            camp.to_str().unwrap(),
+        ],
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let vt = std::fs::read_to_string(camp.join("vehicle.toml")).unwrap();
+    let names: Vec<String> = (1..=6).map(|i| format!("c{i:02}")).collect();
+    for n in &names {
+        assert!(vt.contains(&format!("[cases.{n}]")), "{n} missing:\n{vt}");
+    }
+    // The campaign keeps the source car's geometry (other_car: wheelbase 2.9 m, ratio 15).
+    assert!(vt.contains("wheelbase = 2.9") && vt.contains("steering_ratio = 15.0"));
+    let truth: toml::Table =
+        toml::from_str(&std::fs::read_to_string(camp.join("truth.toml")).unwrap()).unwrap();
+    let tc = |c: &str, k: &str| truth["cases"][c][k].as_float().unwrap();
+    // Case 1 is the source car's first case unchanged: its axle masses.
+    let src_vt: toml::Table =
+        toml::from_str(&std::fs::read_to_string(src.join("vehicle.toml")).unwrap()).unwrap();
+    let (first, axles) = src_vt["cases"].as_table().unwrap().iter().next().unwrap();
+    let m_first =
+        axles["front_axle_mass"].as_float().unwrap() + axles["rear_axle_mass"].as_float().unwrap();
+    assert!(
+        (tc("c01", "m") - m_first).abs() < 1e-9,
+        "c01 is not {first}"
+    );
+    // The payload rises with the case number.
+    assert!(tc("c06", "m") > tc("c03", "m") && tc("c03", "m") > tc("c01", "m"));
+    // The soft-front set (cases 4-6) lowers the front stiffness per unit load by its 0.88.
+    let per_load = |c: &str| tc(c, "c1") / (tc(c, "m") * tc(c, "b"));
+    assert!(per_load("c04") < 0.92 * per_load("c01"));
+
+    let r = vdyn(
+        w.path(),
+        &[
+            "--data-dir",
+            camp.to_str().unwrap(),
+            "--fits-dir",
+            w.path().join("fits").to_str().unwrap(),
+            "--results-dir",
+            w.path().join("results").to_str().unwrap(),
+            "report",
+            "--quiet",
+        ],
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(r.stdout.contains("wrote 6 case pages"), "{}", r.stdout);
+    let res = w.path().join("results");
+    let index = std::fs::read_to_string(res.join("index.html")).unwrap();
+    assert!(index.contains("Table 2all.1") && index.contains("class=\"sortable\""));
+    // Part 2's items live on the case pages, not in the index.
+    assert!(!index.contains("id=\"s2c\""), "2c in the campaign index");
+    for n in &names {
+        assert!(index.contains(&format!("<a href=\"cases/{n}.html\">{n}</a>")));
+        let page = std::fs::read_to_string(res.join(format!("cases/{n}.html"))).unwrap();
+        assert!(
+            page.contains("id=\"s2c\"") && page.contains("id=\"s2k\""),
+            "{n}"
+        );
+        assert!(res.join(format!("cases/{n}.md")).exists());
+        assert!(w.path().join(format!("fits/{n}.toml")).exists());
+        // The case's results as JSON, and its row, agree with the truth: the linear-range
+        // C1, C2 lie within 3% (the secant of the linear range sits up to 1.7% below the
+        // small-signal truth, plus noise).
+        let j: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(res.join(format!("cases/{n}.json"))).unwrap(),
+        )
+        .unwrap();
+        assert_eq!(j["cornering"]["case"], n.as_str());
+    }
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(res.join("summary.json")).unwrap()).unwrap();
+    let rows = summary["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 6);
+    assert!(summary["cases"].as_array().unwrap().is_empty());
+    for (row, n) in rows.iter().zip(&names) {
+        assert_eq!(row["case"], n.as_str());
+        for (k, key) in [("c1", "c1"), ("c2", "c2")] {
+            let got = row[k]["value"].as_f64().unwrap();
+            let want = tc(n, key);
+            assert!((got / want - 1.0).abs() < 0.03, "{n} {k}: {got} vs {want}");
+        }
+    }
+    // Every row is counted by its verdict in the section's sentence.
+    let n_under = rows.iter().filter(|r| r["verdict"] == "understeer").count();
+    assert!(index.contains(&format!(
+        "6 cases in the order of vehicle.toml: {n_under} understeer"
+    )));
+}
+
+#[test]
+fn a_single_page_report_has_the_side_by_side_table_too() {
+    // The bundled two cases stay on one page, with the sortable table after part 2.
+    let md = std::fs::read_to_string(data_dir().join("../results/report.md")).unwrap();
+    let t = md.find("## 2all").expect("2all section");
+    assert!(md[..t].contains("## 2k") && md[t..].contains("## 3a"));
+    assert!(md[t..].contains("| unloaded |") && md[t..].contains("| loaded |"));
+}
+
+#[test]
+fn campaign_arguments_are_checked() {
+    let w = workspace();
+    let d = w.path().join("data");
+    let dd = d.to_str().unwrap();
+    assert_input_error(
+        &vdyn(
+            w.path(),
+            &["--data-dir", dd, "synth", "--campaign", "0", "--out", "x"],
+        ),
+        "--campaign",
+    );
+    let r = vdyn(w.path(), &["--data-dir", dd, "synth", "--campaign", "3"]);
+    assert!(
+        r.code == 2 && r.stderr.contains("--out <OUT>"),
+        "{}",
+        r.stderr
+    );
+    assert_input_error(
+        &vdyn(
+            w.path(),
+            &["--data-dir", dd, "synth", "--campaign", "3", "--out", dd],
+        ),
+        "overwrite",
+    );
+    assert!(!w.path().join("x").exists());
+}
