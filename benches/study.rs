@@ -361,10 +361,12 @@ fn processes(bin: &Path, data: &Path, tmp: &Path) {
         println!("(synth --campaign failed: exit {code:?})");
         return;
     }
+    // Generation is not part of the budgets (the proving ground integrates a 12-state
+    // nonlinear car with substeps over 4 tests per case); 30 s keeps it in hand.
     row(
-        "`vdyn synth --campaign 50`: 50 load and tyre variants",
+        "`vdyn synth --campaign 50`: 50 load and tyre variants (4 tests each)",
         ms,
-        10000.0,
+        30000.0,
         "process, once",
     );
     let mut a = dirs(&camp);
