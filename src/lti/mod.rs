@@ -239,7 +239,11 @@ pub fn modes_of(a: &DMatrix<f64>) -> Vec<Mode> {
 
 impl Discrete {
     /// Simulates from state `x0` with inputs `u[k]` (each of length m) sampled every h.
-    /// Returns the outputs y[k] = C x[k] + D u[k] (k = 0..N) and, when asked, the states.
+    /// Returns the outputs y[k] = C x[k] + D u[k] (k = 0..N) and the states, one row per
+    /// sample. The plain reference recursion (nalgebra products, a row allocated per
+    /// sample), which the tests hold the fast kernels to; the models simulate with
+    /// [`Discrete::simulate_into`], [`Discrete::for_each_output`] or
+    /// [`Discrete::simulate_block`].
     pub fn simulate(&self, x0: &DVector<f64>, u: &[Vec<f64>]) -> SimResult {
         let n = self.phi.nrows();
         let p = self.c.nrows();
