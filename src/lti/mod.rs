@@ -368,35 +368,14 @@ impl Discrete {
     }
 
     fn run_general(&self, x0: &[f64], u: &[f64], mut emit: impl FnMut(usize, usize, f64)) {
-        let n = self.phi.nrows();
         let m = self.gamma1.ncols();
-        let p = self.c.nrows();
-        let nk = u.len() / m.max(1);
-        let (phi, g1, g2, c, d) = (
-            RowMajor::new(&self.phi),
-            RowMajor::new(&self.gamma1),
-            RowMajor::new(&self.gamma2),
-            RowMajor::new(&self.c),
-            RowMajor::new(&self.d),
-        );
-        let mut x = x0.to_vec();
-        let mut xn = vec![0.0; n];
-        let mut du = vec![0.0; m];
-        for k in 0..nk {
+        let (c, d) = (RowMajor::new(&self.c), RowMajor::new(&self.d));
+        self.states_general(x0, u, |k, x| {
             let uk = &u[k * m..(k + 1) * m];
-            for o in 0..p {
-                emit(k, o, c.row_dot(o, &x) + d.row_dot(o, uk));
+            for o in 0..self.c.nrows() {
+                emit(k, o, c.row_dot(o, x) + d.row_dot(o, uk));
             }
-            if k + 1 < nk {
-                for i in 0..m {
-                    du[i] = u[(k + 1) * m + i] - uk[i];
-                }
-                for (i, v) in xn.iter_mut().enumerate() {
-                    *v = phi.row_dot(i, &x) + g1.row_dot(i, uk) + g2.row_dot(i, &du);
-                }
-                std::mem::swap(&mut x, &mut xn);
-            }
-        }
+        });
     }
 }
 
@@ -597,18 +576,12 @@ impl<const N: usize, const M: usize> Kernel<N, M> {
     /// Runs the recursion over row-major inputs, handing every output (sample, channel,
     /// value) to `emit`.
     fn run(&self, x0: &[f64], u: &[f64], mut emit: impl FnMut(usize, usize, f64)) {
-        let nk = u.len() / M;
-        let mut x: [f64; N] = std::array::from_fn(|i| x0[i]);
-        for k in 0..nk {
+        self.states(x0, u, |k, x| {
             let uk: [f64; M] = std::array::from_fn(|i| u[k * M + i]);
             for (o, (cr, dr)) in self.c.iter().zip(&self.d).enumerate() {
-                emit(k, o, dot(cr, &x) + dot(dr, &uk));
+                emit(k, o, dot(cr, x) + dot(dr, &uk));
             }
-            if k + 1 < nk {
-                let du: [f64; M] = std::array::from_fn(|i| u[(k + 1) * M + i] - uk[i]);
-                x = self.step(&x, &uk, &du);
-            }
-        }
+        });
     }
 }
 

@@ -329,22 +329,7 @@ impl Document {
                         m.push_str(&format!("    {}        ({eq})\n\n", e.text));
                     }
                     Block::Table(c, head, rows) => {
-                        let cells = |r: &[String]| {
-                            r.iter()
-                                .map(|x| md_escape(x))
-                                .collect::<Vec<_>>()
-                                .join(" | ")
-                        };
-                        m.push_str(&format!(
-                            "**{}**\n\n| {} |\n|{}|\n",
-                            md_escape(c),
-                            cells(head),
-                            head.iter().map(|_| "---").collect::<Vec<_>>().join("|")
-                        ));
-                        for r in rows {
-                            m.push_str(&format!("| {} |\n", cells(r)));
-                        }
-                        m.push('\n');
+                        md_table(&mut m, c, head, rows, &vec![None; rows.len()])
                     }
                     Block::Figure(f) => m.push_str(&format!(
                         "![{}](figures/{}.svg)\n\n*{}*\n\n",
@@ -353,36 +338,7 @@ impl Document {
                         md_escape(&f.caption)
                     )),
                     Block::Pre(t) => m.push_str(&format!("```\n{t}\n```\n\n")),
-                    Block::Sortable(t) => {
-                        let cells = |r: &[String]| {
-                            r.iter()
-                                .map(|x| md_escape(x))
-                                .collect::<Vec<_>>()
-                                .join(" | ")
-                        };
-                        m.push_str(&format!(
-                            "**{}**\n\n| {} |\n|{}|\n",
-                            md_escape(&t.caption),
-                            cells(&t.head),
-                            t.head.iter().map(|_| "---").collect::<Vec<_>>().join("|")
-                        ));
-                        for (r, link) in t.rows.iter().zip(&t.links) {
-                            let mut r = r.clone();
-                            if let (Some(l), Some(first)) = (link, r.first_mut()) {
-                                *first = format!(
-                                    "[{}]({})",
-                                    md_escape(first),
-                                    l.replace(".html", ".md")
-                                );
-                                let rest: Vec<String> =
-                                    r[1..].iter().map(|x| md_escape(x)).collect();
-                                m.push_str(&format!("| {} | {} |\n", r[0], rest.join(" | ")));
-                            } else {
-                                m.push_str(&format!("| {} |\n", cells(&r)));
-                            }
-                        }
-                        m.push('\n');
-                    }
+                    Block::Sortable(t) => md_table(&mut m, &t.caption, &t.head, &t.rows, &t.links),
                 }
             }
         }
@@ -400,6 +356,41 @@ impl Document {
             })
             .collect()
     }
+}
+
+/// Appends a Markdown table: bold caption, header, rows; a row's link (to a `.html` page)
+/// turns its first cell into a link to the page's Markdown twin.
+fn md_table(
+    m: &mut String,
+    caption: &str,
+    head: &[String],
+    rows: &[Vec<String>],
+    links: &[Option<String>],
+) {
+    let cells = |r: &[String]| {
+        r.iter()
+            .map(|x| md_escape(x))
+            .collect::<Vec<_>>()
+            .join(" | ")
+    };
+    m.push_str(&format!(
+        "**{}**\n\n| {} |\n|{}|\n",
+        md_escape(caption),
+        cells(head),
+        head.iter().map(|_| "---").collect::<Vec<_>>().join("|")
+    ));
+    for (r, link) in rows.iter().zip(links) {
+        match (link, r.split_first()) {
+            (Some(l), Some((first, rest))) => m.push_str(&format!(
+                "| [{}]({}) | {} |\n",
+                md_escape(first),
+                l.replace(".html", ".md"),
+                cells(rest)
+            )),
+            _ => m.push_str(&format!("| {} |\n", cells(r))),
+        }
+    }
+    m.push('\n');
 }
 
 /// What [`write`] wrote.
