@@ -89,22 +89,19 @@ fn main() {
     );
     let road = vdyn::io::road::load(&data.join("mroad.mat")).unwrap();
     let mut buf = vdyn::model::halfcar::drive::RideBuffers::new();
+    let track = vdyn::model::halfcar::drive::Track {
+        x: &road.x,
+        z: &road.left,
+        speed: 80.0 / 3.6,
+        length: 500.0,
+        dt: 1e-3,
+    };
     time(
         "half car: 500 m at 80 km/h, 1 ms output (22 501 steps, 16 outputs), road interpolation included, into preallocated buffers (`road_ride_into`)",
         1.5,
         50,
         || {
-            vdyn::model::halfcar::drive::road_ride_into(
-                &car,
-                &road.x,
-                &road.left,
-                80.0 / 3.6,
-                500.0,
-                1e-3,
-                "bench",
-                &mut buf,
-            )
-            .unwrap();
+            vdyn::model::halfcar::drive::road_ride_into(&car, &track, "bench", &mut buf).unwrap();
             buf.ch(0)[buf.ch(0).len() - 1]
         },
     );
@@ -112,18 +109,7 @@ fn main() {
         "the same into fresh output vectors (`road_ride`, first touch of 3 MB)",
         10.0,
         20,
-        || {
-            vdyn::model::halfcar::drive::road_ride(
-                &car,
-                &road.x,
-                &road.left,
-                80.0 / 3.6,
-                500.0,
-                1e-3,
-                "bench",
-            )
-            .unwrap()
-        },
+        || vdyn::model::halfcar::drive::road_ride(&car, &track, "bench").unwrap(),
     );
     let hp = vdyn::io::config::load_halfcar(&data.join("halfcar.toml")).unwrap();
     time(

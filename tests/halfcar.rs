@@ -225,13 +225,20 @@ fn damper_search_ride_equals_the_full_ride_and_its_weighting() {
     let c = car(true);
     let r = road::load(&data_dir().join("mroad.mat")).unwrap();
     let (speed, length, dt) = (80.0 / 3.6, 300.0, 2e-3);
-    let ride = DamperRide::new(&c, &r.x, &r.left, speed, length, dt).unwrap();
+    let track = ride::Track {
+        x: &r.x,
+        z: &r.left,
+        speed,
+        length,
+        dt,
+    };
+    let ride = DamperRide::new(&c, &track).unwrap();
     for d in [(900.0, 700.0), (2500.0, 3100.0)] {
         let p = ride.point(&c, d);
         let mut c2 = c.clone();
         c2.p.damper_front = d.0;
         c2.p.damper_rear = d.1;
-        let tr = ride::road_ride(&c2, &r.x, &r.left, speed, length, dt, "road").unwrap();
+        let tr = ride::road_ride(&c2, &track, "road").unwrap();
         let st = c2.statics();
         let dyn_rms = |o: usize, s: f64| {
             let v: Vec<f64> = tr.ch(o).iter().map(|f| f - s).collect();

@@ -5,7 +5,7 @@
 
 use crate::error::{Error, Result};
 use crate::lti::Hold;
-use crate::model::halfcar::drive::{equilibrium, road_inputs};
+use crate::model::halfcar::drive::{equilibrium, road_inputs, Track};
 use crate::model::halfcar::{out, HalfCar};
 use crate::signal::iso2631;
 use nalgebra::DVector;
@@ -27,7 +27,7 @@ pub struct DamperPoint {
 }
 
 /// One ride of the damper search: the road under both wheels interpolated once (as
-/// [`road_ride`] does it), the Wk filter discretised once, and the body-acceleration buffer
+/// [`road_ride`](crate::model::halfcar::drive::road_ride) does it), the Wk filter discretised once, and the body-acceleration buffer
 /// kept between evaluations, so that an evaluation allocates nothing per sample. Only the
 /// three outputs the cost needs (body acceleration and both tyre forces) are computed.
 pub struct DamperRide {
@@ -41,17 +41,10 @@ pub struct DamperRide {
 }
 
 impl DamperRide {
-    /// The ride over the track `z(x)` at `speed` [m/s] for `length` [m] with output step
-    /// `dt` [s]; the same checks as [`road_ride`].
-    pub fn new(
-        car: &HalfCar,
-        x: &[f64],
-        z: &[f64],
-        speed: f64,
-        length: f64,
-        dt: f64,
-    ) -> Result<Self> {
-        let road = road_inputs(car, x, z, speed, length, dt, "road")?;
+    /// The ride over `track`; the same checks as
+    /// [`road_ride`](crate::model::halfcar::drive::road_ride).
+    pub fn new(car: &HalfCar, track: &Track) -> Result<Self> {
+        let road = road_inputs(car, track, "road")?;
         let u: Vec<f64> = road[0]
             .iter()
             .zip(&road[1])
@@ -61,8 +54,8 @@ impl DamperRide {
             start: [road[0][0], road[1][0]],
             acc: std::cell::RefCell::new(Vec::with_capacity(road[0].len())),
             u,
-            dt,
-            wk: iso2631::wk_system().discretise(dt, Hold::First),
+            dt: track.dt,
+            wk: iso2631::wk_system().discretise(track.dt, Hold::First),
         })
     }
 
@@ -135,19 +128,11 @@ impl argmin::core::CostFunction for DamperCost<'_> {
 /// Front/rear damping minimising the Wk-weighted body acceleration on a track, subject to
 /// dynamic tyre-load RMS ≤ `limit` × static load (a quadratic penalty), by argmin's
 /// Nelder-Mead in log-damping; plus the trade-off curve of scaled baseline dampers.
-pub fn optimise_dampers(
-    car: &HalfCar,
-    x: &[f64],
-    z: &[f64],
-    speed: f64,
-    length: f64,
-    dt: f64,
-    limit: f64,
-) -> Result<DamperOptimum> {
+pub fn optimise_dampers(car: &HalfCar, track: &Track, limit: f64) -> Result<DamperOptimum> {
     use argmin::core::{Executor, State};
     use argmin::solver::neldermead::NelderMead;
     let (c1, c2) = (car.p.damper_front, car.p.damper_rear);
-    let ride = DamperRide::new(car, x, z, speed, length, dt)?;
+    let ride = DamperRide::new(car, track)?;
     let cost = DamperCost {
         car,
         ride: &ride,

@@ -355,11 +355,13 @@ pub fn ride(p: &HalfCarParams, road: &Road, file: &str, o: RideOptions) -> Resul
     let speed = o.speed_kmh / 3.6;
     let tr = drive::road_ride(
         &car,
-        &road.x,
-        &road.left,
-        speed,
-        o.length_m,
-        OUTPUT_STEP,
+        &drive::Track {
+            x: &road.x,
+            z: &road.left,
+            speed,
+            length: o.length_m,
+            dt: OUTPUT_STEP,
+        },
         file,
     )?;
     let st = car.statics();
@@ -487,11 +489,13 @@ pub fn dampers(p: &HalfCarParams, road: &Road, o: DamperOptions) -> Result<Dampe
         .min(road.x[road.x.len() - 1] - road.x[0] - p.wheelbase);
     let opt = damper::optimise_dampers(
         &car,
-        &road.x,
-        &road.left,
-        o.speed_kmh / 3.6,
-        length,
-        o.step_s,
+        &drive::Track {
+            x: &road.x,
+            z: &road.left,
+            speed: o.speed_kmh / 3.6,
+            length,
+            dt: o.step_s,
+        },
         o.limit,
     )?;
     let mut warnings = Vec::new();

@@ -257,43 +257,46 @@ fn interp_uniform(x0: f64, dx: f64, z: &[f64], xq: f64) -> f64 {
     z[i] * (1.0 - w) + z[i + 1] * w
 }
 
-/// Item 1g: the ride over a measured track `z(x)` at `speed` for `length` m with output step
-/// `dt`; the rear wheel starts at the profile's first point. The car starts in equilibrium
-/// on the road heights under its wheels.
-pub fn road_ride(
-    car: &HalfCar,
-    x: &[f64],
-    z: &[f64],
-    speed: f64,
-    length: f64,
-    dt: f64,
-    what: &str,
-) -> Result<Trace> {
-    let road = road_inputs(car, x, z, speed, length, dt, what)?;
+/// A ride over a measured track (item 1g): the profile `z` [m] over the uniformly spaced
+/// distances `x` [m], driven at `speed` [m/s] for `length` [m], with output step `dt` [s].
+#[derive(Clone, Copy, Debug)]
+pub struct Track<'a> {
+    /// Distance along the track [m], uniformly spaced.
+    pub x: &'a [f64],
+    /// Road height [m].
+    pub z: &'a [f64],
+    /// Forward speed [m/s].
+    pub speed: f64,
+    /// Length driven [m].
+    pub length: f64,
+    /// Output step [s].
+    pub dt: f64,
+}
+
+/// Item 1g: the ride over a measured track; the rear wheel starts at the profile's first
+/// point. The car starts in equilibrium on the road heights under its wheels. `what` names
+/// the track in errors.
+pub fn road_ride(car: &HalfCar, track: &Track, what: &str) -> Result<Trace> {
+    let road = road_inputs(car, track, what)?;
     let xe = equilibrium(car, [road[0][0], road[1][0]]);
-    Ok(simulate_linear(car, &xe, dt, road, Hold::First))
+    Ok(simulate_linear(car, &xe, track.dt, road, Hold::First))
 }
 
 /// [`road_ride`] into buffers kept by the caller: the road is interpolated into them and
 /// the outputs written into them, so that repeated rides (a parameter sweep, a benchmark)
 /// allocate nothing once the buffers have grown. Output channel `o` is `buf.ch(o)`.
-#[allow(clippy::too_many_arguments)]
 pub fn road_ride_into(
     car: &HalfCar,
-    x: &[f64],
-    z: &[f64],
-    speed: f64,
-    length: f64,
-    dt: f64,
+    track: &Track,
     what: &str,
     buf: &mut RideBuffers,
 ) -> Result<()> {
-    fill_road(car, x, z, speed, length, dt, what, &mut buf.road)?;
+    fill_road(car, track, what, &mut buf.road)?;
     let xe = equilibrium(car, [buf.road[0][0], buf.road[1][0]]);
     run_linear(
         car,
         xe.as_slice(),
-        dt,
+        track.dt,
         &buf.road,
         Hold::First,
         &mut buf.u,
@@ -303,31 +306,20 @@ pub fn road_ride_into(
 }
 
 /// The road heights under the front and rear tyre for [`road_ride`], checked.
-pub fn road_inputs(
-    car: &HalfCar,
-    x: &[f64],
-    z: &[f64],
-    speed: f64,
-    length: f64,
-    dt: f64,
-    what: &str,
-) -> Result<[Vec<f64>; 2]> {
+pub fn road_inputs(car: &HalfCar, track: &Track, what: &str) -> Result<[Vec<f64>; 2]> {
     let mut road = [Vec::new(), Vec::new()];
-    fill_road(car, x, z, speed, length, dt, what, &mut road)?;
+    fill_road(car, track, what, &mut road)?;
     Ok(road)
 }
 
-#[allow(clippy::too_many_arguments)]
-fn fill_road(
-    car: &HalfCar,
-    x: &[f64],
-    z: &[f64],
-    speed: f64,
-    length: f64,
-    dt: f64,
-    what: &str,
-    road: &mut [Vec<f64>; 2],
-) -> Result<()> {
+fn fill_road(car: &HalfCar, track: &Track, what: &str, road: &mut [Vec<f64>; 2]) -> Result<()> {
+    let Track {
+        x,
+        z,
+        speed,
+        length,
+        dt,
+    } = *track;
     let l = car.p.wheelbase;
     let x0 = x[0] + l;
     let avail = x[x.len() - 1] - x0;
