@@ -107,6 +107,38 @@ fn a_campaign_report_has_a_page_and_a_row_per_case_true_to_its_truth() {
             assert!((got / want - 1.0).abs() < 0.03, "{n} {k}: {got} vs {want}");
         }
     }
+    // Streaming changes nothing with the threads: --jobs 1 writes the same files.
+    let r = vdyn(
+        w.path(),
+        &[
+            "--data-dir",
+            camp.to_str().unwrap(),
+            "--fits-dir",
+            w.path().join("fits1").to_str().unwrap(),
+            "--results-dir",
+            w.path().join("results1").to_str().unwrap(),
+            "report",
+            "--quiet",
+            "--jobs",
+            "1",
+        ],
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let mut files = vec![
+        "index.html".to_string(),
+        "report.md".into(),
+        "summary.json".into(),
+    ];
+    for n in &names {
+        for ext in ["html", "md", "json"] {
+            files.push(format!("cases/{n}.{ext}"));
+        }
+    }
+    for f in &files {
+        let a = std::fs::read(res.join(f)).unwrap();
+        let b = std::fs::read(w.path().join("results1").join(f)).unwrap();
+        assert!(a == b, "{f} differs between --jobs 1 and the default");
+    }
     // Every row is counted by its verdict in the section's sentence.
     let n_under = rows.iter().filter(|r| r["verdict"] == "understeer").count();
     assert!(index.contains(&format!(
