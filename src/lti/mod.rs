@@ -20,6 +20,14 @@
 //!
 //! The FOH form is exact for inputs that are piecewise linear between samples, which is how a
 //! measured steering angle sampled at 100 Hz is best read.
+//!
+//! Simulation runs in fixed-size kernels for the sizes vdyn uses (2 and 4 states with one
+//! input: the single-track models; 8 states with 1 or 3 inputs: the Wk filter, the half car),
+//! forming x[k+1] column by column of Φ, Γ1, Γ2 without allocating per sample, and either
+//! handing each output to the caller ([`Discrete::for_each_output`], into reused vectors
+//! with [`Discrete::simulate_into`]) or, for many outputs over long records, storing the
+//! states and computing every output at once as one matrix product ([`Block`]). The plain
+//! [`Discrete::simulate`] is the reference the tests hold them to.
 
 pub mod drive;
 
