@@ -347,8 +347,8 @@ fn processes(bin: &Path, data: &Path, tmp: &Path) {
         println!("(synth --campaign failed: exit {code:?})");
         return;
     }
-    // Generation has no budget of its own in the README (the proving ground integrates a 12-state
-    // nonlinear car with substeps over 4 tests per case); 30 s keeps it in hand.
+    // Generating data is not on the report's path (the proving ground integrates a 12-state
+    // nonlinear car with substeps over 4 tests per case); a 30 s budget keeps it in hand.
     row(
         "`vdyn synth --campaign 50`: 50 load and tyre variants (4 tests each)",
         ms,
