@@ -85,26 +85,46 @@ fn a_campaign_report_has_a_page_and_a_row_per_case_true_to_its_truth() {
         );
         assert!(res.join(format!("cases/{n}.md")).exists());
         assert!(w.path().join(format!("fits/{n}.toml")).exists());
-        // The case's results as JSON, and its row, agree with the truth: the linear-range
-        // C1, C2 lie within 3% (the secant of the linear range sits up to 1.7% below the
-        // small-signal truth, plus noise).
-        let j: serde_json::Value = serde_json::from_str(
-            &std::fs::read_to_string(res.join(format!("cases/{n}.json"))).unwrap(),
-        )
-        .unwrap();
-        assert_eq!(j["cornering"]["case"], n.as_str());
+        assert!(
+            std::fs::metadata(res.join(format!("cases/{n}.json")))
+                .unwrap()
+                .len()
+                > 0
+        );
     }
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(res.join("summary.json")).unwrap()).unwrap();
-    let rows = summary["rows"].as_array().unwrap();
+    // The typed results of the same study, in process with a sink that keeps nothing: one
+    // row per case and no full case kept. The linear-range C1, C2 of every row lie within 3%
+    // of the truth (the secant of the linear range sits up to 1.7% below the small-signal
+    // truth, plus noise), and the page shows each row's numbers.
+    let folder = vdyn::study::Folder {
+        data_dir: camp.clone(),
+        fits_dir: w.path().join("fits2"),
+    };
+    let keep_nothing = |_: &vdyn::study::all::CaseStudy| Ok(());
+    let study = vdyn::study::all::run_streaming(
+        &folder,
+        &Default::default(),
+        &mut |_, _| {},
+        Some(&keep_nothing),
+    )
+    .unwrap();
+    let rows = &study.rows;
     assert_eq!(rows.len(), 6);
-    assert!(summary["cases"].as_array().unwrap().is_empty());
+    assert!(study.cases.is_empty());
     for (row, n) in rows.iter().zip(&names) {
-        assert_eq!(row["case"], n.as_str());
-        for (k, key) in [("c1", "c1"), ("c2", "c2")] {
-            let got = row[k]["value"].as_f64().unwrap();
+        assert_eq!(&row.case, n);
+        for (got, key) in [(&row.c1, "c1"), (&row.c2, "c2")] {
             let want = tc(n, key);
-            assert!((got / want - 1.0).abs() < 0.03, "{n} {k}: {got} vs {want}");
+            assert!(
+                (got.value / want - 1.0).abs() < 0.03,
+                "{n} {key}: {} vs {want}",
+                got.value
+            );
+            let cell = format!(
+                "<td>{:.0} [{:.0}, {:.0}]</td>",
+                got.value, got.ci95[0], got.ci95[1]
+            );
+            assert!(index.contains(&cell), "{n} {key}: {cell} not in the page");
         }
     }
     // Streaming changes nothing with the threads: --jobs 1 writes the same files.
@@ -140,7 +160,7 @@ fn a_campaign_report_has_a_page_and_a_row_per_case_true_to_its_truth() {
         assert!(a == b, "{f} differs between --jobs 1 and the default");
     }
     // Every row is counted by its verdict in the section's sentence.
-    let n_under = rows.iter().filter(|r| r["verdict"] == "understeer").count();
+    let n_under = rows.iter().filter(|r| r.verdict == "understeer").count();
     assert!(index.contains(&format!(
         "6 cases in the order of vehicle.toml: {n_under} understeer"
     )));
