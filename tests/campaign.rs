@@ -56,20 +56,28 @@ fn a_campaign_report_has_a_page_and_a_row_per_case_true_to_its_truth() {
     let per_load = |c: &str| tc(c, "c1") / (tc(c, "m") * tc(c, "b"));
     assert!(per_load("c04") < 0.92 * per_load("c01"));
 
-    let r = vdyn(
-        w.path(),
-        &[
+    // `vdyn report` on the campaign into <w>/results<tag>, fits into <w>/fits<tag>.
+    let report = |tag: &str, extra: &[&str]| {
+        let (fits, results) = (
+            w.path().join(format!("fits{tag}")),
+            w.path().join(format!("results{tag}")),
+        );
+        let mut args = vec![
             "--data-dir",
             camp.to_str().unwrap(),
             "--fits-dir",
-            w.path().join("fits").to_str().unwrap(),
+            fits.to_str().unwrap(),
             "--results-dir",
-            w.path().join("results").to_str().unwrap(),
+            results.to_str().unwrap(),
             "report",
             "--quiet",
-        ],
-    );
-    assert_eq!(r.code, 0, "{}", r.stderr);
+        ];
+        args.extend(extra);
+        let r = vdyn(w.path(), &args);
+        assert_eq!(r.code, 0, "{}", r.stderr);
+        r
+    };
+    let r = report("", &[]);
     assert!(r.stdout.contains("wrote 6 case pages"), "{}", r.stdout);
     let res = w.path().join("results");
     let index = std::fs::read_to_string(res.join("index.html")).unwrap();
@@ -128,22 +136,7 @@ fn a_campaign_report_has_a_page_and_a_row_per_case_true_to_its_truth() {
         }
     }
     // Streaming changes nothing with the threads: --jobs 1 writes the same files.
-    let r = vdyn(
-        w.path(),
-        &[
-            "--data-dir",
-            camp.to_str().unwrap(),
-            "--fits-dir",
-            w.path().join("fits1").to_str().unwrap(),
-            "--results-dir",
-            w.path().join("results1").to_str().unwrap(),
-            "report",
-            "--quiet",
-            "--jobs",
-            "1",
-        ],
-    );
-    assert_eq!(r.code, 0, "{}", r.stderr);
+    report("1", &["--jobs", "1"]);
     let mut files = vec![
         "index.html".to_string(),
         "report.md".into(),

@@ -467,18 +467,38 @@ fn write_case_page(
     let doc = build::case_document(c, &eigen, o, provenance)?;
     let cdir = dir.join("cases");
     let figdir = cdir.join("figures");
-    for f in doc.figures() {
-        crate::io::names::check("figure", "stem", &f.stem)?;
-        atomic::write_str(&figdir.join(format!("{}.svg", f.stem)), &f.svg)?;
-        if png {
-            atomic::write(&figdir.join(format!("{}.png", f.stem)), &f.figure.to_png()?)?;
-        }
-    }
+    let figs = doc.figures();
+    check_stems(&figs)?;
+    write_figures(&figs, &figdir, png)?;
     atomic::write_str(&cdir.join(format!("{case}.html")), &doc.to_html())?;
     atomic::write_str(&cdir.join(format!("{case}.md")), &doc.to_markdown())?;
     let json = serde_json::to_string_pretty(c)
         .map_err(|e| crate::error::Error::Internal(format!("{case}.json: {e}")))?;
     atomic::write_str(&cdir.join(format!("{case}.json")), &format!("{json}\n"))?;
+    Ok(())
+}
+
+/// Refuses a figure whose stem is not a safe file name, before anything is written.
+fn check_stems(figs: &[&FigureBlock]) -> crate::error::Result<()> {
+    for f in figs {
+        crate::io::names::check("figure", "stem", &f.stem)?;
+    }
+    Ok(())
+}
+
+/// Writes each figure's SVG (and PNG on request) as `<stem>.svg` into `figdir`.
+fn write_figures(
+    figs: &[&FigureBlock],
+    figdir: &std::path::Path,
+    png: bool,
+) -> crate::error::Result<()> {
+    use crate::io::atomic;
+    for f in figs {
+        atomic::write_str(&figdir.join(format!("{}.svg", f.stem)), &f.svg)?;
+        if png {
+            atomic::write(&figdir.join(format!("{}.png", f.stem)), &f.figure.to_png()?)?;
+        }
+    }
     Ok(())
 }
 
@@ -493,21 +513,14 @@ pub fn write(
     let doc = build::document(study)?;
     let figdir = dir.join("figures");
     let figs = doc.figures();
-    for f in &figs {
-        crate::io::names::check("figure", "stem", &f.stem)?;
-    }
+    check_stems(&figs)?;
     let index = dir.join("index.html");
     let md = dir.join("report.md");
     let sj = dir.join("summary.json");
     // Three independent writers: the page, the Markdown with its figure files, the JSON.
     let page = || atomic::write_str(&index, &doc.to_html());
     let markdown = || -> crate::error::Result<()> {
-        for f in &figs {
-            atomic::write_str(&figdir.join(format!("{}.svg", f.stem)), &f.svg)?;
-            if png {
-                atomic::write(&figdir.join(format!("{}.png", f.stem)), &f.figure.to_png()?)?;
-            }
-        }
+        write_figures(&figs, &figdir, png)?;
         atomic::write_str(&md, &doc.to_markdown())
     };
     let summary = || -> crate::error::Result<()> {
