@@ -224,10 +224,12 @@ pub fn run_streaming(
             .and_then(|c| match sink {
                 None => Ok(Done::Case(Box::new(c))),
                 Some(f) => {
+                    // The chain timed its own stages; the sink's time starts here.
+                    let mut sink_lap = Lap::new();
                     f(&c)?;
                     stages.push((
                         format!("{}: case page written", c.cornering.case),
-                        lap.lap(),
+                        sink_lap.lap(),
                     ));
                     Ok(Done::Row(Box::new((
                         super::summary::CaseRow::of(&c),
