@@ -6,8 +6,9 @@
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 
-/// `f` applied to every item on `jobs` threads (1: on this thread, in order). The results
-/// come back in item order; an item whose `f` panicked gives None.
+/// `f` applied to every item on `jobs` threads (1: on this thread, in order, where a panic
+/// propagates as usual). The results come back in item order; on threads, an item whose
+/// `f` panicked gives None and the others still run.
 pub fn map_in_order<T: Sync, R: Send>(
     items: &[T],
     jobs: usize,
@@ -24,8 +25,10 @@ pub fn map_in_order<T: Sync, R: Send>(
             sc.spawn(|| loop {
                 let i = next.fetch_add(1, Ordering::Relaxed);
                 let Some(t) = items.get(i) else { break };
-                let r = f(t);
-                if let Ok(mut slot) = slots[i].lock() {
+                // A panicking item leaves its slot empty and the thread takes the next
+                // one (without this, the scope would re-raise the panic when it ends).
+                let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| f(t)));
+                if let (Ok(r), Ok(mut slot)) = (r, slots[i].lock()) {
                     *slot = Some(r);
                 }
             });
@@ -49,5 +52,18 @@ mod tests {
             assert_eq!(map_in_order(&items, jobs, |x| x * x), serial);
         }
         assert!(map_in_order(&[] as &[u64], 4, |x| *x).is_empty());
+    }
+
+    #[test]
+    fn a_panicking_item_gives_none_and_the_others_finish() {
+        let items: Vec<u64> = (0..10).collect();
+        let r = map_in_order(&items, 2, |x| {
+            assert!(*x != 3, "item 3 fails");
+            x + 1
+        });
+        assert_eq!(r[3], None);
+        for (i, v) in r.iter().enumerate().filter(|(i, _)| *i != 3) {
+            assert_eq!(*v, Some(i as u64 + 1));
+        }
     }
 }
