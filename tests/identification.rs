@@ -154,6 +154,102 @@ fn a_second_order_lag_is_not_reported_as_tyre_relaxation_and_true_relaxation_is(
     assert!(other_lag.runs_test_p[0] < frf::RUNS_P_STRUCTURED);
 }
 
+/// A second-order lag at `fnat` Hz with damping `z`, as roll or a compliant suspension adds.
+fn second_order(fnat: f64, z: f64) -> impl Fn(f64) -> Complex64 {
+    move |f| {
+        let w = 2.0 * std::f64::consts::PI * fnat;
+        let s = Complex64::new(0.0, 2.0 * std::f64::consts::PI * f);
+        w * w / (s * s + 2.0 * z * w * s + w * w)
+    }
+}
+
+#[test]
+fn lags_of_another_shape_leave_much_of_the_misfit_and_relaxation_with_a_remainder_is_named() {
+    // Noise-free FRFs of the linear model; the weights of coherence 0.99 set the noise level.
+    let p = params();
+    let u = 100.0 / 3.6;
+    let mut base = p;
+    base.izz = 1.0;
+    let band = Band {
+        f_min: 0.05,
+        f_max: 3.0,
+        coherence: 0.8,
+    };
+    let rigid = |f: f64| {
+        let h = p.state_space(u).freq_response(f);
+        (h[(AY, 0)], h[(R, 0)])
+    };
+    let relaxed = |k: f64| {
+        move |f: f64| {
+            let h = p.state_space_relaxed(u, k).freq_response(f);
+            (h[(AY, 0)], h[(R, 0)])
+        }
+    };
+    let one = |_: f64| Complex64::new(1.0, 0.0);
+    let not_relaxation = |r: &frf::FrfResult| r.warnings.iter().any(|w| w.contains(NOT_RELAXATION));
+    // First-order lags of 10-80 ms and second-order lags of 1-8 Hz on the model without
+    // relaxation: the best relaxation fit leaves at least 17% of the misfit beyond the noise
+    // (over three times the 5% allowed), and none is credited to the tyres. (A 5 ms lag is within the noise
+    // of these FRFs: no test can tell it from relaxation.)
+    let first = |tau: f64| {
+        move |f: f64| 1.0 / (1.0 + Complex64::new(0.0, 2.0 * std::f64::consts::PI * f * tau))
+    };
+    let mut lags: Vec<(String, FrfData)> = [0.01, 0.02, 0.04, 0.08]
+        .iter()
+        .map(|&tau| (format!("first-order {tau} s"), frfs(rigid, first(tau))))
+        .collect();
+    for (fnat, z) in [
+        (1.0, 0.7),
+        (1.5, 0.7),
+        (2.5, 0.7),
+        (4.0, 0.7),
+        (6.0, 0.5),
+        (8.0, 0.3),
+    ] {
+        lags.push((
+            format!("second-order {fnat} Hz"),
+            frfs(rigid, second_order(fnat, z)),
+        ));
+    }
+    for (name, d) in &lags {
+        let r = frf::fit(d, base, u, band, name).unwrap();
+        assert!(!r.relaxation_supported, "{name}");
+        // Called not tyre relaxation, or (the slowest lags, where relaxation cannot improve
+        // the fit at all) not a significant improvement.
+        assert!(
+            not_relaxation(&r) || r.f_test_p >= 0.05,
+            "{name}: {:?}",
+            r.warnings
+        );
+        assert!(
+            r.lag_share_left > 3.0 * frf::LAG_SHARE_MAX,
+            "{name}: {}",
+            r.lag_share_left
+        );
+    }
+    // Pure tyre relaxation: explained to rounding, no remainder.
+    for k in [1.2e5, 2.4e5, 5.0e5] {
+        let r = frf::fit(&frfs(relaxed(k), one), base, u, band, "relaxed").unwrap();
+        assert!(r.relaxation_supported && !r.remainder, "k {k}");
+        assert!(r.lag_share_left < 1e-6, "k {k}: {}", r.lag_share_left);
+    }
+    // Relaxation with a small further lag (30 Hz): credited to the tyres with the structured
+    // remainder named, not called "not tyre relaxation".
+    let r = frf::fit(
+        &frfs(relaxed(2.4e5), second_order(30.0, 0.7)),
+        base,
+        u,
+        band,
+        "remainder",
+    )
+    .unwrap();
+    assert!(r.relaxation_supported && r.remainder, "{:?}", r.warnings);
+    assert!(r.reduced_chi2[1] > frf::CHI2_TOO_LARGE && r.runs_test_p[1] < frf::RUNS_P_STRUCTURED);
+    assert!(r.lag_share_left <= frf::LAG_SHARE_MAX);
+    assert!(r.warnings.iter().any(|w| w.contains(frf::REMAINDER)));
+    assert!(!not_relaxation(&r));
+}
+
 /// Residuals that do not depend on the parameters: a singular problem.
 struct Flat;
 impl Problem for Flat {

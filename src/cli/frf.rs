@@ -60,6 +60,8 @@ pub fn relaxation_verdict(s: &FrfStudy) -> &'static str {
     let r = &s.result;
     if !r.relaxation_supported {
         "relaxation not supported by these data"
+    } else if s.relaxation_improves && r.remainder {
+        "relaxation improves the fit significantly, with a structured remainder"
     } else if s.relaxation_improves {
         "relaxation improves the fit significantly"
     } else {

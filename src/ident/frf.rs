@@ -234,6 +234,13 @@ pub struct FrfResult {
     /// True when σ1 and σ2 lie in the plausible range of a passenger-car tyre and k is not at
     /// a bound.
     pub relaxation_plausible: bool,
+    /// Share of the misfit beyond the noise that the relaxation model leaves of the model
+    /// without it, (χ²₁ − 1)/(χ²₀ − 1) with the reduced χ² of both (0: relaxation explains
+    /// the whole lag; NaN when the model without relaxation already fits within the noise).
+    pub lag_share_left: f64,
+    /// True when relaxation is supported but leaves structured residuals with a reduced χ²
+    /// above [`CHI2_TOO_LARGE`]: a further effect adds to the tyre lag.
+    pub remainder: bool,
     /// Warnings.
     pub warnings: Vec<String>,
 }
@@ -247,6 +254,16 @@ pub const CHI2_TOO_LARGE: f64 = 2.0;
 pub const RUNS_P_STRUCTURED: f64 = 0.01;
 /// The message for a lag that tyre relaxation does not explain.
 pub const NOT_RELAXATION: &str = "the lag in these data is not tyre relaxation (likely roll or suspension compliance, which the model does not contain)";
+/// The message for a lag that tyre relaxation explains, with a structured remainder.
+pub const REMAINDER: &str = "tyre relaxation explains the lag, with a structured remainder that the model does not contain (roll, suspension compliance or tyre non-linearity), which k may partly absorb";
+/// Largest share of the misfit beyond the noise that relaxation may leave
+/// ([`FrfResult::lag_share_left`]) and still be credited with a lag whose residuals stay
+/// structured. Lags of another shape leave far more: on noise-free FRFs of the linear model
+/// times a first-order lag (10-80 ms) or a second-order lag (1-8 Hz, ζ 0.3-0.7), the best
+/// relaxation fit leaves 17-100% (tests/identification.rs), while tyre relaxation with a
+/// further small effect leaves 1-3% (a 30 Hz lag in that test; a tall car on the proving
+/// ground, 1.1-1.4%).
+pub const LAG_SHARE_MAX: f64 = 0.05;
 
 /// Smallest runs-test p of the four residual components (a_y and r, real and imaginary)
 /// along the band.
@@ -348,12 +365,20 @@ pub fn fit(d: &FrfData, base: Params, u: f64, band: Band, what: &str) -> Result<
         && sigma
             .iter()
             .all(|s| (SIGMA_PLAUSIBLE.0..=SIGMA_PLAUSIBLE.1).contains(s));
-    // The relaxation model must also explain what it is credited with: a large reduced χ²
-    // with structured residuals means the lag has another shape.
-    let explains = !(chi2[1] > CHI2_TOO_LARGE && runs[1] < RUNS_P_STRUCTURED);
+    // The relaxation model must also explain what it is credited with. Within the noise
+    // (reduced χ² at most 2 or unstructured residuals) it does; beyond, it must still remove
+    // nearly all of the misfit of the model without relaxation, or the lag has another shape.
+    let within_noise = !(chi2[1] > CHI2_TOO_LARGE && runs[1] < RUNS_P_STRUCTURED);
+    let lag_share_left = if chi2[0] > 1.0 {
+        ((chi2[1] - 1.0) / (chi2[0] - 1.0)).max(0.0)
+    } else {
+        f64::NAN
+    };
+    let explains = within_noise || lag_share_left <= LAG_SHARE_MAX;
     // Supported: a significant improvement with plausible relaxation lengths by a model that
-    // explains the data.
+    // explains the lag.
     let supported = plausible && explains && p < 0.05;
+    let remainder = supported && !within_noise;
     let mut warnings: Vec<String> = yaw
         .warnings
         .iter()
@@ -365,8 +390,10 @@ pub fn fit(d: &FrfData, base: Params, u: f64, band: Band, what: &str) -> Result<
             "the relaxation fit did not converge".to_string()
         } else if !explains {
             format!(
-                "the relaxation model leaves structured residuals with a reduced χ² of {:.1}",
-                chi2[1]
+                "the relaxation model leaves structured residuals with a reduced χ² of {:.1}, {:.0}% of the misfit beyond the noise without relaxation (tyre relaxation leaves at most {:.0}%)",
+                chi2[1],
+                100.0 * lag_share_left,
+                100.0 * LAG_SHARE_MAX
             )
         } else {
             format!(
@@ -383,6 +410,13 @@ pub fn fit(d: &FrfData, base: Params, u: f64, band: Band, what: &str) -> Result<
             )
         };
         warnings.push(format!("{NOT_RELAXATION}: {why}"));
+    } else if remainder {
+        warnings.push(format!(
+            "{REMAINDER}: relaxation leaves {:.1}% of the misfit beyond the noise without it (reduced χ² {:.1} → {:.1}), in structured residuals",
+            100.0 * lag_share_left,
+            chi2[0],
+            chi2[1]
+        ));
     } else if !supported {
         warnings.push(format!(
             "relaxation not supported by these data: σ1 = {:.4} m{}, F-test p = {:.3}; the tyre lag is not measurable",
@@ -425,6 +459,8 @@ pub fn fit(d: &FrfData, base: Params, u: f64, band: Band, what: &str) -> Result<
         reduced_chi2: chi2,
         runs_test_p: runs,
         relaxation_plausible: plausible,
+        lag_share_left,
+        remainder,
         warnings,
     })
 }

@@ -1129,7 +1129,9 @@ fn part2_dynamics(s: &Part2, doc: &mut Document, head: &[&str]) -> Result<()> {
             }),
             row("adequacy", cases, |c| {
                 let r = &c.frf.result;
-                if r.relaxation_supported {
+                if r.remainder {
+                    "tyre relaxation, structured remainder".into()
+                } else if r.relaxation_supported {
                     "tyre relaxation".into()
                 } else if r
                     .warnings
@@ -1202,14 +1204,16 @@ fn part2_dynamics(s: &Part2, doc: &mut Document, head: &[&str]) -> Result<()> {
         .iter()
         .map(|c| {
             let r = &c.frf.result;
-            let verdict = if c.frf.relaxation_improves {
+            let verdict = if c.frf.relaxation_improves && r.remainder {
+                "relaxation makes the model more accurate, and a structured remainder is left"
+            } else if c.frf.relaxation_improves {
                 "relaxation makes the model more accurate"
             } else if r
                 .warnings
                 .iter()
                 .any(|w| w.contains(crate::ident::frf::NOT_RELAXATION))
             {
-                crate::ident::frf::NOT_RELAXATION
+                "the fit improves, but the lag in these data is not tyre relaxation, so its k and σ are not the tyres'"
             } else if !r.relaxation_supported {
                 "the data do not support a tyre lag"
             } else {
@@ -1228,9 +1232,22 @@ fn part2_dynamics(s: &Part2, doc: &mut Document, head: &[&str]) -> Result<()> {
         })
         .collect();
     let n_better = cases.iter().filter(|c| c.frf.relaxation_improves).count();
+    let n_fit_only = cases
+        .iter()
+        .filter(|c| {
+            !c.frf.relaxation_improves
+                && c.frf
+                    .result
+                    .warnings
+                    .iter()
+                    .any(|w| w.contains(crate::ident::frf::NOT_RELAXATION))
+        })
+        .count();
     let lead = if n_better == cases.len() {
         "Yes, for every case."
-    } else if n_better == 0 {
+    } else if n_better == 0 && n_fit_only == cases.len() {
+        "In its fit, but not as a model of tyre relaxation, for every case."
+    } else if n_better == 0 && n_fit_only == 0 {
         "No, for no case."
     } else {
         "For some cases only."
