@@ -36,7 +36,10 @@ fn integration_step_is_converged() {
 fn low_ay_steady_state_agrees_with_the_linear_model() {
     for v in vehicles(&data_dir()).unwrap() {
         let p = v.linear_params();
-        let tr = manoeuvres::steady_state(&v, manoeuvres::SUBSTEPS);
+        let ss = manoeuvres::steady_state(&v, manoeuvres::SUBSTEPS);
+        // The bundled cars drive the whole standard programme.
+        assert!(ss.limits.is_empty(), "{:?}", ss.limits);
+        let tr = ss.trace;
         let mut checked = 0;
         for k in 1..=14 {
             let idx: Vec<usize> = (0..tr.t.len()).filter(|&i| tr.run[i] == k as f64).collect();

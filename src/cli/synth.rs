@@ -25,7 +25,7 @@ pub struct Args {
 /// Runs the command.
 pub fn exec(g: &Globals, a: Args) -> Result<Output> {
     let out = a.out.unwrap_or_else(|| g.data_dir.clone());
-    let files = match a.campaign {
+    let made = match a.campaign {
         Some(n) => synth::campaign(&g.data_dir, &out, n as usize, a.seed)?,
         None => synth::generate(&g.data_dir, &out, a.seed)?,
     };
@@ -41,11 +41,20 @@ pub fn exec(g: &Globals, a: Args) -> Result<Output> {
             g.data_dir.join("reference_vehicle.toml").display()
         ),
     };
-    for f in &files {
+    for f in &made.files {
         text.push_str(&format!("  wrote {}\n", f.display()));
+    }
+    for (case, p) in &made.programmes {
+        for d in &p.departures {
+            text.push_str(&format!("  case {case}: {d}\n"));
+        }
     }
     Ok(Output {
         text,
-        json: json!({"seed": a.seed, "files": files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>()}),
+        json: json!({
+            "seed": a.seed,
+            "files": made.files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>(),
+            "programmes": made.programmes.iter().map(|(c, p)| (c.clone(), p)).collect::<indexmap::IndexMap<_, _>>(),
+        }),
     })
 }

@@ -17,7 +17,7 @@
 //! reference_vehicle.toml sets it), and a steering-
 //! wheel rate limit of [`STEERING_RATE_LIMIT`] (500 °/s, inside the 400-800 °/s usually
 //! given as the limit of human steering; lane-change peaks of real drivers are typically
-//! 200-400 °/s). With the corner-free paths below, the steering is continuous with a bounded,
+//! 200-400 °/s), up to the [`STEERING_LOCK`]. With the corner-free paths below, the steering is continuous with a bounded,
 //! continuous rate except where the rate limit holds it.
 //!
 //! A longer, neuromuscular lag (0.1 s in McRuer's driver models, and already 20 ms for the
@@ -34,6 +34,10 @@ use super::vehicle::{ix, Input, State, Vehicle, G};
 pub const STEERING_LAG: f64 = 0.01;
 /// Largest steering-wheel rate of the driver [rad/s] (500 °/s).
 pub const STEERING_RATE_LIMIT: f64 = 500.0 * std::f64::consts::PI / 180.0;
+
+/// Steering-wheel lock [rad] (540°, 1.5 turns each way, that of a passenger car's rack):
+/// the hands cannot turn the wheel further.
+pub const STEERING_LOCK: f64 = 3.0 * std::f64::consts::PI;
 
 /// A path in the ground plane.
 #[derive(Clone, Debug)]
@@ -227,7 +231,7 @@ impl Driver {
             cmd - f
         };
         let step = self.rate_limit * h;
-        out += (f - out).clamp(-step, step);
+        out = (out + (f - out).clamp(-step, step)).clamp(-STEERING_LOCK, STEERING_LOCK);
         self.hands = Some((f, out));
         out
     }

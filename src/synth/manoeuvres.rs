@@ -36,6 +36,23 @@ pub struct Trace {
 }
 
 impl Trace {
+    /// Drops every sample from index `n` on.
+    fn truncate(&mut self, n: usize) {
+        for c in [
+            &mut self.t,
+            &mut self.vx,
+            &mut self.ay,
+            &mut self.r,
+            &mut self.delta_s,
+            &mut self.beta,
+            &mut self.run,
+            &mut self.x,
+            &mut self.y,
+        ] {
+            c.truncate(n);
+        }
+    }
+
     fn push(&mut self, t: f64, v: &Vehicle, x: &State, inp: Input, run: f64) {
         let (_, out) = v.deriv(x, inp);
         self.t.push(t);
@@ -121,27 +138,122 @@ pub const CIRCLE_RADIUS: f64 = 40.0;
 /// Duration of the slow-down on the left circle before the right-hand session [s].
 pub const SESSION_TRANSITION: f64 = 6.0;
 
+/// Largest distance of the CG from the circle a kept steady-state run may show [m]: a test
+/// driver holds a marked 40 m circle to well within a lane's width.
+pub const CIRCLE_TOLERANCE: f64 = 1.0;
+/// Largest deviation of a kept run's mean speed from its target, as a fraction.
+pub const SPEED_TOLERANCE: f64 = 0.03;
+pub use super::driver::STEERING_LOCK;
+
+/// What ended a steady-state session before its last target.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SessionLimit {
+    /// Direction: +1 left, −1 right.
+    pub direction: f64,
+    /// The target that was not held [m/s²].
+    pub target: f64,
+    /// The highest target held [m/s²] (0: none).
+    pub held: f64,
+    /// Why the run was not kept.
+    pub why: String,
+}
+
+/// The steady-state programme as driven: the record and where a session ended early.
+#[derive(Clone, Debug, Default)]
+pub struct SteadyState {
+    /// The record (every kept run and the transients between them).
+    pub trace: Trace,
+    /// The sessions that ended at the car's limit, not at their last target.
+    pub limits: Vec<SessionLimit>,
+}
+
+/// Whether the recorded part of a steady-state run (samples `from..` with run index `rid`)
+/// held the circle of `centre` and `radius` at the target speed `u_t`, as a test driver
+/// judges before keeping a run: `None` when it did, else what went wrong.
+fn circle_not_held(
+    tr: &Trace,
+    from: usize,
+    rid: f64,
+    centre: (f64, f64),
+    radius: f64,
+    u_t: f64,
+) -> Option<String> {
+    let idx: Vec<usize> = (from..tr.t.len()).filter(|&i| tr.run[i] == rid).collect();
+    let (mut off, mut lock, mut u_sum) = (0.0f64, 0.0f64, 0.0);
+    for &i in &idx {
+        let vals = [
+            tr.vx[i],
+            tr.ay[i],
+            tr.r[i],
+            tr.delta_s[i],
+            tr.beta[i],
+            tr.x[i],
+            tr.y[i],
+        ];
+        if vals.iter().any(|v| !v.is_finite()) {
+            return Some("the simulation diverged".into());
+        }
+        off = off.max(((tr.x[i] - centre.0).hypot(tr.y[i] - centre.1) - radius).abs());
+        lock = lock.max(tr.delta_s[i].abs());
+        u_sum += tr.vx[i];
+    }
+    // Every sample of the run, including the ramp and settling, must be finite too.
+    if (from..tr.t.len()).any(|i| !(tr.vx[i].is_finite() && tr.x[i].is_finite())) {
+        return Some("the simulation diverged".into());
+    }
+    let u_mean = u_sum / idx.len().max(1) as f64;
+    if lock >= STEERING_LOCK * (1.0 - 1e-9) {
+        Some(format!(
+            "the steering wheel reached its {:.0}° lock",
+            STEERING_LOCK.to_degrees()
+        ))
+    } else if off > CIRCLE_TOLERANCE {
+        Some(format!(
+            "the car left the circle by {off:.1} m, more than the {CIRCLE_TOLERANCE} m allowed"
+        ))
+    } else if (u_mean / u_t - 1.0).abs() > SPEED_TOLERANCE {
+        Some(format!(
+            "the speed was {:.1} km/h instead of {:.1} km/h",
+            u_mean * 3.6,
+            u_t * 3.6
+        ))
+    } else {
+        None
+    }
+}
+
 /// Steady-state circular test on a 40 m circle: for each direction, constant-speed runs at
 /// rising lateral acceleration, each 8 s recorded (run = k) after a 4 s speed ramp and 5 s
 /// settling (run = 0). The right-hand session follows the left one without a break in the
 /// record: the car slows down on the left circle to the first right-hand speed over
 /// [`SESSION_TRANSITION`], then the driver steers onto a right-hand circle tangent to its
 /// course (run = 0 throughout), at the driver's own steering rate.
-pub fn steady_state(v: &Vehicle, substeps: usize) -> Trace {
+///
+/// As on a real proving ground, a session ends at the car's limit: a run whose recorded part
+/// leaves the circle by more than [`CIRCLE_TOLERANCE`], misses its speed by more than
+/// [`SPEED_TOLERANCE`] or reaches the [`STEERING_LOCK`] is not kept (the record
+/// continues from the state before it, without a gap) and the session's higher targets are
+/// not driven; [`SteadyState::limits`] says where and why.
+pub fn steady_state(v: &Vehicle, substeps: usize) -> SteadyState {
     let mut trace = Trace::default();
+    let mut limits = Vec::new();
     let mut t0 = 0.0;
     let mut run_id = 0.0;
     let mut carry: Option<(State, Driver, f64)> = None;
     for (dir, targets) in [(1.0, &STEADY_LEFT[..]), (-1.0, &STEADY_RIGHT[..])] {
         let kappa = dir / CIRCLE_RADIUS;
         let u_first = (targets[0] * CIRCLE_RADIUS).sqrt();
-        let (mut x, mut driver) = match carry.take() {
+        let (mut x, mut driver, centre) = match carry.take() {
             None => {
                 // Start on the circle, heading +X, centre to the side.
                 let centre = (0.0, dir * CIRCLE_RADIUS);
                 let mut x = v.initial_state(u_first);
                 x[ix::R] = u_first * kappa;
-                (x, Driver::of(v, Some(Path::Circle { centre, kappa })))
+                (
+                    x,
+                    Driver::of(v, Some(Path::Circle { centre, kappa })),
+                    centre,
+                )
             }
             Some((x, mut driver, u_last)) => {
                 // Slow down on the previous circle, then a circle tangent to the course.
@@ -168,20 +280,21 @@ pub fn steady_state(v: &Vehicle, substeps: usize) -> Trace {
                     x[ix::Y] + dir * CIRCLE_RADIUS * course.cos(),
                 );
                 driver.path = Some(Path::Circle { centre, kappa });
-                (x, driver)
+                (x, driver, centre)
             }
         };
         driver.set_integral(0.0);
         let mut u_prev = u_first;
+        let mut held = 0.0;
         for (i, &ay) in targets.iter().enumerate() {
             let u_t = (ay * CIRCLE_RADIUS).sqrt();
             let ramp = if i == 0 { 0.0 } else { 4.0 };
             let settle = if i == 0 { 8.0 } else { 5.0 };
             let rec = 8.0;
-            run_id += 1.0;
-            let (ts, rid, up) = (t0, run_id, u_prev);
+            let (ts, rid, up) = (t0, run_id + 1.0, u_prev);
             let n = ((ramp + settle + rec) * FS).round() as usize;
-            x = simulate(
+            let before = (x, driver.clone(), trace.t.len());
+            let after = simulate(
                 v,
                 x,
                 t0,
@@ -202,12 +315,27 @@ pub fn steady_state(v: &Vehicle, substeps: usize) -> Trace {
                 },
                 &mut trace,
             );
+            if let Some(why) = circle_not_held(&trace, before.2, rid, centre, CIRCLE_RADIUS, u_t) {
+                // Not kept: back to the state before the run, and the session ends here.
+                (x, driver) = (before.0, before.1);
+                trace.truncate(before.2);
+                limits.push(SessionLimit {
+                    direction: dir,
+                    target: ay,
+                    held,
+                    why,
+                });
+                break;
+            }
+            x = after;
+            run_id = rid;
+            held = ay;
             t0 += n as f64 / FS;
             u_prev = u_t;
         }
         carry = Some((x, driver, u_prev));
     }
-    trace
+    SteadyState { trace, limits }
 }
 
 /// Pseudo-random steering at 100 km/h: a random-phase multisine with a flat spectrum over
@@ -333,6 +461,86 @@ pub fn lane_change_with(v: &Vehicle, u_entry: f64, substeps: usize, preview: f64
         t += 1.0 / FS;
     }
     trace
+}
+
+/// Lowest entry speed the proving ground tries in the lane change [m/s] (50 km/h).
+pub const LANE_CHANGE_ENTRY_MIN: f64 = 50.0 / 3.6;
+/// Step by which the entry speed is lowered after an attempt that failed [m/s] (5 km/h).
+pub const LANE_CHANGE_ENTRY_STEP: f64 = 5.0 / 3.6;
+/// Side slip beyond which a manoeuvre counts as a loss of control [rad] (10°; a passenger
+/// car driven at its limit stays within about 5°).
+pub const SPIN_SIDE_SLIP: f64 = 10.0 * std::f64::consts::PI / 180.0;
+
+/// Why a record is not a controlled manoeuvre: a value that is not finite, or a side slip
+/// beyond [`SPIN_SIDE_SLIP`] (with the time it is first reached). `None` for a usable record.
+pub fn lost_control(tr: &Trace) -> Option<String> {
+    for i in 0..tr.t.len() {
+        let vals = [
+            tr.vx[i],
+            tr.ay[i],
+            tr.r[i],
+            tr.delta_s[i],
+            tr.beta[i],
+            tr.x[i],
+            tr.y[i],
+        ];
+        if vals.iter().any(|v| !v.is_finite()) {
+            return Some(format!("the simulation diverged at t = {:.2} s", tr.t[i]));
+        }
+        if tr.beta[i].abs() > SPIN_SIDE_SLIP {
+            return Some(format!(
+                "the car spins: its side slip passes {:.0}° at t = {:.2} s",
+                SPIN_SIDE_SLIP.to_degrees(),
+                tr.t[i]
+            ));
+        }
+    }
+    None
+}
+
+/// The lane change as driven: the record, its entry speed and the faster attempts that
+/// failed (entry speed [m/s], why).
+#[derive(Clone, Debug)]
+pub struct LaneChange {
+    /// The record of the attempt kept.
+    pub trace: Trace,
+    /// Its entry speed [m/s].
+    pub entry: f64,
+    /// The attempts that failed before it, fastest first.
+    pub failed: Vec<(f64, String)>,
+}
+
+/// The lane change as a test driver runs it: first at `u_entry`; an attempt in which the car
+/// touches a lane boundary (a cone) or loses control ([`lost_control`]) is repeated
+/// [`LANE_CHANGE_ENTRY_STEP`] slower, down to [`LANE_CHANGE_ENTRY_MIN`]. `Err` holds every
+/// failed attempt when none passed.
+pub fn lane_change_as_driven(
+    v: &Vehicle,
+    u_entry: f64,
+    substeps: usize,
+) -> std::result::Result<LaneChange, Vec<(f64, String)>> {
+    let c = course(v.body.width);
+    let mut failed = Vec::new();
+    let mut u = u_entry;
+    while u >= LANE_CHANGE_ENTRY_MIN - 1e-9 {
+        let trace = lane_change(v, u, substeps);
+        let why = lost_control(&trace).or_else(|| {
+            let off = lane_change_violation(&trace, &c);
+            (off > 0.0).then(|| format!("the car touches a cone ({off:.2} m outside a lane)"))
+        });
+        match why {
+            None => {
+                return Ok(LaneChange {
+                    trace,
+                    entry: u,
+                    failed,
+                })
+            }
+            Some(w) => failed.push((u, w)),
+        }
+        u -= LANE_CHANGE_ENTRY_STEP;
+    }
+    Err(failed)
 }
 
 /// Gate check of a lane-change trace: the largest excursion of the body (CG ± half width,

@@ -69,7 +69,35 @@ pub struct CaseTruth {
     pub h_cg: f64,
     /// Sensor offsets added to the records.
     pub sensor_offsets: BTreeMap<String, f64>,
+    /// How the case's test programme was driven.
+    pub programme: Programme,
 }
+
+/// How the test programme of one case was driven: where the car's limits made the proving
+/// ground depart from its standard programme (truth.toml's `[cases.<case>.programme]`).
+#[derive(Clone, Debug, Serialize)]
+pub struct Programme {
+    /// Highest steady-state target held on the left and on the right circle [m/s²].
+    pub steady_state_held: [f64; 2],
+    /// Steady-state runs kept.
+    pub steady_state_runs: usize,
+    /// Entry speed of the lane change kept [km/h].
+    pub lane_change_entry: f64,
+    /// Each departure from the standard programme, in words (empty: none).
+    pub departures: Vec<String>,
+}
+
+/// What [`generate`] and [`campaign`] did: the files written and each case's programme.
+#[derive(Clone, Debug)]
+pub struct Generated {
+    /// Every file written.
+    pub files: Vec<PathBuf>,
+    /// Per case, in the order of vehicle.toml: how its programme was driven.
+    pub programmes: Vec<(String, Programme)>,
+}
+
+/// Fewest runs a steady-state session must keep for the data to support the cornering fit.
+pub const STEADY_MIN_RUNS: usize = 3;
 
 /// The road's truth.
 #[derive(Clone, Debug, Serialize)]
@@ -134,7 +162,7 @@ pub fn vehicles(data_dir: &Path) -> Result<Vec<Vehicle>> {
     Ok(out)
 }
 
-fn truth_of(v: &Vehicle, s: &vehicle::Sensors) -> CaseTruth {
+fn truth_of(v: &Vehicle, s: &vehicle::Sensors, programme: Programme) -> CaseTruth {
     let p = v.linear_params();
     let (s1, s2) = v.relaxation_lengths();
     let eta = p.understeer_gradient();
@@ -159,6 +187,7 @@ fn truth_of(v: &Vehicle, s: &vehicle::Sensors) -> CaseTruth {
         ]
         .into_iter()
         .collect(),
+        programme,
     }
 }
 
@@ -169,13 +198,132 @@ pub fn jturn_level(v: &Vehicle) -> f64 {
     p.steer_ss(u * u / JTURN_AY, JTURN_AY)
 }
 
+/// One case's records (file name, arrays) and how its programme was driven.
+type CaseRecords = (Vec<(String, Vec<MatArray>)>, Programme);
+
+/// Runs one case's test programme as the proving ground's drivers do ([`manoeuvres`]): the
+/// steady-state sessions up to the car's limit, the lane change at the highest entry speed
+/// from [`LANE_CHANGE_ENTRY`] down that passes. A car that keeps too few steady-state runs
+/// or loses control in a test gives an error naming the case and the test.
+fn case_records(v: &Vehicle, rf: &ReferenceFile, rpath: &Path, base: u64) -> Result<CaseRecords> {
+    let refuse =
+        |what: String, todo: &str| Error::file(rpath, format!("case '{}': {what}", v.case), todo);
+    let ss = manoeuvres::steady_state(v, manoeuvres::SUBSTEPS);
+    let mut departures = Vec::new();
+    let mut held = [
+        *manoeuvres::STEADY_LEFT.last().unwrap(),
+        *manoeuvres::STEADY_RIGHT.last().unwrap(),
+    ];
+    for lim in &ss.limits {
+        let side = if lim.direction > 0.0 { "left" } else { "right" };
+        departures.push(format!(
+            "the {side} steady-state session ends at {} m/s²; the run at {} m/s² was not kept because {}",
+            lim.held, lim.target, lim.why
+        ));
+        held[usize::from(lim.direction < 0.0)] = lim.held;
+    }
+    let runs = ss.trace.run.iter().fold(0.0f64, |m, r| m.max(*r)) as usize;
+    let per_session = [
+        manoeuvres::STEADY_LEFT
+            .iter()
+            .filter(|t| **t <= held[0])
+            .count(),
+        manoeuvres::STEADY_RIGHT
+            .iter()
+            .filter(|t| **t <= held[1])
+            .count(),
+    ];
+    if per_session.iter().any(|n| *n < STEADY_MIN_RUNS) {
+        return Err(refuse(
+            format!(
+                "the car holds the {} m circle only up to {} m/s² left and {} m/s² right, fewer than the {} runs per direction the cornering fit needs; {}",
+                manoeuvres::CIRCLE_RADIUS,
+                held[0],
+                held[1],
+                STEADY_MIN_RUNS,
+                departures.join("; ")
+            ),
+            "give the tyres more grip (mu0 in [tyre]) or check the vehicle's parameters",
+        ));
+    }
+    let mut r1 = rng::Rng::new(base + 1);
+    let ss = ss.trace.measured(&rf.sensors, &mut r1, true);
+    let mut r2 = rng::Rng::new(base + 2);
+    let pr = manoeuvres::pseudo_random(
+        v,
+        &mut r2,
+        RANDOM_DURATION,
+        RANDOM_RMS,
+        manoeuvres::SUBSTEPS,
+    );
+    if let Some(why) = manoeuvres::lost_control(&pr) {
+        return Err(refuse(
+            format!("in the pseudo-random steering test at 100 km/h {why}"),
+            "check the vehicle's parameters: the test steers 0.18 rad RMS, which a car that is stable at 100 km/h takes",
+        ));
+    }
+    let pr = pr.measured(&rf.sensors, &mut r2, false);
+    let mut r3 = rng::Rng::new(base + 3);
+    let jt = manoeuvres::jturn(v, jturn_level(v), manoeuvres::SUBSTEPS);
+    if let Some(why) = manoeuvres::lost_control(&jt) {
+        return Err(refuse(
+            format!("in the J-turn to {JTURN_AY} m/s² at 100 km/h {why}"),
+            "give the tyres more grip (mu0 in [tyre]) or check the vehicle's parameters",
+        ));
+    }
+    let jt = jt.measured(&rf.sensors, &mut r3, false);
+    let lc = manoeuvres::lane_change_as_driven(v, LANE_CHANGE_ENTRY, manoeuvres::SUBSTEPS)
+        .map_err(|failed| {
+            let tries: Vec<String> = failed
+                .iter()
+                .map(|(u, w)| format!("at {:.0} km/h {w}", u * 3.6))
+                .collect();
+            refuse(
+                format!("no lane change passes: {}", tries.join("; ")),
+                "check the vehicle's parameters (the driver needs a car that is stable in the lane change at 50 km/h)",
+            )
+        })?;
+    if !lc.failed.is_empty() {
+        let tries: Vec<String> = lc
+            .failed
+            .iter()
+            .map(|(u, w)| format!("at {:.0} km/h {w}", u * 3.6))
+            .collect();
+        departures.push(format!(
+            "the lane change is entered at {:.0} km/h: {}",
+            lc.entry * 3.6,
+            tries.join("; ")
+        ));
+    }
+    let mut r4 = rng::Rng::new(base + 4);
+    let lane = lc.trace.measured(&rf.sensors, &mut r4, false);
+    let programme = Programme {
+        steady_state_held: held,
+        steady_state_runs: runs,
+        lane_change_entry: lc.entry * 3.6,
+        departures,
+    };
+    Ok((
+        vec![
+            (format!("steady_state_circular_{}.mat", v.case), ss),
+            (format!("pseudo_random_{}.mat", v.case), pr),
+            (format!("Jturn_{}.mat", v.case), jt),
+            (format!("lane_change_{}.mat", v.case), lane),
+        ],
+        programme,
+    ))
+}
+
 /// Runs the whole programme; writes the files into `out`. Configuration comes from
-/// `data_dir`. Returns the paths written.
-pub fn generate(data_dir: &Path, out: &Path, seed: u64) -> Result<Vec<PathBuf>> {
-    let rf = ReferenceFile::load(&data_dir.join("reference_vehicle.toml"))?;
+/// `data_dir`. Returns the paths written and how each case's programme was driven. Nothing
+/// is written when a case's programme fails.
+pub fn generate(data_dir: &Path, out: &Path, seed: u64) -> Result<Generated> {
+    let rpath = data_dir.join("reference_vehicle.toml");
+    let rf = ReferenceFile::load(&rpath)?;
     let vs = vehicles(data_dir)?;
     let mut written = Vec::new();
     let mut cases = indexmap::IndexMap::new();
+    let mut programmes = Vec::new();
     // A case's random streams follow from its rank among the case names sorted, so that
     // reordering vehicle.toml does not change any record.
     let mut sorted: Vec<&str> = vs.iter().map(|v| v.case.as_str()).collect();
@@ -183,56 +331,34 @@ pub fn generate(data_dir: &Path, out: &Path, seed: u64) -> Result<Vec<PathBuf>> 
     // Every case's records are independent (their own random streams), so the cases are
     // simulated on the machine's cores, each thread taking the next case; the files are
     // written afterwards in case order, identical to a serial run.
-    let records = |v: &Vehicle| -> Vec<(String, Vec<MatArray>)> {
+    let records = |v: &Vehicle| -> Result<CaseRecords> {
         let ci = sorted.iter().position(|c| *c == v.case).unwrap_or(0);
         let base = seed
             .wrapping_mul(1_000_003)
             .wrapping_add(100 * ci as u64 + 1);
-        let mut r1 = rng::Rng::new(base + 1);
-        let ss =
-            manoeuvres::steady_state(v, manoeuvres::SUBSTEPS).measured(&rf.sensors, &mut r1, true);
-        let mut r2 = rng::Rng::new(base + 2);
-        let pr = manoeuvres::pseudo_random(
-            v,
-            &mut r2,
-            RANDOM_DURATION,
-            RANDOM_RMS,
-            manoeuvres::SUBSTEPS,
-        )
-        .measured(&rf.sensors, &mut r2, false);
-        let mut r3 = rng::Rng::new(base + 3);
-        let jt = manoeuvres::jturn(v, jturn_level(v), manoeuvres::SUBSTEPS).measured(
-            &rf.sensors,
-            &mut r3,
-            false,
-        );
-        let mut r4 = rng::Rng::new(base + 4);
-        let lc = manoeuvres::lane_change(v, LANE_CHANGE_ENTRY, manoeuvres::SUBSTEPS).measured(
-            &rf.sensors,
-            &mut r4,
-            false,
-        );
-        vec![
-            (format!("steady_state_circular_{}.mat", v.case), ss),
-            (format!("pseudo_random_{}.mat", v.case), pr),
-            (format!("Jturn_{}.mat", v.case), jt),
-            (format!("lane_change_{}.mat", v.case), lc),
-        ]
+        case_records(v, &rf, &rpath, base)
     };
     let jobs = std::thread::available_parallelism()
         .map(|n| n.get())
         .unwrap_or(1);
-    let slots = crate::parallel::map_in_order(&vs, jobs, records);
-    for (v, slot) in vs.iter().zip(slots) {
-        let files =
-            slot.ok_or_else(|| Error::Internal(format!("case {}: simulation panicked", v.case)))?;
+    let mut slots = Vec::new();
+    for (v, slot) in vs
+        .iter()
+        .zip(crate::parallel::map_in_order(&vs, jobs, records))
+    {
+        slots.push(
+            slot.ok_or_else(|| Error::Internal(format!("case {}: simulation panicked", v.case)))??,
+        );
+    }
+    for (v, (files, programme)) in vs.iter().zip(slots) {
         let desc = format!("vdyn synth, synthetic data, case {}, seed {seed}", v.case);
         for (name, arrays) in files {
             let p = out.join(name);
             mat::write(&p, &arrays, &desc)?;
             written.push(p);
         }
-        cases.insert(v.case.clone(), truth_of(v, &rf.sensors));
+        programmes.push((v.case.clone(), programme.clone()));
+        cases.insert(v.case.clone(), truth_of(v, &rf.sensors, programme));
     }
     let mut rr = rng::Rng::new(seed.wrapping_mul(1_000_003).wrapping_add(7));
     let (zl, zr) = road::generate(ROAD_GD, 2.0, ROAD_POINTS, ROAD_DX, &mut rr);
@@ -269,7 +395,10 @@ pub fn generate(data_dir: &Path, out: &Path, seed: u64) -> Result<Vec<PathBuf>> 
     let p = out.join("truth.toml");
     crate::io::atomic::write_str(&p, &text)?;
     written.push(p);
-    Ok(written)
+    Ok(Generated {
+        files: written,
+        programmes,
+    })
 }
 
 /// Largest number of cases `vdyn synth --campaign` generates.
@@ -297,7 +426,7 @@ pub const CAMPAIGN_TYRE_SETS: [(&str, f64, f64); 3] = [
 /// [`CAMPAIGN_TYRE_SETS`] in turn), the reference vehicle with the tyre set of every case,
 /// halfcar.toml and brush.toml copied, then every measurement file and truth.toml as
 /// [`generate`] writes them.
-pub fn campaign(data_dir: &Path, out: &Path, n: usize, seed: u64) -> Result<Vec<PathBuf>> {
+pub fn campaign(data_dir: &Path, out: &Path, n: usize, seed: u64) -> Result<Generated> {
     if n == 0 || n > CAMPAIGN_MAX {
         return Err(Error::input(
             "--campaign",
@@ -375,6 +504,8 @@ pub fn campaign(data_dir: &Path, out: &Path, n: usize, seed: u64) -> Result<Vec<
         let text = crate::io::config::read_text(&data_dir.join(f))?;
         w(f, &text, &mut written)?;
     }
-    written.extend(generate(out, out, seed)?);
-    Ok(written)
+    let mut g = generate(out, out, seed)?;
+    written.append(&mut g.files);
+    g.files = written;
+    Ok(g)
 }

@@ -19,7 +19,7 @@
 //! of the speed controller (no longitudinal slip). Fixed-step classical Runge-Kutta; the step
 //! is checked against half the step in a test.
 
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::io::config::{load_toml, VehicleCase};
 use crate::model::single_track;
 use serde::{Deserialize, Serialize};
@@ -144,10 +144,164 @@ impl Default for DriverParams {
     }
 }
 
+/// Shortest relaxation length at the nominal load fz0 the proving ground accepts [m]: with
+/// it, the integrator splits a step at most [`SPLIT_MAX`] times down to a wheel load of
+/// about 100 N; passenger-car tyres have 0.1-0.6 m.
+pub const SIGMA_MIN: f64 = 0.02;
+
 impl ReferenceFile {
-    /// Reads reference_vehicle.toml.
+    /// Reads reference_vehicle.toml and checks that every parameter is finite and physical.
     pub fn load(path: &Path) -> Result<Self> {
-        load_toml(path)
+        let rf: Self = load_toml(path)?;
+        rf.validate(path)?;
+        Ok(rf)
+    }
+
+    /// Every parameter finite and inside its physical range; a one-line error naming the
+    /// key otherwise.
+    fn validate(&self, path: &Path) -> Result<()> {
+        let inf = f64::INFINITY;
+        let (b, p, t, s, d) = (
+            &self.body,
+            &self.payload,
+            &self.tyre,
+            &self.sensors,
+            &self.driver,
+        );
+        // (key, value, lower bound, upper bound, lower bound included)
+        let checks: [(&str, f64, f64, f64, bool); 37] = [
+            ("body.izz_unloaded", b.izz_unloaded, 0.0, inf, false),
+            ("body.ixx_unloaded", b.ixx_unloaded, 0.0, inf, false),
+            ("body.h_cg_unloaded", b.h_cg_unloaded, 0.0, 3.0, false),
+            ("body.track_front", b.track_front, 0.0, 5.0, false),
+            ("body.track_rear", b.track_rear, 0.0, 5.0, false),
+            ("body.width", b.width, 0.0, 5.0, false),
+            (
+                "body.roll_centre_front",
+                b.roll_centre_front,
+                -1.0,
+                3.0,
+                true,
+            ),
+            ("body.roll_centre_rear", b.roll_centre_rear, -1.0, 3.0, true),
+            (
+                "body.roll_stiffness_front",
+                b.roll_stiffness_front,
+                0.0,
+                inf,
+                true,
+            ),
+            (
+                "body.roll_stiffness_rear",
+                b.roll_stiffness_rear,
+                0.0,
+                inf,
+                true,
+            ),
+            ("body.roll_damping", b.roll_damping, 0.0, inf, true),
+            ("body.cd_a", b.cd_a, 0.0, 20.0, true),
+            ("body.air_density", b.air_density, 0.0, 2.0, true),
+            (
+                "body.rolling_resistance",
+                b.rolling_resistance,
+                0.0,
+                0.1,
+                true,
+            ),
+            ("payload.height", p.height, 0.0, 3.0, true),
+            ("payload.own_yaw_inertia", p.own_yaw_inertia, 0.0, inf, true),
+            (
+                "payload.own_roll_inertia",
+                p.own_roll_inertia,
+                0.0,
+                inf,
+                true,
+            ),
+            ("tyre.fz0", t.fz0, 0.0, inf, false),
+            ("tyre.p_cy1", t.p_cy1, 0.0, inf, false),
+            ("tyre.p_cy2", t.p_cy2, 0.0, inf, false),
+            ("tyre.front_scale", t.front_scale, 0.0, inf, false),
+            ("tyre.rear_scale", t.rear_scale, 0.0, inf, false),
+            ("tyre.shape_c", t.shape_c, 0.0, 2.0, false),
+            ("tyre.curvature_e", t.curvature_e, -inf, 1.0, true),
+            ("tyre.mu0", t.mu0, 0.0, 3.0, false),
+            ("tyre.mu_load", t.mu_load, 0.0, 0.5, true),
+            (
+                "tyre.lateral_stiffness",
+                t.lateral_stiffness,
+                0.0,
+                inf,
+                false,
+            ),
+            ("sensors.noise_ay", s.noise_ay, 0.0, inf, true),
+            ("sensors.noise_r", s.noise_r, 0.0, inf, true),
+            ("sensors.noise_beta", s.noise_beta, 0.0, inf, true),
+            ("sensors.noise_delta_s", s.noise_delta_s, 0.0, inf, true),
+            ("sensors.noise_vx", s.noise_vx, 0.0, inf, true),
+            ("sensors.offset_ay", s.offset_ay, -inf, inf, true),
+            ("sensors.offset_r", s.offset_r, -inf, inf, true),
+            ("sensors.offset_beta", s.offset_beta, -inf, inf, true),
+            ("sensors.offset_delta_s", s.offset_delta_s, -inf, inf, true),
+            ("driver.steering_lag", d.steering_lag, 0.0, 1.0, true),
+        ];
+        let extra = [(
+            "driver.steering_rate_limit_deg_s",
+            d.steering_rate_limit_deg_s,
+            0.0,
+            inf,
+            false,
+        )];
+        let bad = |key: &str, what: String| {
+            Error::file(
+                path,
+                format!("{key} = {what}"),
+                "correct the value in this file",
+            )
+        };
+        for (key, v, lo, hi, closed) in checks.into_iter().chain(extra) {
+            let above = if closed { v >= lo } else { v > lo };
+            if !(v.is_finite() && above && v <= hi) {
+                let range = match (closed, hi.is_finite()) {
+                    (true, true) => format!("{lo} to {hi}"),
+                    (false, true) => format!("above {lo} and at most {hi}"),
+                    (true, false) => format!("at least {lo}"),
+                    (false, false) => format!("above {lo}"),
+                };
+                let range = if lo == -inf && hi == inf {
+                    "finite".to_string()
+                } else if lo == -inf {
+                    format!("at most {hi}")
+                } else {
+                    range
+                };
+                return Err(bad(
+                    key,
+                    format!("{v} is outside its physical range ({range})"),
+                ));
+            }
+        }
+        for (case, set) in &self.variants {
+            for (side, v) in [("front", set.front), ("rear", set.rear)] {
+                if !(v.is_finite() && v > 0.0) {
+                    return Err(bad(
+                        &format!("variants.{case}.{side}"),
+                        format!("{v}: a tyre-set factor must be positive"),
+                    ));
+                }
+            }
+        }
+        let sigma =
+            t.cornering_stiffness(t.fz0, t.front_scale.min(t.rear_scale)) / t.lateral_stiffness;
+        if sigma < SIGMA_MIN {
+            return Err(bad(
+                "tyre.lateral_stiffness",
+                format!(
+                    "{} gives a relaxation length of {sigma:.4} m at fz0, below the {SIGMA_MIN} m the proving ground integrates (passenger-car tyres: 0.1-0.6 m)",
+                    t.lateral_stiffness
+                ),
+            ));
+        }
+        Ok(())
     }
 }
 
@@ -246,6 +400,9 @@ pub struct Outputs {
     pub ax: f64,
     /// Tyre loads FL, FR, RL, RR [N].
     pub fz: [f64; 4],
+    /// Largest rate u/σ of the tyres' relaxation [1/s]: the stiffest eigenvalue of the
+    /// equations, which bounds the explicit integrator's step.
+    pub relaxation_rate: f64,
 }
 
 impl Vehicle {
@@ -427,6 +584,7 @@ impl Vehicle {
             - kphi * x[ix::PHI]
             - self.body.roll_damping * x[ix::PHID])
             / self.ixx;
+        let mut relaxation_rate = 0.0f64;
         for i in 0..4 {
             let scale = if i < 2 {
                 self.tyre.front_scale
@@ -435,13 +593,44 @@ impl Vehicle {
             };
             let fss = self.tyre.force(alpha[i], fz[i], scale);
             let sigma = self.tyre.relaxation_length(fz[i].max(100.0), scale);
-            dx[ix::FY + i] = vxw[i].abs().max(0.5) / sigma * (fss - fy[i]);
+            let rate = vxw[i].abs().max(0.5) / sigma;
+            relaxation_rate = relaxation_rate.max(rate);
+            dx[ix::FY + i] = rate * (fss - fy[i]);
         }
-        (dx, Outputs { ay, ax, fz })
+        (
+            dx,
+            Outputs {
+                ay,
+                ax,
+                fz,
+                relaxation_rate,
+            },
+        )
     }
 
-    /// One classical Runge-Kutta step of length `h` with the input held.
+    /// One step of length `h` with the input held: classical Runge-Kutta, split into
+    /// equal sub-steps where the tyres' relaxation is stiff (h·u/σ above
+    /// [`RELAXATION_STEP_MAX`], as on a nearly unloaded wheel, whose relaxation length
+    /// shrinks with its load), so that the explicit scheme stays stable and accurate; at
+    /// most [`SPLIT_MAX`] sub-steps.
     pub fn step(&self, x: &State, inp: Input, h: f64) -> State {
+        let (k1, out) = self.deriv(x, inp);
+        let q = h * out.relaxation_rate;
+        if q <= RELAXATION_STEP_MAX {
+            return self.rk4(x, &k1, inp, h);
+        }
+        let n = ((q / RELAXATION_STEP_MAX).ceil() as usize).min(SPLIT_MAX);
+        let hs = h / n as f64;
+        let mut y = *x;
+        for _ in 0..n {
+            let (k, _) = self.deriv(&y, inp);
+            y = self.rk4(&y, &k, inp, hs);
+        }
+        y
+    }
+
+    /// One classical Runge-Kutta step from `x` with its derivative `k1`.
+    fn rk4(&self, x: &State, k1: &State, inp: Input, h: f64) -> State {
         let add = |x: &State, k: &State, s: f64| {
             let mut o = *x;
             for i in 0..NX {
@@ -449,8 +638,7 @@ impl Vehicle {
             }
             o
         };
-        let (k1, _) = self.deriv(x, inp);
-        let (k2, _) = self.deriv(&add(x, &k1, h / 2.0), inp);
+        let (k2, _) = self.deriv(&add(x, k1, h / 2.0), inp);
         let (k3, _) = self.deriv(&add(x, &k2, h / 2.0), inp);
         let (k4, _) = self.deriv(&add(x, &k3, h), inp);
         let mut o = *x;
@@ -460,3 +648,9 @@ impl Vehicle {
         o
     }
 }
+
+/// Largest h·u/σ of a Runge-Kutta step (its stability bound on the real axis is 2.79; the
+/// margin keeps the tyre lag accurate).
+pub const RELAXATION_STEP_MAX: f64 = 1.0;
+/// Most sub-steps one integration step is split into.
+pub const SPLIT_MAX: usize = 256;
