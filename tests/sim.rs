@@ -213,3 +213,71 @@ fn bad_input_for_the_simulations() {
     );
     assert!(!w.path().join("results").exists());
 }
+
+#[test]
+fn sensor_zeros_do_not_change_the_manoeuvre_comparison() {
+    use vdyn::study::manoeuvres::{self, Manoeuvre, SpeedChoice};
+    use vdyn::study::{cornering, dynamics, Folder, InputFile, Test};
+    let folder = Folder {
+        data_dir: data_dir(),
+        fits_dir: tempfile::tempdir().unwrap().path().to_path_buf(),
+    };
+    let (vf, cases) = folder.cases(&["unloaded".to_string()], false).unwrap();
+    let cs = cornering::run(&folder, &vf, &cases[0], Default::default()).unwrap();
+    let models = dynamics::after_cornering(&folder, &vf, &cs, Default::default())
+        .unwrap()
+        .models(4.0);
+    for (which, test) in [
+        (Manoeuvre::Jturn, Test::Jturn),
+        (Manoeuvre::LaneChange, Test::LaneChange),
+    ] {
+        let d = folder.load(&vf, test, "unloaded").unwrap();
+        let input = InputFile::of(&folder.test_path(test, "unloaded")).unwrap();
+        let run = |d: vdyn::io::handling::HandlingData| {
+            manoeuvres::study(&models, which, d, input.clone(), SpeedChoice::Default).unwrap()
+        };
+        // Larger zeros than any sensor of the bundled data: a 0.57° steering-wheel zero,
+        // −0.2 m/s² and +0.005 rad/s.
+        let mut shifted = d.clone();
+        shifted.delta_s.iter_mut().for_each(|v| *v += 0.01);
+        shifted.ay.iter_mut().for_each(|v| *v -= 0.2);
+        shifted.r.iter_mut().for_each(|v| *v += 0.005);
+        let (a, b) = (run(d.clone()), run(shifted));
+        let (za, zb) = (a.zeros.unwrap(), b.zeros.unwrap());
+        assert_eq!(za.lead_in_s, zb.lead_in_s);
+        assert!((zb.delta_s - za.delta_s - 0.01).abs() < 1e-12);
+        assert!((zb.ay - za.ay + 0.2).abs() < 1e-12);
+        assert!((zb.r - za.r - 0.005).abs() < 1e-12);
+        // The zeroed records and so every metric are the same to rounding.
+        for (x, y) in [
+            (a.rigid.ay, b.rigid.ay),
+            (a.rigid.r, b.rigid.r),
+            (a.relaxed.ay, b.relaxed.ay),
+            (a.relaxed.r, b.relaxed.r),
+        ] {
+            assert!((x.fit_percent - y.fit_percent).abs() < 1e-9);
+            assert!((x.rms_error - y.rms_error).abs() < 1e-12);
+        }
+        // The zeros found are the proving ground's sensor offsets (truth.toml: δ_s 0.002
+        // rad, a_y 0.03 m/s², r 0.001 rad/s) within the noise of a lead-in mean (noise
+        // 0.002 rad, 0.05 m/s², 0.002 rad/s over ≥ 185 samples: 3σ = 0.0005, 0.011, 0.0005).
+        assert!((za.delta_s - 0.002).abs() < 0.0005, "{za:?}");
+        assert!((za.ay - 0.03).abs() < 0.011, "{za:?}");
+        assert!((za.r - 0.001).abs() < 0.0005, "{za:?}");
+        // Without its straight lead-in the record is compared as measured.
+        let mut cut = d.clone();
+        let from = (2.0 * cut.fs) as usize;
+        for x in [
+            &mut cut.t,
+            &mut cut.vx,
+            &mut cut.ay,
+            &mut cut.r,
+            &mut cut.delta_s,
+        ] {
+            x.drain(..from);
+        }
+        let c = run(cut.clone());
+        assert!(c.zeros.is_none());
+        assert_eq!(c.data.ay, cut.ay);
+    }
+}

@@ -99,6 +99,11 @@ pub fn text(r: &ManoeuvreStudy) -> String {
     );
     let _ = writeln!(
         t,
+        "    record {}",
+        crate::study::zeroing::describe(r.zeros.as_ref())
+    );
+    let _ = writeln!(
+        t,
         "    {:<24} {:>10} {:>8} {:>11} {:>13}",
         "model / output", "RMS error", "fit %", "peak error", "steady error"
     );

@@ -1508,11 +1508,20 @@ fn part2_manoeuvres(s: &Part2, doc: &mut Document) -> Result<()> {
         fig(&mut s2j, plot::sim::manoeuvre(&c.jturn))?;
     }
     s2j.p(format!(
-        "The measured steering drives both models at {}. {}",
+        "The measured steering drives both models at {}; each record is first zeroed on its straight lead-in, since the models start at rest and a sensor zero would otherwise count as model error: {}. {}",
         cases
             .first()
             .map(|c| c.jturn.speed.clone())
             .unwrap_or_default(),
+        cases
+            .iter()
+            .map(|c| format!(
+                "{} {}",
+                c.jturn.case,
+                crate::study::zeroing::describe(c.jturn.zeros.as_ref())
+            ))
+            .collect::<Vec<_>>()
+            .join("; "),
         cases
             .iter()
             .map(|c| relax_sentence(&c.jturn))
@@ -1533,11 +1542,12 @@ fn part2_manoeuvres(s: &Part2, doc: &mut Document) -> Result<()> {
         .iter()
         .map(|c| {
             format!(
-                "{} (at the {}, which ranges {}-{} km/h)",
+                "{} (at the {}, which ranges {}-{} km/h; the record {})",
                 relax_sentence(&c.lane_change).trim_end_matches('.'),
                 c.lane_change.speed,
                 f(c.lane_change.speed_min * 3.6, 1),
-                f(c.lane_change.speed_max * 3.6, 1)
+                f(c.lane_change.speed_max * 3.6, 1),
+                crate::study::zeroing::describe(c.lane_change.zeros.as_ref())
             )
         })
         .collect::<Vec<_>>()
@@ -1613,10 +1623,18 @@ fn part2_manoeuvres(s: &Part2, doc: &mut Document) -> Result<()> {
                 ""
             }
         ));
-        s2k.p(format!("{}: {verdict}. {}.", c.cornering.case, {
+        // With no deficit to explain, the same numbers are what could have made it harder.
+        let lead = if k.lane_worse_count == 0 {
+            "The numbers that could have made it harder: "
+        } else {
+            ""
+        };
+        s2k.p(format!("{}: {verdict}. {lead}{}.", c.cornering.case, {
             let mut r = and_list(&reasons);
-            if let Some(first) = r.get(..1) {
-                r = first.to_uppercase() + &r[1..];
+            if lead.is_empty() {
+                if let Some(first) = r.get(..1) {
+                    r = first.to_uppercase() + &r[1..];
+                }
             }
             r
         }));

@@ -7,6 +7,12 @@
 //! offered for a difference are the numbers that can cause it: the peak |a_y| against the
 //! fitted linear range, the speed variation (the models run at one speed unless asked to
 //! follow the measured one), and the frequency below which 90% of the steering power lies.
+//!
+//! The record is zeroed on its straight lead-in first ([`super::zeroing`]): the models start
+//! at rest, so a steering-wheel zero, an accelerometer bias or a gyro bias left in the record
+//! would be counted as model error (a steering zero of 0.3° alone moves a_y by some
+//! 0.07 m/s² at 100 km/h). The zeros removed are part of the result; a record without a
+//! lead-in of at least [`super::zeroing::LEAD_IN_MIN`] is compared as measured.
 
 use super::dynamics::CaseModels;
 use super::{Folder, InputFile, Test};
@@ -134,7 +140,10 @@ pub struct ManoeuvreStudy {
     pub linear_range: f64,
     /// Frequency below which 90% of the steering power lies [Hz].
     pub steer_f90_hz: f64,
-    /// The measurement.
+    /// The sensor zeros removed on the straight lead-in (None: no lead-in, compared as
+    /// measured).
+    pub zeros: Option<super::zeroing::Zeros>,
+    /// The measurement, zeroed on its lead-in.
     #[serde(skip)]
     pub data: HandlingData,
     /// Simulated a_y, r without and a_y, r with relaxation.
@@ -146,10 +155,11 @@ pub struct ManoeuvreStudy {
 pub fn study(
     models: &CaseModels,
     which: Manoeuvre,
-    d: HandlingData,
+    mut d: HandlingData,
     input: InputFile,
     speed: SpeedChoice,
 ) -> Result<ManoeuvreStudy> {
+    let zeros = super::zeroing::zero_on_lead_in(&mut d);
     let mean = signal::mean(&d.vx);
     let (sp, desc) = match speed {
         SpeedChoice::Default if which == Manoeuvre::Jturn => (
@@ -243,6 +253,7 @@ pub fn study(
         peak_ay: d.ay.iter().fold(0.0f64, |m, v| m.max(v.abs())),
         linear_range: models.linear_range,
         steer_f90_hz: compare::power_frequency(&d.delta_s, d.fs, STEER_POWER_SHARE),
+        zeros,
         data: d,
         sims: [ay1, r1, ay2, r2],
     })

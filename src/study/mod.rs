@@ -27,6 +27,7 @@ pub mod ride;
 pub mod summary;
 pub mod timedomain;
 pub mod tyre;
+pub mod zeroing;
 
 use crate::error::{Error, Result};
 use crate::io::config::{self, VehicleFile};

@@ -133,40 +133,17 @@ impl Problem for OutputError<'_> {
 /// relation, since the same linear filter acts on both sides.
 pub const PREFILTER_HZ: f64 = 5.0;
 
-/// Shortest straight lead-in the sensors are zeroed on [s].
-pub const LEAD_IN_MIN: f64 = 0.5;
-
-/// The straight lead-in of a record: the samples before the steering's 0.1 s moving mean
-/// first leaves its starting value by 5% of the record's steering range, less one window so
-/// that no part of the steering input is included (the mean keeps sensor noise below the
-/// threshold). None: shorter than [`LEAD_IN_MIN`].
-pub fn lead_in(d: &HandlingData) -> Option<usize> {
-    let w = ((0.1 * d.fs).round() as usize).clamp(1, d.len());
-    let s0 = signal::mean(&d.delta_s[..w]);
-    let range = d.delta_s.iter().fold(0.0f64, |m, v| m.max((v - s0).abs()));
-    let mut sum: f64 = d.delta_s[..w].iter().sum();
-    let mut end = d.len();
-    for i in w..d.len() {
-        sum += d.delta_s[i] - d.delta_s[i - w];
-        if (sum / w as f64 - s0).abs() > 0.05 * range {
-            end = i + 1 - w;
-            break;
-        }
-    }
-    let end = end.saturating_sub(w);
-    (end as f64 >= LEAD_IN_MIN * d.fs).then_some(end)
-}
+pub use super::zeroing::{lead_in, LEAD_IN_MIN};
 
 /// A record with a_y, r and δ_s zeroed on their means over the first `m` samples (if any),
 /// then prefiltered at [`PREFILTER_HZ`].
 fn prepared(rec: &Record, m: Option<usize>) -> Record {
     let mut z = rec.clone();
+    if let Some(m) = m {
+        super::zeroing::subtract(&mut z.data, m);
+    }
     let fs = z.data.fs;
     for x in [&mut z.data.ay, &mut z.data.r, &mut z.data.delta_s] {
-        if let Some(m) = m {
-            let b = signal::mean(&x[..m]);
-            x.iter_mut().for_each(|v| *v -= b);
-        }
         *x = signal::filter::lowpass(x, PREFILTER_HZ, fs);
     }
     z
