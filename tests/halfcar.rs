@@ -259,3 +259,42 @@ fn damper_search_ride_equals_the_full_ride_and_its_weighting() {
         ));
     }
 }
+
+#[test]
+fn damper_optimum_is_a_minimum_and_says_whether_the_tyre_load_limit_stops_it() {
+    // The report's sentence on the optimum is chosen by whether the tyre-load limit binds
+    // (largest tyre-load RMS ≥ 98% of the limit) or comfort itself is smallest there. Both
+    // claims are checked here against the forward model.
+    use vdyn::ident::damper::{optimise_dampers, DamperRide};
+    let c = car(true);
+    let r = road::load(&data_dir().join("mroad.mat")).unwrap();
+    let track = ride::Track {
+        x: &r.x,
+        z: &r.left,
+        speed: 80.0 / 3.6,
+        length: 300.0,
+        dt: 2e-3,
+    };
+    let ride = DamperRide::new(&c, &track).unwrap();
+    let worst = |p: &vdyn::ident::damper::DamperPoint| p.tyre_load_front.max(p.tyre_load_rear);
+    // A generous limit: the optimum is interior, and a_w rises when both dampers are made
+    // 20% softer or 25% firmer.
+    let o = optimise_dampers(&c, &track, 0.4).unwrap();
+    assert!(worst(&o.best) < 0.98 * 0.4, "{:?}", o.best);
+    for s in [0.8, 1.25] {
+        let p = ride.point(&c, (o.best.damper_front * s, o.best.damper_rear * s));
+        assert!(
+            p.comfort_aw > o.best.comfort_aw,
+            "×{s}: {p:?} vs {:?}",
+            o.best
+        );
+    }
+    // A tight limit, below what the free optimum gives: the optimum sits on it (the
+    // quadratic penalty allows a few per cent either side).
+    let tight = 0.9 * worst(&o.best);
+    let t = optimise_dampers(&c, &track, tight).unwrap();
+    assert!((worst(&t.best) / tight - 1.0).abs() < 0.02, "{:?}", t.best);
+    // Its a_w is no better than the free optimum's, to the Nelder-Mead tolerance (1e-4 on
+    // the spread of the simplex's costs; the valley is flat along the rear damper).
+    assert!(t.best.comfort_aw >= o.best.comfort_aw - 2e-4);
+}

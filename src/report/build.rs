@@ -630,11 +630,24 @@ fn part1(s: &Study, doc: &mut Document) -> Result<()> {
         f(100.0 * o.best.tyre_load_front, 1),
         f(100.0 * o.best.tyre_load_rear, 1),
         if o.best.damper_front < o.baseline.damper_front && o.best.damper_rear < o.baseline.damper_rear {
-            "Softer damping is more comfortable until the wheels' hop is no longer controlled."
+            // Whether the tyre-load limit stops the softening, or comfort itself does.
+            let worst = o.best.tyre_load_front.max(o.best.tyre_load_rear);
+            if worst >= DAMPER_LIMIT_ACTIVE * d.options.limit {
+                format!(
+                    "Softer damping is more comfortable until the wheels' hop is no longer controlled: the {} tyre-load RMS reaches the limit.",
+                    if o.best.tyre_load_front >= o.best.tyre_load_rear { "front" } else { "rear" }
+                )
+            } else {
+                format!(
+                    "The optimum lies inside the tyre-load limit (largest tyre-load RMS {}% against {}%): there a_w itself is smallest, and softer damping raises it again as the body's resonances are less damped.",
+                    f(100.0 * worst, 1),
+                    f(100.0 * d.options.limit, 0)
+                )
+            }
         } else if o.best.damper_front > o.baseline.damper_front && o.best.damper_rear > o.baseline.damper_rear {
-            "Here firmer damping is both more comfortable and within the tyre-load limit."
+            "Here firmer damping is both more comfortable and within the tyre-load limit.".into()
         } else {
-            "The optimum softens one axle and firms the other."
+            "The optimum softens one axle and firms the other.".into()
         }
     ));
     for w in &d.warnings {
@@ -644,6 +657,10 @@ fn part1(s: &Study, doc: &mut Document) -> Result<()> {
     doc.sections.push(s1o);
     Ok(())
 }
+
+/// Share of the tyre-load limit from which the damper optimum counts as stopped by it: the
+/// quadratic penalty lets the optimum sit just below or above the limit when it binds.
+const DAMPER_LIMIT_ACTIVE: f64 = 0.98;
 
 fn gof_rows(cases: &[CaseStudy], pick: fn(&CaseStudy) -> &Formulation) -> Vec<Vec<String>> {
     vec![
