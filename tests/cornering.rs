@@ -274,3 +274,30 @@ fn a_radius_that_varies_between_runs_is_warned_about() {
         r.stdout
     );
 }
+
+#[test]
+fn an_accelerometer_offset_moves_the_intercepts_by_the_gradients_times_it() {
+    // The free intercepts are not the δ_s and β sensors' offsets alone: with a_y measured
+    // Δ too high every run slides along the fitted lines, so δ_s/i_s = l/R + c_δ + η a_y
+    // becomes c_δ − η Δ and β = b/R + c_β − K a_y becomes c_β + K Δ (K = m a/(l C2)), the
+    // slopes unchanged. The report's Table 2+.1 states this beside the offsets' truth.
+    let v = case();
+    let p = params(&v);
+    let d = linear_record(&p, &AYS, 50, 0.0, [0.0, 0.0], 1);
+    let mut shifted = d.clone();
+    let delta = 0.03;
+    shifted.ay.iter_mut().for_each(|a| *a += delta);
+    let (a, b) = (
+        fit(&d, &v, Options::default()).unwrap(),
+        fit(&shifted, &v, Options::default()).unwrap(),
+    );
+    let eta = p.understeer_gradient();
+    let k = p.m * p.a / (v.wheelbase * p.c2);
+    let ds = b.free.steer_offset.unwrap().value - a.free.steer_offset.unwrap().value;
+    let db = b.free.beta_offset.unwrap().value - a.free.beta_offset.unwrap().value;
+    // Noise-free data: exact to rounding (the radius, from V/r, does not move).
+    assert!((ds / (-p.is * eta * delta) - 1.0).abs() < 1e-6, "{ds}");
+    assert!((db / (k * delta) - 1.0).abs() < 1e-6, "{db}");
+    assert!((b.free.c1.value / a.free.c1.value - 1.0).abs() < 1e-9);
+    assert!((b.free.c2.value / a.free.c2.value - 1.0).abs() < 1e-9);
+}

@@ -1943,8 +1943,63 @@ fn truth_section(s: &Part2, doc: &mut Document) {
                 inside(&v, truth).into(),
             ]);
         }
+        // The sensor offsets: 2c's free intercepts (with intervals) and the zeros of the
+        // J-turn's straight lead-in (2j), against the offsets the proving ground added.
+        let off = |k: &str| tr.sensor_offsets.get(k).copied();
+        let mut offset_rows: Vec<(&str, f64, Option<Interval>, Option<f64>)> = Vec::new();
+        if let Some(o) = ch.steer_offset {
+            offset_rows.push((
+                "δ_s offset, 2c intercept [rad]",
+                o.value,
+                Some(o),
+                off("delta_s"),
+            ));
+        }
+        if let Some(o) = ch.beta_offset {
+            offset_rows.push((
+                "β offset, 2c intercept [rad]",
+                o.value,
+                Some(o),
+                off("beta"),
+            ));
+        }
+        if let Some(z) = c.jturn.zeros {
+            offset_rows.push((
+                "δ_s zero, J-turn lead-in [rad]",
+                z.delta_s,
+                None,
+                off("delta_s"),
+            ));
+            offset_rows.push(("a_y zero, J-turn lead-in [m/s²]", z.ay, None, off("ay")));
+            offset_rows.push(("r zero, J-turn lead-in [rad/s]", z.r, None, off("r")));
+        }
+        for (name, value, iv95, truth) in offset_rows {
+            let Some(truth) = truth else { continue };
+            rows.push(vec![
+                c.cornering.case.clone(),
+                name.to_string(),
+                format!("{value:.4e}"),
+                iv95.map_or("–".into(), |v| {
+                    format!("[{:.4e}, {:.4e}]", v.ci95[0], v.ci95[1])
+                }),
+                format!("{truth:.4e}"),
+                if truth != 0.0 {
+                    dev(value, truth)
+                } else {
+                    "–".into()
+                },
+                iv95.map_or("–".into(), |v| inside(&v, truth).to_string()),
+            ]);
+        }
     }
-    t.p("The synthetic data record the reference vehicle's effective linear parameters (C1, C2 at the static axle loads, Izz, k). The intervals are the default ones; where the truth lies outside them, the deviation is a bias of the linear model on the nonlinear reference vehicle (its tyres are already non-linear inside the fitted a_y range), not noise: its size is the deviation column.");
+    t.p(format!(
+        "The synthetic data record the reference vehicle's effective linear parameters (C1, C2 at the static axle loads, Izz, k) and the constant offsets added to its sensors. The intervals are the default ones. {} The offsets are estimated twice: as the intercepts of 2c, which also carry the accelerometer's offset Δ (every run slides along the fitted lines, moving the δ_s intercept by −i_s·η·Δ and the β intercept by +m·a/(l·C2)·Δ), and as the channels' means on the J-turn's straight lead-in (2j), which see each sensor alone.",
+        if s.provenance.coverage.is_some() {
+            "Where the truth of C1, C2, Izz or k lies outside an interval, the coverage study below tells noise from bias."
+        } else {
+            "Where the truth of C1, C2, Izz or k lies outside an interval, the deviation column gives its size; whether it is noise or a bias of the linear model on the nonlinear reference vehicle cannot be told from one data set (the bundled proving ground has a coverage study, data/coverage.toml; this folder has none)."
+        }
+    ));
     t.table(
         "Table 2+.1: identified against true values",
         &[

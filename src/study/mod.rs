@@ -196,6 +196,10 @@ pub struct TruthCase {
     pub k: f64,
     /// Understeer gradient [deg/g].
     pub understeer_gradient_deg_per_g: f64,
+    /// Constant sensor offsets in the records, by channel (`delta_s` [rad], `ay` [m/s²],
+    /// `r` [rad/s], `beta` [rad]).
+    #[serde(default)]
+    pub sensor_offsets: BTreeMap<String, f64>,
 }
 
 #[derive(Deserialize)]
