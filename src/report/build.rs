@@ -1758,7 +1758,6 @@ fn part2_nonlinear(s: &Part2, doc: &mut Document, head: &[&str]) -> Result<()> {
         .iter()
         .map(|c| {
             let g = &c.lane_gap;
-            let _ = (&c.jturn_nonlinear, &c.lane_nonlinear);
             let (gap, nonlin, speed, left) = (
                 g.linear_gap,
                 g.from_nonlinearity,
@@ -1766,13 +1765,17 @@ fn part2_nonlinear(s: &Part2, doc: &mut Document, head: &[&str]) -> Result<()> {
                 g.remaining_gap,
             );
             format!(
-                "{}: the linear model's a_y fit is {} points {} in the lane change than in the J-turn; the non-linear characteristics change the lane change's fit by {:+.1} points and following the measured speed by {:+.1} more, leaving a gap of {:.1} points between the nonlinear model's J-turn and lane change",
+                "{}: the linear model's a_y fit is {} points {} in the lane change than in the J-turn; the non-linear characteristics change the lane change's fit by {:+.1} points and following the measured speed by {:+.1} more, {}",
                 c.cornering.case,
                 f(gap.abs(), 1),
                 if gap >= 0.0 { "lower" } else { "higher" },
                 nonlin,
                 speed,
-                left
+                if left >= 0.0 {
+                    format!("leaving the nonlinear model's lane change {} points below its J-turn", f(left, 1))
+                } else {
+                    format!("after which the nonlinear model fits the lane change {} points better than its J-turn", f(-left, 1))
+                }
             )
         })
         .collect();
