@@ -301,3 +301,33 @@ fn an_accelerometer_offset_moves_the_intercepts_by_the_gradients_times_it() {
     assert!((b.free.c1.value / a.free.c1.value - 1.0).abs() < 1e-9);
     assert!((b.free.c2.value / a.free.c2.value - 1.0).abs() < 1e-9);
 }
+
+#[test]
+fn a_case_is_closer_to_neutral_only_beyond_the_changes_interval() {
+    use vdyn::study::{cornering, Folder};
+    let folder = Folder {
+        data_dir: data_dir(),
+        fits_dir: tempfile::tempdir().unwrap().path().to_path_buf(),
+    };
+    let names = ["unloaded".to_string(), "loaded".to_string()];
+    let (vf, cases) = folder.cases(&names, false).unwrap();
+    let studies: Vec<_> = cases
+        .iter()
+        .map(|c| cornering::run(&folder, &vf, c, Default::default()).unwrap())
+        .collect();
+    let eta = |s: &cornering::CorneringStudy| s.chosen().understeer_gradient_deg_per_g;
+    // The loaded car is clearly closer to neutral: its |η| is smaller by more than the
+    // change's interval, √(h₁² + h₂²).
+    let ch = &cornering::changes(&studies)[0];
+    let h = |s: &cornering::CorneringStudy| 0.5 * (eta(s).ci95[1] - eta(s).ci95[0]);
+    let want = h(&studies[0]).hypot(h(&studies[1]));
+    assert!((ch.eta_change_half_width_deg_per_g - want).abs() < 1e-12);
+    assert!(eta(&studies[0]).value.abs() - eta(&studies[1]).value.abs() > want);
+    assert_eq!(ch.closer_to_neutral.as_deref(), Some("loaded"));
+    // A case against a repeat of itself: no difference, so neither is closer.
+    let same = [studies[0].clone(), studies[0].clone()];
+    let ch = &cornering::changes(&same)[0];
+    assert_eq!(ch.eta_change_deg_per_g, 0.0);
+    assert!(ch.eta_change_half_width_deg_per_g > 0.0);
+    assert_eq!(ch.closer_to_neutral, None);
+}

@@ -961,8 +961,14 @@ fn part2(s: &Part2, doc: &mut Document) -> Result<()> {
             }
         };
         let closer = match &ch.closer_to_neutral {
-            Some(n) => format!("{n} is closer to neutral"),
-            None => "both are equally far from neutral".into(),
+            Some(n) => format!(
+                "{n} is closer to neutral (the change's 95% interval is ±{} deg/g)",
+                f(ch.eta_change_half_width_deg_per_g, 3)
+            ),
+            None => format!(
+                "the two are equally close to neutral within the change's 95% interval of ±{} deg/g",
+                f(ch.eta_change_half_width_deg_per_g, 3)
+            ),
         };
         s2d.p(format!(
             "From {} to {} the CG moves {} m {dir}, the rear axle load {} and the front axle load {}: C1 changes by {:+.0}%, C2 by {:+.0}% (load-dependent cornering stiffness), and the understeer gradient by {:+.3} deg/g — {closer}.",

@@ -294,7 +294,11 @@ pub struct CaseChange {
     pub c2_change_percent: f64,
     /// Change of η [deg/g].
     pub eta_change_deg_per_g: f64,
-    /// The case whose |η| is smaller (closer to neutral), or None when equal.
+    /// Half-width of the 95% interval of the change of η [deg/g]: the cases are independent
+    /// tests, so √(h₁² + h₂²) of their default intervals' half-widths.
+    pub eta_change_half_width_deg_per_g: f64,
+    /// The case whose |η| is smaller (closer to neutral), or None when the two |η| differ
+    /// by less than [`Self::eta_change_half_width_deg_per_g`]: the data do not tell.
     pub closer_to_neutral: Option<String>,
 }
 
@@ -304,28 +308,39 @@ pub fn changes(cases: &[CorneringStudy]) -> Vec<CaseChange> {
         return Vec::new();
     };
     let e = |c: &CorneringStudy| c.chosen().understeer_gradient_deg_per_g.value;
+    let half = |c: &CorneringStudy| {
+        let i = c.chosen().understeer_gradient_deg_per_g.ci95;
+        0.5 * (i[1] - i[0])
+    };
     cases[1..]
         .iter()
-        .map(|c| CaseChange {
-            from: first.case.clone(),
-            to: c.case.clone(),
-            cg_shift_rearwards_m: c.result.a - first.result.a,
-            rear_axle_load_change_percent: percent_change(
-                first.vehicle.rear_axle_mass,
-                c.vehicle.rear_axle_mass,
-            ),
-            front_axle_load_change_percent: percent_change(
-                first.vehicle.front_axle_mass,
-                c.vehicle.front_axle_mass,
-            ),
-            c1_change_percent: percent_change(first.chosen().c1.value, c.chosen().c1.value),
-            c2_change_percent: percent_change(first.chosen().c2.value, c.chosen().c2.value),
-            eta_change_deg_per_g: e(c) - e(first),
-            closer_to_neutral: match e(c).abs().total_cmp(&e(first).abs()) {
-                std::cmp::Ordering::Less => Some(c.case.clone()),
-                std::cmp::Ordering::Greater => Some(first.case.clone()),
-                std::cmp::Ordering::Equal => None,
-            },
+        .map(|c| {
+            let h = half(c).hypot(half(first));
+            let d = e(c).abs() - e(first).abs();
+            CaseChange {
+                from: first.case.clone(),
+                to: c.case.clone(),
+                cg_shift_rearwards_m: c.result.a - first.result.a,
+                rear_axle_load_change_percent: percent_change(
+                    first.vehicle.rear_axle_mass,
+                    c.vehicle.rear_axle_mass,
+                ),
+                front_axle_load_change_percent: percent_change(
+                    first.vehicle.front_axle_mass,
+                    c.vehicle.front_axle_mass,
+                ),
+                c1_change_percent: percent_change(first.chosen().c1.value, c.chosen().c1.value),
+                c2_change_percent: percent_change(first.chosen().c2.value, c.chosen().c2.value),
+                eta_change_deg_per_g: e(c) - e(first),
+                eta_change_half_width_deg_per_g: h,
+                closer_to_neutral: if d.abs() <= h {
+                    None
+                } else if d < 0.0 {
+                    Some(c.case.clone())
+                } else {
+                    Some(first.case.clone())
+                },
+            }
         })
         .collect()
 }
