@@ -1,6 +1,11 @@
 //! The test programme of the proving ground: steady-state circular runs (ISO 4138, both
 //! directions), pseudo-random steering, a J-turn and an ISO 3888-1 double lane change, each
 //! simulated with the reference vehicle and recorded at 100 Hz through noisy, offset sensors.
+//!
+//! The drivers judge each test as on a real proving ground: a steady-state session ends at
+//! the first run the car cannot hold ([`steady_state`]), the lane change is repeated slower
+//! until it passes ([`lane_change_as_driven`]), and a record in which the car spins is never
+//! written ([`lost_control`]); `super::generate` reports each departure.
 
 use super::driver::{Driver, LaneChangeCourse, Path, SpeedCommand};
 use super::rng::Rng;
