@@ -409,13 +409,14 @@ pub const CAMPAIGN_PAYLOAD_MAX: f64 = 450.0;
 
 /// The campaign's tyre sets: factors on the reference tyres' front and rear cornering
 /// stiffness: the reference set; a softer front, as a worn or lower-pressure front set; a
-/// stiffer rear, as higher rear pressures for a loaded car. A softer rear is left out: with
-/// the heaviest rear payloads it makes the car oversteer past what the proving ground's
-/// driver holds in the lane change (8% softer already spins the car at 400 kg).
-pub const CAMPAIGN_TYRE_SETS: [(&str, f64, f64); 3] = [
+/// stiffer rear, as higher rear pressures for a loaded car; a softer rear (8%), which with
+/// the heaviest rear payloads takes the car to where the lane change must be entered more
+/// slowly (the proving ground's driver lowers the speed, [`manoeuvres::lane_change_as_driven`]).
+pub const CAMPAIGN_TYRE_SETS: [(&str, f64, f64); 4] = [
     ("reference", 1.0, 1.0),
     ("soft front", 0.88, 1.0),
     ("stiff rear", 1.0, 1.08),
+    ("soft rear", 1.0, 0.92),
 ];
 
 /// A test campaign of `n` load and tyre variants of the reference vehicle of `data_dir`,
@@ -475,7 +476,11 @@ pub fn campaign(data_dir: &Path, out: &Path, n: usize, seed: u64) -> Result<Gene
         // Payload position behind the front axle: middle, rear, front of the wheelbase.
         let x = [0.5, 0.85, 0.2][i % 3] * l;
         let rear = payload * x / l;
-        let set = CAMPAIGN_TYRE_SETS[if i == 0 { 0 } else { (i / 3) % 3 }];
+        let set = CAMPAIGN_TYRE_SETS[if i == 0 {
+            0
+        } else {
+            (i / 3) % CAMPAIGN_TYRE_SETS.len()
+        }];
         vt.push_str(&format!(
             "\n[cases.{name}]          # payload {payload:.0} kg at {x:.2} m behind the front axle, {} tyres\nfront_axle_mass = {:.1}\nrear_axle_mass = {:.1}\n",
             set.0,
