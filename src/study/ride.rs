@@ -336,6 +336,8 @@ pub struct RideStudy {
     pub psd_segment: usize,
     /// Static tyre loads front / rear [N].
     pub static_tyre_load: [f64; 2],
+    /// Measured features of the spectra (what 1h's sentences are chosen by).
+    pub spectra: SpectraFeatures,
     /// The record.
     #[serde(skip)]
     pub trace: Trace,
@@ -345,6 +347,84 @@ pub struct RideStudy {
     /// PSDs of CG, pitch, front and rear unsprung accelerations.
     #[serde(skip)]
     pub psd: Vec<Vec<f64>>,
+}
+
+/// What the acceleration spectra of 1h show, measured on them.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct SpectraFeatures {
+    /// Boundary between the body band and the wheel band [Hz]: the geometric mean of the
+    /// highest body mode and the lowest wheel-hop mode.
+    pub band_split_hz: f64,
+    /// Frequency of the largest value of the CG and the pitch spectrum in the body band,
+    /// and of the front and rear unsprung spectra in the wheel band [Hz].
+    pub peak_hz: [f64; 4],
+    /// Whether each peak lies within [`NEAR_MODE_SHARE`] (at least two bins) of a mode of
+    /// its band.
+    pub peak_near_mode: [bool; 4],
+    /// The CG spectrum at the first heave-cancellation frequency, and the pitch spectrum at
+    /// the first pitch-cancellation frequency, over the mean of each spectrum 15% below and
+    /// above it (well below 1: a notch; NaN: the frequency lies beyond the spectra).
+    pub notch_depth: [f64; 2],
+}
+
+/// A spectrum's peak counts as at a mode within this share of the mode's frequency.
+pub const NEAR_MODE_SHARE: f64 = 0.15;
+/// A notch is named when the spectrum there falls below this share of its surroundings.
+pub const NOTCH_DEPTH_MAX: f64 = 0.5;
+
+/// The spectra's peaks and notches against the modes and the wheelbase filter.
+fn spectra_features(
+    f: &[f64],
+    psd: &[Vec<f64>],
+    modes: &[HalfCarMode],
+    heave: &[f64],
+    pitch: &[f64],
+) -> SpectraFeatures {
+    let mut hz: Vec<f64> = modes.iter().map(|m| m.damped_hz).collect();
+    hz.sort_by(f64::total_cmp);
+    let (body, wheel) = hz.split_at(hz.len().min(2));
+    let split = match (body.last(), wheel.first()) {
+        (Some(b), Some(w)) => (b * w).sqrt(),
+        _ => f64::NAN,
+    };
+    let bin = f.get(1).copied().unwrap_or(f64::NAN);
+    let peak = |v: &[f64], lo: f64, hi: f64| {
+        f.iter()
+            .zip(v)
+            .filter(|(x, _)| **x >= lo && **x <= hi)
+            .max_by(|a, b| a.1.total_cmp(b.1))
+            .map_or(f64::NAN, |(x, _)| *x)
+    };
+    let f_max = f.last().copied().unwrap_or(0.0);
+    let bands = [(0.3, split), (0.3, split), (split, f_max), (split, f_max)];
+    let mut peak_hz = [f64::NAN; 4];
+    let mut near = [false; 4];
+    for i in 0..4 {
+        peak_hz[i] = peak(&psd[i], bands[i].0, bands[i].1);
+        let group = if i < 2 { body } else { wheel };
+        near[i] = group
+            .iter()
+            .any(|m| (peak_hz[i] - m).abs() <= (NEAR_MODE_SHARE * m).max(2.0 * bin));
+    }
+    let at = |v: &[f64], x: f64| {
+        let k = f.partition_point(|g| *g < x);
+        if k == 0 || k >= f.len() {
+            return f64::NAN;
+        }
+        let t = (x - f[k - 1]) / (f[k] - f[k - 1]);
+        v[k - 1] + t * (v[k] - v[k - 1])
+    };
+    let depth = |v: &[f64], x: Option<&f64>| {
+        x.map_or(f64::NAN, |&x| {
+            at(v, x) / (0.5 * (at(v, 0.85 * x) + at(v, 1.15 * x)))
+        })
+    };
+    SpectraFeatures {
+        band_split_hz: split,
+        peak_hz,
+        peak_near_mode: near,
+        notch_depth: [depth(&psd[0], heave.first()), depth(&psd[1], pitch.first())],
+    }
 }
 
 /// Items 1g-1h.
@@ -413,6 +493,8 @@ pub fn ride(p: &HalfCarParams, road: &Road, file: &str, o: RideOptions) -> Resul
         psd_f = f;
         psd.push(v);
     }
+    let modes = modes::modes(&car);
+    let spectra = spectra_features(&psd_f, &psd, &modes, &heave, &pitch);
     Ok(RideStudy {
         file: file.into(),
         options: o,
@@ -422,13 +504,14 @@ pub fn ride(p: &HalfCarParams, road: &Road, file: &str, o: RideOptions) -> Resul
         crest_range,
         gaussian_crest: GAUSSIAN_CREST,
         wk_rms,
-        modes: modes::modes(&car),
+        modes,
         wheelbase_delay_s: p.wheelbase / speed,
         heave_notches_hz: heave,
         pitch_notches_hz: pitch,
         psd_bin_hz: psd_f.get(1).copied().unwrap_or(f64::NAN),
         psd_segment: SPECTRA_SEGMENT,
         static_tyre_load: [st.tyre_preload_front, st.tyre_preload_rear],
+        spectra,
         trace: tr,
         psd_f,
         psd,
@@ -525,5 +608,61 @@ fn positive(opt: &str, v: f64) -> Result<()> {
             format!("{v} must be a positive number"),
             "give a positive value",
         ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn mode(name: &str, hz: f64) -> HalfCarMode {
+        HalfCarMode {
+            name: name.into(),
+            undamped_hz: hz,
+            damped_hz: hz,
+            damping_ratio: 0.3,
+            shape: [1.0, 0.0, 0.0, 0.0],
+        }
+    }
+
+    #[test]
+    fn spectra_features_find_the_peaks_and_notches_that_are_there() {
+        // Spectra on a 0.25 Hz grid: resonance bumps (Lorentzians) and a narrow
+        // multiplicative notch to 1% at 4 Hz.
+        let f: Vec<f64> = (0..=120).map(|k| 0.25 * k as f64).collect();
+        let bump = |x: f64, at: f64, w: f64| 1.0 / (1.0 + ((x - at) / w).powi(2));
+        let notch = |x: f64| 1.0 - 0.99 * (-((x - 4.0) / 0.2).powi(2)).exp();
+        let cg: Vec<f64> = f.iter().map(|&x| bump(x, 1.5, 0.4) * notch(x)).collect();
+        // The pitch spectrum's largest value in the body band lies at 3 Hz, far from a mode,
+        // and it has no notch at its first cancellation (8 Hz).
+        let pitch: Vec<f64> = f.iter().map(|&x| bump(x, 3.0, 0.3) + 0.1).collect();
+        let front: Vec<f64> = f.iter().map(|&x| bump(x, 11.0, 1.0)).collect();
+        let rear: Vec<f64> = f.iter().map(|&x| bump(x, 20.0, 1.0)).collect();
+        let modes = [
+            mode("body bounce", 1.4),
+            mode("body pitch", 1.6),
+            mode("front wheel hop", 10.5),
+            mode("rear wheel hop", 11.5),
+        ];
+        let s = spectra_features(&f, &[cg, pitch, front, rear], &modes, &[4.0], &[8.0]);
+        assert!((s.band_split_hz - (1.6f64 * 10.5).sqrt()).abs() < 1e-12);
+        assert_eq!(s.peak_hz, [1.5, 3.0, 11.0, 20.0]);
+        assert_eq!(s.peak_near_mode, [true, false, true, false]);
+        assert!(s.notch_depth[0] < 0.02, "{:?}", s.notch_depth);
+        assert!(s.notch_depth[1] > NOTCH_DEPTH_MAX, "{:?}", s.notch_depth);
+        // A cancellation frequency beyond the spectra has no depth.
+        let s = spectra_features(
+            &f,
+            &[
+                vec![1.0; 121],
+                vec![1.0; 121],
+                vec![1.0; 121],
+                vec![1.0; 121],
+            ],
+            &modes,
+            &[40.0],
+            &[],
+        );
+        assert!(s.notch_depth[0].is_nan() && s.notch_depth[1].is_nan());
     }
 }
