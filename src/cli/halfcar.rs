@@ -268,6 +268,18 @@ pub fn ride_text(r: &RideStudy) -> String {
         list(&r.heave_notches_hz),
         list(&r.pitch_notches_hz)
     );
+    let sp = &r.spectra;
+    let _ = writeln!(
+        t,
+        "    measured: peaks CG {:.2} Hz, pitch {:.2} Hz (below {:.2} Hz), front unsprung {:.2} Hz, rear {:.2} Hz; at the first cancellation the CG spectrum is {:.0}% and the pitch spectrum {:.0}% of their level 15% to either side",
+        sp.peak_hz[0],
+        sp.peak_hz[1],
+        sp.band_split_hz,
+        sp.peak_hz[2],
+        sp.peak_hz[3],
+        100.0 * sp.notch_depth[0],
+        100.0 * sp.notch_depth[1]
+    );
     t
 }
 
