@@ -109,19 +109,11 @@ fn a_second_order_lag_is_not_reported_as_tyre_relaxation_and_true_relaxation_is(
         (h[(AY, 0)], h[(R, 0)])
     };
     // A roll-like second-order lag at 1.5 Hz, damping 0.7.
-    let lag = |f: f64| {
-        let w = 2.0 * std::f64::consts::PI * 1.5;
-        let s = Complex64::new(0.0, 2.0 * std::f64::consts::PI * f);
-        w * w / (s * s + 2.0 * 0.7 * w * s + w * w)
-    };
+    let lag = second_order(1.5, 0.7);
     let one = |_: f64| Complex64::new(1.0, 0.0);
     let mut base = p;
     base.izz = 1.0;
-    let band = Band {
-        f_min: 0.05,
-        f_max: 3.0,
-        coherence: 0.8,
-    };
+    let band = band();
     let true_relaxation = frf::fit(&frfs(relaxed, one), base, u, band, "relaxed").unwrap();
     assert!(true_relaxation.relaxation_supported);
     assert!(true_relaxation.relaxation_plausible);
@@ -154,6 +146,15 @@ fn a_second_order_lag_is_not_reported_as_tyre_relaxation_and_true_relaxation_is(
     assert!(other_lag.runs_test_p[0] < frf::RUNS_P_STRUCTURED);
 }
 
+/// The FRF band of the synthetic tests: 0.05-3 Hz where the coherence is at least 0.8.
+fn band() -> Band {
+    Band {
+        f_min: 0.05,
+        f_max: 3.0,
+        coherence: 0.8,
+    }
+}
+
 /// A second-order lag at `fnat` Hz with damping `z`, as roll or a compliant suspension adds.
 fn second_order(fnat: f64, z: f64) -> impl Fn(f64) -> Complex64 {
     move |f| {
@@ -170,11 +171,7 @@ fn lags_of_another_shape_leave_much_of_the_misfit_and_relaxation_with_a_remainde
     let u = 100.0 / 3.6;
     let mut base = p;
     base.izz = 1.0;
-    let band = Band {
-        f_min: 0.05,
-        f_max: 3.0,
-        coherence: 0.8,
-    };
+    let band = band();
     let rigid = |f: f64| {
         let h = p.state_space(u).freq_response(f);
         (h[(AY, 0)], h[(R, 0)])

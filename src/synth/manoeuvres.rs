@@ -58,6 +58,21 @@ impl Trace {
         }
     }
 
+    /// Whether every recorded signal is finite at sample `i`.
+    fn finite_at(&self, i: usize) -> bool {
+        [
+            self.vx[i],
+            self.ay[i],
+            self.r[i],
+            self.delta_s[i],
+            self.beta[i],
+            self.x[i],
+            self.y[i],
+        ]
+        .iter()
+        .all(|v| v.is_finite())
+    }
+
     fn push(&mut self, t: f64, v: &Vehicle, x: &State, inp: Input, run: f64) {
         let (_, out) = v.deriv(x, inp);
         self.t.push(t);
@@ -183,28 +198,16 @@ fn circle_not_held(
     radius: f64,
     u_t: f64,
 ) -> Option<String> {
+    // Every sample of the run, its ramp and settling included, must be finite.
+    if !(from..tr.t.len()).all(|i| tr.finite_at(i)) {
+        return Some("the simulation diverged".into());
+    }
     let idx: Vec<usize> = (from..tr.t.len()).filter(|&i| tr.run[i] == rid).collect();
     let (mut off, mut lock, mut u_sum) = (0.0f64, 0.0f64, 0.0);
     for &i in &idx {
-        let vals = [
-            tr.vx[i],
-            tr.ay[i],
-            tr.r[i],
-            tr.delta_s[i],
-            tr.beta[i],
-            tr.x[i],
-            tr.y[i],
-        ];
-        if vals.iter().any(|v| !v.is_finite()) {
-            return Some("the simulation diverged".into());
-        }
         off = off.max(((tr.x[i] - centre.0).hypot(tr.y[i] - centre.1) - radius).abs());
         lock = lock.max(tr.delta_s[i].abs());
         u_sum += tr.vx[i];
-    }
-    // Every sample of the run, including the ramp and settling, must be finite too.
-    if (from..tr.t.len()).any(|i| !(tr.vx[i].is_finite() && tr.x[i].is_finite())) {
-        return Some("the simulation diverged".into());
     }
     let u_mean = u_sum / idx.len().max(1) as f64;
     if lock >= STEERING_LOCK * (1.0 - 1e-9) {
@@ -480,16 +483,7 @@ pub const SPIN_SIDE_SLIP: f64 = 10.0 * std::f64::consts::PI / 180.0;
 /// beyond [`SPIN_SIDE_SLIP`] (with the time it is first reached). `None` for a usable record.
 pub fn lost_control(tr: &Trace) -> Option<String> {
     for i in 0..tr.t.len() {
-        let vals = [
-            tr.vx[i],
-            tr.ay[i],
-            tr.r[i],
-            tr.delta_s[i],
-            tr.beta[i],
-            tr.x[i],
-            tr.y[i],
-        ];
-        if vals.iter().any(|v| !v.is_finite()) {
+        if !tr.finite_at(i) {
             return Some(format!("the simulation diverged at t = {:.2} s", tr.t[i]));
         }
         if tr.beta[i].abs() > SPIN_SIDE_SLIP {
