@@ -5,7 +5,10 @@
 //! The FRF study takes C1, C2 and the geometry from `[vehicle]` and `[cornering]` of the fit
 //! file ([`CaseModels`] for the simulations). Whether relaxation improves the model is
 //! decided per case from the numbers: the weighted residual must fall, the F-test must be
-//! significant and k must not run to its bound ([`FrfResult::relaxation_supported`]).
+//! significant, k must not run to its bound, the relaxation lengths must be a tyre's, and
+//! the relaxation model must explain the lag: within the noise, or leaving at most
+//! [`frf::LAG_SHARE_MAX`] of the misfit beyond it, with the structured remainder named
+//! ([`FrfResult::relaxation_supported`], [`FrfResult::remainder`]).
 
 use super::{Folder, InputFile, Test, Warning};
 use crate::error::{Error, Result};
