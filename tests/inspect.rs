@@ -453,3 +453,33 @@ fn a_channel_in_a_wrong_unit_is_named_with_the_scale_that_fixes_it() {
         assert!(r.stderr.contains(scale), "{file}: {}", r.stderr);
     }
 }
+
+#[test]
+fn a_file_that_fails_the_contract_is_listed_before_its_error() {
+    // A NaN in vx: the one-line error and exit 2 as for every command, and the variables
+    // listed on stdout first, so that the user sees what the file holds.
+    let w = workspace();
+    let mut arrays = handling_arrays(300);
+    let vx = arrays.iter_mut().find(|a| a.name == "vx").unwrap();
+    vx.data[17] = f64::NAN;
+    write_mat(&w.path().join("gap.mat"), &arrays);
+    let r = vdyn(w.path(), &["inspect", "gap.mat"]);
+    assert_input_error(&r, "NaN");
+    assert!(r.stderr.contains("gap.mat"), "{}", r.stderr);
+    for name in ["t", "vx", "ay", "r", "delta_s"] {
+        assert!(
+            r.stdout.lines().any(|l| l.trim_start().starts_with(name)),
+            "{name} not listed: {}",
+            r.stdout
+        );
+    }
+    assert!(!r.stdout.contains("valid"), "{}", r.stdout);
+    // With --json: the listing as JSON on stdout, the error as JSON on stderr.
+    let j = vdyn(w.path(), &["--json", "inspect", "gap.mat"]);
+    assert_eq!(j.code, 2);
+    let v: serde_json::Value = serde_json::from_str(&j.stdout).unwrap();
+    assert!(v["handling"].is_null());
+    assert_eq!(v["variables"].as_array().unwrap().len(), 5);
+    let e: serde_json::Value = serde_json::from_str(j.stderr.trim()).unwrap();
+    assert!(e["error"].as_str().unwrap().contains("NaN"));
+}

@@ -82,9 +82,18 @@ pub fn exec(g: &Globals, a: Args) -> Result<Output> {
     } else {
         BTreeMap::new()
     };
-    let r = inspect::inspect(&a.file, &map, a.headers_only)?;
-    Ok(Output {
+    let mut r = inspect::inspect(&a.file, &map, a.headers_only)?;
+    let contract_error = r.contract_error.take();
+    let out = Output {
         text: text(&r),
         json: to_json(&r)?,
-    })
+    };
+    match contract_error {
+        // The listing helps to see what the file holds; the contract's error follows it.
+        Some(e) => {
+            super::print(g.json, &out);
+            Err(e)
+        }
+        None => Ok(out),
+    }
 }

@@ -264,19 +264,7 @@ pub fn main() -> i32 {
     let json = cli.json;
     match std::panic::catch_unwind(move || run(cli)) {
         Ok(Ok(out)) => {
-            // A closed pipe (`vdyn … | head`) is not an error of vdyn's: write, ignore it.
-            use std::io::Write;
-            let mut so = std::io::stdout().lock();
-            let _ = if json {
-                writeln!(
-                    so,
-                    "{}",
-                    serde_json::to_string_pretty(&out.json).unwrap_or_else(|_| "{}".into())
-                )
-            } else {
-                write!(so, "{}", out.text)
-            };
-            let _ = so.flush();
+            print(json, &out);
             0
         }
         Ok(Err(e)) => {
@@ -289,6 +277,23 @@ pub fn main() -> i32 {
         }
         Err(_) => 1,
     }
+}
+
+/// Writes a command's output to stdout, as JSON with `json`. A closed pipe (`vdyn … | head`)
+/// is not an error of vdyn's: the write's failure is ignored.
+fn print(json: bool, out: &Output) {
+    use std::io::Write;
+    let mut so = std::io::stdout().lock();
+    let _ = if json {
+        writeln!(
+            so,
+            "{}",
+            serde_json::to_string_pretty(&out.json).unwrap_or_else(|_| "{}".into())
+        )
+    } else {
+        write!(so, "{}", out.text)
+    };
+    let _ = so.flush();
 }
 
 /// True when the process arguments ask for JSON output (also for errors clap reports

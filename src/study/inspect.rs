@@ -57,14 +57,19 @@ pub struct Handling {
 pub const PLAUSIBLE_STEERING_RATE_DEG_S: f64 = 800.0;
 
 /// What `vdyn inspect` finds.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Debug, Serialize)]
 pub struct Inspection {
     /// The file.
     pub file: String,
     /// Its variables.
     pub variables: Vec<Variable>,
-    /// The handling validation, when the file holds handling channels.
+    /// The handling validation, when the file holds handling channels and passes the data
+    /// contract.
     pub handling: Option<Handling>,
+    /// Why a file that holds handling channels fails the data contract (its variables are
+    /// still listed).
+    #[serde(skip)]
+    pub contract_error: Option<crate::error::Error>,
 }
 
 /// Lists `path` from its headers and, for a handling file unless `headers_only`, reads
@@ -92,7 +97,7 @@ pub fn inspect(
     let handling_like = ["t", "ay", "r", "delta_s"]
         .iter()
         .any(|c| has(c) || in_struct(c));
-    let handling = if handling_like && !headers_only {
+    let validated = (handling_like && !headers_only).then(|| -> Result<Handling> {
         let contents = mat::read(path)?;
         let kind = if has("run") || has("beta") && path.to_string_lossy().contains("steady") {
             FileKind::SteadyState
@@ -113,7 +118,7 @@ pub fn inspect(
                 "steering rate {rate:.0} °/s exceeds what a driver or robot can do ({PLAUSIBLE_STEERING_RATE_DEG_S:.0} °/s): check the time base or the sampling"
             ));
         }
-        Some(Handling {
+        Ok(Handling {
             peak_steering_rate_deg_s: rate,
             peak_ay: d.ay.iter().fold(0.0f64, |m, v| m.max(v.abs())),
             warnings,
@@ -132,12 +137,16 @@ pub fn inspect(
                 .as_ref()
                 .map(|r| r.iter().fold(0.0f64, |m, v| m.max(*v)).round() as usize),
         })
-    } else {
-        None
+    });
+    let (handling, contract_error) = match validated {
+        Some(Ok(h)) => (Some(h), None),
+        Some(Err(e)) => (None, Some(e)),
+        None => (None, None),
     };
     Ok(Inspection {
         file: path.display().to_string(),
         variables,
         handling,
+        contract_error,
     })
 }
