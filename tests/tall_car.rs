@@ -146,7 +146,7 @@ fn a_car_without_the_grip_for_the_programme_or_with_impossible_parameters_is_ref
             "1.5",
             "tyre.curvature_e = 1.5 is outside its physical range",
         ),
-        // A relaxation length of 0.1 mm: the lag would be far beyond the integrator's step.
+        // A relaxation length of 0.05 mm: the lag would be far beyond the integrator's step.
         ("lateral_stiffness", "1.0e9", "relaxation length"),
     ] {
         let w = tall_car_with(key, value);
