@@ -211,6 +211,8 @@ fn lags_of_another_shape_leave_much_of_the_misfit_and_relaxation_with_a_remainde
     for (name, d) in &lags {
         let r = frf::fit(d, base, u, band, name).unwrap();
         assert!(!r.relaxation_supported, "{name}");
+        // The typed flag the report renders from and the warning say the same.
+        assert_eq!(r.not_relaxation, not_relaxation(&r), "{name}");
         // Called not tyre relaxation, or (the slowest lags, where relaxation cannot improve
         // the fit at all) not a significant improvement.
         assert!(
@@ -245,6 +247,7 @@ fn lags_of_another_shape_leave_much_of_the_misfit_and_relaxation_with_a_remainde
     assert!(r.lag_share_left <= frf::LAG_SHARE_MAX);
     assert!(r.warnings.iter().any(|w| w.contains(frf::REMAINDER)));
     assert!(!not_relaxation(&r));
+    assert!(!r.not_relaxation);
 }
 
 /// Residuals that do not depend on the parameters: a singular problem.

@@ -241,6 +241,10 @@ pub struct FrfResult {
     /// True when relaxation is supported but leaves structured residuals with a reduced χ²
     /// above [`CHI2_TOO_LARGE`]: a further effect adds to the tyre lag.
     pub remainder: bool,
+    /// True when relaxation improves the fit significantly but the lag is not tyre
+    /// relaxation: implausible relaxation lengths, k at a bound, no convergence, or a
+    /// residual misfit beyond [`LAG_SHARE_MAX`] (the [`NOT_RELAXATION`] warning says which).
+    pub not_relaxation: bool,
     /// Warnings.
     pub warnings: Vec<String>,
 }
@@ -379,13 +383,14 @@ pub fn fit(d: &FrfData, base: Params, u: f64, band: Band, what: &str) -> Result<
     // explains the lag.
     let supported = plausible && explains && p < 0.05;
     let remainder = supported && !within_noise;
+    let not_relaxation = p < 0.05 && !(plausible && explains);
     let mut warnings: Vec<String> = yaw
         .warnings
         .iter()
         .map(|w| format!("yaw inertia: {w}"))
         .collect();
     warnings.extend(relax.warnings.iter().map(|w| format!("relaxation: {w}")));
-    if p < 0.05 && !(plausible && explains) {
+    if not_relaxation {
         let why = if !relax.converged {
             "the relaxation fit did not converge".to_string()
         } else if !explains {
@@ -461,6 +466,7 @@ pub fn fit(d: &FrfData, base: Params, u: f64, band: Band, what: &str) -> Result<
         relaxation_plausible: plausible,
         lag_share_left,
         remainder,
+        not_relaxation,
         warnings,
     })
 }

@@ -1201,11 +1201,7 @@ fn part2_dynamics(s: &Part2, doc: &mut Document, head: &[&str]) -> Result<()> {
                     "tyre relaxation, structured remainder".into()
                 } else if r.relaxation_supported {
                     "tyre relaxation".into()
-                } else if r
-                    .warnings
-                    .iter()
-                    .any(|w| w.contains(crate::ident::frf::NOT_RELAXATION))
-                {
+                } else if r.not_relaxation {
                     "not tyre relaxation".into()
                 } else {
                     "no measurable lag".into()
@@ -1276,11 +1272,7 @@ fn part2_dynamics(s: &Part2, doc: &mut Document, head: &[&str]) -> Result<()> {
                 "relaxation makes the model more accurate, and a structured remainder is left"
             } else if c.frf.relaxation_improves {
                 "relaxation makes the model more accurate"
-            } else if r
-                .warnings
-                .iter()
-                .any(|w| w.contains(crate::ident::frf::NOT_RELAXATION))
-            {
+            } else if r.not_relaxation {
                 "the fit improves, but the lag in these data is not tyre relaxation, so its k and σ are not the tyres'"
             } else if !r.relaxation_supported {
                 "the data do not support a tyre lag"
@@ -1302,14 +1294,7 @@ fn part2_dynamics(s: &Part2, doc: &mut Document, head: &[&str]) -> Result<()> {
     let n_better = cases.iter().filter(|c| c.frf.relaxation_improves).count();
     let n_fit_only = cases
         .iter()
-        .filter(|c| {
-            !c.frf.relaxation_improves
-                && c.frf
-                    .result
-                    .warnings
-                    .iter()
-                    .any(|w| w.contains(crate::ident::frf::NOT_RELAXATION))
-        })
+        .filter(|c| !c.frf.relaxation_improves && c.frf.result.not_relaxation)
         .count();
     let lead = if n_better == cases.len() {
         "Yes, for every case."
