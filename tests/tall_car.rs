@@ -23,29 +23,33 @@ fn a_tall_car_is_driven_to_its_limits_and_its_tyre_lag_is_credited_with_a_remain
         let f = f.unwrap().path();
         std::fs::copy(&f, data.join(f.file_name().unwrap())).unwrap();
     }
-    let r = vdyn(w.path(), &["--json", "synth"]);
+    // The CLI prints each departure; the typed result says what they are.
+    let r = vdyn(w.path(), &["synth"]);
     assert_eq!(r.code, 0, "{}", r.stderr);
-    let j: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    let made = vdyn::synth::generate(&data, &data, vdyn::synth::DEFAULT_SEED).unwrap();
     let truth: toml::Value =
         toml::from_str(&std::fs::read_to_string(data.join("truth.toml")).unwrap()).unwrap();
-    for case in ["empty", "full"] {
+    assert_eq!(made.programmes.len(), 2);
+    for (case, p) in &made.programmes {
+        let case = case.as_str();
         // Where the programme departed from the standard one is said, and recorded in the truth.
-        let p = &j["programmes"][case];
-        let departures = p["departures"].as_array().unwrap();
-        assert!(!departures.is_empty(), "{case}: {p}");
-        let held = p["steady_state_held"].as_array().unwrap();
+        assert!(!p.departures.is_empty(), "{case}: {p:?}");
+        for d in &p.departures {
+            assert!(
+                r.stdout.contains(&format!("case {case}: {d}")),
+                "{}",
+                r.stdout
+            );
+        }
         assert!(
-            held.iter().any(|h| h.as_f64().unwrap() < 7.5),
-            "{case}: {p}"
+            p.steady_state_held.iter().any(|h| *h < 7.5),
+            "{case}: {p:?}"
         );
-        assert!(
-            p["lane_change_entry"].as_f64().unwrap() < 80.0,
-            "{case}: {p}"
-        );
+        assert!(p.lane_change_entry < 80.0, "{case}: {p:?}");
         let tp = &truth["cases"][case]["programme"];
         assert_eq!(
             tp["lane_change_entry"].as_float(),
-            p["lane_change_entry"].as_f64()
+            Some(p.lane_change_entry)
         );
         // Every record passes the data contract: finite, within the steering lock.
         for (file, kind) in [
