@@ -160,7 +160,12 @@ impl ReferenceFile {
     /// Every parameter finite and inside its physical range; a one-line error naming the
     /// key otherwise.
     fn validate(&self, path: &Path) -> Result<()> {
+        // A physical range: lower bound, upper bound, lower bound included.
+        type Range = (f64, f64, bool);
         let inf = f64::INFINITY;
+        let positive: Range = (0.0, inf, false);
+        let non_negative: Range = (0.0, inf, true);
+        let finite: Range = (-inf, inf, true);
         let (b, p, t, s, d) = (
             &self.body,
             &self.payload,
@@ -168,89 +173,70 @@ impl ReferenceFile {
             &self.sensors,
             &self.driver,
         );
-        // (key, value, lower bound, upper bound, lower bound included)
-        let checks: [(&str, f64, f64, f64, bool); 37] = [
-            ("body.izz_unloaded", b.izz_unloaded, 0.0, inf, false),
-            ("body.ixx_unloaded", b.ixx_unloaded, 0.0, inf, false),
-            ("body.h_cg_unloaded", b.h_cg_unloaded, 0.0, 3.0, false),
-            ("body.track_front", b.track_front, 0.0, 5.0, false),
-            ("body.track_rear", b.track_rear, 0.0, 5.0, false),
-            ("body.width", b.width, 0.0, 5.0, false),
+        let checks: [(&str, f64, Range); 38] = [
+            ("body.izz_unloaded", b.izz_unloaded, positive),
+            ("body.ixx_unloaded", b.ixx_unloaded, positive),
+            ("body.h_cg_unloaded", b.h_cg_unloaded, (0.0, 3.0, false)),
+            ("body.track_front", b.track_front, (0.0, 5.0, false)),
+            ("body.track_rear", b.track_rear, (0.0, 5.0, false)),
+            ("body.width", b.width, (0.0, 5.0, false)),
             (
                 "body.roll_centre_front",
                 b.roll_centre_front,
-                -1.0,
-                3.0,
-                true,
+                (-1.0, 3.0, true),
             ),
-            ("body.roll_centre_rear", b.roll_centre_rear, -1.0, 3.0, true),
+            (
+                "body.roll_centre_rear",
+                b.roll_centre_rear,
+                (-1.0, 3.0, true),
+            ),
             (
                 "body.roll_stiffness_front",
                 b.roll_stiffness_front,
-                0.0,
-                inf,
-                true,
+                non_negative,
             ),
             (
                 "body.roll_stiffness_rear",
                 b.roll_stiffness_rear,
-                0.0,
-                inf,
-                true,
+                non_negative,
             ),
-            ("body.roll_damping", b.roll_damping, 0.0, inf, true),
-            ("body.cd_a", b.cd_a, 0.0, 20.0, true),
-            ("body.air_density", b.air_density, 0.0, 2.0, true),
+            ("body.roll_damping", b.roll_damping, non_negative),
+            ("body.cd_a", b.cd_a, (0.0, 20.0, true)),
+            ("body.air_density", b.air_density, (0.0, 2.0, true)),
             (
                 "body.rolling_resistance",
                 b.rolling_resistance,
-                0.0,
-                0.1,
-                true,
+                (0.0, 0.1, true),
             ),
-            ("payload.height", p.height, 0.0, 3.0, true),
-            ("payload.own_yaw_inertia", p.own_yaw_inertia, 0.0, inf, true),
+            ("payload.height", p.height, (0.0, 3.0, true)),
+            ("payload.own_yaw_inertia", p.own_yaw_inertia, non_negative),
+            ("payload.own_roll_inertia", p.own_roll_inertia, non_negative),
+            ("tyre.fz0", t.fz0, positive),
+            ("tyre.p_cy1", t.p_cy1, positive),
+            ("tyre.p_cy2", t.p_cy2, positive),
+            ("tyre.front_scale", t.front_scale, positive),
+            ("tyre.rear_scale", t.rear_scale, positive),
+            ("tyre.shape_c", t.shape_c, (0.0, 2.0, false)),
+            ("tyre.curvature_e", t.curvature_e, (-inf, 1.0, true)),
+            ("tyre.mu0", t.mu0, (0.0, 3.0, false)),
+            ("tyre.mu_load", t.mu_load, (0.0, 0.5, true)),
+            ("tyre.lateral_stiffness", t.lateral_stiffness, positive),
+            ("sensors.noise_ay", s.noise_ay, non_negative),
+            ("sensors.noise_r", s.noise_r, non_negative),
+            ("sensors.noise_beta", s.noise_beta, non_negative),
+            ("sensors.noise_delta_s", s.noise_delta_s, non_negative),
+            ("sensors.noise_vx", s.noise_vx, non_negative),
+            ("sensors.offset_ay", s.offset_ay, finite),
+            ("sensors.offset_r", s.offset_r, finite),
+            ("sensors.offset_beta", s.offset_beta, finite),
+            ("sensors.offset_delta_s", s.offset_delta_s, finite),
+            ("driver.steering_lag", d.steering_lag, (0.0, 1.0, true)),
             (
-                "payload.own_roll_inertia",
-                p.own_roll_inertia,
-                0.0,
-                inf,
-                true,
+                "driver.steering_rate_limit_deg_s",
+                d.steering_rate_limit_deg_s,
+                positive,
             ),
-            ("tyre.fz0", t.fz0, 0.0, inf, false),
-            ("tyre.p_cy1", t.p_cy1, 0.0, inf, false),
-            ("tyre.p_cy2", t.p_cy2, 0.0, inf, false),
-            ("tyre.front_scale", t.front_scale, 0.0, inf, false),
-            ("tyre.rear_scale", t.rear_scale, 0.0, inf, false),
-            ("tyre.shape_c", t.shape_c, 0.0, 2.0, false),
-            ("tyre.curvature_e", t.curvature_e, -inf, 1.0, true),
-            ("tyre.mu0", t.mu0, 0.0, 3.0, false),
-            ("tyre.mu_load", t.mu_load, 0.0, 0.5, true),
-            (
-                "tyre.lateral_stiffness",
-                t.lateral_stiffness,
-                0.0,
-                inf,
-                false,
-            ),
-            ("sensors.noise_ay", s.noise_ay, 0.0, inf, true),
-            ("sensors.noise_r", s.noise_r, 0.0, inf, true),
-            ("sensors.noise_beta", s.noise_beta, 0.0, inf, true),
-            ("sensors.noise_delta_s", s.noise_delta_s, 0.0, inf, true),
-            ("sensors.noise_vx", s.noise_vx, 0.0, inf, true),
-            ("sensors.offset_ay", s.offset_ay, -inf, inf, true),
-            ("sensors.offset_r", s.offset_r, -inf, inf, true),
-            ("sensors.offset_beta", s.offset_beta, -inf, inf, true),
-            ("sensors.offset_delta_s", s.offset_delta_s, -inf, inf, true),
-            ("driver.steering_lag", d.steering_lag, 0.0, 1.0, true),
         ];
-        let extra = [(
-            "driver.steering_rate_limit_deg_s",
-            d.steering_rate_limit_deg_s,
-            0.0,
-            inf,
-            false,
-        )];
         let bad = |key: &str, what: String| {
             Error::file(
                 path,
@@ -258,21 +244,16 @@ impl ReferenceFile {
                 "correct the value in this file",
             )
         };
-        for (key, v, lo, hi, closed) in checks.into_iter().chain(extra) {
+        for (key, v, (lo, hi, closed)) in checks {
             let above = if closed { v >= lo } else { v > lo };
             if !(v.is_finite() && above && v <= hi) {
-                let range = match (closed, hi.is_finite()) {
-                    (true, true) => format!("{lo} to {hi}"),
-                    (false, true) => format!("above {lo} and at most {hi}"),
-                    (true, false) => format!("at least {lo}"),
-                    (false, false) => format!("above {lo}"),
-                };
-                let range = if lo == -inf && hi == inf {
-                    "finite".to_string()
-                } else if lo == -inf {
-                    format!("at most {hi}")
-                } else {
-                    range
+                let low = if closed { "at least" } else { "above" };
+                let range = match (lo.is_finite(), hi.is_finite()) {
+                    (false, false) => "finite".to_string(),
+                    (false, true) => format!("at most {hi}"),
+                    (true, false) => format!("{low} {lo}"),
+                    (true, true) if closed => format!("{lo} to {hi}"),
+                    (true, true) => format!("{low} {lo} and at most {hi}"),
                 };
                 return Err(bad(
                     key,
