@@ -9,7 +9,7 @@ use std::path::PathBuf;
 use vdyn::io::handling::HandlingData;
 use vdyn::model::single_track::{Params, VehicleCase};
 use vdyn::study::manoeuvres::{self, Manoeuvre, SpeedChoice};
-use vdyn::study::{axle, cornering, dynamics, Folder, InputFile};
+use vdyn::study::{axle, cornering, dynamics, InputFile};
 
 fn truth(case: &str, key: &str) -> f64 {
     let t: toml::Value =
@@ -19,10 +19,7 @@ fn truth(case: &str, key: &str) -> f64 {
 
 #[test]
 fn small_signal_stiffness_and_the_nonlinear_model_on_the_bundled_data() {
-    let folder = Folder {
-        data_dir: data_dir(),
-        fits_dir: tempfile::tempdir().unwrap().path().to_path_buf(),
-    };
+    let folder = bundled_folder();
     let (vf, cases) = folder.cases(&[], true).unwrap();
     let tyre = folder.brush().unwrap();
     for c in &cases {
@@ -354,10 +351,7 @@ fn fit_timedomain_from_the_command_line() {
 fn at_0_1_m_s2_the_nonlinear_model_is_the_linear_one_with_the_tangent_stiffnesses() {
     use vdyn::lti::drive::Speed;
     use vdyn::model::single_track::{simulate, Model};
-    let folder = Folder {
-        data_dir: data_dir(),
-        fits_dir: tempfile::tempdir().unwrap().path().to_path_buf(),
-    };
+    let folder = bundled_folder();
     let (vf, cases) = folder.cases(&["unloaded".to_string()], false).unwrap();
     let cs = cornering::run(&folder, &vf, &cases[0], Default::default()).unwrap();
     let ax = axle::study(&cs, &folder.brush().unwrap()).unwrap();

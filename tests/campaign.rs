@@ -6,17 +6,12 @@
 mod common;
 
 use common::*;
-use std::path::Path;
-
-fn other_car() -> std::path::PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/other_car")
-}
 
 #[test]
 fn a_campaign_report_has_a_page_and_a_row_per_case_true_to_its_truth() {
     let w = tempfile::tempdir().unwrap();
     let camp = w.path().join("camp");
-    let src = other_car();
+    let src = vehicle_fixture("other_car");
     let r = vdyn(
         w.path(),
         &[

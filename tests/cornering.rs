@@ -304,11 +304,8 @@ fn an_accelerometer_offset_moves_the_intercepts_by_the_gradients_times_it() {
 
 #[test]
 fn a_case_is_closer_to_neutral_only_beyond_the_changes_interval() {
-    use vdyn::study::{cornering, Folder};
-    let folder = Folder {
-        data_dir: data_dir(),
-        fits_dir: tempfile::tempdir().unwrap().path().to_path_buf(),
-    };
+    use vdyn::study::cornering;
+    let folder = bundled_folder();
     let names = ["unloaded".to_string(), "loaded".to_string()];
     let (vf, cases) = folder.cases(&names, false).unwrap();
     let studies: Vec<_> = cases

@@ -9,14 +9,11 @@ use num_complex::Complex64;
 use vdyn::ident::frf::{self, Band, FrfData, NOT_RELAXATION};
 use vdyn::ident::lsq::{self, Problem};
 use vdyn::model::single_track::{Params, AY, R};
-use vdyn::study::{cornering, dynamics, Folder, InputFile, Test};
+use vdyn::study::{cornering, dynamics, InputFile, Test};
 
 #[test]
 fn intervals_of_izz_and_k_widen_when_c1_c2_are_uncertain() {
-    let folder = Folder {
-        data_dir: data_dir(),
-        fits_dir: tempfile::tempdir().unwrap().path().to_path_buf(),
-    };
+    let folder = bundled_folder();
     let (vf, cases) = folder.cases(&["loaded".to_string()], false).unwrap();
     let cs = cornering::run(&folder, &vf, &cases[0], Default::default()).unwrap();
     let d = folder.load(&vf, Test::PseudoRandom, "loaded").unwrap();

@@ -324,7 +324,7 @@ fn decimals(text: &str) -> Vec<(String, f64, f64)> {
 #[test]
 fn report_of_another_vehicle_is_true_for_that_vehicle() {
     let w = workspace();
-    let fx = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/other_car");
+    let fx = vehicle_fixture("other_car");
     for f in [
         "vehicle.toml",
         "reference_vehicle.toml",

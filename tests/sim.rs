@@ -217,11 +217,8 @@ fn bad_input_for_the_simulations() {
 #[test]
 fn sensor_zeros_do_not_change_the_manoeuvre_comparison() {
     use vdyn::study::manoeuvres::{self, Manoeuvre, SpeedChoice};
-    use vdyn::study::{cornering, dynamics, Folder, InputFile, Test};
-    let folder = Folder {
-        data_dir: data_dir(),
-        fits_dir: tempfile::tempdir().unwrap().path().to_path_buf(),
-    };
+    use vdyn::study::{cornering, dynamics, InputFile, Test};
+    let folder = bundled_folder();
     let (vf, cases) = folder.cases(&["unloaded".to_string()], false).unwrap();
     let cs = cornering::run(&folder, &vf, &cases[0], Default::default()).unwrap();
     let models = dynamics::after_cornering(&folder, &vf, &cs, Default::default())

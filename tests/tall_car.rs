@@ -6,20 +6,15 @@
 mod common;
 
 use common::*;
-use std::path::Path;
 use vdyn::io::handling::{self, FileKind};
 use vdyn::synth::manoeuvres::STEERING_LOCK;
-
-fn tall_car() -> std::path::PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/tall_car")
-}
 
 #[test]
 fn a_tall_car_is_driven_to_its_limits_and_its_tyre_lag_is_credited_with_a_remainder() {
     let w = tempfile::tempdir().unwrap();
     let data = w.path().join("data");
     std::fs::create_dir_all(&data).unwrap();
-    for f in std::fs::read_dir(tall_car()).unwrap() {
+    for f in std::fs::read_dir(vehicle_fixture("tall_car")).unwrap() {
         let f = f.unwrap().path();
         std::fs::copy(&f, data.join(f.file_name().unwrap())).unwrap();
     }
@@ -117,7 +112,7 @@ fn tall_car_with(key: &str, value: &str) -> tempfile::TempDir {
     let w = tempfile::tempdir().unwrap();
     let data = w.path().join("data");
     std::fs::create_dir_all(&data).unwrap();
-    for f in std::fs::read_dir(tall_car()).unwrap() {
+    for f in std::fs::read_dir(vehicle_fixture("tall_car")).unwrap() {
         let f = f.unwrap().path();
         let name = f.file_name().unwrap();
         let mut text = std::fs::read_to_string(&f).unwrap();

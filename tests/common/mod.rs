@@ -58,6 +58,24 @@ pub fn data_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("data")
 }
 
+/// A second vehicle's configuration folder, `tests/fixtures/<name>` (vehicle.toml,
+/// reference_vehicle.toml, halfcar.toml, brush.toml), for `vdyn synth`.
+pub fn vehicle_fixture(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/fixtures")
+        .join(name)
+}
+
+/// The bundled data folder for the studies' library calls. Its fits folder is a fresh
+/// temporary path that no longer exists: the studies called with it read no fit file and
+/// write none.
+pub fn bundled_folder() -> vdyn::study::Folder {
+    vdyn::study::Folder {
+        data_dir: data_dir(),
+        fits_dir: tempfile::tempdir().unwrap().path().to_path_buf(),
+    }
+}
+
 /// A temporary folder with a copy of the configuration files of data/.
 pub fn workspace() -> tempfile::TempDir {
     let d = tempfile::tempdir().unwrap();
