@@ -53,9 +53,14 @@ pub struct Cli {
 #[derive(Subcommand, Debug)]
 pub enum Command {
     /// List a MAT file's variables and validate a handling file against the data contract.
+    ///
+    /// A file that fails the contract is listed, then its one-line error follows (exit 2).
     Inspect(inspect::Args),
     /// Regenerate the synthetic sample data with the virtual proving ground (a nonlinear
     /// reference vehicle and an ISO 8608 road); writes the .mat files and truth.toml.
+    ///
+    /// A car that cannot drive the standard programme is driven to its limits, each
+    /// departure printed and recorded in truth.toml, or refused (exit 2, nothing written).
     Synth(synth::Args),
     /// Identify model parameters from measurements and write them to fits/<case>.toml.
     Fit(fit::Args),
