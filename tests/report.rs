@@ -142,7 +142,7 @@ fn check_titles(w: &Path) {
         &mut |_, _| {},
     )
     .unwrap();
-    let doc = vdyn::report::build::document(&study).unwrap();
+    let doc = vdyn::report::document(&study).unwrap();
     let figs = doc.figures();
     assert!(figs.len() > 20);
     for f in figs {

@@ -102,7 +102,7 @@ fn a_tall_car_is_driven_to_its_limits_and_its_tyre_lag_is_credited_with_a_remain
         let k = c.frf.k_u.value;
         assert!((k / k_true - 1.0).abs() < 0.05, "{case}: k {k} vs {k_true}");
     }
-    let md = vdyn::report::build::document(&study).unwrap().to_markdown();
+    let md = vdyn::report::document(&study).unwrap().to_markdown();
     assert!(md.contains("tyre relaxation, structured remainder"));
     assert!(md.contains("Has the model become more accurate? Yes, for every case."));
 }

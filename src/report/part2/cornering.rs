@@ -1,0 +1,312 @@
+//! 2c-2e: cornering stiffness from the steady-state circular test (both formulations),
+//! the understeer gradient with its verdict per case and the changes between cases, and the
+//! yaw-velocity gain.
+
+use super::{row, Part2};
+use crate::error::Result;
+use crate::ident::cornering::Formulation;
+use crate::plot;
+use crate::report::document::{fig, Section};
+use crate::report::text::{and_list, ci, f, iv};
+use crate::study::all::CaseStudy;
+use crate::study::cornering::{SpecialSpeed, Steer};
+
+pub fn gof_rows(cases: &[CaseStudy], pick: fn(&CaseStudy) -> &Formulation) -> Vec<Vec<String>> {
+    vec![
+        row("C1 [N/rad], default 95%", cases, |c| iv(&pick(c).c1, 0)),
+        row("C2 [N/rad], default 95%", cases, |c| iv(&pick(c).c2, 0)),
+        row("C1 / C2 noise-only 95%", cases, |c| {
+            let u = &pick(c).uncertainty;
+            format!("{} / {}", ci(u[0].noise.ci95, 0), ci(u[1].noise.ci95, 0))
+        }),
+        row("default interval from", cases, |c| {
+            pick(c).uncertainty[0].default_kind.clone()
+        }),
+        row("correlation C1-C2", cases, |c| {
+            f(pick(c).correlation_c1_c2, 3)
+        }),
+        row("η [deg/g], default 95%", cases, |c| {
+            iv(&pick(c).understeer_gradient_deg_per_g, 3)
+        }),
+        row("reduced χ² (s²)", cases, |c| f(pick(c).fit.s2, 2)),
+        row("R² steering / side slip", cases, |c| {
+            format!("{} / {}", f(pick(c).r2_steer, 4), f(pick(c).r2_beta, 4))
+        }),
+        row("RMS residual δ_s / β [deg]", cases, |c| {
+            format!(
+                "{} / {}",
+                f(pick(c).rms_steer.to_degrees(), 3),
+                f(pick(c).rms_beta.to_degrees(), 4)
+            )
+        }),
+        row("offsets δ_s / β [deg]", cases, |c| {
+            match (pick(c).steer_offset, pick(c).beta_offset) {
+                (Some(a), Some(b)) => format!(
+                    "{} / {}",
+                    f(a.value.to_degrees(), 3),
+                    f(b.value.to_degrees(), 4)
+                ),
+                _ => "fixed at 0".into(),
+            }
+        }),
+        row("points, dof, s²", cases, |c| {
+            let x = &pick(c).fit;
+            format!("{}, {}, {}", x.n, x.dof, f(x.s2, 2))
+        }),
+        row("data range used", cases, |c| {
+            let r = &c.cornering.result;
+            format!(
+                "a_y {}-{} m/s², runs {:?}",
+                r.options.ay_min, r.options.ay_max, r.runs_used
+            )
+        }),
+        row("QP vs argmin", cases, |c| {
+            format!("{:.1e}", pick(c).qp_argmin_difference)
+        }),
+    ]
+}
+
+/// Section 2c.
+pub fn stiffness(s: &Part2, head: &[&str]) -> Result<Section> {
+    let cases = s.cases;
+    let mut s2c = Section::new(
+        "2c",
+        "Cornering stiffness from the steady-state circular test",
+    );
+    s2c.eq(
+        "δ_s/i_s = l/R + c_δ + (m/l)(b/C1 − a/C2)·a_y",
+        r"\frac{\delta_s}{i_s} = \frac{l}{R} + c_\delta + \frac{m}{l}\left(\frac{b}{C_1} - \frac{a}{C_2}\right) a_y",
+    );
+    s2c.eq(
+        "β = b/R + c_β − (m·a/(l·C2))·a_y",
+        r"\beta = \frac{b}{R} + c_\beta - \frac{m\,a}{l\,C_2}\, a_y",
+    );
+    let o = &s.options.cornering;
+    s2c.p(format!("Fitted over the runs with {} ≤ |a_y| ≤ {} m/s² (run means, weighted by each channel's noise level estimated from the data), as a bounded QP in 1/C1, 1/C2 (clarabel) and by argmin in C1, C2; their agreement is listed. Free intercepts c_δ, c_β (default, ISO 4138 gradient method) absorb sensor offsets; the exercise's fixed intercepts (c = 0) are listed beside them.", o.ay_min, o.ay_max));
+    s2c.table(
+        "Table 2c.1: goodness of fit, free intercepts (default)",
+        head,
+        gof_rows(cases, |c| &c.cornering.result.free),
+    );
+    s2c.table(
+        "Table 2c.2: goodness of fit, fixed intercepts (exercise)",
+        head,
+        gof_rows(cases, |c| &c.cornering.result.fixed),
+    );
+    for c in cases {
+        let cs = &c.cornering;
+        let is = cs.vehicle.steering_ratio;
+        let n = &cs.case;
+        fig(
+            &mut s2c,
+            plot::cornering::steady_state(
+                &cs.result,
+                &cs.data,
+                is,
+                false,
+                &format!("Figure 2c.1 ({n})"),
+            ),
+        )?;
+        fig(
+            &mut s2c,
+            plot::cornering::steady_state(
+                &cs.result,
+                &cs.data,
+                is,
+                true,
+                &format!("Figure 2c.2 ({n})"),
+            ),
+        )?;
+        fig(
+            &mut s2c,
+            plot::cornering::residuals(&cs.result, is, &format!("Figure 2c.3 ({n})")),
+        )?;
+        let fch = cs.chosen();
+        let dep = match &cs.departure {
+            Some(d) => format!(
+                "Inside the fitted range the steering-wheel residuals stay within {} deg; beyond it the measured steering departs from the linear model by up to {} deg at |a_y| = {} m/s² ({} than the model: {}).",
+                f(d.inside_max_deg, 2),
+                f(d.residual_deg, 2),
+                f(d.ay, 2),
+                if d.residual_deg > 0.0 { "more steering" } else { "less steering" },
+                if d.residual_deg > 0.0 { "the understeer grows towards the limit, as the tyres' load sensitivity and saturation let the front axle lose stiffness first" } else { "the car becomes less understeering towards the limit, the rear axle losing stiffness first" }
+            ),
+            None => format!(
+                "No run lies beyond the fitted range (highest |a_y| {} m/s²): the data say nothing about the non-linear range.",
+                f(cs.result.runs.iter().map(|m| m.ay.abs()).fold(0.0, f64::max), 2)
+            ),
+        };
+        s2c.p(format!(
+            "{n}: C1 = {} kN/rad, C2 = {} kN/rad. {dep}",
+            f(fch.c1.value / 1e3, 1),
+            f(fch.c2.value / 1e3, 1)
+        ));
+        for w in &cs.warnings {
+            s2c.p(format!("Warning ({n}): {w}."));
+        }
+    }
+    Ok(s2c)
+}
+
+/// Section 2d.
+pub fn understeer(s: &Part2, head: &[&str]) -> Section {
+    let cases = s.cases;
+    let mut s2d = Section::new("2d", "Understeer gradient");
+    s2d.eq(
+        "η = (m/l)·(b/C1 − a/C2)   [rad per m/s², front wheel];   v_ch = √(l/η) (understeer),   v_crit = √(−l/η) (oversteer)",
+        r"\eta = \frac{m}{l}\left(\frac{b}{C_1} - \frac{a}{C_2}\right), \quad v_{ch} = \sqrt{l/\eta}\ (\eta > 0), \quad v_{crit} = \sqrt{-l/\eta}\ (\eta < 0)",
+    );
+    let tol = cases
+        .first()
+        .map(|c| c.cornering.neutral_tolerance_deg_per_g)
+        .unwrap_or(0.0);
+    s2d.table(
+        &format!("Table 2d.1: understeer gradient (neutral within ±{tol} deg/g)"),
+        head,
+        vec![
+            row("η [deg/g], 95%", cases, |c| {
+                iv(&c.cornering.chosen().understeer_gradient_deg_per_g, 3)
+            }),
+            row("η [rad/(m/s²)]", cases, |c| {
+                format!("{:.3e}", c.cornering.chosen().understeer_gradient.value)
+            }),
+            row("verdict", cases, |c| c.cornering.verdict.word().to_string()),
+            row(
+                "characteristic / critical speed [km/h]",
+                cases,
+                |c| match c.cornering.special_speed {
+                    SpecialSpeed::Characteristic { kmh } => format!("characteristic {}", f(kmh, 0)),
+                    SpecialSpeed::Critical { kmh } => format!("critical {}", f(kmh, 0)),
+                    SpecialSpeed::None => "-".into(),
+                },
+            ),
+        ],
+    );
+    let verdicts: Vec<String> = cases
+        .iter()
+        .map(|c| {
+            let e = c.cornering.chosen().understeer_gradient_deg_per_g;
+            let why = match c.cornering.verdict {
+                Steer::Understeer => format!("η = {} deg/g > +{tol}", f(e.value, 3)),
+                Steer::Oversteer => format!("η = {} deg/g < −{tol}", f(e.value, 3)),
+                Steer::Neutral => format!("|η| = {} deg/g ≤ {tol}", f(e.value.abs(), 3)),
+            };
+            let unsure = if e.ci95[0] < -tol && e.ci95[1] > tol {
+                " (its interval spans both understeer and oversteer)"
+            } else {
+                ""
+            };
+            format!(
+                "{} is {} ({why}){unsure}",
+                c.cornering.case,
+                match c.cornering.verdict {
+                    Steer::Understeer => "understeered",
+                    Steer::Oversteer => "oversteered",
+                    Steer::Neutral => "neutral",
+                }
+            )
+        })
+        .collect();
+    let all_same = cases
+        .windows(2)
+        .all(|w| w[0].cornering.verdict == w[1].cornering.verdict);
+    let lead = if all_same && cases.len() > 1 {
+        format!(
+            "Every case is {}: ",
+            match cases[0].cornering.verdict {
+                Steer::Understeer => "understeered",
+                Steer::Oversteer => "oversteered",
+                Steer::Neutral => "neutral",
+            }
+        )
+    } else {
+        String::new()
+    };
+    s2d.p(format!("{lead}{}.", and_list(&verdicts)));
+    for ch in s.case_changes {
+        let dir = if ch.cg_shift_rearwards_m >= 0.0 {
+            "rearwards"
+        } else {
+            "forwards"
+        };
+        let load = |x: f64| {
+            if x >= 0.0 {
+                format!("rises by {}%", f(x, 0))
+            } else {
+                format!("falls by {}%", f(-x, 0))
+            }
+        };
+        let closer = match &ch.closer_to_neutral {
+            Some(n) => format!(
+                "{n} is closer to neutral (the change's 95% interval is ±{} deg/g)",
+                f(ch.eta_change_half_width_deg_per_g, 3)
+            ),
+            None => format!(
+                "the two are equally close to neutral within the change's 95% interval of ±{} deg/g",
+                f(ch.eta_change_half_width_deg_per_g, 3)
+            ),
+        };
+        s2d.p(format!(
+            "From {} to {} the CG moves {} m {dir}, the rear axle load {} and the front axle load {}: C1 changes by {:+.0}%, C2 by {:+.0}% (load-dependent cornering stiffness), and the understeer gradient by {:+.3} deg/g — {closer}.",
+            ch.from,
+            ch.to,
+            f(ch.cg_shift_rearwards_m.abs(), 3),
+            load(ch.rear_axle_load_change_percent),
+            load(ch.front_axle_load_change_percent),
+            ch.c1_change_percent,
+            ch.c2_change_percent,
+            ch.eta_change_deg_per_g
+        ));
+    }
+    s2d
+}
+
+/// Section 2e.
+pub fn yaw_gain(s: &Part2) -> Result<Section> {
+    let cases = s.cases;
+    let mut s2e = Section::new("2e", "Yaw-velocity gain");
+    s2e.eq(
+        "r/δ_s = u / (i_s·(l + η·u²))",
+        r"\frac{r}{\delta_s} = \frac{u}{i_s\,(l + \eta u^2)}",
+    );
+    let refs: Vec<_> = cases.iter().map(|c| &c.cornering.result).collect();
+    if let Some(c0) = cases.first() {
+        fig(
+            &mut s2e,
+            plot::cornering::yaw_gain(
+                &refs,
+                c0.cornering.vehicle.steering_ratio,
+                "fig_2e_yaw_gain_cases",
+                "Figure 2e.1",
+            ),
+        )?;
+    }
+    let gains: Vec<String> = cases
+        .iter()
+        .map(|c| {
+            let cs = &c.cornering;
+            let tail = match cs.special_speed {
+                SpecialSpeed::Characteristic { kmh } => format!(
+                    "the gain rises less than linearly with speed and peaks at the characteristic speed {} km/h",
+                    f(kmh, 0)
+                ),
+                SpecialSpeed::Critical { kmh } => format!(
+                    "the gain rises faster than linearly and grows without bound towards the critical speed {} km/h",
+                    f(kmh, 0)
+                ),
+                SpecialSpeed::None => "the gain rises linearly with speed".into(),
+            };
+            format!(
+                "{}: r/δ_s = {} 1/s at 50 km/h and {} 1/s at 100 km/h; {tail}",
+                cs.case,
+                f(cs.yaw_gain_50_100[0], 4),
+                f(cs.yaw_gain_50_100[1], 4)
+            )
+        })
+        .collect();
+    s2e.p(format!(
+        "Measured points: r/δ_s of each run's means against its speed; the model curves use the fitted C1, C2. {}.",
+        gains.join("; ")
+    ));
+    Ok(s2e)
+}

@@ -1,0 +1,263 @@
+//! 2f-2h: the frequency responses of the random-steer test and the yaw inertia fitted to
+//! them, the state space with tyre relaxation, and the relaxation fit with the answer to
+//! "has the model become more accurate?".
+
+use super::{row, Part2};
+use crate::error::Result;
+use crate::plot;
+use crate::report::document::{fig, Section};
+use crate::report::text::{ci, f, iv};
+use crate::study::all::CaseStudy;
+
+/// Magnitude and phase errors of a fitted model, a_y / r.
+fn metric(m: &crate::ident::frf::FrfMetrics) -> String {
+    format!(
+        "{} dB {}° / {} dB {}°",
+        f(m.mag_err_db_ay, 2),
+        f(m.phase_err_deg_ay, 1),
+        f(m.mag_err_db_r, 2),
+        f(m.phase_err_deg_r, 1)
+    )
+}
+
+/// Sections 2f, 2g and 2h.
+pub fn frf(s: &Part2, head: &[&str]) -> Result<[Section; 3]> {
+    let cases = s.cases;
+    let mut s2f = transfer_functions(s, head);
+    let mut s2g = state_space();
+    let mut s2h = relaxation_table(cases, head);
+    for c in cases {
+        let figs = plot::frf::frf_figures(&c.frf, true);
+        let mut it = figs.into_iter();
+        if let Some(a) = it.next() {
+            fig(&mut s2f, a)?;
+        }
+        for b in it {
+            fig(&mut s2h, b)?;
+        }
+        let m = &c.frf.matrices;
+        let mut t = format!("{} at {} m/s:\n", c.frf.case, f(m.speed_ms, 2));
+        for (n, mm) in [("A", &m.a), ("B", &m.b), ("C", &m.c), ("D", &m.d)] {
+            t.push_str(&format!("{n} =\n"));
+            for r in mm.iter() {
+                t.push_str(&format!(
+                    "  [{}]\n",
+                    r.iter()
+                        .map(|v| format!("{v:>12.4e}"))
+                        .collect::<Vec<_>>()
+                        .join(" ")
+                ));
+            }
+        }
+        s2g.pre(t.trim_end());
+        for w in &c.frf.warnings {
+            s2h.p(format!("Warning ({}): {w}.", c.frf.case));
+        }
+    }
+    s2h.p(relaxation_answer(cases));
+    Ok([s2f, s2g, s2h])
+}
+
+/// 2f without its figures: the method and Table 2f.1.
+fn transfer_functions(s: &Part2, head: &[&str]) -> Section {
+    let cases = s.cases;
+    let fo = &s.options.frf;
+    let mut s2f = Section::new("2f", "Transfer functions and yaw inertia");
+    s2f.p(format!("H1 estimates of δ_s → a_y and δ_s → r from the random-steer test (Hann window {} samples, {}% overlap), fitted over the band where both coherences are at least {} within {}-{} Hz, each complex residual weighted by the H1 random error |H|·√((1−γ²)/(2 n_d γ²)). The rule of thumb Izz = m·a·b starts the fit.",
+        fo.window, f(100.0 * fo.overlap, 0), fo.band.coherence, fo.band.f_min, fo.band.f_max));
+    if let Some(c) = cases.first() {
+        s2f.p(format!(
+            "Intervals: {}. The noise-only interval assumes the weights are right; the jackknife sees what they miss; C1 and C2 come from item 2c with their own uncertainty.",
+            c.frf.interval_method
+        ));
+    }
+    s2f.table(
+        "Table 2f.1: yaw inertia",
+        head,
+        vec![
+            row("speed [km/h]", cases, |c| f(c.frf.speed_ms * 3.6, 2)),
+            row("Izz rule of thumb m·a·b [kg m²]", cases, |c| {
+                f(c.frf.result.izz_rule_of_thumb, 0)
+            }),
+            row("Izz fitted, default 95% [kg m²]", cases, |c| {
+                iv(&c.frf.izz(), 0)
+            }),
+            row("Izz noise-only 95% / jackknife 95%", cases, |c| {
+                let u = &c.frf.izz_u;
+                format!(
+                    "{} / {}",
+                    ci(u.noise.ci95, 0),
+                    u.resampled.map_or("-".into(), |r| ci(r.ci95, 0))
+                )
+            }),
+            row("default interval from", cases, |c| {
+                c.frf.izz_u.default_kind.clone()
+            }),
+            row("reduced χ², runs test p (2-state)", cases, |c| {
+                format!(
+                    "{}, {:.1e}",
+                    f(c.frf.result.reduced_chi2[0], 2),
+                    c.frf.result.runs_test_p[0]
+                )
+            }),
+            row("band: points, Hz", cases, |c| {
+                let b = &c.frf.result.band_f;
+                format!(
+                    "{}, {}-{}",
+                    b.len(),
+                    f(*b.first().unwrap_or(&f64::NAN), 2),
+                    f(*b.last().unwrap_or(&f64::NAN), 2)
+                )
+            }),
+            row("|error| a_y / r, rule of thumb", cases, |c| {
+                metric(&c.frf.result.rule_metrics)
+            }),
+            row("|error| a_y / r, fitted Izz", cases, |c| {
+                metric(&c.frf.result.yaw_metrics)
+            }),
+        ],
+    );
+    s2f
+}
+
+/// 2g without its matrices: the equations.
+fn state_space() -> Section {
+    let mut s2g = Section::new("2g", "State space with tyre relaxation");
+    s2g.eq(
+        "(σ_i/u)·dFy_i/dt + Fy_i = C_i·α_i,   σ_i = C_i/k,   α1 = δ − (v + a r)/u,   α2 = −(v − b r)/u",
+        r"\frac{\sigma_i}{u} \dot{F}_{y,i} + F_{y,i} = C_i \alpha_i, \quad \sigma_i = \frac{C_i}{k}, \quad \alpha_1 = \delta - \frac{v + a r}{u}, \quad \alpha_2 = -\frac{v - b r}{u}",
+    );
+    s2g.eq(
+        "A = [0, −u, 1/m, 1/m; 0, 0, a/Izz, −b/Izz; −k, −k·a, −u·k/C1, 0; −k, k·b, 0, −u·k/C2]",
+        r"A = \begin{bmatrix} 0 & -u & 1/m & 1/m \\ 0 & 0 & a/I_{zz} & -b/I_{zz} \\ -k & -k a & -u k/C_1 & 0 \\ -k & k b & 0 & -u k/C_2 \end{bmatrix}",
+    );
+    s2g.eq(
+        "B = [0; 0; u·k/i_s; 0],   C = [0, 0, 1/m, 1/m; 0, 1, 0, 0],   D = [0; 0]   (states v, r, Fy1, Fy2; outputs a_y, r)",
+        r"B = \begin{bmatrix} 0 \\ 0 \\ u k/i_s \\ 0 \end{bmatrix}, \quad C = \begin{bmatrix} 0 & 0 & 1/m & 1/m \\ 0 & 1 & 0 & 0 \end{bmatrix}, \quad D = \begin{bmatrix} 0 \\ 0 \end{bmatrix}, \quad x = (v, r, F_{y1}, F_{y2}), \quad y = (a_y, r)",
+    );
+    s2g
+}
+
+/// 2h's Table 2h.1.
+fn relaxation_table(cases: &[CaseStudy], head: &[&str]) -> Section {
+    let mut s2h = Section::new("2h", "Tyre relaxation fitted");
+    s2h.table(
+        "Table 2h.1: relaxation fit",
+        head,
+        vec![
+            row("k, default 95% [N/m]", cases, |c| {
+                let k = c.frf.k();
+                format!("{:.3e} [{:.3e}, {:.3e}]", k.value, k.ci95[0], k.ci95[1])
+            }),
+            row("k noise-only 95% [N/m]", cases, |c| {
+                let k = c.frf.k_u.noise;
+                format!("[{:.3e}, {:.3e}]", k.ci95[0], k.ci95[1])
+            }),
+            row("Izz with relaxation, default 95% [kg m²]", cases, |c| {
+                iv(&c.frf.izz_relaxed(), 0)
+            }),
+            row("Izz with relaxation, noise-only 95%", cases, |c| {
+                ci(c.frf.izz_relaxed_u.noise.ci95, 0)
+            }),
+            row("default intervals from", cases, |c| {
+                c.frf.k_u.default_kind.clone()
+            }),
+            row("reduced χ², runs test p (relaxation)", cases, |c| {
+                format!(
+                    "{}, {:.1e}",
+                    f(c.frf.result.reduced_chi2[1], 2),
+                    c.frf.result.runs_test_p[1]
+                )
+            }),
+            row("adequacy", cases, |c| {
+                let r = &c.frf.result;
+                if r.remainder {
+                    "tyre relaxation, structured remainder".into()
+                } else if r.relaxation_supported {
+                    "tyre relaxation".into()
+                } else if r.not_relaxation {
+                    "not tyre relaxation".into()
+                } else {
+                    "no measurable lag".into()
+                }
+            }),
+            row("σ1 / σ2 [m]", cases, |c| {
+                format!(
+                    "{} / {}",
+                    f(c.frf.sigma1.value, 3),
+                    f(c.frf.sigma2.value, 3)
+                )
+            }),
+            row("correlation Izz-k", cases, |c| {
+                f(c.frf.result.relax.correlation[0][1], 3)
+            }),
+            row("weighted residual S: none / relaxation", cases, |c| {
+                format!(
+                    "{} / {}",
+                    f(c.frf.result.yaw_metrics.weighted_ssr, 1),
+                    f(c.frf.result.relax_metrics.weighted_ssr, 1)
+                )
+            }),
+            row("|error| a_y / r with relaxation", cases, |c| {
+                metric(&c.frf.result.relax_metrics)
+            }),
+            row("F-test: F, p", cases, |c| {
+                format!(
+                    "{}, {:.2e}",
+                    f(c.frf.result.f_statistic, 1),
+                    c.frf.result.f_test_p
+                )
+            }),
+        ],
+    );
+    s2h
+}
+
+/// 2h's answer: has relaxation made the model more accurate, per case and overall.
+fn relaxation_answer(cases: &[CaseStudy]) -> String {
+    let per: Vec<String> = cases
+        .iter()
+        .map(|c| {
+            let r = &c.frf.result;
+            let verdict = if c.frf.relaxation_improves && r.remainder {
+                "relaxation makes the model more accurate, and a structured remainder is left"
+            } else if c.frf.relaxation_improves {
+                "relaxation makes the model more accurate"
+            } else if r.not_relaxation {
+                "the fit improves, but the lag in these data is not tyre relaxation, so its k and σ are not the tyres'"
+            } else if !r.relaxation_supported {
+                "the data do not support a tyre lag"
+            } else {
+                "relaxation does not lower the weighted residual"
+            };
+            format!(
+                "{}: {verdict} — the weighted residual goes from {} to {} ({:+.0}%), the a_y phase error from {}° to {}°, F-test p = {:.1e}",
+                c.frf.case,
+                f(r.yaw_metrics.weighted_ssr, 0),
+                f(r.relax_metrics.weighted_ssr, 0),
+                c.frf.relaxation_ssr_change_percent,
+                f(r.yaw_metrics.phase_err_deg_ay, 1),
+                f(r.relax_metrics.phase_err_deg_ay, 1),
+                r.f_test_p
+            )
+        })
+        .collect();
+    let n_better = cases.iter().filter(|c| c.frf.relaxation_improves).count();
+    let n_fit_only = cases
+        .iter()
+        .filter(|c| !c.frf.relaxation_improves && c.frf.result.not_relaxation)
+        .count();
+    let lead = if n_better == cases.len() {
+        "Yes, for every case."
+    } else if n_better == 0 && n_fit_only == cases.len() {
+        "In its fit, but not as a model of tyre relaxation, for every case."
+    } else if n_better == 0 && n_fit_only == 0 {
+        "No, for no case."
+    } else {
+        "For some cases only."
+    };
+    format!(
+        "Has the model become more accurate? {lead} {}.",
+        per.join("; ")
+    )
+}

@@ -1,0 +1,130 @@
+//! 2m, beyond the exercise: Izz and k fitted by output error to each test's time histories,
+//! which test determines which parameter, and the cross-validation between tests.
+
+use super::Part2;
+use crate::report::document::Section;
+use crate::report::text::f;
+
+/// Section 2m.
+pub fn timedomain(s: &Part2) -> Section {
+    let mut sec = Section::new(
+        "2m",
+        "Beyond the exercise: time-domain grey-box fits and cross-validation",
+    );
+    sec.p(format!("Izz and k of the relaxation model fitted by output error to the measured a_y and r of each test (argmin; both outputs normalised by their standard deviation; at most {} samples), with C1, C2 of 2c. The sensors are zeroed on the straight lead-in where a record has one, else constant output offsets are fitted with Izz and k; input and outputs are prefiltered alike at {} Hz (the same causal Butterworth on both sides), which removes the steering-sensor noise that would otherwise bias an output-error fit. The residuals of a time history are correlated from sample to sample, so the 95% intervals are the Newey–West sandwich with the bandwidth of the residuals' decorrelation, plus what the uncertainty of C1, C2 adds.", crate::study::timedomain::MAX_SAMPLES, crate::study::timedomain::PREFILTER_HZ));
+    let mut rows = Vec::new();
+    let iv = |u: &crate::ident::Uncertain, sci: bool| {
+        let d = &u.default;
+        if sci {
+            format!("{:.3e} [{:.3e}, {:.3e}]", d.value, d.ci95[0], d.ci95[1])
+        } else {
+            format!(
+                "{} [{}, {}]",
+                f(d.value, 0),
+                f(d.ci95[0], 0),
+                f(d.ci95[1], 0)
+            )
+        }
+    };
+    for c in s.cases {
+        for fit in &c.timedomain.fits {
+            rows.push(vec![
+                c.cornering.case.clone(),
+                fit.test.clone(),
+                iv(&fit.izz.uncertain, false),
+                iv(&fit.k.uncertain, true),
+                match fit.zeroed_on_lead_in {
+                    Some(t) => format!("zeroed on {} s lead-in", f(t, 2)),
+                    None => "fitted".into(),
+                },
+                format!("{}", fit.sandwich_lag),
+            ]);
+        }
+    }
+    sec.table(
+        "Table 2m.1: Izz and k from each test's time histories, with 95% intervals",
+        &[
+            "case",
+            "test",
+            "Izz [kg m²]",
+            "k [N/m]",
+            "sensor offsets",
+            "sandwich bandwidth [samples]",
+        ],
+        rows,
+    );
+    // Which test determines which parameter: the narrowest relative interval of each.
+    for c in s.cases {
+        let mut parts = Vec::new();
+        type Pick = fn(&crate::study::timedomain::TimeDomainFit) -> f64;
+        let picks: [(Pick, &str); 2] = [
+            (|fit| fit.izz.half_width_percent, "Izz"),
+            (|fit| fit.k.half_width_percent, "k"),
+        ];
+        for (pick, name) in picks {
+            let by: Vec<(&str, f64)> = c
+                .timedomain
+                .fits
+                .iter()
+                .map(|fit| (fit.test.as_str(), pick(fit)))
+                .filter(|(_, r)| r.is_finite())
+                .collect();
+            let best = by.iter().min_by(|a, b| a.1.total_cmp(&b.1));
+            let worst = by.iter().max_by(|a, b| a.1.total_cmp(&b.1));
+            if let (Some(b), Some(w)) = (best, worst) {
+                parts.push(format!(
+                    "{name} is determined best by the {} (±{}%) and worst by the {} (±{}%)",
+                    b.0,
+                    f(b.1, 1),
+                    w.0,
+                    f(w.1, 1)
+                ));
+            }
+        }
+        if !parts.is_empty() {
+            sec.p(format!("{}: {}.", c.cornering.case, parts.join("; ")));
+        }
+    }
+    let mut rows = Vec::new();
+    for c in s.cases {
+        for p in &c.timedomain.cross_validation {
+            rows.push(vec![
+                c.cornering.case.clone(),
+                p.parameters_from.clone(),
+                p.test.clone(),
+                format!("{} / {}", f(p.fit_percent[0], 1), f(p.fit_percent[1], 1)),
+            ]);
+        }
+    }
+    sec.table(
+        "Table 2m.2: cross-validation, fit % a_y / r of every parameter set on every test",
+        &["case", "parameters from", "test predicted", "fit % a_y / r"],
+        rows,
+    );
+    // Which test's parameters predict the other tests best, from the numbers.
+    for c in s.cases {
+        let cv = &c.timedomain.cross_validation;
+        let sources: Vec<&String> = {
+            let mut v: Vec<&String> = cv.iter().map(|p| &p.parameters_from).collect();
+            v.dedup();
+            v
+        };
+        let score = |src: &String| {
+            let others: Vec<f64> = cv
+                .iter()
+                .filter(|p| &p.parameters_from == src && !src.starts_with(&p.test))
+                .map(|p| 0.5 * (p.fit_percent[0] + p.fit_percent[1]))
+                .collect();
+            others.iter().sum::<f64>() / others.len().max(1) as f64
+        };
+        let best = sources.iter().max_by(|a, b| score(a).total_cmp(&score(b)));
+        let worst = sources.iter().min_by(|a, b| score(a).total_cmp(&score(b)));
+        if let (Some(best), Some(worst)) = (best, worst) {
+            sec.p(format!(
+                "{}: on the tests they were not fitted to, the parameters from {} predict best and those from {} worst.",
+                c.cornering.case, best, worst
+            ));
+        }
+    }
+    sec
+}
