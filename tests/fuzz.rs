@@ -1,8 +1,9 @@
-//! A proptest-based fuzz target for MAT parsing and channel validation: mutations of the
-//! committed seed corpus (tests/fuzz_corpus: Level 5 plain, compressed and struct files, v7.3
-//! and Octave HDF5 files) and random bytes must give a result or an input error, never an
-//! internal error or a panic. `cargo test` runs a short round; `tests/fuzz.sh SECONDS` runs it for
-//! a set time with ever new seeds.
+//! A proptest-based fuzz target for vdyn's MAT reading and channel validation: mutations of
+//! the MAT reader's seed corpus (crates/vdyn-mat/tests/fuzz_corpus: Level 5 plain,
+//! compressed and struct files, v7.3 and Octave HDF5 files) and random bytes must give a
+//! result or a one-line input error, never an internal error or a panic. (The reader's own
+//! fuzz target is crates/vdyn-mat/tests/fuzz.rs.) `cargo test` runs a short round;
+//! `tests/fuzz.sh SECONDS` runs both for a set time with ever new seeds.
 
 mod common;
 
@@ -12,8 +13,13 @@ use std::path::{Path, PathBuf};
 use vdyn::io::handling::{self, FileKind};
 use vdyn::io::mat;
 
+/// The MAT reader's seed corpus.
+fn corpus_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("crates/vdyn-mat/tests/fuzz_corpus")
+}
+
 fn corpus() -> Vec<Vec<u8>> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fuzz_corpus");
+    let dir = corpus_dir();
     let mut v: Vec<(PathBuf, Vec<u8>)> = std::fs::read_dir(&dir)
         .map(|d| {
             d.filter_map(|e| e.ok())
@@ -96,7 +102,7 @@ proptest! {
 #[test]
 #[ignore]
 fn write_seed_corpus() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fuzz_corpus");
+    let dir = corpus_dir();
     std::fs::create_dir_all(&dir).unwrap();
     let mut steady = handling_elements(64, "", None);
     steady.push(double_var("beta", &[0.01; 64]));

@@ -1,21 +1,26 @@
 #!/usr/bin/env bash
-# Runs the MAT parsing / channel validation fuzz target (tests/fuzz.rs) for SECONDS seconds
-# (default 600), in rounds of fresh random cases, and fails at the first failure. The test
-# binary is built once and copied, so that editing the sources meanwhile does not change
+# Runs the fuzz targets for SECONDS seconds (default 600): the MAT reader's
+# (crates/vdyn-mat/tests/fuzz.rs) and vdyn's channel validation over the same corpus
+# (tests/fuzz.rs), in rounds of fresh random cases, and fails at the first failure. The test
+# binaries are built once and copied, so that editing the sources meanwhile does not change
 # what is being fuzzed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 budget="${1:-600}"
 per_round="${VDYN_FUZZ_CASES:-20000}"
-bin=$(cargo test --release --test fuzz --no-run --message-format=json 2>/dev/null \
-  | grep -o '"executable":"[^"]*"' | tail -1 | cut -d'"' -f4)
+exe() {
+  cargo test --release "$@" --test fuzz --no-run --message-format=json 2>/dev/null \
+    | grep -o '"executable":"[^"]*"' | tail -1 | cut -d'"' -f4
+}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-cp "$bin" "$tmp/fuzz"
+cp "$(exe -p vdyn-mat)" "$tmp/fuzz_mat"
+cp "$(exe -p vdyn)" "$tmp/fuzz_vdyn"
 start=$(date +%s)
 rounds=0
 while (( $(date +%s) - start < budget )); do
-  VDYN_FUZZ_CASES="$per_round" CARGO_MANIFEST_DIR="$PWD" "$tmp/fuzz" --quiet >/dev/null
+  VDYN_FUZZ_CASES="$per_round" CARGO_MANIFEST_DIR="$PWD/crates/vdyn-mat" "$tmp/fuzz_mat" --quiet >/dev/null
+  VDYN_FUZZ_CASES="$per_round" CARGO_MANIFEST_DIR="$PWD" "$tmp/fuzz_vdyn" --quiet >/dev/null
   rounds=$((rounds + 1))
 done
-echo "fuzz: $rounds rounds of 2×$per_round cases ($((rounds * 2 * per_round)) inputs) in $(( $(date +%s) - start )) s without a failure"
+echo "fuzz: $rounds rounds of 2×2×$per_round cases ($((rounds * 4 * per_round)) inputs) in $(( $(date +%s) - start )) s without a failure"

@@ -1,6 +1,7 @@
-//! vdyn's own MAT decoder against the independent `matfile` crate: the same names,
-//! dimensions and values for every numeric variable of the bundled data and the fuzz corpus
-//! (uncompressed and compressed, as MATLAB, Octave and scipy write them).
+//! vdyn's MAT decoder (the `vdyn-mat` crate, through vdyn's io layer) against the
+//! independent `matfile` crate: the same names, dimensions and values for every numeric
+//! variable of the bundled data and the reader's fuzz corpus (uncompressed and compressed,
+//! as MATLAB, Octave and scipy write them).
 
 use std::path::Path;
 
@@ -22,7 +23,7 @@ fn vdyn_and_matfile_decode_the_same_numbers() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let mut files: Vec<_> = std::fs::read_dir(root.join("data"))
         .unwrap()
-        .chain(std::fs::read_dir(root.join("tests/fuzz_corpus")).unwrap())
+        .chain(std::fs::read_dir(root.join("crates/vdyn-mat/tests/fuzz_corpus")).unwrap())
         .map(|e| e.unwrap().path())
         .filter(|p| p.extension().is_some_and(|x| x == "mat"))
         .collect();

@@ -213,9 +213,6 @@ fn run(cli: Cli) -> Result<Output> {
 /// Runs vdyn with the process arguments; returns the exit code.
 pub fn main() -> i32 {
     std::panic::set_hook(Box::new(|info| {
-        if crate::io::mat::panic_is_expected() {
-            return;
-        }
         let loc = info
             .location()
             .map(|l| format!(" at {}:{}", l.file(), l.line()))

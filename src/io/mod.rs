@@ -5,7 +5,6 @@ pub mod config;
 pub mod fitfile;
 pub mod handling;
 pub mod mat;
-pub mod mat73;
 pub mod names;
 pub mod road;
 pub mod tyre_curve;

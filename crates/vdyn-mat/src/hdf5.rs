@@ -10,34 +10,22 @@
 //! read too: its `value` is the variable.
 //!
 //! Fields of a struct are listed and read as `struct.field` (nested structs as
-//! `a.b.c`, at most [`MAX_DEPTH`] deep). The reading limits of [`super::mat::Limits`] apply
-//! to every dataset's declared size before it is read.
+//! `a.b.c`, at most [`MAX_DEPTH`] deep). The [`Limits`] apply to every dataset's declared
+//! size (8 bytes per element) before it is read.
 
-use super::mat::{limits, MatClass, VarInfo};
-use crate::error::{Error, Result};
+use crate::array::{MatClass, Scanned, VarInfo};
+use crate::error::{Error, Format, Result};
+use crate::limits::{Budget, Limits};
+use crate::printable;
 use hdf5_pure::{AttrValue, File, Group};
-use std::path::Path;
 
 /// Deepest struct nesting read.
 pub const MAX_DEPTH: usize = 4;
 
-/// One variable: its listing and, when read, its numbers.
-pub struct Variable {
-    /// Name (dotted for struct fields), dimensions, class.
-    pub info: VarInfo,
-    /// Column-major values of a real numeric variable, when read.
-    pub data: Option<Vec<f64>>,
-}
-
-fn corrupt(path: &Path, e: impl std::fmt::Display) -> Error {
-    Error::file(
-        path,
-        format!(
-            "corrupt or unsupported MATLAB v7.3 (HDF5) file ({})",
-            super::mat::printable(&e.to_string())
-        ),
-        "re-save it from MATLAB/Octave with save(..., '-v7') or check that it was copied completely",
-    )
+fn corrupt(e: impl std::fmt::Display) -> Error {
+    Error::Hdf5 {
+        message: printable(&e.to_string()),
+    }
 }
 
 fn class_of(attrs: &std::collections::HashMap<String, AttrValue>) -> Option<String> {
@@ -68,48 +56,46 @@ fn matlab_class(name: &str) -> MatClass {
 }
 
 /// Lists (and with `data` reads) every variable of an HDF5 MAT file.
-pub fn read(path: &Path, bytes: &[u8], data: bool) -> Result<Vec<Variable>> {
-    let file = File::from_bytes(bytes.to_vec()).map_err(|e| corrupt(path, e))?;
+pub(crate) fn read(bytes: &[u8], data: bool, limits: &Limits) -> Result<Vec<Scanned>> {
+    let file = File::from_bytes(bytes.to_vec()).map_err(corrupt)?;
     let mut out = Vec::new();
-    let mut budget = limits().max_input_bytes;
-    walk_group(path, &file.root(), "", data, 0, &mut budget, &mut out)?;
+    let mut budget = Budget::new(limits);
+    walk_group(&file.root(), "", data, 0, &mut budget, &mut out)?;
     Ok(out)
 }
 
-#[allow(clippy::too_many_arguments)]
 fn walk_group(
-    path: &Path,
     g: &Group,
     prefix: &str,
     data: bool,
     depth: usize,
-    budget: &mut u64,
-    out: &mut Vec<Variable>,
+    budget: &mut Budget,
+    out: &mut Vec<Scanned>,
 ) -> Result<()> {
-    let mut datasets = g.datasets().map_err(|e| corrupt(path, e))?;
+    let mut datasets = g.datasets().map_err(corrupt)?;
     datasets.sort();
-    let mut groups = g.groups().map_err(|e| corrupt(path, e))?;
+    let mut groups = g.groups().map_err(corrupt)?;
     groups.sort();
     // MATLAB keeps cell contents and references in "#refs#"; they are not variables.
     groups.retain(|n| !n.starts_with('#'));
     for name in &datasets {
-        let ds = g.dataset(name).map_err(|e| corrupt(path, e))?;
-        let full = format!("{prefix}{}", super::mat::printable(name));
-        out.push(dataset(path, &ds, &full, data, budget)?);
+        let ds = g.dataset(name).map_err(corrupt)?;
+        let full = format!("{prefix}{}", printable(name));
+        out.push(dataset(&ds, &full, data, budget)?);
     }
     for name in &groups {
-        let sub = g.group(name).map_err(|e| corrupt(path, e))?;
-        let full = format!("{prefix}{}", super::mat::printable(name));
-        let attrs = sub.attrs().map_err(|e| corrupt(path, e))?;
-        let mut members = sub.datasets().map_err(|e| corrupt(path, e))?;
+        let sub = g.group(name).map_err(corrupt)?;
+        let full = format!("{prefix}{}", printable(name));
+        let attrs = sub.attrs().map_err(corrupt)?;
+        let mut members = sub.datasets().map_err(corrupt)?;
         members.sort();
         // Octave's layout: a group with `type` and `value` is one variable.
         if class_of(&attrs).is_none()
             && members.iter().any(|m| m == "value")
             && members.iter().any(|m| m == "type")
         {
-            let ds = sub.dataset("value").map_err(|e| corrupt(path, e))?;
-            let mut v = dataset(path, &ds, &full, data, budget)?;
+            let ds = sub.dataset("value").map_err(corrupt)?;
+            let mut v = dataset(&ds, &full, data, budget)?;
             if v.info.class == MatClass::Other(0) {
                 v.info.class = MatClass::Double;
             }
@@ -117,10 +103,10 @@ fn walk_group(
             continue;
         }
         let mut fields = members.clone();
-        fields.extend(sub.groups().map_err(|e| corrupt(path, e))?);
+        fields.extend(sub.groups().map_err(corrupt)?);
         fields.sort();
-        let fields: Vec<String> = fields.iter().map(|f| super::mat::printable(f)).collect();
-        out.push(Variable {
+        let fields: Vec<String> = fields.iter().map(|f| printable(f)).collect();
+        out.push(Scanned {
             info: VarInfo {
                 name: full.clone(),
                 dims: vec![1, 1],
@@ -129,31 +115,23 @@ fn walk_group(
                 fields: fields.clone(),
             },
             data: None,
+            fields: Vec::new(),
         });
         if depth + 1 < MAX_DEPTH {
-            walk_group(
-                path,
-                &sub,
-                &format!("{full}."),
-                data,
-                depth + 1,
-                budget,
-                out,
-            )?;
+            walk_group(&sub, &format!("{full}."), data, depth + 1, budget, out)?;
         }
     }
     Ok(())
 }
 
 fn dataset(
-    path: &Path,
     ds: &hdf5_pure::Dataset,
     name: &str,
     data: bool,
-    budget: &mut u64,
-) -> Result<Variable> {
-    let shape = ds.shape().map_err(|e| corrupt(path, e))?;
-    let attrs = ds.attrs().map_err(|e| corrupt(path, e))?;
+    budget: &mut Budget,
+) -> Result<Scanned> {
+    let shape = ds.shape().map_err(corrupt)?;
+    let attrs = ds.attrs().map_err(corrupt)?;
     let mut dims: Vec<usize> = shape.iter().rev().map(|&d| d as usize).collect();
     if dims.len() == 1 {
         dims.push(1);
@@ -162,39 +140,14 @@ fn dataset(
         dims = vec![1, 1];
     }
     let numel = dims.iter().try_fold(1usize, |a, &d| a.checked_mul(d));
-    let lim = limits();
-    let Some(numel) = numel else {
-        return Err(corrupt(
-            path,
-            format!("variable '{name}' declares dimensions whose product overflows"),
-        ));
-    };
-    if numel as u64 > lim.max_samples {
-        return Err(Error::file(
-            path,
-            format!(
-                "variable '{name}' declares {numel} elements (limit {} elements)",
-                lim.max_samples
-            ),
-            "raise it with --max-samples N or [limits] max_samples in vehicle.toml if the file is trusted",
-        ));
-    }
-    let bytes = 8 * numel as u64;
-    if bytes > *budget {
-        return Err(Error::file(
-            path,
-            format!("variable '{name}' would take {}", super::mat::bytes_text(bytes)),
-            "raise it with --max-input or [limits] max_input_bytes in vehicle.toml if the file is trusted",
-        ));
-    }
-    *budget -= bytes;
+    let numel = budget.charge(name, &dims, numel, |n| 8 * n as u64, Format::Hdf5)?;
     // A MATLAB empty array is stored as its dimensions with MATLAB_empty set.
     let empty = matches!(
         attrs.get("MATLAB_empty"),
         Some(AttrValue::U8(1) | AttrValue::U64(1) | AttrValue::I32(1) | AttrValue::U32(1))
     );
     let class_name = class_of(&attrs);
-    let dtype = ds.dtype().map_err(|e| corrupt(path, e))?;
+    let dtype = ds.dtype().map_err(corrupt)?;
     use hdf5_pure::DType;
     let numeric_dtype = matches!(
         dtype,
@@ -219,21 +172,19 @@ fn dataset(
         dims = vec![0, 0];
     }
     let values = if data && class.is_numeric() && numeric_dtype && !empty {
-        let v = ds.read_f64().map_err(|e| corrupt(path, e))?;
+        let v = ds.read_f64().map_err(corrupt)?;
         if v.len() != numel {
-            return Err(corrupt(
-                path,
-                format!(
-                    "variable '{name}' holds {} values for dimensions of {numel}",
-                    v.len()
-                ),
-            ));
+            return Err(Error::ValueCount {
+                name: name.to_string(),
+                values: v.len(),
+                declared: numel,
+            });
         }
         Some(v)
     } else {
         None
     };
-    Ok(Variable {
+    Ok(Scanned {
         info: VarInfo {
             name: name.to_string(),
             dims,
@@ -242,5 +193,6 @@ fn dataset(
             fields: Vec::new(),
         },
         data: values,
+        fields: Vec::new(),
     })
 }

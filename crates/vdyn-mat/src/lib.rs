@@ -1,0 +1,232 @@
+//! A reader of MATLAB MAT files for untrusted input, and a small Level 5 writer.
+//!
+//! Reading lists every variable of a file (name, dimensions, class, complex flag, a
+//! struct's field names) and decodes the real numeric ones as f64 in MATLAB's column-major
+//! order, with the fields of a 1×1 struct as `struct.field` variables, so that a caller can
+//! say exactly what is wrong with a file: a truncated one ([`Error::Truncated`] with the
+//! offset and the last whole variable), a cell or char variable ([`Error::NotNumeric`]),
+//! complex data ([`Error::Complex`]).
+//!
+//! Formats:
+//! - MAT-file Level 5 (MATLAB `-v6`, `-v7` with zlib-compressed variables, either byte
+//!   order), by the crate's own bounds-checked parser (`level5`);
+//! - MAT v7.3 (HDF5 behind a 512-byte MAT header) and Octave's `save -hdf5`, through the
+//!   pure-Rust `hdf5-pure` crate (`hdf5`). A file whose first bytes (or bytes 512..520)
+//!   are the HDF5 signature, or whose text starts `MATLAB 7.3`, is read as HDF5.
+//!
+//! A file is untrusted input: its size and every variable's declared size are checked
+//! against the [`Limits`] passed to each call before anything is read or inflated, each
+//! compressed variable is inflated once and never beyond its declared size, and [`scan`]
+//! lists a file from the headers alone. The crate keeps no global state and does not panic
+//! on any input (fuzzed: `tests/fuzz.rs` over the seed corpus in `tests/fuzz_corpus/`).
+//!
+//! Writing ([`encode`]) produces uncompressed Level 5 files holding real double matrices.
+//!
+//! ```
+//! use vdyn_mat::{encode, read, Limits, MatArray};
+//! let bytes = encode(&[MatArray::column("t", vec![0.0, 0.01, 0.02])], "example");
+//! let file = read(&bytes, &Limits::default()).unwrap();
+//! assert_eq!(file.get("t").unwrap().data, vec![0.0, 0.01, 0.02]);
+//! assert!(matches!(file.get("r"), Err(vdyn_mat::Error::Missing { .. })));
+//! ```
+
+mod array;
+mod error;
+mod hdf5;
+mod level5;
+mod limits;
+mod write;
+
+pub use array::{describe, printable, MatArray, MatClass, MatFile, VarInfo};
+pub use error::{Error, Format, Result};
+pub use hdf5::MAX_DEPTH as MAX_HDF5_DEPTH;
+pub use level5::MAX_STRUCT_DEPTH;
+pub use limits::{bytes_text, Limits, DEFAULT_MAX_INPUT_BYTES, DEFAULT_MAX_SAMPLES};
+pub use write::encode;
+
+use array::Scanned;
+use std::path::Path;
+
+const HDF5_SIGNATURE: &[u8] = b"\x89HDF\r\n\x1a\n";
+
+/// Reads a file's bytes; a file larger than [`Limits::max_input_bytes`] is refused
+/// ([`Error::FileTooLarge`]) before it is read. Any file, not only MAT files.
+pub fn read_file(path: &Path, limits: &Limits) -> Result<Vec<u8>> {
+    let len = std::fs::metadata(path)?.len();
+    if len > limits.max_input_bytes {
+        return Err(Error::FileTooLarge {
+            bytes: len,
+            limit: limits.max_input_bytes,
+        });
+    }
+    Ok(std::fs::read(path)?)
+}
+
+/// Walks a file of either format; with `data`, decodes the real numeric variables too.
+fn walk(bytes: &[u8], data: bool, limits: &Limits) -> Result<Vec<Scanned>> {
+    if bytes.is_empty() {
+        return Err(Error::Empty);
+    }
+    if bytes.starts_with(HDF5_SIGNATURE)
+        || bytes.get(512..520) == Some(HDF5_SIGNATURE)
+        || bytes.starts_with(b"MATLAB 7.3")
+    {
+        return hdf5::read(bytes, data, limits);
+    }
+    level5::read(bytes, data, limits)
+}
+
+/// Lists the variables of a MAT file from their headers: names, classes and sizes come
+/// from the declared dimensions, and compressed variables are inflated only as far as
+/// their headers.
+pub fn scan(bytes: &[u8], limits: &Limits) -> Result<Vec<VarInfo>> {
+    Ok(walk(bytes, false, limits)?
+        .into_iter()
+        .map(|s| s.info)
+        .collect())
+}
+
+/// Reads a MAT file: lists it and decodes its real numeric variables, each inflated once.
+pub fn read(bytes: &[u8], limits: &Limits) -> Result<MatFile> {
+    Ok(MatFile::from_scanned(walk(bytes, true, limits)?))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn file() -> Vec<u8> {
+        encode(
+            &[
+                MatArray::column("t", vec![0.0; 100]),
+                MatArray::column("ay", vec![1.0; 100]),
+            ],
+            "limits test",
+        )
+    }
+
+    #[test]
+    fn two_limits_apply_at_once_in_one_process() {
+        let bytes = file();
+        let tight = Limits {
+            max_input_bytes: 1 << 30,
+            max_samples: 50,
+        };
+        let roomy = Limits::default();
+        // Both readers run at the same time on threads of one process; each sees its own.
+        let (a, b) = std::thread::scope(|s| {
+            let a = s.spawn(|| (0..50).map(|_| read(&bytes, &tight).is_err()).all(|x| x));
+            let b = s.spawn(|| (0..50).map(|_| read(&bytes, &roomy).is_ok()).all(|x| x));
+            (a.join().unwrap(), b.join().unwrap())
+        });
+        assert!(a && b);
+        let e = read(&bytes, &tight).unwrap_err();
+        assert!(
+            matches!(e, Error::TooManyElements { ref name, elements: 100, limit: 50, format: Format::Level5 } if name == "t"),
+            "{e:?}"
+        );
+        assert_eq!(read(&bytes, &roomy).unwrap().arrays().len(), 2);
+    }
+
+    #[test]
+    fn the_byte_limit_is_spent_over_the_whole_file() {
+        let bytes = file();
+        // Each variable's element is a little over 800 bytes: the first fits, the second not.
+        let one = Limits {
+            max_input_bytes: 1000,
+            max_samples: 1000,
+        };
+        let e = read(&bytes, &one).unwrap_err();
+        assert!(
+            matches!(e, Error::VariableTooLarge { ref name, limit: 1000, .. } if name == "ay"),
+            "{e:?}"
+        );
+        let both = Limits {
+            max_input_bytes: 2000,
+            max_samples: 1000,
+        };
+        assert_eq!(scan(&bytes, &both).unwrap().len(), 2);
+    }
+
+    #[test]
+    fn a_file_over_the_limit_is_not_read() {
+        let dir = std::env::temp_dir().join(format!("vdyn-mat-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join("big.mat");
+        std::fs::write(&p, file()).unwrap();
+        let small = Limits {
+            max_input_bytes: 100,
+            max_samples: 1000,
+        };
+        let e = read_file(&p, &small).unwrap_err();
+        let len = file().len() as u64;
+        assert!(
+            matches!(e, Error::FileTooLarge { bytes, limit: 100 } if bytes == len),
+            "{e:?}"
+        );
+        assert_eq!(read_file(&p, &Limits::default()).unwrap(), file());
+        let e = read_file(&dir.join("absent.mat"), &Limits::default()).unwrap_err();
+        assert!(
+            matches!(e, Error::Io { ref source } if source.kind() == std::io::ErrorKind::NotFound)
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn decoding_errors_name_the_damage() {
+        let l = Limits::default();
+        assert!(matches!(read(b"", &l), Err(Error::Empty)));
+        assert!(matches!(read(b"t,ay\n0,1\n", &l), Err(Error::NotMat)));
+        let mut b = file();
+        b[126] = b'X';
+        assert!(matches!(read(&b, &l), Err(Error::NoEndian)));
+        // Cut inside the second variable: the first was read whole.
+        let b = file();
+        let cut = &b[..b.len() - 20];
+        let e = read(cut, &l).unwrap_err();
+        assert!(
+            matches!(e, Error::Truncated { after: Some(ref v), offset } if v == "t" && offset > 128),
+            "{e:?}"
+        );
+        // Cut inside the first.
+        let e = read(&b[..200], &l).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                Error::Truncated {
+                    after: None,
+                    offset: 128
+                }
+            ),
+            "{e:?}"
+        );
+        // A corrupt HDF5 file.
+        let mut h = HDF5_SIGNATURE.to_vec();
+        h.extend([0u8; 64]);
+        assert!(matches!(read(&h, &l), Err(Error::Hdf5 { .. })));
+    }
+
+    #[test]
+    fn asking_for_an_unreadable_variable_says_why() {
+        let b = encode(&[MatArray::column("t", vec![1.0, 2.0])], "x");
+        let f = read(&b, &Limits::default()).unwrap();
+        let e = f.get("r").unwrap_err();
+        assert!(
+            matches!(e, Error::Missing { ref name, ref available } if name == "r" && available.len() == 1)
+        );
+        assert_eq!(f.resolve("t").unwrap().as_deref(), Some("t"));
+        assert_eq!(f.resolve("r").unwrap(), None);
+    }
+
+    #[test]
+    fn the_writer_round_trips_and_keeps_the_description_in_the_header() {
+        let m = MatArray::from_columns("m", &[&[1.0, 2.0], &[3.0, -4.5]]);
+        let b = encode(std::slice::from_ref(&m), "written by a test");
+        assert!(b.starts_with(b"MATLAB 5.0 MAT-file, written by a test"));
+        assert_eq!(&b[126..128], b"IM");
+        let f = read(&b, &Limits::default()).unwrap();
+        assert_eq!(f.get("m").unwrap(), &m);
+        assert_eq!(f.vars[0].class, MatClass::Double);
+        assert_eq!(f.vars[0].dims, vec![2, 2]);
+    }
+}
