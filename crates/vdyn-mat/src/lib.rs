@@ -115,8 +115,8 @@ mod tests {
         let roomy = Limits::default();
         // Both readers run at the same time on threads of one process; each sees its own.
         let (a, b) = std::thread::scope(|s| {
-            let a = s.spawn(|| (0..50).map(|_| read(&bytes, &tight).is_err()).all(|x| x));
-            let b = s.spawn(|| (0..50).map(|_| read(&bytes, &roomy).is_ok()).all(|x| x));
+            let a = s.spawn(|| (0..50).all(|_| read(&bytes, &tight).is_err()));
+            let b = s.spawn(|| (0..50).all(|_| read(&bytes, &roomy).is_ok()));
             (a.join().unwrap(), b.join().unwrap())
         });
         assert!(a && b);
