@@ -114,7 +114,7 @@ fn on_linear_data_the_axle_fit_returns_the_linear_stiffness_and_sees_no_saturati
     assert!(ax
         .warnings
         .iter()
-        .any(|w| w.contains("no saturation is visible")));
+        .any(|w| matches!(w, vdyn::study::Warning::NoSaturation { .. })));
     for (i, c) in [p.c1, p.c2].iter().enumerate() {
         let dev = ax.small_signal[i].value / c - 1.0;
         assert!(dev.abs() < 2e-3, "axle {i}: {dev:+.5}");

@@ -148,7 +148,10 @@ fn a_campaign_report_has_a_page_and_a_row_per_case_true_to_its_truth() {
         assert!(a == b, "{f} differs between --jobs 1 and the default");
     }
     // Every row is counted by its verdict in the section's sentence.
-    let n_under = rows.iter().filter(|r| r.verdict == "understeer").count();
+    let n_under = rows
+        .iter()
+        .filter(|r| r.verdict == vdyn::study::verdict::Steer::Understeer)
+        .count();
     assert!(index.contains(&format!(
         "6 cases in the order of vehicle.toml: {n_under} understeer"
     )));

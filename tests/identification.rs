@@ -8,6 +8,7 @@ use common::*;
 use num_complex::Complex64;
 use vdyn::ident::frf::{self, Band, FrfData, NOT_RELAXATION};
 use vdyn::ident::lsq::{self, Problem};
+use vdyn::ident::warning::FitWarning;
 use vdyn::model::single_track::{Params, AY, R};
 use vdyn::study::{cornering, dynamics, InputFile, Test};
 
@@ -274,11 +275,15 @@ fn a_failed_solve_is_a_warning_never_a_silent_start() {
     let r = lsq::solve(&Flat, &[3.0], &[(1.0, 10.0)], "flat").unwrap();
     assert!(!r.converged);
     assert!(
-        r.warnings[0].contains("the solver failed") && r.warnings[0].contains("starting point"),
+        matches!(r.warnings[0], FitWarning::SolverFailed { .. })
+            && r.warnings[0].to_string().contains("starting point"),
         "{:?}",
         r.warnings
     );
-    assert!(r.warnings.iter().any(|w| w.contains("rank-deficient")));
+    assert!(r
+        .warnings
+        .iter()
+        .any(|w| matches!(w, FitWarning::RankDeficient { .. })));
     // A parameter at zero still gets a Jacobian.
     let j = lsq::jacobian(&Offset, &[0.0]);
     assert!((j[(0, 0)] - 1.0).abs() < 1e-6, "{j}");

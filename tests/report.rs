@@ -391,40 +391,76 @@ fn report_of_another_vehicle_is_true_for_that_vehicle() {
         "numbers not in summary.json: {missing:#?}"
     );
 
-    // (b) Each verdict word matches the sign and size of the η it describes.
-    for c in summary["cases"].as_array().unwrap() {
-        let cs = &c["cornering"];
-        let name = cs["case"].as_str().unwrap();
-        let eta = cs["result"]["free"]["understeer_gradient_deg_per_g"]["value"]
-            .as_f64()
-            .unwrap();
-        let tol = cs["neutral_tolerance_deg_per_g"].as_f64().unwrap();
-        let word = if eta > tol {
-            "understeered"
-        } else if eta < -tol {
-            "oversteered"
-        } else {
-            "neutral"
-        };
-        assert!(
-            md.contains(&format!("{name} is {word} (")),
-            "{name}: η = {eta} should read '{word}'"
-        );
-        for other in ["understeered", "oversteered", "neutral"] {
-            if other != word {
-                assert!(
-                    !md.contains(&format!("{name} is {other} (")),
-                    "{name} {other}"
-                );
-            }
-        }
-    }
-    let verdicts: Vec<&str> = summary["cases"]
+    // (b) The typed verdicts of summary.json agree with the numbers they are decided from,
+    // recomputed here from the same summary: the steer verdict from η (chosen formulation:
+    // the free intercepts) and its stated band, the special speed from √(l/|η|) in closed
+    // form (to 1e-9 relative: the same arithmetic), the side-by-side row from the case's own
+    // verdict, the lane change's count of worse pairs from the four fit pairs. The report
+    // then names each case with the word of its typed verdict.
+    let mut verdicts = Vec::new();
+    for (c, row) in summary["cases"]
         .as_array()
         .unwrap()
         .iter()
-        .map(|c| c["cornering"]["verdict"].as_str().unwrap())
-        .collect();
+        .zip(summary["rows"].as_array().unwrap())
+    {
+        let cs = &c["cornering"];
+        let name = cs["case"].as_str().unwrap();
+        let eta = &cs["result"]["free"];
+        let eta_deg = eta["understeer_gradient_deg_per_g"]["value"]
+            .as_f64()
+            .unwrap();
+        let eta_si = eta["understeer_gradient"]["value"].as_f64().unwrap();
+        let tol = cs["neutral_tolerance_deg_per_g"].as_f64().unwrap();
+        let (verdict, adjective) = if eta_deg > tol {
+            ("understeer", "understeered")
+        } else if eta_deg < -tol {
+            ("oversteer", "oversteered")
+        } else {
+            ("neutral", "neutral")
+        };
+        assert_eq!(cs["verdict"], verdict, "{name}: η = {eta_deg} deg/g");
+        assert_eq!(row["verdict"], verdict, "{name}: the side-by-side row");
+        let l = cs["vehicle"]["wheelbase"].as_f64().unwrap();
+        let sp = &cs["special_speed"];
+        let kind = if eta_si > 0.0 {
+            "characteristic"
+        } else {
+            "critical"
+        };
+        assert_eq!(sp["kind"], kind, "{name}");
+        let kmh = (l / eta_si.abs()).sqrt() * 3.6;
+        assert!(
+            (sp["kmh"].as_f64().unwrap() / kmh - 1.0).abs() < 1e-9,
+            "{name}: {sp} vs {kmh} km/h"
+        );
+        let k = &c["comparison"];
+        let fits = |key: &str| -> Vec<f64> {
+            k[key]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|v| v.as_f64().unwrap())
+                .collect()
+        };
+        let (jr, jx, lr, lx) = (
+            fits("jturn_rigid"),
+            fits("jturn_relaxed"),
+            fits("lane_rigid"),
+            fits("lane_relaxed"),
+        );
+        let worse =
+            (0..2).filter(|&i| lr[i] < jr[i]).count() + (0..2).filter(|&i| lx[i] < jx[i]).count();
+        assert_eq!(
+            k["verdict"]["worse"], worse,
+            "{name}: lane change vs J-turn"
+        );
+        assert!(
+            md.contains(&format!("{name} is {adjective} (")),
+            "{name}: the report words its verdict {verdict} as '{adjective}'"
+        );
+        verdicts.push(verdict);
+    }
     assert_eq!(
         verdicts,
         ["understeer", "neutral", "oversteer"],

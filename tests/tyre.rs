@@ -5,6 +5,7 @@ mod common;
 
 use common::*;
 use vdyn::ident::tyre::{fit, Sweep, TyrePoint};
+use vdyn::ident::warning::FitWarning;
 use vdyn::model::brush::{exercise_params, forces};
 
 fn brush_points(cp: f64, mu: f64) -> Vec<TyrePoint> {
@@ -57,10 +58,13 @@ fn brush_fit_recovers_brush_generated_parameters() {
 #[test]
 fn contact_scale_without_moment_is_flagged_non_identifiable() {
     let r = fit(brush_points(7.3e6, 0.95), exercise_params(), true, "test").unwrap();
-    let w = r.fit.warnings.join(";");
+    let w = &r.fit.warnings;
     assert!(
-        w.contains("rank-deficient") || w.contains("ill-conditioned"),
-        "{w}"
+        w.iter().any(|w| matches!(
+            w,
+            FitWarning::RankDeficient { .. } | FitWarning::IllConditioned { .. }
+        )),
+        "{w:?}"
     );
 }
 

@@ -5,7 +5,7 @@ use crate::error::Result;
 use crate::ident::cornering::{Formulation, Interval, Options, RadiusMode};
 use crate::io::fitfile;
 use crate::plot;
-use crate::study::cornering::{self, CorneringStudy, SpecialSpeed};
+use crate::study::cornering::{self, CorneringStudy};
 use serde::Serialize;
 use std::fmt::Write;
 
@@ -251,15 +251,6 @@ fn formulation_lines(t: &mut String, f: &Formulation) {
     );
 }
 
-/// The speed sentence of a case.
-pub fn speed_text(s: SpecialSpeed) -> String {
-    match s {
-        SpecialSpeed::Characteristic { kmh } => format!("characteristic speed {kmh:.1} km/h"),
-        SpecialSpeed::Critical { kmh } => format!("critical speed {kmh:.1} km/h"),
-        SpecialSpeed::None => "neutral: no characteristic speed".into(),
-    }
-}
-
 /// The cornering figures of one case.
 pub fn cornering_figures(s: &CorneringStudy) -> Vec<plot::Figure> {
     let is = s.vehicle.steering_ratio;
@@ -350,7 +341,7 @@ pub fn cornering_text(s: &CorneringStudy, fits: &std::path::Path) -> String {
         f.name,
         s.verdict.word(),
         s.neutral_tolerance_deg_per_g,
-        speed_text(s.special_speed)
+        s.special_speed
     );
     let _ = writeln!(
         t,

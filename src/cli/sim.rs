@@ -100,7 +100,7 @@ pub fn text(r: &ManoeuvreStudy) -> String {
     let _ = writeln!(
         t,
         "    record {}",
-        crate::study::zeroing::describe(r.zeros.as_ref())
+        crate::study::wording::zeroing(r.zeros.as_ref())
     );
     let _ = writeln!(
         t,

@@ -24,6 +24,7 @@
 use crate::error::{Error, Result};
 use crate::ident::cornering::RunMean;
 use crate::ident::lsq::{self, FitResult, Problem};
+use crate::ident::warning::FitWarning;
 use crate::ident::{Interval, Uncertain};
 use crate::model::axle::AxleCurve;
 use crate::model::brush::BrushParams;
@@ -147,7 +148,7 @@ pub struct AxleFit {
     /// The straight line.
     pub linear: Option<CurveFit>,
     /// Why a characteristic could not be fitted.
-    pub warnings: Vec<String>,
+    pub warnings: Vec<FitWarning>,
     /// The one with the smaller AIC.
     pub chosen: CurveKind,
     /// Secant stiffness at the run of largest |α| [N/rad].
@@ -292,7 +293,11 @@ fn fit_curve(
             what,
             format!(
                 "the {kind:?} axle characteristic cannot be fitted: {}",
-                fit.warnings.join("; ")
+                fit.warnings
+                    .iter()
+                    .map(ToString::to_string)
+                    .collect::<Vec<_>>()
+                    .join("; ")
             ),
             "check the steady-state runs (a_y range, slip angles)",
         ));
@@ -368,7 +373,11 @@ pub fn fit(
         let mut ok = |r: Result<CurveFit>, name: &str| match r {
             Ok(c) => Some(c),
             Err(e) => {
-                warnings.push(format!("{} axle, {name}: {e}", ["front", "rear"][i]));
+                warnings.push(FitWarning::CurveNotFitted {
+                    axle: ["front", "rear"][i].into(),
+                    curve: name.into(),
+                    error: e.to_string(),
+                });
                 None
             }
         };
@@ -393,7 +402,11 @@ pub fn fit(
                     format!(
                         "no axle characteristic can be fitted to the {} axle: {}",
                         ["front", "rear"][i],
-                        warnings.join("; ")
+                        warnings
+                            .iter()
+                            .map(ToString::to_string)
+                            .collect::<Vec<_>>()
+                            .join("; ")
                     ),
                     "check the steady-state runs (a_y range, slip angles)",
                 ))

@@ -35,6 +35,7 @@ use crate::error::{Error, Result};
 use crate::ident::lsq::{self, FitResult, Problem};
 use crate::ident::qp;
 use crate::ident::stats::t_quantile_975;
+use crate::ident::warning::FitWarning;
 use crate::io::handling::HandlingData;
 use crate::model::single_track::Params;
 use crate::model::single_track::VehicleCase;
@@ -46,8 +47,6 @@ use serde::Serialize;
 pub const C_BOUNDS: (f64, f64) = (1e3, 1e7);
 /// Bounds on the steering offset c_δ (front wheel) [rad] and side-slip offset [rad].
 pub const OFFSET_BOUNDS: (f64, f64) = (-0.1, 0.1);
-/// |η| below this is called neutral steer [deg/g].
-pub const NEUTRAL_TOLERANCE_DEG_PER_G: f64 = 0.1;
 /// Radius spread between runs that triggers a warning.
 pub const RADIUS_SPREAD_WARNING: f64 = 0.10;
 
@@ -375,17 +374,6 @@ pub struct Formulation {
 /// warning.
 pub const QP_ARGMIN_TOLERANCE: f64 = 1e-6;
 
-/// Understeer verdict.
-pub fn verdict(eta_deg_per_g: f64) -> &'static str {
-    if eta_deg_per_g > NEUTRAL_TOLERANCE_DEG_PER_G {
-        "understeer"
-    } else if eta_deg_per_g < -NEUTRAL_TOLERANCE_DEG_PER_G {
-        "oversteer"
-    } else {
-        "neutral"
-    }
-}
-
 /// The whole steady-state identification of one case.
 #[derive(Clone, Debug, Serialize)]
 pub struct CorneringResult {
@@ -412,7 +400,7 @@ pub struct CorneringResult {
     /// The exercise's formulation (fixed intercepts).
     pub fixed: Formulation,
     /// Warnings.
-    pub warnings: Vec<String>,
+    pub warnings: Vec<FitWarning>,
 }
 
 impl CorneringResult {
@@ -550,17 +538,18 @@ fn formulation(prob: &SteadyStateProblem, is: f64, what: &str) -> Result<Formula
     ];
     let mut fit = fit;
     if diff > QP_ARGMIN_TOLERANCE {
-        fit.warnings.push(format!(
-            "the QP (clarabel) and argmin solutions differ by {diff:.1e}, more than {QP_ARGMIN_TOLERANCE:.0e}"
-        ));
+        fit.warnings.push(FitWarning::QpArgminDiffer {
+            difference: diff,
+            tolerance: QP_ARGMIN_TOLERANCE,
+        });
     }
     let eta_default = u_eta.default;
     let half = (eta_default.ci95[1] - eta_default.ci95[0]) / 2.0;
     if half > eta_default.value.abs() {
-        fit.warnings.push(format!(
-            "the 95% interval of the understeer gradient ({:.3} ± {:.3} deg/g) is wider than its value: its sign is not established",
-            eta_default.value, half
-        ));
+        fit.warnings.push(FitWarning::EtaSignUnknown {
+            value: eta_default.value,
+            half_width: half,
+        });
     }
     Ok(Formulation {
         name: if prob.free {
@@ -610,12 +599,11 @@ pub fn fit(d: &HandlingData, veh: &VehicleCase, opts: Options) -> Result<Corneri
     let radius = radius_summary(&runs);
     let mut warnings = Vec::new();
     if radius.max / radius.min - 1.0 > RADIUS_SPREAD_WARNING {
-        warnings.push(format!(
-            "the corner radius varies by {:.0}% between runs ({:.1} to {:.1} m): not one circle; consider --radius per-run",
-            100.0 * (radius.max / radius.min - 1.0),
-            radius.min,
-            radius.max
-        ));
+        warnings.push(FitWarning::RadiusSpread {
+            percent: 100.0 * (radius.max / radius.min - 1.0),
+            min: radius.min,
+            max: radius.max,
+        });
     }
     let used: Vec<&RunMean> = runs
         .iter()
@@ -749,20 +737,20 @@ pub fn fit(d: &HandlingData, veh: &VehicleCase, opts: Options) -> Result<Corneri
     let fixed = formulation(&mk(false), is, &what)?;
     for (n, f) in [("free", &free), ("fixed", &fixed)] {
         for w in &f.fit.warnings {
-            warnings.push(format!("{n} intercepts: {w}"));
+            warnings.push(FitWarning::Intercepts {
+                formulation: n.into(),
+                warning: Box::new(w.clone()),
+            });
         }
     }
     let disjoint = |a: &Interval, b: &Interval| a.ci95[1] < b.ci95[0] || b.ci95[1] < a.ci95[0];
     if disjoint(&free.c1, &fixed.c1) || disjoint(&free.c2, &fixed.c2) {
-        warnings.push(format!(
-            "fixed and free intercepts disagree beyond their intervals (C1 {:.0} vs {:.0}, C2 {:.0} vs {:.0} N/rad): sensor offsets of {:.4} rad steering and {:.4} rad side slip bias the fixed formulation",
-            fixed.c1.value,
-            free.c1.value,
-            fixed.c2.value,
-            free.c2.value,
-            free.steer_offset.map_or(0.0, |o| o.value),
-            free.beta_offset.map_or(0.0, |o| o.value),
-        ));
+        warnings.push(FitWarning::InterceptsDisagree {
+            c1: [fixed.c1.value, free.c1.value],
+            c2: [fixed.c2.value, free.c2.value],
+            steer_offset: free.steer_offset.map_or(0.0, |o| o.value),
+            beta_offset: free.beta_offset.map_or(0.0, |o| o.value),
+        });
     }
     Ok(CorneringResult {
         case: veh.case.clone(),

@@ -17,6 +17,7 @@
 
 use crate::error::{Error, Result};
 use crate::ident::stats::t_quantile_975;
+use crate::ident::warning::FitWarning;
 use argmin::core::{CostFunction, Executor, Gradient, Jacobian, Operator, State};
 use argmin::solver::gaussnewton::{GaussNewton, GaussNewtonLS};
 use argmin::solver::linesearch::condition::ArmijoCondition;
@@ -71,7 +72,7 @@ pub struct FitResult {
     /// Why the solver stopped.
     pub termination: String,
     /// Warnings (non-identifiable, ill-conditioned, bound active, solver failure).
-    pub warnings: Vec<String>,
+    pub warnings: Vec<FitWarning>,
     /// False when the solver failed and the values are its starting point.
     pub converged: bool,
 }
@@ -313,9 +314,10 @@ pub fn solve(
             }
             Err(e) => {
                 if candidates.is_empty() {
-                    failure = Some(format!(
-                        "the solver failed (Gauss-Newton: {why_plain}; with line search: {e}): the values are the starting point, not an estimate"
-                    ));
+                    failure = Some(FitWarning::SolverFailed {
+                        plain: why_plain.clone(),
+                        line_search: e.to_string(),
+                    });
                 }
             }
         }
@@ -406,15 +408,11 @@ pub fn finish(
             None => DMatrix::from_element(np, np, f64::NAN),
         }
     } else {
-        warnings.push(format!(
-            "rank-deficient Jacobian (condition number {condition:.2e}): the parameters are not identifiable from these data"
-        ));
+        warnings.push(FitWarning::RankDeficient { condition });
         DMatrix::from_element(np, np, f64::NAN)
     };
     if condition.is_finite() && condition > 1e8 && condition < 1e12 {
-        warnings.push(format!(
-            "ill-conditioned fit (condition number of the scaled JᵀJ {condition:.2e})"
-        ));
+        warnings.push(FitWarning::IllConditioned { condition });
     }
     let t = t_quantile_975(dof);
     let mut estimates = Vec::new();
@@ -428,14 +426,16 @@ pub fn finish(
         };
         let at_bound = (p[k] - lo).abs() <= tl || (hi - p[k]).abs() <= th;
         if at_bound {
-            warnings.push(format!("{} is at its bound {:.4e}", names[k], p[k]));
+            warnings.push(FitWarning::AtBound {
+                name: names[k].clone(),
+                value: p[k],
+            });
         }
         // Only for magnitudes (positive bounds): an offset may well be zero.
         if lo > 0.0 && se.is_finite() && t * se > p[k].abs() {
-            warnings.push(format!(
-                "the 95% interval of {} is wider than the estimate itself",
-                names[k]
-            ));
+            warnings.push(FitWarning::WideInterval {
+                name: names[k].clone(),
+            });
         }
         estimates.push(Estimate {
             name: names[k].clone(),
@@ -608,10 +608,13 @@ mod tests {
             }
         }
         let f = solve(&Sum, &[1.0, 1.0], &[(1e-3, 1e3), (1e-3, 1e3)], "sum");
-        let w = f.map(|f| f.warnings.join(";")).unwrap_or_default();
+        let w = f.map(|f| f.warnings).unwrap_or_default();
         assert!(
-            w.contains("rank-deficient") || w.contains("ill-conditioned"),
-            "{w}"
+            w.iter().any(|w| matches!(
+                w,
+                FitWarning::RankDeficient { .. } | FitWarning::IllConditioned { .. }
+            )),
+            "{w:?}"
         );
     }
 

@@ -10,6 +10,7 @@ pub mod lsq;
 pub mod qp;
 pub mod stats;
 pub mod tyre;
+pub mod warning;
 
 /// A value with its 95% interval.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]

@@ -87,7 +87,7 @@ impl AxleStudy {
             rear: curve(&self.axles[1]),
             small_signal_c1: self.small_signal[0],
             small_signal_c2: self.small_signal[1],
-            warnings: self.warnings.clone(),
+            warnings: super::wording::lines(&self.warnings),
         }))
     }
 
@@ -123,13 +123,15 @@ pub fn study(cs: &CorneringStudy, tyre: &BrushParams) -> Result<AxleStudy> {
     let axles = axle::fit(pts, loads, *tyre, &what)?;
     let small = axle::small_signal(&axles);
     let secant = [f.c1, f.c2];
-    let mut warnings: Vec<String> = axles.iter().flat_map(|a| a.warnings.clone()).collect();
+    let mut warnings: Vec<Warning> = axles
+        .iter()
+        .flat_map(|a| super::fit_warnings(&a.warnings))
+        .collect();
     let no_saturation = !axles.iter().any(|a| a.saturation_visible);
     if no_saturation {
-        warnings.push(format!(
-            "no saturation is visible up to |a_y| = {:.2} m/s²: the characteristics are the linear stiffness",
-            r.runs.iter().map(|m| m.ay.abs()).fold(0.0, f64::max)
-        ));
+        warnings.push(Warning::NoSaturation {
+            ay_max: r.runs.iter().map(|m| m.ay.abs()).fold(0.0, f64::max),
+        });
     }
     // Handling diagram δ − l/R against a_y (turn direction positive), front wheel.
     let l = r.a + r.b;

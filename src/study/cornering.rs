@@ -16,78 +16,7 @@ use crate::io::handling::HandlingData;
 use crate::model::single_track::{Params, VehicleCase};
 use serde::Serialize;
 
-pub use crate::ident::cornering::NEUTRAL_TOLERANCE_DEG_PER_G;
-
-/// Steering behaviour from the understeer gradient.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Steer {
-    /// η > +tolerance.
-    Understeer,
-    /// |η| ≤ tolerance.
-    Neutral,
-    /// η < −tolerance.
-    Oversteer,
-}
-
-impl Steer {
-    /// The verdict of an understeer gradient in deg/g.
-    pub fn of(eta_deg_per_g: f64) -> Self {
-        match cornering::verdict(eta_deg_per_g) {
-            "understeer" => Steer::Understeer,
-            "oversteer" => Steer::Oversteer,
-            _ => Steer::Neutral,
-        }
-    }
-    /// "understeer", "neutral" or "oversteer".
-    pub fn word(self) -> &'static str {
-        match self {
-            Steer::Understeer => "understeer",
-            Steer::Neutral => "neutral",
-            Steer::Oversteer => "oversteer",
-        }
-    }
-}
-
-/// The characteristic or critical speed of a case.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-#[serde(tag = "kind", rename_all = "lowercase")]
-pub enum SpecialSpeed {
-    /// Understeer: the speed of the largest yaw-velocity gain √(l/η) [km/h].
-    Characteristic {
-        /// [km/h].
-        kmh: f64,
-    },
-    /// Oversteer: the speed where the car becomes unstable √(−l/η) [km/h].
-    Critical {
-        /// [km/h].
-        kmh: f64,
-    },
-    /// η = 0 exactly.
-    None,
-}
-
-impl SpecialSpeed {
-    /// From η [rad/(m/s²)] and the wheelbase [m].
-    pub fn of(eta: f64, wheelbase: f64) -> Self {
-        if !(eta.is_finite()) || eta == 0.0 {
-            return SpecialSpeed::None;
-        }
-        let kmh = (wheelbase / eta.abs()).sqrt() * 3.6;
-        if eta > 0.0 {
-            SpecialSpeed::Characteristic { kmh }
-        } else {
-            SpecialSpeed::Critical { kmh }
-        }
-    }
-    /// The speed [km/h], if any.
-    pub fn kmh(self) -> Option<f64> {
-        match self {
-            SpecialSpeed::Characteristic { kmh } | SpecialSpeed::Critical { kmh } => Some(kmh),
-            SpecialSpeed::None => None,
-        }
-    }
-}
+pub use super::verdict::{SpecialSpeed, Steer, NEUTRAL_TOLERANCE_DEG_PER_G};
 
 /// How the runs beyond the fitted a_y range depart from the linear model.
 #[derive(Clone, Copy, Debug, Serialize)]
@@ -200,7 +129,7 @@ impl CorneringStudy {
                 },
                 free: form(&r.free),
                 fixed: form(&r.fixed),
-                warnings: self.warnings.clone(),
+                warnings: super::wording::lines(&self.warnings),
             })),
         ]
     }
@@ -227,7 +156,7 @@ pub fn study(
         special_speed: SpecialSpeed::of(eta, veh.wheelbase),
         yaw_gain_50_100: [p.yaw_gain(50.0 / 3.6), p.yaw_gain(100.0 / 3.6)],
         departure,
-        warnings: result.warnings.clone(),
+        warnings: super::fit_warnings(&result.warnings),
         result,
         data,
     })

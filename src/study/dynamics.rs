@@ -10,7 +10,7 @@
 //! [`frf::LAG_SHARE_MAX`] of the misfit beyond it, with the structured remainder named
 //! ([`FrfResult::relaxation_supported`], [`FrfResult::remainder`]).
 
-use super::{Folder, InputFile, Test, Warning};
+use super::{Folder, InputFile, Test};
 use crate::error::{Error, Result};
 use crate::ident::frf::{self, Band, FrfData, FrfProblem, FrfResult};
 use crate::ident::{Interval, Uncertain};
@@ -160,7 +160,7 @@ pub struct FrfStudy {
     /// The relaxation model's matrices at the test speed (item 2g).
     pub matrices: Matrices,
     /// Warnings.
-    pub warnings: Vec<Warning>,
+    pub warnings: Vec<String>,
     /// The measured FRFs.
     #[serde(skip)]
     pub data: FrfData,
@@ -201,7 +201,7 @@ impl FrfStudy {
             weighted_ssr: r.yaw_metrics.weighted_ssr,
             s2: r.yaw.s2,
             dof: r.yaw.dof,
-            warnings: r.yaw.warnings.clone(),
+            warnings: super::wording::lines(&r.yaw.warnings),
         })];
         if relaxation {
             v.push(Section::Relaxation(RelaxationSection {

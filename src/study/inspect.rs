@@ -1,6 +1,7 @@
 //! `vdyn inspect`: a MAT file's variables, and for a file that holds the handling channels,
 //! its validation against the data contract with duration, sample rate and channel ranges.
 
+use super::Warning;
 use crate::error::Result;
 use crate::io::config::ChannelSpec;
 use crate::io::handling::{self, ChannelSummary, FileKind};
@@ -48,7 +49,7 @@ pub struct Handling {
     /// Largest |a_y| [m/s²].
     pub peak_ay: f64,
     /// What looks implausible, with its number.
-    pub warnings: Vec<String>,
+    pub warnings: Vec<Warning>,
 }
 
 /// Steering-wheel rates above this are beyond what a driver or a steering robot can do
@@ -114,9 +115,10 @@ pub fn inspect(
             .to_degrees();
         let mut warnings = Vec::new();
         if rate > PLAUSIBLE_STEERING_RATE_DEG_S {
-            warnings.push(format!(
-                "steering rate {rate:.0} °/s exceeds what a driver or robot can do ({PLAUSIBLE_STEERING_RATE_DEG_S:.0} °/s): check the time base or the sampling"
-            ));
+            warnings.push(Warning::SteeringRate {
+                deg_s: rate,
+                plausible_deg_s: PLAUSIBLE_STEERING_RATE_DEG_S,
+            });
         }
         Ok(Handling {
             peak_steering_rate_deg_s: rate,

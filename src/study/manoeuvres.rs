@@ -15,6 +15,9 @@
 //! lead-in of at least [`super::zeroing::LEAD_IN_MIN`] is compared as measured.
 
 use super::dynamics::CaseModels;
+use super::verdict::{
+    LaneVsJturn, LaneVsJturnInputs, RelaxEffect, RelaxVerdict, FIT_DECIMALS, RESPONSE_TIME_DECIMALS,
+};
 use super::{Folder, InputFile, Test};
 use crate::error::{Error, Result};
 use crate::io::config::VehicleFile;
@@ -103,6 +106,37 @@ pub struct RelaxationEffect {
     pub ay_response_time_error_s: Option<[f64; 2]>,
     /// The same for r [s].
     pub r_response_time_error_s: Option<[f64; 2]>,
+    /// The a_y and r fits, rigid → relaxation, at 0.1 point.
+    pub fit: [RelaxEffect; 2],
+    /// The a_y and r response-time errors, rigid → relaxation, at 1 ms (J-turn).
+    pub response_time_error: [Option<RelaxEffect>; 2],
+    /// Whether relaxation improves the prediction, from [`Self::fit`].
+    pub verdict: RelaxVerdict,
+}
+
+impl RelaxationEffect {
+    /// The changes from the rigid to the relaxation model and their verdicts.
+    pub fn of(
+        rigid: &ModelMetrics,
+        relaxed: &ModelMetrics,
+        rt_error: [Option<[f64; 2]>; 2],
+    ) -> Self {
+        let fit = [
+            RelaxEffect::of(rigid.ay.fit_percent, relaxed.ay.fit_percent, FIT_DECIMALS),
+            RelaxEffect::of(rigid.r.fit_percent, relaxed.r.fit_percent, FIT_DECIMALS),
+        ];
+        let rt =
+            |e: Option<[f64; 2]>| e.map(|[a, b]| RelaxEffect::of(a, b, RESPONSE_TIME_DECIMALS));
+        RelaxationEffect {
+            ay_fit_change: relaxed.ay.fit_percent - rigid.ay.fit_percent,
+            r_fit_change: relaxed.r.fit_percent - rigid.r.fit_percent,
+            ay_response_time_error_s: rt_error[0],
+            r_response_time_error_s: rt_error[1],
+            fit,
+            response_time_error: [rt(rt_error[0]), rt(rt_error[1])],
+            verdict: RelaxVerdict::of(fit[0], fit[1]),
+        }
+    }
 }
 
 /// One manoeuvre of one case.
@@ -230,12 +264,8 @@ pub fn study(
         let b = pick(rt.get(2)?).response_time?;
         Some([(a - m).abs(), (b - m).abs()])
     };
-    let relaxation_effect = RelaxationEffect {
-        ay_fit_change: relaxed.ay.fit_percent - rigid.ay.fit_percent,
-        r_fit_change: relaxed.r.fit_percent - rigid.r.fit_percent,
-        ay_response_time_error_s: rt_err(|x| x.ay),
-        r_response_time_error_s: rt_err(|x| x.r),
-    };
+    let relaxation_effect =
+        RelaxationEffect::of(&rigid, &relaxed, [rt_err(|x| x.ay), rt_err(|x| x.r)]);
     Ok(ManoeuvreStudy {
         case: models.case.clone(),
         manoeuvre: which,
@@ -286,8 +316,6 @@ pub struct Comparison {
     pub lane_rigid: [f64; 2],
     /// Lane change, relaxation.
     pub lane_relaxed: [f64; 2],
-    /// Of the four (model, output) pairs, how many the lane change predicts worse.
-    pub lane_worse_count: usize,
     /// Peak |a_y| of the J-turn and the lane change [m/s²].
     pub peak_ay: [f64; 2],
     /// Upper end of the fitted linear range [m/s²].
@@ -296,27 +324,31 @@ pub struct Comparison {
     pub speed_variation_percent: [f64; 2],
     /// 90% steering-power frequency of the J-turn and the lane change [Hz].
     pub steer_f90_hz: [f64; 2],
+    /// In how many (model, output) pairs the lane change is predicted worse, and why.
+    pub verdict: LaneVsJturn,
 }
 
 /// Compares the J-turn and the lane change of a case.
 pub fn compare(j: &ManoeuvreStudy, l: &ManoeuvreStudy) -> Comparison {
     let f = |m: &ModelMetrics| [m.ay.fit_percent, m.r.fit_percent];
-    let pairs = [
-        (j.rigid.ay.fit_percent, l.rigid.ay.fit_percent),
-        (j.rigid.r.fit_percent, l.rigid.r.fit_percent),
-        (j.relaxed.ay.fit_percent, l.relaxed.ay.fit_percent),
-        (j.relaxed.r.fit_percent, l.relaxed.r.fit_percent),
-    ];
+    let verdict = LaneVsJturn::of(&LaneVsJturnInputs {
+        jturn_fits: [f(&j.rigid), f(&j.relaxed)],
+        lane_fits: [f(&l.rigid), f(&l.relaxed)],
+        peak_ay: [j.peak_ay, l.peak_ay],
+        linear_range: l.linear_range,
+        speed_variation_percent: [j.speed_variation_percent, l.speed_variation_percent],
+        steer_f90_hz: [j.steer_f90_hz, l.steer_f90_hz],
+    });
     Comparison {
         case: j.case.clone(),
         jturn_rigid: f(&j.rigid),
         jturn_relaxed: f(&j.relaxed),
         lane_rigid: f(&l.rigid),
         lane_relaxed: f(&l.relaxed),
-        lane_worse_count: pairs.iter().filter(|(a, b)| b < a).count(),
         peak_ay: [j.peak_ay, l.peak_ay],
         linear_range: l.linear_range,
         speed_variation_percent: [j.speed_variation_percent, l.speed_variation_percent],
         steer_f90_hz: [j.steer_f90_hz, l.steer_f90_hz],
+        verdict,
     }
 }

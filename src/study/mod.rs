@@ -27,6 +27,8 @@ pub mod ride;
 pub mod summary;
 pub mod timedomain;
 pub mod tyre;
+pub mod verdict;
+pub mod wording;
 pub mod zeroing;
 
 use crate::error::{Error, Result};
@@ -261,8 +263,49 @@ impl Provenance {
     }
 }
 
-/// A warning attached to a result: what was found, with its number.
-pub type Warning = String;
+/// A warning attached to a result: what was found, with its numbers (worded in
+/// [`wording`], serialised as `{"<kind>": {fields}}`).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Warning {
+    /// A warning of an identification.
+    Fit(crate::ident::warning::FitWarning),
+    /// A record's steering rate is beyond a driver's or a robot's.
+    SteeringRate {
+        /// Peak steering-wheel rate [deg/s].
+        deg_s: f64,
+        /// The plausible limit [deg/s].
+        plausible_deg_s: f64,
+    },
+    /// The damper optimum's dynamic tyre load exceeds the limit.
+    TyreLoadLimit {
+        /// Larger tyre-load RMS / static load [-].
+        worst: f64,
+        /// The limit [-].
+        limit: f64,
+    },
+    /// The sandwich covariance of a time-domain fit is singular: noise-only intervals.
+    SandwichSingular {
+        /// The record's name.
+        record: String,
+    },
+    /// No saturation of the axle characteristics is visible in the steady-state runs.
+    NoSaturation {
+        /// Largest |a_y| of the runs [m/s²].
+        ay_max: f64,
+    },
+}
+
+impl From<crate::ident::warning::FitWarning> for Warning {
+    fn from(w: crate::ident::warning::FitWarning) -> Self {
+        Warning::Fit(w)
+    }
+}
+
+/// The warnings of an identification as study warnings.
+pub fn fit_warnings(w: &[crate::ident::warning::FitWarning]) -> Vec<Warning> {
+    w.iter().cloned().map(Warning::Fit).collect()
+}
 
 /// Relative change b/a − 1 in percent.
 pub fn percent_change(from: f64, to: f64) -> f64 {

@@ -4,6 +4,7 @@
 //! every number a table or sentence quotes, and the simulated records for the figures
 //! (skipped in JSON). Units: SI, speeds of the results in m/s unless the name says km/h.
 
+use super::verdict::{CrestFactor, DamperLimit, DamperSetting, Notch};
 use super::Warning;
 use crate::error::{Error, Result};
 use crate::ident::damper::{self, DamperOptimum};
@@ -320,6 +321,8 @@ pub struct RideStudy {
     pub crest_range: [f64; 2],
     /// Crest-factor range of a Gaussian response used for the verdict.
     pub gaussian_crest: (f64, f64),
+    /// The crest-factor verdict of 1g.
+    pub crest: CrestFactor,
     /// ISO 2631-1 Wk-weighted RMS of the body CG acceleration [m/s²].
     pub wk_rms: f64,
     /// Modes of the half car.
@@ -365,12 +368,13 @@ pub struct SpectraFeatures {
     /// the first pitch-cancellation frequency, over the mean of each spectrum 15% below and
     /// above it (well below 1: a notch; NaN: the frequency lies beyond the spectra).
     pub notch_depth: [f64; 2],
+    /// The verdicts on the two depths.
+    pub notch: [Notch; 2],
 }
 
 /// A spectrum's peak counts as at a mode within this share of the mode's frequency.
 pub const NEAR_MODE_SHARE: f64 = 0.15;
-/// A notch is named when the spectrum there falls below this share of its surroundings.
-pub const NOTCH_DEPTH_MAX: f64 = 0.5;
+pub use super::verdict::NOTCH_DEPTH_MAX;
 
 /// The spectra's peaks and notches against the modes and the wheelbase filter.
 fn spectra_features(
@@ -424,6 +428,10 @@ fn spectra_features(
         peak_hz,
         peak_near_mode: near,
         notch_depth: [depth(&psd[0], heave.first()), depth(&psd[1], pitch.first())],
+        notch: [
+            Notch::of(depth(&psd[0], heave.first())),
+            Notch::of(depth(&psd[1], pitch.first())),
+        ],
     }
 }
 
@@ -503,6 +511,7 @@ pub fn ride(p: &HalfCarParams, road: &Road, file: &str, o: RideOptions) -> Resul
         table,
         crest_range,
         gaussian_crest: GAUSSIAN_CREST,
+        crest: CrestFactor::of(crest_range, GAUSSIAN_CREST),
         wk_rms,
         modes,
         wheelbase_delay_s: p.wheelbase / speed,
@@ -558,8 +567,19 @@ pub struct DamperStudy {
     pub optimum: DamperOptimum,
     /// a_w at the optimum relative to the baseline [%].
     pub comfort_change_percent: f64,
+    /// What stops the optimum: the tyre-load limit or comfort itself.
+    pub verdict: DamperLimit,
     /// Warnings (a limit that the optimum violates).
     pub warnings: Vec<Warning>,
+}
+
+impl From<&damper::DamperPoint> for DamperSetting {
+    fn from(p: &damper::DamperPoint) -> Self {
+        DamperSetting {
+            damper: [p.damper_front, p.damper_rear],
+            tyre_load: [p.tyre_load_front, p.tyre_load_rear],
+        }
+    }
 }
 
 /// Front/rear damping minimising a_w with the dynamic tyre load limited.
@@ -584,16 +604,16 @@ pub fn dampers(p: &HalfCarParams, road: &Road, o: DamperOptions) -> Result<Dampe
     let mut warnings = Vec::new();
     let worst = opt.best.tyre_load_front.max(opt.best.tyre_load_rear);
     if worst > o.limit * 1.01 {
-        warnings.push(format!(
-            "the optimum's dynamic tyre load {:.1}% exceeds the {:.0}% limit",
-            100.0 * worst,
-            100.0 * o.limit
-        ));
+        warnings.push(Warning::TyreLoadLimit {
+            worst,
+            limit: o.limit,
+        });
     }
     Ok(DamperStudy {
         options: o,
         length_used_m: length,
         comfort_change_percent: super::percent_change(opt.baseline.comfort_aw, opt.best.comfort_aw),
+        verdict: DamperLimit::of((&opt.best).into(), (&opt.baseline).into(), o.limit),
         optimum: opt,
         warnings,
     })

@@ -6,6 +6,7 @@
 //! intervals the case's items report.
 
 use super::all::CaseStudy;
+use super::verdict::Steer;
 use crate::ident::Interval;
 use serde::Serialize;
 
@@ -24,8 +25,8 @@ pub struct CaseRow {
     pub c2: Interval,
     /// Understeer gradient [deg/g].
     pub understeer_gradient_deg_per_g: Interval,
-    /// "understeer", "neutral" or "oversteer" (2d's verdict from η and its tolerance).
-    pub verdict: String,
+    /// 2d's verdict from η and its tolerance.
+    pub verdict: Steer,
     /// Characteristic (understeer) or critical (oversteer) speed [km/h]; None when neutral.
     pub special_speed_kmh: Option<f64>,
     /// Yaw inertia of the relaxation model [kg m²] (2h).
@@ -45,11 +46,6 @@ impl CaseRow {
     /// The row of a finished case.
     pub fn of(c: &CaseStudy) -> Self {
         let ch = c.cornering.chosen();
-        let special = match c.cornering.special_speed {
-            super::cornering::SpecialSpeed::Characteristic { kmh }
-            | super::cornering::SpecialSpeed::Critical { kmh } => Some(kmh),
-            super::cornering::SpecialSpeed::None => None,
-        };
         CaseRow {
             case: c.cornering.case.clone(),
             axle_masses: [
@@ -60,8 +56,8 @@ impl CaseRow {
             c1: ch.c1,
             c2: ch.c2,
             understeer_gradient_deg_per_g: ch.understeer_gradient_deg_per_g,
-            verdict: c.cornering.verdict.word().to_string(),
-            special_speed_kmh: special,
+            verdict: c.cornering.verdict,
+            special_speed_kmh: c.cornering.special_speed.kmh(),
             izz: c.frf.izz_relaxed(),
             k: c.frf.k(),
             jturn_ay_fit_percent: c.jturn.relaxed.ay.fit_percent,

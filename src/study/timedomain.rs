@@ -22,6 +22,8 @@
 
 use super::dynamics::CaseModels;
 use super::manoeuvres::{Manoeuvre, ManoeuvreStudy};
+use super::verdict::{BestWorst, Better};
+use super::Warning;
 use crate::error::{Error, Result};
 use crate::ident::frf::{IZZ_BOUNDS, K_BOUNDS};
 use crate::ident::lsq::{self, Problem};
@@ -207,7 +209,7 @@ pub struct TimeDomainFit {
     #[serde(skip)]
     pub models: CaseModels,
     /// Warnings.
-    pub warnings: Vec<String>,
+    pub warnings: Vec<Warning>,
 }
 
 impl TimeDomainFit {
@@ -268,7 +270,7 @@ pub fn fit(models: &CaseModels, rec: &Record, stiffness: bool) -> Result<TimeDom
     let r = lsq::solve(&prob, &p0, &bounds, &what)?;
     let v = r.values();
     let m0 = models.relaxed;
-    let mut warnings = r.warnings.clone();
+    let mut warnings = super::fit_warnings(&r.warnings);
     // One Jacobian in Izz, k, C1, C2 and the offsets at the estimate: without the C columns
     // it gives the sandwich, the C columns what the fixed C1, C2 add.
     let full = OutputError {
@@ -300,10 +302,9 @@ pub fn fit(models: &CaseModels, rec: &Record, stiffness: bool) -> Result<TimeDom
             sw.lag,
         ),
         None => {
-            warnings.push(format!(
-                "{}: the sandwich covariance is singular; the intervals are noise-only and too narrow",
-                rec.name
-            ));
+            warnings.push(Warning::SandwichSingular {
+                record: rec.name.clone(),
+            });
             (r.estimates.iter().map(|e| e.std_err).collect(), r.dof, 0)
         }
     };
@@ -381,6 +382,34 @@ pub struct TimeDomainStudy {
     pub fits: Vec<TimeDomainFit>,
     /// Every parameter set (the FRF fit's and each test's) on every test.
     pub cross_validation: Vec<Prediction>,
+    /// The tests that determine Izz best and worst (narrowest and widest relative interval).
+    pub izz_determined_by: Option<BestWorst>,
+    /// The same for k.
+    pub k_determined_by: Option<BestWorst>,
+    /// The parameter sets that predict the tests they were not fitted to best and worst, by
+    /// the mean of their a_y and r fit % on those tests.
+    pub predicts: Option<BestWorst>,
+}
+
+/// Mean of ½(a_y fit % + r fit %) of a parameter set over the tests it was not fitted to
+/// (0 when there is none).
+pub fn prediction_score(cv: &[Prediction], source: &str) -> f64 {
+    let others: Vec<f64> = cv
+        .iter()
+        .filter(|p| p.parameters_from == source && !source.starts_with(&p.test))
+        .map(|p| 0.5 * (p.fit_percent[0] + p.fit_percent[1]))
+        .collect();
+    others.iter().sum::<f64>() / others.len().max(1) as f64
+}
+
+/// The best- and worst-predicting parameter sets of a cross-validation.
+fn predicts(cv: &[Prediction]) -> Option<BestWorst> {
+    let mut sources: Vec<&str> = cv.iter().map(|p| p.parameters_from.as_str()).collect();
+    sources.dedup();
+    BestWorst::of(
+        sources.iter().map(|s| (*s, prediction_score(cv, s))),
+        Better::Larger,
+    )
 }
 
 /// Fits Izz and k to every record and cross-validates.
@@ -411,8 +440,17 @@ pub fn study(case: &str, frf_models: &CaseModels, recs: &[Record]) -> Result<Tim
             });
         }
     }
+    let determined = |pick: fn(&TimeDomainFit) -> f64| {
+        BestWorst::of(
+            fits.iter().map(|f| (f.test.as_str(), pick(f))),
+            Better::Smaller,
+        )
+    };
     Ok(TimeDomainStudy {
         case: case.into(),
+        izz_determined_by: determined(|f| f.izz.half_width_percent),
+        k_determined_by: determined(|f| f.k.half_width_percent),
+        predicts: predicts(&cross),
         fits,
         cross_validation: cross,
     })

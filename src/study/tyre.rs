@@ -226,7 +226,7 @@ impl TyreFitStudy {
             rms_force_n: r.rms_force,
             points: r.n_points,
             dof: r.fit.dof,
-            warnings: r.fit.warnings.clone(),
+            warnings: super::wording::lines(&r.fit.warnings),
         })
     }
 }
@@ -251,7 +251,7 @@ pub fn fit(
     let fit = tfit::fit(points, base, fit_scale, &what)?;
     Ok(TyreFitStudy {
         inputs,
-        warnings: fit.fit.warnings.clone(),
+        warnings: super::fit_warnings(&fit.fit.warnings),
         fit,
     })
 }

@@ -66,25 +66,3 @@ pub fn subtract(d: &mut HandlingData, m: usize) -> Zeros {
 pub fn zero_on_lead_in(d: &mut HandlingData) -> Option<Zeros> {
     lead_in(d).map(|m| subtract(d, m))
 }
-
-impl Zeros {
-    /// "zeroed on its 1.85 s straight lead-in (δ_s 0.111°, a_y 0.031 m/s², r 0.0011 rad/s
-    /// removed)".
-    pub fn describe(&self) -> String {
-        format!(
-            "zeroed on its {:.2} s straight lead-in (δ_s {:.3}°, a_y {:.3} m/s², r {:.4} rad/s removed)",
-            self.lead_in_s,
-            self.delta_s.to_degrees(),
-            self.ay,
-            self.r
-        )
-    }
-}
-
-/// How a record was compared: [`Zeros::describe`], or that it had no lead-in.
-pub fn describe(z: Option<&Zeros>) -> String {
-    z.map_or_else(
-        || format!("compared as measured (no straight lead-in of {LEAD_IN_MIN} s to zero the sensors on)"),
-        Zeros::describe,
-    )
-}

@@ -2,17 +2,18 @@
 
 use crate::report::document::{Section, SortTable};
 use crate::report::text::{f, iv};
+use crate::study::verdict::Steer;
 
 /// Every case side by side: Table 2all.1, sortable in the page.
 pub fn case_table(rows: &[crate::study::summary::CaseRow], links: &[Option<String>]) -> Section {
     let mut sec = Section::new("2all", "Every case side by side");
-    let count = |v: &str| rows.iter().filter(|r| r.verdict == v).count();
+    let count = |v: Steer| rows.iter().filter(|r| r.verdict == v).count();
     sec.p(format!(
         "{} cases in the order of vehicle.toml: {} understeer, {} neutral, {} oversteer (2d's verdict). Click a column header to sort the table by it; click again to reverse.{}",
         rows.len(),
-        count("understeer"),
-        count("neutral"),
-        count("oversteer"),
+        count(Steer::Understeer),
+        count(Steer::Neutral),
+        count(Steer::Oversteer),
         if links.iter().any(|l| l.is_some()) {
             " Each case name links to the page with the case's part 2 (2a-2k and the items beyond the exercise)."
         } else {
@@ -29,7 +30,7 @@ pub fn case_table(rows: &[crate::study::summary::CaseRow], links: &[Option<Strin
                 iv(&r.c1, 0),
                 iv(&r.c2, 0),
                 iv(&r.understeer_gradient_deg_per_g, 3),
-                r.verdict.clone(),
+                r.verdict.word().to_string(),
                 r.special_speed_kmh.map_or("–".into(), |v| f(v, 0)),
                 iv(&r.izz, 0),
                 format!(

@@ -166,7 +166,7 @@ fn jturn(cases: &[CaseStudy]) -> Result<Section> {
             .map(|c| format!(
                 "{} {}",
                 c.jturn.case,
-                crate::study::zeroing::describe(c.jturn.zeros.as_ref())
+                crate::study::wording::zeroing(c.jturn.zeros.as_ref())
             ))
             .collect::<Vec<_>>()
             .join("; "),
@@ -202,7 +202,7 @@ fn lane_change(cases: &[CaseStudy]) -> Result<Section> {
                 c.lane_change.speed,
                 f(c.lane_change.speed_min * 3.6, 1),
                 f(c.lane_change.speed_max * 3.6, 1),
-                crate::study::zeroing::describe(c.lane_change.zeros.as_ref())
+                crate::study::wording::zeroing(c.lane_change.zeros.as_ref())
             )
         })
         .collect::<Vec<_>>()
@@ -243,7 +243,7 @@ fn lane_change(cases: &[CaseStudy]) -> Result<Section> {
     );
     for c in cases {
         let k = &c.comparison;
-        let verdict = match k.lane_worse_count {
+        let verdict = match k.verdict.worse {
             4 => "the lane change is predicted less accurately than the J-turn for both models and both outputs".to_string(),
             0 => "the lane change is predicted at least as accurately as the J-turn for both models and both outputs".to_string(),
             n => format!("the lane change is predicted less accurately than the J-turn in {n} of the 4 model/output pairs"),
@@ -279,7 +279,7 @@ fn lane_change(cases: &[CaseStudy]) -> Result<Section> {
             }
         ));
         // With no deficit to explain, the same numbers are what could have made it harder.
-        let lead = if k.lane_worse_count == 0 {
+        let lead = if k.verdict.worse == 0 {
             "The numbers that could have made it harder: "
         } else {
             ""

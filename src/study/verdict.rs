@@ -1,0 +1,601 @@
+//! The study's conclusions as typed verdicts, each decided once here by an `of(...)` from the
+//! numbers of a result, with its threshold next to it. Results carry them as fields (they
+//! serialise to summary.json in a stable snake_case form); the CLI and the report only word
+//! them, with an exhaustive `match` per verdict (see [`super::wording`] and `report/`).
+//!
+//! | verdict | item | decided from |
+//! |---|---|---|
+//! | [`Steer`] | 2d | η [deg/g] against ±[`NEUTRAL_TOLERANCE_DEG_PER_G`] |
+//! | [`SpecialSpeed`] | 2d-2e | sign of η [rad/(m/s²)], wheelbase [m] |
+//! | [`CrestFactor`] | 1g | peak/RMS range of the signals against a Gaussian response's |
+//! | [`Notch`] | 1h | spectrum level at a cancellation frequency against [`NOTCH_DEPTH_MAX`] |
+//! | [`DamperLimit`] | 1+ | optimum against baseline dampers, tyre-load RMS against [`DAMPER_LIMIT_ACTIVE`] × limit |
+//! | [`RelaxEffect`], [`RelaxVerdict`] | 2j-2k | fit % and response-time error, rigid → relaxation model |
+//! | [`LaneVsJturn`] | 2k | the four fit pairs and the lane change's [`Reason`]s |
+//! | [`BestWorst`] | 2m | the smallest and largest of a named score |
+
+use serde::Serialize;
+
+/// |η| up to this is called neutral steer [deg/g].
+pub const NEUTRAL_TOLERANCE_DEG_PER_G: f64 = 0.1;
+
+/// Steering behaviour from the understeer gradient η at the front wheel [deg/g]: understeer
+/// above +[`NEUTRAL_TOLERANCE_DEG_PER_G`], oversteer below its negative, neutral between
+/// (bounds included).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Steer {
+    /// η > +tolerance.
+    Understeer,
+    /// |η| ≤ tolerance.
+    Neutral,
+    /// η < −tolerance.
+    Oversteer,
+}
+
+impl Steer {
+    /// The verdict of an understeer gradient in deg/g.
+    pub fn of(eta_deg_per_g: f64) -> Self {
+        if eta_deg_per_g > NEUTRAL_TOLERANCE_DEG_PER_G {
+            Steer::Understeer
+        } else if eta_deg_per_g < -NEUTRAL_TOLERANCE_DEG_PER_G {
+            Steer::Oversteer
+        } else {
+            Steer::Neutral
+        }
+    }
+}
+
+/// The characteristic or critical speed of a case.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum SpecialSpeed {
+    /// η > 0: the speed of the largest yaw-velocity gain √(l/η) [km/h].
+    Characteristic {
+        /// [km/h].
+        kmh: f64,
+    },
+    /// η < 0: the speed where the car becomes unstable √(−l/η) [km/h].
+    Critical {
+        /// [km/h].
+        kmh: f64,
+    },
+    /// η = 0 exactly (or not finite): the gain grows linearly with speed.
+    None,
+}
+
+impl SpecialSpeed {
+    /// From η [rad/(m/s²)] and the wheelbase l [m].
+    pub fn of(eta: f64, wheelbase: f64) -> Self {
+        if !(eta.is_finite()) || eta == 0.0 {
+            return SpecialSpeed::None;
+        }
+        let kmh = (wheelbase / eta.abs()).sqrt() * 3.6;
+        if eta > 0.0 {
+            SpecialSpeed::Characteristic { kmh }
+        } else {
+            SpecialSpeed::Critical { kmh }
+        }
+    }
+    /// The speed [km/h], if any.
+    pub fn kmh(self) -> Option<f64> {
+        match self {
+            SpecialSpeed::Characteristic { kmh } | SpecialSpeed::Critical { kmh } => Some(kmh),
+            SpecialSpeed::None => None,
+        }
+    }
+}
+
+/// The peak/RMS ratios of the ride signals against the range of a Gaussian random response.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CrestFactor {
+    /// Every ratio lies inside the Gaussian range (bounds included).
+    Gaussian,
+    /// Some ratio lies above it: isolated events of the road.
+    IsolatedPeaks,
+    /// None above, some below it: the record holds no isolated peaks.
+    NoPeaks,
+}
+
+impl CrestFactor {
+    /// From the smallest and largest peak/RMS ratio and the Gaussian range (low, high).
+    pub fn of(range: [f64; 2], gaussian: (f64, f64)) -> Self {
+        let ([c0, c1], (g0, g1)) = (range, gaussian);
+        if c0 >= g0 && c1 <= g1 {
+            CrestFactor::Gaussian
+        } else if c1 > g1 {
+            CrestFactor::IsolatedPeaks
+        } else {
+            CrestFactor::NoPeaks
+        }
+    }
+}
+
+/// Spectrum level at a cancellation frequency, relative to its level 15% to either side,
+/// below which the cancellation is called a notch.
+pub const NOTCH_DEPTH_MAX: f64 = 0.5;
+
+/// What a spectrum shows at the first frequency where the wheelbase filter cancels its input.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Notch {
+    /// The spectrum does not reach the frequency (the depth is NaN).
+    NotReached,
+    /// A clear notch: depth < [`NOTCH_DEPTH_MAX`].
+    Clear {
+        /// Level relative to 15% to either side [-].
+        depth: f64,
+    },
+    /// No clear notch (depth ≥ [`NOTCH_DEPTH_MAX`]): the other input reaches it.
+    Coupled {
+        /// Level relative to 15% to either side [-].
+        depth: f64,
+    },
+}
+
+impl Notch {
+    /// From the relative depth (NaN: not reached).
+    pub fn of(depth: f64) -> Self {
+        if depth.is_nan() {
+            Notch::NotReached
+        } else if depth < NOTCH_DEPTH_MAX {
+            Notch::Clear { depth }
+        } else {
+            Notch::Coupled { depth }
+        }
+    }
+}
+
+/// Share of the tyre-load limit from which the damper optimum counts as stopped by it: the
+/// quadratic penalty lets the optimum sit just below or above the limit when it binds.
+pub const DAMPER_LIMIT_ACTIVE: f64 = 0.98;
+
+/// Front or rear axle.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Axle {
+    /// Front.
+    Front,
+    /// Rear.
+    Rear,
+}
+
+/// Front/rear dampers and the tyre-load RMS (share of static load) of one damper setting.
+#[derive(Clone, Copy, Debug)]
+pub struct DamperSetting {
+    /// Front, rear damping [N s/m].
+    pub damper: [f64; 2],
+    /// Front, rear dynamic tyre-load RMS / static load [-].
+    pub tyre_load: [f64; 2],
+}
+
+/// What stops the comfort-optimal dampers.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum DamperLimit {
+    /// Both axles softer, and the axle's tyre-load RMS at ≥ [`DAMPER_LIMIT_ACTIVE`] × limit.
+    TyreLoad {
+        /// The axle with the larger tyre-load RMS (front when equal).
+        axle: Axle,
+    },
+    /// Both axles softer, inside the limit: comfort itself has its minimum there.
+    Comfort {
+        /// The larger tyre-load RMS / static load [-].
+        worst: f64,
+    },
+    /// Both axles firmer.
+    Firmer,
+    /// One axle softer, the other firmer (or unchanged).
+    Mixed,
+}
+
+impl DamperLimit {
+    /// From the optimum, the baseline and the tyre-load limit (share of static load).
+    pub fn of(best: DamperSetting, baseline: DamperSetting, limit: f64) -> Self {
+        let [f, r] = best.damper;
+        let [f0, r0] = baseline.damper;
+        let [lf, lr] = best.tyre_load;
+        if f < f0 && r < r0 {
+            let worst = lf.max(lr);
+            if worst >= DAMPER_LIMIT_ACTIVE * limit {
+                let axle = if lf >= lr { Axle::Front } else { Axle::Rear };
+                DamperLimit::TyreLoad { axle }
+            } else {
+                DamperLimit::Comfort { worst }
+            }
+        } else if f > f0 && r > r0 {
+            DamperLimit::Firmer
+        } else {
+            DamperLimit::Mixed
+        }
+    }
+}
+
+/// Rounds to `decimals` decimals, so that a comparison agrees with the numbers printed.
+fn round(x: f64, decimals: i32) -> f64 {
+    let k = 10f64.powi(decimals);
+    (x * k).round() / k
+}
+
+/// Decimals of a fit % as printed: its changes are compared at 0.1 point.
+pub const FIT_DECIMALS: i32 = 1;
+/// Decimals of a response time [s] as printed: compared at 1 ms.
+pub const RESPONSE_TIME_DECIMALS: i32 = 3;
+
+/// How a number changes from the rigid to the relaxation model, at the precision it is
+/// printed with.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RelaxEffect {
+    /// It grows.
+    Raises,
+    /// It falls.
+    Lowers,
+    /// The same once rounded.
+    Same,
+}
+
+impl RelaxEffect {
+    /// From `from` to `to`, compared after rounding both to `decimals`.
+    pub fn of(from: f64, to: f64, decimals: i32) -> Self {
+        let d = round(to, decimals) - round(from, decimals);
+        if d > 0.0 {
+            RelaxEffect::Raises
+        } else if d < 0.0 {
+            RelaxEffect::Lowers
+        } else {
+            RelaxEffect::Same
+        }
+    }
+}
+
+/// Whether the relaxation model predicts a manoeuvre better, from the effects on the a_y and
+/// r fits.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RelaxVerdict {
+    /// Both fits rise.
+    Improves,
+    /// Neither rises, one falls.
+    DoesNotImprove,
+    /// Both the same at 0.1 point.
+    Unchanged,
+    /// One rises, the other does not.
+    Mixed,
+}
+
+impl RelaxVerdict {
+    /// From the effects on the a_y and r fits.
+    pub fn of(ay: RelaxEffect, r: RelaxEffect) -> Self {
+        use RelaxEffect::*;
+        match (ay, r) {
+            (Raises, Raises) => RelaxVerdict::Improves,
+            (Same, Same) => RelaxVerdict::Unchanged,
+            (Raises, _) | (_, Raises) => RelaxVerdict::Mixed,
+            _ => RelaxVerdict::DoesNotImprove,
+        }
+    }
+}
+
+/// One number that makes the lane change harder to predict than the J-turn (or could have).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Reason {
+    /// The lane change's peak |a_y| lies beyond the linear range C1 and C2 were fitted in.
+    BeyondLinearRange {
+        /// Peak |a_y| of the lane change [m/s²].
+        peak_ay: f64,
+        /// Upper end of the linear range [m/s²].
+        linear_range: f64,
+        /// Peak |a_y| of the J-turn [m/s²].
+        jturn_peak_ay: f64,
+    },
+    /// It stays inside: non-linearity explains little.
+    InsideLinearRange {
+        /// Peak |a_y| of the lane change [m/s²].
+        peak_ay: f64,
+        /// Upper end of the linear range [m/s²].
+        linear_range: f64,
+    },
+    /// Its speed varies while the model runs at one speed.
+    SpeedVaries {
+        /// Speed variation of the lane change [%].
+        lane_percent: f64,
+        /// Speed variation of the J-turn [%].
+        jturn_percent: f64,
+    },
+    /// The frequency below which 90% of its steering power lies.
+    SteerBandwidth {
+        /// Lane change [Hz].
+        lane_hz: f64,
+        /// J-turn [Hz].
+        jturn_hz: f64,
+        /// The lane change's is the higher: it reaches the model's phase errors.
+        higher: bool,
+    },
+}
+
+/// The lane change against the J-turn: in how many of the 4 model/output pairs it is
+/// predicted less accurately, and the numbers that explain it.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct LaneVsJturn {
+    /// Pairs (rigid, relaxation) × (a_y, r) with a lower fit on the lane change, 0-4.
+    pub worse: usize,
+    /// The reasons, in the order they are worded.
+    pub reasons: Vec<Reason>,
+}
+
+/// The numbers of the two manoeuvres that [`LaneVsJturn::of`] decides from: index 0 the
+/// J-turn, 1 the lane change.
+#[derive(Clone, Copy, Debug)]
+pub struct LaneVsJturnInputs {
+    /// Fit % [a_y, r] of the rigid and the relaxation model on the J-turn.
+    pub jturn_fits: [[f64; 2]; 2],
+    /// The same on the lane change.
+    pub lane_fits: [[f64; 2]; 2],
+    /// Peak |a_y| [m/s²].
+    pub peak_ay: [f64; 2],
+    /// Upper end of the linear range [m/s²].
+    pub linear_range: f64,
+    /// Speed variation [%].
+    pub speed_variation_percent: [f64; 2],
+    /// 90% steering-power frequency [Hz].
+    pub steer_f90_hz: [f64; 2],
+}
+
+impl LaneVsJturn {
+    /// The count of worse pairs and the reasons, in their fixed order.
+    pub fn of(x: &LaneVsJturnInputs) -> Self {
+        let worse = (0..2)
+            .flat_map(|m| (0..2).map(move |o| (m, o)))
+            .filter(|&(m, o)| x.lane_fits[m][o] < x.jturn_fits[m][o])
+            .count();
+        let range = if x.peak_ay[1] > x.linear_range {
+            Reason::BeyondLinearRange {
+                peak_ay: x.peak_ay[1],
+                linear_range: x.linear_range,
+                jturn_peak_ay: x.peak_ay[0],
+            }
+        } else {
+            Reason::InsideLinearRange {
+                peak_ay: x.peak_ay[1],
+                linear_range: x.linear_range,
+            }
+        };
+        let reasons = vec![
+            range,
+            Reason::SpeedVaries {
+                lane_percent: x.speed_variation_percent[1],
+                jturn_percent: x.speed_variation_percent[0],
+            },
+            Reason::SteerBandwidth {
+                lane_hz: x.steer_f90_hz[1],
+                jturn_hz: x.steer_f90_hz[0],
+                higher: x.steer_f90_hz[1] > x.steer_f90_hz[0],
+            },
+        ];
+        LaneVsJturn { worse, reasons }
+    }
+}
+
+/// The best and the worst of named candidates by a score.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct BestWorst {
+    /// Name of the best.
+    pub best: String,
+    /// Its score.
+    pub best_score: f64,
+    /// Name of the worst.
+    pub worst: String,
+    /// Its score.
+    pub worst_score: f64,
+}
+
+/// Whether a larger or a smaller score is better.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Better {
+    /// Larger is better (a fit %).
+    Larger,
+    /// Smaller is better (an interval's half-width).
+    Smaller,
+}
+
+impl BestWorst {
+    /// The best and worst of the candidates with a finite score; None when there is none. On
+    /// ties the smallest score goes to its first candidate and the largest to its last (the
+    /// order of `Iterator::min_by` and `max_by`).
+    pub fn of<'a>(
+        candidates: impl IntoIterator<Item = (&'a str, f64)>,
+        better: Better,
+    ) -> Option<Self> {
+        let v: Vec<(&str, f64)> = candidates
+            .into_iter()
+            .filter(|(_, s)| s.is_finite())
+            .collect();
+        let lo = v.iter().min_by(|a, b| a.1.total_cmp(&b.1))?;
+        let hi = v.iter().max_by(|a, b| a.1.total_cmp(&b.1))?;
+        let (b, w) = match better {
+            Better::Smaller => (lo, hi),
+            Better::Larger => (hi, lo),
+        };
+        Some(BestWorst {
+            best: b.0.to_string(),
+            best_score: b.1,
+            worst: w.0.to_string(),
+            worst_score: w.1,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn steer_at_its_tolerance() {
+        let t = NEUTRAL_TOLERANCE_DEG_PER_G;
+        assert_eq!(Steer::of(t + 1e-9), Steer::Understeer);
+        assert_eq!(Steer::of(t), Steer::Neutral);
+        assert_eq!(Steer::of(t - 1e-9), Steer::Neutral);
+        assert_eq!(Steer::of(0.0), Steer::Neutral);
+        assert_eq!(Steer::of(-t), Steer::Neutral);
+        assert_eq!(Steer::of(-t - 1e-9), Steer::Oversteer);
+    }
+
+    #[test]
+    fn special_speed_closed_form_and_sign() {
+        // l = 2.5 m, η = 0.01 rad/(m/s²): √(2.5/0.01) = √250 m/s.
+        let v = 250f64.sqrt() * 3.6;
+        match SpecialSpeed::of(0.01, 2.5) {
+            SpecialSpeed::Characteristic { kmh } => assert!((kmh - v).abs() < 1e-12),
+            s => panic!("{s:?}"),
+        }
+        match SpecialSpeed::of(-0.01, 2.5) {
+            SpecialSpeed::Critical { kmh } => assert!((kmh - v).abs() < 1e-12),
+            s => panic!("{s:?}"),
+        }
+        assert_eq!(SpecialSpeed::of(0.0, 2.5), SpecialSpeed::None);
+        assert_eq!(SpecialSpeed::of(f64::NAN, 2.5), SpecialSpeed::None);
+        assert!(matches!(
+            SpecialSpeed::of(1e-300, 2.5),
+            SpecialSpeed::Characteristic { .. }
+        ));
+        assert!(matches!(
+            SpecialSpeed::of(-1e-300, 2.5),
+            SpecialSpeed::Critical { .. }
+        ));
+    }
+
+    #[test]
+    fn crest_factor_at_the_gaussian_bounds() {
+        let g = (3.0, 4.0);
+        assert_eq!(CrestFactor::of([3.0, 4.0], g), CrestFactor::Gaussian);
+        assert_eq!(CrestFactor::of([3.5, 3.5], g), CrestFactor::Gaussian);
+        assert_eq!(
+            CrestFactor::of([3.0, 4.0001], g),
+            CrestFactor::IsolatedPeaks
+        );
+        assert_eq!(
+            CrestFactor::of([2.0, 4.0001], g),
+            CrestFactor::IsolatedPeaks
+        );
+        assert_eq!(CrestFactor::of([2.9999, 4.0], g), CrestFactor::NoPeaks);
+    }
+
+    #[test]
+    fn notch_at_its_depth() {
+        let m = NOTCH_DEPTH_MAX;
+        assert_eq!(Notch::of(f64::NAN), Notch::NotReached);
+        assert_eq!(Notch::of(m - 1e-9), Notch::Clear { depth: m - 1e-9 });
+        assert_eq!(Notch::of(m), Notch::Coupled { depth: m });
+        assert_eq!(Notch::of(m + 1e-9), Notch::Coupled { depth: m + 1e-9 });
+    }
+
+    #[test]
+    fn damper_limit_at_the_active_share() {
+        let base = DamperSetting {
+            damper: [2000.0, 2000.0],
+            tyre_load: [0.1, 0.1],
+        };
+        let p = |d: [f64; 2], t: [f64; 2]| DamperSetting {
+            damper: d,
+            tyre_load: t,
+        };
+        let limit = 0.3;
+        let at = DAMPER_LIMIT_ACTIVE * limit;
+        let soft = [1500.0, 1600.0];
+        assert_eq!(
+            DamperLimit::of(p(soft, [at, 0.1]), base, limit),
+            DamperLimit::TyreLoad { axle: Axle::Front }
+        );
+        assert_eq!(
+            DamperLimit::of(p(soft, [0.1, at + 1e-9]), base, limit),
+            DamperLimit::TyreLoad { axle: Axle::Rear }
+        );
+        let below = at - 1e-9;
+        assert_eq!(
+            DamperLimit::of(p(soft, [below, 0.1]), base, limit),
+            DamperLimit::Comfort { worst: below }
+        );
+        assert_eq!(
+            DamperLimit::of(p([2500.0, 2100.0], [0.1, 0.1]), base, limit),
+            DamperLimit::Firmer
+        );
+        for d in [[1500.0, 2100.0], [2000.0, 1500.0], [2000.0, 2000.0]] {
+            assert_eq!(
+                DamperLimit::of(p(d, [0.1, 0.1]), base, limit),
+                DamperLimit::Mixed
+            );
+        }
+    }
+
+    #[test]
+    fn relax_effect_at_the_printed_precision() {
+        assert_eq!(RelaxEffect::of(80.0, 80.04, 1), RelaxEffect::Same);
+        assert_eq!(RelaxEffect::of(80.0, 80.06, 1), RelaxEffect::Raises);
+        assert_eq!(RelaxEffect::of(80.0, 79.94, 1), RelaxEffect::Lowers);
+        assert_eq!(RelaxEffect::of(0.1234, 0.1231, 3), RelaxEffect::Same);
+        assert_eq!(RelaxEffect::of(0.1234, 0.1224, 3), RelaxEffect::Lowers);
+        use RelaxEffect::*;
+        assert_eq!(RelaxVerdict::of(Raises, Raises), RelaxVerdict::Improves);
+        assert_eq!(RelaxVerdict::of(Same, Same), RelaxVerdict::Unchanged);
+        assert_eq!(RelaxVerdict::of(Raises, Lowers), RelaxVerdict::Mixed);
+        assert_eq!(RelaxVerdict::of(Same, Raises), RelaxVerdict::Mixed);
+        assert_eq!(RelaxVerdict::of(Lowers, Same), RelaxVerdict::DoesNotImprove);
+        assert_eq!(
+            RelaxVerdict::of(Lowers, Lowers),
+            RelaxVerdict::DoesNotImprove
+        );
+    }
+
+    fn lane(lane_fits: [[f64; 2]; 2], peak: f64, f90: f64) -> LaneVsJturn {
+        LaneVsJturn::of(&LaneVsJturnInputs {
+            jturn_fits: [[90.0, 90.0], [90.0, 90.0]],
+            lane_fits,
+            peak_ay: [4.0, peak],
+            linear_range: 4.0,
+            speed_variation_percent: [1.0, 3.0],
+            steer_f90_hz: [0.5, f90],
+        })
+    }
+
+    #[test]
+    fn lane_vs_jturn_counts_and_reasons_at_their_bounds() {
+        assert_eq!(lane([[90.0, 90.0], [90.0, 90.0]], 4.0, 0.5).worse, 0);
+        assert_eq!(lane([[89.9, 90.0], [90.0, 90.0]], 4.0, 0.5).worse, 1);
+        assert_eq!(lane([[89.0, 89.0], [89.0, 89.0]], 4.0, 0.5).worse, 4);
+        let at = lane([[90.0; 2]; 2], 4.0, 0.5);
+        assert!(matches!(at.reasons[0], Reason::InsideLinearRange { .. }));
+        assert!(matches!(
+            at.reasons[2],
+            Reason::SteerBandwidth { higher: false, .. }
+        ));
+        let above = lane([[90.0; 2]; 2], 4.0 + 1e-9, 0.5 + 1e-9);
+        assert!(matches!(above.reasons[0], Reason::BeyondLinearRange { .. }));
+        assert!(matches!(
+            above.reasons[2],
+            Reason::SteerBandwidth { higher: true, .. }
+        ));
+        assert!(matches!(
+            above.reasons[1],
+            Reason::SpeedVaries {
+                lane_percent: 3.0,
+                jturn_percent: 1.0
+            }
+        ));
+    }
+
+    #[test]
+    fn best_worst_by_direction_and_ties() {
+        let c = [("a", 2.0), ("b", f64::NAN), ("c", 1.0), ("d", 3.0)];
+        let s = BestWorst::of(c, Better::Smaller).unwrap();
+        assert_eq!((s.best.as_str(), s.worst.as_str()), ("c", "d"));
+        let l = BestWorst::of(c, Better::Larger).unwrap();
+        assert_eq!((l.best.as_str(), l.worst.as_str()), ("d", "c"));
+        assert_eq!(BestWorst::of([("x", f64::NAN)], Better::Larger), None);
+        let tie = BestWorst::of([("p", 1.0), ("q", 1.0)], Better::Larger).unwrap();
+        // max_by keeps the last of equal elements, min_by the first.
+        assert_eq!((tie.best.as_str(), tie.worst.as_str()), ("q", "p"));
+    }
+}
