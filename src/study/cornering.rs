@@ -45,6 +45,9 @@ pub struct CorneringStudy {
     pub result: CorneringResult,
     /// Verdict of the chosen formulation.
     pub verdict: Steer,
+    /// The verdicts at the two ends of η's default 95% interval ([Oversteer, Understeer]:
+    /// the interval spans both).
+    pub verdict_range: [Steer; 2],
     /// Neutral band [deg/g].
     pub neutral_tolerance_deg_per_g: f64,
     /// Characteristic or critical speed.
@@ -152,6 +155,7 @@ pub fn study(
         vehicle: veh.clone(),
         input,
         verdict: Steer::of(f.understeer_gradient_deg_per_g.value),
+        verdict_range: f.understeer_gradient_deg_per_g.ci95.map(Steer::of),
         neutral_tolerance_deg_per_g: NEUTRAL_TOLERANCE_DEG_PER_G,
         special_speed: SpecialSpeed::of(eta, veh.wheelbase),
         yaw_gain_50_100: [p.yaw_gain(50.0 / 3.6), p.yaw_gain(100.0 / 3.6)],
