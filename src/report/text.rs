@@ -1,7 +1,7 @@
 //! Number and list formatting of the report's sentences and tables: a value with `p`
-//! decimals ([`f`]), a 95% interval ([`ci`], [`iv`]), a list of values ([`list`]), "a, b and
-//! c" ([`and_list`]) and the rounding that makes a comparison agree with what it prints
-//! ([`round`]).
+//! decimals ([`f`]), a 95% interval ([`ci`], [`iv`]), a list of values ([`list`]) and "a, b
+//! and c" ([`and_list`]). Comparisons at the printed precision are decided in
+//! `study::verdict`.
 
 use crate::ident::Interval;
 
@@ -32,10 +32,4 @@ pub fn and_list(items: &[String]) -> String {
         1 => items[0].clone(),
         n => format!("{} and {}", items[..n - 1].join(", "), items[n - 1]),
     }
-}
-
-/// Rounds to `p` decimals, so that a comparison agrees with the numbers it prints.
-pub fn round(x: f64, p: i32) -> f64 {
-    let k = 10f64.powi(p);
-    (x * k).round() / k
 }

@@ -5,10 +5,7 @@ use crate::plot;
 use crate::report::document::{fig, Section};
 use crate::report::text::f;
 use crate::study::all::Part1;
-
-/// Share of the tyre-load limit from which the damper optimum counts as stopped by it: the
-/// quadratic penalty lets the optimum sit just below or above the limit when it binds.
-const DAMPER_LIMIT_ACTIVE: f64 = 0.98;
+use crate::study::verdict::{Axle, DamperLimit};
 
 /// Section 1+.
 pub fn dampers(p1: &Part1) -> Result<Section> {
@@ -28,25 +25,18 @@ pub fn dampers(p1: &Part1) -> Result<Section> {
         d.comfort_change_percent,
         f(100.0 * o.best.tyre_load_front, 1),
         f(100.0 * o.best.tyre_load_rear, 1),
-        if o.best.damper_front < o.baseline.damper_front && o.best.damper_rear < o.baseline.damper_rear {
-            // Whether the tyre-load limit stops the softening, or comfort itself does.
-            let worst = o.best.tyre_load_front.max(o.best.tyre_load_rear);
-            if worst >= DAMPER_LIMIT_ACTIVE * d.options.limit {
-                format!(
-                    "Softer damping is more comfortable until the wheels' hop is no longer controlled: the {} tyre-load RMS reaches the limit.",
-                    if o.best.tyre_load_front >= o.best.tyre_load_rear { "front" } else { "rear" }
-                )
-            } else {
-                format!(
-                    "The optimum lies inside the tyre-load limit (largest tyre-load RMS {}% against {}%): there a_w itself is smallest, and softer damping raises it again as the body's resonances are less damped.",
-                    f(100.0 * worst, 1),
-                    f(100.0 * d.options.limit, 0)
-                )
-            }
-        } else if o.best.damper_front > o.baseline.damper_front && o.best.damper_rear > o.baseline.damper_rear {
-            "Here firmer damping is both more comfortable and within the tyre-load limit.".into()
-        } else {
-            "The optimum softens one axle and firms the other.".into()
+        match d.verdict {
+            DamperLimit::TyreLoad { axle } => format!(
+                "Softer damping is more comfortable until the wheels' hop is no longer controlled: the {} tyre-load RMS reaches the limit.",
+                match axle { Axle::Front => "front", Axle::Rear => "rear" }
+            ),
+            DamperLimit::Comfort { worst } => format!(
+                "The optimum lies inside the tyre-load limit (largest tyre-load RMS {}% against {}%): there a_w itself is smallest, and softer damping raises it again as the body's resonances are less damped.",
+                f(100.0 * worst, 1),
+                f(100.0 * d.options.limit, 0)
+            ),
+            DamperLimit::Firmer => "Here firmer damping is both more comfortable and within the tyre-load limit.".into(),
+            DamperLimit::Mixed => "The optimum softens one axle and firms the other.".into(),
         }
     ));
     for w in &d.warnings {

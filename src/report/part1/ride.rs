@@ -5,6 +5,7 @@ use crate::plot;
 use crate::report::document::{fig, Section};
 use crate::report::text::f;
 use crate::study::all::Part1;
+use crate::study::verdict::CrestFactor;
 
 /// Section 1g.
 pub fn ride(p1: &Part1) -> Result<Section> {
@@ -37,12 +38,10 @@ pub fn ride(p1: &Part1) -> Result<Section> {
     );
     let (g0, g1) = rr.gaussian_crest;
     let [c0, c1] = rr.crest_range;
-    let crest = if c0 >= g0 && c1 <= g1 {
-        format!("within the {g0}-{g1} of a Gaussian random response")
-    } else if c1 > g1 {
-        format!("above the {g0}-{g1} of a Gaussian random response for some signals: their peaks come from isolated events of the road")
-    } else {
-        format!("below the {g0}-{g1} of a Gaussian random response for some signals: the record holds no isolated peaks")
+    let crest = match rr.crest {
+        CrestFactor::Gaussian => format!("within the {g0}-{g1} of a Gaussian random response"),
+        CrestFactor::IsolatedPeaks => format!("above the {g0}-{g1} of a Gaussian random response for some signals: their peaks come from isolated events of the road"),
+        CrestFactor::NoPeaks => format!("below the {g0}-{g1} of a Gaussian random response for some signals: the record holds no isolated peaks"),
     };
     s1g.p(format!(
         "The peak/RMS ratio lies between {} and {}: {crest}. ISO 2631-1 Wk-weighted RMS of the body acceleration: a_w = {} m/s².",

@@ -6,6 +6,7 @@ use crate::plot;
 use crate::report::document::{fig, Section};
 use crate::report::text::{f, list};
 use crate::study::all::Part1;
+use crate::study::verdict::Notch;
 
 /// Section 1h.
 pub fn spectra(p1: &Part1) -> Result<Section> {
@@ -34,20 +35,20 @@ pub fn spectra(p1: &Part1) -> Result<Section> {
     } else {
         String::new()
     };
-    let notch = |depth: f64, spectrum: &str, what: &str| {
-        if depth.is_nan() {
+    let notch = |n: Notch, spectrum: &str, what: &str| {
+        match n {
+        Notch::NotReached => {
             format!("the {spectrum} spectrum does not reach the first {what} frequency")
-        } else if depth < crate::study::ride::NOTCH_DEPTH_MAX {
-            format!(
-                "the {spectrum} spectrum falls to {}% of its level 15% to either side",
-                f(100.0 * depth, 0)
-            )
-        } else {
-            format!(
-                "the {spectrum} spectrum shows no clear notch there ({}% of its level 15% to either side): heave and pitch are coupled in this car, so the other input reaches it",
-                f(100.0 * depth, 0)
-            )
         }
+        Notch::Clear { depth } => format!(
+            "the {spectrum} spectrum falls to {}% of its level 15% to either side",
+            f(100.0 * depth, 0)
+        ),
+        Notch::Coupled { depth } => format!(
+            "the {spectrum} spectrum shows no clear notch there ({}% of its level 15% to either side): heave and pitch are coupled in this car, so the other input reaches it",
+            f(100.0 * depth, 0)
+        ),
+    }
     };
     s1h.p(format!(
         "Below {} Hz (between the body modes and wheel hop) the CG spectrum peaks at {} Hz, {}, and the pitch spectrum at {} Hz, {}{pitch_note}; above it the front and rear unsprung spectra peak at {} and {} Hz, {} ({}, {}). The front and rear wheels see the same road L/V = {} s apart, so the heave input cancels at (2k+1)·V/(2L) = {} Hz and the pitch input at k·V/L = {} Hz (marked): at the first heave cancellation {}, and at the first pitch cancellation {}.",
@@ -69,8 +70,8 @@ pub fn spectra(p1: &Part1) -> Result<Section> {
         f(rr.wheelbase_delay_s, 3),
         list(&rr.heave_notches_hz, 2),
         list(&rr.pitch_notches_hz, 2),
-        notch(sp.notch_depth[0], "CG", "heave-cancellation"),
-        notch(sp.notch_depth[1], "pitch", "pitch-cancellation")
+        notch(sp.notch[0], "CG", "heave-cancellation"),
+        notch(sp.notch[1], "pitch", "pitch-cancellation")
     ));
     fig(
         &mut s1h,

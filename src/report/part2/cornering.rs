@@ -191,7 +191,7 @@ pub fn understeer(s: &Part2, head: &[&str]) -> Section {
                 Steer::Oversteer => format!("η = {} deg/g < −{tol}", f(e.value, 3)),
                 Steer::Neutral => format!("|η| = {} deg/g ≤ {tol}", f(e.value.abs(), 3)),
             };
-            let unsure = if e.ci95[0] < -tol && e.ci95[1] > tol {
+            let unsure = if c.cornering.verdict_range == [Steer::Oversteer, Steer::Understeer] {
                 " (its interval spans both understeer and oversteer)"
             } else {
                 ""
@@ -199,11 +199,7 @@ pub fn understeer(s: &Part2, head: &[&str]) -> Section {
             format!(
                 "{} is {} ({why}){unsure}",
                 c.cornering.case,
-                match c.cornering.verdict {
-                    Steer::Understeer => "understeered",
-                    Steer::Oversteer => "oversteered",
-                    Steer::Neutral => "neutral",
-                }
+                c.cornering.verdict.adjective()
             )
         })
         .collect();
@@ -211,14 +207,7 @@ pub fn understeer(s: &Part2, head: &[&str]) -> Section {
         .windows(2)
         .all(|w| w[0].cornering.verdict == w[1].cornering.verdict);
     let lead = if all_same && cases.len() > 1 {
-        format!(
-            "Every case is {}: ",
-            match cases[0].cornering.verdict {
-                Steer::Understeer => "understeered",
-                Steer::Oversteer => "oversteered",
-                Steer::Neutral => "neutral",
-            }
-        )
+        format!("Every case is {}: ", cases[0].cornering.verdict.adjective())
     } else {
         String::new()
     };

@@ -6,10 +6,10 @@ use super::Part2;
 use crate::error::Result;
 use crate::plot;
 use crate::report::document::{fig, Section};
-use crate::report::text::round;
 use crate::report::text::{and_list, f};
 use crate::study::all::CaseStudy;
 use crate::study::manoeuvres::ManoeuvreStudy;
+use crate::study::verdict::{Reason, RelaxEffect, RelaxVerdict};
 
 /// The columns of Tables 2j.1 and 2k.1.
 const HEAD: [&str; 6] = [
@@ -54,68 +54,98 @@ pub fn fit_pair(m: &crate::study::manoeuvres::ModelMetrics) -> String {
 
 pub fn relax_sentence(m: &ManoeuvreStudy) -> String {
     let e = &m.relaxation_effect;
-    let change = |name: &str, from: f64, to: f64| {
-        let (a, b) = (round(from, 1), round(to, 1));
-        let d = b - a;
-        let text = if d > 0.0 {
-            format!(
-                "raises the {name} fit from {}% to {}%",
-                f(from, 1),
-                f(to, 1)
-            )
-        } else if d < 0.0 {
-            format!(
-                "lowers the {name} fit from {}% to {}%",
-                f(from, 1),
-                f(to, 1)
-            )
-        } else {
-            format!("leaves the {name} fit at {}%", f(from, 1))
-        };
-        (text, d)
+    let change = |name: &str, effect: RelaxEffect, from: f64, to: f64| match effect {
+        RelaxEffect::Raises => format!(
+            "raises the {name} fit from {}% to {}%",
+            f(from, 1),
+            f(to, 1)
+        ),
+        RelaxEffect::Lowers => format!(
+            "lowers the {name} fit from {}% to {}%",
+            f(from, 1),
+            f(to, 1)
+        ),
+        RelaxEffect::Same => format!("leaves the {name} fit at {}%", f(from, 1)),
     };
-    let (ta, da) = change("a_y", m.rigid.ay.fit_percent, m.relaxed.ay.fit_percent);
-    let (tr, dr) = change("r", m.rigid.r.fit_percent, m.relaxed.r.fit_percent);
-    let mut parts = vec![ta, tr];
-    for (name, err) in [
-        ("a_y", e.ay_response_time_error_s),
-        ("r", e.r_response_time_error_s),
+    let mut parts = vec![
+        change(
+            "a_y",
+            e.fit[0],
+            m.rigid.ay.fit_percent,
+            m.relaxed.ay.fit_percent,
+        ),
+        change(
+            "r",
+            e.fit[1],
+            m.rigid.r.fit_percent,
+            m.relaxed.r.fit_percent,
+        ),
+    ];
+    for (name, err, effect) in [
+        ("a_y", e.ay_response_time_error_s, e.response_time_error[0]),
+        ("r", e.r_response_time_error_s, e.response_time_error[1]),
     ] {
-        if let Some([a, b]) = err {
-            let (x, y) = (round(a, 3), round(b, 3));
-            parts.push(if y < x {
-                format!(
+        if let (Some([a, b]), Some(effect)) = (err, effect) {
+            parts.push(match effect {
+                RelaxEffect::Lowers => format!(
                     "moves the {name} response time closer to the measured one (error {} s → {} s)",
                     f(a, 3),
                     f(b, 3)
-                )
-            } else if y > x {
-                format!(
+                ),
+                RelaxEffect::Raises => format!(
                     "moves the {name} response time away from the measured one (error {} s → {} s)",
                     f(a, 3),
                     f(b, 3)
-                )
-            } else {
-                format!("leaves the {name} response-time error at {} s", f(a, 3))
+                ),
+                RelaxEffect::Same => {
+                    format!("leaves the {name} response-time error at {} s", f(a, 3))
+                }
             });
         }
     }
-    let verdict = if da > 0.0 && dr > 0.0 {
-        "improves the prediction"
-    } else if da <= 0.0 && dr <= 0.0 {
-        if da == 0.0 && dr == 0.0 {
-            "changes the prediction by less than 0.1 points"
-        } else {
-            "does not improve the prediction"
-        }
-    } else {
-        "improves one output and not the other"
+    let verdict = match e.verdict {
+        RelaxVerdict::Improves => "improves the prediction",
+        RelaxVerdict::Unchanged => "changes the prediction by less than 0.1 points",
+        RelaxVerdict::DoesNotImprove => "does not improve the prediction",
+        RelaxVerdict::Mixed => "improves one output and not the other",
     };
     format!(
         "{}: relaxation {verdict} — it {}.",
         m.case,
         and_list(&parts)
     )
+}
+
+/// The sentence of one number that makes the lane change harder to predict than the J-turn.
+fn reason(r: Reason) -> String {
+    match r {
+        Reason::BeyondLinearRange { peak_ay, linear_range, jturn_peak_ay } => format!(
+            "its peak |a_y| of {} m/s² lies beyond the {} m/s² linear range where C1 and C2 were fitted (the J-turn peaks at {} m/s²), so the tyres work where their force no longer grows linearly",
+            f(peak_ay, 2),
+            linear_range,
+            f(jturn_peak_ay, 2)
+        ),
+        Reason::InsideLinearRange { peak_ay, linear_range } => format!(
+            "its peak |a_y| of {} m/s² stays inside the {} m/s² linear range, so non-linearity explains little",
+            f(peak_ay, 2),
+            linear_range
+        ),
+        Reason::SpeedVaries { lane_percent, jturn_percent } => format!(
+            "its speed varies by {}% (the J-turn's by {}%) while the model runs at one speed",
+            f(lane_percent, 1),
+            f(jturn_percent, 1)
+        ),
+        Reason::SteerBandwidth { lane_hz, jturn_hz, higher } => format!(
+            "90% of its steering power lies below {} Hz against {} Hz for the J-turn{}",
+            f(lane_hz, 2),
+            f(jturn_hz, 2),
+            if higher {
+                ", so its input reaches the frequencies where the single-track model's phase errors matter"
+            } else {
+                ""
+            }
+        ),
+    }
 }
 
 /// Section 2j.
@@ -248,36 +278,7 @@ fn lane_change(cases: &[CaseStudy]) -> Result<Section> {
             0 => "the lane change is predicted at least as accurately as the J-turn for both models and both outputs".to_string(),
             n => format!("the lane change is predicted less accurately than the J-turn in {n} of the 4 model/output pairs"),
         };
-        let mut reasons = Vec::new();
-        if k.peak_ay[1] > k.linear_range {
-            reasons.push(format!(
-                "its peak |a_y| of {} m/s² lies beyond the {} m/s² linear range where C1 and C2 were fitted (the J-turn peaks at {} m/s²), so the tyres work where their force no longer grows linearly",
-                f(k.peak_ay[1], 2),
-                k.linear_range,
-                f(k.peak_ay[0], 2)
-            ));
-        } else {
-            reasons.push(format!(
-                "its peak |a_y| of {} m/s² stays inside the {} m/s² linear range, so non-linearity explains little",
-                f(k.peak_ay[1], 2),
-                k.linear_range
-            ));
-        }
-        reasons.push(format!(
-            "its speed varies by {}% (the J-turn's by {}%) while the model runs at one speed",
-            f(k.speed_variation_percent[1], 1),
-            f(k.speed_variation_percent[0], 1)
-        ));
-        reasons.push(format!(
-            "90% of its steering power lies below {} Hz against {} Hz for the J-turn{}",
-            f(k.steer_f90_hz[1], 2),
-            f(k.steer_f90_hz[0], 2),
-            if k.steer_f90_hz[1] > k.steer_f90_hz[0] {
-                ", so its input reaches the frequencies where the single-track model's phase errors matter"
-            } else {
-                ""
-            }
-        ));
+        let reasons: Vec<String> = k.verdict.reasons.iter().map(|r| reason(*r)).collect();
         // With no deficit to explain, the same numbers are what could have made it harder.
         let lead = if k.verdict.worse == 0 {
             "The numbers that could have made it harder: "

@@ -55,29 +55,16 @@ pub fn timedomain(s: &Part2) -> Section {
     );
     // Which test determines which parameter: the narrowest relative interval of each.
     for c in s.cases {
+        let td = &c.timedomain;
         let mut parts = Vec::new();
-        type Pick = fn(&crate::study::timedomain::TimeDomainFit) -> f64;
-        let picks: [(Pick, &str); 2] = [
-            (|fit| fit.izz.half_width_percent, "Izz"),
-            (|fit| fit.k.half_width_percent, "k"),
-        ];
-        for (pick, name) in picks {
-            let by: Vec<(&str, f64)> = c
-                .timedomain
-                .fits
-                .iter()
-                .map(|fit| (fit.test.as_str(), pick(fit)))
-                .filter(|(_, r)| r.is_finite())
-                .collect();
-            let best = by.iter().min_by(|a, b| a.1.total_cmp(&b.1));
-            let worst = by.iter().max_by(|a, b| a.1.total_cmp(&b.1));
-            if let (Some(b), Some(w)) = (best, worst) {
+        for (bw, name) in [(&td.izz_determined_by, "Izz"), (&td.k_determined_by, "k")] {
+            if let Some(bw) = bw {
                 parts.push(format!(
                     "{name} is determined best by the {} (±{}%) and worst by the {} (±{}%)",
-                    b.0,
-                    f(b.1, 1),
-                    w.0,
-                    f(w.1, 1)
+                    bw.best,
+                    f(bw.best_score, 1),
+                    bw.worst,
+                    f(bw.worst_score, 1)
                 ));
             }
         }
@@ -103,26 +90,10 @@ pub fn timedomain(s: &Part2) -> Section {
     );
     // Which test's parameters predict the other tests best, from the numbers.
     for c in s.cases {
-        let cv = &c.timedomain.cross_validation;
-        let sources: Vec<&String> = {
-            let mut v: Vec<&String> = cv.iter().map(|p| &p.parameters_from).collect();
-            v.dedup();
-            v
-        };
-        let score = |src: &String| {
-            let others: Vec<f64> = cv
-                .iter()
-                .filter(|p| &p.parameters_from == src && !src.starts_with(&p.test))
-                .map(|p| 0.5 * (p.fit_percent[0] + p.fit_percent[1]))
-                .collect();
-            others.iter().sum::<f64>() / others.len().max(1) as f64
-        };
-        let best = sources.iter().max_by(|a, b| score(a).total_cmp(&score(b)));
-        let worst = sources.iter().min_by(|a, b| score(a).total_cmp(&score(b)));
-        if let (Some(best), Some(worst)) = (best, worst) {
+        if let Some(bw) = &c.timedomain.predicts {
             sec.p(format!(
                 "{}: on the tests they were not fitted to, the parameters from {} predict best and those from {} worst.",
-                c.cornering.case, best, worst
+                c.cornering.case, bw.best, bw.worst
             ));
         }
     }
