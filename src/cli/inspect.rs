@@ -3,6 +3,7 @@
 use super::{to_json, Globals, Output};
 use crate::error::Result;
 use crate::io::config::VehicleFile;
+use crate::io::handling::FileKind;
 use crate::study::inspect::{self, Inspection};
 use std::collections::BTreeMap;
 use std::fmt::Write;
@@ -38,10 +39,9 @@ pub fn text(r: &Inspection) -> String {
         let _ = writeln!(
             text,
             "handling file ({}): valid\n  samples {}, duration {:.3} s, sample rate {:.3} Hz",
-            if h.kind == "steady_state" {
-                "steady-state"
-            } else {
-                "dynamic"
+            match h.kind {
+                FileKind::SteadyState => "steady-state",
+                FileKind::Dynamic => "dynamic",
             },
             h.samples,
             h.duration_s,

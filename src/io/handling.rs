@@ -93,7 +93,8 @@ pub fn kinematic_ratio(vx: &[f64], ay: &[f64], r: &[f64]) -> Option<f64> {
 }
 
 /// Which file of the test programme: decides the required channels.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
 pub enum FileKind {
     /// `steady_state_circular_<case>.mat`: needs beta and run.
     SteadyState,

@@ -30,8 +30,8 @@ pub struct Variable {
 /// The validation of a handling file.
 #[derive(Clone, Debug, Serialize)]
 pub struct Handling {
-    /// "steady_state" or "dynamic".
-    pub kind: String,
+    /// Steady-state or dynamic (serialised "steady_state", "dynamic").
+    pub kind: FileKind,
     /// Always true: an invalid file is an error.
     pub valid: bool,
     /// Samples.
@@ -124,11 +124,7 @@ pub fn inspect(
             peak_steering_rate_deg_s: rate,
             peak_ay: d.ay.iter().fold(0.0f64, |m, v| m.max(v.abs())),
             warnings,
-            kind: if kind == FileKind::SteadyState {
-                "steady_state".into()
-            } else {
-                "dynamic".into()
-            },
+            kind,
             valid: true,
             samples: d.len(),
             duration_s: d.duration(),
