@@ -34,15 +34,19 @@ fn esc(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
-const STYLE: &str = "body{font-family:DejaVu Sans,Arial,sans-serif;max-width:1000px;margin:2em auto;padding:0 1em;color:#222;line-height:1.45}\
-h1{font-size:1.7em}h2{border-bottom:1px solid #ccc;padding-bottom:.2em;margin-top:2em}\
-table{border-collapse:collapse;margin:.8em 0;font-size:.9em}td,th{border:1px solid #bbb;padding:.25em .6em;text-align:right}\
-th{background:#f0f0f0}td:first-child,th:first-child{text-align:left}caption{caption-side:top;text-align:left;font-weight:bold;padding:.3em 0}\
-figure{margin:1em 0}figure svg{max-width:100%;height:auto;border:1px solid #ddd}figcaption{font-size:.9em;color:#444}\
-.eq{display:flex;justify-content:space-between;font-family:DejaVu Sans Mono,monospace;background:#fafafa;padding:.4em .8em;margin:.5em 0}\
-pre{background:#f6f6f6;padding:.8em;overflow-x:auto;font-size:.85em}nav a{display:inline-block;margin:0 .8em .2em 0}#vdyn-check{display:none}table.sortable th{cursor:pointer}table.sortable th:after{content:\" \\2195\";color:#999}";
+/// The page's style sheet, one group of rules per line in the file; the page inlines it as
+/// one line ([`style`]).
+const STYLE: &str = include_str!("../page.css");
 
-const CHECK: &str = "<script>\nfunction vdynKey(c){var t=c.textContent.trim(),v=parseFloat(t);return isNaN(v)?t:v}\nfunction vdynSort(th){var tr=th.parentNode,i=Array.prototype.indexOf.call(tr.children,th),tb=tr.parentNode.parentNode.tBodies[0],rows=Array.prototype.slice.call(tb.rows),up=th.getAttribute('data-sorted')!=='up';for(var j=0;j<tr.children.length;j++){tr.children[j].removeAttribute('data-sorted')}th.setAttribute('data-sorted',up?'up':'down');rows.sort(function(a,b){var x=vdynKey(a.cells[i]),y=vdynKey(b.cells[i]);var c=(typeof x==='number'&&typeof y==='number')?x-y:String(x).localeCompare(String(y));return up?c:-c});for(var k=0;k<rows.length;k++){tb.appendChild(rows[k])}}\nfunction vdynSortCheck(){var t=document.querySelector('table.sortable');if(!t){return 'none'}var th=t.tHead.rows[0].cells,col=-1;for(var i=1;i<th.length;i++){if(typeof vdynKey(t.tBodies[0].rows[0].cells[i])==='number'){col=i;break}}if(col<0){return 'no-numeric-column'}var ok=true;for(var pass=0;pass<2;pass++){vdynSort(th[col]);var v=Array.prototype.map.call(t.tBodies[0].rows,function(r){return vdynKey(r.cells[col])});for(var k=1;k<v.length;k++){if(pass===0?v[k]<v[k-1]:v[k]>v[k-1]){ok=false}}}return ok?'ok':'wrong-order'}\nwindow.vdynErrors=[];window.addEventListener('error',function(e){window.vdynErrors.push(String(e.message||e))});\nwindow.addEventListener('load',function(){var figs=document.querySelectorAll('figure svg'),bad=[];for(var i=0;i<figs.length;i++){var r=figs[i].getBoundingClientRect();if(!(r.width>0&&r.height>0)){bad.push(i)}}\nvar ext=(window.performance&&performance.getEntriesByType)?performance.getEntriesByType('resource').map(function(e){return e.name}):[];var imgs=document.images.length;\nvar eqs=document.querySelectorAll('.eq'),maths=document.querySelectorAll('.eq math'),flat=[];for(var j=0;j<maths.length;j++){var q=maths[j].getBoundingClientRect();if(!(q.width>0&&q.height>0)){flat.push(j)}}\nvar sorted=vdynSortCheck();var ok=(sorted==='ok'||sorted==='none')&&bad.length===0&&ext.length===0&&imgs===0&&window.vdynErrors.length===0&&figs.length>0&&maths.length===eqs.length&&flat.length===0;var c=document.getElementById('vdyn-check');c.textContent=(ok?'VDYN-CHECK-OK':'VDYN-CHECK-FAIL')+' figures='+figs.length+' empty='+bad.join(',')+' equations='+eqs.length+' mathml='+maths.length+' zero-size='+flat.join(',')+' sorted='+sorted+' requests='+ext.join(',')+' img='+imgs+' errors='+window.vdynErrors.join('|');});\n</script>";
+/// The page's script, inlined in `<script>`: the sortable tables (`vdynSort`) and the check
+/// on load that writes `VDYN-CHECK-OK` or `VDYN-CHECK-FAIL` with its counts into
+/// `#vdyn-check`.
+const SCRIPT: &str = include_str!("../page.js");
+
+/// The style sheet as the page inlines it: its lines joined into one.
+fn style() -> String {
+    STYLE.lines().collect()
+}
 
 impl Document {
     /// Renders the HTML page.
@@ -51,9 +55,11 @@ impl Document {
         h.push_str("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>");
         h.push_str(&esc(&self.title));
         h.push_str("</title><style>");
-        h.push_str(STYLE);
+        h.push_str(&style());
         h.push_str("</style>");
-        h.push_str(CHECK);
+        h.push_str("<script>\n");
+        h.push_str(SCRIPT);
+        h.push_str("</script>");
         h.push_str("</head><body>\n<h1>");
         h.push_str(&esc(&self.title));
         h.push_str("</h1>\n");
@@ -156,6 +162,31 @@ impl Document {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn assets_inline_without_closing_their_element() {
+        let css = style();
+        assert!(!css.contains('\n') && css.starts_with("body{") && css.ends_with('}'));
+        assert!(!css.contains("</style") && !SCRIPT.contains("</script"));
+        assert!(SCRIPT.ends_with(";\n") && SCRIPT.contains("function vdynSort(th)"));
+    }
+
+    #[test]
+    fn page_holds_style_script_and_check_element() {
+        let doc = Document {
+            title: "t <&>".into(),
+            intro: vec!["run `vdyn report`".into()],
+            sections: vec![],
+        };
+        let h = doc.to_html();
+        assert!(
+            h.contains("<title>t &lt;&amp;&gt;</title><style>body{"),
+            "{h}"
+        );
+        assert!(h.contains("</style><script>\nfunction vdynKey(c)"));
+        assert!(h.contains("<p>run <code>vdyn report</code></p>"));
+        assert!(h.ends_with("<div id=\"vdyn-check\">pending</div>\n</body></html>\n"));
+    }
 
     #[test]
     fn code_spans_pair_backticks_and_leave_an_odd_one() {
