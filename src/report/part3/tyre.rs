@@ -2,25 +2,39 @@
 //! its listing, 3c pure slip, 3d combined slip.
 
 use crate::error::Result;
+use crate::model::brush::BrushParams;
+use crate::plot::{self, Figure};
 use crate::report::document::{fig, Document, Section};
 use crate::report::text::f;
 use crate::study::all::Study;
 
-/// The brush model's source, for the listing of item 3b (taken at build time).
-const BRUSH_SOURCE: &str = include_str!("../../model/brush.rs");
+/// `brush::forces` with its doc comment: the file the model includes, so the listing of
+/// item 3b is the compiled function itself.
+const BRUSH_FORCES: &str = include_str!("../../model/brush/forces.rs");
 
-/// The listing of `brush::forces` from the source.
+/// The listing of `brush::forces` (item 3b).
 pub fn brush_listing() -> String {
-    let start = BRUSH_SOURCE.find("pub fn forces(").unwrap_or(0);
-    let doc_start = BRUSH_SOURCE[..start]
-        .rfind("/// Fx, Fy, Mz")
-        .unwrap_or(start);
-    let rest = &BRUSH_SOURCE[start..];
-    let end = rest
-        .find("\n}\n")
-        .map(|e| start + e + 2)
-        .unwrap_or(BRUSH_SOURCE.len());
-    BRUSH_SOURCE[doc_start..end].to_string()
+    BRUSH_FORCES.trim_end().to_string()
+}
+
+/// The figures of part 3, by the item that shows them.
+struct TyreFigures {
+    /// 3a: the contact half-length against the load.
+    contact_length: Figure,
+    /// 3c: Fx against κ, Fy and Mz against α.
+    pure_slip: Vec<Figure>,
+    /// 3d: Fx, Fy and Mz against κ at several α, and the friction circle.
+    combined_slip: Vec<Figure>,
+}
+
+impl TyreFigures {
+    fn of(p: &BrushParams) -> Self {
+        TyreFigures {
+            contact_length: plot::tyre::contact_length(p),
+            pure_slip: plot::tyre::pure_slip(p),
+            combined_slip: plot::tyre::combined_slip(p),
+        }
+    }
 }
 
 /// Appends the sections of part 3.
@@ -28,8 +42,7 @@ pub fn part3(s: &Study, doc: &mut Document) -> Result<()> {
     let t = &s.tyre;
     let bp = &t.params;
     let fz = t.options.fz;
-    let figs = crate::plot::tyre::all(bp);
-    let mut it = figs.into_iter();
+    let figs = TyreFigures::of(bp);
     let mut s3a = Section::new("3a", "Contact length");
     s3a.eq(
         "ρ = Fz/c_z,   a = 0.35·r_f·(ρ/r_f + 2.25·√(ρ/r_f))   (VD sheets p. 181)",
@@ -43,9 +56,7 @@ pub fn part3(s: &Study, doc: &mut Document) -> Result<()> {
         f(1e3 * t.rho_m, 1),
         f(1e3 * t.a_m, 2)
     ));
-    if let Some(x) = it.next() {
-        fig(&mut s3a, x)?;
-    }
+    fig(&mut s3a, figs.contact_length)?;
     let mut s3b = Section::new("3b", "The brush model function");
     s3b.eq(
         "σx = κ/(1+κ),   σy = tan α/(1+κ),   σ = √(σx² + σy²),   θ = 2·c_p·a²/(3·μ·Fz)",
@@ -64,13 +75,11 @@ pub fn part3(s: &Study, doc: &mut Document) -> Result<()> {
     let mut s3c = Section::new("3c", "Pure slip characteristics");
     s3c.p(format!("With c_p = {:.3e} N/m² and μ = {}, at {} N: slip stiffness 2·c_p·a² = {} kN (per rad and per unit slip alike), θ = {}, full sliding from α = {}° (tan α = 1/θ) and from κ = {} in braking; the initial pneumatic trail is a/3 = {} mm and Mz vanishes at full sliding. The curves at the other loads show the peak force scaling with μ·Fz and the slip stiffness with a².",
         bp.c_p, bp.mu, fz, f(t.slip_stiffness / 1e3, 1), f(t.theta, 3), f(t.alpha_full_sliding_deg, 2), f(t.kappa_full_sliding_braking, 3), f(1e3 * t.initial_trail_m, 1)));
-    for _ in 0..3 {
-        if let Some(x) = it.next() {
-            fig(&mut s3c, x)?;
-        }
+    for x in figs.pure_slip {
+        fig(&mut s3c, x)?;
     }
     let mut s3d = Section::new("3d", "Combined slip characteristics");
-    for x in it {
+    for x in figs.combined_slip {
         fig(&mut s3d, x)?;
     }
     let a90 = &t.at_90_deg;
@@ -78,4 +87,21 @@ pub fn part3(s: &Study, doc: &mut Document) -> Result<()> {
         t.options.kappa_at_90, f(a90.fx, 0), f(a90.fy, 0), f(t.mu_fz, 0), f(a90.mz, 1)));
     doc.sections.extend([s3a, s3b, s3c, s3d]);
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_listing_is_the_whole_forces_function() {
+        let l = brush_listing();
+        assert!(l.starts_with("/// Fx, Fy, Mz of the brush model"), "{l}");
+        assert!(l.contains("\npub fn forces(kappa: f64, alpha: f64, fz: f64, p: &BrushParams)"));
+        assert!(
+            l.ends_with("AtLoad::new(fz, p).forces(kappa, alpha)\n}"),
+            "{l}"
+        );
+        assert_eq!(l.matches("\n}").count(), 1, "one item only: {l}");
+    }
 }
