@@ -39,3 +39,61 @@ pub fn round(x: f64, p: i32) -> f64 {
     let k = 10f64.powi(p);
     (x * k).round() / k
 }
+
+/// A paragraph template (a file next to the part that uses it, included at build time) with
+/// every `{name}` replaced by its value; the file's final newline is not part of the text.
+/// A placeholder with no value stays as it is, so a test of the rendered text sees it.
+pub fn fill(template: &str, values: &[(&str, &str)]) -> String {
+    let mut out = template.trim_end_matches('\n').to_string();
+    for (name, value) in values {
+        out = out.replace(&format!("{{{name}}}"), value);
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_lists_and_intervals() {
+        assert_eq!(f(1.23456, 2), "1.23");
+        assert_eq!(f(-0.5, 0), "-0");
+        assert_eq!(ci([1.0, 2.25], 1), "[1.0, 2.2]");
+        let v = Interval {
+            value: 1.23456,
+            ci95: [3.0, 3.3],
+        };
+        assert_eq!(iv(&v, 2), "1.23 [3.00, 3.30]");
+        assert_eq!(list(&[1.0, 2.5], 1), "1.0, 2.5");
+        assert_eq!(list(&[], 1), "");
+    }
+
+    #[test]
+    fn and_list_joins_the_last_with_and() {
+        let s = |v: &[&str]| and_list(&v.iter().map(|x| x.to_string()).collect::<Vec<_>>());
+        assert_eq!(s(&[]), "");
+        assert_eq!(s(&["a"]), "a");
+        assert_eq!(s(&["a", "b"]), "a and b");
+        assert_eq!(s(&["a", "b", "c"]), "a, b and c");
+    }
+
+    #[test]
+    fn round_agrees_with_the_printed_digits() {
+        assert_eq!(round(12.345, 1), 12.3);
+        assert_eq!(round(-0.04, 1), 0.0);
+        for x in [1.04, 1.06, -2.349] {
+            assert_eq!(f(round(x, 1), 1), f(x, 1));
+        }
+    }
+
+    #[test]
+    fn fill_replaces_named_placeholders_and_drops_the_final_newline() {
+        let t = "From {a} to {b} m/s², {a} again; {missing} stays.\n";
+        assert_eq!(
+            fill(t, &[("a", "1"), ("b", "2.5")]),
+            "From 1 to 2.5 m/s², 1 again; {missing} stays."
+        );
+        assert_eq!(fill("static\n", &[]), "static");
+    }
+}

@@ -2,11 +2,12 @@
 
 use crate::model::halfcar::SIGNAL_FLOW;
 use crate::report::document::Section;
+use crate::report::text::fill;
 
 /// Section 1b.
 pub fn equations() -> Section {
     let mut s1b = Section::new("1b", "Equations of motion with gravity");
-    s1b.p("States: body CG heave z_s (up), pitch θ (nose down), unsprung displacements z_u1, z_u2 (up), all from the geometry at t = 0. Deflections are positive in compression: d_si = z_ui − z_i with z_1 = z_s − aθ, z_2 = z_s + bθ; d_ti = z_ri − z_ui. Forces F_si = P_si + k_si d_si + d_si ḋ_si and F_ti = P_ti + k_t d_ti (P: preloads, zero without preload).");
+    s1b.p(fill(include_str!("states.md"), &[]));
     s1b.eq(
         "m_s z̈_s = F_s1 + F_s2 − m_s g",
         r"m_s \ddot{z}_s = F_{s1} + F_{s2} - m_s g",
@@ -33,4 +34,45 @@ pub fn block_diagram() -> Section {
     s1c.p("Signal flow of the model, laid out like the car: front on the left, rear on the right, body on top, road at the bottom.");
     s1c.pre(SIGNAL_FLOW);
     s1c
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::report::Block;
+
+    #[test]
+    fn equations_are_the_four_of_the_half_car_between_two_paragraphs() {
+        let s = equations();
+        assert_eq!(s.id, "1b");
+        let kinds: Vec<char> = s
+            .blocks
+            .iter()
+            .map(|b| match b {
+                Block::Para(_) => 'p',
+                Block::Eq(_) => 'e',
+                _ => '?',
+            })
+            .collect();
+        assert_eq!(kinds, ['p', 'e', 'e', 'e', 'e', 'p']);
+        let Block::Para(states) = &s.blocks[0] else {
+            unreachable!()
+        };
+        assert!(
+            states.starts_with("States: body CG heave z_s (up)")
+                && states.ends_with("zero without preload).")
+        );
+        assert!(!states.contains('{') && !states.ends_with('\n'));
+        for b in &s.blocks {
+            if let Block::Eq(e) = b {
+                assert!(crate::report::mathml(&e.tex).is_some(), "{}", e.tex);
+            }
+        }
+    }
+
+    #[test]
+    fn block_diagram_is_the_model_signal_flow() {
+        let s = block_diagram();
+        assert!(matches!(&s.blocks[1], Block::Pre(t) if t == SIGNAL_FLOW));
+    }
 }

@@ -4,7 +4,7 @@
 use crate::error::Result;
 use crate::plot;
 use crate::report::document::{fig, Section};
-use crate::report::text::{and_list, f};
+use crate::report::text::{and_list, f, fill};
 use crate::study::all::Part1;
 
 /// Section 1d.
@@ -14,20 +14,25 @@ pub fn flat_road(p1: &Part1) -> Result<Section> {
     let mut s1d = Section::new("1d", "Flat road");
     let fl = &p1.flat_free;
     let se = &fl.settled;
-    s1d.p(format!(
-        "Without preload the springs start at their free length: the body falls under gravity, oscillates at its bounce and pitch frequencies and settles, damped, to the static deflections. The settled values equal the hand calculation deflection = load carried / stiffness within {} mm: front spring {} mm ({} N / {} N/m), rear spring {} mm ({} N / {} N/m), front tyre {} mm, rear tyre {} mm; the CG {} {} mm. With the preloads P_s = m_s g b/L, m_s g a/L and P_t = P_s + m_a g the model starts in equilibrium: the largest acceleration is {:.1e} m/s².",
-        f(1e3 * fl.hand_difference, 3),
-        f(1e3 * se.spring_deflection_front, 2),
-        f(st.spring_preload_front, 1),
-        f(hp.spring_front, 0),
-        f(1e3 * se.spring_deflection_rear, 2),
-        f(st.spring_preload_rear, 1),
-        f(hp.spring_rear, 0),
-        f(1e3 * se.tyre_deflection_front, 2),
-        f(1e3 * se.tyre_deflection_rear, 2),
-        if se.z_cg <= 0.0 { "sinks" } else { "rises" },
-        f(1e3 * se.z_cg.abs(), 2),
-        p1.flat_preload.max_acceleration
+    s1d.p(fill(
+        include_str!("flat_road.md"),
+        &[
+            ("hand_mm", &f(1e3 * fl.hand_difference, 3)),
+            ("spring_front_mm", &f(1e3 * se.spring_deflection_front, 2)),
+            ("preload_front", &f(st.spring_preload_front, 1)),
+            ("spring_front", &f(hp.spring_front, 0)),
+            ("spring_rear_mm", &f(1e3 * se.spring_deflection_rear, 2)),
+            ("preload_rear", &f(st.spring_preload_rear, 1)),
+            ("spring_rear", &f(hp.spring_rear, 0)),
+            ("tyre_front_mm", &f(1e3 * se.tyre_deflection_front, 2)),
+            ("tyre_rear_mm", &f(1e3 * se.tyre_deflection_rear, 2)),
+            ("cg_moves", if se.z_cg <= 0.0 { "sinks" } else { "rises" }),
+            ("cg_mm", &f(1e3 * se.z_cg.abs(), 2)),
+            (
+                "max_acc",
+                &format!("{:.1e}", p1.flat_preload.max_acceleration),
+            ),
+        ],
     ));
     fig(&mut s1d, plot::halfcar::flat(&fl.trace, false))?;
     fig(&mut s1d, plot::halfcar::flat(&p1.flat_preload.trace, true))?;

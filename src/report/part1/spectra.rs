@@ -50,7 +50,11 @@ pub fn spectra(p1: &Part1) -> Result<Section> {
         }
     };
     s1h.p(format!(
-        "Below {} Hz (between the body modes and wheel hop) the CG spectrum peaks at {} Hz, {}, and the pitch spectrum at {} Hz, {}{pitch_note}; above it the front and rear unsprung spectra peak at {} and {} Hz, {} ({}, {}). The front and rear wheels see the same road L/V = {} s apart, so the heave input cancels at (2k+1)·V/(2L) = {} Hz and the pitch input at k·V/L = {} Hz (marked): at the first heave cancellation {}, and at the first pitch cancellation {}.",
+        "Below {} Hz (between the body modes and wheel hop) the CG spectrum peaks at {} Hz, {}, and \
+            the pitch spectrum at {} Hz, {}{pitch_note}; above it the front and rear unsprung spectra peak \
+            at {} and {} Hz, {} ({}, {}). The front and rear wheels see the same road L/V = {} s apart, \
+            so the heave input cancels at (2k+1)·V/(2L) = {} Hz and the pitch input at k·V/L = {} Hz (marked): \
+            at the first heave cancellation {}, and at the first pitch cancellation {}.",
         f(sp.band_split_hz, 2),
         f(sp.peak_hz[0], 2),
         at_modes(0, &format!("body modes ({}, {})", mname(0), mname(1))),

@@ -70,3 +70,70 @@ pub fn case_table(rows: &[crate::study::summary::CaseRow], links: &[Option<Strin
     });
     sec
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ident::Interval;
+    use crate::report::Block;
+    use crate::study::summary::CaseRow;
+
+    fn row(case: &str, verdict: &str) -> CaseRow {
+        let i = |v: f64| Interval {
+            value: v,
+            ci95: [0.9 * v, 1.1 * v],
+        };
+        CaseRow {
+            case: case.into(),
+            axle_masses: [800.0, 700.0],
+            a: 1.25,
+            c1: i(1e5),
+            c2: i(1.2e5),
+            understeer_gradient_deg_per_g: i(1.5),
+            verdict: verdict.into(),
+            special_speed_kmh: None,
+            izz: i(2500.0),
+            k: i(2e5),
+            jturn_ay_fit_percent: 90.0,
+            lane_ay_fit_percent: [80.0, 85.0],
+            lane_peak_ay: 4.0,
+        }
+    }
+
+    #[test]
+    fn counts_the_verdicts_and_links_only_with_case_pages() {
+        let rows = vec![
+            row("a", "understeer"),
+            row("b", "understeer"),
+            row("c", "oversteer"),
+        ];
+        let plain = case_table(&rows, &[None, None, None]);
+        let Block::Para(p) = &plain.blocks[0] else {
+            unreachable!()
+        };
+        assert!(
+            p.starts_with(
+                "3 cases in the order of vehicle.toml: 2 understeer, 0 neutral, 1 oversteer"
+            ),
+            "{p}"
+        );
+        assert!(!p.contains("links to the page"), "{p}");
+        let links: Vec<Option<String>> = rows
+            .iter()
+            .map(|r| Some(format!("cases/{}.html", r.case)))
+            .collect();
+        let linked = case_table(&rows, &links);
+        let (Block::Para(p), Block::Sortable(t)) = (&linked.blocks[0], &linked.blocks[1]) else {
+            unreachable!()
+        };
+        assert!(
+            p.ends_with("(2a-2k and the items beyond the exercise)."),
+            "{p}"
+        );
+        assert_eq!(t.rows.len(), 3);
+        assert_eq!(t.rows[0].len(), t.head.len());
+        assert_eq!(t.rows[2][6], "oversteer");
+        assert_eq!(t.rows[0][3], "100000 [90000, 110000]");
+        assert_eq!(t.rows[0][7], "–");
+    }
+}

@@ -5,7 +5,7 @@ use super::{row, Part2};
 use crate::error::Result;
 use crate::plot;
 use crate::report::document::{fig, Section};
-use crate::report::text::f;
+use crate::report::text::{f, fill};
 
 /// Section 2a.
 pub fn cg(s: &Part2, head: &[&str]) -> Section {
@@ -56,7 +56,7 @@ pub fn cg(s: &Part2, head: &[&str]) -> Section {
 pub fn radius(s: &Part2, head: &[&str]) -> Result<Section> {
     let cases = s.cases;
     let mut s2b = Section::new("2b", "Corner radius");
-    s2b.p("Per run, R = V/r, R = V²/a_y and R = a_y/r² from the run means; the fit uses one average radius (the median of all estimates), because a constant-radius test drives one circle and the per-run estimates carry the sensors' offsets.");
+    s2b.p(fill(include_str!("radius_method.md"), &[]));
     s2b.table(
         "Table 2b.1: average radius",
         head,

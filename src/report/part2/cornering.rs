@@ -7,7 +7,7 @@ use crate::error::Result;
 use crate::ident::cornering::Formulation;
 use crate::plot;
 use crate::report::document::{fig, Section};
-use crate::report::text::{and_list, ci, f, iv};
+use crate::report::text::{and_list, ci, f, fill, iv};
 use crate::study::all::CaseStudy;
 use crate::study::cornering::{SpecialSpeed, Steer};
 
@@ -82,7 +82,13 @@ pub fn stiffness(s: &Part2, head: &[&str]) -> Result<Section> {
         r"\beta = \frac{b}{R} + c_\beta - \frac{m\,a}{l\,C_2}\, a_y",
     );
     let o = &s.options.cornering;
-    s2c.p(format!("Fitted over the runs with {} ≤ |a_y| ≤ {} m/s² (run means, weighted by each channel's noise level estimated from the data), as a bounded QP in 1/C1, 1/C2 (clarabel) and by argmin in C1, C2; their agreement is listed. Free intercepts c_δ, c_β (default, ISO 4138 gradient method) absorb sensor offsets; the exercise's fixed intercepts (c = 0) are listed beside them.", o.ay_min, o.ay_max));
+    s2c.p(fill(
+        include_str!("cornering_method.md"),
+        &[
+            ("ay_min", &o.ay_min.to_string()),
+            ("ay_max", &o.ay_max.to_string()),
+        ],
+    ));
     s2c.table(
         "Table 2c.1: goodness of fit, free intercepts (default)",
         head,

@@ -6,7 +6,7 @@ use super::{row, Part2};
 use crate::error::Result;
 use crate::plot;
 use crate::report::document::{fig, Section};
-use crate::report::text::{ci, f, iv};
+use crate::report::text::{ci, f, fill, iv};
 use crate::study::all::CaseStudy;
 
 /// Magnitude and phase errors of a fitted model, a_y / r.
@@ -63,8 +63,16 @@ fn transfer_functions(s: &Part2, head: &[&str]) -> Section {
     let cases = s.cases;
     let fo = &s.options.frf;
     let mut s2f = Section::new("2f", "Transfer functions and yaw inertia");
-    s2f.p(format!("H1 estimates of δ_s → a_y and δ_s → r from the random-steer test (Hann window {} samples, {}% overlap), fitted over the band where both coherences are at least {} within {}-{} Hz, each complex residual weighted by the H1 random error |H|·√((1−γ²)/(2 n_d γ²)). The rule of thumb Izz = m·a·b starts the fit.",
-        fo.window, f(100.0 * fo.overlap, 0), fo.band.coherence, fo.band.f_min, fo.band.f_max));
+    s2f.p(fill(
+        include_str!("frf_method.md"),
+        &[
+            ("window", &fo.window.to_string()),
+            ("overlap", &f(100.0 * fo.overlap, 0)),
+            ("coherence", &fo.band.coherence.to_string()),
+            ("f_min", &fo.band.f_min.to_string()),
+            ("f_max", &fo.band.f_max.to_string()),
+        ],
+    ));
     if let Some(c) = cases.first() {
         s2f.p(format!(
             "Intervals: {}. The noise-only interval assumes the weights are right; the jackknife sees what they miss; C1 and C2 come from item 2c with their own uncertainty.",

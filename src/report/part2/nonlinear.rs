@@ -5,7 +5,7 @@ use super::{row, Part2};
 use crate::error::Result;
 use crate::plot;
 use crate::report::document::{fig, Section};
-use crate::report::text::{f, iv};
+use crate::report::text::{f, fill, iv};
 
 /// Section 2l.
 pub fn nonlinear(s: &Part2, head: &[&str]) -> Result<Section> {
@@ -14,7 +14,7 @@ pub fn nonlinear(s: &Part2, head: &[&str]) -> Result<Section> {
         "2l",
         "Beyond the exercise: axle characteristics and a nonlinear single-track model",
     );
-    sec.p("Each steady-state run gives the axle forces Fy1 = m a_y b/l, Fy2 = m a_y a/l and the axle slip angles α1 = δ − β − a r/u, α2 = −β + b r/u at its own a_y, up to the last run (sensor offsets of 2c removed). Each axle's Fy(α) is fitted with a Magic-Formula curve (B, C, D, E), with the brush model of part 3 as an axle of two tyres (c_p, μ) and with a straight line, each with a free force offset, by argmin; Akaike's criterion AIC = n ln(SSR/n) + 2k chooses. The tangent at α = 0 is the small-signal cornering stiffness. Items 2f-2k use the linear-range (secant) C1, C2 of 2c, as the exercise asks; the small-signal values are what a linear model valid at small inputs would use.");
+    sec.p(fill(include_str!("nonlinear_method.md"), &[]));
     sec.eq(
         "Fy = D sin(C atan(Bα − E(Bα − atan Bα))),   C_α = B·C·D",
         r"F_y = D \sin\left(C \arctan\left(B\alpha - E\,(B\alpha - \arctan B\alpha)\right)\right), \quad C_\alpha = B C D",

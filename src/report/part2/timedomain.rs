@@ -3,7 +3,7 @@
 
 use super::Part2;
 use crate::report::document::Section;
-use crate::report::text::f;
+use crate::report::text::{f, fill};
 
 /// Section 2m.
 pub fn timedomain(s: &Part2) -> Section {
@@ -11,7 +11,19 @@ pub fn timedomain(s: &Part2) -> Section {
         "2m",
         "Beyond the exercise: time-domain grey-box fits and cross-validation",
     );
-    sec.p(format!("Izz and k of the relaxation model fitted by output error to the measured a_y and r of each test (argmin; both outputs normalised by their standard deviation; at most {} samples), with C1, C2 of 2c. The sensors are zeroed on the straight lead-in where a record has one, else constant output offsets are fitted with Izz and k; input and outputs are prefiltered alike at {} Hz (the same causal Butterworth on both sides), which removes the steering-sensor noise that would otherwise bias an output-error fit. The residuals of a time history are correlated from sample to sample, so the 95% intervals are the Newey–West sandwich with the bandwidth of the residuals' decorrelation, plus what the uncertainty of C1, C2 adds.", crate::study::timedomain::MAX_SAMPLES, crate::study::timedomain::PREFILTER_HZ));
+    sec.p(fill(
+        include_str!("timedomain_method.md"),
+        &[
+            (
+                "max_samples",
+                &crate::study::timedomain::MAX_SAMPLES.to_string(),
+            ),
+            (
+                "prefilter_hz",
+                &crate::study::timedomain::PREFILTER_HZ.to_string(),
+            ),
+        ],
+    ));
     let mut rows = Vec::new();
     let iv = |u: &crate::ident::Uncertain, sci: bool| {
         let d = &u.default;

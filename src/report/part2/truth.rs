@@ -13,11 +13,19 @@ pub fn truth(s: &Part2) -> Section {
     );
     let rows = truth_rows(s);
     t.p(format!(
-        "The synthetic data record the reference vehicle's effective linear parameters (C1, C2 at the static axle loads, Izz, k) and the constant offsets added to its sensors. The intervals are the default ones. {} The offsets are estimated twice: as the intercepts of 2c, which also carry the accelerometer's offset Δ (every run slides along the fitted lines, moving the δ_s intercept by −i_s·η·Δ and the β intercept by +m·a/(l·C2)·Δ), and as the channels' means on the J-turn's straight lead-in (2j), which see each sensor alone.",
+        "The synthetic data record the reference vehicle's effective linear parameters (C1, C2 at the \
+            static axle loads, Izz, k) and the constant offsets added to its sensors. The intervals are \
+            the default ones. {} The offsets are estimated twice: as the intercepts of 2c, which also carry \
+            the accelerometer's offset Δ (every run slides along the fitted lines, moving the δ_s intercept \
+            by −i_s·η·Δ and the β intercept by +m·a/(l·C2)·Δ), and as the channels' means on the J-turn's \
+            straight lead-in (2j), which see each sensor alone.",
         if s.provenance.coverage.is_some() {
             "Where the truth of C1, C2, Izz or k lies outside an interval, the coverage study below tells noise from bias."
         } else {
-            "Where the truth of C1, C2, Izz or k lies outside an interval, the deviation column gives its size; whether it is noise or a bias of the linear model on the nonlinear reference vehicle cannot be told from one data set (the bundled proving ground has a coverage study, data/coverage.toml; this folder has none)."
+            "Where the truth of C1, C2, Izz or k lies outside an interval, the deviation column gives its \
+                size; whether it is noise or a bias of the linear model on the nonlinear reference vehicle \
+                cannot be told from one data set (the bundled proving ground has a coverage study, data/coverage.toml; \
+                this folder has none)."
         }
     ));
     t.table(
@@ -144,9 +152,15 @@ fn coverage(t: &mut Section, cov: &crate::study::coverage::CoverageTable) {
     let verdict = if narrow.is_empty() {
         "Every interval contains the noise-free target as often as a 95% interval should (no count lies in the binomial distribution's lower 2.5% tail): they measure the noise honestly, and the shortfall against the truth is the bias of the last column, of the linear model, not noise.".to_string()
     } else {
-        format!("These intervals contain the noise-free target less often than a 95% interval may (a count in the binomial distribution's lower 2.5% tail), so they are too narrow: {}. The others measure the noise honestly, and their shortfall against the truth is the bias of the last column, of the linear model, not noise.", narrow.join(", "))
+        format!("These intervals contain the noise-free target less often than a 95% interval may (a count in \
+            the binomial distribution's lower 2.5% tail), so they are too narrow: {}. The others measure \
+            the noise honestly, and their shortfall against the truth is the bias of the last column, of \
+            the linear model, not noise.", narrow.join(", "))
     };
-    t.p(format!("Coverage of the default intervals over {} seeds of this proving ground (data/coverage.toml, written by `cargo run --release --example coverage`): how often they contain the truth, and how often they contain the target that the same pipeline reaches on noise-free data of the same vehicle. The last column is that target's bias against the truth. {verdict}", cov.seeds));
+    t.p(format!("Coverage of the default intervals over {} seeds of this proving ground (data/coverage.toml, \
+        written by `cargo run --release --example coverage`): how often they contain the truth, and \
+        how often they contain the target that the same pipeline reaches on noise-free data of the \
+        same vehicle. The last column is that target's bias against the truth. {verdict}", cov.seeds));
     let n = cov.seeds as f64;
     t.table(
         "Table 2+.2: coverage of the default 95% intervals",

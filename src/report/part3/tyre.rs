@@ -5,8 +5,8 @@ use crate::error::Result;
 use crate::model::brush::BrushParams;
 use crate::plot::{self, Figure};
 use crate::report::document::{fig, Document, Section};
-use crate::report::text::f;
-use crate::study::all::Study;
+use crate::report::text::{f, fill};
+use crate::study::tyre::TyreStudy;
 
 /// `brush::forces` with its doc comment: the file the model includes, so the listing of
 /// item 3b is the compiled function itself.
@@ -38,8 +38,7 @@ impl TyreFigures {
 }
 
 /// Appends the sections of part 3.
-pub fn part3(s: &Study, doc: &mut Document) -> Result<()> {
-    let t = &s.tyre;
+pub fn part3(t: &TyreStudy, doc: &mut Document) -> Result<()> {
     let bp = &t.params;
     let fz = t.options.fz;
     let figs = TyreFigures::of(bp);
@@ -70,11 +69,30 @@ pub fn part3(s: &Study, doc: &mut Document) -> Result<()> {
         "Listing of the function (src/model/brush.rs, taken from the source when vdyn is built):",
     );
     s3b.pre(brush_listing());
-    s3b.p(format!("Complete wheel lock (κ = −1 exactly): 1 + κ = 0 makes the theoretical slips infinite, so the function takes the limit: full sliding, the force along the sliding velocity, whose direction is (κ·cos α, sin α) = (−cos α, sin α), and Mz = 0 (no adhesion region, no trail). At α = {}° and {} N that is Fx = {} N, Fy = {} N, Mz = {} N m; the values for κ → −1 tend to these (tested).",
-        t.options.lock_alpha_deg, fz, f(t.lock.fx, 0), f(t.lock.fy, 0), f(t.lock.mz, 1)));
+    s3b.p(fill(
+        include_str!("wheel_lock.md"),
+        &[
+            ("alpha_deg", &t.options.lock_alpha_deg.to_string()),
+            ("fz", &fz.to_string()),
+            ("fx", &f(t.lock.fx, 0)),
+            ("fy", &f(t.lock.fy, 0)),
+            ("mz", &f(t.lock.mz, 1)),
+        ],
+    ));
     let mut s3c = Section::new("3c", "Pure slip characteristics");
-    s3c.p(format!("With c_p = {:.3e} N/m² and μ = {}, at {} N: slip stiffness 2·c_p·a² = {} kN (per rad and per unit slip alike), θ = {}, full sliding from α = {}° (tan α = 1/θ) and from κ = {} in braking; the initial pneumatic trail is a/3 = {} mm and Mz vanishes at full sliding. The curves at the other loads show the peak force scaling with μ·Fz and the slip stiffness with a².",
-        bp.c_p, bp.mu, fz, f(t.slip_stiffness / 1e3, 1), f(t.theta, 3), f(t.alpha_full_sliding_deg, 2), f(t.kappa_full_sliding_braking, 3), f(1e3 * t.initial_trail_m, 1)));
+    s3c.p(fill(
+        include_str!("pure_slip.md"),
+        &[
+            ("c_p", &format!("{:.3e}", bp.c_p)),
+            ("mu", &bp.mu.to_string()),
+            ("fz", &fz.to_string()),
+            ("slip_stiffness_kn", &f(t.slip_stiffness / 1e3, 1)),
+            ("theta", &f(t.theta, 3)),
+            ("alpha_sliding_deg", &f(t.alpha_full_sliding_deg, 2)),
+            ("kappa_sliding", &f(t.kappa_full_sliding_braking, 3)),
+            ("trail_mm", &f(1e3 * t.initial_trail_m, 1)),
+        ],
+    ));
     for x in figs.pure_slip {
         fig(&mut s3c, x)?;
     }
@@ -83,8 +101,16 @@ pub fn part3(s: &Study, doc: &mut Document) -> Result<()> {
         fig(&mut s3d, x)?;
     }
     let a90 = &t.at_90_deg;
-    s3d.p(format!("Fy falls as |κ| grows (the force circle |F| ≤ μFz is shared), and Fx falls as α grows. At α = 90° the model gives, for κ = {}, Fx = {} N, Fy = {} N (μFz = {} N) and Mz = {} N m: everything slides sideways whatever κ. Is that realistic? No: at 90° the forward velocity V cos α is zero, so κ has lost its meaning; a real wheel that spins or is braked while sliding sideways has a circumferential sliding speed that does produce a longitudinal force, the friction coefficient drops at such sliding speeds, and the tread and carcass deformations are far from the brush's straight bristles. The 90° curves only show the limit 'everything slides sideways'.",
-        t.options.kappa_at_90, f(a90.fx, 0), f(a90.fy, 0), f(t.mu_fz, 0), f(a90.mz, 1)));
+    s3d.p(fill(
+        include_str!("at_90_deg.md"),
+        &[
+            ("kappa", &t.options.kappa_at_90.to_string()),
+            ("fx", &f(a90.fx, 0)),
+            ("fy", &f(a90.fy, 0)),
+            ("mu_fz", &f(t.mu_fz, 0)),
+            ("mz", &f(a90.mz, 1)),
+        ],
+    ));
     doc.sections.extend([s3a, s3b, s3c, s3d]);
     Ok(())
 }
@@ -92,6 +118,40 @@ pub fn part3(s: &Study, doc: &mut Document) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn part3_renders_its_four_items_with_every_placeholder_filled() {
+        let p = crate::model::brush::exercise_params();
+        let t = crate::study::tyre::study(&p, Default::default()).unwrap();
+        let mut doc = Document {
+            title: String::new(),
+            intro: Vec::new(),
+            sections: Vec::new(),
+        };
+        part3(&t, &mut doc).unwrap();
+        let ids: Vec<&str> = doc.sections.iter().map(|s| s.id.as_str()).collect();
+        assert_eq!(ids, ["3a", "3b", "3c", "3d"]);
+        let figs: Vec<&str> = doc.figures().iter().map(|f| f.stem.as_str()).collect();
+        assert_eq!(figs[0], "fig_3a_contact_length", "{figs:?}");
+        assert!(
+            figs[1..4].iter().all(|s| s.starts_with("fig_3c_")),
+            "{figs:?}"
+        );
+        assert!(
+            figs[4..].iter().all(|s| s.starts_with("fig_3d_")),
+            "{figs:?}"
+        );
+        for s in &doc.sections {
+            for b in &s.blocks {
+                if let crate::report::Block::Para(p) = b {
+                    assert!(!p.contains('{') && !p.contains('}'), "{}: {p}", s.id);
+                }
+            }
+        }
+        // The lock paragraph carries the study's numbers, as the study computed them.
+        let md = doc.to_markdown();
+        assert!(md.contains(&format!("Fx = {} N", f(t.lock.fx, 0))), "{md}");
+    }
 
     #[test]
     fn the_listing_is_the_whole_forces_function() {
