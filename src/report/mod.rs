@@ -44,15 +44,9 @@ pub struct Written {
     pub case_pages: usize,
 }
 
-/// From this many cases on, each case's part 2 gets a page of its own, written as soon as
-/// the case is done, and the study keeps only the case's row of the side-by-side table: the
-/// report's memory then stays that of part 1 and the cases in flight, whatever the number
-/// of cases (a test campaign), and index.html stays a page a browser opens at once. Below it,
-/// one page holds everything.
-pub const CASE_PAGES_FROM: usize = 5;
-
-/// The whole `vdyn report`: runs the study on `folder`, writes the fit files of every case,
-/// and the report into `dir` ([`write`]; with [`CASE_PAGES_FROM`] cases or more, also
+/// The whole `vdyn report`: the study of `folder` with its fit files
+/// ([`report`](crate::study::all::report)), rendered into `dir` ([`write`]; in a campaign,
+/// from [`CASE_PAGES_FROM`](crate::study::all::CASE_PAGES_FROM) cases on, also
 /// `cases/<case>.html`, `.md`, `.json` and their figures, case by case).
 pub fn run(
     folder: &crate::study::Folder,
@@ -61,25 +55,13 @@ pub fn run(
     png: bool,
     stage: crate::study::all::Stage,
 ) -> crate::error::Result<Written> {
-    use crate::study::all;
-    let (_, cases) = folder.cases(&o.cases, o.cases.is_empty())?;
-    if cases.len() < CASE_PAGES_FROM {
-        let study = all::run(folder, o, stage)?;
-        let t = std::time::Instant::now();
-        all::write_fits(folder, &study)?;
-        let w = write(&study, dir, png)?;
-        stage("report written", t.elapsed());
-        return Ok(w);
-    }
-    let provenance = folder.provenance();
-    let sink = |c: &all::CaseStudy| -> crate::error::Result<()> {
-        all::write_case_fits(folder, c)?;
-        write_case_page(c, o, &provenance, dir, png)
-    };
-    let study = all::run_streaming(folder, o, stage, Some(&sink))?;
+    let page = |c: &crate::study::all::CaseReport| write_case_page(c, o, dir, png);
+    let study = crate::study::all::report(folder, o, stage, &page)?;
     let t = std::time::Instant::now();
     let mut w = write(&study, dir, png)?;
-    w.case_pages = study.rows.len();
+    if study.case_pages {
+        w.case_pages = study.rows.len();
+    }
     stage("report written", t.elapsed());
     Ok(w)
 }
@@ -87,18 +69,16 @@ pub fn run(
 /// Writes the page of one case: `cases/<case>.html` (self-contained), `cases/<case>.md`
 /// with its figures in `cases/figures/`, and `cases/<case>.json` (the case's results).
 fn write_case_page(
-    c: &crate::study::all::CaseStudy,
+    r: &crate::study::all::CaseReport,
     o: &crate::study::all::StudyOptions,
-    provenance: &crate::study::Provenance,
     dir: &std::path::Path,
     png: bool,
 ) -> crate::error::Result<()> {
     use crate::io::atomic;
+    let c = r.case;
     let case = &c.cornering.case;
     crate::io::names::check("case", "name", case)?;
-    let eigen =
-        crate::study::dynamics::eigen(std::slice::from_ref(&c.models), &o.eigen_speeds_kmh)?;
-    let doc = case_document(c, &eigen, o, provenance)?;
+    let doc = case_document(c, &r.eigen, o, r.provenance)?;
     let cdir = dir.join("cases");
     let figdir = cdir.join("figures");
     let figs = doc.figures();

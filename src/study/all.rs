@@ -411,3 +411,48 @@ pub fn write_case_fits(folder: &Folder, c: &CaseStudy) -> Result<()> {
     )?;
     Ok(())
 }
+
+/// From this many cases on, `vdyn report` gives each case's part 2 a page of its own,
+/// written as soon as the case is done, and the study keeps only the case's row of the
+/// side-by-side table: the report's memory then stays that of part 1 and the cases in
+/// flight, whatever the number of cases (a test campaign), and index.html stays a page a
+/// browser opens at once. Below it, one page holds everything.
+pub const CASE_PAGES_FROM: usize = 5;
+
+/// What the page of one case of a campaign is rendered from, handed over as soon as the
+/// case is done.
+pub struct CaseReport<'a> {
+    /// The case's full results.
+    pub case: &'a CaseStudy,
+    /// The eigenvalues of this case alone (its 2i).
+    pub eigen: EigenStudy,
+    /// The data folder's declaration.
+    pub provenance: &'a Provenance,
+}
+
+/// Renders and writes the page of one case of a campaign (called on the case's thread).
+pub type CasePage<'a> = &'a (dyn Fn(&CaseReport) -> Result<()> + Sync);
+
+/// The whole study of `vdyn report`: runs it on `folder` and writes the fit files of every
+/// case. With [`CASE_PAGES_FROM`] cases or more it streams ([`run_streaming`]): each case's
+/// fit file is written and its page handed to `page`, with its own eigenvalues, as soon as
+/// the case is done, and the study keeps only the case's row.
+pub fn report(folder: &Folder, o: &StudyOptions, stage: Stage, page: CasePage) -> Result<Study> {
+    let (_, cases) = folder.cases(&o.cases, o.cases.is_empty())?;
+    if cases.len() < CASE_PAGES_FROM {
+        let study = run(folder, o, stage)?;
+        write_fits(folder, &study)?;
+        return Ok(study);
+    }
+    let provenance = folder.provenance();
+    let sink = |c: &CaseStudy| -> Result<()> {
+        write_case_fits(folder, c)?;
+        let eigen = dynamics::eigen(std::slice::from_ref(&c.models), &o.eigen_speeds_kmh)?;
+        page(&CaseReport {
+            case: c,
+            eigen,
+            provenance: &provenance,
+        })
+    };
+    run_streaming(folder, o, stage, Some(&sink))
+}
