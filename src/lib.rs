@@ -9,11 +9,13 @@ pub mod error;
 pub mod ident;
 pub mod io;
 pub mod lti;
+pub mod measurement;
 pub mod model;
 pub mod parallel;
 pub mod plot;
 pub mod report;
 pub mod signal;
+pub mod stats;
 pub mod study;
 pub mod synth;
 

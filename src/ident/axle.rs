@@ -444,7 +444,7 @@ pub fn fit(
         let noise_sd = {
             let t = &best.tangent;
             let half = (t.noise.ci95[1] - t.noise.ci95[0]) / 2.0;
-            half / crate::ident::stats::t_quantile_975(best.fit.dof.max(1))
+            half / crate::stats::t_quantile_975(best.fit.dof.max(1))
         };
         best.tangent = Uncertain::new(
             "tangent",

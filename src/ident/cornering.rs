@@ -34,8 +34,8 @@
 use crate::error::{Error, Result};
 use crate::ident::lsq::{self, FitResult, Problem};
 use crate::ident::qp;
-use crate::ident::stats::t_quantile_975;
-use crate::io::handling::HandlingData;
+use crate::stats::t_quantile_975;
+use crate::measurement::HandlingData;
 use crate::model::single_track::Params;
 use crate::model::single_track::VehicleCase;
 use crate::signal::{mean, std_dev};
@@ -327,7 +327,7 @@ impl Problem for SteadyStateProblem {
     }
 }
 
-pub use crate::ident::Interval;
+pub use crate::stats::Interval;
 
 /// The result of one formulation.
 #[derive(Clone, Debug, Serialize)]

@@ -20,7 +20,7 @@
 
 use crate::error::{Error, Result};
 use crate::ident::lsq::{self, FitResult, Problem};
-use crate::ident::stats::f_test_p;
+use crate::stats::f_test_p;
 use crate::model::single_track::Params;
 use crate::signal::FrfEstimate;
 use num_complex::Complex64;
@@ -275,7 +275,7 @@ fn runs_p(r: &[f64]) -> f64 {
     (0..4)
         .map(|c| {
             let s: Vec<f64> = r.iter().skip(c).step_by(4).copied().collect();
-            crate::ident::stats::runs_test_p(&s)
+            crate::stats::runs_test_p(&s)
         })
         .fold(1.0, f64::min)
 }

@@ -16,7 +16,7 @@
 //! parameter at a bound.
 
 use crate::error::{Error, Result};
-use crate::ident::stats::t_quantile_975;
+use crate::stats::t_quantile_975;
 use argmin::core::{CostFunction, Executor, Gradient, Jacobian, Operator, State};
 use argmin::solver::gaussnewton::{GaussNewton, GaussNewtonLS};
 use argmin::solver::linesearch::condition::ArmijoCondition;

@@ -8,18 +8,11 @@ pub mod damper;
 pub mod frf;
 pub mod lsq;
 pub mod qp;
-pub mod stats;
 pub mod tyre;
 
-/// A value with its 95% interval.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Interval {
-    /// Estimate.
-    pub value: f64,
-    /// 95% interval [low, high].
-    pub ci95: [f64; 2],
-}
+/// The statistics live below `ident` (and `signal`), in [`crate::stats`]; re-exported here
+/// because every result of `ident` carries its intervals.
+pub use crate::stats::{self, Interval};
 
 /// One estimate with every interval vdyn computes for it, and which is the default.
 ///

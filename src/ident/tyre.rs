@@ -14,7 +14,7 @@
 
 use crate::error::{Error, Result};
 use crate::ident::lsq::{self, FitResult, Problem};
-use crate::io::config::BrushParams;
+use crate::model::brush::BrushParams;
 use crate::model::brush::forces;
 use serde::Serialize;
 

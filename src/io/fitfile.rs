@@ -39,7 +39,7 @@ pub fn path(fits_dir: &Path, case: &str) -> PathBuf {
     }
 }
 
-pub use crate::ident::Interval;
+pub use crate::stats::Interval;
 
 /// `[meta]`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

@@ -382,7 +382,7 @@ pub fn line_fit(x: &[f64], y: &[f64]) -> Option<LineFit> {
     Some(LineFit {
         slope,
         intercept,
-        slope_ci95: crate::ident::stats::t_quantile_975(n - 2) * se,
+        slope_ci95: crate::stats::t_quantile_975(n - 2) * se,
         n,
     })
 }

@@ -215,7 +215,7 @@ impl TyreFitStudy {
                 .iter()
                 .map(|e| EstimateSection {
                     name: e.name.clone(),
-                    value: crate::ident::Interval {
+                    value: crate::stats::Interval {
                         value: e.value,
                         ci95: e.ci95,
                     },

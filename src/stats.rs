@@ -1,9 +1,20 @@
-//! Distribution quantiles used by the identification reports (statrs).
+//! Statistics below both `signal` and `ident`: the [`Interval`] every estimate is reported
+//! with, and the distribution quantiles and tests that make those intervals (statrs).
 //!
 //! statrs computes inverse CDFs by bisection (about 1e-5 relative); the tests below check the
 //! quantiles against printed tables.
 
 use statrs::distribution::{ContinuousCDF, FisherSnedecor, StudentsT};
+
+/// A value with its 95% interval.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Interval {
+    /// Estimate.
+    pub value: f64,
+    /// 95% interval [low, high].
+    pub ci95: [f64; 2],
+}
 
 /// Two-sided 95% Student-t quantile t_{0.975}(dof); the normal quantile for dof = 0 (unknown).
 pub fn t_quantile_975(dof: usize) -> f64 {
