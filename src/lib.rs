@@ -18,5 +18,6 @@ pub mod signal;
 pub mod stats;
 pub mod study;
 pub mod synth;
+pub mod units;
 
 pub use error::{Error, Result};

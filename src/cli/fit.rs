@@ -233,8 +233,8 @@ fn formulation_lines(t: &mut String, f: &Formulation) {
             t,
             "  {:<17} estimated offsets: steering wheel {} deg, side slip {} deg",
             "",
-            fmt_iv(&o, 180.0 / std::f64::consts::PI, 4),
-            fmt_iv(&b, 180.0 / std::f64::consts::PI, 4)
+            fmt_iv(&o, crate::units::DEG_PER_RAD, 4),
+            fmt_iv(&b, crate::units::DEG_PER_RAD, 4)
         );
     }
     let _ = writeln!(

@@ -187,7 +187,7 @@ pub fn step_text(s: &StepStudy) -> String {
         o.height,
         o.at,
         o.speed_kmh,
-        o.speed_kmh / 3.6,
+        crate::units::kmh_to_ms(o.speed_kmh),
         if o.unilateral {
             "unilateral"
         } else {
@@ -196,7 +196,7 @@ pub fn step_text(s: &StepStudy) -> String {
     );
     let f = |x: Option<f64>| x.unwrap_or(f64::NAN);
     let _ = writeln!(t, "    the step reaches the front tyre at t = {:.3} s (x = {:.2} m), the rear at t = {:.3} s (x = {:.2} m for the front axle): {}",
-        f(s.front_first_change_s), f(s.front_first_change_s) * o.speed_kmh / 3.6, f(s.rear_first_change_s), f(s.rear_first_change_s) * o.speed_kmh / 3.6,
+        f(s.front_first_change_s), crate::units::kmh_to_ms(f(s.front_first_change_s) * o.speed_kmh), f(s.rear_first_change_s), crate::units::kmh_to_ms(f(s.rear_first_change_s) * o.speed_kmh),
         if s.front_first { "front first" } else { "not front first" });
     let _ = writeln!(
         t,
@@ -381,7 +381,7 @@ pub fn exec(g: &Globals, a: Args) -> Result<Output> {
             };
             let s = ride::step(&folder.halfcar()?, o)?;
             if let Some(v) = speed {
-                eprintln!("note: halfcar step --speed is in km/h since vdyn 0.2, as in every other command (it was m/s): {v} km/h = {:.2} m/s", v / 3.6);
+                eprintln!("note: halfcar step --speed is in km/h since vdyn 0.2, as in every other command (it was m/s): {v} km/h = {:.2} m/s", crate::units::kmh_to_ms(v));
             }
             plot::halfcar::step(&s.trace, s.linear.as_ref(), s.arrival_expected_s, height)
                 .save(&dir, g.png)?;

@@ -93,9 +93,9 @@ pub fn text(r: &ManoeuvreStudy) -> String {
         },
         r.case,
         r.speed,
-        r.speed_mean * 3.6,
-        r.speed_min * 3.6,
-        r.speed_max * 3.6
+        crate::units::ms_to_kmh(r.speed_mean),
+        crate::units::ms_to_kmh(r.speed_min),
+        crate::units::ms_to_kmh(r.speed_max)
     );
     let _ = writeln!(
         t,

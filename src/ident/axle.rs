@@ -32,7 +32,7 @@ use serde::Serialize;
 /// Runs must reach at least this |a_y| for a characteristic to be fitted [m/s²].
 pub const MIN_AY: f64 = 2.0;
 /// Largest axle slip angle accepted [rad] (15°).
-pub const MAX_ALPHA: f64 = 15.0 * std::f64::consts::PI / 180.0;
+pub const MAX_ALPHA: f64 = crate::units::deg_to_rad(15.0);
 /// Saturation counts as visible when the secant stiffness at the highest run falls below
 /// this share of the tangent.
 pub const SATURATION_SHARE: f64 = 0.9;

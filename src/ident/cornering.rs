@@ -474,7 +474,7 @@ fn formulation(prob: &SteadyStateProblem, is: f64, what: &str) -> Result<Formula
         vec![fit.covariance[1][0], fit.covariance[1][1]],
     ];
     let se = lsq::delta_variance(&cov2, &g).max(0.0).sqrt();
-    let to_deg_g = 9.81_f64.to_degrees();
+    let to_deg_g = crate::units::deg_per_g(1.0);
     let r2 = |obs: &[f64], pred: &[f64]| {
         let m = mean(obs);
         let ss_tot: f64 = obs.iter().map(|v| (v - m).powi(2)).sum();
@@ -512,7 +512,7 @@ fn formulation(prob: &SteadyStateProblem, is: f64, what: &str) -> Result<Formula
                 let (a, b) = (1.0 / x[0], 1.0 / x[1]);
                 jc1.push(a);
                 jc2.push(b);
-                jeta.push(prob.m / l * (prob.b / a - prob.a / b) * 9.81_f64.to_degrees());
+                jeta.push(crate::units::deg_per_g(prob.m / l * (prob.b / a - prob.a / b)));
             }
         }
     }
@@ -521,8 +521,8 @@ fn formulation(prob: &SteadyStateProblem, is: f64, what: &str) -> Result<Formula
     let u_c2 = crate::ident::Uncertain::new("C2", p[1], noise_se(1), fit.dof, &jc2, 0.0);
     let u_eta = crate::ident::Uncertain::new(
         "understeer gradient [deg/g]",
-        eta * 9.81_f64.to_degrees(),
-        se * 9.81_f64.to_degrees(),
+        crate::units::deg_per_g(eta),
+        crate::units::deg_per_g(se),
         fit.dof,
         &jeta,
         0.0,

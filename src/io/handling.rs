@@ -35,22 +35,22 @@ pub const MAX_SPEED: f64 = 100.0;
 /// with the fix.
 const UNIT_SUSPECTS: [(f64, &str, &str); 5] = [
     (
-        180.0 / std::f64::consts::PI,
+        crate::units::DEG_PER_RAD,
         "r looks like deg/s",
         "convert r to rad/s, or set [channels] r = { name = \"r\", scale = 0.017453292519943295 }",
     ),
     (
-        3.6,
+        crate::units::KMH_PER_MS,
         "vx looks like km/h",
         "convert vx to m/s, or set [channels] vx = { name = \"vx\", scale = 0.2777777777777778 }",
     ),
     (
-        3.6 * 180.0 / std::f64::consts::PI,
+        crate::units::KMH_PER_MS * crate::units::DEG_PER_RAD,
         "r looks like deg/s and vx like km/h",
         "set [channels] r = { name = \"r\", scale = 0.017453292519943295 } and vx = { name = \"vx\", scale = 0.2777777777777778 }",
     ),
     (
-        9.80665,
+        crate::units::G_STANDARD,
         "ay looks like g",
         "convert ay to m/s², or set [channels] ay = { name = \"ay\", scale = 9.80665 }",
     ),

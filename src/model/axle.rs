@@ -226,7 +226,7 @@ mod tests {
         let ds: Vec<f64> = (0..600)
             .map(|k| 0.05 * (k as f64 * dt * 2.0).sin() * (k as f64 / 100.0).min(1.0))
             .collect();
-        let u = 100.0 / 3.6;
+        let u = crate::units::kmh_to_ms(100.0);
         for sigma in [None, Some([110_000.0 / 240_000.0, 90_000.0 / 240_000.0])] {
             let nl = Nonlinear {
                 p,

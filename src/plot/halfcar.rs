@@ -117,7 +117,7 @@ pub fn step(tr: &Trace, lin: Option<&Trace>, arrivals: [f64; 2], height: f64) ->
             out::PITCH,
             "θ (nose down +)",
             0.0,
-            180.0 / std::f64::consts::PI,
+            crate::units::DEG_PER_RAD,
         )],
     );
     let mut panels = vec![pf, ps, pz, pt];

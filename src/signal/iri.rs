@@ -19,7 +19,7 @@ use nalgebra::{DMatrix, DVector};
 /// Golden-car constants (k1, k2, c, μ).
 pub const GOLDEN: (f64, f64, f64, f64) = (653.0, 63.3, 6.0, 0.15);
 /// Simulation speed [m/s] (80 km/h).
-pub const SPEED: f64 = 80.0 / 3.6;
+pub const SPEED: f64 = crate::units::kmh_to_ms(80.0);
 /// Moving-average base length [m].
 pub const SMOOTHING: f64 = 0.25;
 /// Lead-in length for the initial slope [m].

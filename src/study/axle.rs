@@ -20,8 +20,8 @@ use crate::model::brush::BrushParams;
 use crate::signal::compare;
 use serde::Serialize;
 
-/// Gravity used for the static axle loads [m/s²].
-pub const G: f64 = 9.81;
+/// Gravity used for the static axle loads [m/s²] (the exercise's value, [`crate::units::G`]).
+pub use crate::units::G;
 
 /// One point of the handling diagram.
 #[derive(Clone, Copy, Debug, Serialize)]
@@ -206,11 +206,11 @@ pub fn nonlinear_run(nl: &Nonlinear, m: &ManoeuvreStudy) -> NonlinearRun {
     let d = &m.data;
     let dt = d.dt();
     let constant = match m.speed_choice {
-        super::manoeuvres::SpeedChoice::Kmh(v) => v / 3.6,
+        super::manoeuvres::SpeedChoice::Kmh(v) => crate::units::kmh_to_ms(v),
         super::manoeuvres::SpeedChoice::Default
             if m.manoeuvre == super::manoeuvres::Manoeuvre::Jturn =>
         {
-            super::manoeuvres::JTURN_SPEED_KMH / 3.6
+            crate::units::kmh_to_ms(super::manoeuvres::JTURN_SPEED_KMH)
         }
         _ => m.speed_mean,
     };

@@ -73,7 +73,7 @@ impl SpecialSpeed {
         if !(eta.is_finite()) || eta == 0.0 {
             return SpecialSpeed::None;
         }
-        let kmh = (wheelbase / eta.abs()).sqrt() * 3.6;
+        let kmh = crate::units::ms_to_kmh((wheelbase / eta.abs()).sqrt());
         if eta > 0.0 {
             SpecialSpeed::Characteristic { kmh }
         } else {
@@ -225,7 +225,7 @@ pub fn study(
         verdict: Steer::of(f.understeer_gradient_deg_per_g.value),
         neutral_tolerance_deg_per_g: NEUTRAL_TOLERANCE_DEG_PER_G,
         special_speed: SpecialSpeed::of(eta, veh.wheelbase),
-        yaw_gain_50_100: [p.yaw_gain(50.0 / 3.6), p.yaw_gain(100.0 / 3.6)],
+        yaw_gain_50_100: [p.yaw_gain(crate::units::kmh_to_ms(50.0)), p.yaw_gain(crate::units::kmh_to_ms(100.0))],
         departure,
         warnings: result.warnings.clone(),
         result,

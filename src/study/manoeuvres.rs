@@ -163,12 +163,12 @@ pub fn study(
     let mean = signal::mean(&d.vx);
     let (sp, desc) = match speed {
         SpeedChoice::Default if which == Manoeuvre::Jturn => (
-            Speed::Constant(JTURN_SPEED_KMH / 3.6),
+            Speed::Constant(crate::units::kmh_to_ms(JTURN_SPEED_KMH)),
             format!("{JTURN_SPEED_KMH} km/h"),
         ),
         SpeedChoice::Default | SpeedChoice::Measured => (
             Speed::Constant(mean),
-            format!("measured mean {:.2} km/h", mean * 3.6),
+            format!("measured mean {:.2} km/h", crate::units::ms_to_kmh(mean)),
         ),
         SpeedChoice::Varying => {
             if d.vx.iter().any(|v| *v <= 0.5) {
@@ -191,7 +191,7 @@ pub fn study(
                     "give a positive speed",
                 ));
             }
-            (Speed::Constant(v / 3.6), format!("{v} km/h"))
+            (Speed::Constant(crate::units::kmh_to_ms(v)), format!("{v} km/h"))
         }
     };
     let dt = d.dt();

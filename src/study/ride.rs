@@ -184,7 +184,7 @@ pub struct StepStudy {
 pub fn step(p: &HalfCarParams, o: StepOptions) -> Result<StepStudy> {
     positive("--speed", o.speed_kmh)?;
     positive("--at", o.at)?;
-    let speed = o.speed_kmh / 3.6;
+    let speed = crate::units::kmh_to_ms(o.speed_kmh);
     if !o.height.is_finite() {
         return Err(Error::input(
             "--height",
@@ -432,7 +432,7 @@ pub fn ride(p: &HalfCarParams, road: &Road, file: &str, o: RideOptions) -> Resul
     positive("--speed", o.speed_kmh)?;
     positive("--length", o.length_m)?;
     let car = HalfCar::new(p.clone(), true);
-    let speed = o.speed_kmh / 3.6;
+    let speed = crate::units::kmh_to_ms(o.speed_kmh);
     let tr = drive::road_ride(
         &car,
         &drive::Track {
@@ -575,7 +575,7 @@ pub fn dampers(p: &HalfCarParams, road: &Road, o: DamperOptions) -> Result<Dampe
         &drive::Track {
             x: &road.x,
             z: &road.left,
-            speed: o.speed_kmh / 3.6,
+            speed: crate::units::kmh_to_ms(o.speed_kmh),
             length,
             dt: o.step_s,
         },

@@ -50,7 +50,7 @@ impl Record {
     /// From a manoeuvre study (its data and speed).
     pub fn of(m: &ManoeuvreStudy) -> Self {
         let speed = match m.manoeuvre {
-            Manoeuvre::Jturn => super::manoeuvres::JTURN_SPEED_KMH / 3.6,
+            Manoeuvre::Jturn => crate::units::kmh_to_ms(super::manoeuvres::JTURN_SPEED_KMH),
             Manoeuvre::LaneChange => m.speed_mean,
         };
         Record {

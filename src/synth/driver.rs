@@ -33,7 +33,7 @@ use super::vehicle::{ix, Input, State, Vehicle, G};
 /// Lag of the steering between the driver's command and the wheel [s].
 pub const STEERING_LAG: f64 = 0.01;
 /// Largest steering-wheel rate of the driver [rad/s] (500 °/s).
-pub const STEERING_RATE_LIMIT: f64 = 500.0 * std::f64::consts::PI / 180.0;
+pub const STEERING_RATE_LIMIT: f64 = crate::units::deg_to_rad(500.0);
 
 /// Steering-wheel lock [rad] (540°, 1.5 turns each way, that of a passenger car's rack):
 /// the hands cannot turn the wheel further.

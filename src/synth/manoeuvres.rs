@@ -222,8 +222,8 @@ fn circle_not_held(
     } else if (u_mean / u_t - 1.0).abs() > SPEED_TOLERANCE {
         Some(format!(
             "the speed was {:.1} km/h instead of {:.1} km/h",
-            u_mean * 3.6,
-            u_t * 3.6
+            crate::units::ms_to_kmh(u_mean),
+            crate::units::ms_to_kmh(u_t)
         ))
     } else {
         None
@@ -355,7 +355,7 @@ pub fn pseudo_random(
     rms: f64,
     substeps: usize,
 ) -> Trace {
-    let u0 = 100.0 / 3.6;
+    let u0 = crate::units::kmh_to_ms(100.0);
     let freqs: Vec<f64> = (10..=400).map(|k| k as f64 * 0.01).collect();
     let phases: Vec<f64> = freqs
         .iter()
@@ -400,7 +400,7 @@ pub const JTURN_RAMP: f64 = 0.18;
 /// J-turn at 100 km/h: straight for 2 s, a steering ramp over [`JTURN_RAMP`] to `level`
 /// [rad], held to the end (9 s in all), speed held by the controller.
 pub fn jturn(v: &Vehicle, level: f64, substeps: usize) -> Trace {
-    let u0 = 100.0 / 3.6;
+    let u0 = crate::units::kmh_to_ms(100.0);
     let mut driver = Driver::new(None);
     let mut trace = Trace::default();
     simulate(
@@ -472,12 +472,12 @@ pub fn lane_change_with(v: &Vehicle, u_entry: f64, substeps: usize, preview: f64
 }
 
 /// Lowest entry speed the proving ground tries in the lane change [m/s] (50 km/h).
-pub const LANE_CHANGE_ENTRY_MIN: f64 = 50.0 / 3.6;
+pub const LANE_CHANGE_ENTRY_MIN: f64 = crate::units::kmh_to_ms(50.0);
 /// Step by which the entry speed is lowered after an attempt that failed [m/s] (5 km/h).
-pub const LANE_CHANGE_ENTRY_STEP: f64 = 5.0 / 3.6;
+pub const LANE_CHANGE_ENTRY_STEP: f64 = crate::units::kmh_to_ms(5.0);
 /// Side slip beyond which a manoeuvre counts as a loss of control [rad] (10°; a passenger
 /// car driven at its limit stays within about 5°).
-pub const SPIN_SIDE_SLIP: f64 = 10.0 * std::f64::consts::PI / 180.0;
+pub const SPIN_SIDE_SLIP: f64 = crate::units::deg_to_rad(10.0);
 
 /// Why a record is not a controlled manoeuvre: a value that is not finite, or a side slip
 /// beyond [`SPIN_SIDE_SLIP`] (with the time it is first reached). `None` for a usable record.
@@ -574,7 +574,7 @@ mod tests {
             eprintln!(
                 "{}: violation {viol:.3} m, peak ay {peak:.2}, v end {:.1}",
                 v.case,
-                tr.vx.last().unwrap() * 3.6
+                crate::units::ms_to_kmh(*tr.vx.last().unwrap())
             );
             assert!(viol <= 0.0, "{}: {viol} m outside a lane", v.case);
             let rate = tr

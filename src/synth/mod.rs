@@ -36,7 +36,7 @@ pub const RANDOM_RMS: f64 = 0.18;
 /// Duration of the pseudo-random test [s].
 pub const RANDOM_DURATION: f64 = 150.0;
 /// Entry speed of the lane change [m/s] (80 km/h).
-pub const LANE_CHANGE_ENTRY: f64 = 80.0 / 3.6;
+pub const LANE_CHANGE_ENTRY: f64 = crate::units::kmh_to_ms(80.0);
 /// Default seed.
 pub const DEFAULT_SEED: u64 = 2010;
 
@@ -194,7 +194,7 @@ fn truth_of(v: &Vehicle, s: &vehicle::Sensors, programme: Programme) -> CaseTrut
 /// Steering-wheel level of the J-turn from the linear truth at 100 km/h.
 pub fn jturn_level(v: &Vehicle) -> f64 {
     let p = v.linear_params();
-    let u = 100.0 / 3.6;
+    let u = crate::units::kmh_to_ms(100.0);
     p.steer_ss(u * u / JTURN_AY, JTURN_AY)
 }
 
@@ -276,7 +276,7 @@ fn case_records(v: &Vehicle, rf: &ReferenceFile, rpath: &Path, base: u64) -> Res
         .map_err(|failed| {
             let tries: Vec<String> = failed
                 .iter()
-                .map(|(u, w)| format!("at {:.0} km/h {w}", u * 3.6))
+                .map(|(u, w)| format!("at {:.0} km/h {w}", crate::units::ms_to_kmh(*u)))
                 .collect();
             refuse(
                 format!("no lane change passes: {}", tries.join("; ")),
@@ -287,11 +287,11 @@ fn case_records(v: &Vehicle, rf: &ReferenceFile, rpath: &Path, base: u64) -> Res
         let tries: Vec<String> = lc
             .failed
             .iter()
-            .map(|(u, w)| format!("at {:.0} km/h {w}", u * 3.6))
+            .map(|(u, w)| format!("at {:.0} km/h {w}", crate::units::ms_to_kmh(*u)))
             .collect();
         departures.push(format!(
             "the lane change is entered at {:.0} km/h: {}",
-            lc.entry * 3.6,
+            crate::units::ms_to_kmh(lc.entry),
             tries.join("; ")
         ));
     }
@@ -300,7 +300,7 @@ fn case_records(v: &Vehicle, rf: &ReferenceFile, rpath: &Path, base: u64) -> Res
     let programme = Programme {
         steady_state_held: held,
         steady_state_runs: runs,
-        lane_change_entry: lc.entry * 3.6,
+        lane_change_entry: crate::units::ms_to_kmh(lc.entry),
         departures,
     };
     Ok((

@@ -26,8 +26,8 @@ use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::Path;
 
-/// Gravity [m/s²].
-pub const G: f64 = 9.81;
+/// Gravity [m/s²]: the exercise's value (see [`crate::units`]).
+pub use crate::units::G;
 
 /// `[body]` of reference_vehicle.toml.
 #[derive(Clone, Debug, Deserialize, Serialize)]
