@@ -3,10 +3,8 @@
 use super::{to_json, Globals, Output};
 use crate::error::{Error, Result};
 use crate::ident::tyre::Sweep;
-use crate::io::{fitfile, tyre_curve};
 use crate::plot;
 use crate::study::tyre as study;
-use crate::study::InputFile;
 use serde::Serialize;
 use std::fmt::Write;
 use std::path::PathBuf;
@@ -118,7 +116,8 @@ pub fn exec(g: &Globals, a: Args) -> Result<Output> {
     match a.what {
         What::ContactLength { fz_max, step } => {
             let p = g.folder().brush()?;
-            let rows = study::contact_table(&p, fz_max, step)?;
+            let c = study::contact_length(&p, fz_max, step)?;
+            let rows = c.rows;
             let mut text = String::from("3a  contact half-length a = 0.35 r_f (ρ/r_f + 2.25 √(ρ/r_f)), ρ = Fz/c_z\n     Fz [N]      a [mm]   C = 2 c_p a² [kN/rad]   θ [-]\n");
             for r in &rows {
                 let _ = writeln!(
@@ -130,7 +129,7 @@ pub fn exec(g: &Globals, a: Args) -> Result<Output> {
                     r.theta
                 );
             }
-            let fig = plot::tyre::contact_length(&p);
+            let fig = plot::tyre::contact_length(&c.curve);
             fig.save(&dir, g.png)?;
             let _ = writeln!(
                 text,
@@ -191,7 +190,7 @@ pub fn exec(g: &Globals, a: Args) -> Result<Output> {
         }
         What::Plots => {
             let p = g.folder().brush()?;
-            let figs = plot::tyre::all(&p);
+            let figs = plot::tyre::figures(&study::curves(&p)).into_vec();
             let mut text = String::new();
             for f in &figs {
                 f.save(&dir, g.png)?;
@@ -240,19 +239,15 @@ pub struct FitArgs {
 /// Runs `vdyn fit tyre`.
 pub fn fit_exec(g: &Globals, a: FitArgs) -> Result<Output> {
     let TyreModel::Brush = a.model;
-    let mut pts = Vec::new();
-    let mut inputs = Vec::new();
-    for (f, s) in [
+    let sweeps: Vec<(&std::path::Path, Sweep)> = [
         (&a.lateral, Sweep::Lateral),
         (&a.longitudinal, Sweep::Longitudinal),
-    ] {
-        if let Some(p) = f {
-            pts.extend(tyre_curve::read(p, s)?);
-            inputs.push(InputFile::of(p)?);
-        }
-    }
-    let base = g.folder().brush()?;
-    let r = study::fit(pts, base, a.fit_contact_scale, inputs)?;
+    ]
+    .into_iter()
+    .filter_map(|(f, s)| f.as_deref().map(|p| (p, s)))
+    .collect();
+    let folder = g.folder();
+    let r = study::fit(&folder, &sweeps, a.fit_contact_scale)?;
     let what = r
         .inputs
         .iter()
@@ -283,10 +278,11 @@ pub fn fit_exec(g: &Globals, a: FitArgs) -> Result<Output> {
     for w in &r.warnings {
         let _ = writeln!(text, "  warning: {w}");
     }
-    let path = g.fits_dir.join("tyre.toml");
-    let pairs: Vec<_> = r.inputs.iter().map(|i| i.pair()).collect();
-    fitfile::update(&path, "tyre", &pairs, vec![r.section()])?;
-    let _ = writeln!(text, "  wrote {} ([brush])", path.display());
+    let _ = writeln!(
+        text,
+        "  wrote {} ([brush])",
+        study::fit_path(&folder).display()
+    );
     Ok(Output {
         text,
         json: to_json(&r)?,

@@ -1,32 +1,57 @@
-//! Figures of the brush tyre model (exercise 3a, 3c, 3d).
+//! Figures of the brush tyre model (exercise 3a, 3c, 3d), drawn from the series of
+//! [`crate::study::tyre::TyreCurves`] (forces in kN, lengths in mm on the axes).
 
 use super::{Figure, Panel, Series, Style};
-use crate::model::brush::{contact_half_length, forces, BrushParams, Forces};
+use crate::study::tyre::{ContactCurve, TyreCurves};
 
-/// Loads of the pure-slip comparison [N].
-pub const LOADS: [f64; 3] = [2000.0, 4000.0, 6000.0];
-/// Side-slip angles of the combined-slip figures [deg].
-pub const COMBINED_ALPHAS: [f64; 4] = [0.0, 5.0, 20.0, 90.0];
+/// The figures of part 3, by name.
+#[derive(Clone, Debug)]
+pub struct TyreFigures {
+    /// Figure 3a.1: contact half-length against load.
+    pub contact_length: Figure,
+    /// Figure 3c.1: pure longitudinal slip, Fx(κ).
+    pub pure_fx_kappa: Figure,
+    /// Figure 3c.2: pure side slip, Fy(α).
+    pub pure_fy_alpha: Figure,
+    /// Figure 3c.3: pure side slip, Mz(α).
+    pub pure_mz_alpha: Figure,
+    /// Figure 3d.1: combined slip, Fx(κ).
+    pub combined_fx_kappa: Figure,
+    /// Figure 3d.2: combined slip, Fy(κ).
+    pub combined_fy_kappa: Figure,
+    /// Figure 3d.3: combined slip, Mz(κ).
+    pub combined_mz_kappa: Figure,
+    /// Figure 3d.4: combined slip, Fy against Fx with the friction circle.
+    pub friction_circle: Figure,
+}
 
-fn eval(k: f64, a_deg: f64, fz: f64, p: &BrushParams) -> Forces {
-    // Inputs on these grids are inside the model's domain.
-    forces(k, a_deg.to_radians(), fz, p).unwrap_or(Forces {
-        fx: f64::NAN,
-        fy: f64::NAN,
-        mz: f64::NAN,
-    })
+impl TyreFigures {
+    /// Every figure, in the order of their numbers (3a, 3c, 3d).
+    pub fn into_vec(self) -> Vec<Figure> {
+        vec![
+            self.contact_length,
+            self.pure_fx_kappa,
+            self.pure_fy_alpha,
+            self.pure_mz_alpha,
+            self.combined_fx_kappa,
+            self.combined_fy_kappa,
+            self.combined_mz_kappa,
+            self.friction_circle,
+        ]
+    }
+}
+
+fn kn(v: &[f64]) -> Vec<f64> {
+    v.iter().map(|f| f / 1e3).collect()
 }
 
 /// Figure 3a: contact half-length against load, 0-10 kN.
-pub fn contact_length(p: &BrushParams) -> Figure {
-    let fz: Vec<f64> = (0..=200).map(|i| i as f64 * 50.0).collect();
+pub fn contact_length(c: &ContactCurve) -> Figure {
     let mut pan = Panel::new("vertical load Fz [kN]", "contact half-length a [mm]");
     pan.line(
         "a = 0.35 r_f (ρ/r_f + 2.25 √(ρ/r_f)), ρ = Fz/c_z",
-        fz.iter().map(|f| f / 1e3).collect(),
-        fz.iter()
-            .map(|f| 1e3 * contact_half_length(*f, p))
-            .collect(),
+        kn(&c.fz),
+        c.a_m.iter().map(|a| 1e3 * a).collect(),
     );
     pan.legend_left = true;
     Figure::new(
@@ -37,126 +62,60 @@ pub fn contact_length(p: &BrushParams) -> Figure {
     )
 }
 
-/// Figures 3c: pure-slip characteristics at 2000, 4000 and 6000 N.
-pub fn pure_slip(p: &BrushParams) -> Vec<Figure> {
-    let kappa: Vec<f64> = (0..=200).map(|i| -1.0 + i as f64 * 0.01).collect();
-    let alpha: Vec<f64> = (0..=240).map(|i| -30.0 + i as f64 * 0.25).collect();
+/// Every figure of part 3.
+pub fn figures(c: &TyreCurves) -> TyreFigures {
     let mut fx = Panel::new("longitudinal slip κ [-]", "longitudinal force Fx [kN]");
     let mut fy = Panel::new("side-slip angle α [deg]", "lateral force Fy [kN]");
     let mut mz = Panel::new("side-slip angle α [deg]", "aligning moment Mz [N m]");
-    for fz in LOADS {
-        let lab = format!("Fz = {fz:.0} N");
-        fx.line(
-            &lab,
-            kappa.clone(),
-            kappa
-                .iter()
-                .map(|k| eval(*k, 0.0, fz, p).fx / 1e3)
-                .collect(),
-        );
-        fy.line(
-            &lab,
-            alpha.clone(),
-            alpha
-                .iter()
-                .map(|a| eval(0.0, *a, fz, p).fy / 1e3)
-                .collect(),
-        );
-        mz.line(
-            &lab,
-            alpha.clone(),
-            alpha.iter().map(|a| eval(0.0, *a, fz, p).mz).collect(),
-        );
+    for s in &c.pure_slip {
+        let lab = format!("Fz = {:.0} N", s.fz);
+        fx.line(&lab, s.kappa.clone(), kn(&s.fx));
+        fy.line(&lab, s.alpha_deg.clone(), kn(&s.fy));
+        mz.line(&lab, s.alpha_deg.clone(), s.mz.clone());
     }
     fx.legend_left = true;
     fy.legend_left = true;
-    vec![
-        Figure::new(
-            "fig_3c_fx_kappa",
-            "Figure 3c.1",
-            "pure longitudinal slip: Fx against κ",
-            vec![fx],
-        ),
-        Figure::new(
-            "fig_3c_fy_alpha",
-            "Figure 3c.2",
-            "pure side slip: Fy against α",
-            vec![fy],
-        ),
-        Figure::new(
-            "fig_3c_mz_alpha",
-            "Figure 3c.3",
-            "pure side slip: Mz against α",
-            vec![mz],
-        ),
-    ]
-}
-
-/// Figures 3d: combined slip at 4000 N for α = 0, 5, 20, 90°, κ from −1 to 1, and the
-/// friction-circle view Fy against Fx.
-pub fn combined_slip(p: &BrushParams) -> Vec<Figure> {
-    let fz = 4000.0;
-    let kappa: Vec<f64> = (0..=400).map(|i| -1.0 + i as f64 * 0.005).collect();
-    let mut fx = Panel::new("longitudinal slip κ [-]", "longitudinal force Fx [kN]");
-    let mut fy = Panel::new("longitudinal slip κ [-]", "lateral force Fy [kN]");
-    let mut mz = Panel::new("longitudinal slip κ [-]", "aligning moment Mz [N m]");
+    let mut cfx = Panel::new("longitudinal slip κ [-]", "longitudinal force Fx [kN]");
+    let mut cfy = Panel::new("longitudinal slip κ [-]", "lateral force Fy [kN]");
+    let mut cmz = Panel::new("longitudinal slip κ [-]", "aligning moment Mz [N m]");
     let mut circ = Panel::new("longitudinal force Fx [kN]", "lateral force Fy [kN]");
-    for a in COMBINED_ALPHAS {
-        let lab = format!("α = {a:.0}°");
-        let f: Vec<Forces> = kappa.iter().map(|k| eval(*k, a, fz, p)).collect();
-        fx.line(&lab, kappa.clone(), f.iter().map(|v| v.fx / 1e3).collect());
-        fy.line(&lab, kappa.clone(), f.iter().map(|v| v.fy / 1e3).collect());
-        mz.line(&lab, kappa.clone(), f.iter().map(|v| v.mz).collect());
-        circ.line(
-            &lab,
-            f.iter().map(|v| v.fx / 1e3).collect(),
-            f.iter().map(|v| v.fy / 1e3).collect(),
-        );
+    let kappa = &c.combined_kappa;
+    for s in &c.combined {
+        let lab = format!("α = {:.0}°", s.alpha_deg);
+        cfx.line(&lab, kappa.clone(), kn(&s.fx));
+        cfy.line(&lab, kappa.clone(), kn(&s.fy));
+        cmz.line(&lab, kappa.clone(), s.mz.clone());
+        circ.line(&lab, kn(&s.fx), kn(&s.fy));
     }
-    let lim = p.mu * fz / 1e3;
-    let th: Vec<f64> = (0..=180)
-        .map(|i| i as f64 * std::f64::consts::PI / 180.0)
-        .collect();
     circ.add(Series::new(
         "μ Fz",
-        th.iter().map(|t| lim * t.cos()).collect(),
-        th.iter().map(|t| lim * t.sin()).collect(),
+        kn(&c.friction_circle_fx),
+        kn(&c.friction_circle_fy),
         Style::Dotted,
         7,
     ));
-    fx.legend_left = true;
-    vec![
-        Figure::new(
-            "fig_3d_fx_kappa",
-            "Figure 3d.1",
-            "combined slip at Fz = 4000 N: Fx against κ",
-            vec![fx],
-        ),
-        Figure::new(
-            "fig_3d_fy_kappa",
-            "Figure 3d.2",
-            "combined slip at Fz = 4000 N: Fy against κ",
-            vec![fy],
-        ),
-        Figure::new(
-            "fig_3d_mz_kappa",
-            "Figure 3d.3",
-            "combined slip at Fz = 4000 N: Mz against κ",
-            vec![mz],
-        ),
-        Figure::new(
+    cfx.legend_left = true;
+    let fz = c.combined_fz;
+    let fig = |stem: &str, num: &str, title: String, p: Panel| Figure::new(stem, num, &title, vec![p]);
+    TyreFigures {
+        contact_length: contact_length(&c.contact_length),
+        pure_fx_kappa: fig("fig_3c_fx_kappa", "Figure 3c.1", "pure longitudinal slip: Fx against κ".into(), fx),
+        pure_fy_alpha: fig("fig_3c_fy_alpha", "Figure 3c.2", "pure side slip: Fy against α".into(), fy),
+        pure_mz_alpha: fig("fig_3c_mz_alpha", "Figure 3c.3", "pure side slip: Mz against α".into(), mz),
+        combined_fx_kappa: fig("fig_3d_fx_kappa", "Figure 3d.1", format!("combined slip at Fz = {fz:.0} N: Fx against κ"), cfx),
+        combined_fy_kappa: fig("fig_3d_fy_kappa", "Figure 3d.2", format!("combined slip at Fz = {fz:.0} N: Fy against κ"), cfy),
+        combined_mz_kappa: fig("fig_3d_mz_kappa", "Figure 3d.3", format!("combined slip at Fz = {fz:.0} N: Mz against κ"), cmz),
+        friction_circle: fig(
             "fig_3d_friction_circle",
             "Figure 3d.4",
-            "combined slip at Fz = 4000 N: Fy against Fx (κ from −1 to 1)",
-            vec![circ],
+            format!("combined slip at Fz = {fz:.0} N: Fy against Fx (κ from −1 to 1)"),
+            circ,
         ),
-    ]
+    }
 }
 
-/// Every figure of part 3: 3a, the three of 3c, then those of 3d.
-pub fn all(p: &BrushParams) -> Vec<Figure> {
-    let mut figs = vec![contact_length(p)];
-    figs.extend(pure_slip(p));
-    figs.extend(combined_slip(p));
-    figs
+/// Every figure of part 3 from the brush parameters, in number order (for callers that take
+/// them by position).
+pub fn all(p: &crate::model::brush::BrushParams) -> Vec<Figure> {
+    figures(&crate::study::tyre::curves(p)).into_vec()
 }

@@ -6,12 +6,14 @@
 //! 2·c_p·a², θ, the slips of full sliding, the initial pneumatic trail a/3, the locked-wheel
 //! forces and the 90° combined-slip values.
 
-use super::{InputFile, Warning};
+use super::{Folder, InputFile, Warning};
 use crate::error::{Error, Result};
-use crate::ident::tyre::{self as tfit, BrushFitResult, TyrePoint};
-use crate::io::fitfile::{BrushSection, EstimateSection, Section};
+use crate::ident::tyre::{self as tfit, BrushFitResult, Sweep, TyrePoint};
+use crate::io::fitfile::{self, BrushSection, EstimateSection, Section};
+use crate::io::tyre_curve;
 use crate::model::brush::{self, BrushParams, Forces};
 use serde::Serialize;
+use std::path::{Path, PathBuf};
 
 /// Options of part 3.
 #[derive(Clone, Copy, Debug, Serialize)]
@@ -75,6 +77,23 @@ pub fn contact_table(p: &BrushParams, fz_max: f64, step: f64) -> Result<Vec<Cont
             }
         })
         .collect())
+}
+
+/// `vdyn tyre contact-length`: the table and the curve of figure 3a.
+#[derive(Clone, Debug)]
+pub struct ContactLength {
+    /// The table from 0 to the largest load.
+    pub rows: Vec<ContactRow>,
+    /// The curve of figure 3a.
+    pub curve: ContactCurve,
+}
+
+/// The contact-length table from 0 to `fz_max` in steps of `step` [N], and figure 3a's curve.
+pub fn contact_length(p: &BrushParams, fz_max: f64, step: f64) -> Result<ContactLength> {
+    Ok(ContactLength {
+        rows: contact_table(p, fz_max, step)?,
+        curve: contact_curve(p),
+    })
 }
 
 /// One evaluation of the brush model.
@@ -167,6 +186,138 @@ pub struct TyreStudy {
     pub at_90_deg: Forces,
     /// μ·Fz at the study load [N].
     pub mu_fz: f64,
+    /// The series of the figures of 3a, 3c and 3d (not in the JSON: the model on fixed
+    /// grids, reproducible from `params`).
+    #[serde(skip)]
+    pub curves: TyreCurves,
+}
+
+/// Loads of the pure-slip figures (3c) [N].
+pub const PURE_SLIP_LOADS: [f64; 3] = [2000.0, 4000.0, 6000.0];
+/// Side-slip angles of the combined-slip figures (3d) [deg].
+pub const COMBINED_ALPHAS_DEG: [f64; 4] = [0.0, 5.0, 20.0, 90.0];
+/// Load of the combined-slip figures (3d) [N].
+pub const COMBINED_FZ: f64 = 4000.0;
+
+/// Contact half-length against load (figure 3a).
+#[derive(Clone, Debug, Default)]
+pub struct ContactCurve {
+    /// Loads, 0-10 kN in 50 N steps [N].
+    pub fz: Vec<f64>,
+    /// Contact half-length a [m].
+    pub a_m: Vec<f64>,
+}
+
+/// The pure-slip characteristics at one load (figures 3c): Fx(κ) at α = 0 and Fy(α),
+/// Mz(α) at κ = 0.
+#[derive(Clone, Debug, Default)]
+pub struct PureSlip {
+    /// Load [N].
+    pub fz: f64,
+    /// κ from −1 to 1 [-].
+    pub kappa: Vec<f64>,
+    /// Fx(κ) [N].
+    pub fx: Vec<f64>,
+    /// α from −30° to 30° [deg].
+    pub alpha_deg: Vec<f64>,
+    /// Fy(α) [N].
+    pub fy: Vec<f64>,
+    /// Mz(α) [N m].
+    pub mz: Vec<f64>,
+}
+
+/// The forces over κ from −1 to 1 at one side-slip angle (figures 3d).
+#[derive(Clone, Debug, Default)]
+pub struct CombinedSlip {
+    /// Side-slip angle [deg].
+    pub alpha_deg: f64,
+    /// Fx(κ) [N].
+    pub fx: Vec<f64>,
+    /// Fy(κ) [N].
+    pub fy: Vec<f64>,
+    /// Mz(κ) [N m].
+    pub mz: Vec<f64>,
+}
+
+/// The series of the part 3 figures, by figure.
+#[derive(Clone, Debug, Default)]
+pub struct TyreCurves {
+    /// Figure 3a.1.
+    pub contact_length: ContactCurve,
+    /// Figures 3c.1-3: one entry per load of [`PURE_SLIP_LOADS`].
+    pub pure_slip: Vec<PureSlip>,
+    /// Load of figures 3d [N].
+    pub combined_fz: f64,
+    /// κ of figures 3d, −1 to 1 [-].
+    pub combined_kappa: Vec<f64>,
+    /// Figures 3d.1-4: one entry per angle of [`COMBINED_ALPHAS_DEG`].
+    pub combined: Vec<CombinedSlip>,
+    /// Figure 3d.4's friction circle |F| = μ·Fz at the 3d load, upper half: Fx [N].
+    pub friction_circle_fx: Vec<f64>,
+    /// Its Fy [N].
+    pub friction_circle_fy: Vec<f64>,
+}
+
+/// The brush model at one point of a figure's grid, NaN outside the model's domain (the
+/// grids here stay inside it).
+fn eval(k: f64, a_deg: f64, fz: f64, p: &BrushParams) -> Forces {
+    brush::forces(k, a_deg.to_radians(), fz, p).unwrap_or(Forces {
+        fx: f64::NAN,
+        fy: f64::NAN,
+        mz: f64::NAN,
+    })
+}
+
+/// The curve of figure 3a: 0-10 kN in 50 N steps.
+pub fn contact_curve(p: &BrushParams) -> ContactCurve {
+    let fz: Vec<f64> = (0..=200).map(|i| i as f64 * 50.0).collect();
+    ContactCurve {
+        a_m: fz.iter().map(|f| brush::contact_half_length(*f, p)).collect(),
+        fz,
+    }
+}
+
+/// The series of figures 3a, 3c and 3d from the brush parameters.
+pub fn curves(p: &BrushParams) -> TyreCurves {
+    let contact_length = contact_curve(p);
+    let kappa: Vec<f64> = (0..=200).map(|i| -1.0 + i as f64 * 0.01).collect();
+    let alpha: Vec<f64> = (0..=240).map(|i| -30.0 + i as f64 * 0.25).collect();
+    let pure_slip = PURE_SLIP_LOADS
+        .iter()
+        .map(|&fz| PureSlip {
+            fz,
+            fx: kappa.iter().map(|k| eval(*k, 0.0, fz, p).fx).collect(),
+            fy: alpha.iter().map(|a| eval(0.0, *a, fz, p).fy).collect(),
+            mz: alpha.iter().map(|a| eval(0.0, *a, fz, p).mz).collect(),
+            kappa: kappa.clone(),
+            alpha_deg: alpha.clone(),
+        })
+        .collect();
+    let fz = COMBINED_FZ;
+    let kappa: Vec<f64> = (0..=400).map(|i| -1.0 + i as f64 * 0.005).collect();
+    let combined = COMBINED_ALPHAS_DEG
+        .iter()
+        .map(|&a| {
+            let f: Vec<Forces> = kappa.iter().map(|k| eval(*k, a, fz, p)).collect();
+            CombinedSlip {
+                alpha_deg: a,
+                fx: f.iter().map(|v| v.fx).collect(),
+                fy: f.iter().map(|v| v.fy).collect(),
+                mz: f.iter().map(|v| v.mz).collect(),
+            }
+        })
+        .collect();
+    let lim = p.mu * fz;
+    let th: Vec<f64> = (0..=180).map(|i| crate::units::deg_to_rad(i as f64)).collect();
+    TyreCurves {
+        contact_length,
+        pure_slip,
+        combined_fz: fz,
+        combined_kappa: kappa,
+        combined,
+        friction_circle_fx: th.iter().map(|t| lim * t.cos()).collect(),
+        friction_circle_fy: th.iter().map(|t| lim * t.sin()).collect(),
+    }
 }
 
 /// Items 3a-3d.
@@ -188,6 +339,7 @@ pub fn study(p: &BrushParams, o: TyreOptions) -> Result<TyreStudy> {
         lock: brush::forces(-1.0, o.lock_alpha_deg.to_radians(), fz, p).map_err(internal)?,
         at_90_deg: brush::forces(o.kappa_at_90, 90f64.to_radians(), fz, p).map_err(internal)?,
         mu_fz: p.mu * fz,
+        curves: curves(p),
     })
 }
 
@@ -231,8 +383,30 @@ impl TyreFitStudy {
     }
 }
 
+/// Where `vdyn fit tyre` writes: `fits/tyre.toml`.
+pub fn fit_path(folder: &Folder) -> PathBuf {
+    folder.fit_path("tyre")
+}
+
+/// `vdyn fit tyre`: reads the measured sweeps (`(file, sweep)` pairs), fits c_p and μ (and
+/// with `fit_scale` the contact scale) of the brush model starting from brush.toml, and
+/// writes the `[brush]` section of [`fit_path`].
+pub fn fit(folder: &Folder, sweeps: &[(&Path, Sweep)], fit_scale: bool) -> Result<TyreFitStudy> {
+    let mut points = Vec::new();
+    let mut inputs = Vec::new();
+    for (path, sweep) in sweeps {
+        points.extend(tyre_curve::read(path, *sweep)?);
+        inputs.push(InputFile::of(path)?);
+    }
+    let base = folder.brush()?;
+    let r = fit_points(points, base, fit_scale, inputs)?;
+    let pairs: Vec<_> = r.inputs.iter().map(|i| i.pair()).collect();
+    fitfile::update(&fit_path(folder), "tyre", &pairs, vec![r.section()])?;
+    Ok(r)
+}
+
 /// Fits c_p and μ (and the contact scale) of the brush model to measured points.
-pub fn fit(
+fn fit_points(
     points: Vec<TyrePoint>,
     base: BrushParams,
     fit_scale: bool,
