@@ -387,13 +387,7 @@ fn cornering_cmd(g: &Globals, a: CorneringArgs) -> Result<Output> {
     let mut text = String::new();
     let mut runs = Vec::new();
     for c in &cases {
-        let s = cornering::run(&folder, &vf, c, opts)?;
-        fitfile::update(
-            &folder.fit_path(&c.case),
-            &c.case,
-            &[s.input.pair()],
-            s.sections(),
-        )?;
+        let s = cornering::fit(&folder, &vf, c, opts)?;
         if !a.no_figures {
             for fig in cornering_figures(&s) {
                 fig.save(&g.results_dir.join("cornering"), g.png)?;

@@ -1,82 +1,39 @@
 //! Figures of the steady-state identification (exercise 2b, 2c, 2e).
 
 use super::{Figure, Panel, Series, Style};
-use crate::ident::cornering::{CorneringResult, Formulation};
-use crate::io::handling::HandlingData;
-
-fn deg(x: f64) -> f64 {
-    x.to_degrees()
-}
+use crate::ident::cornering::CorneringResult;
+use crate::measurement::HandlingData;
+use crate::study::cornering_series::{
+    self as series, RadiusSeries, ResidualSeries, SteadyStateSeries, YawGainSeries,
+};
 
 /// Figure 2b: the three radius estimates per run and the average.
 pub fn radius(res: &CorneringResult, num: &str) -> Figure {
-    let runs: Vec<f64> = res.runs.iter().map(|r| r.run as f64).collect();
+    radius_figure(&res.case, &series::radius(res), num)
+}
+
+fn radius_figure(case: &str, s: &RadiusSeries, num: &str) -> Figure {
     let mut p = Panel::new("run", "corner radius |R| [m]");
+    for (label, y, style, color) in [
+        ("V/r", &s.v_r, Style::Points, 1),
+        ("V²/a_y", &s.v2_ay, Style::Crosses, 2),
+        ("a_y/r²", &s.ay_r2, Style::Points, 3),
+    ] {
+        p.add(Series::new(label, s.runs.clone(), y.clone(), style, color));
+    }
     p.add(Series::new(
-        "V/r",
-        runs.clone(),
-        res.runs.iter().map(|r| r.radius_v_r.abs()).collect(),
-        Style::Points,
-        1,
-    ));
-    p.add(Series::new(
-        "V²/a_y",
-        runs.clone(),
-        res.runs.iter().map(|r| r.radius_v2_ay.abs()).collect(),
-        Style::Crosses,
-        2,
-    ));
-    p.add(Series::new(
-        "a_y/r²",
-        runs.clone(),
-        res.runs.iter().map(|r| r.radius_ay_r2.abs()).collect(),
-        Style::Points,
-        3,
-    ));
-    let (x0, x1) = (runs[0] - 0.5, runs[runs.len() - 1] + 0.5);
-    p.add(Series::new(
-        &format!("average {:.2} m", res.radius.average),
-        vec![x0, x1],
-        vec![res.radius.average; 2],
+        &format!("average {:.2} m", s.average),
+        s.span.to_vec(),
+        vec![s.average; 2],
         Style::Dashed,
         0,
     ));
     Figure::new(
-        &format!("fig_2b_radius_{}", res.case),
+        &format!("fig_2b_radius_{case}"),
         num,
         "corner radius per run, three ways",
         vec![p],
     )
-}
-
-fn model_line(
-    res: &CorneringResult,
-    f: &Formulation,
-    is: f64,
-    beta: bool,
-    dir: f64,
-) -> (Vec<f64>, Vec<f64>) {
-    // Mirrored into the first quadrant: x = |a_y|, y = value × direction.
-    let top = res.runs.iter().map(|r| r.ay.abs()).fold(0.0, f64::max) * 1.05;
-    let kappa = dir / res.radius.average;
-    let l = res.a + res.b;
-    let (cd, cb) = (
-        f.steer_offset.map_or(0.0, |o| o.value / is),
-        f.beta_offset.map_or(0.0, |o| o.value),
-    );
-    let xs: Vec<f64> = (0..=40).map(|i| top * i as f64 / 40.0).collect();
-    let ys: Vec<f64> = xs
-        .iter()
-        .map(|&x| {
-            let ay = dir * x;
-            dir * if beta {
-                deg(res.b * kappa + cb - res.mass * res.a / (l * f.c2.value) * ay)
-            } else {
-                deg(is * (l * kappa + cd + f.understeer_gradient.value * ay))
-            }
-        })
-        .collect();
-    (xs, ys)
 }
 
 /// Figure 2c: δ_s (or β) against a_y, right turns mirrored onto left ones (|a_y|, value ×
@@ -88,6 +45,21 @@ pub fn steady_state(
     beta: bool,
     num: &str,
 ) -> Figure {
+    let s = series::steady_state(res, d, is, beta);
+    steady_state_figure(&res.case, &s, beta, (res.options.ay_min, res.options.ay_max), num)
+}
+
+fn fit_range(range: (f64, f64)) -> String {
+    format!("fit range {}-{} m/s²", range.0, range.1)
+}
+
+fn steady_state_figure(
+    case: &str,
+    s: &SteadyStateSeries,
+    beta: bool,
+    range: (f64, f64),
+    num: &str,
+) -> Figure {
     let (name, unit) = if beta {
         ("side-slip angle β", "β × turn direction [deg]")
     } else {
@@ -95,71 +67,30 @@ pub fn steady_state(
     };
     let mut p = Panel::new("lateral acceleration |a_y| [m/s²]", unit);
     p.legend_left = !beta;
-    let run = d.run.as_deref().unwrap_or(&[]);
-    let raw: &[f64] = if beta {
-        d.beta.as_deref().unwrap_or(&[])
-    } else {
-        &d.delta_s
-    };
-    let idx: Vec<usize> = (0..d.len())
-        .filter(|&i| run.get(i).is_some_and(|r| *r > 0.5))
-        .step_by(10)
-        .collect();
-    let sgn = |i: usize| if d.r[i] >= 0.0 { 1.0 } else { -1.0 };
     p.add(Series::new(
         "samples (every 10th)",
-        idx.iter().map(|&i| d.ay[i].abs()).collect(),
-        idx.iter().map(|&i| deg(raw[i]) * sgn(i)).collect(),
+        s.samples.x.clone(),
+        s.samples.y.clone(),
         Style::Faint,
         7,
     ));
-    for (dir, label, style) in [
-        (1.0, "left-turn run means ±1σ", Style::Points),
-        (-1.0, "right-turn run means ±1σ", Style::Crosses),
+    for (m, label, style) in [
+        (&s.left, "left-turn run means ±1σ", Style::Points),
+        (&s.right, "right-turn run means ±1σ", Style::Crosses),
     ] {
-        let rs: Vec<_> = res.runs.iter().filter(|r| r.direction() == dir).collect();
-        let mut s = Series::new(
-            label,
-            rs.iter().map(|r| r.ay.abs()).collect(),
-            rs.iter()
-                .map(|r| dir * deg(if beta { r.beta } else { r.delta_s }))
-                .collect(),
-            style,
-            0,
-        );
-        s.err = Some(
-            rs.iter()
-                .map(|r| deg(if beta { r.sd_beta } else { r.sd_delta_s }))
-                .collect(),
-        );
-        p.add(s);
+        let mut sr = Series::new(label, m.ay.clone(), m.value_deg.clone(), style, 0);
+        sr.err = Some(m.sd_deg.clone());
+        p.add(sr);
     }
-    for (f, style, color, label) in [
-        (
-            &res.free,
-            Style::Solid,
-            1,
-            "model, free intercepts (default)",
-        ),
-        (&res.fixed, Style::Dashed, 2, "model, fixed intercepts"),
+    for (xy, style, color, label) in [
+        (&s.free, Style::Solid, 1, "model, free intercepts (default)"),
+        (&s.fixed, Style::Dashed, 2, "model, fixed intercepts"),
     ] {
-        let (x, y) = model_line(res, f, is, beta, 1.0);
-        p.add(Series::new(label, x, y, style, color));
+        p.add(Series::new(label, xy.x.clone(), xy.y.clone(), style, color));
     }
-    p.bands.push((
-        res.options.ay_min,
-        res.options.ay_max,
-        format!(
-            "fit range {}-{} m/s²",
-            res.options.ay_min, res.options.ay_max
-        ),
-    ));
+    p.bands.push((range.0, range.1, fit_range(range)));
     Figure::new(
-        &format!(
-            "fig_2c_{}_{}",
-            if beta { "beta" } else { "steer" },
-            res.case
-        ),
+        &format!("fig_2c_{}_{case}", if beta { "beta" } else { "steer" }),
         num,
         &format!("{name} against lateral acceleration"),
         vec![p],
@@ -168,53 +99,23 @@ pub fn steady_state(
 
 /// Figure 2c: residuals of the run means against the default model.
 pub fn residuals(res: &CorneringResult, is: f64, num: &str) -> Figure {
-    let f = &res.free;
-    let l = res.a + res.b;
-    let cd = f.steer_offset.map_or(0.0, |o| o.value / is);
-    let cb = f.beta_offset.map_or(0.0, |o| o.value);
-    let ay: Vec<f64> = res.runs.iter().map(|r| r.ay).collect();
+    let s = series::residuals(res, is);
+    residuals_figure(&res.case, &s, (res.options.ay_min, res.options.ay_max), num)
+}
+
+fn residuals_figure(case: &str, s: &ResidualSeries, range: (f64, f64), num: &str) -> Figure {
     let mut p1 = Panel::new("lateral acceleration a_y [m/s²]", "δ_s residual [deg]");
     let mut p2 = Panel::new("lateral acceleration a_y [m/s²]", "β residual [deg]");
-    let rd: Vec<f64> = res
-        .runs
-        .iter()
-        .map(|r| {
-            let k = r.direction() / res.radius.average;
-            deg(r.delta_s - is * (l * k + cd + f.understeer_gradient.value * r.ay))
-        })
-        .collect();
-    let rb: Vec<f64> = res
-        .runs
-        .iter()
-        .map(|r| {
-            let k = r.direction() / res.radius.average;
-            deg(r.beta - (res.b * k + cb - res.mass * res.a / (l * f.c2.value) * r.ay))
-        })
-        .collect();
-    p1.add(Series::new("run means", ay.clone(), rd, Style::Points, 1));
-    p2.add(Series::new("run means", ay.clone(), rb, Style::Points, 2));
+    p1.add(Series::new("run means", s.ay.clone(), s.steer_deg.clone(), Style::Points, 1));
+    p2.add(Series::new("run means", s.ay.clone(), s.beta_deg.clone(), Style::Points, 2));
     for p in [&mut p1, &mut p2] {
-        let lim = ay.iter().fold(0.0f64, |m, v| m.max(v.abs())) * 1.05;
-        p.add(Series::new(
-            "",
-            vec![-lim, lim],
-            vec![0.0, 0.0],
-            Style::Dotted,
-            0,
-        ));
-        p.bands.push((
-            -res.options.ay_max,
-            -res.options.ay_min,
-            format!(
-                "fit range {}-{} m/s²",
-                res.options.ay_min, res.options.ay_max
-            ),
-        ));
-        p.bands
-            .push((res.options.ay_min, res.options.ay_max, String::new()));
+        let lim = s.extent;
+        p.add(Series::new("", vec![-lim, lim], vec![0.0, 0.0], Style::Dotted, 0));
+        p.bands.push((-range.1, -range.0, fit_range(range)));
+        p.bands.push((range.0, range.1, String::new()));
     }
     Figure::new(
-        &format!("fig_2c_residuals_{}", res.case),
+        &format!("fig_2c_residuals_{case}"),
         num,
         "residuals of the steady-state model, free intercepts",
         vec![p1, p2],
@@ -224,34 +125,34 @@ pub fn residuals(res: &CorneringResult, is: f64, num: &str) -> Figure {
 /// Figure 2e: yaw-velocity gain r/δ_s against speed, model and measured runs, one or more
 /// cases.
 pub fn yaw_gain(results: &[&CorneringResult], is: f64, stem: &str, num: &str) -> Figure {
+    let s: Vec<YawGainSeries> = results.iter().map(|r| series::yaw_gain(r, is)).collect();
+    let cases: Vec<(&str, &YawGainSeries)> = results.iter().map(|r| r.case.as_str()).zip(&s).collect();
+    yaw_gain_figure(&cases, stem, num)
+}
+
+fn yaw_gain_figure(cases: &[(&str, &YawGainSeries)], stem: &str, num: &str) -> Figure {
     let mut p = Panel::new("forward speed [km/h]", "yaw-velocity gain r/δ_s [1/s]");
-    for (i, res) in results.iter().enumerate() {
-        let par = res.params(is, 1.0);
-        let v: Vec<f64> = (1..=100).map(|k| k as f64).collect();
+    for (i, (case, s)) in cases.iter().enumerate() {
         p.add(Series::new(
-            &format!("model ({})", res.case),
-            v.clone(),
-            v.iter().map(|kmh| par.yaw_gain(kmh / 3.6)).collect(),
+            &format!("model ({case})"),
+            s.model.x.clone(),
+            s.model.y.clone(),
             if i == 0 { Style::Solid } else { Style::Dashed },
             1 + 2 * i,
         ));
         p.add(Series::new(
-            &format!("measured runs ({})", res.case),
-            res.runs.iter().map(|r| r.vx * 3.6).collect(),
-            res.runs.iter().map(|r| r.r / r.delta_s).collect(),
-            if i == 0 {
-                Style::Points
-            } else {
-                Style::Crosses
-            },
+            &format!("measured runs ({case})"),
+            s.runs.x.clone(),
+            s.runs.y.clone(),
+            if i == 0 { Style::Points } else { Style::Crosses },
             2 + 2 * i,
         ));
     }
-    let cases: Vec<&str> = results.iter().map(|r| r.case.as_str()).collect();
+    let names: Vec<&str> = cases.iter().map(|c| c.0).collect();
     Figure::new(
         stem,
         num,
-        &format!("steady-state yaw-velocity gain ({})", cases.join(", ")),
+        &format!("steady-state yaw-velocity gain ({})", names.join(", ")),
         vec![p],
     )
 }

@@ -245,6 +245,24 @@ pub fn run(
     study(veh, data, InputFile::of(&path)?, opts)
 }
 
+/// `vdyn fit cornering` for one case: [`run`], then writes `[vehicle]` and `[cornering]` of
+/// the case's fit file (the other sections kept).
+pub fn fit(
+    folder: &Folder,
+    vf: &VehicleFile,
+    veh: &VehicleCase,
+    opts: Options,
+) -> Result<CorneringStudy> {
+    let s = run(folder, vf, veh, opts)?;
+    crate::io::fitfile::update(
+        &folder.fit_path(&veh.case),
+        &veh.case,
+        &[s.input.pair()],
+        s.sections(),
+    )?;
+    Ok(s)
+}
+
 fn departure(r: &CorneringResult, is: f64) -> Option<Departure> {
     let f = r.chosen();
     let l = r.a + r.b;

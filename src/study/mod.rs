@@ -19,6 +19,7 @@
 pub mod all;
 pub mod axle;
 pub mod cornering;
+pub mod cornering_series;
 pub mod coverage;
 pub mod dynamics;
 pub mod inspect;
