@@ -37,7 +37,9 @@ fn layer(module: &str) -> Result<Option<usize>, String> {
         .iter()
         .position(|l| l.contains(&module))
         .map(Some)
-        .ok_or_else(|| format!("module `{module}` has no place in the layer order of tests/architecture.rs"))
+        .ok_or_else(|| {
+            format!("module `{module}` has no place in the layer order of tests/architecture.rs")
+        })
 }
 
 /// The source with comments, string and char literals blanked out (lengths kept).
@@ -55,7 +57,10 @@ fn strip(src: &str) -> String {
     while i < b.len() {
         let rest = &b[i..];
         if rest.starts_with(b"//") {
-            let end = rest.iter().position(|&c| c == b'\n').map_or(b.len(), |p| i + p);
+            let end = rest
+                .iter()
+                .position(|&c| c == b'\n')
+                .map_or(b.len(), |p| i + p);
             blank(&mut out, i, end);
             i = end;
         } else if rest.starts_with(b"/*") {
@@ -84,7 +89,9 @@ fn strip(src: &str) -> String {
                 i += 1;
                 continue;
             }
-            let close: Vec<u8> = std::iter::once(b'"').chain(std::iter::repeat_n(b'#', hashes)).collect();
+            let close: Vec<u8> = std::iter::once(b'"')
+                .chain(std::iter::repeat_n(b'#', hashes))
+                .collect();
             let body = i + 2 + hashes;
             let end = b[body..]
                 .windows(close.len())
@@ -103,7 +110,10 @@ fn strip(src: &str) -> String {
         } else if b[i] == b'\'' {
             // A char literal ('x', '\n', '\u{..}', multi-byte 'é'), else a lifetime.
             let end = if rest.get(1) == Some(&b'\\') {
-                rest[2..].iter().position(|&c| c == b'\'').map(|p| i + 3 + p)
+                rest[2..]
+                    .iter()
+                    .position(|&c| c == b'\'')
+                    .map(|p| i + 3 + p)
             } else {
                 let ch = src[i + 1..].chars().next().map_or(1, char::len_utf8);
                 (rest.get(1 + ch) == Some(&b'\'')).then_some(i + 2 + ch)
@@ -151,7 +161,11 @@ fn without_test_modules(code: &str) -> String {
                     }
                 }
                 out.push_str(&" ".repeat(tag.len()));
-                out.extend(after[..end].chars().map(|c| if c == '\n' { '\n' } else { ' ' }));
+                out.extend(
+                    after[..end]
+                        .chars()
+                        .map(|c| if c == '\n' { '\n' } else { ' ' }),
+                );
                 rest = &after[end..];
             }
             _ => {
@@ -167,7 +181,11 @@ fn without_test_modules(code: &str) -> String {
 /// The top-level modules named by `crate::X` and `crate::{X, Y::…}` in stripped code, with
 /// the line of each reference.
 fn references(code: &str) -> Vec<(String, usize)> {
-    let ident = |s: &str| -> String { s.chars().take_while(|c| c.is_alphanumeric() || *c == '_').collect() };
+    let ident = |s: &str| -> String {
+        s.chars()
+            .take_while(|c| c.is_alphanumeric() || *c == '_')
+            .collect()
+    };
     let line_of = |pos: usize| code[..pos].matches('\n').count() + 1;
     let mut out = Vec::new();
     for (p, _) in code.match_indices("crate::") {
@@ -232,7 +250,9 @@ fn violations(from: &str, file: &str, src: &str) -> Vec<String> {
             (false, Ok(Some(there))) => here.is_some_and(|h| there < h),
         };
         if !allowed {
-            bad.push(format!("{file}:{line}: `{from}` uses `crate::{to}`, which is not below it"));
+            bad.push(format!(
+                "{file}:{line}: `{from}` uses `crate::{to}`, which is not below it"
+            ));
         }
     }
     bad
@@ -248,19 +268,36 @@ fn no_module_uses_a_module_above_it() {
     let mut seen: BTreeMap<String, usize> = BTreeMap::new();
     for f in &files {
         let rel = f.strip_prefix(&src).unwrap();
-        let top = rel.components().next().unwrap().as_os_str().to_string_lossy().into_owned();
+        let top = rel
+            .components()
+            .next()
+            .unwrap()
+            .as_os_str()
+            .to_string_lossy()
+            .into_owned();
         let module = top.trim_end_matches(".rs").to_string();
         if module == "main" || module == "lib" {
             continue; // the roots: declare modules, call cli
         }
         let text = std::fs::read_to_string(f).unwrap();
         *seen.entry(module.clone()).or_default() += 1;
-        bad.extend(violations(&module, &format!("src/{}", rel.display()), &text));
+        bad.extend(violations(
+            &module,
+            &format!("src/{}", rel.display()),
+            &text,
+        ));
     }
-    assert!(bad.is_empty(), "imports against the layer order:\n{}", bad.join("\n"));
+    assert!(
+        bad.is_empty(),
+        "imports against the layer order:\n{}",
+        bad.join("\n")
+    );
     // The scan saw the tree: every layer's modules exist (a renamed module must be placed).
     for m in LAYERS.iter().flat_map(|l| l.iter()).chain(LEAVES) {
-        assert!(seen.contains_key(*m), "no source for module `{m}` under src/");
+        assert!(
+            seen.contains_key(*m),
+            "no source for module `{m}` under src/"
+        );
     }
 }
 
@@ -282,11 +319,25 @@ fn k() { crate::synth::x(); }
 "#;
     let v = violations("signal", "x.rs", src);
     assert_eq!(v.len(), 2, "{v:?}");
-    assert!(v[0].contains("x.rs:3:") && v[0].contains("crate::study"), "{v:?}");
-    assert!(v[1].contains("x.rs:13:") && v[1].contains("crate::synth"), "{v:?}");
+    assert!(
+        v[0].contains("x.rs:3:") && v[0].contains("crate::study"),
+        "{v:?}"
+    );
+    assert!(
+        v[1].contains("x.rs:13:") && v[1].contains("crate::synth"),
+        "{v:?}"
+    );
     // Same layer is sideways, leaves use nothing, unknown modules must be placed.
-    assert_eq!(violations("model", "m.rs", "use crate::signal::x;").len(), 1);
+    assert_eq!(
+        violations("model", "m.rs", "use crate::signal::x;").len(),
+        1
+    );
     assert_eq!(violations("error", "e.rs", "use crate::lti::x;").len(), 1);
     assert_eq!(violations("io", "i.rs", "use crate::newthing::x;").len(), 1);
-    assert!(violations("cli", "c.rs", "use crate::{study, report::run, error::Error};").is_empty());
+    assert!(violations(
+        "cli",
+        "c.rs",
+        "use crate::{study, report::run, error::Error};"
+    )
+    .is_empty());
 }

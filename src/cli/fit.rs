@@ -262,16 +262,14 @@ pub fn speed_text(s: SpecialSpeed) -> String {
 
 /// The cornering figures of one case.
 pub fn cornering_figures(s: &CorneringStudy) -> Vec<plot::Figure> {
-    let is = s.vehicle.steering_ratio;
     let c = &s.case;
     vec![
-        plot::cornering::radius(&s.result, &format!("Figure 2b.1 ({c})")),
-        plot::cornering::steady_state(&s.result, &s.data, is, false, &format!("Figure 2c.1 ({c})")),
-        plot::cornering::steady_state(&s.result, &s.data, is, true, &format!("Figure 2c.2 ({c})")),
-        plot::cornering::residuals(&s.result, is, &format!("Figure 2c.3 ({c})")),
+        plot::cornering::radius(s, &format!("Figure 2b.1 ({c})")),
+        plot::cornering::steady_state(s, false, &format!("Figure 2c.1 ({c})")),
+        plot::cornering::steady_state(s, true, &format!("Figure 2c.2 ({c})")),
+        plot::cornering::residuals(s, &format!("Figure 2c.3 ({c})")),
         plot::cornering::yaw_gain(
-            &[&s.result],
-            is,
+            &[s],
             &format!("fig_2e_yaw_gain_{c}"),
             &format!("Figure 2e.1 ({c})"),
         ),
@@ -400,14 +398,9 @@ fn cornering_cmd(g: &Globals, a: CorneringArgs) -> Result<Output> {
     if runs.len() > 1 {
         text.push_str(&side_by_side(&runs, &changes));
         if !a.no_figures {
-            let refs: Vec<_> = runs.iter().map(|r| &r.result).collect();
-            plot::cornering::yaw_gain(
-                &refs,
-                runs[0].vehicle.steering_ratio,
-                "fig_2e_yaw_gain_cases",
-                "Figure 2e.2",
-            )
-            .save(&g.results_dir.join("cornering"), g.png)?;
+            let refs: Vec<_> = runs.iter().collect();
+            plot::cornering::yaw_gain(&refs, "fig_2e_yaw_gain_cases", "Figure 2e.2")
+                .save(&g.results_dir.join("cornering"), g.png)?;
         }
     }
     let json = if runs.len() == 1 {

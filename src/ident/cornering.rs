@@ -34,11 +34,11 @@
 use crate::error::{Error, Result};
 use crate::ident::lsq::{self, FitResult, Problem};
 use crate::ident::qp;
-use crate::stats::t_quantile_975;
 use crate::measurement::HandlingData;
 use crate::model::single_track::Params;
 use crate::model::single_track::VehicleCase;
 use crate::signal::{mean, std_dev};
+use crate::stats::t_quantile_975;
 use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 
@@ -512,7 +512,9 @@ fn formulation(prob: &SteadyStateProblem, is: f64, what: &str) -> Result<Formula
                 let (a, b) = (1.0 / x[0], 1.0 / x[1]);
                 jc1.push(a);
                 jc2.push(b);
-                jeta.push(crate::units::deg_per_g(prob.m / l * (prob.b / a - prob.a / b)));
+                jeta.push(crate::units::deg_per_g(
+                    prob.m / l * (prob.b / a - prob.a / b),
+                ));
             }
         }
     }

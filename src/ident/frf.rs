@@ -20,9 +20,9 @@
 
 use crate::error::{Error, Result};
 use crate::ident::lsq::{self, FitResult, Problem};
-use crate::stats::f_test_p;
 use crate::model::single_track::Params;
 use crate::signal::FrfEstimate;
+use crate::stats::f_test_p;
 use num_complex::Complex64;
 use serde::Serialize;
 

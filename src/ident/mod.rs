@@ -10,9 +10,9 @@ pub mod lsq;
 pub mod qp;
 pub mod tyre;
 
-/// The statistics live below `ident` (and `signal`), in [`crate::stats`]; re-exported here
-/// because every result of `ident` carries its intervals.
-pub use crate::stats::{self, Interval};
+/// [`Interval`] lives below `ident` (and `signal`), in [`crate::stats`]; re-exported here
+/// because every result of `ident` carries intervals.
+pub use crate::stats::Interval;
 
 /// One estimate with every interval vdyn computes for it, and which is the default.
 ///
@@ -63,14 +63,14 @@ impl Uncertain {
         jack: &[f64],
         propagated_std: f64,
     ) -> Self {
-        let tn = stats::t_quantile_975(noise_dof.max(1));
+        let tn = crate::stats::t_quantile_975(noise_dof.max(1));
         let iv = |s: f64, t: f64| Interval {
             value,
             ci95: [value - t * s, value + t * s],
         };
         let (resampled, js, jdof) = if jack.len() >= 2 {
             let s = jackknife_std(jack);
-            let t = stats::t_quantile_975(jack.len() - 1);
+            let t = crate::stats::t_quantile_975(jack.len() - 1);
             (Some(iv(s, t)), s, jack.len() - 1)
         } else {
             (None, 0.0, usize::MAX)
@@ -92,7 +92,7 @@ impl Uncertain {
             noise: iv(noise_std, tn),
             resampled,
             propagated_std,
-            default: iv(total, stats::t_quantile_975(dof.max(1))),
+            default: iv(total, crate::stats::t_quantile_975(dof.max(1))),
             default_kind: kind,
         }
     }

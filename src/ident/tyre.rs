@@ -14,8 +14,8 @@
 
 use crate::error::{Error, Result};
 use crate::ident::lsq::{self, FitResult, Problem};
-use crate::model::brush::BrushParams;
 use crate::model::brush::forces;
+use crate::model::brush::BrushParams;
 use serde::Serialize;
 
 /// Which slip a measured curve sweeps.

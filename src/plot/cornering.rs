@@ -1,18 +1,16 @@
 //! Figures of the steady-state identification (exercise 2b, 2c, 2e).
 
 use super::{Figure, Panel, Series, Style};
-use crate::ident::cornering::CorneringResult;
-use crate::measurement::HandlingData;
-use crate::study::cornering_series::{
-    self as series, RadiusSeries, ResidualSeries, SteadyStateSeries, YawGainSeries,
-};
+use crate::study::cornering::CorneringStudy;
 
-/// Figure 2b: the three radius estimates per run and the average.
-pub fn radius(res: &CorneringResult, num: &str) -> Figure {
-    radius_figure(&res.case, &series::radius(res), num)
+/// The fitted |a_y| range of a study's figures.
+fn range(st: &CorneringStudy) -> (f64, f64) {
+    (st.result.options.ay_min, st.result.options.ay_max)
 }
 
-fn radius_figure(case: &str, s: &RadiusSeries, num: &str) -> Figure {
+/// Figure 2b: the three radius estimates per run and the average.
+pub fn radius(st: &CorneringStudy, num: &str) -> Figure {
+    let (case, s) = (&st.case, &st.series.radius);
     let mut p = Panel::new("run", "corner radius |R| [m]");
     for (label, y, style, color) in [
         ("V/r", &s.v_r, Style::Points, 1),
@@ -38,28 +36,14 @@ fn radius_figure(case: &str, s: &RadiusSeries, num: &str) -> Figure {
 
 /// Figure 2c: δ_s (or β) against a_y, right turns mirrored onto left ones (|a_y|, value ×
 /// turn direction): raw samples, run means ±1σ, both models over the whole measured range.
-pub fn steady_state(
-    res: &CorneringResult,
-    d: &HandlingData,
-    is: f64,
-    beta: bool,
-    num: &str,
-) -> Figure {
-    let s = series::steady_state(res, d, is, beta);
-    steady_state_figure(&res.case, &s, beta, (res.options.ay_min, res.options.ay_max), num)
-}
-
-fn fit_range(range: (f64, f64)) -> String {
-    format!("fit range {}-{} m/s²", range.0, range.1)
-}
-
-fn steady_state_figure(
-    case: &str,
-    s: &SteadyStateSeries,
-    beta: bool,
-    range: (f64, f64),
-    num: &str,
-) -> Figure {
+pub fn steady_state(st: &CorneringStudy, beta: bool, num: &str) -> Figure {
+    let case = &st.case;
+    let s = if beta {
+        &st.series.beta
+    } else {
+        &st.series.steer
+    };
+    let range = range(st);
     let (name, unit) = if beta {
         ("side-slip angle β", "β × turn direction [deg]")
     } else {
@@ -97,20 +81,38 @@ fn steady_state_figure(
     )
 }
 
-/// Figure 2c: residuals of the run means against the default model.
-pub fn residuals(res: &CorneringResult, is: f64, num: &str) -> Figure {
-    let s = series::residuals(res, is);
-    residuals_figure(&res.case, &s, (res.options.ay_min, res.options.ay_max), num)
+fn fit_range(range: (f64, f64)) -> String {
+    format!("fit range {}-{} m/s²", range.0, range.1)
 }
 
-fn residuals_figure(case: &str, s: &ResidualSeries, range: (f64, f64), num: &str) -> Figure {
+/// Figure 2c: residuals of the run means against the default model.
+pub fn residuals(st: &CorneringStudy, num: &str) -> Figure {
+    let (case, s, range) = (&st.case, &st.series.residuals, range(st));
     let mut p1 = Panel::new("lateral acceleration a_y [m/s²]", "δ_s residual [deg]");
     let mut p2 = Panel::new("lateral acceleration a_y [m/s²]", "β residual [deg]");
-    p1.add(Series::new("run means", s.ay.clone(), s.steer_deg.clone(), Style::Points, 1));
-    p2.add(Series::new("run means", s.ay.clone(), s.beta_deg.clone(), Style::Points, 2));
+    p1.add(Series::new(
+        "run means",
+        s.ay.clone(),
+        s.steer_deg.clone(),
+        Style::Points,
+        1,
+    ));
+    p2.add(Series::new(
+        "run means",
+        s.ay.clone(),
+        s.beta_deg.clone(),
+        Style::Points,
+        2,
+    ));
     for p in [&mut p1, &mut p2] {
         let lim = s.extent;
-        p.add(Series::new("", vec![-lim, lim], vec![0.0, 0.0], Style::Dotted, 0));
+        p.add(Series::new(
+            "",
+            vec![-lim, lim],
+            vec![0.0, 0.0],
+            Style::Dotted,
+            0,
+        ));
         p.bands.push((-range.1, -range.0, fit_range(range)));
         p.bands.push((range.0, range.1, String::new()));
     }
@@ -124,15 +126,10 @@ fn residuals_figure(case: &str, s: &ResidualSeries, range: (f64, f64), num: &str
 
 /// Figure 2e: yaw-velocity gain r/δ_s against speed, model and measured runs, one or more
 /// cases.
-pub fn yaw_gain(results: &[&CorneringResult], is: f64, stem: &str, num: &str) -> Figure {
-    let s: Vec<YawGainSeries> = results.iter().map(|r| series::yaw_gain(r, is)).collect();
-    let cases: Vec<(&str, &YawGainSeries)> = results.iter().map(|r| r.case.as_str()).zip(&s).collect();
-    yaw_gain_figure(&cases, stem, num)
-}
-
-fn yaw_gain_figure(cases: &[(&str, &YawGainSeries)], stem: &str, num: &str) -> Figure {
+pub fn yaw_gain(studies: &[&CorneringStudy], stem: &str, num: &str) -> Figure {
     let mut p = Panel::new("forward speed [km/h]", "yaw-velocity gain r/δ_s [1/s]");
-    for (i, (case, s)) in cases.iter().enumerate() {
+    for (i, st) in studies.iter().enumerate() {
+        let (case, s) = (&st.case, &st.series.yaw_gain);
         p.add(Series::new(
             &format!("model ({case})"),
             s.model.x.clone(),
@@ -144,11 +141,15 @@ fn yaw_gain_figure(cases: &[(&str, &YawGainSeries)], stem: &str, num: &str) -> F
             &format!("measured runs ({case})"),
             s.runs.x.clone(),
             s.runs.y.clone(),
-            if i == 0 { Style::Points } else { Style::Crosses },
+            if i == 0 {
+                Style::Points
+            } else {
+                Style::Crosses
+            },
             2 + 2 * i,
         ));
     }
-    let names: Vec<&str> = cases.iter().map(|c| c.0).collect();
+    let names: Vec<&str> = studies.iter().map(|s| s.case.as_str()).collect();
     Figure::new(
         stem,
         num,

@@ -96,15 +96,46 @@ pub fn figures(c: &TyreCurves) -> TyreFigures {
     ));
     cfx.legend_left = true;
     let fz = c.combined_fz;
-    let fig = |stem: &str, num: &str, title: String, p: Panel| Figure::new(stem, num, &title, vec![p]);
+    let fig =
+        |stem: &str, num: &str, title: String, p: Panel| Figure::new(stem, num, &title, vec![p]);
     TyreFigures {
         contact_length: contact_length(&c.contact_length),
-        pure_fx_kappa: fig("fig_3c_fx_kappa", "Figure 3c.1", "pure longitudinal slip: Fx against κ".into(), fx),
-        pure_fy_alpha: fig("fig_3c_fy_alpha", "Figure 3c.2", "pure side slip: Fy against α".into(), fy),
-        pure_mz_alpha: fig("fig_3c_mz_alpha", "Figure 3c.3", "pure side slip: Mz against α".into(), mz),
-        combined_fx_kappa: fig("fig_3d_fx_kappa", "Figure 3d.1", format!("combined slip at Fz = {fz:.0} N: Fx against κ"), cfx),
-        combined_fy_kappa: fig("fig_3d_fy_kappa", "Figure 3d.2", format!("combined slip at Fz = {fz:.0} N: Fy against κ"), cfy),
-        combined_mz_kappa: fig("fig_3d_mz_kappa", "Figure 3d.3", format!("combined slip at Fz = {fz:.0} N: Mz against κ"), cmz),
+        pure_fx_kappa: fig(
+            "fig_3c_fx_kappa",
+            "Figure 3c.1",
+            "pure longitudinal slip: Fx against κ".into(),
+            fx,
+        ),
+        pure_fy_alpha: fig(
+            "fig_3c_fy_alpha",
+            "Figure 3c.2",
+            "pure side slip: Fy against α".into(),
+            fy,
+        ),
+        pure_mz_alpha: fig(
+            "fig_3c_mz_alpha",
+            "Figure 3c.3",
+            "pure side slip: Mz against α".into(),
+            mz,
+        ),
+        combined_fx_kappa: fig(
+            "fig_3d_fx_kappa",
+            "Figure 3d.1",
+            format!("combined slip at Fz = {fz:.0} N: Fx against κ"),
+            cfx,
+        ),
+        combined_fy_kappa: fig(
+            "fig_3d_fy_kappa",
+            "Figure 3d.2",
+            format!("combined slip at Fz = {fz:.0} N: Fy against κ"),
+            cfy,
+        ),
+        combined_mz_kappa: fig(
+            "fig_3d_mz_kappa",
+            "Figure 3d.3",
+            format!("combined slip at Fz = {fz:.0} N: Mz against κ"),
+            cmz,
+        ),
         friction_circle: fig(
             "fig_3d_friction_circle",
             "Figure 3d.4",
@@ -112,10 +143,4 @@ pub fn figures(c: &TyreCurves) -> TyreFigures {
             circ,
         ),
     }
-}
-
-/// Every figure of part 3 from the brush parameters, in number order (for callers that take
-/// them by position).
-pub fn all(p: &crate::model::brush::BrushParams) -> Vec<Figure> {
-    figures(&crate::study::tyre::curves(p)).into_vec()
 }

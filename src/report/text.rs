@@ -3,7 +3,7 @@
 //! c" ([`and_list`]) and the rounding that makes a comparison agree with what it prints
 //! ([`round`]).
 
-use crate::ident::Interval;
+use crate::stats::Interval;
 
 /// `x` with `p` decimals.
 pub fn f(x: f64, p: usize) -> String {

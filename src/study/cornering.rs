@@ -129,6 +129,9 @@ pub struct CorneringStudy {
     /// The measurement.
     #[serde(skip)]
     pub data: HandlingData,
+    /// The series of figures 2b, 2c and 2e (not in the JSON: drawn from the numbers above).
+    #[serde(skip)]
+    pub series: super::cornering_series::CorneringSeries,
 }
 
 impl CorneringStudy {
@@ -218,6 +221,7 @@ pub fn study(
     let eta = f.understeer_gradient.value;
     let p = result.params(veh.steering_ratio, 1.0);
     let departure = departure(&result, veh.steering_ratio);
+    let series = super::cornering_series::of(&result, &data, veh.steering_ratio);
     Ok(CorneringStudy {
         case: veh.case.clone(),
         vehicle: veh.clone(),
@@ -225,11 +229,15 @@ pub fn study(
         verdict: Steer::of(f.understeer_gradient_deg_per_g.value),
         neutral_tolerance_deg_per_g: NEUTRAL_TOLERANCE_DEG_PER_G,
         special_speed: SpecialSpeed::of(eta, veh.wheelbase),
-        yaw_gain_50_100: [p.yaw_gain(crate::units::kmh_to_ms(50.0)), p.yaw_gain(crate::units::kmh_to_ms(100.0))],
+        yaw_gain_50_100: [
+            p.yaw_gain(crate::units::kmh_to_ms(50.0)),
+            p.yaw_gain(crate::units::kmh_to_ms(100.0)),
+        ],
         departure,
         warnings: result.warnings.clone(),
         result,
         data,
+        series,
     })
 }
 

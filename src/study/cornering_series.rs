@@ -157,7 +157,12 @@ fn model_line(res: &CorneringResult, f: &Formulation, is: f64, beta: bool, dir: 
 }
 
 /// Figure 2c.1's (`beta` false) or 2c.2's series.
-pub fn steady_state(res: &CorneringResult, d: &HandlingData, is: f64, beta: bool) -> SteadyStateSeries {
+pub fn steady_state(
+    res: &CorneringResult,
+    d: &HandlingData,
+    is: f64,
+    beta: bool,
+) -> SteadyStateSeries {
     let run = d.run.as_deref().unwrap_or(&[]);
     let raw: &[f64] = if beta {
         d.beta.as_deref().unwrap_or(&[])
@@ -232,11 +237,17 @@ pub fn yaw_gain(res: &CorneringResult, is: f64) -> YawGainSeries {
     let v: Vec<f64> = (1..=100).map(|k| k as f64).collect();
     YawGainSeries {
         model: Xy {
-            y: v.iter().map(|kmh| par.yaw_gain(crate::units::kmh_to_ms(*kmh))).collect(),
+            y: v.iter()
+                .map(|kmh| par.yaw_gain(crate::units::kmh_to_ms(*kmh)))
+                .collect(),
             x: v,
         },
         runs: Xy {
-            x: res.runs.iter().map(|r| crate::units::ms_to_kmh(r.vx)).collect(),
+            x: res
+                .runs
+                .iter()
+                .map(|r| crate::units::ms_to_kmh(r.vx))
+                .collect(),
             y: res.runs.iter().map(|r| r.r / r.delta_s).collect(),
         },
     }

@@ -191,7 +191,10 @@ pub fn study(
                     "give a positive speed",
                 ));
             }
-            (Speed::Constant(crate::units::kmh_to_ms(v)), format!("{v} km/h"))
+            (
+                Speed::Constant(crate::units::kmh_to_ms(v)),
+                format!("{v} km/h"),
+            )
         }
     };
     let dt = d.dt();

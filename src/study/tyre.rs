@@ -272,7 +272,10 @@ fn eval(k: f64, a_deg: f64, fz: f64, p: &BrushParams) -> Forces {
 pub fn contact_curve(p: &BrushParams) -> ContactCurve {
     let fz: Vec<f64> = (0..=200).map(|i| i as f64 * 50.0).collect();
     ContactCurve {
-        a_m: fz.iter().map(|f| brush::contact_half_length(*f, p)).collect(),
+        a_m: fz
+            .iter()
+            .map(|f| brush::contact_half_length(*f, p))
+            .collect(),
         fz,
     }
 }
@@ -308,7 +311,9 @@ pub fn curves(p: &BrushParams) -> TyreCurves {
         })
         .collect();
     let lim = p.mu * fz;
-    let th: Vec<f64> = (0..=180).map(|i| crate::units::deg_to_rad(i as f64)).collect();
+    let th: Vec<f64> = (0..=180)
+        .map(|i| crate::units::deg_to_rad(i as f64))
+        .collect();
     TyreCurves {
         contact_length,
         pure_slip,

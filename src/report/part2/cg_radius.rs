@@ -76,10 +76,7 @@ pub fn radius(s: &Part2, head: &[&str]) -> Result<Section> {
     for c in cases {
         fig(
             &mut s2b,
-            plot::cornering::radius(
-                &c.cornering.result,
-                &format!("Figure 2b.1 ({})", c.cornering.case),
-            ),
+            plot::cornering::radius(&c.cornering, &format!("Figure 2b.1 ({})", c.cornering.case)),
         )?;
     }
     Ok(s2b)

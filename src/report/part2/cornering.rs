@@ -95,31 +95,18 @@ pub fn stiffness(s: &Part2, head: &[&str]) -> Result<Section> {
     );
     for c in cases {
         let cs = &c.cornering;
-        let is = cs.vehicle.steering_ratio;
         let n = &cs.case;
         fig(
             &mut s2c,
-            plot::cornering::steady_state(
-                &cs.result,
-                &cs.data,
-                is,
-                false,
-                &format!("Figure 2c.1 ({n})"),
-            ),
+            plot::cornering::steady_state(cs, false, &format!("Figure 2c.1 ({n})")),
         )?;
         fig(
             &mut s2c,
-            plot::cornering::steady_state(
-                &cs.result,
-                &cs.data,
-                is,
-                true,
-                &format!("Figure 2c.2 ({n})"),
-            ),
+            plot::cornering::steady_state(cs, true, &format!("Figure 2c.2 ({n})")),
         )?;
         fig(
             &mut s2c,
-            plot::cornering::residuals(&cs.result, is, &format!("Figure 2c.3 ({n})")),
+            plot::cornering::residuals(cs, &format!("Figure 2c.3 ({n})")),
         )?;
         let fch = cs.chosen();
         let dep = match &cs.departure {
@@ -269,16 +256,11 @@ pub fn yaw_gain(s: &Part2) -> Result<Section> {
         "r/δ_s = u / (i_s·(l + η·u²))",
         r"\frac{r}{\delta_s} = \frac{u}{i_s\,(l + \eta u^2)}",
     );
-    let refs: Vec<_> = cases.iter().map(|c| &c.cornering.result).collect();
-    if let Some(c0) = cases.first() {
+    let refs: Vec<_> = cases.iter().map(|c| &c.cornering).collect();
+    if !refs.is_empty() {
         fig(
             &mut s2e,
-            plot::cornering::yaw_gain(
-                &refs,
-                c0.cornering.vehicle.steering_ratio,
-                "fig_2e_yaw_gain_cases",
-                "Figure 2e.1",
-            ),
+            plot::cornering::yaw_gain(&refs, "fig_2e_yaw_gain_cases", "Figure 2e.1"),
         )?;
     }
     let gains: Vec<String> = cases

@@ -75,7 +75,9 @@ fn transfer_functions(s: &Part2, head: &[&str]) -> Section {
         "Table 2f.1: yaw inertia",
         head,
         vec![
-            row("speed [km/h]", cases, |c| f(c.frf.speed_ms * 3.6, 2)),
+            row("speed [km/h]", cases, |c| {
+                f(crate::units::ms_to_kmh(c.frf.speed_ms), 2)
+            }),
             row("Izz rule of thumb m·a·b [kg m²]", cases, |c| {
                 f(c.frf.result.izz_rule_of_thumb, 0)
             }),

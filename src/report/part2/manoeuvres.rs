@@ -200,8 +200,8 @@ fn lane_change(cases: &[CaseStudy]) -> Result<Section> {
                 "{} (at the {}, which ranges {}-{} km/h; the record {})",
                 relax_sentence(&c.lane_change).trim_end_matches('.'),
                 c.lane_change.speed,
-                f(c.lane_change.speed_min * 3.6, 1),
-                f(c.lane_change.speed_max * 3.6, 1),
+                f(crate::units::ms_to_kmh(c.lane_change.speed_min), 1),
+                f(crate::units::ms_to_kmh(c.lane_change.speed_max), 1),
                 crate::study::zeroing::describe(c.lane_change.zeros.as_ref())
             )
         })

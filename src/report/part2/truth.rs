@@ -2,8 +2,8 @@
 //! against the truth the proving ground recorded, and the coverage of the intervals.
 
 use super::Part2;
-use crate::ident::Interval;
 use crate::report::document::Section;
+use crate::stats::Interval;
 
 /// Section 2+.
 pub fn truth(s: &Part2) -> Section {
@@ -133,7 +133,7 @@ fn coverage(t: &mut Section, cov: &crate::study::coverage::CoverageTable) {
     let narrow: Vec<String> = cov
         .rows
         .iter()
-        .filter(|r| crate::ident::stats::binomial_cdf(r.covers_target, n_seeds, 0.95) < 0.025)
+        .filter(|r| crate::stats::binomial_cdf(r.covers_target, n_seeds, 0.95) < 0.025)
         .map(|r| {
             format!(
                 "{} {} ({}/{})",

@@ -28,8 +28,7 @@ pub fn part3(s: &Study, doc: &mut Document) -> Result<()> {
     let t = &s.tyre;
     let bp = &t.params;
     let fz = t.options.fz;
-    let figs = crate::plot::tyre::all(bp);
-    let mut it = figs.into_iter();
+    let figs = crate::plot::tyre::figures(&t.curves);
     let mut s3a = Section::new("3a", "Contact length");
     s3a.eq(
         "ρ = Fz/c_z,   a = 0.35·r_f·(ρ/r_f + 2.25·√(ρ/r_f))   (VD sheets p. 181)",
@@ -43,9 +42,7 @@ pub fn part3(s: &Study, doc: &mut Document) -> Result<()> {
         f(1e3 * t.rho_m, 1),
         f(1e3 * t.a_m, 2)
     ));
-    if let Some(x) = it.next() {
-        fig(&mut s3a, x)?;
-    }
+    fig(&mut s3a, figs.contact_length)?;
     let mut s3b = Section::new("3b", "The brush model function");
     s3b.eq(
         "σx = κ/(1+κ),   σy = tan α/(1+κ),   σ = √(σx² + σy²),   θ = 2·c_p·a²/(3·μ·Fz)",
@@ -64,13 +61,16 @@ pub fn part3(s: &Study, doc: &mut Document) -> Result<()> {
     let mut s3c = Section::new("3c", "Pure slip characteristics");
     s3c.p(format!("With c_p = {:.3e} N/m² and μ = {}, at {} N: slip stiffness 2·c_p·a² = {} kN (per rad and per unit slip alike), θ = {}, full sliding from α = {}° (tan α = 1/θ) and from κ = {} in braking; the initial pneumatic trail is a/3 = {} mm and Mz vanishes at full sliding. The curves at the other loads show the peak force scaling with μ·Fz and the slip stiffness with a².",
         bp.c_p, bp.mu, fz, f(t.slip_stiffness / 1e3, 1), f(t.theta, 3), f(t.alpha_full_sliding_deg, 2), f(t.kappa_full_sliding_braking, 3), f(1e3 * t.initial_trail_m, 1)));
-    for _ in 0..3 {
-        if let Some(x) = it.next() {
-            fig(&mut s3c, x)?;
-        }
+    for x in [figs.pure_fx_kappa, figs.pure_fy_alpha, figs.pure_mz_alpha] {
+        fig(&mut s3c, x)?;
     }
     let mut s3d = Section::new("3d", "Combined slip characteristics");
-    for x in it {
+    for x in [
+        figs.combined_fx_kappa,
+        figs.combined_fy_kappa,
+        figs.combined_mz_kappa,
+        figs.friction_circle,
+    ] {
         fig(&mut s3d, x)?;
     }
     let a90 = &t.at_90_deg;
