@@ -1,8 +1,14 @@
 //! vdyn: vehicle-dynamics parameter identification and simulation.
 //!
-//! Data flows one way: [`io`] → [`signal`] → [`ident`] → fit files → [`model`] / [`lti`] →
-//! [`plot`] / report. Forward models are pure functions of (parameters, inputs) without I/O;
-//! command-line handling lives in [`cli`] and contains no physics.
+//! Data flows one way: [`io`] → [`study`] (over [`signal`], [`ident`], [`model`], [`lti`]) →
+//! typed results → [`cli`] output, fit files, [`plot`], [`report`]. Forward models are pure
+//! functions of (parameters, inputs) without I/O; command-line handling lives in [`cli`] and
+//! contains no physics.
+//!
+//! A module uses only modules below it (checked by tests/architecture.rs): [`cli`] →
+//! [`report`] → [`plot`] → [`study`] → [`synth`] → [`io`] → [`ident`] → [`model`] |
+//! [`signal`] | [`measurement`] → [`stats`] | [`units`] → [`lti`]; [`error`] and
+//! [`parallel`] are leaves.
 
 pub mod cli;
 pub mod error;
