@@ -9,6 +9,7 @@ pub mod frf;
 pub mod lsq;
 pub mod qp;
 pub mod tyre;
+pub mod warning;
 
 /// [`Interval`] lives below `ident` (and `signal`), in [`crate::stats`]; re-exported here
 /// because every result of `ident` carries intervals.

@@ -383,7 +383,7 @@ impl TyreFitStudy {
             rms_force_n: r.rms_force,
             points: r.n_points,
             dof: r.fit.dof,
-            warnings: r.fit.warnings.clone(),
+            warnings: super::wording::lines(&r.fit.warnings),
         })
     }
 }
@@ -430,7 +430,7 @@ fn fit_points(
     let fit = tfit::fit(points, base, fit_scale, &what)?;
     Ok(TyreFitStudy {
         inputs,
-        warnings: fit.fit.warnings.clone(),
+        warnings: super::fit_warnings(&fit.fit.warnings),
         fit,
     })
 }
