@@ -233,8 +233,8 @@ fn formulation_lines(t: &mut String, f: &Formulation) {
             t,
             "  {:<17} estimated offsets: steering wheel {} deg, side slip {} deg",
             "",
-            fmt_iv(&o, 180.0 / std::f64::consts::PI, 4),
-            fmt_iv(&b, 180.0 / std::f64::consts::PI, 4)
+            fmt_iv(&o, crate::units::DEG_PER_RAD, 4),
+            fmt_iv(&b, crate::units::DEG_PER_RAD, 4)
         );
     }
     let _ = writeln!(
@@ -253,16 +253,14 @@ fn formulation_lines(t: &mut String, f: &Formulation) {
 
 /// The cornering figures of one case.
 pub fn cornering_figures(s: &CorneringStudy) -> Vec<plot::Figure> {
-    let is = s.vehicle.steering_ratio;
     let c = &s.case;
     vec![
-        plot::cornering::radius(&s.result, &format!("Figure 2b.1 ({c})")),
-        plot::cornering::steady_state(&s.result, &s.data, is, false, &format!("Figure 2c.1 ({c})")),
-        plot::cornering::steady_state(&s.result, &s.data, is, true, &format!("Figure 2c.2 ({c})")),
-        plot::cornering::residuals(&s.result, is, &format!("Figure 2c.3 ({c})")),
+        plot::cornering::radius(s, &format!("Figure 2b.1 ({c})")),
+        plot::cornering::steady_state(s, false, &format!("Figure 2c.1 ({c})")),
+        plot::cornering::steady_state(s, true, &format!("Figure 2c.2 ({c})")),
+        plot::cornering::residuals(s, &format!("Figure 2c.3 ({c})")),
         plot::cornering::yaw_gain(
-            &[&s.result],
-            is,
+            &[s],
             &format!("fig_2e_yaw_gain_{c}"),
             &format!("Figure 2e.1 ({c})"),
         ),
@@ -378,13 +376,7 @@ fn cornering_cmd(g: &Globals, a: CorneringArgs) -> Result<Output> {
     let mut text = String::new();
     let mut runs = Vec::new();
     for c in &cases {
-        let s = cornering::run(&folder, &vf, c, opts)?;
-        fitfile::update(
-            &folder.fit_path(&c.case),
-            &c.case,
-            &[s.input.pair()],
-            s.sections(),
-        )?;
+        let s = cornering::fit(&folder, &vf, c, opts)?;
         if !a.no_figures {
             for fig in cornering_figures(&s) {
                 fig.save(&g.results_dir.join("cornering"), g.png)?;
@@ -397,14 +389,9 @@ fn cornering_cmd(g: &Globals, a: CorneringArgs) -> Result<Output> {
     if runs.len() > 1 {
         text.push_str(&side_by_side(&runs, &changes));
         if !a.no_figures {
-            let refs: Vec<_> = runs.iter().map(|r| &r.result).collect();
-            plot::cornering::yaw_gain(
-                &refs,
-                runs[0].vehicle.steering_ratio,
-                "fig_2e_yaw_gain_cases",
-                "Figure 2e.2",
-            )
-            .save(&g.results_dir.join("cornering"), g.png)?;
+            let refs: Vec<_> = runs.iter().collect();
+            plot::cornering::yaw_gain(&refs, "fig_2e_yaw_gain_cases", "Figure 2e.2")
+                .save(&g.results_dir.join("cornering"), g.png)?;
         }
     }
     let json = if runs.len() == 1 {

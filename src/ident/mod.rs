@@ -8,19 +8,12 @@ pub mod damper;
 pub mod frf;
 pub mod lsq;
 pub mod qp;
-pub mod stats;
 pub mod tyre;
 pub mod warning;
 
-/// A value with its 95% interval.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Interval {
-    /// Estimate.
-    pub value: f64,
-    /// 95% interval [low, high].
-    pub ci95: [f64; 2],
-}
+/// [`Interval`] lives below `ident` (and `signal`), in [`crate::stats`]; re-exported here
+/// because every result of `ident` carries intervals.
+pub use crate::stats::Interval;
 
 /// One estimate with every interval vdyn computes for it, and which is the default.
 ///
@@ -71,14 +64,14 @@ impl Uncertain {
         jack: &[f64],
         propagated_std: f64,
     ) -> Self {
-        let tn = stats::t_quantile_975(noise_dof.max(1));
+        let tn = crate::stats::t_quantile_975(noise_dof.max(1));
         let iv = |s: f64, t: f64| Interval {
             value,
             ci95: [value - t * s, value + t * s],
         };
         let (resampled, js, jdof) = if jack.len() >= 2 {
             let s = jackknife_std(jack);
-            let t = stats::t_quantile_975(jack.len() - 1);
+            let t = crate::stats::t_quantile_975(jack.len() - 1);
             (Some(iv(s, t)), s, jack.len() - 1)
         } else {
             (None, 0.0, usize::MAX)
@@ -100,7 +93,7 @@ impl Uncertain {
             noise: iv(noise_std, tn),
             resampled,
             propagated_std,
-            default: iv(total, stats::t_quantile_975(dof.max(1))),
+            default: iv(total, crate::stats::t_quantile_975(dof.max(1))),
             default_kind: kind,
         }
     }

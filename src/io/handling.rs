@@ -16,9 +16,10 @@
 use crate::error::{Error, Result};
 use crate::io::config::ChannelSpec;
 use crate::io::mat::{self, MatContents};
+pub use crate::measurement::{ChannelSummary, HandlingData};
 use serde::Serialize;
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// Fewest samples any handling file may have.
 pub const MIN_SAMPLES: usize = 16;
@@ -35,22 +36,22 @@ pub const MAX_SPEED: f64 = 100.0;
 /// with the fix.
 const UNIT_SUSPECTS: [(f64, &str, &str); 5] = [
     (
-        180.0 / std::f64::consts::PI,
+        crate::units::DEG_PER_RAD,
         "r looks like deg/s",
         "convert r to rad/s, or set [channels] r = { name = \"r\", scale = 0.017453292519943295 }",
     ),
     (
-        3.6,
+        crate::units::KMH_PER_MS,
         "vx looks like km/h",
         "convert vx to m/s, or set [channels] vx = { name = \"vx\", scale = 0.2777777777777778 }",
     ),
     (
-        3.6 * 180.0 / std::f64::consts::PI,
+        crate::units::KMH_PER_MS * crate::units::DEG_PER_RAD,
         "r looks like deg/s and vx like km/h",
         "set [channels] r = { name = \"r\", scale = 0.017453292519943295 } and vx = { name = \"vx\", scale = 0.2777777777777778 }",
     ),
     (
-        9.80665,
+        crate::units::G_STANDARD,
         "ay looks like g",
         "convert ay to m/s², or set [channels] ay = { name = \"ay\", scale = 9.80665 }",
     ),
@@ -100,103 +101,6 @@ pub enum FileKind {
     SteadyState,
     /// The dynamic tests: t, vx, ay, r, delta_s.
     Dynamic,
-}
-
-/// A validated handling measurement.
-#[derive(Clone, Debug)]
-pub struct HandlingData {
-    /// The file read.
-    pub path: PathBuf,
-    /// Time [s].
-    pub t: Vec<f64>,
-    /// Forward speed [m/s].
-    pub vx: Vec<f64>,
-    /// Lateral acceleration [m/s²].
-    pub ay: Vec<f64>,
-    /// Yaw velocity [rad/s].
-    pub r: Vec<f64>,
-    /// Steering-wheel angle [rad].
-    pub delta_s: Vec<f64>,
-    /// Body side-slip angle at the CG [rad], when present.
-    pub beta: Option<Vec<f64>>,
-    /// Run index per sample (0 = transient), when present.
-    pub run: Option<Vec<f64>>,
-    /// Sample rate [Hz].
-    pub fs: f64,
-}
-
-/// Range and statistics of one channel, for `vdyn inspect`.
-#[derive(Clone, Debug, Serialize)]
-pub struct ChannelSummary {
-    /// Channel name.
-    pub name: String,
-    /// Minimum.
-    pub min: f64,
-    /// Maximum.
-    pub max: f64,
-    /// Mean.
-    pub mean: f64,
-    /// Unit.
-    pub unit: String,
-}
-
-fn unit(name: &str) -> &'static str {
-    match name {
-        "t" => "s",
-        "vx" => "m/s",
-        "ay" => "m/s²",
-        "r" => "rad/s",
-        "delta_s" | "beta" => "rad",
-        _ => "-",
-    }
-}
-
-impl HandlingData {
-    /// Number of samples.
-    pub fn len(&self) -> usize {
-        self.t.len()
-    }
-    /// True when there are no samples (never after validation).
-    pub fn is_empty(&self) -> bool {
-        self.t.is_empty()
-    }
-    /// Duration [s].
-    pub fn duration(&self) -> f64 {
-        self.t[self.len() - 1] - self.t[0]
-    }
-    /// Sample interval [s].
-    pub fn dt(&self) -> f64 {
-        1.0 / self.fs
-    }
-
-    /// Summary of every channel present.
-    pub fn summaries(&self) -> Vec<ChannelSummary> {
-        let mut out = Vec::new();
-        let mut add = |name: &str, x: &[f64]| {
-            let min = x.iter().cloned().fold(f64::INFINITY, f64::min);
-            let max = x.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
-            let mean = x.iter().sum::<f64>() / x.len() as f64;
-            out.push(ChannelSummary {
-                name: name.into(),
-                min,
-                max,
-                mean,
-                unit: unit(name).into(),
-            });
-        };
-        add("t", &self.t);
-        add("vx", &self.vx);
-        add("ay", &self.ay);
-        add("r", &self.r);
-        add("delta_s", &self.delta_s);
-        if let Some(b) = &self.beta {
-            add("beta", b);
-        }
-        if let Some(r) = &self.run {
-            add("run", r);
-        }
-        out
-    }
 }
 
 /// Reads a handling file with an optional channel mapping.

@@ -3,7 +3,7 @@
 //! and c" ([`and_list`]). Comparisons at the printed precision are decided in
 //! `study::verdict`.
 
-use crate::ident::Interval;
+use crate::stats::Interval;
 
 /// `x` with `p` decimals.
 pub fn f(x: f64, p: usize) -> String {

@@ -61,6 +61,9 @@ pub struct CorneringStudy {
     /// The measurement.
     #[serde(skip)]
     pub data: HandlingData,
+    /// The series of figures 2b, 2c and 2e (not in the JSON: drawn from the numbers above).
+    #[serde(skip)]
+    pub series: super::cornering_series::CorneringSeries,
 }
 
 impl CorneringStudy {
@@ -150,6 +153,7 @@ pub fn study(
     let eta = f.understeer_gradient.value;
     let p = result.params(veh.steering_ratio, 1.0);
     let departure = departure(&result, veh.steering_ratio);
+    let series = super::cornering_series::of(&result, &data, veh.steering_ratio);
     Ok(CorneringStudy {
         case: veh.case.clone(),
         vehicle: veh.clone(),
@@ -158,11 +162,15 @@ pub fn study(
         verdict_range: f.understeer_gradient_deg_per_g.ci95.map(Steer::of),
         neutral_tolerance_deg_per_g: NEUTRAL_TOLERANCE_DEG_PER_G,
         special_speed: SpecialSpeed::of(eta, veh.wheelbase),
-        yaw_gain_50_100: [p.yaw_gain(50.0 / 3.6), p.yaw_gain(100.0 / 3.6)],
+        yaw_gain_50_100: [
+            p.yaw_gain(crate::units::kmh_to_ms(50.0)),
+            p.yaw_gain(crate::units::kmh_to_ms(100.0)),
+        ],
         departure,
         warnings: super::fit_warnings(&result.warnings),
         result,
         data,
+        series,
     })
 }
 
@@ -176,6 +184,24 @@ pub fn run(
     let path = folder.test_path(Test::SteadyState, &veh.case);
     let data = folder.load(vf, Test::SteadyState, &veh.case)?;
     study(veh, data, InputFile::of(&path)?, opts)
+}
+
+/// `vdyn fit cornering` for one case: [`run`], then writes `[vehicle]` and `[cornering]` of
+/// the case's fit file (the other sections kept).
+pub fn fit(
+    folder: &Folder,
+    vf: &VehicleFile,
+    veh: &VehicleCase,
+    opts: Options,
+) -> Result<CorneringStudy> {
+    let s = run(folder, vf, veh, opts)?;
+    crate::io::fitfile::update(
+        &folder.fit_path(&veh.case),
+        &veh.case,
+        &[s.input.pair()],
+        s.sections(),
+    )?;
+    Ok(s)
 }
 
 fn departure(r: &CorneringResult, is: f64) -> Option<Departure> {

@@ -70,7 +70,7 @@ impl SpecialSpeed {
         if !(eta.is_finite()) || eta == 0.0 {
             return SpecialSpeed::None;
         }
-        let kmh = (wheelbase / eta.abs()).sqrt() * 3.6;
+        let kmh = crate::units::ms_to_kmh((wheelbase / eta.abs()).sqrt());
         if eta > 0.0 {
             SpecialSpeed::Characteristic { kmh }
         } else {

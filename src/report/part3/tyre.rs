@@ -2,8 +2,6 @@
 //! its listing, 3c pure slip, 3d combined slip.
 
 use crate::error::Result;
-use crate::model::brush::BrushParams;
-use crate::plot::{self, Figure};
 use crate::report::document::{fig, Document, Section};
 use crate::report::text::{f, fill};
 use crate::study::tyre::TyreStudy;
@@ -17,31 +15,11 @@ pub fn brush_listing() -> String {
     BRUSH_FORCES.trim_end().to_string()
 }
 
-/// The figures of part 3, by the item that shows them.
-struct TyreFigures {
-    /// 3a: the contact half-length against the load.
-    contact_length: Figure,
-    /// 3c: Fx against κ, Fy and Mz against α.
-    pure_slip: Vec<Figure>,
-    /// 3d: Fx, Fy and Mz against κ at several α, and the friction circle.
-    combined_slip: Vec<Figure>,
-}
-
-impl TyreFigures {
-    fn of(p: &BrushParams) -> Self {
-        TyreFigures {
-            contact_length: plot::tyre::contact_length(p),
-            pure_slip: plot::tyre::pure_slip(p),
-            combined_slip: plot::tyre::combined_slip(p),
-        }
-    }
-}
-
 /// Appends the sections of part 3.
 pub fn part3(t: &TyreStudy, doc: &mut Document) -> Result<()> {
     let bp = &t.params;
     let fz = t.options.fz;
-    let figs = TyreFigures::of(bp);
+    let figs = crate::plot::tyre::figures(&t.curves);
     let mut s3a = Section::new("3a", "Contact length");
     s3a.eq(
         "ρ = Fz/c_z,   a = 0.35·r_f·(ρ/r_f + 2.25·√(ρ/r_f))   (VD sheets p. 181)",
@@ -93,11 +71,16 @@ pub fn part3(t: &TyreStudy, doc: &mut Document) -> Result<()> {
             ("trail_mm", &f(1e3 * t.initial_trail_m, 1)),
         ],
     ));
-    for x in figs.pure_slip {
+    for x in [figs.pure_fx_kappa, figs.pure_fy_alpha, figs.pure_mz_alpha] {
         fig(&mut s3c, x)?;
     }
     let mut s3d = Section::new("3d", "Combined slip characteristics");
-    for x in figs.combined_slip {
+    for x in [
+        figs.combined_fx_kappa,
+        figs.combined_fy_kappa,
+        figs.combined_mz_kappa,
+        figs.friction_circle,
+    ] {
         fig(&mut s3d, x)?;
     }
     let a90 = &t.at_90_deg;
