@@ -4,3 +4,4 @@ pub mod axle;
 pub mod brush;
 pub mod halfcar;
 pub mod single_track;
+pub mod single_track_roll;

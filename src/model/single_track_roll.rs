@@ -1,0 +1,484 @@
+//! The single-track model with a roll degree of freedom, with and without tyre relaxation.
+//!
+//! Why: a car that rolls feeds its roll motion back into the tyres (the wheels follow the
+//! roll axis while the sprung mass swings above it; roll steer and roll camber add axle
+//! force in proportion to the roll angle). The 2-state model of [`super::single_track`]
+//! cannot hold that lag and leaves structured misfit in the FRFs of such a car.
+//!
+//! Symbols (ISO 8855: x forward, y left, z up; φ > 0 rotates the body about +x, right side
+//! down, as in a left turn), beside those of [`super::single_track`]:
+//!
+//! | symbol | meaning | unit |
+//! |---|---|---|
+//! | m_s | sprung (rolling) mass | kg |
+//! | h | roll arm: sprung CG above the roll axis | m |
+//! | I_xx | roll inertia of the sprung mass ABOUT THE ROLL AXIS, I_xx,CG + m_s h² | kg m² |
+//! | K_φ | roll stiffness of both axles together | N m/rad |
+//! | D_φ | roll damping | N m s/rad |
+//! | e1, e2 | axle force per roll angle (roll steer and roll camber lumped) | N/rad |
+//! | v | lateral velocity of the roll-axis point below the CG | m/s |
+//! | φ | roll angle | rad |
+//!
+//! **Derivation.** The sprung CG sits at (0, −h sin φ, h cos φ) above the roll-axis point
+//! O: a positive roll moves it to −y by h φ (linearised), so its lateral acceleration is
+//! v̇ + u r − h φ̈. The wheels move with O, so the tyres see v, and the slip angles are those
+//! of the 2-state model in v: α1 = δ − (v + a r)/u, α2 = −(v − b r)/u. Written in the sprung
+//! CG's lateral velocity v_s = v − h φ̇ they carry the extra h φ̇/u of a multi-body car. With
+//! the unsprung mass m − m_s on the roll axis, the axle forces F_i = C_i α_i + e_i φ and
+//! Newton-Euler about O (r_G/O × a_O has x component −h a_O):
+//!
+//! ```text
+//!   lateral   m (v̇ + u r) − m_s h φ̈ = F1 + F2
+//!   yaw       Izz ṙ = a F1 − b F2
+//!   roll      I_xx φ̈ = m_s h (v̇ + u r) + m_s g h φ − K_φ φ − D_φ φ̇
+//! ```
+//!
+//! The mass matrix [[m, 0, −m_s h], [0, Izz, 0], [−m_s h, 0, I_xx]] is symmetric, as a
+//! Lagrangian derivation requires. (With φ counted positive left side down the sign of both
+//! coupling terms flips, which is the "+ m_s h φ̈" form sometimes quoted.) Sign of e_i: the
+//! force is positive to the left; e1 < 0 or e2 > 0 is roll understeer. Products of inertia
+//! (I_xz) and the roll of the unsprung masses are neglected.
+//!
+//! **Outputs.** a_y = (F1 + F2)/m, the lateral acceleration of the whole vehicle's CG
+//! (= v̇ + u r − (m_s h/m) φ̈: it includes the sprung mass's swing), r and φ. This is what the
+//! data contract's `ay` is.
+//!
+//! **State space**, x = (v, r, φ, φ̇), input δ_s: M ẋ_(v,r,φ̇) = f with f1 = −m u r + F1 + F2,
+//! f2 = a F1 − b F2, f3 = m_s h u r + (m_s g h − K_φ) φ − D_φ φ̇, F_i linear in (v, r, φ, δ);
+//! A and B follow by M⁻¹ (computed, not typed out). **With relaxation**
+//! (σ_i/u) Ḟ_i + F_i = C_i α_i + e_i φ with σ_i = C_i/k, x = (v, r, φ, φ̇, F1, F2): the roll
+//! steer and camber force lags like the slip force.
+//!
+//! **Frequency response** (s = j2πf), G_i = C_i/(1 + s σ_i/u) and E_i = e_i/(1 + s σ_i/u)
+//! (G_i = C_i, E_i = e_i without relaxation), δ = δ_s/i_s:
+//!
+//! ```text
+//!   [ m s + (G1+G2)/u     m u + (a G1 − b G2)/u         −m_s h s² − E1 − E2      ] [v]   [ G1   ]
+//!   [ (a G1 − b G2)/u     Izz s + (a² G1 + b² G2)/u     −a E1 + b E2             ] [r] = [ a G1 ] δ
+//!   [ −m_s h s            −m_s h u                      I_xx s² + D_φ s + K_φ − m_s g h ] [φ]   [ 0    ]
+//! ```
+//!
+//! **Steady state** (s = 0, a_y = u r): φ/a_y = m_s h/(K_φ − m_s g h), the roll gradient
+//! [rad/(m/s²)]; the axle forces keep their 2-state values, so α_i shifts by −e_i φ/C_i and
+//! the understeer gradient becomes η_φ = η − (φ/a_y)(e1/C1 − e2/C2); r/δ_s =
+//! u/(i_s (l + η_φ u²)). As K_φ → ∞ (or h → 0 with e_i = 0) φ → 0 and the model tends to the
+//! 2-state one (tested).
+
+use super::single_track::Params;
+use crate::lti::StateSpace;
+use nalgebra::{DMatrix, Matrix3};
+use num_complex::Complex64;
+use serde::{Deserialize, Serialize};
+
+/// Gravity [m/s²].
+pub const G: f64 = 9.81;
+
+/// Output index of a_y.
+pub const AY: usize = 0;
+/// Output index of r.
+pub const R: usize = 1;
+/// Output index of φ.
+pub const PHI: usize = 2;
+
+/// The roll parameters of the single-track roll model.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RollParams {
+    /// Sprung mass m_s [kg].
+    pub ms: f64,
+    /// Roll arm h, sprung CG above the roll axis [m].
+    pub h: f64,
+    /// Roll inertia of the sprung mass about the roll axis [kg m²].
+    pub ixx: f64,
+    /// Roll stiffness K_φ [N m/rad].
+    pub k_phi: f64,
+    /// Roll damping D_φ [N m s/rad].
+    pub d_phi: f64,
+    /// Front axle force per roll angle e1 [N/rad] (e1 < 0: roll understeer).
+    pub e1: f64,
+    /// Rear axle force per roll angle e2 [N/rad] (e2 > 0: roll understeer).
+    pub e2: f64,
+}
+
+impl RollParams {
+    /// Net roll stiffness K_φ − m_s g h [N m/rad]; positive for a car that does not tip.
+    pub fn net_stiffness(&self) -> f64 {
+        self.k_phi - self.ms * G * self.h
+    }
+
+    /// Steady-state roll gradient φ/a_y = m_s h/(K_φ − m_s g h) [rad/(m/s²)].
+    pub fn roll_gradient(&self) -> f64 {
+        self.ms * self.h / self.net_stiffness()
+    }
+
+    /// Undamped natural frequency of the roll mode alone, √((K_φ − m_s g h)/I_xx) / 2π [Hz].
+    pub fn roll_frequency_hz(&self) -> f64 {
+        (self.net_stiffness() / self.ixx).max(0.0).sqrt() / (2.0 * std::f64::consts::PI)
+    }
+
+    /// Damping ratio of the roll mode alone, D_φ / (2 √((K_φ − m_s g h) I_xx)) [-].
+    pub fn roll_damping_ratio(&self) -> f64 {
+        self.d_phi / (2.0 * (self.net_stiffness().max(0.0) * self.ixx).sqrt())
+    }
+}
+
+/// Where the held roll quantities come from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum GivenSource {
+    /// The `[roll]` table of vehicle.toml.
+    VehicleFile,
+    /// The defaults [`DEFAULT_SPRUNG_SHARE`], [`DEFAULT_ROLL_ARM`], [`DEFAULT_ROLL_GYRATION`].
+    Defaults,
+}
+
+/// m_s, h and I_xx: given, not fitted.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct RollGiven {
+    /// Sprung mass [kg].
+    pub ms: f64,
+    /// Roll arm [m].
+    pub h: f64,
+    /// Roll inertia about the roll axis [kg m²].
+    pub ixx: f64,
+    /// Source.
+    pub source: GivenSource,
+}
+
+/// Default sprung share of the mass (a passenger car's unsprung masses are 10-15%).
+pub const DEFAULT_SPRUNG_SHARE: f64 = 0.9;
+/// Default roll arm, CG height over the roll axis [m] (CG about 0.55 m, roll axis about
+/// 0.1 m above the ground).
+pub const DEFAULT_ROLL_ARM: f64 = 0.45;
+/// Default radius of gyration of the sprung mass about its own longitudinal axis [m]
+/// (I_xx,CG = m_s ρ²; about 0.35-0.4 of the track).
+pub const DEFAULT_ROLL_GYRATION: f64 = 0.55;
+
+impl RollGiven {
+    /// The defaults for a car of mass `m` [kg]: m_s = 0.9 m, h = 0.45 m,
+    /// I_xx = m_s (ρ² + h²) with ρ = 0.55 m.
+    pub fn defaults(m: f64) -> Self {
+        let ms = DEFAULT_SPRUNG_SHARE * m;
+        RollGiven {
+            ms,
+            h: DEFAULT_ROLL_ARM,
+            ixx: ms * (DEFAULT_ROLL_GYRATION.powi(2) + DEFAULT_ROLL_ARM.powi(2)),
+            source: GivenSource::Defaults,
+        }
+    }
+}
+
+/// The single-track roll model: planar parameters, roll parameters, optional tyre lateral
+/// stiffness k [N/m] (relaxation σ_i = C_i/k).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct RollModel {
+    /// Planar single-track parameters.
+    pub p: Params,
+    /// Roll parameters.
+    pub roll: RollParams,
+    /// Tyre lateral stiffness per axle [N/m]; `None`: no relaxation.
+    pub k: Option<f64>,
+}
+
+impl RollModel {
+    /// Understeer gradient with roll steer and camber, η − (φ/a_y)(e1/C1 − e2/C2)
+    /// [rad/(m/s²)] (front-wheel angle).
+    pub fn understeer_gradient(&self) -> f64 {
+        let q = &self.roll;
+        self.p.understeer_gradient() - q.roll_gradient() * (q.e1 / self.p.c1 - q.e2 / self.p.c2)
+    }
+
+    /// Steady-state yaw-velocity gain r/δ_s at speed `u` [1/s].
+    pub fn yaw_gain(&self, u: f64) -> f64 {
+        u / (self.p.is * (self.p.l() + self.understeer_gradient() * u * u))
+    }
+
+    /// The state-space system at speed `u` [m/s]: states (v, r, φ, φ̇) (and F1, F2 with
+    /// relaxation), input δ_s, outputs (a_y, r, φ).
+    pub fn state_space(&self, u: f64) -> StateSpace {
+        let Params {
+            m,
+            a,
+            b,
+            c1,
+            c2,
+            izz,
+            is,
+        } = self.p;
+        let q = self.roll;
+        let mh = q.ms * q.h;
+        let mass = Matrix3::new(m, 0.0, -mh, 0.0, izz, 0.0, -mh, 0.0, q.ixx);
+        let minv = mass.try_inverse().unwrap_or_else(Matrix3::zeros);
+        let relaxed = self.k.is_some();
+        let n = if relaxed { 6 } else { 4 };
+        // Axle forces as rows over the states and δ_s: F_i = Σ fx_i[j] x_j + fd_i δ_s.
+        let mut fx = [vec![0.0; n], vec![0.0; n]];
+        let mut fd = [0.0; 2];
+        if relaxed {
+            fx[0][4] = 1.0;
+            fx[1][5] = 1.0;
+        } else {
+            // F1 = C1 (δ − (v + a r)/u) + e1 φ, F2 = −C2 (v − b r)/u + e2 φ.
+            fx[0][..3].copy_from_slice(&[-c1 / u, -c1 * a / u, q.e1]);
+            fx[1][..3].copy_from_slice(&[-c2 / u, c2 * b / u, q.e2]);
+            fd[0] = c1 / is;
+        }
+        // Generalised forces f (rows over states) and their δ_s column.
+        let mut f = [vec![0.0; n], vec![0.0; n], vec![0.0; n]];
+        let mut fdel = [0.0; 3];
+        for j in 0..n {
+            f[0][j] = fx[0][j] + fx[1][j];
+            f[1][j] = a * fx[0][j] - b * fx[1][j];
+        }
+        f[0][1] -= m * u;
+        f[2][1] += mh * u;
+        f[2][2] += mh * G - q.k_phi;
+        f[2][3] -= q.d_phi;
+        fdel[0] = fd[0] + fd[1];
+        fdel[1] = a * fd[0] - b * fd[1];
+        let mut am = DMatrix::zeros(n, n);
+        let mut bm = DMatrix::zeros(n, 1);
+        // Rows of v̇, ṙ, φ̈ (state 3) from M⁻¹ f; φ̇ is state 3's integral.
+        for (row, state) in [(0, 0), (1, 1), (2, 3)] {
+            for j in 0..n {
+                am[(state, j)] = (0..3).map(|k| minv[(row, k)] * f[k][j]).sum();
+            }
+            bm[(state, 0)] = (0..3).map(|k| minv[(row, k)] * fdel[k]).sum();
+        }
+        am[(2, 3)] = 1.0;
+        if let Some(k) = self.k {
+            // Ḟ_i = (u k / C_i)(C_i α_i + e_i φ − F_i).
+            for (i, (c, e)) in [(c1, q.e1), (c2, q.e2)].into_iter().enumerate() {
+                let rate = u * k / c;
+                let lever = if i == 0 { a } else { -b };
+                am[(4 + i, 0)] = -rate * c / u;
+                am[(4 + i, 1)] = -rate * c * lever / u;
+                am[(4 + i, 2)] = rate * e;
+                am[(4 + i, 4 + i)] = -rate;
+            }
+            bm[(4, 0)] = u * k / is;
+        }
+        let mut cm = DMatrix::zeros(3, n);
+        let mut dm = DMatrix::zeros(3, 1);
+        for j in 0..n {
+            cm[(AY, j)] = (fx[0][j] + fx[1][j]) / m;
+        }
+        dm[(AY, 0)] = (fd[0] + fd[1]) / m;
+        cm[(R, 1)] = 1.0;
+        cm[(PHI, 2)] = 1.0;
+        StateSpace::new(am, bm, cm, dm)
+    }
+
+    /// The frequency responses (a_y/δ_s, r/δ_s, φ/δ_s) at `f_hz` [Hz] and speed `u` [m/s] in
+    /// closed form (the 3 × 3 complex system of the module docs, by Cramer's rule): what the
+    /// FRF fits evaluate thousands of times. The same as [`RollModel::state_space`]'s
+    /// (tested to 1e-10).
+    pub fn frequency_response(&self, u: f64, f_hz: f64) -> [Complex64; 3] {
+        let Params {
+            m,
+            a,
+            b,
+            c1,
+            c2,
+            izz,
+            is,
+        } = self.p;
+        let q = self.roll;
+        let s = Complex64::new(0.0, 2.0 * std::f64::consts::PI * f_hz);
+        let (l1, l2) = match self.k {
+            Some(k) => (
+                1.0 / (1.0 + s * (c1 / (k * u))),
+                1.0 / (1.0 + s * (c2 / (k * u))),
+            ),
+            None => (Complex64::from(1.0), Complex64::from(1.0)),
+        };
+        let (g1, g2) = (l1 * c1, l2 * c2);
+        let (e1, e2) = (l1 * q.e1, l2 * q.e2);
+        let mh = q.ms * q.h;
+        let mm = [
+            [
+                s * m + (g1 + g2) / u,
+                (g1 * a - g2 * b) / u + m * u,
+                -(s * s) * mh - e1 - e2,
+            ],
+            [
+                (g1 * a - g2 * b) / u,
+                s * izz + (g1 * (a * a) + g2 * (b * b)) / u,
+                -e1 * a + e2 * b,
+            ],
+            [
+                -s * mh,
+                Complex64::from(-mh * u),
+                s * s * q.ixx + s * q.d_phi + q.net_stiffness(),
+            ],
+        ];
+        let delta = 1.0 / is;
+        let rhs = [g1 * delta, g1 * (a * delta), Complex64::from(0.0)];
+        let [v, r, phi] = solve3(&mm, &rhs);
+        let f1 = g1 * (delta - (v + r * a) / u) + e1 * phi;
+        let f2 = -g2 * ((v - r * b) / u) + e2 * phi;
+        [(f1 + f2) / m, r, phi]
+    }
+}
+
+/// Cramer's rule for a 3 × 3 complex system.
+fn solve3(m: &[[Complex64; 3]; 3], r: &[Complex64; 3]) -> [Complex64; 3] {
+    let det = |c: &[[Complex64; 3]; 3]| {
+        c[0][0] * (c[1][1] * c[2][2] - c[1][2] * c[2][1])
+            - c[0][1] * (c[1][0] * c[2][2] - c[1][2] * c[2][0])
+            + c[0][2] * (c[1][0] * c[2][1] - c[1][1] * c[2][0])
+    };
+    let d = det(m);
+    let mut out = [Complex64::from(0.0); 3];
+    for (j, o) in out.iter_mut().enumerate() {
+        let mut c = *m;
+        for i in 0..3 {
+            c[i][j] = r[i];
+        }
+        *o = det(&c) / d;
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn planar() -> Params {
+        Params {
+            m: 1300.0,
+            a: 1.0,
+            b: 1.5,
+            c1: 100e3,
+            c2: 90e3,
+            izz: 2000.0,
+            is: 17.0,
+        }
+    }
+
+    fn roll() -> RollParams {
+        RollParams {
+            ms: 1150.0,
+            h: 0.45,
+            ixx: 550.0,
+            k_phi: 70e3,
+            d_phi: 4e3,
+            e1: -6e3,
+            e2: 3e3,
+        }
+    }
+
+    fn model(k: Option<f64>) -> RollModel {
+        RollModel {
+            p: planar(),
+            roll: roll(),
+            k,
+        }
+    }
+
+    #[test]
+    fn closed_form_frequency_response_equals_the_state_space_one() {
+        for k in [None, Some(2.4e5)] {
+            let m = model(k);
+            for u in [8.0, 27.8, 45.0] {
+                let ss = m.state_space(u);
+                for f in [0.0, 0.07, 0.5, 1.3, 2.9, 11.0] {
+                    let h = ss.freq_response(f);
+                    let got = m.frequency_response(u, f);
+                    for (o, g) in got.iter().enumerate() {
+                        let want = h[(o, 0)];
+                        assert!(
+                            (g - want).norm() < 1e-10 * want.norm().max(1e-12),
+                            "k={k:?} u={u} f={f} output {o}: {g} vs {want}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn stiff_roll_tends_to_the_two_state_model() {
+        // K_φ → ∞: φ → 0 and the 2-state (or relaxation) model's responses, to the order
+        // 1/K_φ (1e12 N m/rad against 7e4: 1e-7 relative).
+        for k in [None, Some(2.4e5)] {
+            let mut m = model(k);
+            m.roll.k_phi = 1e12;
+            m.roll.d_phi = 1e8;
+            for f in [0.0, 0.3, 1.0, 2.5] {
+                let h = m.frequency_response(27.8, f);
+                let (ay, r) = m.p.frequency_response(27.8, k, f);
+                assert!((h[AY] - ay).norm() < 1e-6 * ay.norm(), "f={f}");
+                assert!((h[R] - r).norm() < 1e-6 * r.norm(), "f={f}");
+                assert!(h[PHI].norm() < 1e-6 * ay.norm());
+            }
+        }
+    }
+
+    #[test]
+    fn steady_state_roll_gradient_and_yaw_gain() {
+        let m = model(None);
+        for u in [10.0, 30.0] {
+            let g = m.state_space(u).dc_gain().unwrap();
+            let q = roll();
+            let grad = q.ms * q.h / (q.k_phi - q.ms * G * q.h);
+            assert!((g[(PHI, 0)] / g[(AY, 0)] - grad).abs() < 1e-12 * grad);
+            assert!((m.roll.roll_gradient() - grad).abs() < 1e-15);
+            assert!((g[(R, 0)] - m.yaw_gain(u)).abs() < 1e-12 * g[(R, 0)]);
+            // a_y = u r in steady state.
+            assert!((g[(AY, 0)] - u * g[(R, 0)]).abs() < 1e-10 * g[(AY, 0)]);
+        }
+        // Without roll steer the yaw gain is the 2-state one.
+        let mut m0 = model(None);
+        m0.roll.e1 = 0.0;
+        m0.roll.e2 = 0.0;
+        assert!((m0.yaw_gain(25.0) - m0.p.yaw_gain(25.0)).abs() < 1e-15);
+        // Relaxation does not change the steady state.
+        let g4 = model(Some(2.4e5)).state_space(20.0).dc_gain().unwrap();
+        let g2 = m.state_space(20.0).dc_gain().unwrap();
+        for o in 0..3 {
+            assert!((g4[(o, 0)] - g2[(o, 0)]).abs() < 1e-12 * g2[(o, 0)].abs());
+        }
+    }
+
+    #[test]
+    fn decoupled_eigenvalues_are_the_planar_and_the_roll_ones() {
+        // h = 0 and e_i = 0: the roll mode I_xx λ² + D_φ λ + K_φ = 0 separates from the
+        // 2-state model's eigenvalues.
+        let mut m = model(None);
+        m.roll.h = 0.0;
+        m.roll.e1 = 0.0;
+        m.roll.e2 = 0.0;
+        let u = 25.0;
+        let mut got: Vec<(f64, f64)> = m
+            .state_space(u)
+            .modes()
+            .iter()
+            .map(|x| (x.re, x.im.abs()))
+            .collect();
+        let q = m.roll;
+        let disc = 4.0 * q.ixx * q.k_phi - q.d_phi * q.d_phi;
+        let mut want: Vec<(f64, f64)> = planar()
+            .state_space(u)
+            .modes()
+            .iter()
+            .map(|x| (x.re, x.im.abs()))
+            .collect();
+        want.push((-q.d_phi / (2.0 * q.ixx), disc.sqrt() / (2.0 * q.ixx)));
+        let key = |a: &(f64, f64), b: &(f64, f64)| a.0.total_cmp(&b.0);
+        got.sort_by(key);
+        want.sort_by(key);
+        // Modes list oscillatory pairs once.
+        assert_eq!(got.len(), want.len(), "{got:?} vs {want:?}");
+        for (g, w) in got.iter().zip(&want) {
+            assert!((g.0 - w.0).abs() < 1e-8 * w.0.abs().max(1.0), "{got:?} vs {want:?}");
+            assert!((g.1 - w.1).abs() < 1e-8 * w.1.abs().max(1.0), "{got:?} vs {want:?}");
+        }
+        // Coupled (h > 0) it stays stable and keeps a roll mode near the uncoupled one.
+        let modes = model(None).state_space(u).modes();
+        assert!(modes.iter().all(|x| x.re < 0.0));
+        let fr = roll().roll_frequency_hz();
+        assert!(modes
+            .iter()
+            .any(|x| (x.natural_frequency_hz - fr).abs() < 0.3 * fr));
+    }
+}
