@@ -256,6 +256,7 @@ fn output_error_recovers_izz_and_k_from_the_models_own_time_histories() {
             delta_s: ds,
             beta: None,
             run: None,
+            roll: None,
             fs: 100.0,
         },
         speed: u,
@@ -274,6 +275,7 @@ fn output_error_recovers_izz_and_k_from_the_models_own_time_histories() {
         k: 0.8 * k,
         linear_range: 4.0,
         c_cov: [[0.0; 2]; 2],
+        roll: None,
     };
     let f = timedomain::fit(&start, &rec, false).unwrap();
     let (izz, kk) = (f.estimates[0].value, f.estimates[1].value);

@@ -33,6 +33,7 @@ fn exact_data(p: &Params, u: f64, k: Option<f64>) -> FrfData {
         coh_r: vec![1.0; f.len()],
         segments: 20,
         f,
+        roll: None,
     }
 }
 

@@ -26,6 +26,7 @@ fn intervals_of_izz_and_k_widen_when_c1_c2_are_uncertain() {
             cs.params(1.0),
             c,
             &d,
+            vdyn::model::single_track_roll::RollGiven::defaults(cs.params(1.0).m),
             input.clone(),
             Default::default(),
         )
@@ -90,6 +91,7 @@ fn frfs(resp: impl Fn(f64) -> (Complex64, Complex64), extra: impl Fn(f64) -> Com
         h_ay,
         h_r,
         segments: 20,
+        roll: None,
     }
 }
 

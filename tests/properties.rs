@@ -88,6 +88,7 @@ fn steady_record(perm_seed: u64) -> vdyn::io::handling::HandlingData {
         delta_s: rows.iter().map(|r| r[3]).collect(),
         beta: Some(rows.iter().map(|r| r[4]).collect()),
         run: Some(rows.iter().map(|r| r[5]).collect()),
+        roll: None,
         fs: 100.0,
     }
 }

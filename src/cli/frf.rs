@@ -3,6 +3,9 @@
 use super::{to_json, Globals, Output};
 use crate::error::Result;
 use crate::ident::frf::{Band, FrfMetrics};
+use crate::ident::frf_roll::{FrfModel, ParamRow, ParamStatus};
+use crate::model::single_track_roll::GivenSource;
+use crate::study::relaxation::{Cause, Relaxation};
 use crate::io::fitfile;
 use crate::plot;
 use crate::study::dynamics::{self, CaseModels, EigenStudy, FrfOptions, FrfStudy};
@@ -20,9 +23,17 @@ pub struct FrfArgs {
     /// Every case of vehicle.toml.
     #[arg(long)]
     pub all: bool,
-    /// Also fit the tyre lateral stiffness k (relaxation σ_i = C_i/k) and write [relaxation].
-    #[arg(long)]
+    /// Also fit the tyre lateral stiffness k (relaxation σ_i = C_i/k) and write [relaxation]:
+    /// the same as --model relaxation.
+    #[arg(long, conflicts_with = "model")]
     pub relaxation: bool,
+    /// The model whose sections are written: rigid ([yaw_inertia]), relaxation (and
+    /// [relaxation]), roll or roll+relaxation (and [roll]; with relaxation also
+    /// [relaxation]). All four are fitted and compared either way; the table says which the
+    /// data support. m_s, h and I_xx of the roll models come from [roll] of vehicle.toml, else
+    /// from stated defaults; a `roll` channel in the record is fitted too.
+    #[arg(long, value_enum)]
+    pub model: Option<FrfModel>,
     /// Print the A, B, C, D matrices of the relaxation model at the test speed.
     #[arg(long)]
     pub show_matrices: bool,
@@ -55,22 +66,135 @@ fn matrix_text(name: &str, m: &[Vec<f64>]) -> String {
     t
 }
 
-/// The verdict of the nested comparison, as printed.
+/// The relaxation verdict, as printed.
 pub fn relaxation_verdict(s: &FrfStudy) -> &'static str {
-    let r = &s.result;
-    if !r.relaxation_supported {
-        "relaxation not supported by these data"
-    } else if s.relaxation_improves && r.remainder {
-        "relaxation improves the fit significantly, with a structured remainder"
-    } else if s.relaxation_improves {
-        "relaxation improves the fit significantly"
-    } else {
-        "no significant improvement"
+    match s.relaxation {
+        Relaxation::Supported if s.result.remainder => {
+            "tyre relaxation improves the fit significantly, with a structured remainder"
+        }
+        Relaxation::Supported => "tyre relaxation improves the fit significantly",
+        Relaxation::NotRelaxation(Cause::Roll) => {
+            "the fit improves, but the lag is roll: the roll model explains it without tyre relaxation"
+        }
+        Relaxation::NotRelaxation(Cause::NotConverged) => {
+            "not tyre relaxation: the relaxation fit did not converge"
+        }
+        Relaxation::NotRelaxation(Cause::LagShape) => {
+            "not tyre relaxation: the lag has another shape, which neither relaxation nor the roll model explains"
+        }
+        Relaxation::NotRelaxation(Cause::ImplausibleLengths) => {
+            "not tyre relaxation: the relaxation lengths are not a tyre's"
+        }
+        Relaxation::NoImprovement => "relaxation does not improve the fit significantly",
     }
 }
 
+/// Name of a parameter's status, as printed.
+fn status_text(p: &ParamRow) -> String {
+    match (p.status, p.ci95) {
+        (ParamStatus::Estimated, Some(c)) => format!("[{:.4e}, {:.4e}]", c[0], c[1]),
+        (ParamStatus::Estimated, None) => "no interval (singular fit)".into(),
+        (ParamStatus::AtBound, _) => "at its bound: not measurable".into(),
+        (ParamStatus::Given, _) => "given".into(),
+        (ParamStatus::SteadyState, _) => "fixed at the steady-state estimate".into(),
+        (ParamStatus::NotIdentifiable, _) => "fixed / not identifiable".into(),
+    }
+}
+
+/// The model comparison table.
+pub fn comparison_text(run: &FrfStudy) -> String {
+    let c = &run.comparison;
+    let mut t = String::new();
+    let _ = writeln!(
+        t,
+        "  2h  model comparison on δ_s → a_y, δ_s → r ({} residuals{}):",
+        c.n_residuals,
+        if c.roll_channel {
+            "; the roll models also fitted δ_s → φ"
+        } else {
+            ""
+        }
+    );
+    let _ = writeln!(
+        t,
+        "      {:<16} {:>3} {:>11} {:>9} {:>10} {:>9}",
+        "model", "n_p", "S", "χ²_red", "AIC", "misfit %"
+    );
+    for r in &c.rows {
+        let _ = writeln!(
+            t,
+            "      {:<16} {:>3} {:>11.1} {:>9.2} {:>10.1} {:>9.2}{}",
+            r.model.name(),
+            r.n_params,
+            r.weighted_ssr,
+            r.reduced_chi2,
+            r.aic,
+            100.0 * r.misfit_rms,
+            if r.model == run.chosen {
+                "   ← supported by the data"
+            } else {
+                ""
+            }
+        );
+    }
+    for x in &c.tests {
+        let _ = writeln!(
+            t,
+            "      F-test {} → {}: F = {:.2} ({}, {}), p = {:.2e}",
+            x.from.name(),
+            x.to.name(),
+            x.f,
+            x.dof.0,
+            x.dof.1,
+            x.p
+        );
+    }
+    for m in [FrfModel::Roll, FrfModel::RollRelaxation] {
+        let r = c.row(m);
+        let _ = writeln!(t, "      {} parameters (noise-only 95%):", m.name());
+        for p in &r.params {
+            let _ = writeln!(
+                t,
+                "        {:<6} = {:>12.5e} {:<10} {}",
+                p.name,
+                p.value,
+                p.unit,
+                status_text(p)
+            );
+        }
+    }
+    let g = &run.roll_given;
+    let _ = writeln!(
+        t,
+        "      m_s, h, I_xx = {:.0} kg, {:.3} m, {:.0} kg m² from {}; Izz of the {} model moves by at most {:.1}% when h or I_xx change by ±25%",
+        g.ms,
+        g.h,
+        g.ixx,
+        match g.source {
+            GivenSource::VehicleFile => "[roll] of vehicle.toml",
+            GivenSource::Defaults => "the defaults (no [roll] in vehicle.toml)",
+        },
+        run.izz_sensitivity.model.name(),
+        run.izz_sensitivity.max_change_percent
+    );
+    let _ = writeln!(
+        t,
+        "      relaxation: {}; the data support the {} model",
+        relaxation_verdict(run),
+        run.chosen.name()
+    );
+    t
+}
+
 /// Text of one FRF fit.
-pub fn frf_text(run: &FrfStudy, relaxation: bool, show_matrices: bool, fits: &Path) -> String {
+pub fn frf_text(
+    run: &FrfStudy,
+    model: FrfModel,
+    show_matrices: bool,
+    fits: &Path,
+) -> String {
+    let relaxation = model.relaxation();
+    let roll = model.roll();
     let r = &run.result;
     let mut t = String::new();
     let _ = writeln!(t, "FRFs from random steering, case {}: speed {:.2} km/h (std {:.2}, {:.1}-{:.1} km/h), {} segments, band {} points {:.2}-{:.2} Hz",
@@ -132,14 +256,16 @@ pub fn frf_text(run: &FrfStudy, relaxation: bool, show_matrices: bool, fits: &Pa
             t.push_str(&matrix_text("D", &mx.d));
         }
     }
+    t.push_str(&comparison_text(run));
     for w in &run.warnings {
         let _ = writeln!(t, "  warning: {w}");
     }
     let _ = writeln!(
         t,
-        "  wrote {} ([yaw_inertia]{})",
+        "  wrote {} ([yaw_inertia]{}{})",
         fitfile::path(fits, &run.case).display(),
-        if relaxation { ", [relaxation]" } else { "" }
+        if relaxation { ", [relaxation]" } else { "" },
+        if roll { ", [roll]" } else { "" }
     );
     t
 }
@@ -163,22 +289,31 @@ pub fn frf_exec(g: &Globals, a: FrfArgs) -> Result<Output> {
     };
     o.check()?;
     let (vf, cases) = folder.cases(&a.case, a.all)?;
+    let model = match (a.model, a.relaxation) {
+        (Some(m), _) => m,
+        (None, true) => FrfModel::Relaxation,
+        (None, false) => FrfModel::Rigid,
+    };
     let mut text = String::new();
     let mut runs = Vec::new();
     for c in &cases {
         let s = dynamics::run(&folder, &vf, c, o)?;
+        let mut sections = s.sections(model.relaxation());
+        if model.roll() {
+            sections.push(s.roll_section(model));
+        }
         fitfile::update(
             &folder.fit_path(&c.case),
             &c.case,
             &[s.input.pair()],
-            s.sections(a.relaxation),
+            sections,
         )?;
         if !a.no_figures {
-            for f in plot::frf::frf_figures(&s, a.relaxation) {
+            for f in plot::frf::frf_figures(&s, model.relaxation()) {
                 f.save(&g.results_dir.join("frf"), g.png)?;
             }
         }
-        text.push_str(&frf_text(&s, a.relaxation, a.show_matrices, &g.fits_dir));
+        text.push_str(&frf_text(&s, model, a.show_matrices, &g.fits_dir));
         runs.push(s);
     }
     let json = if runs.len() == 1 {
@@ -233,6 +368,36 @@ pub fn eigen_text(e: &EigenStudy) -> String {
                 ev,
                 m.natural_frequency_hz,
                 m.damping_ratio
+            );
+        }
+    }
+    for r in &e.roll_rows {
+        let name = if r.relaxation {
+            "roll+relaxation"
+        } else {
+            "roll"
+        };
+        for (j, m) in r.modes.iter().enumerate() {
+            let ev = if m.oscillatory {
+                format!("{:.3} ± {:.3}i", m.re, m.im)
+            } else {
+                format!("{:.3}", m.re)
+            };
+            let is_roll = r.roll_mode.as_ref() == Some(m);
+            let _ = writeln!(
+                t,
+                "    {:<10} {:<14} {:>12}   {:<28} {:>9.3} {:>7.3}{}",
+                if j == 0 { r.case.as_str() } else { "" },
+                if j == 0 { name } else { "" },
+                if j == 0 {
+                    format!("{:.0}", r.speed_kmh)
+                } else {
+                    String::new()
+                },
+                ev,
+                m.natural_frequency_hz,
+                m.damping_ratio,
+                if is_roll { "   roll mode" } else { "" }
             );
         }
     }

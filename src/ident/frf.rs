@@ -48,6 +48,18 @@ pub struct FrfData {
     pub coh_r: Vec<f64>,
     /// Segments averaged.
     pub segments: usize,
+    /// δ_s → φ, when the record has a `roll` channel.
+    #[serde(skip)]
+    pub roll: Option<RollFrf>,
+}
+
+/// The measured δ_s → φ FRF [rad/rad] with its coherence, on the grid of [`FrfData`].
+#[derive(Clone, Debug)]
+pub struct RollFrf {
+    /// H1 estimate.
+    pub h: Vec<Complex64>,
+    /// Coherence.
+    pub coherence: Vec<f64>,
 }
 
 impl FrfData {
@@ -60,7 +72,18 @@ impl FrfData {
             coh_ay: ay.coherence.clone(),
             coh_r: r.coherence.clone(),
             segments: ay.segments,
+            roll: None,
         }
+    }
+
+    /// From the H1 estimates of a_y, r and, when given, φ on the same grid.
+    pub fn from_all(est: &[FrfEstimate]) -> Self {
+        let mut d = Self::from_estimates(&est[0], &est[1]);
+        d.roll = est.get(2).map(|e| RollFrf {
+            h: e.h.clone(),
+            coherence: e.coherence.clone(),
+        });
+        d
     }
 }
 
@@ -245,6 +268,10 @@ pub struct FrfResult {
     /// relaxation: implausible relaxation lengths, k at a bound, no convergence, or a
     /// residual misfit beyond [`LAG_SHARE_MAX`] (the [`NOT_RELAXATION`] warning says which).
     pub not_relaxation: bool,
+    /// True when the relaxation model explains the lag: within the noise (reduced χ² at
+    /// most [`CHI2_TOO_LARGE`] or unstructured residuals), or leaving at most
+    /// [`LAG_SHARE_MAX`] of the misfit beyond it.
+    pub relaxation_explains: bool,
     /// Warnings.
     pub warnings: Vec<String>,
 }
@@ -467,6 +494,7 @@ pub fn fit(d: &FrfData, base: Params, u: f64, band: Band, what: &str) -> Result<
         lag_share_left,
         remainder,
         not_relaxation,
+        relaxation_explains: explains,
         warnings,
     })
 }

@@ -6,6 +6,8 @@ pub mod axle;
 pub mod cornering;
 pub mod damper;
 pub mod frf;
+pub mod frf_roll;
+pub mod frf_uncertainty;
 pub mod lsq;
 pub mod qp;
 pub mod stats;

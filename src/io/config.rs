@@ -14,6 +14,7 @@ use std::path::Path;
 pub use crate::model::brush::BrushParams;
 pub use crate::model::halfcar::HalfCarParams;
 pub use crate::model::single_track::VehicleCase;
+use crate::model::single_track_roll::{GivenSource, RollGiven, DEFAULT_ROLL_GYRATION};
 
 /// Reads and deserialises a TOML file; errors name the file and the line.
 pub fn load_toml<T: DeserializeOwned>(path: &Path) -> Result<T> {
@@ -113,6 +114,44 @@ pub struct VehicleFile {
     /// Optional limits on what one measurement file may make vdyn read.
     #[serde(default)]
     pub limits: Option<LimitsSection>,
+    /// Optional m_s, h, I_xx of the single-track roll model, for every case.
+    #[serde(default)]
+    pub roll: Option<RollTable>,
+}
+
+/// `[roll]` of vehicle.toml, or `[cases.<name>.roll]` for one case (each key optional; a
+/// case's keys take precedence over `[roll]`'s, which take precedence over the defaults of
+/// [`RollGiven::defaults`]).
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RollTable {
+    /// Sprung share of the case's mass m_s/m, in (0, 1] [-].
+    pub sprung_mass_share: Option<f64>,
+    /// Roll arm h: sprung CG above the roll axis [m].
+    pub h: Option<f64>,
+    /// Roll inertia of the sprung mass about the roll axis [kg m²].
+    pub ixx: Option<f64>,
+}
+
+impl RollTable {
+    fn validate(&self, path: &Path, table: &str) -> Result<()> {
+        if let Some(h) = self.h {
+            positive(path, &format!("{table}.h"), h)?;
+        }
+        if let Some(i) = self.ixx {
+            positive(path, &format!("{table}.ixx"), i)?;
+        }
+        if let Some(s) = self.sprung_mass_share {
+            if !(s.is_finite() && s > 0.0 && s <= 1.0) {
+                return Err(Error::file(
+                    path,
+                    format!("{table}.sprung_mass_share = {s} must be in (0, 1]"),
+                    "give the sprung mass as a share of the case's mass",
+                ));
+            }
+        }
+        Ok(())
+    }
 }
 
 /// `[limits]` of vehicle.toml (each key optional; the command line's `--max-input` and
@@ -144,6 +183,9 @@ pub struct CaseMasses {
     pub front_axle_mass: f64,
     /// Mass on the rear axle [kg].
     pub rear_axle_mass: f64,
+    /// Optional roll quantities of this case.
+    #[serde(default)]
+    pub roll: Option<RollTable>,
 }
 
 /// One entry of `[channels]`: a variable name, or a name with a scale factor that converts
@@ -185,7 +227,7 @@ impl ChannelSpec {
 }
 
 /// Channel names of the handling data contract.
-pub const CHANNELS: [&str; 7] = ["t", "vx", "ay", "r", "delta_s", "beta", "run"];
+pub const CHANNELS: [&str; 8] = ["t", "vx", "ay", "r", "delta_s", "beta", "run", "roll"];
 
 impl VehicleFile {
     /// Reads and validates `vehicle.toml`.
@@ -223,6 +265,12 @@ impl VehicleFile {
                 &format!("cases.{name}.rear_axle_mass"),
                 c.rear_axle_mass,
             )?;
+            if let Some(r) = &c.roll {
+                r.validate(path, &format!("cases.{name}.roll"))?;
+            }
+        }
+        if let Some(r) = &self.roll {
+            r.validate(path, "roll")?;
         }
         for (key, spec) in &self.channels {
             if !CHANNELS.contains(&key.as_str()) {
@@ -243,6 +291,31 @@ impl VehicleFile {
             }
         }
         Ok(())
+    }
+
+    /// m_s, h and I_xx of case `name` of mass `m` [kg]: the case's `[cases.<name>.roll]`,
+    /// else `[roll]`, else the defaults, key by key.
+    pub fn roll_given(&self, name: &str, m: f64) -> RollGiven {
+        let d = RollGiven::defaults(m);
+        let case = self.cases.get(name).and_then(|c| c.roll).unwrap_or_default();
+        let all = self.roll.unwrap_or_default();
+        let pick = |c: Option<f64>, a: Option<f64>| c.or(a);
+        let share = pick(case.sprung_mass_share, all.sprung_mass_share);
+        let h = pick(case.h, all.h);
+        let ixx = pick(case.ixx, all.ixx);
+        let any = share.is_some() || h.is_some() || ixx.is_some();
+        let ms = share.map_or(d.ms, |s| s * m);
+        let h = h.unwrap_or(d.h);
+        RollGiven {
+            ms,
+            h,
+            ixx: ixx.unwrap_or(ms * (DEFAULT_ROLL_GYRATION.powi(2) + h * h)),
+            source: if any {
+                GivenSource::VehicleFile
+            } else {
+                GivenSource::Defaults
+            },
+        }
     }
 
     /// The names of the cases, in the order of vehicle.toml.

@@ -8,6 +8,8 @@
 //!                  fit; [cornering.free] and [cornering.fixed] hold both formulations
 //!   [yaw_inertia]  Izz with its interval, rule of thumb, band, goodness of fit
 //!   [relaxation]   k, Izz, σ1, σ2 with intervals, goodness of fit, the test against none
+//!   [roll]         the single-track roll model fitted to the FRFs (Izz, k, K_φ, D_φ, e1
+//!                  with intervals; e2, m_s, h, I_xx held), the model the data support
 //!   [brush]        (fits/tyre.toml) c_p, μ, contact scale with intervals
 //! ```
 //!
@@ -236,6 +238,50 @@ pub struct RelaxationSection {
     pub warnings: Vec<String>,
 }
 
+/// `[roll]`: a single-track roll model fitted to the random-steer FRFs
+/// ([`crate::model::single_track_roll`]).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RollSection {
+    /// The model of these parameters (roll or roll_relaxation).
+    pub model: crate::ident::frf_roll::FrfModel,
+    /// The model the FRF comparison selects.
+    pub chosen_by_data: crate::ident::frf_roll::FrfModel,
+    /// Izz [kg m²], noise-only interval.
+    pub izz: Interval,
+    /// Tyre lateral stiffness k [N/m] (roll_relaxation only), noise-only interval.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub k: Option<Interval>,
+    /// Roll stiffness K_φ [N m/rad], noise-only interval.
+    pub k_phi: Interval,
+    /// Roll damping D_φ [N m s/rad], noise-only interval.
+    pub d_phi: Interval,
+    /// Front axle force per roll angle e1 [N/rad] (interval [0, 0] when held).
+    pub e1: Interval,
+    /// Rear axle force per roll angle e2 [N/rad] (held: not identifiable).
+    pub e2: f64,
+    /// Sprung mass m_s [kg] (given).
+    pub sprung_mass: f64,
+    /// Roll arm h [m] (given).
+    pub h: f64,
+    /// Roll inertia about the roll axis I_xx [kg m²] (given).
+    pub ixx: f64,
+    /// Where m_s, h, I_xx come from.
+    pub given_source: crate::model::single_track_roll::GivenSource,
+    /// The parameters held because not identifiable from these data.
+    pub not_identifiable: Vec<String>,
+    /// Test speed [m/s].
+    pub speed_ms: f64,
+    /// Reduced χ² over a_y and r.
+    pub reduced_chi2: f64,
+    /// AIC of this model and of the relaxation model.
+    pub aic: f64,
+    /// AIC of the relaxation model, for comparison.
+    pub aic_relaxation: f64,
+    /// Largest change of Izz when the given h or I_xx change by ±25% [%].
+    pub izz_change_percent: f64,
+}
+
 /// One axle of `[axle]`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -337,6 +383,9 @@ pub struct FitFile {
     /// `[axle]`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub axle: Option<AxleSection>,
+    /// `[roll]`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub roll: Option<RollSection>,
 }
 
 /// The section an update writes.
@@ -354,6 +403,8 @@ pub enum Section {
     Brush(BrushSection),
     /// `[axle]`.
     Axle(Box<AxleSection>),
+    /// `[roll]`.
+    Roll(Box<RollSection>),
 }
 
 impl FitFile {
@@ -372,6 +423,7 @@ impl FitFile {
             relaxation: None,
             brush: None,
             axle: None,
+            roll: None,
         }
     }
 
@@ -391,6 +443,7 @@ impl FitFile {
             Section::Relaxation(r) => self.relaxation = Some(r),
             Section::Brush(b) => self.brush = Some(b),
             Section::Axle(a) => self.axle = Some(*a),
+            Section::Roll(r) => self.roll = Some(*r),
         }
     }
 

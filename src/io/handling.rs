@@ -1,14 +1,15 @@
 //! Handling measurement files (the data contract of DESIGN.md), read into validated channels.
 //!
 //! Channels: `t` [s], `vx` [m/s], `ay` [m/s²], `r` [rad/s], `delta_s` (steering-WHEEL angle)
-//! [rad], and for the steady-state file `beta` [rad] and `run` (1..K, 0 = transient). Signs
+//! [rad], and for the steady-state file `beta` [rad] and `run` (1..K, 0 = transient); an
+//! optional `roll` [rad] (body roll angle, positive right side down) in any file. Signs
 //! follow ISO 8855 (x forward, y left, z up: a left turn gives positive delta_s, r, ay).
 //!
 //! Checks, each an error naming the file and the variable: missing variable, not a vector,
 //! unequal lengths, too few samples, NaN/Inf (count and first index), time not strictly
 //! increasing or not uniform (1% of the median step), and units that look wrong: angles in
 //! degrees (|delta_s| above 540° worth of radians — more than any steering wheel turns in
-//! these tests — or |beta| above 20°), vx in km/h (above 360 km/h as m/s), and r in deg/s,
+//! these tests — or |beta| or |roll| above 20°), vx in km/h (above 360 km/h as m/s), and r in deg/s,
 //! vx in km/h, ay in g or a flipped sign found from the kinematics a_y ≈ vx·r where the car
 //! corners (the factor between them names the unit). Each message names the likely unit and
 //! the `[channels]` scale that fixes it.
@@ -27,6 +28,9 @@ pub const MAX_STEERING_RAD: f64 = 3.0 * std::f64::consts::PI;
 /// Largest plausible |beta| in radians (20°: more than a car slides in these tests; β in
 /// degrees passes it already at 0.35°).
 pub const MAX_BETA_RAD: f64 = 0.35;
+/// Largest plausible |roll| in radians (20°: more than a car rolls; a roll angle in degrees
+/// passes it at 0.35°, a few tenths of a g).
+pub const MAX_ROLL_RAD: f64 = 0.35;
 /// Largest plausible forward speed [m/s] (360 km/h).
 pub const MAX_SPEED: f64 = 100.0;
 
@@ -120,6 +124,8 @@ pub struct HandlingData {
     pub beta: Option<Vec<f64>>,
     /// Run index per sample (0 = transient), when present.
     pub run: Option<Vec<f64>>,
+    /// Roll angle [rad] (ISO 8855: positive right side down), when present.
+    pub roll: Option<Vec<f64>>,
     /// Sample rate [Hz].
     pub fs: f64,
 }
@@ -145,7 +151,7 @@ fn unit(name: &str) -> &'static str {
         "vx" => "m/s",
         "ay" => "m/s²",
         "r" => "rad/s",
-        "delta_s" | "beta" => "rad",
+        "delta_s" | "beta" | "roll" => "rad",
         _ => "-",
     }
 }
@@ -193,6 +199,9 @@ impl HandlingData {
         }
         if let Some(r) = &self.run {
             add("run", r);
+        }
+        if let Some(r) = &self.roll {
+            add("roll", r);
         }
         out
     }
@@ -305,6 +314,7 @@ pub fn from_owned(
         ),
         FileKind::Dynamic => (channel(c, "beta", map)?, None),
     };
+    let roll = channel(c, "roll", map)?;
     let n = t.len();
     let mut all: Vec<(&str, &Vec<f64>)> = vec![
         ("t", &t),
@@ -318,6 +328,9 @@ pub fn from_owned(
     }
     if let Some(x) = &run {
         all.push(("run", x));
+    }
+    if let Some(x) = &roll {
+        all.push(("roll", x));
     }
     for (name, x) in &all {
         if x.len() != n {
@@ -375,6 +388,16 @@ pub fn from_owned(
             ));
         }
     }
+    if let Some(x) = &roll {
+        let mr = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        if mr > MAX_ROLL_RAD {
+            return Err(Error::file(
+                path,
+                format!("roll reaches {mr:.3}, which as radians is more than a car rolls (20°): it looks like degrees"),
+                "convert to radians, or set [channels] roll = { name = \"roll\", scale = 0.017453292519943295 }",
+            ));
+        }
+    }
     let max_vx = vx.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     if max_vx > MAX_SPEED {
         return Err(Error::file(
@@ -409,6 +432,7 @@ pub fn from_owned(
         delta_s,
         beta,
         run,
+        roll,
         fs,
     })
 }

@@ -402,6 +402,7 @@ pub fn write_fits(folder: &Folder, s: &Study) -> Result<()> {
 pub fn write_case_fits(folder: &Folder, c: &CaseStudy) -> Result<()> {
     let mut sections = c.cornering.sections();
     sections.extend(c.frf.sections(true));
+    sections.push(c.frf.roll_section(c.frf.chosen));
     sections.push(c.axle.section());
     fitfile::update(
         &folder.fit_path(&c.cornering.case),

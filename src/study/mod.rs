@@ -18,11 +18,15 @@
 
 pub mod all;
 pub mod axle;
+pub mod case_models;
 pub mod cornering;
 pub mod coverage;
 pub mod dynamics;
+pub mod eigen;
+pub mod frf;
 pub mod inspect;
 pub mod manoeuvres;
+pub mod relaxation;
 pub mod ride;
 pub mod summary;
 pub mod timedomain;

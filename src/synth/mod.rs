@@ -67,10 +67,45 @@ pub struct CaseTruth {
     pub k: f64,
     /// CG height [m].
     pub h_cg: f64,
+    /// The roll parameters in the single-track roll model's terms.
+    pub roll: RollTruth,
     /// Sensor offsets added to the records.
     pub sensor_offsets: BTreeMap<String, f64>,
     /// How the case's test programme was driven.
     pub programme: Programme,
+}
+
+/// The proving ground's roll in the terms of [`crate::model::single_track_roll`]
+/// (truth.toml's `[cases.<case>.roll]`).
+///
+/// The reference vehicle rolls as one body: I_xx,CG φ̈ = m a_y h' + m g h' φ − K_φ φ − D_φ φ̇
+/// with a_y the CG's lateral acceleration and h' the CG above the roll axis. Written about
+/// the roll axis (a_y,O = a_y + h' φ̈) this is the roll model's equation with m_s = m, h = h'
+/// and I_xx = I_xx,CG + m h'². Two differences remain: its tyres see the CG's lateral
+/// velocity, without the h φ̇/u of the roll model's slip angles, and it has no roll steer
+/// or camber (e1 = e2 = 0), so its roll reaches a_y and r only through the load transfer's
+/// second-order effect on the tyres: from δ_s → a_y and δ_s → r alone the roll is not
+/// observable, only from a roll channel.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct RollTruth {
+    /// Rolling mass m_s [kg] (the whole car).
+    pub ms: f64,
+    /// Roll arm h' = h_cg − roll-axis height under the CG [m].
+    pub h: f64,
+    /// Roll inertia about the roll axis, I_xx,CG + m_s h² [kg m²].
+    pub ixx: f64,
+    /// Roll inertia about the CG, as the proving ground integrates it [kg m²].
+    pub ixx_cg: f64,
+    /// Roll stiffness K_φ, front + rear [N m/rad].
+    pub k_phi: f64,
+    /// Roll damping D_φ [N m s/rad].
+    pub d_phi: f64,
+    /// Axle force per roll angle e1, e2 [N/rad].
+    pub e1: f64,
+    /// Rear.
+    pub e2: f64,
+    /// Roll gradient m_s h/(K_φ − m_s g h) [rad/(m/s²)].
+    pub roll_gradient: f64,
 }
 
 /// How the test programme of one case was driven: where the car's limits made the proving
@@ -179,6 +214,7 @@ fn truth_of(v: &Vehicle, s: &vehicle::Sensors, programme: Programme) -> CaseTrut
         sigma2: s2,
         k: p.c1 / s1,
         h_cg: v.h_cg,
+        roll: v.roll_truth(),
         sensor_offsets: [
             ("ay".to_string(), s.offset_ay),
             ("r".to_string(), s.offset_r),

@@ -475,8 +475,25 @@ impl Vehicle {
         )
     }
 
+    /// The roll parameters in the single-track roll model's terms ([`super::RollTruth`]).
+    pub fn roll_truth(&self) -> super::RollTruth {
+        let h = self.roll_arm();
+        let k_phi = self.body.roll_stiffness_front + self.body.roll_stiffness_rear;
+        super::RollTruth {
+            ms: self.m,
+            h,
+            ixx: self.ixx + self.m * h * h,
+            ixx_cg: self.ixx,
+            k_phi,
+            d_phi: self.body.roll_damping,
+            e1: 0.0,
+            e2: 0.0,
+            roll_gradient: self.m * h / (k_phi - self.m * G * h),
+        }
+    }
+
     /// Sprung-mass roll arm h' = h_cg − roll-axis height under the CG [m].
-    fn roll_arm(&self) -> f64 {
+    pub fn roll_arm(&self) -> f64 {
         let hra =
             (self.body.roll_centre_front * self.b + self.body.roll_centre_rear * self.a) / self.l();
         self.h_cg - hra

@@ -372,6 +372,7 @@ pub fn linear_record(
         delta_s: vec![],
         beta: Some(vec![]),
         run: Some(vec![]),
+        roll: None,
         fs: 100.0,
     };
     let mut t = 0.0;

@@ -1,0 +1,97 @@
+//! The intervals of the FRF fits' Izz and k beyond the noise-only one: a jackknife over the
+//! Welch segments (leave one segment out, re-estimate H1, refit) and the propagation of the
+//! covariance of the held C1, C2 by central-difference refits (step 1e-3 of each), combined
+//! by [`Uncertain::new`].
+
+use crate::error::Result;
+use crate::ident::frf::{self, FrfData, FrfResult};
+use crate::ident::Uncertain;
+use crate::model::single_track::Params;
+
+/// Izz (2-state), Izz and k (relaxation) with their noise-only, jackknife and propagated
+/// intervals.
+pub fn uncertainties(
+    r: &FrfResult,
+    seg: &crate::signal::SegmentSpectra,
+    base: Params,
+    c_cov: [[f64; 2]; 2],
+    u: f64,
+    what: &str,
+) -> Result<(Uncertain, Uncertain, Uncertain)> {
+    let idx = &r.band_idx;
+    let (y0, r0) = (r.yaw.values(), r.relax.values());
+    // Leave one Welch segment out, re-estimate H1, refit.
+    let mut jy = Vec::new();
+    let mut jri = Vec::new();
+    let mut jrk = Vec::new();
+    for j in 0..seg.segments() {
+        let e = seg.h1(Some(j));
+        let dj = FrfData::from_estimates(&e[0], &e[1]);
+        jy.push(frf::refit(&dj, base, u, idx, &y0, false, what)?[0]);
+        let v = frf::refit(&dj, base, u, idx, &r0, true, what)?;
+        jri.push(v[0]);
+        jrk.push(v[1]);
+    }
+    // d(Izz, k)/d(C1, C2) by central differences of refits on the same data.
+    let data = {
+        let e = seg.h1(None);
+        FrfData::from_estimates(&e[0], &e[1])
+    };
+    let mut g = [[0.0; 2]; 3];
+    for c in 0..2 {
+        let h = 1e-3 * if c == 0 { base.c1 } else { base.c2 };
+        let at = |sign: f64| {
+            let mut b = base;
+            if c == 0 {
+                b.c1 += sign * h;
+            } else {
+                b.c2 += sign * h;
+            }
+            let y = frf::refit(&data, b, u, idx, &y0, false, what)?;
+            let v = frf::refit(&data, b, u, idx, &r0, true, what)?;
+            Ok::<_, crate::error::Error>([y[0], v[0], v[1]])
+        };
+        let (p, m) = (at(1.0)?, at(-1.0)?);
+        for (q, row) in g.iter_mut().enumerate() {
+            row[c] = (p[q] - m[q]) / (2.0 * h);
+        }
+    }
+    let prop = |q: usize| {
+        let mut v = 0.0;
+        for a in 0..2 {
+            for b in 0..2 {
+                v += g[q][a] * c_cov[a][b] * g[q][b];
+            }
+        }
+        v.max(0.0).sqrt()
+    };
+    // Noise-only: the Jacobian covariance, widened for the window's bin correlation.
+    let enbw = crate::signal::HANN_ENBW_BINS.sqrt();
+    let dof = |np: usize| ((r.n_eff - np as f64).floor() as usize).max(1);
+    Ok((
+        Uncertain::new(
+            "Izz",
+            y0[0],
+            r.yaw.estimates[0].std_err * enbw,
+            dof(1),
+            &jy,
+            prop(0),
+        ),
+        Uncertain::new(
+            "Izz (relaxation)",
+            r0[0],
+            r.relax.estimates[0].std_err * enbw,
+            dof(2),
+            &jri,
+            prop(1),
+        ),
+        Uncertain::new(
+            "k",
+            r0[1],
+            r.relax.estimates[1].std_err * enbw,
+            dof(2),
+            &jrk,
+            prop(2),
+        ),
+    ))
+}

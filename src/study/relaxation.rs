@@ -1,0 +1,276 @@
+//! The relaxation verdict of item 2h and the FRF model the data support, decided once from
+//! the four FRF fits ([`crate::ident::frf`], [`crate::ident::frf_roll`]).
+//!
+//! Evidence, all from the fits:
+//! - *relaxation significant*: the F-test of relaxation against the 2-state model, p < 0.05;
+//! - *relaxation credible*: converged, k inside its bounds, σ_i in the tyre range, and the
+//!   relaxation model explains the lag ([`crate::ident::frf::FrfResult::relaxation_explains`]);
+//! - *roll explains the lag*: the roll model converged with K_φ inside its bounds and a
+//!   finite interval narrower than K_φ, beats the 2-state model (F-test p < 0.05), has a
+//!   smaller AIC than the relaxation model, and adding relaxation to it is not significant
+//!   (F-test p ≥ 0.05) or drives k to its upper bound ("no lag left").
+//!
+//! The verdict, in this precedence: a significant lag that roll explains is
+//! `NotRelaxation(Roll)`; else relaxation that is significant and credible is `Supported`;
+//! else a significant improvement that is not credible is `NotRelaxation` with its cause;
+//! else `NoImprovement`. The chosen model follows: `Supported` → relaxation, or roll +
+//! relaxation when roll adds significantly to it with a smaller AIC; `NotRelaxation(Roll)` →
+//! roll; otherwise roll when it beats the 2-state model significantly with a smaller AIC and
+//! a measurable K_φ, else the 2-state model.
+
+use crate::ident::frf_roll::FrfModel;
+use serde::Serialize;
+
+/// Significance level of the F-tests.
+pub const ALPHA: f64 = 0.05;
+
+/// Whether the data support tyre relaxation.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Relaxation {
+    /// Tyre relaxation: significant, plausible lengths, explains the lag.
+    Supported,
+    /// The fit improves significantly, but the lag is not tyre relaxation.
+    NotRelaxation(Cause),
+    /// Relaxation does not improve the fit significantly.
+    NoImprovement,
+}
+
+/// Why a significant lag is not tyre relaxation.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Cause {
+    /// The roll model explains it (see the module docs).
+    Roll,
+    /// The relaxation fit did not converge.
+    NotConverged,
+    /// The relaxation model leaves too much structured misfit: the lag has another shape.
+    LagShape,
+    /// σ1, σ2 outside a passenger-car tyre's range, or k at a bound.
+    ImplausibleLengths,
+}
+
+/// The evidence the verdict is decided from.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct Evidence {
+    /// F-test p of relaxation against the 2-state model.
+    pub p_relaxation: f64,
+    /// The relaxation fit converged.
+    pub relaxation_converged: bool,
+    /// k inside its bounds and σ_i in the tyre range.
+    pub relaxation_plausible: bool,
+    /// The relaxation model explains the lag (within the noise or leaving little).
+    pub relaxation_explains: bool,
+    /// F-test p of roll against the 2-state model.
+    pub p_roll: f64,
+    /// F-test p of roll + relaxation against roll.
+    pub p_roll_to_roll_relaxation: f64,
+    /// F-test p of roll + relaxation against relaxation.
+    pub p_relaxation_to_roll_relaxation: f64,
+    /// K_φ of the roll fit measurable (converged, inside its bounds, interval narrower
+    /// than K_φ).
+    pub roll_measurable: bool,
+    /// K_φ of the roll + relaxation fit measurable.
+    pub roll_relaxation_measurable: bool,
+    /// k of the roll + relaxation fit at its upper bound.
+    pub roll_relaxation_k_at_bound: bool,
+    /// AIC of the four models, in [`FrfModel::ALL`] order.
+    pub aic: [f64; 4],
+}
+
+impl Evidence {
+    fn aic_of(&self, m: FrfModel) -> f64 {
+        self.aic[FrfModel::ALL.iter().position(|x| *x == m).unwrap_or(0)]
+    }
+
+    /// Roll explains the lag (module docs).
+    pub fn roll_explains(&self) -> bool {
+        self.roll_measurable
+            && self.p_roll < ALPHA
+            && self.aic_of(FrfModel::Roll) < self.aic_of(FrfModel::Relaxation)
+            && (self.p_roll_to_roll_relaxation >= ALPHA || self.roll_relaxation_k_at_bound)
+    }
+}
+
+/// The verdict (module docs).
+pub fn decide(e: &Evidence) -> Relaxation {
+    let significant = e.p_relaxation < ALPHA;
+    if significant && e.roll_explains() {
+        Relaxation::NotRelaxation(Cause::Roll)
+    } else if significant
+        && e.relaxation_converged
+        && e.relaxation_plausible
+        && e.relaxation_explains
+    {
+        Relaxation::Supported
+    } else if significant {
+        Relaxation::NotRelaxation(if !e.relaxation_converged {
+            Cause::NotConverged
+        } else if !e.relaxation_explains {
+            Cause::LagShape
+        } else {
+            Cause::ImplausibleLengths
+        })
+    } else {
+        Relaxation::NoImprovement
+    }
+}
+
+/// The model the data support, given the verdict (module docs).
+pub fn chosen(e: &Evidence, v: Relaxation) -> FrfModel {
+    match v {
+        Relaxation::Supported => {
+            if e.roll_relaxation_measurable
+                && !e.roll_relaxation_k_at_bound
+                && e.p_relaxation_to_roll_relaxation < ALPHA
+                && e.aic_of(FrfModel::RollRelaxation) < e.aic_of(FrfModel::Relaxation)
+            {
+                FrfModel::RollRelaxation
+            } else {
+                FrfModel::Relaxation
+            }
+        }
+        Relaxation::NotRelaxation(Cause::Roll) => FrfModel::Roll,
+        Relaxation::NotRelaxation(_) | Relaxation::NoImprovement => {
+            if e.roll_measurable
+                && e.p_roll < ALPHA
+                && e.aic_of(FrfModel::Roll) < e.aic_of(FrfModel::Rigid)
+            {
+                FrfModel::Roll
+            } else {
+                FrfModel::Rigid
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A lag that relaxation explains, no roll.
+    fn tyre_lag() -> Evidence {
+        Evidence {
+            p_relaxation: 1e-9,
+            relaxation_converged: true,
+            relaxation_plausible: true,
+            relaxation_explains: true,
+            p_roll: 1e-3,
+            p_roll_to_roll_relaxation: 1e-6,
+            p_relaxation_to_roll_relaxation: 0.4,
+            roll_measurable: true,
+            roll_relaxation_measurable: false,
+            roll_relaxation_k_at_bound: false,
+            aic: [500.0, 100.0, 300.0, 101.0],
+        }
+    }
+
+    /// A lag that the roll model explains.
+    fn roll_lag() -> Evidence {
+        Evidence {
+            p_relaxation: 1e-9,
+            relaxation_converged: true,
+            relaxation_plausible: true,
+            relaxation_explains: false,
+            p_roll: 1e-12,
+            p_roll_to_roll_relaxation: 0.6,
+            p_relaxation_to_roll_relaxation: 1e-9,
+            roll_measurable: true,
+            roll_relaxation_measurable: true,
+            roll_relaxation_k_at_bound: true,
+            aic: [900.0, 300.0, 60.0, 62.0],
+        }
+    }
+
+    #[test]
+    fn tyre_relaxation_without_roll_selects_relaxation() {
+        let e = tyre_lag();
+        assert_eq!(decide(&e), Relaxation::Supported);
+        assert_eq!(chosen(&e, decide(&e)), FrfModel::Relaxation);
+    }
+
+    #[test]
+    fn a_lag_that_roll_explains_is_not_relaxation_and_selects_roll() {
+        let e = roll_lag();
+        assert_eq!(decide(&e), Relaxation::NotRelaxation(Cause::Roll));
+        assert_eq!(chosen(&e, decide(&e)), FrfModel::Roll);
+        // Even when the relaxation fit alone would have looked credible.
+        let e2 = Evidence {
+            relaxation_explains: true,
+            ..e
+        };
+        assert_eq!(decide(&e2), Relaxation::NotRelaxation(Cause::Roll));
+    }
+
+    #[test]
+    fn thresholds_of_the_roll_verdict() {
+        // Adding relaxation to roll significant (just below α) with k inside its bounds:
+        // roll does not explain the whole lag, and the relaxation verdict stands.
+        let e = Evidence {
+            p_roll_to_roll_relaxation: 0.049,
+            roll_relaxation_k_at_bound: false,
+            relaxation_explains: true,
+            ..roll_lag()
+        };
+        assert_eq!(decide(&e), Relaxation::Supported);
+        // At α it does.
+        let e = Evidence {
+            p_roll_to_roll_relaxation: ALPHA,
+            ..e
+        };
+        assert_eq!(decide(&e), Relaxation::NotRelaxation(Cause::Roll));
+        // A roll model with the larger AIC does not explain the lag.
+        let mut e = roll_lag();
+        e.aic[2] = e.aic[1] + 1e-9;
+        assert_eq!(decide(&e), Relaxation::NotRelaxation(Cause::LagShape));
+        // Nor one whose K_φ is not measurable.
+        let e = Evidence {
+            roll_measurable: false,
+            ..roll_lag()
+        };
+        assert_eq!(decide(&e), Relaxation::NotRelaxation(Cause::LagShape));
+    }
+
+    #[test]
+    fn the_other_causes_and_no_improvement() {
+        let base = tyre_lag();
+        let e = Evidence {
+            relaxation_converged: false,
+            ..base
+        };
+        assert_eq!(decide(&e), Relaxation::NotRelaxation(Cause::NotConverged));
+        let e = Evidence {
+            relaxation_plausible: false,
+            ..base
+        };
+        assert_eq!(
+            decide(&e),
+            Relaxation::NotRelaxation(Cause::ImplausibleLengths)
+        );
+        // p at α: not significant.
+        let e = Evidence {
+            p_relaxation: ALPHA,
+            ..base
+        };
+        assert_eq!(decide(&e), Relaxation::NoImprovement);
+        // Then roll is chosen when it beats the 2-state model, else the 2-state model.
+        assert_eq!(chosen(&e, decide(&e)), FrfModel::Roll);
+        let e = Evidence {
+            p_roll: 0.2,
+            ..e
+        };
+        assert_eq!(chosen(&e, decide(&e)), FrfModel::Rigid);
+    }
+
+    #[test]
+    fn roll_adds_to_relaxation_selects_roll_plus_relaxation() {
+        let e = Evidence {
+            roll_relaxation_measurable: true,
+            p_relaxation_to_roll_relaxation: 1e-4,
+            aic: [500.0, 100.0, 300.0, 80.0],
+            ..tyre_lag()
+        };
+        assert_eq!(decide(&e), Relaxation::Supported);
+        assert_eq!(chosen(&e, decide(&e)), FrfModel::RollRelaxation);
+    }
+}
