@@ -179,6 +179,22 @@ fn main() {
             },
         );
     }
+    {
+        // The roll model's FRF fit of one case: the roll and roll + relaxation fits (four
+        // starts each, e1 identifiability check) and the comparison table of all four models.
+        let w = vdyn::signal::Welch::new(pr.fs, 1024);
+        let seg = w.segments(&pr.delta_s, &[&pr.ay, &pr.r], "b").unwrap();
+        let e = seg.h1(None);
+        let d = vdyn::ident::frf::FrfData::from_estimates(&e[0], &e[1]);
+        let full = vdyn::ident::frf::fit(&d, base, u, Default::default(), "b").unwrap();
+        let given = vf.roll_given("loaded", base.m);
+        time(
+            "fit frf: roll-model fits (roll, roll + relaxation) and the four-model comparison, one case",
+            5.0,
+            20,
+            || vdyn::ident::frf_roll::compare(&d, &full, base, given, u, "b").unwrap(),
+        );
+    }
 
     // One manoeuvre simulation: 10 s at 100 Hz.
     let ds: Vec<f64> = (0..1000).map(|i| 0.02 * (i as f64 * 0.01).sin()).collect();

@@ -4,11 +4,11 @@ use super::{to_json, Globals, Output};
 use crate::error::Result;
 use crate::ident::frf::{Band, FrfMetrics};
 use crate::ident::frf_roll::{FrfModel, ParamRow, ParamStatus};
-use crate::model::single_track_roll::GivenSource;
-use crate::study::relaxation::{Cause, Relaxation};
 use crate::io::fitfile;
+use crate::model::single_track_roll::GivenSource;
 use crate::plot;
 use crate::study::dynamics::{self, CaseModels, EigenStudy, FrfOptions, FrfStudy};
+use crate::study::relaxation::{Cause, Relaxation};
 use serde::Serialize;
 use std::fmt::Write;
 use std::path::Path;
@@ -187,12 +187,7 @@ pub fn comparison_text(run: &FrfStudy) -> String {
 }
 
 /// Text of one FRF fit.
-pub fn frf_text(
-    run: &FrfStudy,
-    model: FrfModel,
-    show_matrices: bool,
-    fits: &Path,
-) -> String {
+pub fn frf_text(run: &FrfStudy, model: FrfModel, show_matrices: bool, fits: &Path) -> String {
     let relaxation = model.relaxation();
     let roll = model.roll();
     let r = &run.result;

@@ -76,9 +76,10 @@ impl FrfModel {
 /// Largest noise-only 95% half-width of e1, as a share of C1, for e1 to count as
 /// identifiable (0.1: a roll steer of 0.1 rad per rad of roll).
 pub const E1_IDENTIFIABLE: f64 = 0.1;
-/// Upper bound of K_φ [N m/rad]: a roll stiffness so high that the roll mode lies far above
-/// the band; at this bound the data carry no measurable roll.
-pub const K_PHI_MAX: f64 = 5e6;
+/// Upper bound of K_φ [N m/rad]: a roll stiffness so high (a roll gradient of a few
+/// 1e-6 rad per m/s², a roll mode some tens of Hz up) that the model is the one without roll
+/// to far below the FRFs' noise; at this bound the data carry no measurable roll.
+pub const K_PHI_MAX: f64 = 1e8;
 /// The stiff start of K_φ [N m/rad]: 40% of [`K_PHI_MAX`], a roll mode far above the band.
 pub const K_PHI_STIFF_START: f64 = 0.4 * K_PHI_MAX;
 /// Bounds of D_φ [N m s/rad].
@@ -528,15 +529,26 @@ pub fn compare(
     let izz0 = res.yaw.values()[0];
     let k0 = res.relax.values()[1];
     let roll = fit_roll(d, idx, base, given, u, false, izz0, k0, what)?;
-    let roll_relaxation = fit_roll(d, idx, base, given, u, true, res.relax.values()[0], k0, what)?;
+    let roll_relaxation = fit_roll(
+        d,
+        idx,
+        base,
+        given,
+        u,
+        true,
+        res.relax.values()[0],
+        k0,
+        what,
+    )?;
     // a_y and r only, for all four models alike.
     let planar = FrfData {
         roll: None,
         ..d.clone()
     };
-    let curves_of = |m: &dyn Fn(f64) -> (Complex64, Complex64)| -> (Vec<Complex64>, Vec<Complex64>) {
-        d.f.iter().map(|&f| m(f)).unzip()
-    };
+    let curves_of =
+        |m: &dyn Fn(f64) -> (Complex64, Complex64)| -> (Vec<Complex64>, Vec<Complex64>) {
+            d.f.iter().map(|&f| m(f)).unzip()
+        };
     let misfits = |c: &(Vec<Complex64>, Vec<Complex64>)| {
         vec![misfit(&d.h_ay, &c.0, idx), misfit(&d.h_r, &c.1, idx)]
     };
@@ -564,7 +576,11 @@ pub fn compare(
         let c = curves_of(&|f| par.frequency_response(u, k, f));
         let ssr = fit.ssr;
         let mf = misfits(&c);
-        let units: &[&str] = if relax { &["kg m²", "N/m"] } else { &["kg m²"] };
+        let units: &[&str] = if relax {
+            &["kg m²", "N/m"]
+        } else {
+            &["kg m²"]
+        };
         rows.push(ModelRow {
             model,
             n_params: p.len(),
@@ -598,11 +614,10 @@ pub fn compare(
         });
         let mut mf = misfits(&c);
         if let Some(rc) = &d.roll {
-            let phi: Vec<Complex64> = d
-                .f
-                .iter()
-                .map(|&f| rf.model.frequency_response(u, f)[2])
-                .collect();
+            let phi: Vec<Complex64> =
+                d.f.iter()
+                    .map(|&f| rf.model.frequency_response(u, f)[2])
+                    .collect();
             mf.push(misfit(&rc.h, &phi, idx));
         }
         let mut held = c_rows();

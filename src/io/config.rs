@@ -297,7 +297,11 @@ impl VehicleFile {
     /// else `[roll]`, else the defaults, key by key.
     pub fn roll_given(&self, name: &str, m: f64) -> RollGiven {
         let d = RollGiven::defaults(m);
-        let case = self.cases.get(name).and_then(|c| c.roll).unwrap_or_default();
+        let case = self
+            .cases
+            .get(name)
+            .and_then(|c| c.roll)
+            .unwrap_or_default();
         let all = self.roll.unwrap_or_default();
         let pick = |c: Option<f64>, a: Option<f64>| c.or(a);
         let share = pick(case.sprung_mass_share, all.sprung_mass_share);

@@ -470,8 +470,14 @@ mod tests {
         // Modes list oscillatory pairs once.
         assert_eq!(got.len(), want.len(), "{got:?} vs {want:?}");
         for (g, w) in got.iter().zip(&want) {
-            assert!((g.0 - w.0).abs() < 1e-8 * w.0.abs().max(1.0), "{got:?} vs {want:?}");
-            assert!((g.1 - w.1).abs() < 1e-8 * w.1.abs().max(1.0), "{got:?} vs {want:?}");
+            assert!(
+                (g.0 - w.0).abs() < 1e-8 * w.0.abs().max(1.0),
+                "{got:?} vs {want:?}"
+            );
+            assert!(
+                (g.1 - w.1).abs() < 1e-8 * w.1.abs().max(1.0),
+                "{got:?} vs {want:?}"
+            );
         }
         // Coupled (h > 0) it stays stable and keeps a roll mode near the uncoupled one.
         let modes = model(None).state_space(u).modes();

@@ -9,6 +9,7 @@
 //! the structured remainder named ([`FrfResult::relaxation_supported`],
 //! [`FrfResult::remainder`]).
 
+use super::relaxation::{Cause, Evidence, Relaxation};
 use super::{Folder, InputFile, Test, Warning};
 use crate::error::{Error, Result};
 use crate::ident::frf::{self, Band, FrfData, FrfProblem, FrfResult};
@@ -20,7 +21,6 @@ use crate::io::fitfile::{FitFile, RelaxationSection, RollSection, Section, YawIn
 use crate::io::handling::HandlingData;
 use crate::model::single_track::{Params, VehicleCase};
 use crate::model::single_track_roll::RollGiven;
-use super::relaxation::{Evidence, Relaxation};
 use crate::signal::{self, Welch};
 use num_complex::Complex64;
 use serde::Serialize;
@@ -271,10 +271,14 @@ impl FrfStudy {
         };
         let rf = self.roll_fit(which).unwrap_or(&self.comparison.roll);
         let est = |name: &str| {
-            rf.fit.estimates.iter().find(|e| e.name == name).map(|e| Interval {
-                value: e.value,
-                ci95: e.ci95,
-            })
+            rf.fit
+                .estimates
+                .iter()
+                .find(|e| e.name == name)
+                .map(|e| Interval {
+                    value: e.value,
+                    ci95: e.ci95,
+                })
         };
         let zero = Interval {
             value: 0.0,
@@ -390,6 +394,19 @@ pub fn frf_study(
     };
     let izz_sensitivity =
         frf_roll::izz_sensitivity(&data, &result.band_idx, base, sens_fit, u, &what)?;
+    let mut warnings = result.warnings.clone();
+    if relaxation == Relaxation::NotRelaxation(Cause::Roll) {
+        let (ar, ax) = (
+            comparison.row(FrfModel::Roll).aic,
+            comparison.row(FrfModel::Relaxation).aic,
+        );
+        for w in warnings
+            .iter_mut()
+            .filter(|w| w.starts_with(frf::NOT_RELAXATION))
+        {
+            *w = format!("the lag in these data is roll: the roll model explains it (AIC {ar:.1} against {ax:.1} with relaxation), and adding relaxation to it is not supported");
+        }
+    }
     let k = k_u.default;
     let sig = |c: f64| Interval {
         value: c / k.value,
@@ -454,7 +471,7 @@ pub fn frf_study(
             c: rows(&ss.c),
             d: rows(&ss.d),
         },
-        warnings: result.warnings.clone(),
+        warnings,
         result,
         izz_u,
         izz_relaxed_u,

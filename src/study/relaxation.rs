@@ -255,10 +255,7 @@ mod tests {
         assert_eq!(decide(&e), Relaxation::NoImprovement);
         // Then roll is chosen when it beats the 2-state model, else the 2-state model.
         assert_eq!(chosen(&e, decide(&e)), FrfModel::Roll);
-        let e = Evidence {
-            p_roll: 0.2,
-            ..e
-        };
+        let e = Evidence { p_roll: 0.2, ..e };
         assert_eq!(chosen(&e, decide(&e)), FrfModel::Rigid);
     }
 

@@ -4,10 +4,13 @@
 
 use super::{row, Part2};
 use crate::error::Result;
+use crate::ident::frf_roll::{FrfModel, ParamStatus};
+use crate::model::single_track_roll::GivenSource;
 use crate::plot;
 use crate::report::document::{fig, Section};
 use crate::report::text::{ci, f, iv};
 use crate::study::all::CaseStudy;
+use crate::study::relaxation::{Cause, Relaxation};
 
 /// Magnitude and phase errors of a fitted model, a_y / r.
 fn metric(m: &crate::ident::frf::FrfMetrics) -> String {
@@ -55,6 +58,7 @@ pub fn frf(s: &Part2, head: &[&str]) -> Result<[Section; 3]> {
         }
     }
     s2h.p(relaxation_answer(cases));
+    model_comparison(&mut s2h, cases, head);
     Ok([s2f, s2g, s2h])
 }
 
@@ -170,16 +174,16 @@ fn relaxation_table(cases: &[CaseStudy], head: &[&str]) -> Section {
                 )
             }),
             row("adequacy", cases, |c| {
-                let r = &c.frf.result;
-                if r.remainder {
-                    "tyre relaxation, structured remainder".into()
-                } else if r.relaxation_supported {
-                    "tyre relaxation".into()
-                } else if r.not_relaxation {
-                    "not tyre relaxation".into()
-                } else {
-                    "no measurable lag".into()
+                match c.frf.relaxation {
+                    Relaxation::Supported if c.frf.result.remainder => {
+                        "tyre relaxation, structured remainder"
+                    }
+                    Relaxation::Supported => "tyre relaxation",
+                    Relaxation::NotRelaxation(Cause::Roll) => "the lag is roll",
+                    Relaxation::NotRelaxation(_) => "not tyre relaxation",
+                    Relaxation::NoImprovement => "no measurable lag",
                 }
+                .into()
             }),
             row("σ1 / σ2 [m]", cases, |c| {
                 format!(
@@ -219,16 +223,21 @@ fn relaxation_answer(cases: &[CaseStudy]) -> String {
         .iter()
         .map(|c| {
             let r = &c.frf.result;
-            let verdict = if c.frf.relaxation_improves && r.remainder {
-                "relaxation makes the model more accurate, and a structured remainder is left"
-            } else if c.frf.relaxation_improves {
-                "relaxation makes the model more accurate"
-            } else if r.not_relaxation {
-                "the fit improves, but the lag in these data is not tyre relaxation, so its k and σ are not the tyres'"
-            } else if !r.relaxation_supported {
-                "the data do not support a tyre lag"
-            } else {
-                "relaxation does not lower the weighted residual"
+            let verdict = match c.frf.relaxation {
+                Relaxation::Supported if !c.frf.relaxation_improves => {
+                    "relaxation does not lower the weighted residual"
+                }
+                Relaxation::Supported if r.remainder => {
+                    "relaxation makes the model more accurate, and a structured remainder is left"
+                }
+                Relaxation::Supported => "relaxation makes the model more accurate",
+                Relaxation::NotRelaxation(Cause::Roll) => {
+                    "the fit improves, but the lag in these data is roll: the roll model explains it, so k and σ of the relaxation fit are not the tyres'"
+                }
+                Relaxation::NotRelaxation(_) => {
+                    "the fit improves, but the lag in these data is not tyre relaxation, so its k and σ are not the tyres'"
+                }
+                Relaxation::NoImprovement => "the data do not support a tyre lag",
             };
             format!(
                 "{}: {verdict} — the weighted residual goes from {} to {} ({:+.0}%), the a_y phase error from {}° to {}°, F-test p = {:.1e}",
@@ -245,7 +254,9 @@ fn relaxation_answer(cases: &[CaseStudy]) -> String {
     let n_better = cases.iter().filter(|c| c.frf.relaxation_improves).count();
     let n_fit_only = cases
         .iter()
-        .filter(|c| !c.frf.relaxation_improves && c.frf.result.not_relaxation)
+        .filter(|c| {
+            !c.frf.relaxation_improves && matches!(c.frf.relaxation, Relaxation::NotRelaxation(_))
+        })
         .count();
     let lead = if n_better == cases.len() {
         "Yes, for every case."
@@ -259,5 +270,124 @@ fn relaxation_answer(cases: &[CaseStudy]) -> String {
     format!(
         "Has the model become more accurate? {lead} {}.",
         per.join("; ")
+    )
+}
+
+/// 2h's Table 2h.2: the four FRF models compared, and which the data support and why.
+fn model_comparison(s2h: &mut Section, cases: &[CaseStudy], head: &[&str]) {
+    let mut rows = Vec::new();
+    for m in FrfModel::ALL {
+        rows.push(row(
+            &format!("{}: reduced χ² / AIC / misfit %", m.name()),
+            cases,
+            |c| {
+                let r = c.frf.comparison.row(m);
+                format!(
+                    "{} / {} / {}",
+                    f(r.reduced_chi2, 2),
+                    f(r.aic, 1),
+                    f(100.0 * r.misfit_rms, 2)
+                )
+            },
+        ));
+    }
+    for (a, b) in [
+        (FrfModel::Rigid, FrfModel::Roll),
+        (FrfModel::Relaxation, FrfModel::RollRelaxation),
+        (FrfModel::Roll, FrfModel::RollRelaxation),
+    ] {
+        rows.push(row(
+            &format!("F-test {} → {}: F, p", a.name(), b.name()),
+            cases,
+            |c| match c.frf.comparison.test(a, b) {
+                Some(t) => format!("{}, {:.1e}", f(t.f, 1), t.p),
+                None => "-".into(),
+            },
+        ));
+    }
+    for name in ["Izz", "K_phi", "D_phi", "e1", "e2"] {
+        rows.push(row(
+            &format!("roll model: {name} (noise-only 95%)"),
+            cases,
+            |c| {
+                let r = c.frf.comparison.row(FrfModel::Roll);
+                match r.params.iter().find(|p| p.name == name) {
+                    Some(p) => match (p.status, p.ci95) {
+                        (ParamStatus::Estimated, Some(v)) => {
+                            format!("{:.3e} [{:.3e}, {:.3e}] {}", p.value, v[0], v[1], p.unit)
+                        }
+                        (ParamStatus::Estimated, None) => format!("{:.3e} {}", p.value, p.unit),
+                        (ParamStatus::AtBound, _) => "at its bound: not measurable".into(),
+                        (ParamStatus::NotIdentifiable, _) => "fixed / not identifiable".into(),
+                        (ParamStatus::Given, _) | (ParamStatus::SteadyState, _) => {
+                            format!("{:.3e} {} (held)", p.value, p.unit)
+                        }
+                    },
+                    None => "-".into(),
+                }
+            },
+        ));
+    }
+    rows.push(row("m_s, h, I_xx of the roll models", cases, |c| {
+        let g = &c.frf.roll_given;
+        format!(
+            "{} kg, {} m, {} kg m² ({})",
+            f(g.ms, 0),
+            f(g.h, 3),
+            f(g.ixx, 0),
+            match g.source {
+                GivenSource::VehicleFile => "vehicle.toml",
+                GivenSource::Defaults => "defaults",
+            }
+        )
+    }));
+    rows.push(row("the data support", cases, |c| {
+        c.frf.chosen.name().into()
+    }));
+    s2h.table(
+        "Table 2h.2: the FRF models compared (2-state, relaxation, roll, roll + relaxation; C1, C2 held at the steady-state estimate of 2c)",
+        head,
+        rows,
+    );
+    let per: Vec<String> = cases.iter().map(model_why).collect();
+    s2h.p(format!(
+        "Which model do the data support? The roll model (states v, r, φ, φ̇; tyres on the roll axis, so their slip angles carry h·φ̇/u beside the sprung CG's velocity; axle force e_i·φ for roll steer and camber) is fitted with m_s, h and I_xx held, e2 fixed (it trades with C2), and compared with the others on δ_s → a_y and δ_s → r by AIC and F-tests. {}.",
+        per.join("; ")
+    ));
+}
+
+/// Why case `c`'s data support its chosen model.
+fn model_why(c: &CaseStudy) -> String {
+    let s = &c.frf;
+    let cmp = &s.comparison;
+    let aic = |m: FrfModel| f(cmp.row(m).aic, 1);
+    let why = match s.chosen {
+        FrfModel::Relaxation => format!(
+            "relaxation (AIC {}), which the roll models do not improve on: roll {}, roll + relaxation {}",
+            aic(FrfModel::Relaxation),
+            aic(FrfModel::Roll),
+            aic(FrfModel::RollRelaxation)
+        ),
+        FrfModel::RollRelaxation => format!(
+            "roll + relaxation (AIC {} against {} for relaxation alone): the car's roll adds to a tyre lag",
+            aic(FrfModel::RollRelaxation),
+            aic(FrfModel::Relaxation)
+        ),
+        FrfModel::Roll => format!(
+            "roll (AIC {} against {} for relaxation, misfit {}% against {}%): the lag is the car's roll, and adding relaxation to the roll model is not supported",
+            aic(FrfModel::Roll),
+            aic(FrfModel::Relaxation),
+            f(100.0 * cmp.row(FrfModel::Roll).misfit_rms, 2),
+            f(100.0 * cmp.row(FrfModel::Relaxation).misfit_rms, 2)
+        ),
+        FrfModel::Rigid => format!(
+            "the 2-state model (AIC {}): neither relaxation nor roll improves it significantly",
+            aic(FrfModel::Rigid)
+        ),
+    };
+    format!(
+        "{}: {why}; Izz of the roll model moves by at most {}% when h or I_xx change by ±25%",
+        s.case,
+        f(s.izz_sensitivity.max_change_percent, 1)
     )
 }
