@@ -263,7 +263,7 @@ fn a_roll_channel_in_degrees_is_exit_2() {
 }
 
 #[test]
-fn bundled_data_roll_model_and_truth() {
+fn bundled_proving_ground_with_relaxation_and_no_coupled_roll_selects_relaxation() {
     // The bundled proving ground's roll does not reach a_y and r at first order (its tyres
     // see the CG's velocity and it has no roll steer: truth.toml's roll notes), so the roll
     // models must not be selected over relaxation, and the relaxation verdict stands.

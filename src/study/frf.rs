@@ -507,6 +507,10 @@ pub fn after_cornering(
 
 /// Reads the fit file's `[vehicle]` and `[cornering]` and the random-steer file of a case,
 /// and runs [`frf_study`].
+///
+/// C1, C2 are the secant values of `[cornering]` (exercise 2c). The FRF fits take them as
+/// given through `base` alone: this is the one place that chooses them, where the
+/// small-signal C1, C2 of `[axle]` replace them once `vdyn fit axle` provides them.
 pub fn run(
     folder: &Folder,
     vf: &VehicleFile,
