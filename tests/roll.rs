@@ -86,6 +86,10 @@ fn a_lag_that_roll_explains_is_roll_not_tyre_relaxation() {
     let (c, v, chosen) = verdict(&d, given(&roll_truth()), u);
     let relax = c.row(FrfModel::Relaxation);
     let roll = c.row(FrfModel::Roll);
+    println!(
+        "misfit: relaxation {:.4}, roll {:.5}; verdict {v:?}, chosen {chosen:?}",
+        relax.misfit_rms, roll.misfit_rms
+    );
     // The acceptance: the roll model reduces the misfit at least 5× against relaxation.
     assert!(
         relax.misfit_rms >= 5.0 * roll.misfit_rms,

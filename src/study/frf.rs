@@ -261,14 +261,20 @@ impl FrfStudy {
         }
     }
 
-    /// The `[roll]` section of roll model `m`, or of the roll model the data select when
-    /// `m` has no roll (the roll + relaxation model if chosen, else the roll model).
-    pub fn roll_section(&self, m: FrfModel) -> Section {
-        let which = match (m, self.chosen) {
+    /// The roll model that goes with model `m`: `m` itself when it has roll, else the one
+    /// the data's choice nests in (roll + relaxation when relaxation or roll + relaxation is
+    /// chosen, else roll).
+    pub fn roll_model_for(&self, m: FrfModel) -> FrfModel {
+        match (m, self.chosen) {
             (FrfModel::Roll | FrfModel::RollRelaxation, _) => m,
-            (_, FrfModel::RollRelaxation) => FrfModel::RollRelaxation,
-            _ => FrfModel::Roll,
-        };
+            (_, FrfModel::Relaxation | FrfModel::RollRelaxation) => FrfModel::RollRelaxation,
+            (_, FrfModel::Rigid | FrfModel::Roll) => FrfModel::Roll,
+        }
+    }
+
+    /// The `[roll]` section of the roll model of `m` ([`FrfStudy::roll_model_for`]).
+    pub fn roll_section(&self, m: FrfModel) -> Section {
+        let which = self.roll_model_for(m);
         let rf = self.roll_fit(which).unwrap_or(&self.comparison.roll);
         let est = |name: &str| {
             rf.fit
@@ -327,10 +333,9 @@ impl FrfStudy {
             k: self.k().value,
             linear_range,
             c_cov: self.c_covariance,
-            roll: Some(match self.chosen {
-                FrfModel::RollRelaxation => self.comparison.roll_relaxation.model,
-                _ => self.comparison.roll.model,
-            }),
+            roll: self
+                .roll_fit(self.roll_model_for(self.chosen))
+                .map(|r| r.model),
         }
     }
 }
