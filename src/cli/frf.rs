@@ -98,6 +98,7 @@ fn status_text(p: &ParamRow) -> String {
         (ParamStatus::Given, _) => "given".into(),
         (ParamStatus::SteadyState, _) => "fixed at the steady-state estimate".into(),
         (ParamStatus::NotIdentifiable, _) => "fixed / not identifiable".into(),
+        (ParamStatus::NotMeasurable, _) => "not measurable from these data (no interval)".into(),
     }
 }
 

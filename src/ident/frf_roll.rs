@@ -218,6 +218,9 @@ pub enum ParamStatus {
     SteadyState,
     /// Held: not identifiable from these data.
     NotIdentifiable,
+    /// Estimated, but its 95% interval is wider than the value: not measurable from these
+    /// data (no interval given).
+    NotMeasurable,
 }
 
 /// One fitted roll model.
@@ -412,6 +415,13 @@ pub fn aic(ssr: f64, np: usize) -> f64 {
     ssr / crate::signal::HANN_ENBW_BINS + 2.0 * np as f64
 }
 
+/// True for a magnitude (every free parameter but e1) whose 95% half-width exceeds its
+/// value, or whose interval is not finite.
+pub fn unmeasurable(e: &crate::ident::lsq::Estimate) -> bool {
+    let half = 0.5 * (e.ci95[1] - e.ci95[0]);
+    e.name != "e1" && !(half.is_finite() && half <= e.value.abs())
+}
+
 /// Parameter rows of a least-squares fit with `units`, after the `held` rows.
 pub fn param_rows(fit: &FitResult, units: &[&str], held: Vec<ParamRow>) -> Vec<ParamRow> {
     let mut v: Vec<ParamRow> = fit
@@ -422,9 +432,11 @@ pub fn param_rows(fit: &FitResult, units: &[&str], held: Vec<ParamRow>) -> Vec<P
             name: e.name.clone(),
             unit: (*u).to_string(),
             value: e.value,
-            ci95: (!e.at_bound && e.std_err.is_finite()).then_some(e.ci95),
+            ci95: (!e.at_bound && e.std_err.is_finite() && !unmeasurable(e)).then_some(e.ci95),
             status: if e.at_bound {
                 ParamStatus::AtBound
+            } else if unmeasurable(e) {
+                ParamStatus::NotMeasurable
             } else {
                 ParamStatus::Estimated
             },

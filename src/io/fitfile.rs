@@ -268,7 +268,8 @@ pub struct RollSection {
     pub ixx: f64,
     /// Where m_s, h, I_xx come from.
     pub given_source: crate::model::single_track_roll::GivenSource,
-    /// The parameters held because not identifiable from these data.
+    /// The parameters held because not identifiable from these data, and those estimated
+    /// but not measurable (interval wider than the value, written as nan).
     pub not_identifiable: Vec<String>,
     /// Test speed [m/s].
     pub speed_ms: f64,

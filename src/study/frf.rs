@@ -283,7 +283,11 @@ impl FrfStudy {
                 .find(|e| e.name == name)
                 .map(|e| Interval {
                     value: e.value,
-                    ci95: e.ci95,
+                    ci95: if frf_roll::unmeasurable(e) {
+                        [f64::NAN; 2]
+                    } else {
+                        e.ci95
+                    },
                 })
         };
         let zero = Interval {
@@ -308,7 +312,12 @@ impl FrfStudy {
             not_identifiable: row
                 .params
                 .iter()
-                .filter(|p| p.status == ParamStatus::NotIdentifiable)
+                .filter(|p| {
+                    matches!(
+                        p.status,
+                        ParamStatus::NotIdentifiable | ParamStatus::NotMeasurable
+                    )
+                })
                 .map(|p| p.name.clone())
                 .collect(),
             speed_ms: self.speed_ms,

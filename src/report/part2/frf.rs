@@ -319,6 +319,7 @@ fn model_comparison(s2h: &mut Section, cases: &[CaseStudy], head: &[&str]) {
                         (ParamStatus::Estimated, None) => format!("{:.3e} {}", p.value, p.unit),
                         (ParamStatus::AtBound, _) => "at its bound: not measurable".into(),
                         (ParamStatus::NotIdentifiable, _) => "fixed / not identifiable".into(),
+                        (ParamStatus::NotMeasurable, _) => "not measurable from these data".into(),
                         (ParamStatus::Given, _) | (ParamStatus::SteadyState, _) => {
                             format!("{:.3e} {} (held)", p.value, p.unit)
                         }
@@ -351,7 +352,8 @@ fn model_comparison(s2h: &mut Section, cases: &[CaseStudy], head: &[&str]) {
     );
     let per: Vec<String> = cases.iter().map(model_why).collect();
     s2h.p(format!(
-        "Which model do the data support? The roll model (states v, r, φ, φ̇; tyres on the roll axis, so their slip angles carry h·φ̇/u beside the sprung CG's velocity; axle force e_i·φ for roll steer and camber) is fitted with m_s, h and I_xx held, e2 fixed (it trades with C2), and compared with the others on δ_s → a_y and δ_s → r by AIC and F-tests. {}.",
+        "Which model do the data support? The roll model (states v, r, φ, φ̇; tyres on the roll axis, so their slip angles carry \
+         h·φ̇/u beside the sprung CG's velocity; axle force e_i·φ for roll steer and camber) is fitted with m_s, h and I_xx held, e2 fixed (it trades with C2), and compared with the others on δ_s → a_y and δ_s → r by AIC and F-tests. {}.",
         per.join("; ")
     ));
 }
