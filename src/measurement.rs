@@ -28,6 +28,8 @@ pub struct HandlingData {
     pub beta: Option<Vec<f64>>,
     /// Run index per sample (0 = transient), when present.
     pub run: Option<Vec<f64>>,
+    /// Roll angle [rad] (ISO 8855: positive right side down), when present.
+    pub roll: Option<Vec<f64>>,
     /// Sample rate [Hz].
     pub fs: f64,
 }
@@ -53,7 +55,7 @@ fn unit(name: &str) -> &'static str {
         "vx" => "m/s",
         "ay" => "m/s²",
         "r" => "rad/s",
-        "delta_s" | "beta" => "rad",
+        "delta_s" | "beta" | "roll" => "rad",
         _ => "-",
     }
 }
@@ -101,6 +103,9 @@ impl HandlingData {
         }
         if let Some(r) = &self.run {
             add("run", r);
+        }
+        if let Some(r) = &self.roll {
+            add("roll", r);
         }
         out
     }
