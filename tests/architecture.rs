@@ -1,5 +1,5 @@
 //! The walls between vdyn's top-level modules: every `crate::X` reference in `src/` goes
-//! down the layer order of the README, never up or sideways.
+//! down the layer order of ARCHITECTURE.md, never up or sideways.
 //!
 //!     cli → report → plot → study → synth → io → ident → model | signal | measurement
 //!         → stats | units → lti;  error and parallel are leaves anyone may use.
