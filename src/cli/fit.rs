@@ -137,16 +137,28 @@ pub fn axle_text(s: &crate::study::axle::AxleStudy) -> String {
             if a.saturation_visible { "visible" } else { "not visible" }
         );
     }
-    let _ = writeln!(
-        t,
-        "  small-signal C1 {} N/rad, C2 {} N/rad (secant of the linear range: {:.0}, {:.0}; {:+.1}% / {:+.1}%)",
-        fmt_iv(&s.small_signal[0], 1.0, 0),
-        fmt_iv(&s.small_signal[1], 1.0, 0),
-        s.secant[0].value,
-        s.secant[1].value,
-        s.tangent_vs_secant_percent[0],
-        s.tangent_vs_secant_percent[1]
-    );
+    for (i, (name, e)) in [("C1", &s.detail.front), ("C2", &s.detail.rear)]
+        .into_iter()
+        .enumerate()
+    {
+        let w = &e.chosen;
+        let _ = writeln!(
+            t,
+            "  small-signal {name} {} N/rad (α = α0 + F/C + p3·F³ on the lowest {} runs, |a_y| ≤ {:.2} m/s², χ² p = {:.2}{}; ±{:.0} nominal, ±{:.0} model form = {:.0}% of the variance); the {:?} tangent {:+.1}%; against the secant {:.0} of 2c {:+.1}%",
+            fmt_iv(&e.stiffness, 1.0, 0),
+            w.runs,
+            w.max_abs_ay,
+            w.p_value,
+            if e.rule_held { "" } else { ", the smallest window fails the test" },
+            crate::ident::small_signal::Z_975 * e.nominal_std,
+            crate::ident::small_signal::Z_975 * e.model_form_std,
+            100.0 * e.model_form_share,
+            s.axles[i].chosen,
+            s.characteristic_vs_small_signal_percent[i],
+            s.secant[i].value,
+            s.tangent_vs_secant_percent[i],
+        );
+    }
     for w in &s.warnings {
         let _ = writeln!(t, "  warning: {w}");
     }

@@ -18,13 +18,15 @@
 //! Akaike's criterion AIC = n ln(SSR/n) + 2 k (k parameters); the tangent's default interval
 //! is the wider of the delta-method one and a jackknife over the runs. The extra parameters of the
 //! Magic Formula must buy their keep; a straight line C·α (+ F0) competes too, so that runs
-//! without curvature return the linear stiffness. The small-signal cornering stiffness is the tangent
-//! at α = 0, with its interval by the delta method.
+//! without curvature return the linear stiffness. Each characteristic's tangent at α = 0 is
+//! reported with its interval by the delta method, but the small-signal cornering stiffness
+//! is estimated without a tyre family by [`crate::ident::small_signal`]: a brush fit's tangent
+//! is biased high on smooth tyres.
 
 use crate::error::{Error, Result};
 use crate::ident::cornering::RunMean;
 use crate::ident::lsq::{self, FitResult, Problem};
-use crate::ident::{Interval, Uncertain};
+use crate::ident::Uncertain;
 use crate::model::axle::AxleCurve;
 use crate::model::brush::BrushParams;
 use serde::Serialize;
@@ -475,12 +477,4 @@ pub fn fit(
         .pop()
         .ok_or_else(|| Error::Internal("axle fit".into()))?;
     Ok([front, rear])
-}
-
-/// The chosen small-signal stiffnesses (C1, C2) as intervals.
-pub fn small_signal(fits: &[AxleFit; 2]) -> [Interval; 2] {
-    [
-        fits[0].best().tangent.default,
-        fits[1].best().tangent.default,
-    ]
 }

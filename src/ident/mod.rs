@@ -8,6 +8,7 @@ pub mod damper;
 pub mod frf;
 pub mod lsq;
 pub mod qp;
+pub mod small_signal;
 pub mod stats;
 pub mod tyre;
 

@@ -273,9 +273,35 @@ pub struct AxleSection {
     pub small_signal_c1: Interval,
     /// Small-signal C2 [N/rad].
     pub small_signal_c2: Interval,
+    /// How the small-signal C1, C2 were estimated (absent in files of older vdyn).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub small_signal: Option<SmallSignalSection>,
     /// Warnings.
     #[serde(default)]
     pub warnings: Vec<String>,
+}
+
+/// `[axle.small_signal]`: the window and the interval's make-up of the small-signal C1, C2,
+/// front then rear.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SmallSignalSection {
+    /// The estimator, in words.
+    pub method: String,
+    /// Runs in the chosen window.
+    pub window_runs: [usize; 2],
+    /// Largest |a_y| of the window [m/s²].
+    pub window_max_abs_ay: [f64; 2],
+    /// χ² test p-value of the chosen window.
+    pub chi2_p: [f64; 2],
+    /// Nominal standard error [N/rad].
+    pub nominal_std: [f64; 2],
+    /// Model-form standard deviation [N/rad].
+    pub model_form_std: [f64; 2],
+    /// Share of the interval's variance that is model form.
+    pub model_form_share: [f64; 2],
+    /// Covariance of (C1, C2) [(N/rad)²].
+    pub covariance_c1_c2: [[f64; 2]; 2],
 }
 
 /// One estimate of the brush fit.

@@ -2,10 +2,16 @@
 //! small-signal cornering stiffnesses, and the nonlinear single-track model that uses them
 //! for the manoeuvres ([`crate::ident::axle`], [`crate::model::axle`]).
 //!
-//! Which stiffness the other items use: 2c-2k use the linear-range secant C1, C2 of 2c, as
-//! the exercise asks (they are what a linear model fitted to 0-4 m/s² is); the small-signal
-//! tangents are reported beside them, and the nonlinear model uses the whole
-//! characteristics.
+//! The small-signal C1, C2 come from [`crate::ident::small_signal`] (α = α0 + F/C + p3 F³
+//! with the residuals in α on a χ²-tested window of the lowest runs), whatever the tyre
+//! family: the full characteristics (Magic Formula, brush, line) stay for the handling
+//! diagram and the nonlinear model, and their tangents are reported beside the estimate, but
+//! they no longer decide it. [`small_signal`] is the call the dynamic fits make for the
+//! small-signal C1, C2 with their covariance ([`SmallSignal::params`]).
+//!
+//! Which stiffness the other items use: the items that follow 2c by the exercise take the
+//! linear-range secant C1, C2 of 2c unless they are given [`SmallSignal`]; the nonlinear
+//! model uses the whole characteristics.
 
 use super::cornering::CorneringStudy;
 use super::dynamics::FrfStudy;
@@ -13,12 +19,16 @@ use super::manoeuvres::{ManoeuvreStudy, ModelMetrics};
 use super::Warning;
 use crate::error::Result;
 use crate::ident::axle::{self, AxleFit};
+use crate::ident::small_signal::{self as ss, Geometry, Point, SmallSignalFit};
 use crate::ident::Interval;
-use crate::io::fitfile::{AxleCurveSection, AxleSection, Section};
+use crate::io::fitfile::{AxleCurveSection, AxleSection, Section, SmallSignalSection};
 use crate::model::axle::{AxleCurve, Nonlinear};
 use crate::model::brush::BrushParams;
 use crate::signal::compare;
 use serde::Serialize;
+
+/// The small-signal estimator in words (fit file, output).
+pub const METHOD: &str = "alpha = alpha0 + F/C + p3 F^3, residuals in alpha weighted by the within-run noise, on the lowest runs while the chi-squared test passes (p > 0.05); interval: nominal and model-form spread (adjacent windows, linear form), 1.96 sigma";
 
 /// Gravity used for the static axle loads [m/s²].
 pub const G: f64 = 9.81;
@@ -39,8 +49,12 @@ pub struct AxleStudy {
     pub case: String,
     /// Front and rear.
     pub axles: [AxleFit; 2],
-    /// Small-signal C1, C2 of the chosen characteristics [N/rad].
+    /// Small-signal C1, C2 [N/rad] of [`crate::ident::small_signal`] (also in `detail`).
     pub small_signal: [Interval; 2],
+    /// The small-signal estimate in full: windows, alternatives, model-form share.
+    pub detail: SmallSignal,
+    /// The chosen full characteristic's tangent against the small-signal C [%] per axle.
+    pub characteristic_vs_small_signal_percent: [f64; 2],
     /// Linear-range secant C1, C2 of item 2c [N/rad].
     pub secant: [Interval; 2],
     /// Tangent against secant [%].
@@ -87,6 +101,7 @@ impl AxleStudy {
             rear: curve(&self.axles[1]),
             small_signal_c1: self.small_signal[0],
             small_signal_c2: self.small_signal[1],
+            small_signal: Some(self.detail.section()),
             warnings: self.warnings.clone(),
         }))
     }
@@ -121,7 +136,8 @@ pub fn study(cs: &CorneringStudy, tyre: &BrushParams) -> Result<AxleStudy> {
     ];
     let what = cs.input.name.clone();
     let axles = axle::fit(pts, loads, *tyre, &what)?;
-    let small = axle::small_signal(&axles);
+    let detail = small_signal(cs)?;
+    let small = [detail.c1, detail.c2];
     let secant = [f.c1, f.c2];
     let mut warnings: Vec<String> = axles.iter().flat_map(|a| a.warnings.clone()).collect();
     let no_saturation = !axles.iter().any(|a| a.saturation_visible);
@@ -172,7 +188,12 @@ pub fn study(cs: &CorneringStudy, tyre: &BrushParams) -> Result<AxleStudy> {
             super::percent_change(secant[0].value, small[0].value),
             super::percent_change(secant[1].value, small[1].value),
         ],
+        characteristic_vs_small_signal_percent: [
+            super::percent_change(small[0].value, axles[0].best().tangent.value),
+            super::percent_change(small[1].value, axles[1].best().tangent.value),
+        ],
         small_signal: small,
+        detail,
         secant,
         no_saturation,
         diagram_measured: measured,
@@ -180,6 +201,84 @@ pub fn study(cs: &CorneringStudy, tyre: &BrushParams) -> Result<AxleStudy> {
         diagram_nonlinear: nonlinear,
         axles,
         warnings,
+    })
+}
+
+/// The small-signal C1, C2 of a case with their intervals and covariance: what the dynamic
+/// fits take instead of the secant C1, C2 of 2c.
+#[derive(Clone, Debug, Serialize)]
+pub struct SmallSignal {
+    /// Small-signal C1 [N/rad] with its default 95% interval.
+    pub c1: Interval,
+    /// Small-signal C2 [N/rad] with its default 95% interval.
+    pub c2: Interval,
+    /// Covariance of (C1, C2) behind the intervals [(N/rad)²]: each variance is the nominal
+    /// one plus the model-form spread's; the covariance is the nominal one through the
+    /// shared runs.
+    pub covariance_c1_c2: [[f64; 2]; 2],
+    /// The front axle's estimate.
+    pub front: SmallSignalFit,
+    /// The rear axle's estimate.
+    pub rear: SmallSignalFit,
+    /// The run points of the front and rear axle.
+    pub points: [Vec<Point>; 2],
+}
+
+impl SmallSignal {
+    /// `[axle.small_signal]`.
+    pub fn section(&self) -> SmallSignalSection {
+        let both = |f: &dyn Fn(&SmallSignalFit) -> f64| [f(&self.front), f(&self.rear)];
+        SmallSignalSection {
+            method: METHOD.into(),
+            window_runs: [self.front.chosen.runs, self.rear.chosen.runs],
+            window_max_abs_ay: both(&|e| e.chosen.max_abs_ay),
+            chi2_p: both(&|e| e.chosen.p_value),
+            nominal_std: both(&|e| e.nominal_std),
+            model_form_std: both(&|e| e.model_form_std),
+            model_form_share: both(&|e| e.model_form_share),
+            covariance_c1_c2: self.covariance_c1_c2,
+        }
+    }
+
+    /// The cornering study's single-track parameters with the small-signal C1, C2 and `izz`.
+    pub fn params(&self, cs: &CorneringStudy, izz: f64) -> crate::model::single_track::Params {
+        let mut p = cs.params(izz);
+        p.c1 = self.c1.value;
+        p.c2 = self.c2.value;
+        p
+    }
+}
+
+/// The small-signal C1, C2 of a case from the steady-state samples of its cornering study
+/// (the sensor offsets and the linear-range compliances of its chosen formulation).
+pub fn small_signal(cs: &CorneringStudy) -> Result<SmallSignal> {
+    let r = &cs.result;
+    let f = r.chosen();
+    let g = Geometry {
+        m: r.mass,
+        a: r.a,
+        b: r.b,
+        is: cs.vehicle.steering_ratio,
+        offsets: (
+            f.steer_offset.map_or(0.0, |o| o.value),
+            f.beta_offset.map_or(0.0, |o| o.value),
+        ),
+        compliance0: [1.0 / f.c1.value, 1.0 / f.c2.value],
+    };
+    let points = ss::points(&cs.data, g)?;
+    let what = cs.input.name.clone();
+    let front = ss::estimate(&points[0], &what)?;
+    let rear = ss::estimate(&points[1], &what)?;
+    let var =
+        |s: &SmallSignalFit| (s.stiffness.ci95[1] - s.stiffness.value).powi(2) / ss::Z_975.powi(2);
+    let c12 = ss::cross_covariance(&front, &rear, &points[0]);
+    Ok(SmallSignal {
+        c1: front.stiffness,
+        c2: rear.stiffness,
+        covariance_c1_c2: [[var(&front), c12], [c12, var(&rear)]],
+        front,
+        rear,
+        points,
     })
 }
 

@@ -1,0 +1,555 @@
+//! Small-signal axle cornering stiffness from the steady-state circular test, whatever the
+//! tyre family (beyond the exercise; the tangent at α = 0 that a small-amplitude FRF sees).
+//!
+//! Why: a full-range characteristic ([`crate::ident::axle`]) decides the tangent by its own
+//! shape. The brush axle's secant falls linearly from α = 0 (an |α|·α term), a smooth odd
+//! characteristic (Magic-Formula tyres with load transfer) only quadratically, so on smooth
+//! tyres the brush tangent comes out high, and a free slip-angle offset trades against it.
+//! Fitting F against a noisy α (errors in the regressor) biases a slope low. This module
+//! instead fits the *compliance* near the origin, with the residuals in α, where the noise is.
+//!
+//! Per axle i and run j, with the run means of the axle force and slip angle (the kinematics
+//! of [`crate::ident::axle`]: F1 = m a_y b/l, F2 = m a_y a/l, α1 = δ − β − a r/u,
+//! α2 = −β + b r/u, sensor offsets of the cornering fit removed):
+//!
+//! ```text
+//!   α_j = α0 + F_j / C + p3 F_j³ + e_j          (cubic; the linear form drops p3)
+//!   min Σ_j (e_j / σ_j)²                          (weighted linear least squares)
+//!   C = 1 / (∂α/∂F at F = 0) = 1 / s,   s the coefficient of F
+//! ```
+//!
+//! α0 absorbs what is left of the slip-angle offsets (and, as α0 − F0/C, an accelerometer
+//! bias F0); the characteristic is odd, so there is no even term.
+//!
+//! **Within-run noise σ_j.** Each sample of run j gives e(t) = α(t) − s0·F(t) with s0 the
+//! compliance of the linear-range cornering fit (item 2c); σ_j = sd(e(t))/√n_j. Its
+//! variance holds the slip-angle noise and, through s0, the force noise (the effective-
+//! variance treatment of errors in both variables); the driver's corrections, which move α
+//! and F together along the characteristic, cancel to first order.
+//!
+//! **Window rule.** The runs are taken in order of |F|. The window starts with the lowest
+//! [`MIN_RUNS`] runs and widens run by run while the χ² test of the cubic fit's residuals
+//! against σ_j passes: P(χ²_{n−3} > Σ (e_j/σ_j)²) > [`CHI2_P_MIN`], and never beyond the runs
+//! with |a_y| ≤ [`WINDOW_AY_MAX`] (the conventional linear range, 0.4 g: beyond it a cubic
+//! is no longer a truncation of a tyre curve, and with run means noisy to 1-2% of the lowest
+//! run's α the test has too little power to see that). The chosen window is the widest one
+//! reached without a failure (a window beyond a failed one is never taken). When the
+//! smallest window already fails, it is used, its covariance is scaled by the reduced χ²,
+//! and [`SmallSignalFit::rule_held`] is false.
+//!
+//! **What it measures.** The tangent of the axle characteristic that the single-track
+//! kinematics see on the test's circle. On a constant-radius circle of a two-track car with
+//! parallel steering, the outer and inner front slip angles differ by about (β + a/R)·t/R,
+//! and with lateral load transfer the outer tyre is the stiffer: the front axle then looks
+//! stiffer at small a_y than its tyres at static load are (on the proving ground's 40 m
+//! circle by 1-2%, the rear by a few tenths). No single-track estimate can remove this
+//! without the track widths and roll stiffnesses; the coverage study reports it as bias.
+//!
+//! **Interval.** The nominal standard error σ_nom is the delta-method one of s,
+//! σ_nom(C) = σ(s)/s², with the covariance (XᵀWX)⁻¹ scaled by max(1, χ²/dof). The model-form
+//! spread is the RMS deviation from C of the admissible alternatives: the cubic fit on the
+//! two adjacent smaller windows (those of at least [`MIN_RUNS`] runs) and the linear form on
+//! the widest window (≥ [`MIN_RUNS_LINEAR`] runs) where it passes the same χ² test. The
+//! default interval is C ± z·√(σ_nom² + σ_mf²), z = 1.96 (the noise is known from thousands of
+//! samples per run, not estimated from the residuals), and
+//! [`SmallSignalFit::model_form_share`] = σ_mf²/(σ_nom² + σ_mf²) says how much of it is
+//! model form.
+
+use crate::error::{Error, Result};
+use crate::ident::Interval;
+use crate::io::handling::HandlingData;
+use nalgebra::{DMatrix, DVector};
+use serde::Serialize;
+use statrs::distribution::{ChiSquared, ContinuousCDF};
+
+/// Fewest runs of a cubic window (three parameters, three degrees of freedom).
+pub const MIN_RUNS: usize = 6;
+/// Largest |a_y| of a window's runs [m/s²] (0.4 g).
+pub const WINDOW_AY_MAX: f64 = 4.0;
+/// Fewest runs of a linear alternative (two parameters).
+pub const MIN_RUNS_LINEAR: usize = 4;
+/// A window is admissible while its χ² test's p-value exceeds this.
+pub const CHI2_P_MIN: f64 = 0.05;
+/// Floor of σ_j for noise-free records [rad].
+pub const SIGMA_FLOOR: f64 = 1e-9;
+/// Normal 97.5% quantile of the default interval.
+pub const Z_975: f64 = 1.959_963_985;
+
+/// One run of one axle.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Point {
+    /// Run index.
+    pub run: usize,
+    /// Mean lateral acceleration of the run [m/s²] (signed with the turn).
+    pub ay: f64,
+    /// Mean axle lateral force [N] (Fy > 0 for α > 0).
+    pub force: f64,
+    /// Mean axle slip angle [rad].
+    pub alpha: f64,
+    /// Standard deviation of the run's mean α residual from the within-run noise [rad].
+    pub sigma: f64,
+    /// Covariance of this run's mean α residual with the other axle's [rad²].
+    pub cov_other: f64,
+}
+
+/// Geometry and sensor offsets for [`points`].
+#[derive(Clone, Copy, Debug)]
+pub struct Geometry {
+    /// Mass [kg].
+    pub m: f64,
+    /// CG to front axle [m].
+    pub a: f64,
+    /// CG to rear axle [m].
+    pub b: f64,
+    /// Steering ratio i_s [-].
+    pub is: f64,
+    /// Steering-wheel offset [rad] and side-slip offset [rad] to remove.
+    pub offsets: (f64, f64),
+    /// Starting compliances 1/C1, 1/C2 [rad/N] (the linear-range fit's) for σ_j.
+    pub compliance0: [f64; 2],
+}
+
+fn mean(x: &[f64]) -> f64 {
+    x.iter().sum::<f64>() / x.len() as f64
+}
+
+fn cov(x: &[f64], y: &[f64]) -> f64 {
+    let (mx, my) = (mean(x), mean(y));
+    x.iter()
+        .zip(y)
+        .map(|(a, b)| (a - mx) * (b - my))
+        .sum::<f64>()
+        / (x.len() as f64 - 1.0).max(1.0)
+}
+
+/// The run points of both axles from the steady-state samples (runs with index ≥ 1 and at
+/// least two samples).
+pub fn points(d: &HandlingData, g: Geometry) -> Result<[Vec<Point>; 2]> {
+    let (run, beta) = match (&d.run, &d.beta) {
+        (Some(r), Some(b)) => (r, b),
+        _ => {
+            return Err(Error::file(
+                &d.path,
+                "no 'run' or 'beta' channel",
+                "the small-signal stiffness needs the steady-state runs and the side slip",
+            ))
+        }
+    };
+    let l = g.a + g.b;
+    let mut ids: Vec<usize> = run
+        .iter()
+        .filter(|v| **v >= 0.5)
+        .map(|v| v.round() as usize)
+        .collect();
+    ids.sort_unstable();
+    ids.dedup();
+    let mut out = [Vec::new(), Vec::new()];
+    for k in ids {
+        let idx: Vec<usize> = (0..d.len())
+            .filter(|&i| run[i].round() as usize == k)
+            .collect();
+        if idx.len() < 2 {
+            continue;
+        }
+        let n = idx.len() as f64;
+        let mut al = [Vec::new(), Vec::new()];
+        let mut fo = [Vec::new(), Vec::new()];
+        for &i in &idx {
+            let u = d.vx[i].max(0.5);
+            let delta = (d.delta_s[i] - g.offsets.0) / g.is;
+            let b = beta[i] - g.offsets.1;
+            al[0].push(delta - b - g.a * d.r[i] / u);
+            al[1].push(-b + g.b * d.r[i] / u);
+            fo[0].push(g.m * d.ay[i] * g.b / l);
+            fo[1].push(g.m * d.ay[i] * g.a / l);
+        }
+        let e: Vec<Vec<f64>> = (0..2)
+            .map(|x| {
+                al[x]
+                    .iter()
+                    .zip(&fo[x])
+                    .map(|(a, f)| a - g.compliance0[x] * f)
+                    .collect()
+            })
+            .collect();
+        let c12 = cov(&e[0], &e[1]) / n;
+        let ay = mean(&idx.iter().map(|&i| d.ay[i]).collect::<Vec<_>>());
+        for x in 0..2 {
+            out[x].push(Point {
+                run: k,
+                ay,
+                force: mean(&fo[x]),
+                alpha: mean(&al[x]),
+                sigma: (cov(&e[x], &e[x]) / n).sqrt().max(SIGMA_FLOOR),
+                cov_other: c12,
+            });
+        }
+    }
+    Ok(out)
+}
+
+/// One weighted least-squares fit of α(F) over a window.
+#[derive(Clone, Debug, Serialize)]
+pub struct WindowFit {
+    /// Runs in the window (the lowest |F| first).
+    pub runs: usize,
+    /// Largest |a_y| of the window [m/s²].
+    pub max_abs_ay: f64,
+    /// With the cubic term.
+    pub cubic: bool,
+    /// α0 [rad].
+    pub alpha0: f64,
+    /// Tangent stiffness C = 1/s [N/rad].
+    pub tangent: f64,
+    /// p3 [rad/N³] (0 for the linear form).
+    pub p3: f64,
+    /// Nominal standard error of C [N/rad] (delta method, scaled by max(1, χ²/dof)).
+    pub std_err: f64,
+    /// Σ (e_j/σ_j)².
+    pub chi2: f64,
+    /// Degrees of freedom n − parameters.
+    pub dof: usize,
+    /// P(χ²_dof > chi2).
+    pub p_value: f64,
+    /// Run index and gain ∂s/∂α_j of the slope (for the covariance of the two axles).
+    #[serde(skip)]
+    pub gains: Vec<(usize, f64)>,
+}
+
+impl WindowFit {
+    /// True when the χ² test passes ([`CHI2_P_MIN`]).
+    pub fn admissible(&self) -> bool {
+        self.p_value > CHI2_P_MIN
+    }
+}
+
+/// Upper tail P(χ²_dof > x).
+pub fn chi2_sf(x: f64, dof: usize) -> f64 {
+    if dof == 0 || !x.is_finite() {
+        return f64::NAN;
+    }
+    ChiSquared::new(dof as f64)
+        .map(|d| d.sf(x.max(0.0)))
+        .unwrap_or(f64::NAN)
+}
+
+/// Weighted least squares of α = α0 + s F (+ p3 F³) over `pts` (None: too few points, a
+/// singular design or a non-positive slope).
+pub fn fit_window(pts: &[Point], cubic: bool) -> Option<WindowFit> {
+    let np = if cubic { 3 } else { 2 };
+    let n = pts.len();
+    if n <= np {
+        return None;
+    }
+    // Scaled regressor x = F/F_ref keeps the design well conditioned.
+    let fref = pts.iter().map(|p| p.force.abs()).fold(0.0, f64::max);
+    if fref <= 0.0 || pts.iter().any(|p| p.sigma <= 0.0 || !p.sigma.is_finite()) {
+        return None;
+    }
+    let mut x = DMatrix::zeros(n, np);
+    let mut y = DVector::zeros(n);
+    for (j, p) in pts.iter().enumerate() {
+        let w = 1.0 / p.sigma;
+        let xi = p.force / fref;
+        x[(j, 0)] = w;
+        x[(j, 1)] = w * xi;
+        if cubic {
+            x[(j, 2)] = w * xi.powi(3);
+        }
+        y[j] = w * p.alpha;
+    }
+    let xtx = x.transpose() * &x;
+    let inv = xtx.try_inverse()?;
+    let h = &inv * x.transpose();
+    let beta = &h * &y;
+    let r = &y - &x * &beta;
+    let chi2 = r.norm_squared();
+    let dof = n - np;
+    let scale = (chi2 / dof as f64).max(1.0);
+    let s = beta[1] / fref;
+    if s <= 0.0 || !s.is_finite() {
+        return None;
+    }
+    let var_s = inv[(1, 1)] * scale / (fref * fref);
+    let gains = pts
+        .iter()
+        .enumerate()
+        .map(|(j, p)| (p.run, h[(1, j)] / p.sigma / fref))
+        .collect();
+    Some(WindowFit {
+        runs: n,
+        max_abs_ay: pts.iter().map(|p| p.ay.abs()).fold(0.0, f64::max),
+        cubic,
+        alpha0: beta[0],
+        tangent: 1.0 / s,
+        p3: if cubic { beta[2] / fref.powi(3) } else { 0.0 },
+        std_err: var_s.sqrt() / (s * s),
+        chi2,
+        dof,
+        p_value: chi2_sf(chi2, dof),
+        gains,
+    })
+}
+
+/// What an alternative of the model-form spread is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AlternativeKind {
+    /// The cubic form on an adjacent smaller admissible window.
+    SmallerWindow,
+    /// The linear form on the widest window where it passes the χ² test.
+    Linear,
+}
+
+/// One alternative estimate of the tangent.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Alternative {
+    /// Which.
+    pub kind: AlternativeKind,
+    /// Runs of its window.
+    pub runs: usize,
+    /// Its tangent [N/rad].
+    pub tangent: f64,
+}
+
+/// The small-signal stiffness of one axle.
+#[derive(Clone, Debug, Serialize)]
+pub struct SmallSignalFit {
+    /// C [N/rad] with the default 95% interval (nominal and model form).
+    pub stiffness: Interval,
+    /// The chosen window's cubic fit.
+    pub chosen: WindowFit,
+    /// Every cubic window tried, from [`MIN_RUNS`] runs up to the first that fails (or all).
+    pub windows: Vec<WindowFit>,
+    /// The alternatives of the model-form spread.
+    pub alternatives: Vec<Alternative>,
+    /// Nominal standard error σ_nom [N/rad].
+    pub nominal_std: f64,
+    /// Model-form standard deviation σ_mf [N/rad].
+    pub model_form_std: f64,
+    /// σ_mf² / (σ_nom² + σ_mf²): the share of the interval's variance that is model form.
+    pub model_form_share: f64,
+    /// False when even the smallest window fails the χ² test (the within-run noise
+    /// understates the scatter between runs; the covariance was scaled by the reduced χ²).
+    pub rule_held: bool,
+}
+
+/// The window rule over points sorted by |F|: the index of the chosen window in the
+/// returned list of cubic fits (every window from [`MIN_RUNS`] runs on until the first
+/// failure, the failing one included, or up to |a_y| = [`WINDOW_AY_MAX`]).
+pub fn window_rule(sorted: &[Point]) -> (Vec<WindowFit>, Option<usize>) {
+    let sorted = &sorted[..widest(sorted)];
+    let mut fits = Vec::new();
+    let mut chosen = None;
+    for k in MIN_RUNS..=sorted.len() {
+        let Some(f) = fit_window(&sorted[..k], true) else {
+            continue;
+        };
+        let ok = f.admissible();
+        fits.push(f);
+        if ok {
+            chosen = Some(fits.len() - 1);
+        } else {
+            break;
+        }
+    }
+    (fits, chosen)
+}
+
+/// Runs a window may hold: those with |a_y| ≤ [`WINDOW_AY_MAX`], at least [`MIN_RUNS`].
+fn widest(sorted: &[Point]) -> usize {
+    sorted
+        .iter()
+        .filter(|p| p.ay.abs() <= WINDOW_AY_MAX + 1e-9)
+        .count()
+        .max(MIN_RUNS)
+        .min(sorted.len())
+}
+
+/// The small-signal stiffness of one axle from its run points (`what` names the file).
+pub fn estimate(pts: &[Point], what: &str) -> Result<SmallSignalFit> {
+    let mut sorted = pts.to_vec();
+    sorted.sort_by(|x, y| x.force.abs().total_cmp(&y.force.abs()));
+    let (windows, chosen) = window_rule(&sorted);
+    let (idx, rule_held) = match chosen {
+        Some(i) => (i, true),
+        None if !windows.is_empty() => (0, false),
+        None => {
+            return Err(Error::input(
+                what,
+                format!(
+                    "the small-signal stiffness needs at least {MIN_RUNS} steady-state runs with a rising characteristic ({} given)",
+                    pts.len()
+                ),
+                "add steady-state runs at low lateral acceleration",
+            ))
+        }
+    };
+    let best = windows[idx].clone();
+    let mut alternatives: Vec<Alternative> = windows[idx.saturating_sub(2)..idx]
+        .iter()
+        .map(|w| Alternative {
+            kind: AlternativeKind::SmallerWindow,
+            runs: w.runs,
+            tangent: w.tangent,
+        })
+        .collect();
+    let mut linear = None;
+    for k in MIN_RUNS_LINEAR..=widest(&sorted) {
+        match fit_window(&sorted[..k], false) {
+            Some(f) if f.admissible() => linear = Some(f),
+            _ => break,
+        }
+    }
+    if let Some(f) = linear {
+        alternatives.push(Alternative {
+            kind: AlternativeKind::Linear,
+            runs: f.runs,
+            tangent: f.tangent,
+        });
+    }
+    let c = best.tangent;
+    let mf = if alternatives.is_empty() {
+        0.0
+    } else {
+        (alternatives
+            .iter()
+            .map(|a| (a.tangent - c).powi(2))
+            .sum::<f64>()
+            / alternatives.len() as f64)
+            .sqrt()
+    };
+    let total = best.std_err.hypot(mf);
+    Ok(SmallSignalFit {
+        stiffness: Interval {
+            value: c,
+            ci95: [c - Z_975 * total, c + Z_975 * total],
+        },
+        nominal_std: best.std_err,
+        model_form_std: mf,
+        model_form_share: if total > 0.0 {
+            (mf / total).powi(2)
+        } else {
+            0.0
+        },
+        chosen: best,
+        windows,
+        alternatives,
+        rule_held,
+    })
+}
+
+/// Covariance of the two axles' small-signal stiffnesses [(N/rad)²] through the runs they
+/// share (both slip angles carry the same β): Σ_j g1_j g2_j cov_j / (s1² s2²), scaled like
+/// the nominal errors. The model-form spreads are taken as independent.
+pub fn cross_covariance(front: &SmallSignalFit, rear: &SmallSignalFit, pts: &[Point]) -> f64 {
+    let scale = |w: &WindowFit| (w.chi2 / w.dof as f64).max(1.0).sqrt();
+    let mut v = 0.0;
+    for (run, g1) in &front.chosen.gains {
+        if let (Some((_, g2)), Some(p)) = (
+            rear.chosen.gains.iter().find(|(r, _)| r == run),
+            pts.iter().find(|p| p.run == *run),
+        ) {
+            v += g1 * g2 * p.cov_other;
+        }
+    }
+    let (c1, c2) = (front.chosen.tangent, rear.chosen.tangent);
+    v * c1 * c1 * c2 * c2 * scale(&front.chosen) * scale(&rear.chosen)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Points on α = α0 + F/C + p3 F³ with a deterministic ±σ pattern of residuals.
+    fn synthetic(c: f64, p3: f64, sigma: f64, forces: &[f64], wiggle: &[f64]) -> Vec<Point> {
+        forces
+            .iter()
+            .enumerate()
+            .map(|(j, &f)| Point {
+                run: j + 1,
+                ay: f / 1000.0,
+                force: f,
+                alpha: 1e-3 + f / c + p3 * f.powi(3) + sigma * wiggle[j % wiggle.len()],
+                sigma,
+                cov_other: 0.0,
+            })
+            .collect()
+    }
+
+    #[test]
+    fn an_exact_cubic_gives_its_tangent_and_passes_every_window() {
+        let f: Vec<f64> = (1..=10).map(|k| 400.0 * k as f64).collect();
+        let pts = synthetic(100e3, -2e-14, 1e-5, &f, &[0.0]);
+        let s = estimate(&pts, "t").unwrap();
+        assert!((s.stiffness.value / 100e3 - 1.0).abs() < 1e-9);
+        assert_eq!(s.chosen.runs, 10);
+        assert!(s.rule_held);
+        // The same runs at twice the a_y: the window ends at |a_y| = WINDOW_AY_MAX, 5 runs,
+        // raised to MIN_RUNS.
+        let twice: Vec<Point> = pts
+            .iter()
+            .map(|p| Point {
+                ay: 2.0 * p.ay,
+                ..*p
+            })
+            .collect();
+        assert_eq!(estimate(&twice, "t").unwrap().chosen.runs, MIN_RUNS);
+        let f7: Vec<Point> = pts
+            .iter()
+            .map(|p| Point {
+                ay: 1.375 * p.ay,
+                ..*p
+            })
+            .collect();
+        assert_eq!(estimate(&f7, "t").unwrap().chosen.runs, 7);
+    }
+
+    #[test]
+    fn chi2_tail_matches_the_table() {
+        // χ²_{0.95}(3) = 7.815, χ²_{0.95}(10) = 18.307 (printed tables).
+        assert!((chi2_sf(7.815, 3) - 0.05).abs() < 2e-4);
+        assert!((chi2_sf(18.307, 10) - 0.05).abs() < 2e-4);
+    }
+
+    /// Seven points on an exact cubic and an eighth displaced by d·σ: the p-value of the
+    /// eight-run window falls with d; at the d where it crosses 0.05 the rule takes the
+    /// eighth run just below it and stops at seven just above it.
+    #[test]
+    fn the_window_stops_at_the_first_run_whose_chi2_test_fails() {
+        let f: Vec<f64> = (1..=8).map(|k| 500.0 * k as f64).collect();
+        let base = synthetic(100e3, -1e-14, 1e-5, &f, &[0.0]);
+        let with = |d: f64| {
+            let mut p = base.clone();
+            p[7].alpha += d * 1e-5;
+            p
+        };
+        let p8 = |d: f64| fit_window(&with(d), true).unwrap().p_value;
+        // Bisection for p8(d*) = CHI2_P_MIN.
+        let (mut lo, mut hi) = (0.0, 50.0);
+        for _ in 0..80 {
+            let m = 0.5 * (lo + hi);
+            if p8(m) > CHI2_P_MIN {
+                lo = m;
+            } else {
+                hi = m;
+            }
+        }
+        let d = 0.5 * (lo + hi);
+        assert!(d > 1.0 && d < 50.0, "{d}");
+        let runs = |d: f64| {
+            let (w, c) = window_rule(&with(d));
+            w[c.unwrap()].runs
+        };
+        assert_eq!(runs(0.99 * d), 8);
+        assert_eq!(runs(1.01 * d), 7);
+        // A failing first window: the smallest one is used and the rule is said not to hold.
+        let mut bad = base.clone();
+        for (j, p) in bad.iter_mut().enumerate() {
+            p.alpha += if j % 2 == 0 { 5e-5 } else { -5e-5 };
+        }
+        let s = estimate(&bad, "t").unwrap();
+        assert!(!s.rule_held);
+        assert_eq!(s.chosen.runs, MIN_RUNS);
+    }
+}
