@@ -1,8 +1,14 @@
 //! The coverage study of the default intervals on the virtual proving ground (the
 //! `coverage` example runs it over many seeds; a test over a few): the default pipeline's
-//! C1, C2 (steady state), Izz, k (FRFs with relaxation) and the time-domain Izz, k of each
-//! test (output error, 2m) of every case of a data folder, and the noise-free twin of a
-//! reference vehicle whose fit gives the target the intervals should contain.
+//! C1, C2 (steady state: the secant of 2c and the small-signal estimate of
+//! [`crate::ident::small_signal`]), Izz, k (FRFs with relaxation) and the time-domain Izz, k
+//! of each test (output error, 2m) of every case of a data folder, and the noise-free twin
+//! of a reference vehicle whose fit gives the target the intervals should contain.
+//! [`run_small_signal`] measures the small-signal C1, C2 alone on further proving-ground cars.
+//!
+//! Verdict per row ([`CoverageVerdict::of`]): a count k of n seeds is too narrow when
+//! P(X ≤ k) < [`NARROW_TAIL`] for X ~ Binomial(n, 0.95), i.e. when it lies in the lower 2.5%
+//! tail of what 95% intervals give.
 
 use super::manoeuvres::{self, Manoeuvre, SpeedChoice};
 use super::{cornering, dynamics, timedomain, Folder, Provenance, Test, TruthCase};
@@ -48,6 +54,51 @@ impl Estimate {
     }
 }
 
+/// Lower binomial tail below which a coverage count says the intervals are too narrow.
+pub const NARROW_TAIL: f64 = 0.025;
+/// Nominal coverage of the default intervals.
+pub const NOMINAL: f64 = 0.95;
+
+/// What a coverage count says of the intervals.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CoverageVerdict {
+    /// The count is one that 95% intervals give (not in the lower [`NARROW_TAIL`] tail).
+    Consistent,
+    /// The count lies in the lower tail: the intervals are too narrow (or biased).
+    TooNarrow,
+}
+
+impl CoverageVerdict {
+    /// The verdict of `covers` of `seeds` intervals containing their target.
+    pub fn of(covers: usize, seeds: usize) -> Self {
+        if crate::ident::stats::binomial_cdf(covers, seeds, NOMINAL) < NARROW_TAIL {
+            CoverageVerdict::TooNarrow
+        } else {
+            CoverageVerdict::Consistent
+        }
+    }
+}
+
+/// The small-signal C1, C2 of every case of `folder` ("C1, small-signal", "C2, small-signal").
+pub fn small_signal_estimates(folder: &Folder) -> Result<Vec<Estimate>> {
+    let o = super::all::StudyOptions::default();
+    let (vf, cases) = folder.cases(&[], true)?;
+    let mut out = Vec::new();
+    for c in &cases {
+        let cs = cornering::run(folder, &vf, c, o.cornering)?;
+        let s = super::axle::small_signal(&cs)?;
+        for (parameter, interval) in [("C1, small-signal", s.c1), ("C2, small-signal", s.c2)] {
+            out.push(Estimate {
+                case: c.case.clone(),
+                parameter: parameter.into(),
+                interval,
+            });
+        }
+    }
+    Ok(out)
+}
+
 /// The default pipeline's estimates of every case of `folder`.
 pub fn estimates(folder: &Folder) -> Result<Vec<Estimate>> {
     let o = super::all::StudyOptions::default();
@@ -56,9 +107,12 @@ pub fn estimates(folder: &Folder) -> Result<Vec<Estimate>> {
     for c in &cases {
         let cs = cornering::run(folder, &vf, c, o.cornering)?;
         let f = dynamics::after_cornering(folder, &vf, &cs, o.frf)?;
+        let small = super::axle::small_signal(&cs)?;
         for (parameter, interval) in [
             ("C1", cs.chosen().c1),
             ("C2", cs.chosen().c2),
+            ("C1, small-signal", small.c1),
+            ("C2, small-signal", small.c2),
             ("Izz", f.izz_relaxed()),
             ("k", f.k()),
         ] {
@@ -142,9 +196,43 @@ pub struct CoverageTable {
     pub seeds: usize,
     /// One row per case and parameter.
     pub rows: Vec<CoverageRow>,
+    /// The small-signal C1, C2 on further proving-ground cars ([`run_small_signal`]).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub other_cars: Vec<CarCoverage>,
+}
+
+/// The coverage of one further proving-ground car.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CarCoverage {
+    /// The car (its fixture's name).
+    pub car: String,
+    /// What sets its characteristic apart, in words.
+    pub about: String,
+    /// Its table.
+    pub table: CoverageTable,
+}
+
+impl CoverageRow {
+    /// The verdict of the count against the noise-free target.
+    pub fn target_verdict(&self, seeds: usize) -> CoverageVerdict {
+        CoverageVerdict::of(self.covers_target, seeds)
+    }
+    /// The verdict of the count against the truth.
+    pub fn truth_verdict(&self, seeds: usize) -> CoverageVerdict {
+        CoverageVerdict::of(self.covers_truth, seeds)
+    }
 }
 
 impl CoverageTable {
+    /// The rows whose intervals contain the noise-free target too rarely.
+    pub fn too_narrow(&self) -> Vec<&CoverageRow> {
+        self.rows
+            .iter()
+            .filter(|r| r.target_verdict(self.seeds) == CoverageVerdict::TooNarrow)
+            .collect()
+    }
+
     /// Reads coverage.toml of a data folder (None: absent or not a coverage table).
     pub fn read(path: &Path) -> Option<Self> {
         crate::io::config::check_size(path).ok()?;
@@ -155,6 +243,21 @@ impl CoverageTable {
 /// Runs the coverage study of the proving ground of `data` (vehicle.toml and
 /// reference_vehicle.toml) over seeds 1..=`seeds`, working in `work`.
 pub fn run(data: &Path, seeds: usize, work: &Path) -> Result<CoverageTable> {
+    run_with(data, seeds, work, estimates)
+}
+
+/// The coverage of the small-signal C1, C2 alone ([`small_signal_estimates`]) on the proving
+/// ground of `data`, over seeds 1..=`seeds`, working in `work`.
+pub fn run_small_signal(data: &Path, seeds: usize, work: &Path) -> Result<CoverageTable> {
+    run_with(data, seeds, work, small_signal_estimates)
+}
+
+fn run_with(
+    data: &Path,
+    seeds: usize,
+    work: &Path,
+    estimates: fn(&Folder) -> Result<Vec<Estimate>>,
+) -> Result<CoverageTable> {
     let noisy = work.join("data");
     let clean = work.join("clean");
     let io =
@@ -199,5 +302,26 @@ pub fn run(data: &Path, seeds: usize, work: &Path) -> Result<CoverageTable> {
                 50.0 * (e.interval.ci95[1] - e.interval.ci95[0]) / e.interval.value / seeds as f64;
         }
     }
-    Ok(CoverageTable { seeds, rows })
+    Ok(CoverageTable {
+        seeds,
+        rows,
+        other_cars: Vec::new(),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_verdict_turns_at_the_binomial_lower_tail() {
+        // Binomial(20, 0.95): P(X ≤ 16) = 0.0159, P(X ≤ 17) = 0.0755 (from the pmf
+        // 0.3585, 0.3774, 0.1887, 0.0596 of 20, 19, 18, 17).
+        assert_eq!(CoverageVerdict::of(17, 20), CoverageVerdict::Consistent);
+        assert_eq!(CoverageVerdict::of(16, 20), CoverageVerdict::TooNarrow);
+        assert_eq!(CoverageVerdict::of(20, 20), CoverageVerdict::Consistent);
+        // Binomial(50, 0.95): P(X ≤ 44) = 0.0378, P(X ≤ 43) = 0.0118.
+        assert_eq!(CoverageVerdict::of(44, 50), CoverageVerdict::Consistent);
+        assert_eq!(CoverageVerdict::of(43, 50), CoverageVerdict::TooNarrow);
+    }
 }
