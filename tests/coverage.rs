@@ -50,9 +50,10 @@ fn default_intervals_cover_the_noise_free_target_on_a_few_seeds() {
             }
         }
     }
-    assert_eq!((checks, checks_td), (16, 24));
-    // At 95% nominal, 16 checks miss 0.8 on average; more than one miss fails the test.
-    assert!(misses.len() <= 1, "{misses:?}");
+    assert_eq!((checks, checks_td), (24, 24));
+    // At 95% nominal, 24 checks (C1, C2 secant and small-signal, Izz, k) miss 1.2 on
+    // average; more than two misses fails the test.
+    assert!(misses.len() <= 2, "{misses:?}");
     // The time-domain intervals (sandwich + propagated C1, C2): 24 checks miss 1.2 on
     // average at 95%; the 20-seed study finds the J-turn's k of the unloaded car too narrow
     // (65%), which adds 0.7. More than three misses fails the test.

@@ -131,9 +131,8 @@ fn truth_rows(s: &Part2) -> Vec<Vec<String>> {
 fn coverage(t: &mut Section, cov: &crate::study::coverage::CoverageTable) {
     let n_seeds = cov.seeds;
     let narrow: Vec<String> = cov
-        .rows
-        .iter()
-        .filter(|r| crate::ident::stats::binomial_cdf(r.covers_target, n_seeds, 0.95) < 0.025)
+        .too_narrow()
+        .into_iter()
         .map(|r| {
             format!(
                 "{} {} ({}/{})",
@@ -147,39 +146,51 @@ fn coverage(t: &mut Section, cov: &crate::study::coverage::CoverageTable) {
         format!("These intervals contain the noise-free target less often than a 95% interval may (a count in the binomial distribution's lower 2.5% tail), so they are too narrow: {}. The others measure the noise honestly, and their shortfall against the truth is the bias of the last column, of the linear model, not noise.", narrow.join(", "))
     };
     t.p(format!("Coverage of the default intervals over {} seeds of this proving ground (data/coverage.toml, written by `cargo run --release --example coverage`): how often they contain the truth, and how often they contain the target that the same pipeline reaches on noise-free data of the same vehicle. The last column is that target's bias against the truth. {verdict}", cov.seeds));
-    let n = cov.seeds as f64;
     t.table(
         "Table 2+.2: coverage of the default 95% intervals",
-        &[
-            "case",
-            "parameter",
-            "mean half-width",
-            "covers the truth",
-            "covers the noise-free target",
-            "bias: target vs truth",
-        ],
-        cov.rows
-            .iter()
-            .map(|r| {
-                vec![
-                    r.case.clone(),
-                    r.parameter.clone(),
-                    format!("±{:.2}%", r.mean_half_width_percent),
-                    format!(
-                        "{}/{} ({:.0}%)",
-                        r.covers_truth,
-                        cov.seeds,
-                        100.0 * r.covers_truth as f64 / n
-                    ),
-                    format!(
-                        "{}/{} ({:.0}%)",
-                        r.covers_target,
-                        cov.seeds,
-                        100.0 * r.covers_target as f64 / n
-                    ),
-                    format!("{:+.2}%", r.bias_percent),
-                ]
-            })
-            .collect(),
+        &COVERAGE_HEAD,
+        coverage_rows(cov),
     );
+    for car in &cov.other_cars {
+        t.p(format!(
+            "The small-signal C1, C2 on a further proving-ground car, {} ({}), over {} seeds.",
+            car.car, car.about, car.table.seeds
+        ));
+        t.table(
+            &format!(
+                "Table 2+.2 ({}): coverage of the small-signal C1, C2",
+                car.car
+            ),
+            &COVERAGE_HEAD,
+            coverage_rows(&car.table),
+        );
+    }
+}
+
+const COVERAGE_HEAD: [&str; 6] = [
+    "case",
+    "parameter",
+    "mean half-width",
+    "covers the truth",
+    "covers the noise-free target",
+    "bias: target vs truth",
+];
+
+/// The rows of a coverage table.
+fn coverage_rows(cov: &crate::study::coverage::CoverageTable) -> Vec<Vec<String>> {
+    let n = cov.seeds as f64;
+    let count = |k: usize| format!("{}/{} ({:.0}%)", k, cov.seeds, 100.0 * k as f64 / n);
+    cov.rows
+        .iter()
+        .map(|r| {
+            vec![
+                r.case.clone(),
+                r.parameter.clone(),
+                format!("±{:.2}%", r.mean_half_width_percent),
+                count(r.covers_truth),
+                count(r.covers_target),
+                format!("{:+.2}%", r.bias_percent),
+            ]
+        })
+        .collect()
 }
