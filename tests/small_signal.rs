@@ -64,9 +64,29 @@ fn generated(w: &std::path::Path, car: &str) -> Folder {
 fn on_the_tall_car_the_other_car_and_the_smooth_car_it_is_within_2_percent() {
     let w = tempfile::tempdir().unwrap();
     for car in ["tall_car", "other_car", "smooth_car"] {
-        let (dev, _) = deviations(&generated(w.path(), car));
+        let folder = generated(w.path(), car);
+        let (dev, _) = deviations(&folder);
         for (what, d) in &dev {
             assert!(d.abs() < 0.02, "{car} {what}: {d:+.4}");
+        }
+        if car == "smooth_car" {
+            // The fixture's purpose: Akaike's criterion picks the brush axle somewhere, and
+            // its tangent lies more than 5% above the truth.
+            let (vf, cases) = folder.cases(&[], true).unwrap();
+            let tyre = folder.brush().unwrap();
+            let mut biased = 0;
+            for c in &cases {
+                let cs = cornering::run(&folder, &vf, c, Default::default()).unwrap();
+                let ax = axle::study(&cs, &tyre).unwrap();
+                for (i, key) in ["c1", "c2"].iter().enumerate() {
+                    let t = truth_of(&folder.data_dir, &c.case, key);
+                    let a = &ax.axles[i];
+                    if a.chosen == CurveKind::Brush && a.best().tangent.value / t - 1.0 > 0.05 {
+                        biased += 1;
+                    }
+                }
+            }
+            assert!(biased >= 1, "{biased}");
         }
     }
 }
