@@ -14,7 +14,22 @@ pub fn nonlinear(s: &Part2, head: &[&str]) -> Result<Section> {
         "2l",
         "Beyond the exercise: axle characteristics and a nonlinear single-track model",
     );
-    sec.p("Each steady-state run gives the axle forces Fy1 = m a_y b/l, Fy2 = m a_y a/l and the axle slip angles α1 = δ − β − a r/u, α2 = −β + b r/u at its own a_y, up to the last run (sensor offsets of 2c removed). Each axle's Fy(α) is fitted with a Magic-Formula curve (B, C, D, E), with the brush model of part 3 as an axle of two tyres (c_p, μ) and with a straight line, each with a free force offset, by argmin; Akaike's criterion AIC = n ln(SSR/n) + 2k chooses; these characteristics draw the handling diagram and drive the nonlinear model. The small-signal cornering stiffness does not depend on them: per axle, α = α0 + F/C + p3 F³ is fitted by weighted linear least squares with the residuals in α (where the noise is, weighted by the within-run noise) to the lowest runs, the window widening run by run while a χ² test of the residuals against that noise passes (p > 0.05), up to |a_y| = 4 m/s²; its interval adds the spread of the admissible alternatives (smaller windows, the linear form) to the nominal standard error, and the table says how much of it is model form. Items 2f-2k use the linear-range (secant) C1, C2 of 2c, as the exercise asks; the small-signal values are what a linear model valid at small inputs would use.");
+    sec.p(concat!(
+        "Each steady-state run gives the axle forces Fy1 = m a_y b/l, Fy2 = m a_y a/l and the axle ",
+        "slip angles α1 = δ − β − a r/u, α2 = −β + b r/u at its own a_y, up to the last run (sensor ",
+        "offsets of 2c removed). Each axle's Fy(α) is fitted with a Magic-Formula curve (B, C, D, ",
+        "E), with the brush model of part 3 as an axle of two tyres (c_p, μ) and with a straight ",
+        "line, each with a free force offset, by argmin; Akaike's criterion AIC = n ln(SSR/n) + 2k ",
+        "chooses; these characteristics draw the handling diagram and drive the nonlinear model. ",
+        "The small-signal cornering stiffness does not depend on them: per axle, α = α0 + F/C + p3 ",
+        "F³ is fitted by weighted linear least squares with the residuals in α (where the noise is, ",
+        "weighted by the within-run noise) to the lowest runs, the window widening run by run while ",
+        "a χ² test of the residuals against that noise passes (p > 0.05), up to |a_y| = 4 m/s²; its ",
+        "interval adds the spread of the admissible alternatives (smaller windows, the linear form) ",
+        "to the nominal standard error, and the table says how much of it is model form. Items ",
+        "2f-2k use the linear-range (secant) C1, C2 of 2c, as the exercise asks; the small-signal ",
+        "values are what a linear model valid at small inputs would use.",
+    ));
     sec.eq(
         "Fy = D sin(C atan(Bα − E(Bα − atan Bα))),   C_α = B·C·D",
         r"F_y = D \sin\left(C \arctan\left(B\alpha - E\,(B\alpha - \arctan B\alpha)\right)\right), \quad C_\alpha = B C D",
