@@ -356,8 +356,9 @@ fn at_0_1_m_s2_the_nonlinear_model_is_the_linear_one_with_the_tangent_stiffnesse
     let cs = cornering::run(&folder, &vf, &cases[0], Default::default()).unwrap();
     let ax = axle::study(&cs, &folder.brush().unwrap()).unwrap();
     let mut p = cs.params(2100.0);
-    p.c1 = ax.small_signal[0].value;
-    p.c2 = ax.small_signal[1].value;
+    // The characteristics' own tangents (the small-signal estimate is made without them).
+    p.c1 = ax.axles[0].best().curve.tangent();
+    p.c2 = ax.axles[1].best().curve.tangent();
     let (k, sigma) = (240_000.0, [p.c1 / 240_000.0, p.c2 / 240_000.0]);
     let nl = vdyn::model::axle::Nonlinear {
         p,
