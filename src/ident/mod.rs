@@ -10,6 +10,7 @@ pub mod frf_roll;
 pub mod frf_uncertainty;
 pub mod lsq;
 pub mod qp;
+pub mod small_signal;
 pub mod tyre;
 pub mod warning;
 

@@ -54,6 +54,38 @@ pub fn nonlinear(s: &Part2, head: &[&str]) -> Result<Section> {
             row("small-signal C2, 95% [N/rad]", cases, |c| {
                 iv(&c.axle.small_signal[1], 0)
             }),
+            row(
+                "small-signal window front / rear: runs, up to |a_y| [m/s²]",
+                cases,
+                |c| {
+                    let w = |e: &crate::ident::small_signal::SmallSignalFit| {
+                        format!("{}, {}", e.chosen.runs, f(e.chosen.max_abs_ay, 2))
+                    };
+                    format!("{} / {}", w(&c.axle.detail.front), w(&c.axle.detail.rear))
+                },
+            ),
+            row(
+                "model form in the interval C1 / C2 [% of the variance]",
+                cases,
+                |c| {
+                    format!(
+                        "{:.0} / {:.0}",
+                        100.0 * c.axle.detail.front.model_form_share,
+                        100.0 * c.axle.detail.rear.model_form_share
+                    )
+                },
+            ),
+            row(
+                "chosen characteristic's tangent against the small-signal C1 / C2 [%]",
+                cases,
+                |c| {
+                    format!(
+                        "{:+.1} / {:+.1}",
+                        c.axle.characteristic_vs_small_signal_percent[0],
+                        c.axle.characteristic_vs_small_signal_percent[1]
+                    )
+                },
+            ),
             row("secant C1 / C2 of 2c [N/rad]", cases, |c| {
                 format!(
                     "{} / {}",
@@ -61,7 +93,7 @@ pub fn nonlinear(s: &Part2, head: &[&str]) -> Result<Section> {
                     f(c.axle.secant[1].value, 0)
                 )
             }),
-            row("tangent against secant C1 / C2 [%]", cases, |c| {
+            row("small-signal against secant C1 / C2 [%]", cases, |c| {
                 format!(
                     "{:+.1} / {:+.1}",
                     c.axle.tangent_vs_secant_percent[0], c.axle.tangent_vs_secant_percent[1]
