@@ -456,7 +456,7 @@ fn side_by_side(runs: &[CorneringStudy], changes: &[cornering::CaseChange]) -> S
             c.c2_change_percent,
             c.eta_change_deg_per_g,
             c.cg_shift_rearwards_m.abs(),
-            if c.cg_shift_rearwards_m >= 0.0 { "rearwards" } else { "forwards" }
+            c.cg_shift.word()
         );
     }
     text

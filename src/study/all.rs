@@ -107,6 +107,8 @@ pub struct CaseStudy {
     pub lane_nonlinear: NonlinearRun,
     /// What explains the lane change's poorer fit.
     pub lane_gap: axle_study::GapExplanation,
+    /// Which side of the J-turn the lane change's fit lies, linear and nonlinear.
+    pub lane_gap_sides: super::verdict::LaneGapSides,
     /// Time-domain grey-box fits and their cross-validation.
     pub timedomain: super::timedomain::TimeDomainStudy,
 }
@@ -347,9 +349,14 @@ fn case_chain(
         ),
         lap.lap(),
     );
+    let lane_gap = axle_study::gap(&jn, &ln);
     Ok(CaseStudy {
         timedomain: td,
-        lane_gap: axle_study::gap(&jn, &ln),
+        lane_gap_sides: super::verdict::LaneGapSides::of(
+            lane_gap.linear_gap,
+            lane_gap.remaining_gap,
+        ),
+        lane_gap,
         jturn_nonlinear: jn,
         lane_nonlinear: ln,
         axle: ax,

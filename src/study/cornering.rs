@@ -7,6 +7,7 @@
 //! characteristic speed √(l/η) of an understeering car and the critical speed √(−l/η) of an
 //! oversteering one use the case's own wheelbase.
 
+use super::verdict::CgShift;
 use super::{percent_change, Folder, InputFile, Test, Warning};
 use crate::error::Result;
 use crate::ident::cornering::{self, CorneringResult, Formulation, Options, RadiusMode};
@@ -243,6 +244,8 @@ pub struct CaseChange {
     pub to: String,
     /// Change of a, positive when the CG moves rearwards [m].
     pub cg_shift_rearwards_m: f64,
+    /// The direction of that shift.
+    pub cg_shift: CgShift,
     /// Change of the rear axle load [%].
     pub rear_axle_load_change_percent: f64,
     /// Change of the front axle load [%].
@@ -280,6 +283,7 @@ pub fn changes(cases: &[CorneringStudy]) -> Vec<CaseChange> {
                 from: first.case.clone(),
                 to: c.case.clone(),
                 cg_shift_rearwards_m: c.result.a - first.result.a,
+                cg_shift: CgShift::of(c.result.a - first.result.a),
                 rear_axle_load_change_percent: percent_change(
                     first.vehicle.rear_axle_mass,
                     c.vehicle.rear_axle_mass,

@@ -13,6 +13,9 @@
 //! | [`RelaxEffect`], [`RelaxVerdict`] | 2j-2k | fit % and response-time error, rigid → relaxation model |
 //! | [`LaneVsJturn`] | 2k | the four fit pairs and the lane change's [`Reason`]s |
 //! | [`BestWorst`] | 2m | the smallest and largest of a named score |
+//! | [`LaneFit`], [`LaneGapSides`] | 2k+ | sign of the J-turn − lane-change a_y fit gap |
+//! | [`TruthCover`] | 2+ | the truth against an identified value's 95% interval |
+//! | [`CgShift`] | 2d | sign of the change of a between two loading cases |
 
 use serde::Serialize;
 
@@ -428,9 +431,124 @@ impl BestWorst {
     }
 }
 
+/// Where the lane change's a_y fit lies against the J-turn's, from their gap
+/// J-turn fit − lane-change fit [fit % points]: a gap ≥ 0 (zero included) puts the lane
+/// change lower, a negative gap higher.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LaneFit {
+    /// gap ≥ 0: the lane change fits no better than the J-turn.
+    Lower,
+    /// gap < 0: the lane change fits better than the J-turn.
+    Higher,
+}
+
+impl LaneFit {
+    /// The side of a J-turn − lane-change fit gap [fit % points].
+    pub fn of(jturn_minus_lane: f64) -> Self {
+        if jturn_minus_lane >= 0.0 {
+            LaneFit::Lower
+        } else {
+            LaneFit::Higher
+        }
+    }
+}
+
+/// The sides of the lane change's a_y fit, for the linear model and for the nonlinear model
+/// at the measured speed (item 2k, beyond the exercise).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct LaneGapSides {
+    /// Linear model.
+    pub linear: LaneFit,
+    /// Nonlinear model at the measured speed.
+    pub remaining: LaneFit,
+}
+
+impl LaneGapSides {
+    /// From the linear and the remaining gap [fit % points].
+    pub fn of(linear_gap: f64, remaining_gap: f64) -> Self {
+        LaneGapSides {
+            linear: LaneFit::of(linear_gap),
+            remaining: LaneFit::of(remaining_gap),
+        }
+    }
+}
+
+/// Whether a synthetic case's truth lies in an identified value's 95% interval (bounds
+/// included).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TruthCover {
+    /// lower ≤ truth ≤ upper.
+    Inside,
+    /// Outside the interval (or not comparable: NaN).
+    Outside,
+}
+
+impl TruthCover {
+    /// From the interval [lower, upper] and the truth, in the same unit.
+    pub fn of(ci95: [f64; 2], truth: f64) -> Self {
+        if ci95[0] <= truth && truth <= ci95[1] {
+            TruthCover::Inside
+        } else {
+            TruthCover::Outside
+        }
+    }
+}
+
+/// The direction the CG moves from one loading case to another, from the change of a (the
+/// distance front axle → CG) [m]: a change ≥ 0 (zero included) is rearwards.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CgShift {
+    /// Δa ≥ 0.
+    Rearwards,
+    /// Δa < 0.
+    Forwards,
+}
+
+impl CgShift {
+    /// From the change of a [m].
+    pub fn of(delta_a_m: f64) -> Self {
+        if delta_a_m >= 0.0 {
+            CgShift::Rearwards
+        } else {
+            CgShift::Forwards
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn lane_fit_at_a_zero_gap() {
+        assert_eq!(LaneFit::of(1e-9), LaneFit::Lower);
+        assert_eq!(LaneFit::of(0.0), LaneFit::Lower);
+        assert_eq!(LaneFit::of(-1e-9), LaneFit::Higher);
+        let s = LaneGapSides::of(2.0, -0.5);
+        assert_eq!((s.linear, s.remaining), (LaneFit::Lower, LaneFit::Higher));
+    }
+
+    #[test]
+    fn truth_cover_at_the_interval_bounds() {
+        let iv = [1.0, 2.0];
+        assert_eq!(TruthCover::of(iv, 1.0), TruthCover::Inside);
+        assert_eq!(TruthCover::of(iv, 2.0), TruthCover::Inside);
+        assert_eq!(TruthCover::of(iv, 1.5), TruthCover::Inside);
+        assert_eq!(TruthCover::of(iv, 1.0 - 1e-12), TruthCover::Outside);
+        assert_eq!(TruthCover::of(iv, 2.0 + 1e-12), TruthCover::Outside);
+        assert_eq!(TruthCover::of(iv, f64::NAN), TruthCover::Outside);
+        assert_eq!(TruthCover::of([3.0, 3.0], 3.0), TruthCover::Inside);
+    }
+
+    #[test]
+    fn cg_shift_at_no_change() {
+        assert_eq!(CgShift::of(1e-12), CgShift::Rearwards);
+        assert_eq!(CgShift::of(0.0), CgShift::Rearwards);
+        assert_eq!(CgShift::of(-1e-12), CgShift::Forwards);
+    }
 
     #[test]
     fn steer_at_its_tolerance() {

@@ -3,7 +3,8 @@
 //! report print these; the decisions themselves are made in [`super::verdict`] and by the
 //! producers of the warnings.
 
-use super::verdict::{SpecialSpeed, Steer};
+use super::manoeuvres::RunSpeed;
+use super::verdict::{CgShift, LaneFit, SpecialSpeed, Steer, TruthCover};
 use super::zeroing::{Zeros, LEAD_IN_MIN};
 use super::Warning;
 use crate::ident::warning::FitWarning;
@@ -53,6 +54,47 @@ impl fmt::Display for SpecialSpeed {
             SpecialSpeed::Characteristic { kmh } => write!(f, "characteristic speed {kmh:.1} km/h"),
             SpecialSpeed::Critical { kmh } => write!(f, "critical speed {kmh:.1} km/h"),
             SpecialSpeed::None => f.write_str("neutral: no characteristic speed"),
+        }
+    }
+}
+
+impl LaneFit {
+    /// "lower" or "higher": the lane change's fit against the J-turn's.
+    pub fn word(self) -> &'static str {
+        match self {
+            LaneFit::Lower => "lower",
+            LaneFit::Higher => "higher",
+        }
+    }
+}
+
+impl TruthCover {
+    /// "yes" or "no", the truth table's "truth inside" column.
+    pub fn word(self) -> &'static str {
+        match self {
+            TruthCover::Inside => "yes",
+            TruthCover::Outside => "no",
+        }
+    }
+}
+
+impl CgShift {
+    /// "rearwards" or "forwards".
+    pub fn word(self) -> &'static str {
+        match self {
+            CgShift::Rearwards => "rearwards",
+            CgShift::Forwards => "forwards",
+        }
+    }
+}
+
+/// "100 km/h", "measured mean 99.87 km/h" or "measured vx, sample by sample".
+impl fmt::Display for RunSpeed {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            RunSpeed::Constant { kmh } => write!(f, "{kmh} km/h"),
+            RunSpeed::MeasuredMean { kmh } => write!(f, "measured mean {kmh:.2} km/h"),
+            RunSpeed::MeasuredVarying => f.write_str("measured vx, sample by sample"),
         }
     }
 }

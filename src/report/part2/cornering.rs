@@ -206,11 +206,7 @@ pub fn understeer(s: &Part2, head: &[&str]) -> Section {
     };
     s2d.p(format!("{lead}{}.", and_list(&verdicts)));
     for ch in s.case_changes {
-        let dir = if ch.cg_shift_rearwards_m >= 0.0 {
-            "rearwards"
-        } else {
-            "forwards"
-        };
+        let dir = ch.cg_shift.word();
         let load = |x: f64| {
             if x >= 0.0 {
                 format!("rises by {}%", f(x, 0))

@@ -6,6 +6,7 @@ use crate::error::Result;
 use crate::plot;
 use crate::report::document::{fig, Section};
 use crate::report::text::{f, fill, iv};
+use crate::study::verdict::LaneFit;
 
 /// Section 2l.
 pub fn nonlinear(s: &Part2, head: &[&str]) -> Result<Section> {
@@ -116,13 +117,12 @@ pub fn nonlinear(s: &Part2, head: &[&str]) -> Result<Section> {
                 "{}: the linear model's a_y fit is {} points {} in the lane change than in the J-turn; the non-linear characteristics change the lane change's fit by {:+.1} points and following the measured speed by {:+.1} more, {}",
                 c.cornering.case,
                 f(gap.abs(), 1),
-                if gap >= 0.0 { "lower" } else { "higher" },
+                c.lane_gap_sides.linear.word(),
                 nonlin,
                 speed,
-                if left >= 0.0 {
-                    format!("leaving the nonlinear model's lane change {} points below its J-turn", f(left, 1))
-                } else {
-                    format!("after which the nonlinear model fits the lane change {} points better than its J-turn", f(-left, 1))
+                match c.lane_gap_sides.remaining {
+                    LaneFit::Lower => format!("leaving the nonlinear model's lane change {} points below its J-turn", f(left, 1)),
+                    LaneFit::Higher => format!("after which the nonlinear model fits the lane change {} points better than its J-turn", f(-left, 1)),
                 }
             )
         })

@@ -4,6 +4,7 @@
 use super::Part2;
 use crate::report::document::Section;
 use crate::stats::Interval;
+use crate::study::verdict::TruthCover;
 
 /// Section 2+.
 pub fn truth(s: &Part2) -> Section {
@@ -56,13 +57,7 @@ fn truth_rows(s: &Part2) -> Vec<Vec<String>> {
         };
         let ch = c.cornering.chosen();
         let dev = |x: f64, t: f64| format!("{:+.1}%", 100.0 * (x / t - 1.0));
-        let inside = |v: &Interval, t: f64| {
-            if v.ci95[0] <= t && t <= v.ci95[1] {
-                "yes"
-            } else {
-                "no"
-            }
-        };
+        let inside = |v: &Interval, t: f64| TruthCover::of(v.ci95, t).word();
         for (name, v, truth) in [
             ("C1 [N/rad]", ch.c1, tr.c1),
             ("C2 [N/rad]", ch.c2, tr.c2),
