@@ -34,7 +34,6 @@ pub fn and_list(items: &[String]) -> String {
     }
 }
 
-
 /// A paragraph template (a file next to the part that uses it, included at build time) with
 /// every `{name}` replaced by its value; the file's final newline is not part of the text.
 /// A placeholder with no value stays as it is, so a test of the rendered text sees it.
@@ -72,7 +71,6 @@ mod tests {
         assert_eq!(s(&["a", "b"]), "a and b");
         assert_eq!(s(&["a", "b", "c"]), "a, b and c");
     }
-
 
     #[test]
     fn fill_replaces_named_placeholders_and_drops_the_final_newline() {

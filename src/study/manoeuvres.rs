@@ -75,6 +75,30 @@ pub enum SpeedChoice {
     Varying,
 }
 
+/// The speed a manoeuvre's models actually ran at (worded in [`super::wording`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum RunSpeed {
+    /// A constant speed that was given (or the J-turn's default) [km/h].
+    Constant {
+        /// [km/h].
+        kmh: f64,
+    },
+    /// The mean of the measured vx, held constant [km/h].
+    MeasuredMean {
+        /// [km/h].
+        kmh: f64,
+    },
+    /// The measured vx, sample by sample.
+    MeasuredVarying,
+}
+
+/// summary.json keeps the speed as the sentence the report prints.
+impl Serialize for RunSpeed {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        s.collect_str(self)
+    }
+}
+
 /// Metrics of one model.
 #[derive(Clone, Copy, Debug, Serialize)]
 pub struct ModelMetrics {
@@ -148,8 +172,8 @@ pub struct ManoeuvreStudy {
     pub manoeuvre: Manoeuvre,
     /// The measurement file.
     pub input: InputFile,
-    /// Speed used: description.
-    pub speed: String,
+    /// The speed the models ran at.
+    pub speed: RunSpeed,
     /// The speed choice.
     pub speed_choice: SpeedChoice,
     /// Mean measured speed [m/s].
@@ -198,11 +222,15 @@ pub fn study(
     let (sp, desc) = match speed {
         SpeedChoice::Default if which == Manoeuvre::Jturn => (
             Speed::Constant(crate::units::kmh_to_ms(JTURN_SPEED_KMH)),
-            format!("{JTURN_SPEED_KMH} km/h"),
+            RunSpeed::Constant {
+                kmh: JTURN_SPEED_KMH,
+            },
         ),
         SpeedChoice::Default | SpeedChoice::Measured => (
             Speed::Constant(mean),
-            format!("measured mean {:.2} km/h", crate::units::ms_to_kmh(mean)),
+            RunSpeed::MeasuredMean {
+                kmh: crate::units::ms_to_kmh(mean),
+            },
         ),
         SpeedChoice::Varying => {
             if d.vx.iter().any(|v| *v <= 0.5) {
@@ -212,10 +240,7 @@ pub fn study(
                     "use a constant --speed",
                 ));
             }
-            (
-                Speed::Varying(d.vx.clone()),
-                "measured vx, sample by sample".into(),
-            )
+            (Speed::Varying(d.vx.clone()), RunSpeed::MeasuredVarying)
         }
         SpeedChoice::Kmh(v) => {
             if !(v.is_finite() && v > 0.0) {
@@ -227,7 +252,7 @@ pub fn study(
             }
             (
                 Speed::Constant(crate::units::kmh_to_ms(v)),
-                format!("{v} km/h"),
+                RunSpeed::Constant { kmh: v },
             )
         }
     };

@@ -189,7 +189,7 @@ fn jturn(cases: &[CaseStudy]) -> Result<Section> {
         "The measured steering drives both models at {}; each record is first zeroed on its straight lead-in, since the models start at rest and a sensor zero would otherwise count as model error: {}. {}",
         cases
             .first()
-            .map(|c| c.jturn.speed.clone())
+            .map(|c| c.jturn.speed.to_string())
             .unwrap_or_default(),
         cases
             .iter()
