@@ -423,15 +423,76 @@ impl CorneringResult {
     }
 }
 
-fn formulation(prob: &SteadyStateProblem, is: f64, what: &str) -> Result<Formulation> {
-    let np = if prob.free { 4 } else { 2 };
-    let (am, y) = prob.linear_form();
+/// The QP's bounds on (1/C1, 1/C2[, offsets]): lower and upper.
+fn qp_bounds(prob: &SteadyStateProblem) -> (Vec<f64>, Vec<f64>) {
     let mut lo = vec![1.0 / C_BOUNDS.1, 1.0 / C_BOUNDS.1];
     let mut hi = vec![1.0 / C_BOUNDS.0, 1.0 / C_BOUNDS.0];
     if prob.free {
         lo.extend([OFFSET_BOUNDS.0; 2]);
         hi.extend([OFFSET_BOUNDS.1; 2]);
     }
+    (lo, hi)
+}
+
+/// The goodness of fit of parameters p: (R² of the steer equation, R² of the β equation,
+/// RMS steer residual [rad at the road wheel], RMS β residual [rad]), each on the part of
+/// the signal the cornering stiffnesses explain (δ − l·κ and β − b·κ).
+fn goodness(prob: &SteadyStateProblem, p: &[f64]) -> [f64; 4] {
+    let l = prob.a + prob.b;
+    let r2 = |obs: &[f64], pred: &[f64]| {
+        let m = mean(obs);
+        let ss_tot: f64 = obs.iter().map(|v| (v - m).powi(2)).sum();
+        let ss_res: f64 = obs.iter().zip(pred).map(|(o, p)| (o - p).powi(2)).sum();
+        1.0 - ss_res / ss_tot
+    };
+    let (mut od, mut pd, mut ob, mut pb) = (vec![], vec![], vec![], vec![]);
+    for pt in &prob.points {
+        let (d, b) = prob.model(p, pt);
+        od.push(pt.delta - l * pt.kappa);
+        pd.push(d - l * pt.kappa);
+        ob.push(pt.beta - prob.b * pt.kappa);
+        pb.push(b - prob.b * pt.kappa);
+    }
+    let rms = |o: &[f64], q: &[f64]| {
+        (o.iter().zip(q).map(|(a, b)| (a - b).powi(2)).sum::<f64>() / o.len() as f64).sqrt()
+    };
+    [r2(&od, &pd), r2(&ob, &pb), rms(&od, &pd), rms(&ob, &pb)]
+}
+
+/// Jackknife over the runs: the QP without each run in turn (the problem is linear in
+/// 1/C1, 1/C2, so the QP gives each leave-one-run-out estimate exactly). Returns the
+/// leave-one-out C1, C2 [N/rad] and η [deg/g]; empty below four runs.
+fn jackknife(prob: &SteadyStateProblem, lo: &[f64], hi: &[f64]) -> [Vec<f64>; 3] {
+    let l = prob.a + prob.b;
+    let mut runs: Vec<usize> = prob.points.iter().map(|p| p.run).collect();
+    runs.sort_unstable();
+    runs.dedup();
+    let mut jc1 = Vec::new();
+    let mut jc2 = Vec::new();
+    let mut jeta = Vec::new();
+    if runs.len() >= 4 {
+        for &r in &runs {
+            let sub = SteadyStateProblem {
+                points: prob.points.iter().filter(|p| p.run != r).copied().collect(),
+                ..prob.clone()
+            };
+            let (am, y) = sub.linear_form();
+            if let Ok(x) = qp::bounded_lsq(&am, &y, lo, hi) {
+                let (a, b) = (1.0 / x[0], 1.0 / x[1]);
+                jc1.push(a);
+                jc2.push(b);
+                jeta.push(crate::units::deg_per_g(
+                    prob.m / l * (prob.b / a - prob.a / b),
+                ));
+            }
+        }
+    }
+    [jc1, jc2, jeta]
+}
+
+fn formulation(prob: &SteadyStateProblem, is: f64, what: &str) -> Result<Formulation> {
+    let (am, y) = prob.linear_form();
+    let (lo, hi) = qp_bounds(prob);
     let x = qp::bounded_lsq(&am, &y, &lo, &hi)?;
     let qp_c = [1.0 / x[0], 1.0 / x[1]];
     // argmin from a deliberately rough start (±30% of the QP answer, offsets at zero).
@@ -463,49 +524,8 @@ fn formulation(prob: &SteadyStateProblem, is: f64, what: &str) -> Result<Formula
     ];
     let se = lsq::delta_variance(&cov2, &g).max(0.0).sqrt();
     let to_deg_g = crate::units::deg_per_g(1.0);
-    let r2 = |obs: &[f64], pred: &[f64]| {
-        let m = mean(obs);
-        let ss_tot: f64 = obs.iter().map(|v| (v - m).powi(2)).sum();
-        let ss_res: f64 = obs.iter().zip(pred).map(|(o, p)| (o - p).powi(2)).sum();
-        1.0 - ss_res / ss_tot
-    };
-    let (mut od, mut pd, mut ob, mut pb) = (vec![], vec![], vec![], vec![]);
-    for pt in &prob.points {
-        let (d, b) = prob.model(&p, pt);
-        od.push(pt.delta - l * pt.kappa);
-        pd.push(d - l * pt.kappa);
-        ob.push(pt.beta - prob.b * pt.kappa);
-        pb.push(b - prob.b * pt.kappa);
-    }
-    let rms = |o: &[f64], q: &[f64]| {
-        (o.iter().zip(q).map(|(a, b)| (a - b).powi(2)).sum::<f64>() / o.len() as f64).sqrt()
-    };
-    let _ = np;
-    // Jackknife over the runs: the QP without each run in turn (the problem is linear in
-    // 1/C1, 1/C2, so the QP gives each leave-one-run-out estimate exactly).
-    let mut runs: Vec<usize> = prob.points.iter().map(|p| p.run).collect();
-    runs.sort_unstable();
-    runs.dedup();
-    let mut jc1 = Vec::new();
-    let mut jc2 = Vec::new();
-    let mut jeta = Vec::new();
-    if runs.len() >= 4 {
-        for &r in &runs {
-            let sub = SteadyStateProblem {
-                points: prob.points.iter().filter(|p| p.run != r).copied().collect(),
-                ..prob.clone()
-            };
-            let (am, y) = sub.linear_form();
-            if let Ok(x) = qp::bounded_lsq(&am, &y, &lo, &hi) {
-                let (a, b) = (1.0 / x[0], 1.0 / x[1]);
-                jc1.push(a);
-                jc2.push(b);
-                jeta.push(crate::units::deg_per_g(
-                    prob.m / l * (prob.b / a - prob.a / b),
-                ));
-            }
-        }
-    }
+    let [r2_steer, r2_beta, rms_steer, rms_beta] = goodness(prob, &p);
+    let [jc1, jc2, jeta] = jackknife(prob, &lo, &hi);
     let noise_se = |k: usize| fit.estimates[k].std_err;
     let u_c1 = crate::ident::Uncertain::new("C1", p[0], noise_se(0), fit.dof, &jc1, 0.0);
     let u_c2 = crate::ident::Uncertain::new("C2", p[1], noise_se(1), fit.dof, &jc2, 0.0);
@@ -575,10 +595,10 @@ fn formulation(prob: &SteadyStateProblem, is: f64, what: &str) -> Result<Formula
             ci95: [fit.estimates[2].ci95[0] * is, fit.estimates[2].ci95[1] * is],
         }),
         beta_offset,
-        r2_steer: r2(&od, &pd),
-        r2_beta: r2(&ob, &pb),
-        rms_steer: rms(&od, &pd) * is,
-        rms_beta: rms(&ob, &pb),
+        r2_steer,
+        r2_beta,
+        rms_steer: rms_steer * is,
+        rms_beta,
         qp_c1_c2: qp_c,
         qp_argmin_difference: diff,
         uncertainty: vec![u_c1, u_c2, u_eta],
@@ -587,26 +607,13 @@ fn formulation(prob: &SteadyStateProblem, is: f64, what: &str) -> Result<Formula
     })
 }
 
-/// Identifies C1 and C2 from a steady-state circular test.
-pub fn fit(d: &HandlingData, veh: &VehicleCase, opts: Options) -> Result<CorneringResult> {
+/// The runs whose |a_y| lies in the options' range; an error when fewer than three do.
+fn select_runs<'a>(
+    d: &HandlingData,
+    runs: &'a [RunMean],
+    opts: &Options,
+) -> Result<Vec<&'a RunMean>> {
     let path = &d.path;
-    if !(opts.ay_min >= 0.0 && opts.ay_max > opts.ay_min) {
-        return Err(Error::input(
-            "--ay-min/--ay-max",
-            format!("empty a_y range [{}, {}] m/s²", opts.ay_min, opts.ay_max),
-            "choose 0 ≤ ay-min < ay-max, e.g. --ay-max 4",
-        ));
-    }
-    let runs = run_means(d)?;
-    let radius = radius_summary(&runs);
-    let mut warnings = Vec::new();
-    if radius.max / radius.min - 1.0 > RADIUS_SPREAD_WARNING {
-        warnings.push(FitWarning::RadiusSpread {
-            percent: 100.0 * (radius.max / radius.min - 1.0),
-            min: radius.min,
-            max: radius.max,
-        });
-    }
     let used: Vec<&RunMean> = runs
         .iter()
         .filter(|r| r.ay.abs() >= opts.ay_min && r.ay.abs() <= opts.ay_max)
@@ -638,6 +645,20 @@ pub fn fit(d: &HandlingData, veh: &VehicleCase, opts: Options) -> Result<Corneri
             "widen the range or add runs",
         ));
     }
+    Ok(used)
+}
+
+/// The points of the fit: one per used run (its means, σ shrunk by √n) or, with
+/// `opts.samples`, one per sample of a used run; σ from the pooled within-run standard
+/// deviations of all runs (floored for noise-free data), δ at the road wheel [rad].
+fn points_of(
+    d: &HandlingData,
+    runs: &[RunMean],
+    used: &[&RunMean],
+    radius: &RadiusSummary,
+    veh: &VehicleCase,
+    opts: &Options,
+) -> Vec<Point> {
     // Noise levels: pooled within-run standard deviations (floored for noise-free data).
     let pool = |f: &dyn Fn(&RunMean) -> f64| {
         let num: f64 = runs.iter().map(|r| f(r).powi(2) * (r.n - 1) as f64).sum();
@@ -647,7 +668,6 @@ pub fn fit(d: &HandlingData, veh: &VehicleCase, opts: Options) -> Result<Corneri
     let sd_ds = pool(&|r| r.sd_delta_s);
     let sd_b = pool(&|r| r.sd_beta);
     let is = veh.steering_ratio;
-    let run_ids: Vec<usize> = used.iter().map(|r| r.run).collect();
     let kappa_of = |r: &RunMean| match opts.radius {
         RadiusMode::Average => r.direction() / radius.average,
         RadiusMode::PerRun => 1.0 / r.radius_v_r,
@@ -656,7 +676,7 @@ pub fn fit(d: &HandlingData, veh: &VehicleCase, opts: Options) -> Result<Corneri
     if opts.samples {
         let run = d.run.as_ref().expect("checked in run_means");
         let beta = d.beta.as_ref().expect("checked in run_means");
-        for r in &used {
+        for r in used {
             let k = kappa_of(r);
             for i in 0..d.len() {
                 if run[i].round() as usize == r.run {
@@ -673,7 +693,7 @@ pub fn fit(d: &HandlingData, veh: &VehicleCase, opts: Options) -> Result<Corneri
             }
         }
     } else {
-        for r in &used {
+        for r in used {
             let sq = (r.n as f64).sqrt();
             points.push(Point {
                 run: r.run,
@@ -686,35 +706,25 @@ pub fn fit(d: &HandlingData, veh: &VehicleCase, opts: Options) -> Result<Corneri
             });
         }
     }
-    let what = path.display().to_string();
+    points
+}
+
+/// The second stage of the weighting, scaling each point's σ in place.
+fn reweight(points: &mut [Point], veh: &VehicleCase) -> Result<()> {
     // Second stage of the weighting: the scatter of each channel about the model (equation
     // error: driver, small nonlinearities) can exceed the sensor noise; each channel's noise
     // level is scaled up by its own residual RMS from a first free-intercept solve, so that
     // neither channel dominates by an over-optimistic weight.
     let first = SteadyStateProblem {
-        points: points.clone(),
+        points: points.to_vec(),
         m: veh.mass(),
         a: veh.a(),
         b: veh.b(),
         free: true,
     };
     let (am, y) = first.linear_form();
-    let x = qp::bounded_lsq(
-        &am,
-        &y,
-        &[
-            1.0 / C_BOUNDS.1,
-            1.0 / C_BOUNDS.1,
-            OFFSET_BOUNDS.0,
-            OFFSET_BOUNDS.0,
-        ],
-        &[
-            1.0 / C_BOUNDS.0,
-            1.0 / C_BOUNDS.0,
-            OFFSET_BOUNDS.1,
-            OFFSET_BOUNDS.1,
-        ],
-    )?;
+    let (lo, hi) = qp_bounds(&first);
+    let x = qp::bounded_lsq(&am, &y, &lo, &hi)?;
     let res = first.residuals(&[1.0 / x[0], 1.0 / x[1], x[2], x[3]]);
     let dof_share = (res.len() as f64 - 4.0).max(1.0) / res.len() as f64;
     let ch = |k: usize| {
@@ -724,10 +734,39 @@ pub fn fit(d: &HandlingData, veh: &VehicleCase, opts: Options) -> Result<Corneri
             .sqrt()
     };
     let (fd, fb) = (ch(0), ch(1));
-    for p in &mut points {
+    for p in points.iter_mut() {
         p.sigma_delta *= fd;
         p.sigma_beta *= fb;
     }
+    Ok(())
+}
+
+/// Identifies C1 and C2 from a steady-state circular test.
+pub fn fit(d: &HandlingData, veh: &VehicleCase, opts: Options) -> Result<CorneringResult> {
+    let path = &d.path;
+    if !(opts.ay_min >= 0.0 && opts.ay_max > opts.ay_min) {
+        return Err(Error::input(
+            "--ay-min/--ay-max",
+            format!("empty a_y range [{}, {}] m/s²", opts.ay_min, opts.ay_max),
+            "choose 0 ≤ ay-min < ay-max, e.g. --ay-max 4",
+        ));
+    }
+    let runs = run_means(d)?;
+    let radius = radius_summary(&runs);
+    let mut warnings = Vec::new();
+    if radius.max / radius.min - 1.0 > RADIUS_SPREAD_WARNING {
+        warnings.push(FitWarning::RadiusSpread {
+            percent: 100.0 * (radius.max / radius.min - 1.0),
+            min: radius.min,
+            max: radius.max,
+        });
+    }
+    let used = select_runs(d, &runs, &opts)?;
+    let run_ids: Vec<usize> = used.iter().map(|r| r.run).collect();
+    let is = veh.steering_ratio;
+    let mut points = points_of(d, &runs, &used, &radius, veh, &opts);
+    let what = path.display().to_string();
+    reweight(&mut points, veh)?;
     let mk = |free| SteadyStateProblem {
         points: points.clone(),
         m: veh.mass(),
