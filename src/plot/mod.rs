@@ -397,10 +397,9 @@ fn decimate(pts: Vec<(f64, f64)>, buckets: usize) -> Vec<(f64, f64)> {
     out
 }
 
-fn draw_panel<DB: DrawingBackend>(
-    p: &Panel,
-    area: &DrawingArea<DB, Shift>,
-) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+/// The axis ranges of a panel (in its log/linear coordinates), wide enough for every
+/// series and its error bars.
+fn panel_ranges(p: &Panel) -> ((f64, f64), (f64, f64)) {
     let xs = p.series.iter().flat_map(|s| s.x.iter().copied());
     let ys = p.series.iter().flat_map(|s| {
         let e = s.err.clone().unwrap_or_default();
@@ -414,6 +413,42 @@ fn draw_panel<DB: DrawingBackend>(
     });
     let (x0, x1) = range(xs, p.xrange, p.xlog);
     let (y0, y1) = range(ys, p.yrange, p.ylog);
+    ((x0, x1), (y0, y1))
+}
+
+/// The legend's sample of a series style, drawn at (x, y) in pixels.
+fn legend_glyph<DB: DrawingBackend>(
+    st: Style,
+    color: RGBColor,
+    x: i32,
+    y: i32,
+) -> DynElement<'static, DB, (i32, i32)> {
+    match st {
+        Style::Points | Style::Faint => Circle::new((x + 10, y), 4, color.filled()).into_dyn(),
+        Style::Crosses => Cross::new((x + 10, y), 4, color.stroke_width(2)).into_dyn(),
+        Style::Solid => {
+            PathElement::new(vec![(x, y), (x + 22, y)], color.stroke_width(2)).into_dyn()
+        }
+        Style::Dashed => {
+            DashedPathElement::new(vec![(x, y), (x + 24, y)], 7, 4, color.stroke_width(2))
+                .into_dyn()
+        }
+        Style::Dotted => {
+            DashedPathElement::new(vec![(x, y), (x + 24, y)], 2, 3, color.stroke_width(2))
+                .into_dyn()
+        }
+        Style::LongDash => {
+            DashedPathElement::new(vec![(x, y), (x + 24, y)], 12, 4, color.stroke_width(2))
+                .into_dyn()
+        }
+    }
+}
+
+fn draw_panel<DB: DrawingBackend>(
+    p: &Panel,
+    area: &DrawingArea<DB, Shift>,
+) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let ((x0, x1), (y0, y1)) = panel_ranges(p);
     let mut chart = ChartBuilder::on(area)
         .margin(10)
         .x_label_area_size(42)
@@ -519,40 +554,8 @@ fn draw_panel<DB: DrawingBackend>(
         if let Some(label) = &s.label {
             has_legend = true;
             let st = s.style;
-            anno.label(label.as_str()).legend(move |(x, y)| {
-                let e: DynElement<'static, DB, (i32, i32)> = match st {
-                    Style::Points | Style::Faint => {
-                        Circle::new((x + 10, y), 4, color.filled()).into_dyn()
-                    }
-                    Style::Crosses => Cross::new((x + 10, y), 4, color.stroke_width(2)).into_dyn(),
-                    Style::Solid => {
-                        PathElement::new(vec![(x, y), (x + 22, y)], color.stroke_width(2))
-                            .into_dyn()
-                    }
-                    Style::Dashed => DashedPathElement::new(
-                        vec![(x, y), (x + 24, y)],
-                        7,
-                        4,
-                        color.stroke_width(2),
-                    )
-                    .into_dyn(),
-                    Style::Dotted => DashedPathElement::new(
-                        vec![(x, y), (x + 24, y)],
-                        2,
-                        3,
-                        color.stroke_width(2),
-                    )
-                    .into_dyn(),
-                    Style::LongDash => DashedPathElement::new(
-                        vec![(x, y), (x + 24, y)],
-                        12,
-                        4,
-                        color.stroke_width(2),
-                    )
-                    .into_dyn(),
-                };
-                e
-            });
+            anno.label(label.as_str())
+                .legend(move |(x, y)| legend_glyph::<DB>(st, color, x, y));
         }
     }
     if has_legend {
