@@ -8,7 +8,30 @@ use crate::model::halfcar::out;
 use crate::signal::iso8608;
 use crate::signal::road::{TrackAnalysis, BAND};
 
-fn panel(tr: &Trace, ylabel: &str, chans: &[(usize, &str, f64, f64)]) -> Panel {
+/// One channel of a time-history panel: the output index, its label, an offset subtracted
+/// from it and a scale applied after (to the panel's unit).
+type Channel<'a> = (usize, &'a str, f64, f64);
+
+/// A figure of time-history panels of one trace, each given as its y label and channels.
+fn trace_figure(
+    stem: &str,
+    number: &str,
+    title: &str,
+    tr: &Trace,
+    panels: &[(&str, &[Channel])],
+) -> Figure {
+    Figure::new(
+        stem,
+        number,
+        title,
+        panels
+            .iter()
+            .map(|(y, chans)| panel(tr, y, chans))
+            .collect(),
+    )
+}
+
+fn panel(tr: &Trace, ylabel: &str, chans: &[Channel]) -> Panel {
     let mut p = Panel::new("time t [s]", ylabel);
     for (o, label, offset, scale) in chans {
         p.line(
@@ -27,7 +50,7 @@ pub fn flat(tr: &Trace, preload: bool) -> Figure {
     } else {
         "without preload"
     };
-    Figure::new(
+    trace_figure(
         &format!(
             "fig_1d_flat_{}",
             if preload { "preload" } else { "no_preload" }
@@ -38,9 +61,9 @@ pub fn flat(tr: &Trace, preload: bool) -> Figure {
             "Figure 1d.1"
         },
         &format!("flat road, {what}"),
-        vec![
-            panel(
-                tr,
+        tr,
+        &[
+            (
                 "acceleration [m/s²]",
                 &[
                     (out::ACC_CG, "body CG", 0.0, 1.0),
@@ -48,16 +71,14 @@ pub fn flat(tr: &Trace, preload: bool) -> Figure {
                     (out::ACC_S2, "body above rear axle", 0.0, 1.0),
                 ],
             ),
-            panel(
-                tr,
+            (
                 "acceleration [m/s²]",
                 &[
                     (out::ACC_U1, "front unsprung mass", 0.0, 1.0),
                     (out::ACC_U2, "rear unsprung mass", 0.0, 1.0),
                 ],
             ),
-            panel(
-                tr,
+            (
                 "deflection, compression + [mm]",
                 &[
                     (out::DEF_S1, "front suspension", 0.0, 1e3),
@@ -66,8 +87,7 @@ pub fn flat(tr: &Trace, preload: bool) -> Figure {
                     (out::DEF_T2, "rear tyre", 0.0, 1e3),
                 ],
             ),
-            panel(
-                tr,
+            (
                 "tyre force [kN]",
                 &[
                     (out::FT1, "front tyre", 0.0, 1e-3),
@@ -186,13 +206,13 @@ pub fn road_psd(tracks: &[TrackAnalysis]) -> Figure {
 
 /// Figure 1g: the ride over the measured road, time histories.
 pub fn ride(tr: &Trace, st_front: f64, st_rear: f64) -> Figure {
-    Figure::new(
+    trace_figure(
         "fig_1g_ride",
         "Figure 1g.1",
         "ride over the measured left track",
-        vec![
-            panel(
-                tr,
+        tr,
+        &[
+            (
                 "acceleration [m/s²]",
                 &[
                     (out::ACC_CG, "body CG", 0.0, 1.0),
@@ -200,21 +220,18 @@ pub fn ride(tr: &Trace, st_front: f64, st_rear: f64) -> Figure {
                     (out::ACC_U2, "rear unsprung", 0.0, 1.0),
                 ],
             ),
-            panel(
-                tr,
+            (
                 "pitch acceleration [rad/s²]",
                 &[(out::ACC_PITCH, "θ̈", 0.0, 1.0)],
             ),
-            panel(
-                tr,
+            (
                 "suspension deflection [mm]",
                 &[
                     (out::DEF_S1, "front", 0.0, 1e3),
                     (out::DEF_S2, "rear", 0.0, 1e3),
                 ],
             ),
-            panel(
-                tr,
+            (
                 "dynamic tyre force [kN]",
                 &[
                     (out::FT1, "front", st_front, 1e-3),
