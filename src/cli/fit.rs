@@ -455,7 +455,7 @@ fn side_by_side(runs: &[CorneringStudy], changes: &[cornering::CaseChange]) -> S
             c.c1_change_percent,
             c.c2_change_percent,
             c.eta_change_deg_per_g,
-            c.cg_shift_rearwards_m.abs(),
+            c.cg_shift.distance_m(),
             c.cg_shift.word()
         );
     }

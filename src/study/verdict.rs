@@ -496,24 +496,35 @@ impl TruthCover {
     }
 }
 
-/// The direction the CG moves from one loading case to another, from the change of a (the
-/// distance front axle → CG) [m]: a change ≥ 0 (zero included) is rearwards.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
+/// The direction and distance the CG moves from one loading case to another, from the
+/// change Δa of a (the distance front axle → CG) [m]: Δa ≥ 0 (zero included) is rearwards.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(tag = "direction", rename_all = "snake_case")]
 pub enum CgShift {
-    /// Δa ≥ 0.
-    Rearwards,
-    /// Δa < 0.
-    Forwards,
+    /// Δa ≥ 0, by `m` = Δa [m].
+    Rearwards {
+        /// [m], ≥ 0.
+        m: f64,
+    },
+    /// Δa < 0, by `m` = −Δa [m].
+    Forwards {
+        /// [m], > 0.
+        m: f64,
+    },
 }
 
 impl CgShift {
     /// From the change of a [m].
     pub fn of(delta_a_m: f64) -> Self {
-        if delta_a_m >= 0.0 {
-            CgShift::Rearwards
-        } else {
-            CgShift::Forwards
+        match delta_a_m >= 0.0 {
+            true => CgShift::Rearwards { m: delta_a_m },
+            false => CgShift::Forwards { m: -delta_a_m },
+        }
+    }
+    /// The distance moved [m], ≥ 0.
+    pub fn distance_m(self) -> f64 {
+        match self {
+            CgShift::Rearwards { m } | CgShift::Forwards { m } => m,
         }
     }
 }
@@ -545,9 +556,10 @@ mod tests {
 
     #[test]
     fn cg_shift_at_no_change() {
-        assert_eq!(CgShift::of(1e-12), CgShift::Rearwards);
-        assert_eq!(CgShift::of(0.0), CgShift::Rearwards);
-        assert_eq!(CgShift::of(-1e-12), CgShift::Forwards);
+        assert_eq!(CgShift::of(1e-12), CgShift::Rearwards { m: 1e-12 });
+        assert_eq!(CgShift::of(0.0), CgShift::Rearwards { m: 0.0 });
+        assert_eq!(CgShift::of(-1e-12), CgShift::Forwards { m: 1e-12 });
+        assert_eq!(CgShift::of(-0.05).distance_m(), 0.05);
     }
 
     #[test]

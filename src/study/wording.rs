@@ -82,8 +82,8 @@ impl CgShift {
     /// "rearwards" or "forwards".
     pub fn word(self) -> &'static str {
         match self {
-            CgShift::Rearwards => "rearwards",
-            CgShift::Forwards => "forwards",
+            CgShift::Rearwards { .. } => "rearwards",
+            CgShift::Forwards { .. } => "forwards",
         }
     }
 }

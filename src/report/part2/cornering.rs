@@ -228,7 +228,7 @@ pub fn understeer(s: &Part2, head: &[&str]) -> Section {
             "From {} to {} the CG moves {} m {dir}, the rear axle load {} and the front axle load {}: C1 changes by {:+.0}%, C2 by {:+.0}% (load-dependent cornering stiffness), and the understeer gradient by {:+.3} deg/g — {closer}.",
             ch.from,
             ch.to,
-            f(ch.cg_shift_rearwards_m.abs(), 3),
+            f(ch.cg_shift.distance_m(), 3),
             load(ch.rear_axle_load_change_percent),
             load(ch.front_axle_load_change_percent),
             ch.c1_change_percent,
