@@ -88,22 +88,16 @@ fn fit_range(range: (f64, f64)) -> String {
 /// Figure 2c: residuals of the run means against the default model.
 pub fn residuals(st: &CorneringStudy, num: &str) -> Figure {
     let (case, s, range) = (&st.case, &st.series.residuals, range(st));
-    let mut p1 = Panel::new("lateral acceleration a_y [m/s²]", "δ_s residual [deg]");
-    let mut p2 = Panel::new("lateral acceleration a_y [m/s²]", "β residual [deg]");
-    p1.add(Series::new(
-        "run means",
-        s.ay.clone(),
-        s.steer_deg.clone(),
-        Style::Points,
-        1,
-    ));
-    p2.add(Series::new(
-        "run means",
-        s.ay.clone(),
-        s.beta_deg.clone(),
-        Style::Points,
-        2,
-    ));
+    let panel = |ylabel: &str, y: &[f64], color: usize| {
+        Panel::over(
+            "lateral acceleration a_y [m/s²]",
+            ylabel,
+            &s.ay,
+            vec![("run means", y.to_vec(), Style::Points, color)],
+        )
+    };
+    let mut p1 = panel("δ_s residual [deg]", &s.steer_deg, 1);
+    let mut p2 = panel("β residual [deg]", &s.beta_deg, 2);
     for p in [&mut p1, &mut p2] {
         let lim = s.extent;
         p.add(Series::new(

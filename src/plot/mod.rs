@@ -172,6 +172,20 @@ impl Panel {
         self
     }
 
+    /// A panel of series over one shared x, each given as (label, y, style, colour).
+    pub fn over(
+        xlabel: &str,
+        ylabel: &str,
+        x: &[f64],
+        series: Vec<(&str, Vec<f64>, Style, usize)>,
+    ) -> Self {
+        let mut p = Panel::new(xlabel, ylabel);
+        for (label, y, style, color) in series {
+            p.add(Series::new(label, x.to_vec(), y, style, color));
+        }
+        p
+    }
+
     /// Adds a series with explicit style and colour.
     pub fn add(&mut self, s: Series) -> &mut Self {
         self.series.push(s);

@@ -1,57 +1,34 @@
 //! Figures of the manoeuvres (exercise 2j-2k).
 
-use super::{Figure, Panel, Series, Style};
+use super::{Figure, Panel, Style};
 use crate::study::manoeuvres::{Manoeuvre, ManoeuvreStudy};
 
 /// Figure 2j.1 or 2k.1: measured a_y and r with both models.
 pub fn manoeuvre(res: &ManoeuvreStudy) -> Figure {
     let d = &res.data;
     let s = &res.sims;
-    let mut pa = Panel::new("time t [s]", "lateral acceleration a_y [m/s²]");
-    let mut pr = Panel::new("time t [s]", "yaw velocity r [deg/s]");
-    pa.add(Series::new(
-        "measured",
-        d.t.clone(),
-        d.ay.clone(),
-        Style::Solid,
-        0,
-    ));
-    pa.add(Series::new(
-        "model, no relaxation",
-        d.t.clone(),
-        s[0].clone(),
-        Style::Dashed,
-        1,
-    ));
-    pa.add(Series::new(
-        "model, relaxation",
-        d.t.clone(),
-        s[2].clone(),
-        Style::Dotted,
-        2,
-    ));
+    // Measured, rigid and relaxation model of one channel, over time.
+    let panel = |ylabel: &str, [measured, rigid, relaxed]: [Vec<f64>; 3]| {
+        Panel::over(
+            "time t [s]",
+            ylabel,
+            &d.t,
+            vec![
+                ("measured", measured, Style::Solid, 0),
+                ("model, no relaxation", rigid, Style::Dashed, 1),
+                ("model, relaxation", relaxed, Style::Dotted, 2),
+            ],
+        )
+    };
+    let mut pa = panel(
+        "lateral acceleration a_y [m/s²]",
+        [d.ay.clone(), s[0].clone(), s[2].clone()],
+    );
     let deg = |x: &[f64]| x.iter().map(|v| v.to_degrees()).collect::<Vec<_>>();
-    pr.add(Series::new(
-        "measured",
-        d.t.clone(),
-        deg(&d.r),
-        Style::Solid,
-        0,
-    ));
-    pr.add(Series::new(
-        "model, no relaxation",
-        d.t.clone(),
-        deg(&s[1]),
-        Style::Dashed,
-        1,
-    ));
-    pr.add(Series::new(
-        "model, relaxation",
-        d.t.clone(),
-        deg(&s[3]),
-        Style::Dotted,
-        2,
-    ));
+    let pr = panel(
+        "yaw velocity r [deg/s]",
+        [deg(&d.r), deg(&s[1]), deg(&s[3])],
+    );
     let (stem, num, what) = if res.manoeuvre == Manoeuvre::Jturn {
         (
             format!("fig_2j_jturn_{}", res.case),
