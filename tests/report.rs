@@ -455,6 +455,17 @@ fn report_of_another_vehicle_is_true_for_that_vehicle() {
             k["verdict"]["worse"], worse,
             "{name}: lane change vs J-turn"
         );
+        // The lane change's side of the J-turn fit, from the sign of each gap (0 is lower).
+        let side = |v: &Value| {
+            if v.as_f64().unwrap() >= 0.0 {
+                "lower"
+            } else {
+                "higher"
+            }
+        };
+        let (gap, sides) = (&c["lane_gap"], &c["lane_gap_sides"]);
+        assert_eq!(sides["linear"], side(&gap["linear_gap"]), "{name}");
+        assert_eq!(sides["remaining"], side(&gap["remaining_gap"]), "{name}");
         assert!(
             md.contains(&format!("{name} is {adjective} (")),
             "{name}: the report words its verdict {verdict} as '{adjective}'"
@@ -467,6 +478,14 @@ fn report_of_another_vehicle_is_true_for_that_vehicle() {
         "the fixture's intent"
     );
     assert!(!md.contains("Every case is understeered"));
+    // The CG shift of every case against the first: direction from the sign of Δa (0 is
+    // rearwards), distance |Δa| exactly (the same number).
+    for ch in summary["case_changes"].as_array().unwrap() {
+        let da = ch["cg_shift_rearwards_m"].as_f64().unwrap();
+        let dir = if da >= 0.0 { "rearwards" } else { "forwards" };
+        assert_eq!(ch["cg_shift"]["direction"], dir, "{ch}");
+        assert_eq!(ch["cg_shift"]["m"].as_f64().unwrap(), da.abs(), "{ch}");
+    }
 
     // (c) No parameter value of the bundled vehicle, half car or tyre appears.
     let tokens: Vec<&str> = md
