@@ -206,11 +206,7 @@ pub fn understeer(s: &Part2, head: &[&str]) -> Section {
     };
     s2d.p(format!("{lead}{}.", and_list(&verdicts)));
     for ch in s.case_changes {
-        let dir = if ch.cg_shift_rearwards_m >= 0.0 {
-            "rearwards"
-        } else {
-            "forwards"
-        };
+        let dir = ch.cg_shift.word();
         let load = |x: f64| {
             if x >= 0.0 {
                 format!("rises by {}%", f(x, 0))
@@ -232,7 +228,7 @@ pub fn understeer(s: &Part2, head: &[&str]) -> Section {
             "From {} to {} the CG moves {} m {dir}, the rear axle load {} and the front axle load {}: C1 changes by {:+.0}%, C2 by {:+.0}% (load-dependent cornering stiffness), and the understeer gradient by {:+.3} deg/g — {closer}.",
             ch.from,
             ch.to,
-            f(ch.cg_shift_rearwards_m.abs(), 3),
+            f(ch.cg_shift.distance_m(), 3),
             load(ch.rear_axle_load_change_percent),
             load(ch.front_axle_load_change_percent),
             ch.c1_change_percent,
