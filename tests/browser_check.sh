@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Opens results/index.html in headless Chromium and fails if a figure renders with zero
 # size, the page requests any other file, or a script error occurred; saves a screenshot.
+# The page's sort check runs only when asked (#vdyn-check); a plain load, as a reader opens
+# the page, must leave the sortable table's rows in the order the file wrote them.
 # Usage: tests/browser_check.sh [DIR]
 set -euo pipefail
 dir="${1:-results}"
@@ -13,12 +15,22 @@ trap 'rm -rf "$profile"' EXIT
 flags=(--headless --no-sandbox --disable-gpu --no-first-run --disable-background-networking
   --disable-component-update --disable-sync --disable-quic --user-data-dir="$profile"
   --virtual-time-budget=10000)
-dom="$("$browser" "${flags[@]}" --dump-dom "file://$page" 2>"$profile/stderr.log" || true)"
+dom="$("$browser" "${flags[@]}" --dump-dom "file://$page#vdyn-check" 2>"$profile/stderr.log" || true)"
 check="$(printf '%s' "$dom" | grep -o 'VDYN-CHECK-[A-Z]* figures=[0-9]* [^<]*' || true)"
 echo "browser check: ${check:-no verdict}"
+[[ "$check" != *sorted=not-asked* ]] || { echo "browser check: the page ignored #vdyn-check"; exit 1; }
 if grep -q 'CONSOLE.*\(Uncaught\|Error\)' "$profile/stderr.log"; then
   echo "console errors:"; grep 'CONSOLE' "$profile/stderr.log"; exit 1
 fi
+# First cell of each row of the sortable table, one a line.
+rows() { perl -0777 -ne 'if (/<table class="sortable">(.*?)<\/table>/s) { my $t = $1; while ($t =~ /<tr><td>(.*?)<\/td>/gs) { (my $c = $1) =~ s/<[^>]*>//g; print "$c\n" } }'; }
+plain="$("$browser" "${flags[@]}" --dump-dom "file://$page" 2>/dev/null || true)"
+written="$(rows <"$page")"
+shown="$(printf '%s' "$plain" | rows)"
+if [[ "$written" != "$shown" ]]; then
+  echo "browser check: a plain load reorders the sortable table: written [${written//$'\n'/ }], shown [${shown//$'\n'/ }]"; exit 1
+fi
+echo "browser check: sortable table as written after load: ${shown//$'\n'/ }"
 "$browser" "${flags[@]}" --window-size=1280,2400 --screenshot="$dir/screenshot.png" "file://$page" >/dev/null 2>&1 || true
 [[ "$check" == VDYN-CHECK-OK* ]] || exit 1
 echo "browser check passed; screenshot $dir/screenshot.png"
