@@ -164,20 +164,20 @@ fn jturn(cases: &[CaseStudy]) -> Result<Section> {
                 c.jturn.case.clone(),
                 r.source.clone(),
                 t(r.ay.response_time),
-                t(r.ay.peak_response_time),
+                crate::study::wording::peak(r.ay.peak),
                 t(r.r.response_time),
-                t(r.r.peak_response_time),
+                crate::study::wording::peak(r.r.peak),
             ]);
         }
     }
     s2j.table(
-        "Table 2j.2: ISO 7401 response times [s]",
+        "Table 2j.2: ISO 7401 response times [s] and peaks (peak response time and overshoot over the steady state; a response without overshoot has no peak)",
         &[
             "case",
             "record",
-            "a_y response",
+            "a_y response [s]",
             "a_y peak",
-            "r response",
+            "r response [s]",
             "r peak",
         ],
         rt_rows,
