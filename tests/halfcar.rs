@@ -298,3 +298,51 @@ fn damper_optimum_is_a_minimum_and_says_whether_the_tyre_load_limit_stops_it() {
     // the spread of the simplex's costs; the valley is flat along the rear damper).
     assert!(t.best.comfort_aw >= o.best.comfort_aw - 2e-4);
 }
+
+#[test]
+fn road_psd_states_the_waviness_rule_of_the_report() {
+    let w = workspace();
+    std::fs::copy(
+        data_dir().join("mroad.mat"),
+        w.path().join("data/mroad.mat"),
+    )
+    .unwrap();
+    let r = vdyn(w.path(), &["road", "psd"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    // The rule, worded once, as the report's paragraph 1f states it.
+    let rule = vdyn::study::verdict::Waviness::rule();
+    assert!(
+        r.stdout.contains(&rule) && rule.contains("±0.1"),
+        "{}",
+        r.stdout
+    );
+    let j: serde_json::Value =
+        serde_json::from_str(&vdyn(w.path(), &["--json", "road", "psd"]).stdout).unwrap();
+    for (t, v) in j["tracks"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(j["minus_two_slope"].as_array().unwrap())
+    {
+        let (s, h) = (
+            t["slope"]["slope"].as_f64().unwrap(),
+            t["slope"]["slope_ci95"].as_f64().unwrap(),
+        );
+        // Independent of the verdict's code: −2 inside s ± h, else inside s ± 0.1.
+        let want = if (s + 2.0).abs() <= h {
+            "within_interval"
+        } else if (s + 2.0).abs() <= 0.1 {
+            "within_tolerance"
+        } else {
+            "departs"
+        };
+        assert_eq!(v, want, "{s} ± {h}");
+    }
+    // A slope of −1.946 ± 0.038 excludes −2 from its interval: the CLI says so.
+    use vdyn::study::verdict::Waviness;
+    let w = Waviness::of(-1.946, 0.038);
+    assert_eq!(w, Waviness::WithinTolerance);
+    assert!(w
+        .phrase()
+        .contains("outside its 95% interval but within the ±0.1 tolerance"));
+}

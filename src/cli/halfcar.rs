@@ -311,11 +311,11 @@ pub fn road_psd_text(r: &RoadPsdStudy) -> String {
         r.file, r.length_m, r.spacing_m
     );
     let (b0, b1) = r.band_cycles_per_m;
-    for (tr, shows) in r.tracks.iter().zip(&r.minus_two_slope) {
-        let _ = writeln!(t, "    {:<5} slope {:+.3} ± {:.3} (95%, 1/3-octave bands {b0}-{b1} cycles/m): waviness {:.2}; Gd(n0) = {:.1}e-6 m³ → ISO 8608 class {}; IRI {:.2} m/km; RMS {:.2} mm; the −2 slope {}",
-            tr.track, tr.slope.slope, tr.slope.slope_ci95, -tr.slope.slope, tr.gd_n0 * 1e6, tr.class, tr.iri, tr.rms * 1e3,
-            if *shows { "shows" } else { "does not show" });
+    for (tr, w) in r.tracks.iter().zip(&r.minus_two_slope) {
+        let _ = writeln!(t, "    {:<5} slope {:+.3} ± {:.3} (95%, 1/3-octave bands {b0}-{b1} cycles/m): waviness {:.2}; Gd(n0) = {:.1}e-6 m³ → ISO 8608 class {}; IRI {:.2} m/km; RMS {:.2} mm; {}",
+            tr.track, tr.slope.slope, tr.slope.slope_ci95, -tr.slope.slope, tr.gd_n0 * 1e6, tr.class, tr.iri, tr.rms * 1e3, w.phrase());
     }
+    let _ = writeln!(t, "    {}", crate::study::verdict::Waviness::rule());
     t
 }
 

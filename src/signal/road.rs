@@ -17,7 +17,8 @@ pub const BAND: (f64, f64) = (0.02, 2.83);
 /// Welch segment length [samples].
 pub const NPERSEG: usize = 2048;
 /// Smallest half-width of the band around −2 within which a fitted slope is said to show the
-/// ISO 8608 waviness of 2 (when its own 95% interval is narrower).
+/// ISO 8608 waviness of 2 (when its own 95% interval is narrower); the verdict is
+/// `study::verdict::Waviness`.
 pub const SLOPE_TOLERANCE: f64 = 0.1;
 
 /// Analysis of one track.
@@ -99,12 +100,4 @@ pub fn analyse(name: &str, z: &[f64], dx: f64) -> Result<TrackAnalysis> {
         iri: iri::iri(z, dx),
         rms: signal::stats(z).rms,
     })
-}
-
-impl TrackAnalysis {
-    /// True when −2 lies within the slope's 95% interval, or within ±[`SLOPE_TOLERANCE`] of
-    /// it when that interval is narrower.
-    pub fn shows_minus_two_slope(&self) -> bool {
-        (self.slope.slope + 2.0).abs() <= self.slope.slope_ci95.max(SLOPE_TOLERANCE)
-    }
 }

@@ -245,7 +245,7 @@ pub struct RoadPsdStudy {
     /// narrower.
     pub slope_tolerance: f64,
     /// Per track: does the −2 slope hold within its interval (or the tolerance)?
-    pub minus_two_slope: Vec<bool>,
+    pub minus_two_slope: Vec<super::verdict::Waviness>,
     /// True when both tracks fall in the same ISO 8608 class.
     pub same_class: bool,
 }
@@ -260,11 +260,14 @@ pub fn road_psd(road: &Road, file: &str) -> Result<RoadPsdStudy> {
         file: file.into(),
         length_m: road.x[road.x.len() - 1] - road.x[0],
         spacing_m: road.dx,
-        minus_two_slope: tracks.iter().map(|t| t.shows_minus_two_slope()).collect(),
+        minus_two_slope: tracks
+            .iter()
+            .map(|t| super::verdict::Waviness::of(t.slope.slope, t.slope.slope_ci95))
+            .collect(),
         same_class: tracks.windows(2).all(|w| w[0].class == w[1].class),
         tracks,
         band_cycles_per_m: sroad::BAND,
-        slope_tolerance: sroad::SLOPE_TOLERANCE,
+        slope_tolerance: super::verdict::WAVINESS_TOLERANCE,
     })
 }
 

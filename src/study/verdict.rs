@@ -13,6 +13,7 @@
 //! | [`RelaxEffect`], [`RelaxVerdict`] | 2j-2k | fit % and response-time error, rigid → relaxation model |
 //! | [`LaneVsJturn`] | 2k | the four fit pairs and the lane change's [`Reason`]s |
 //! | [`BestWorst`] | 2m | the smallest and largest of a named score |
+//! | [`Waviness`] | 1f | road slope and its 95% interval against −2 ± [`WAVINESS_TOLERANCE`] |
 
 use serde::Serialize;
 
@@ -428,6 +429,43 @@ impl BestWorst {
     }
 }
 
+/// Smallest half-width around −2 within which a road spectrum's log-log slope is said to
+/// show the ISO 8608 waviness w = 2 [-]: slopes are estimated to about ±0.05 from 500 m of
+/// profile, and ISO 8608 itself treats w = 2 as a fit to roads whose w spreads by more.
+pub const WAVINESS_TOLERANCE: f64 = crate::signal::road::SLOPE_TOLERANCE;
+
+/// Does a road spectrum show ISO 8608's −2 slope? The slope s ± h (95%) shows it when
+/// |s + 2| ≤ max(h, [`WAVINESS_TOLERANCE`]): within its interval, or, when the interval is
+/// narrower than the tolerance, within the tolerance.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Waviness {
+    /// −2 lies within the slope's 95% interval.
+    WithinInterval,
+    /// −2 lies outside the 95% interval but within ±tolerance of the slope.
+    WithinTolerance,
+    /// −2 lies outside both: the slope departs from −2.
+    Departs,
+}
+
+impl Waviness {
+    /// The verdict of a slope with the half-width of its 95% interval.
+    pub fn of(slope: f64, ci95: f64) -> Self {
+        let d = (slope + 2.0).abs();
+        if d <= ci95 {
+            Waviness::WithinInterval
+        } else if d <= WAVINESS_TOLERANCE {
+            Waviness::WithinTolerance
+        } else {
+            Waviness::Departs
+        }
+    }
+    /// True unless the slope departs from −2.
+    pub fn shows(self) -> bool {
+        self != Waviness::Departs
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -597,5 +635,20 @@ mod tests {
         let tie = BestWorst::of([("p", 1.0), ("q", 1.0)], Better::Larger).unwrap();
         // max_by keeps the last of equal elements, min_by the first.
         assert_eq!((tie.best.as_str(), tie.worst.as_str()), ("q", "p"));
+    }
+
+    #[test]
+    fn waviness_at_its_bounds() {
+        // The bundled road's left track: −1.946 ± 0.038 excludes −2, but lies within 0.1.
+        assert_eq!(Waviness::of(-1.946, 0.038), Waviness::WithinTolerance);
+        assert_eq!(Waviness::of(-1.97, 0.038), Waviness::WithinInterval);
+        assert_eq!(
+            Waviness::of(-2.0 + 0.999 * WAVINESS_TOLERANCE, 0.01),
+            Waviness::WithinTolerance
+        );
+        assert_eq!(Waviness::of(-1.85, 0.038), Waviness::Departs);
+        assert_eq!(Waviness::of(-1.7, 0.35), Waviness::WithinInterval);
+        assert_eq!(Waviness::of(-2.2, 0.05), Waviness::Departs);
+        assert!(!Waviness::Departs.shows() && Waviness::WithinTolerance.shows());
     }
 }

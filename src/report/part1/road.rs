@@ -6,6 +6,7 @@ use crate::plot;
 use crate::report::document::{fig, Section};
 use crate::report::text::{and_list, f};
 use crate::study::all::Part1;
+use crate::study::verdict::Waviness;
 
 /// Section 1f.
 pub fn road_psd(p1: &Part1) -> Result<Section> {
@@ -34,7 +35,12 @@ pub fn road_psd(p1: &Part1) -> Result<Section> {
                 vec![
                     t.track.clone(),
                     format!("{} ± {}", f(t.slope.slope, 3), f(t.slope.slope_ci95, 3)),
-                    if *sh { "shows" } else { "does not show" }.into(),
+                    match sh {
+                        Waviness::WithinInterval => "shows (within the 95% interval)",
+                        Waviness::WithinTolerance => "shows (within the tolerance)",
+                        Waviness::Departs => "does not show",
+                    }
+                    .into(),
                     f(t.gd_n0 * 1e6, 1),
                     t.class.to_string(),
                     f(t.iri, 2),
@@ -53,10 +59,10 @@ pub fn road_psd(p1: &Part1) -> Result<Section> {
                 t.track,
                 f(t.slope.slope, 2),
                 f(t.slope.slope_ci95, 2),
-                if *sh {
-                    "is consistent with"
-                } else {
-                    "departs from"
+                match sh {
+                    Waviness::WithinInterval => "is consistent with",
+                    Waviness::WithinTolerance => "is, within the tolerance, consistent with",
+                    Waviness::Departs => "departs from",
                 }
             )
         })
@@ -85,9 +91,9 @@ pub fn road_psd(p1: &Part1) -> Result<Section> {
         )
     };
     s1f.p(format!(
-        "On log-log axes over {b0}-{b1} cycles/m (one-third-octave bands), {}. A slope shows the −2 of ISO 8608 when −2 lies within its 95% interval or within ±{} of it. {class}",
+        "On log-log axes over {b0}-{b1} cycles/m (one-third-octave bands), {}. {} {class}",
         and_list(&slopes),
-        rd.slope_tolerance
+        Waviness::rule()
     ));
     fig(&mut s1f, plot::halfcar::road_psd(&rd.tracks))?;
     Ok(s1f)
