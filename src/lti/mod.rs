@@ -30,6 +30,7 @@
 //! [`Discrete::simulate`] is the reference the tests hold them to.
 
 pub mod drive;
+pub mod track;
 
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
