@@ -278,3 +278,243 @@ fn sensor_zeros_do_not_change_the_manoeuvre_comparison() {
         assert_eq!(c.data.ay, cut.ay);
     }
 }
+
+/// A workspace with the bundled loaded case's manoeuvres and its committed fit file (which
+/// holds every section the simulations read, [axle] included).
+fn sim_workspace() -> tempfile::TempDir {
+    let w = workspace();
+    for f in ["Jturn_loaded.mat", "lane_change_loaded.mat"] {
+        std::fs::copy(data_dir().join(f), w.path().join("data").join(f)).unwrap();
+    }
+    let fits = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fits/loaded.toml");
+    std::fs::create_dir_all(w.path().join("fits")).unwrap();
+    std::fs::copy(fits, w.path().join("fits/loaded.toml")).unwrap();
+    w
+}
+
+#[test]
+fn model_choice_reports_only_the_models_chosen() {
+    let w = sim_workspace();
+    for what in ["jturn", "lane-change"] {
+        let run = |model: &str, json: bool| {
+            let mut a = vec![];
+            if json {
+                a.push("--json");
+            }
+            a.extend([
+                "sim",
+                what,
+                "--case",
+                "loaded",
+                "--no-figures",
+                "--model",
+                model,
+            ]);
+            let r = vdyn(w.path(), &a);
+            assert_eq!(r.code, 0, "{what} {model}: {}", r.stderr);
+            r.stdout
+        };
+        let linear_row = "no relaxation, a_y";
+        let nonlinear_row = "nonlinear model (axle characteristics";
+        let t = run("nonlinear", false);
+        assert!(t.contains(nonlinear_row) && !t.contains(linear_row), "{t}");
+        assert!(
+            !t.contains("linear with relaxation") && !t.contains("ISO 7401"),
+            "{t}"
+        );
+        let t = run("linear", false);
+        assert!(!t.contains(nonlinear_row) && t.contains(linear_row), "{t}");
+        let t = run("all", false);
+        assert!(t.contains(nonlinear_row) && t.contains(linear_row), "{t}");
+        let j =
+            |model: &str| -> serde_json::Value { serde_json::from_str(&run(model, true)).unwrap() };
+        let (n, l, a) = (j("nonlinear"), j("linear"), j("all"));
+        for k in ["result", "jturn", "comparison"] {
+            assert!(n.get(k).is_none(), "{what}: --model nonlinear has {k}");
+        }
+        assert!(n["nonlinear"]["ay_fit"].is_array() && n["case"] == "loaded");
+        assert!(l.get("nonlinear").is_none() && l["result"]["rigid"].is_object());
+        assert!(a["nonlinear"].is_object() && a["result"]["rigid"].is_object());
+        assert_eq!(a["nonlinear"], n["nonlinear"]);
+        assert_eq!(a["result"], l["result"]);
+        assert_ne!(n, a);
+    }
+}
+
+#[test]
+fn the_rigid_models_jturn_ay_has_no_overshoot_and_so_no_peak_time() {
+    use vdyn::signal::iso7401::Peak;
+    use vdyn::study::dynamics::CaseModels;
+    use vdyn::study::manoeuvres::{self, Manoeuvre, SpeedChoice};
+    let folder = bundled_folder();
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    for case in ["unloaded", "loaded"] {
+        let (vf, _) = folder.cases(&[case.to_string()], false).unwrap();
+        let models = CaseModels::from_fit(&root.join(format!("fits/{case}.toml")), case).unwrap();
+        let s = manoeuvres::run(
+            &folder,
+            &vf,
+            &models,
+            Manoeuvre::Jturn,
+            SpeedChoice::Default,
+        )
+        .unwrap();
+        let row = |name: &str| s.response_times.iter().find(|r| r.source == name).unwrap();
+        // The 2-state model's a_y rises to a plateau (its highest point 0.56% above the last
+        // second's mean, within the 1% an overshoot must exceed): no peak.
+        let rigid = row("no relaxation");
+        assert_eq!(rigid.ay.peak, Some(Peak::NoOvershoot), "{case}: {rigid:?}");
+        assert!(rigid.ay.response_time.unwrap() > 0.0);
+        // Its yaw rate does overshoot, so it has a peak time after its response time.
+        if let Some(Peak::At {
+            time_s,
+            overshoot_percent,
+        }) = rigid.r.peak
+        {
+            assert!(time_s > rigid.r.response_time.unwrap() && overshoot_percent > 1.0);
+        }
+    }
+}
+
+#[test]
+fn simulations_name_their_fit_file_and_parameters_and_warn_of_a_far_speed() {
+    let w = sim_workspace();
+    let fit: toml::Table =
+        toml::from_str(&std::fs::read_to_string(w.path().join("fits/loaded.toml")).unwrap())
+            .unwrap();
+    let v = |sec: &str, key: &str| fit[sec][key]["value"].as_float().unwrap();
+    for what in ["jturn", "lane-change"] {
+        let r = vdyn(
+            w.path(),
+            &["--json", "sim", what, "--case", "loaded", "--no-figures"],
+        );
+        assert_eq!(r.code, 0, "{}", r.stderr);
+        let j: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+        let p = &j["params"];
+        assert!(p["fit_file"].as_str().unwrap().ends_with("loaded.toml"));
+        let close = |a: &serde_json::Value, b: f64| (a.as_f64().unwrap() / b - 1.0).abs() < 1e-12;
+        assert!(close(
+            &p["izz_no_relaxation_kg_m2"],
+            v("yaw_inertia", "izz")
+        ));
+        assert!(close(&p["izz_relaxation_kg_m2"], v("relaxation", "izz")));
+        assert!(close(&p["c1_n_per_rad"], v("cornering", "c1")));
+        assert!(close(&p["c2_n_per_rad"], v("cornering", "c2")));
+        assert!(close(&p["k_n_per_m"], v("relaxation", "k")));
+        // σ_i = C_i/k, against the fit file's own σ (written by the FRF fit, to its rounding).
+        assert!((p["sigma_m"][0].as_f64().unwrap() / v("relaxation", "sigma1") - 1.0).abs() < 1e-6);
+        assert!((p["sigma_m"][1].as_f64().unwrap() / v("relaxation", "sigma2") - 1.0).abs() < 1e-6);
+        assert!(
+            j["result"].get("warnings").is_none(),
+            "{what}: {}",
+            j["result"]
+        );
+        let mean = j["result"]["speed_mean"].as_f64().unwrap() * 3.6;
+        let t = vdyn(w.path(), &["sim", what, "--case", "loaded", "--no-figures"]).stdout;
+        assert!(
+            t.contains("parameters from ") && t.contains("kg m²") && t.contains("σ1 "),
+            "{t}"
+        );
+        // The mean speed is named once.
+        assert_eq!(t.matches("mean").count(), 1, "{t}");
+        // 9% from the record's mean: quiet; 300 km/h: warned, with the rule.
+        let at = |kmh: f64| {
+            let s = format!("{kmh:.3}");
+            vdyn(
+                w.path(),
+                &[
+                    "sim",
+                    what,
+                    "--case",
+                    "loaded",
+                    "--no-figures",
+                    "--speed",
+                    &s,
+                ],
+            )
+            .stdout
+        };
+        assert!(!at(mean * 1.09).contains("warning"));
+        let t = at(300.0);
+        assert!(
+            t.contains("warning: the simulation runs at 300.0 km/h")
+                && t.contains("more than 10% apart"),
+            "{t}"
+        );
+    }
+}
+
+#[test]
+fn terminal_outputs_name_units_and_models_as_the_rest_of_vdyn() {
+    let w = sim_workspace();
+    // fit timedomain: units on every parameter, no e-notation, and the fit to the data.
+    let r = vdyn(
+        w.path(),
+        &["fit", "timedomain", "--case", "loaded", "--test", "jturn"],
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let izz = r
+        .stdout
+        .lines()
+        .find(|l| l.trim_start().starts_with("Izz"))
+        .unwrap();
+    assert!(izz.contains("kg m²") && !izz.contains("e3"), "{izz}");
+    assert!(r
+        .stdout
+        .lines()
+        .any(|l| l.trim_start().starts_with("k ") && l.contains("N/m")));
+    assert!(
+        r.stdout
+            .contains("fit to estimation data (relaxation model): a_y "),
+        "{}",
+        r.stdout
+    );
+    let j: serde_json::Value = serde_json::from_str(
+        &vdyn(
+            w.path(),
+            &[
+                "--json",
+                "fit",
+                "timedomain",
+                "--case",
+                "loaded",
+                "--test",
+                "jturn",
+            ],
+        )
+        .stdout,
+    )
+    .unwrap();
+    // The fitted model's fit % on its own (prefiltered) record: a 2-parameter fit of a
+    // model that predicts the J-turn at over 90% (test above) is no worse.
+    for f in j["fit_percent"].as_array().unwrap() {
+        let f = f.as_f64().unwrap();
+        assert!(f > 90.0 && f <= 100.0, "{f}");
+    }
+    // eigen: the model is "no relaxation" as everywhere else.
+    let r = vdyn(w.path(), &["eigen", "--case", "loaded", "--no-figures"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(
+        r.stdout.contains("no relaxation") && !r.stdout.contains("2-state"),
+        "{}",
+        r.stdout
+    );
+    // The lane change never reaches a steady state: no steady-error column; the J-turn has it.
+    let lc = vdyn(
+        w.path(),
+        &["sim", "lane-change", "--case", "loaded", "--no-figures"],
+    )
+    .stdout;
+    assert!(!lc.contains("steady error"), "{lc}");
+    let jt = vdyn(
+        w.path(),
+        &["sim", "jturn", "--case", "loaded", "--no-figures"],
+    )
+    .stdout;
+    assert!(jt.contains("steady error"), "{jt}");
+    let iso = jt
+        .lines()
+        .find(|l| l.contains("ISO 7401 no relaxation"))
+        .unwrap();
+    assert!(iso.contains("peak no overshoot;"), "{iso}");
+}

@@ -125,13 +125,13 @@ pub fn axle_text(s: &crate::study::axle::AxleStudy) -> String {
     for a in &s.axles {
         let _ = writeln!(
             t,
-            "  {:<5}  Magic Formula AIC {:.1} (R² {:.5}), brush axle AIC {:.1} (R² {:.5}) → {:?}; tangent {} N/rad; secant at the largest α {:.0} N/rad; saturation {}",
+            "  {:<5}  Magic Formula AIC {:.1} (R² {:.5}), brush axle AIC {:.1} (R² {:.5}) → {}; tangent {} N/rad; secant at the largest α {:.0} N/rad; saturation {}",
             a.axle,
             a.aic(crate::ident::axle::CurveKind::MagicFormula),
             a.magic_formula.as_ref().map_or(f64::NAN, |c| c.r2),
             a.aic(crate::ident::axle::CurveKind::Brush),
             a.brush.as_ref().map_or(f64::NAN, |c| c.r2),
-            a.chosen,
+            a.chosen.label(),
             fmt_iv(&a.best().tangent.default, 1.0, 0),
             a.secant_at_max,
             if a.saturation_visible { "visible" } else { "not visible" }
@@ -239,12 +239,17 @@ fn formulation_lines(t: &mut String, f: &Formulation) {
     }
     let _ = writeln!(
         t,
-        "  {:<17} N {} residuals, dof {}, s² {:.3}, cond(JᵀJ) {:.2e}, {} iterations ({}); QP vs argmin {:.1e}",
+        "  {:<17} N {} residuals, dof {}, s² {:.3}, cond(JᵀJ) {}, {} iterations ({}); QP vs argmin {:.1e}",
         "",
         f.fit.n,
         f.fit.dof,
         f.fit.s2,
-        f.fit.condition,
+        // Plain below 1000, else in powers of ten ("6.8", "2.4e5").
+        if f.fit.condition < 1e3 {
+            format!("{:.1}", f.fit.condition)
+        } else {
+            format!("{:.1e}", f.fit.condition)
+        },
         f.fit.iterations,
         f.fit.termination,
         f.qp_argmin_difference
@@ -507,19 +512,26 @@ fn timedomain_cmd(g: &Globals, a: TimeDomainArgs) -> Result<Output> {
         "Time-domain (output-error) fit, case {}, {} ({} samples)\n",
         a.case, f.test, f.samples
     );
-    for (p, e) in f.parameters().into_iter().zip(&f.estimates) {
+    let units = ["kg m²", "N/m", "N/rad", "N/rad"];
+    for ((p, e), unit) in f.parameters().into_iter().zip(&f.estimates).zip(units) {
         let u = &p.uncertain;
         let _ = writeln!(
             text,
-            "  {:<4} {:>12.5e}  95% [{:.5e}, {:.5e}] ({}){}",
+            "  {:<4} {:>9.0} {unit:<5}  95% [{:.0}, {:.0}] (±{:.1}%, {}){}",
             u.name,
             u.value,
             u.default.ci95[0],
             u.default.ci95[1],
+            p.half_width_percent,
             u.default_kind,
             if e.at_bound { "  (at bound)" } else { "" }
         );
     }
+    let _ = writeln!(
+        text,
+        "  fit to estimation data (relaxation model): a_y {:.1}%, r {:.1}%; reduced χ² {:.2}",
+        f.fit_percent[0], f.fit_percent[1], f.reduced_chi2
+    );
     let _ = writeln!(
         text,
         "  sensor offsets {}; sandwich bandwidth {} samples",

@@ -77,7 +77,7 @@ pub fn frf_text(run: &FrfStudy, relaxation: bool, show_matrices: bool, fits: &Pa
         run.case, r.u * 3.6, run.speed_std_ms * 3.6, run.speed_min_ms * 3.6, run.speed_max_ms * 3.6, run.segments, r.band_f.len(), r.band_f.first().unwrap_or(&0.0), r.band_f.last().unwrap_or(&0.0));
     let m = |x: &FrfMetrics| {
         format!(
-            "S {:.1}; |error| a_y {:.2} dB {:.1}°, r {:.2} dB {:.1}°",
+            "weighted squared error S {:.0} (Σ|H − Ĥ|²/σ_H², χ²-like); |error| a_y {:.2} dB {:.1}°, r {:.2} dB {:.1}°",
             x.weighted_ssr, x.mag_err_db_ay, x.phase_err_deg_ay, x.mag_err_db_r, x.phase_err_deg_r
         )
     };
@@ -102,7 +102,7 @@ pub fn frf_text(run: &FrfStudy, relaxation: bool, show_matrices: bool, fits: &Pa
     );
     let _ = writeln!(
         t,
-        "      reduced χ² {:.2}, runs test p {:.1e} (2-state); {:.2}, {:.1e} (relaxation); {} effectively independent points",
+        "      reduced χ² {:.2}, runs test p {:.1e} (no relaxation); {:.2}, {:.1e} (relaxation); {} effectively independent points",
         r.reduced_chi2[0], r.runs_test_p[0], r.reduced_chi2[1], r.runs_test_p[1], r.n_eff.floor()
     );
     if relaxation {
@@ -223,7 +223,7 @@ pub fn eigen_text(e: &EigenStudy) -> String {
                 match (first, r.relaxation) {
                     (false, _) => "",
                     (true, true) => "relaxation",
-                    (true, false) => "2-state",
+                    (true, false) => "no relaxation",
                 },
                 if first {
                     format!("{:.0}", r.speed_kmh)

@@ -6,7 +6,9 @@ use crate::error::{Error, Result};
 use crate::io::mat::{self, MatArray};
 use crate::plot;
 use crate::study::dynamics::CaseModels;
-use crate::study::manoeuvres::{self, Comparison, Manoeuvre, ManoeuvreStudy, SpeedChoice};
+use crate::study::manoeuvres::{
+    self, Comparison, Manoeuvre, ManoeuvreStudy, ParamsUsed, SpeedChoice,
+};
 use serde::Serialize;
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
@@ -81,31 +83,81 @@ fn parse_speed(s: &str) -> std::result::Result<SpeedChoice, String> {
     }
 }
 
-/// Text of one manoeuvre.
-pub fn text(r: &ManoeuvreStudy) -> String {
+/// The manoeuvre, case, speed and the record's zeroing.
+fn header(r: &ManoeuvreStudy) -> String {
     let mut t = String::new();
+    // The mean is named once: in the speed when the model runs at it, else beside it.
+    let mean_used = matches!(
+        (r.speed_choice, r.manoeuvre),
+        (SpeedChoice::Measured, _) | (SpeedChoice::Default, Manoeuvre::LaneChange)
+    );
+    let record = if mean_used {
+        format!(
+            "record {:.2}-{:.2} km/h",
+            r.speed_min * 3.6,
+            r.speed_max * 3.6
+        )
+    } else {
+        format!(
+            "record mean {:.2} km/h, {:.2}-{:.2} km/h",
+            r.speed_mean * 3.6,
+            r.speed_min * 3.6,
+            r.speed_max * 3.6
+        )
+    };
     let _ = writeln!(
         t,
-        "{} {}: speed {} (measured {:.2} km/h mean, {:.2}-{:.2} km/h)",
+        "{} {}: speed {} ({record})",
         match r.manoeuvre {
             Manoeuvre::Jturn => "2j  J-turn",
             Manoeuvre::LaneChange => "2k  double lane change",
         },
         r.case,
         r.speed,
-        r.speed_mean * 3.6,
-        r.speed_min * 3.6,
-        r.speed_max * 3.6
     );
     let _ = writeln!(
         t,
         "    record {}",
         crate::study::wording::zeroing(r.zeros.as_ref())
     );
+    t
+}
+
+/// The steady-state error's column head: the J-turn only, which ends in a steady turn.
+fn steady_head(m: Manoeuvre) -> &'static str {
+    match m {
+        Manoeuvre::Jturn => "  steady error",
+        Manoeuvre::LaneChange => "",
+    }
+}
+
+/// The fit file and the parameters taken from it.
+fn params_text(p: &ParamsUsed, nonlinear: bool) -> String {
+    format!(
+        "    parameters from {}: Izz {:.0} kg m² (no relaxation, [yaw_inertia]) and {:.0} kg m² (relaxation, [relaxation]); C1 {:.0} N/rad, C2 {:.0} N/rad ([cornering]); k {:.0} N/m, σ1 {:.3} m, σ2 {:.3} m ([relaxation]){}\n",
+        p.fit_file,
+        p.izz_no_relaxation_kg_m2,
+        p.izz_relaxation_kg_m2,
+        p.c1_n_per_rad,
+        p.c2_n_per_rad,
+        p.k_n_per_m,
+        p.sigma_m[0],
+        p.sigma_m[1],
+        if nonlinear { "; the nonlinear model's axle characteristics from [axle]" } else { "" }
+    )
+}
+
+/// The linear models' table, their ISO 7401 response times and the record's range.
+fn linear_text(r: &ManoeuvreStudy) -> String {
+    let mut t = String::new();
     let _ = writeln!(
         t,
-        "    {:<24} {:>10} {:>8} {:>11} {:>13}",
-        "model / output", "RMS error", "fit %", "peak error", "steady error"
+        "    {:<24} {:>10} {:>8} {:>11}{}",
+        "model / output",
+        "RMS error",
+        "fit %",
+        "peak error",
+        steady_head(r.manoeuvre)
     );
     for (name, m) in [
         ("no relaxation, a_y [m/s²]", &r.rigid.ay),
@@ -113,11 +165,16 @@ pub fn text(r: &ManoeuvreStudy) -> String {
         ("relaxation, a_y [m/s²]", &r.relaxed.ay),
         ("relaxation, r [rad/s]", &r.relaxed.r),
     ] {
-        let _ = writeln!(
+        let _ = write!(
             t,
-            "    {name:<24} {:>10.4} {:>8.1} {:>11.4} {:>13.4}",
-            m.rms_error, m.fit_percent, m.peak_error, m.steady_state_error
+            "    {name:<24} {:>10.4} {:>8.1} {:>11.4}",
+            m.rms_error, m.fit_percent, m.peak_error
         );
+        // The lane change ends swerving back, never in a steady state.
+        if r.manoeuvre == Manoeuvre::Jturn {
+            let _ = write!(t, " {:>13.4}", m.steady_state_error);
+        }
+        t.push('\n');
     }
     for row in &r.response_times {
         let f = |x: Option<f64>| x.map_or("-".to_string(), |v| format!("{v:.3} s"));
@@ -126,9 +183,9 @@ pub fn text(r: &ManoeuvreStudy) -> String {
             "    ISO 7401 {:<14} a_y: response {} peak {};  r: response {} peak {}",
             row.source,
             f(row.ay.response_time),
-            f(row.ay.peak_response_time),
+            crate::study::wording::peak(row.ay.peak),
             f(row.r.response_time),
-            f(row.r.peak_response_time)
+            crate::study::wording::peak(row.r.peak)
         );
     }
     let _ = writeln!(t, "    peak |a_y| {:.2} m/s² (linear range fitted up to {:.1}); 90% of the steering power below {:.2} Hz", r.peak_ay, r.linear_range, r.steer_f90_hz);
@@ -159,29 +216,51 @@ pub fn comparison_text(c: &Comparison) -> String {
     t
 }
 
-fn export(path: &Path, r: &ManoeuvreStudy) -> Result<()> {
+/// The record and the simulations of the models chosen: the linear ones (`ay_model`,
+/// `ay_model_relaxation`, ...) and the nonlinear one at the measured speed
+/// (`ay_model_nonlinear`, `r_model_nonlinear`).
+fn export(
+    path: &Path,
+    r: &ManoeuvreStudy,
+    linear: bool,
+    nonlinear: Option<&[Vec<f64>; 2]>,
+) -> Result<()> {
     let d = &r.data;
     let s = &r.sims;
-    mat::write(
-        path,
-        &[
-            MatArray::column("t", d.t.clone()),
-            MatArray::column("delta_s", d.delta_s.clone()),
-            MatArray::column("vx", d.vx.clone()),
-            MatArray::column("ay", d.ay.clone()),
-            MatArray::column("r", d.r.clone()),
+    let mut a = vec![
+        MatArray::column("t", d.t.clone()),
+        MatArray::column("delta_s", d.delta_s.clone()),
+        MatArray::column("vx", d.vx.clone()),
+        MatArray::column("ay", d.ay.clone()),
+        MatArray::column("r", d.r.clone()),
+    ];
+    if linear {
+        a.extend([
             MatArray::column("ay_model", s[0].clone()),
             MatArray::column("r_model", s[1].clone()),
             MatArray::column("ay_model_relaxation", s[2].clone()),
             MatArray::column("r_model_relaxation", s[3].clone()),
-        ],
-        "vdyn sim export",
-    )
+        ]);
+    }
+    if let Some(n) = nonlinear {
+        a.extend([
+            MatArray::column("ay_model_nonlinear", n[0].clone()),
+            MatArray::column("r_model_nonlinear", n[1].clone()),
+        ]);
+    }
+    mat::write(path, &a, "vdyn sim export")
 }
 
+/// The JSON of `vdyn sim`: `result`, `jturn` and `comparison` hold the linear models and are
+/// left out with `--model nonlinear`; `nonlinear` is there with `--model nonlinear|all`.
 #[derive(Serialize)]
 struct SimOutput<'a> {
-    result: &'a ManoeuvreStudy,
+    case: &'a str,
+    manoeuvre: Manoeuvre,
+    speed: &'a str,
+    params: &'a ParamsUsed,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    result: Option<&'a ManoeuvreStudy>,
     #[serde(skip_serializing_if = "Option::is_none")]
     jturn: Option<&'a ManoeuvreStudy>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -205,9 +284,18 @@ pub fn exec(g: &Globals, a: Args) -> Result<Output> {
     let models = CaseModels::from_fit(&fit, &args.case)?;
     let speed = args.speed.unwrap_or(SpeedChoice::Default);
     let res = manoeuvres::run(&folder, &vf, &models, which, speed)?;
-    let mut t = text(&res);
+    let linear = args.model != ModelChoice::Nonlinear;
+    let params = ParamsUsed::of(&fit, &models);
+    let mut t = header(&res);
+    t.push_str(&params_text(&params, args.model != ModelChoice::Linear));
+    for w in &res.warnings {
+        let _ = writeln!(t, "  warning: {w}");
+    }
+    if linear {
+        t.push_str(&linear_text(&res));
+    }
     // The lane change is compared with the J-turn of the same case when that file exists.
-    let jt = if which == Manoeuvre::LaneChange {
+    let jt = if linear && which == Manoeuvre::LaneChange {
         manoeuvres::run(
             &folder,
             &vf,
@@ -226,27 +314,40 @@ pub fn exec(g: &Globals, a: Args) -> Result<Output> {
     let nonlinear = if args.model != ModelChoice::Linear {
         let nl = crate::study::axle::model_from_fit(&fit, &args.case, &folder.brush()?)?;
         let run = crate::study::axle::nonlinear_run(&nl, &res);
-        let _ = writeln!(
+        let _ = write!(
             t,
-            "    nonlinear model (axle characteristics, relaxation): fit % a_y / r {:.1} / {:.1} at constant speed, {:.1} / {:.1} at the measured speed (linear with relaxation {:.1} / {:.1})",
-            run.ay_fit[1], run.r_fit[1], run.ay_fit[2], run.r_fit[2], run.ay_fit[0], run.r_fit[0]
+            "    nonlinear model (axle characteristics, relaxation): fit % a_y / r {:.1} / {:.1} at constant speed, {:.1} / {:.1} at the measured speed",
+            run.ay_fit[1], run.r_fit[1], run.ay_fit[2], run.r_fit[2]
         );
+        if linear {
+            let _ = write!(
+                t,
+                " (linear with relaxation {:.1} / {:.1})",
+                run.ay_fit[0], run.r_fit[0]
+            );
+        }
+        t.push('\n');
         Some(run)
     } else {
         None
     };
-    if !args.no_figures {
+    // The figure shows the linear models.
+    if linear && !args.no_figures {
         plot::sim::manoeuvre(&res).save(&g.results_dir.join("sim"), g.png)?;
     }
     if let Some(p) = &args.export {
         if p.is_dir() {
             return Err(Error::file(p, "is a folder", "give a .mat file name"));
         }
-        export(p, &res)?;
+        export(p, &res, linear, nonlinear.as_ref().map(|n| &n.sims))?;
         let _ = writeln!(t, "    exported {}", p.display());
     }
     let json = to_json(&SimOutput {
-        result: &res,
+        case: &res.case,
+        manoeuvre: res.manoeuvre,
+        speed: &res.speed,
+        params: &params,
+        result: linear.then_some(&res),
         jturn: jt.as_ref(),
         comparison,
         nonlinear,

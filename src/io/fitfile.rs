@@ -223,7 +223,9 @@ pub struct RelaxationSection {
     pub weighted_ssr_relaxation: f64,
     /// F statistic of the nested comparison.
     pub f_statistic: f64,
-    /// Its p-value.
+    /// Its p-value, written to 3 significant digits; below 1e-15 (where TOML's plain decimals
+    /// would run to a hundred digits and any such p means the same) written as 0.
+    #[serde(serialize_with = "p_value")]
     pub f_test_p: f64,
     /// False when the data carry no measurable tyre lag.
     pub supported: bool,
@@ -631,4 +633,14 @@ pub fn update(
     }
     crate::io::atomic::write_str(path, &f.to_toml()?)?;
     Ok(f)
+}
+
+/// A p-value as a fit file writes it: 3 significant digits, 0 below 1e-15.
+fn p_value<S: serde::Serializer>(p: &f64, s: S) -> std::result::Result<S::Ok, S::Error> {
+    let r = if p.abs() < 1e-15 {
+        0.0
+    } else {
+        format!("{p:.2e}").parse().unwrap_or(*p)
+    };
+    s.serialize_f64(r)
 }

@@ -109,12 +109,7 @@ impl CorneringStudy {
                 c2: f.c2,
                 understeer_gradient_deg_per_g: f.understeer_gradient_deg_per_g,
                 covariance_c1_c2: f.covariance_c1_c2,
-                interval_kind: f
-                    .uncertainty
-                    .iter()
-                    .map(|u| u.default_kind.clone())
-                    .collect::<Vec<_>>()
-                    .join(", "),
+                interval_kind: interval_kind(&f.uncertainty),
                 verdict: self.verdict.word().into(),
                 neutral_tolerance_deg_per_g: NEUTRAL_TOLERANCE_DEG_PER_G,
                 characteristic_speed_kmh: self.special_speed.kmh(),
@@ -276,4 +271,41 @@ pub fn changes(cases: &[CorneringStudy]) -> Vec<CaseChange> {
             }
         })
         .collect()
+}
+
+/// What the default intervals of a formulation are made of, for the fit file: one kind when
+/// all agree ("jackknife"), else each named ("C1: jackknife; C2: noise; …").
+fn interval_kind(u: &[crate::ident::Uncertain]) -> String {
+    match u.first() {
+        Some(first) if u.iter().all(|x| x.default_kind == first.default_kind) => {
+            first.default_kind.clone()
+        }
+        _ => u
+            .iter()
+            .map(|x| format!("{}: {}", x.name, x.default_kind))
+            .collect::<Vec<_>>()
+            .join("; "),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn interval_kind_names_one_kind_once() {
+        let u = |name: &str, kind: &str| {
+            let mut x = crate::ident::Uncertain::new(name, 1.0, 0.1, 10, &[], 0.0);
+            x.default_kind = kind.into();
+            x
+        };
+        let same = [
+            u("C1", "jackknife"),
+            u("C2", "jackknife"),
+            u("η", "jackknife"),
+        ];
+        assert_eq!(interval_kind(&same), "jackknife");
+        let mixed = [u("C1", "jackknife"), u("C2", "noise")];
+        assert_eq!(interval_kind(&mixed), "C1: jackknife; C2: noise");
+    }
 }

@@ -33,6 +33,44 @@ use serde::Serialize;
 pub const JTURN_SPEED_KMH: f64 = 100.0;
 /// Share of the steering power the steering-frequency number covers.
 pub const STEER_POWER_SHARE: f64 = 0.9;
+/// A constant simulation speed more than this far from the record's mean speed is warned
+/// about [% of the mean]: the fitted models then predict a manoeuvre that was not driven.
+pub const SPEED_MISMATCH_PERCENT: f64 = 10.0;
+
+/// The parameters a simulation takes from its fit file, with their units in the names.
+#[derive(Clone, Debug, Serialize)]
+pub struct ParamsUsed {
+    /// The fit file.
+    pub fit_file: String,
+    /// Izz of the model without relaxation ([yaw_inertia]) [kg m²].
+    pub izz_no_relaxation_kg_m2: f64,
+    /// Izz of the model with relaxation ([relaxation]) [kg m²].
+    pub izz_relaxation_kg_m2: f64,
+    /// Front axle cornering stiffness C1 ([cornering]) [N/rad].
+    pub c1_n_per_rad: f64,
+    /// Rear axle cornering stiffness C2 ([cornering]) [N/rad].
+    pub c2_n_per_rad: f64,
+    /// Tyre lateral stiffness per axle k ([relaxation]) [N/m].
+    pub k_n_per_m: f64,
+    /// Relaxation lengths σ1 = C1/k, σ2 = C2/k [m].
+    pub sigma_m: [f64; 2],
+}
+
+impl ParamsUsed {
+    /// What the models of `fit` hold.
+    pub fn of(fit: &std::path::Path, m: &CaseModels) -> Self {
+        let (s1, s2) = m.relaxed.relaxation_lengths(m.k);
+        ParamsUsed {
+            fit_file: fit.display().to_string(),
+            izz_no_relaxation_kg_m2: m.rigid.izz,
+            izz_relaxation_kg_m2: m.relaxed.izz,
+            c1_n_per_rad: m.relaxed.c1,
+            c2_n_per_rad: m.relaxed.c2,
+            k_n_per_m: m.k,
+            sigma_m: [s1, s2],
+        }
+    }
+}
 
 /// Which manoeuvre.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -177,6 +215,9 @@ pub struct ManoeuvreStudy {
     /// The sensor zeros removed on the straight lead-in (None: no lead-in, compared as
     /// measured).
     pub zeros: Option<super::zeroing::Zeros>,
+    /// A constant speed far from the record's ([`SPEED_MISMATCH_PERCENT`]).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<super::Warning>,
     /// The measurement, zeroed on its lead-in.
     #[serde(skip)]
     pub data: HandlingData,
@@ -228,6 +269,16 @@ pub fn study(
             (Speed::Constant(v / 3.6), format!("{v} km/h"))
         }
     };
+    let mut warnings = Vec::new();
+    if let Speed::Constant(v) = sp {
+        if (v - mean).abs() > SPEED_MISMATCH_PERCENT / 100.0 * mean {
+            warnings.push(super::Warning::SpeedFarFromRecord {
+                speed_kmh: v * 3.6,
+                measured_kmh: mean * 3.6,
+                limit_percent: SPEED_MISMATCH_PERCENT,
+            });
+        }
+    }
     let dt = d.dt();
     let (ay1, r1) = simulate(&models.rigid_model(), &d.delta_s, dt, &sp);
     let (ay2, r2) = simulate(&models.relaxed_model(), &d.delta_s, dt, &sp);
@@ -284,6 +335,7 @@ pub fn study(
         linear_range: models.linear_range,
         steer_f90_hz: compare::power_frequency(&d.delta_s, d.fs, STEER_POWER_SHARE),
         zeros,
+        warnings,
         data: d,
         sims: [ay1, r1, ay2, r2],
     })

@@ -294,6 +294,15 @@ pub enum Warning {
         /// Largest |a_y| of the runs [m/s²].
         ay_max: f64,
     },
+    /// A manoeuvre is simulated at a constant speed far from the record's mean speed.
+    SpeedFarFromRecord {
+        /// The simulation's speed [km/h].
+        speed_kmh: f64,
+        /// The record's mean speed [km/h].
+        measured_kmh: f64,
+        /// The largest departure not warned about [% of the mean].
+        limit_percent: f64,
+    },
 }
 
 impl From<crate::ident::warning::FitWarning> for Warning {

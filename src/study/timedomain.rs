@@ -205,6 +205,9 @@ pub struct TimeDomainFit {
     pub zeroed_on_lead_in: Option<f64>,
     /// Reduced χ² of the normalised residuals.
     pub reduced_chi2: f64,
+    /// Fit % of a_y and r at the estimate, 100·(1 − ‖y − ŷ‖/‖y − mean y‖), on the
+    /// prefiltered (and zeroed) record the fit used.
+    pub fit_percent: [f64; 2],
     /// The fitted parameters as a case's models (2-state model with the same Izz).
     #[serde(skip)]
     pub models: CaseModels,
@@ -286,6 +289,19 @@ pub fn fit(models: &CaseModels, rec: &Record, stiffness: bool) -> Result<TimeDom
     };
     let j4 = lsq::jacobian(&full, &p4);
     let res = prob.residuals(&v);
+    // Residuals interleave a_y and r, each divided by its output's standard deviation.
+    let fit_pct = |first: usize, y: &[f64], scale: f64| {
+        let e = res
+            .iter()
+            .skip(first)
+            .step_by(2)
+            .map(|e| (e * scale).powi(2))
+            .sum::<f64>();
+        let m = signal::mean(y);
+        let t = y.iter().map(|v| (v - m).powi(2)).sum::<f64>();
+        100.0 * (1.0 - (e / t).sqrt())
+    };
+    let fit_percent = [fit_pct(0, &d.ay[..n], s.0), fit_pct(1, &d.r[..n], s.1)];
     let np = v.len();
     let j = if stiffness {
         j4.clone()
@@ -357,6 +373,7 @@ pub fn fit(models: &CaseModels, rec: &Record, stiffness: bool) -> Result<TimeDom
         sandwich_lag: lag,
         zeroed_on_lead_in: lead.map(|m| m as f64 / d.fs),
         reduced_chi2: r.s2,
+        fit_percent,
         models: m,
         warnings,
     })

@@ -138,6 +138,15 @@ impl fmt::Display for Warning {
                 f,
                 "no saturation is visible up to |a_y| = {ay_max:.2} m/s²: the characteristics are the linear stiffness"
             ),
+            Warning::SpeedFarFromRecord {
+                speed_kmh,
+                measured_kmh,
+                limit_percent,
+            } => write!(
+                f,
+                "the simulation runs at {speed_kmh:.1} km/h, {:+.0}% from the record's mean {measured_kmh:.1} km/h (more than {limit_percent:.0}% apart): the fit compares a manoeuvre that was not driven",
+                100.0 * (speed_kmh / measured_kmh - 1.0)
+            ),
         }
     }
 }
@@ -206,5 +215,46 @@ mod tests {
             t.to_string(),
             "the optimum's dynamic tyre load 34.6% exceeds the 30% limit"
         );
+    }
+}
+
+/// An ISO 7401 peak: "0.512 s, overshoot 12.3%", "no overshoot", or "-" without a step.
+pub fn peak(p: Option<crate::signal::iso7401::Peak>) -> String {
+    use crate::signal::iso7401::Peak;
+    match p {
+        Some(Peak::At {
+            time_s,
+            overshoot_percent,
+        }) => format!("{time_s:.3} s, overshoot {overshoot_percent:.1}%"),
+        Some(Peak::NoOvershoot) => "no overshoot".into(),
+        None => "-".into(),
+    }
+}
+
+impl super::verdict::Waviness {
+    /// How the slope stands against −2: "shows the −2 slope (−2 within its 95% interval)".
+    pub fn phrase(self) -> String {
+        use super::verdict::{Waviness, WAVINESS_TOLERANCE};
+        match self {
+            Waviness::WithinInterval => "shows the −2 slope (−2 within its 95% interval)".into(),
+            Waviness::WithinTolerance => format!("shows the −2 slope (−2 outside its 95% interval but within the ±{WAVINESS_TOLERANCE} tolerance)"),
+            Waviness::Departs => format!("departs from the −2 slope (−2 outside its 95% interval and the ±{WAVINESS_TOLERANCE} tolerance)"),
+        }
+    }
+    /// The rule, one sentence.
+    pub fn rule() -> String {
+        format!("A slope shows the −2 of ISO 8608 when −2 lies within its 95% interval or within ±{} of it.", super::verdict::WAVINESS_TOLERANCE)
+    }
+}
+
+impl crate::ident::axle::CurveKind {
+    /// "Magic Formula", "brush axle" or "straight line".
+    pub fn label(self) -> &'static str {
+        use crate::ident::axle::CurveKind;
+        match self {
+            CurveKind::MagicFormula => "Magic Formula",
+            CurveKind::Brush => "brush axle",
+            CurveKind::Linear => "straight line",
+        }
     }
 }

@@ -24,11 +24,7 @@ pub fn nonlinear(s: &Part2, head: &[&str]) -> Result<Section> {
             let a = &c.axle.axles[i];
             format!(
                 "{} (AIC {} vs {}), R² {}",
-                match a.chosen {
-                    crate::ident::axle::CurveKind::MagicFormula => "Magic Formula",
-                    crate::ident::axle::CurveKind::Brush => "brush axle",
-                    crate::ident::axle::CurveKind::Linear => "straight line",
-                },
+                a.chosen.label(),
                 f(a.best().aic, 1),
                 f(
                     a.aic(if a.chosen == crate::ident::axle::CurveKind::MagicFormula {
