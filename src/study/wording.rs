@@ -179,45 +179,6 @@ pub fn zeroing(z: Option<&Zeros>) -> String {
     )
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn every_steer_has_its_words() {
-        for (s, w, a) in [
-            (Steer::Understeer, "understeer", "understeered"),
-            (Steer::Neutral, "neutral", "neutral"),
-            (Steer::Oversteer, "oversteer", "oversteered"),
-        ] {
-            assert_eq!((s.word(), s.adjective(), s.to_string().as_str()), (w, a, w));
-        }
-    }
-
-    #[test]
-    fn warnings_carry_their_numbers_into_the_text() {
-        let w = Warning::Fit(FitWarning::Intercepts {
-            formulation: "free".into(),
-            warning: Box::new(FitWarning::AtBound {
-                name: "C1".into(),
-                value: 1e3,
-            }),
-        });
-        assert_eq!(
-            w.to_string(),
-            "free intercepts: C1 is at its bound 1.0000e3"
-        );
-        let t = Warning::TyreLoadLimit {
-            worst: 0.3456,
-            limit: 0.3,
-        };
-        assert_eq!(
-            t.to_string(),
-            "the optimum's dynamic tyre load 34.6% exceeds the 30% limit"
-        );
-    }
-}
-
 /// An ISO 7401 peak: "0.512 s, overshoot 12.3%", "no overshoot", or "-" without a step.
 pub fn peak(p: Option<crate::signal::iso7401::Peak>) -> String {
     use crate::signal::iso7401::Peak;
@@ -256,5 +217,44 @@ impl crate::ident::axle::CurveKind {
             CurveKind::Brush => "brush axle",
             CurveKind::Linear => "straight line",
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_steer_has_its_words() {
+        for (s, w, a) in [
+            (Steer::Understeer, "understeer", "understeered"),
+            (Steer::Neutral, "neutral", "neutral"),
+            (Steer::Oversteer, "oversteer", "oversteered"),
+        ] {
+            assert_eq!((s.word(), s.adjective(), s.to_string().as_str()), (w, a, w));
+        }
+    }
+
+    #[test]
+    fn warnings_carry_their_numbers_into_the_text() {
+        let w = Warning::Fit(FitWarning::Intercepts {
+            formulation: "free".into(),
+            warning: Box::new(FitWarning::AtBound {
+                name: "C1".into(),
+                value: 1e3,
+            }),
+        });
+        assert_eq!(
+            w.to_string(),
+            "free intercepts: C1 is at its bound 1.0000e3"
+        );
+        let t = Warning::TyreLoadLimit {
+            worst: 0.3456,
+            limit: 0.3,
+        };
+        assert_eq!(
+            t.to_string(),
+            "the optimum's dynamic tyre load 34.6% exceeds the 30% limit"
+        );
     }
 }
