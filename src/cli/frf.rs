@@ -9,6 +9,7 @@ use crate::model::single_track_roll::GivenSource;
 use crate::plot;
 use crate::study::dynamics::{self, CaseModels, EigenStudy, FrfOptions, FrfStudy};
 use crate::study::relaxation::{Cause, Relaxation};
+use crate::units::ms_to_kmh;
 use serde::Serialize;
 use std::fmt::Write;
 use std::path::Path;
@@ -194,7 +195,7 @@ pub fn frf_text(run: &FrfStudy, model: FrfModel, show_matrices: bool, fits: &Pat
     let r = &run.result;
     let mut t = String::new();
     let _ = writeln!(t, "FRFs from random steering, case {}: speed {:.2} km/h (std {:.2}, {:.1}-{:.1} km/h), {} segments, band {} points {:.2}-{:.2} Hz",
-        run.case, r.u * 3.6, run.speed_std_ms * 3.6, run.speed_min_ms * 3.6, run.speed_max_ms * 3.6, run.segments, r.band_f.len(), r.band_f.first().unwrap_or(&0.0), r.band_f.last().unwrap_or(&0.0));
+        run.case, ms_to_kmh(r.u), ms_to_kmh(run.speed_std_ms), ms_to_kmh(run.speed_min_ms), ms_to_kmh(run.speed_max_ms), run.segments, r.band_f.len(), r.band_f.first().unwrap_or(&0.0), r.band_f.last().unwrap_or(&0.0));
     let m = |x: &FrfMetrics| {
         format!(
             "S {:.1}; |error| a_y {:.2} dB {:.1}°, r {:.2} dB {:.1}°",

@@ -25,9 +25,10 @@
 use super::frf::{FrfData, FrfMetrics, IZZ_BOUNDS, K_BOUNDS};
 use crate::error::Result;
 use crate::ident::lsq::{self, FitResult, Problem};
-use crate::stats::f_test_p;
 use crate::model::single_track::Params;
-use crate::model::single_track_roll::{RollGiven, RollModel, RollParams, G};
+use crate::model::single_track_roll::{RollGiven, RollModel, RollParams};
+use crate::stats::f_test_p;
+use crate::units::G;
 use num_complex::Complex64;
 use serde::Serialize;
 

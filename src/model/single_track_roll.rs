@@ -66,12 +66,10 @@
 
 use super::single_track::Params;
 use crate::lti::StateSpace;
+use crate::units::G;
 use nalgebra::{DMatrix, Matrix3};
 use num_complex::Complex64;
 use serde::{Deserialize, Serialize};
-
-/// Gravity [m/s²].
-pub const G: f64 = 9.81;
 
 /// Output index of a_y.
 pub const AY: usize = 0;

@@ -3,6 +3,7 @@
 
 use super::{Figure, Panel, Series, Style};
 use crate::study::dynamics::{EigenStudy, FrfStudy};
+use crate::units::ms_to_kmh;
 use num_complex::Complex64;
 
 /// One curve of a Bode figure: label and FRFs of (a_y, r).
@@ -148,7 +149,7 @@ pub fn frf_figures(s: &FrfStudy, relaxation: bool) -> Vec<Figure> {
         &format!("Figure 2f.1 ({case})"),
         &format!(
             "FRFs from random steering, 2-state model, {:.1} km/h",
-            s.speed_ms * 3.6
+            ms_to_kmh(s.speed_ms)
         ),
         &data.f,
         &c.band_idx,

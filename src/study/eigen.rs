@@ -3,6 +3,7 @@
 use super::case_models::CaseModels;
 use crate::error::{Error, Result};
 use crate::lti::Mode;
+use crate::units::kmh_to_ms;
 use serde::Serialize;
 
 /// One row of the eigenvalue table.
@@ -101,7 +102,7 @@ pub fn eigen(models: &[CaseModels], speeds_kmh: &[f64]) -> Result<EigenStudy> {
     for m in models {
         for relax in [false, true] {
             let modes_at = |kmh: f64| {
-                let u = kmh / 3.6;
+                let u = kmh_to_ms(kmh);
                 if relax {
                     m.relaxed.state_space_relaxed(u, m.k).modes()
                 } else {
@@ -134,7 +135,7 @@ pub fn eigen(models: &[CaseModels], speeds_kmh: &[f64]) -> Result<EigenStudy> {
     for m in models {
         let Some(rm) = &m.roll else { continue };
         for &s in speeds_kmh {
-            let modes = rm.state_space(s / 3.6).modes();
+            let modes = rm.state_space(kmh_to_ms(s)).modes();
             roll_rows.push(RollEigenRow {
                 case: m.case.clone(),
                 relaxation: rm.k.is_some(),
