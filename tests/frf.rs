@@ -66,7 +66,7 @@ fn data_without_tyre_lag_say_so() {
     assert!(r
         .warnings
         .iter()
-        .any(|w| w.contains("relaxation not supported by these data")));
+        .any(|w| matches!(w, vdyn::ident::warning::FrfWarning::NotSupported { .. })));
 }
 
 #[test]

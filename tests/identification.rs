@@ -6,9 +6,10 @@ mod common;
 
 use common::*;
 use num_complex::Complex64;
-use vdyn::ident::frf::{self, Band, FrfData, NOT_RELAXATION};
+use vdyn::ident::frf::{self, Band, FrfData};
 use vdyn::ident::lsq::{self, Problem};
 use vdyn::ident::warning::FitWarning;
+use vdyn::ident::warning::FrfWarning;
 use vdyn::model::single_track::{Params, AY, R};
 use vdyn::study::{cornering, dynamics, InputFile, Test};
 
@@ -121,7 +122,7 @@ fn a_second_order_lag_is_not_reported_as_tyre_relaxation_and_true_relaxation_is(
         !true_relaxation
             .warnings
             .iter()
-            .any(|w| w.contains(NOT_RELAXATION)),
+            .any(|w| matches!(w, FrfWarning::NotRelaxation { .. })),
         "{:?}",
         true_relaxation.warnings
     );
@@ -133,14 +134,14 @@ fn a_second_order_lag_is_not_reported_as_tyre_relaxation_and_true_relaxation_is(
         other_lag
             .warnings
             .iter()
-            .any(|w| w.contains(NOT_RELAXATION)),
+            .any(|w| matches!(w, FrfWarning::NotRelaxation { .. })),
         "{:?}",
         other_lag.warnings
     );
     assert!(!other_lag
         .warnings
         .iter()
-        .any(|w| w.contains("improves the fit significantly")));
+        .any(|w| matches!(w, FrfWarning::Remainder { .. })));
     // The model that cannot follow the lag leaves structured residuals and a large χ².
     assert!(other_lag.reduced_chi2[0] > frf::CHI2_TOO_LARGE);
     assert!(other_lag.runs_test_p[0] < frf::RUNS_P_STRUCTURED);
@@ -183,7 +184,11 @@ fn lags_of_another_shape_leave_much_of_the_misfit_and_relaxation_with_a_remainde
         }
     };
     let one = |_: f64| Complex64::new(1.0, 0.0);
-    let not_relaxation = |r: &frf::FrfResult| r.warnings.iter().any(|w| w.contains(NOT_RELAXATION));
+    let not_relaxation = |r: &frf::FrfResult| {
+        r.warnings
+            .iter()
+            .any(|w| matches!(w, FrfWarning::NotRelaxation { .. }))
+    };
     // First-order lags of 10-80 ms and second-order lags of 1-8 Hz on the model without
     // relaxation: the best relaxation fit leaves at least 17% of the misfit beyond the noise
     // (over three times the 5% allowed), and none is credited to the tyres. (A 5 ms lag is within the noise
@@ -245,7 +250,10 @@ fn lags_of_another_shape_leave_much_of_the_misfit_and_relaxation_with_a_remainde
     assert!(r.relaxation_supported && r.remainder, "{:?}", r.warnings);
     assert!(r.reduced_chi2[1] > frf::CHI2_TOO_LARGE && r.runs_test_p[1] < frf::RUNS_P_STRUCTURED);
     assert!(r.lag_share_left <= frf::LAG_SHARE_MAX);
-    assert!(r.warnings.iter().any(|w| w.contains(frf::REMAINDER)));
+    assert!(r
+        .warnings
+        .iter()
+        .any(|w| matches!(w, FrfWarning::Remainder { .. })));
     assert!(!not_relaxation(&r));
     assert!(!r.not_relaxation);
 }

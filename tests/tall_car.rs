@@ -95,7 +95,7 @@ fn a_tall_car_is_driven_to_its_limits_and_its_tyre_lag_is_credited_with_a_remain
         assert!(!r
             .warnings
             .iter()
-            .any(|w| w.contains(vdyn::ident::frf::NOT_RELAXATION)));
+            .any(|w| matches!(w, vdyn::ident::warning::FrfWarning::NotRelaxation { .. })));
         // k within 5% of the truth (the remainder and the linear model's C1, C2 bias it by
         // 2-3% here).
         let k_true = truth["cases"][case.as_str()]["k"].as_float().unwrap();

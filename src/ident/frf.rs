@@ -20,6 +20,7 @@
 
 use crate::error::{Error, Result};
 use crate::ident::lsq::{self, FitResult, Problem};
+use crate::ident::warning::{FrfWarning, NotRelaxationReason};
 use crate::model::single_track::Params;
 use crate::signal::FrfEstimate;
 use crate::stats::f_test_p;
@@ -266,14 +267,14 @@ pub struct FrfResult {
     pub remainder: bool,
     /// True when relaxation improves the fit significantly but the lag is not tyre
     /// relaxation: implausible relaxation lengths, k at a bound, no convergence, or a
-    /// residual misfit beyond [`LAG_SHARE_MAX`] (the [`NOT_RELAXATION`] warning says which).
+    /// residual misfit beyond [`LAG_SHARE_MAX`] (the [`FrfWarning::NotRelaxation`] warning says which).
     pub not_relaxation: bool,
     /// True when the relaxation model explains the lag: within the noise (reduced χ² at
     /// most [`CHI2_TOO_LARGE`] or unstructured residuals), or leaving at most
     /// [`LAG_SHARE_MAX`] of the misfit beyond it.
     pub relaxation_explains: bool,
-    /// Warnings.
-    pub warnings: Vec<String>,
+    /// Warnings, worded in `study::wording`.
+    pub warnings: Vec<FrfWarning>,
 }
 
 /// Plausible relaxation lengths of a passenger-car tyre [m]: a few tenths of a metre up to
@@ -283,10 +284,6 @@ pub const SIGMA_PLAUSIBLE: (f64, f64) = (0.1, 1.0);
 pub const CHI2_TOO_LARGE: f64 = 2.0;
 /// Runs-test p below which the residuals are said to be structured.
 pub const RUNS_P_STRUCTURED: f64 = 0.01;
-/// The message for a lag that tyre relaxation does not explain.
-pub const NOT_RELAXATION: &str = "the lag in these data is not tyre relaxation (likely roll or suspension compliance, which the model does not contain)";
-/// The message for a lag that tyre relaxation explains, with a structured remainder.
-pub const REMAINDER: &str = "tyre relaxation explains the lag, with a structured remainder that the model does not contain (roll, suspension compliance or tyre non-linearity), which k may partly absorb";
 /// Largest share of the misfit beyond the noise that relaxation may leave
 /// ([`FrfResult::lag_share_left`]) and still be credited with a lag whose residuals stay
 /// structured. Lags of another shape leave far more: on noise-free FRFs of the linear model
@@ -411,66 +408,59 @@ pub fn fit(d: &FrfData, base: Params, u: f64, band: Band, what: &str) -> Result<
     let supported = plausible && explains && p < 0.05;
     let remainder = supported && !within_noise;
     let not_relaxation = p < 0.05 && !(plausible && explains);
-    let mut warnings: Vec<String> = yaw
+    let mut warnings: Vec<FrfWarning> = yaw
         .warnings
         .iter()
-        .map(|w| format!("yaw inertia: {w}"))
+        .map(|w| FrfWarning::YawInertia { warning: w.clone() })
         .collect();
-    warnings.extend(relax.warnings.iter().map(|w| format!("relaxation: {w}")));
+    warnings.extend(
+        relax
+            .warnings
+            .iter()
+            .map(|w| FrfWarning::Relaxation { warning: w.clone() }),
+    );
+    let k_at_bound = relax.estimates[1].at_bound;
     if not_relaxation {
-        let why = if !relax.converged {
-            "the relaxation fit did not converge".to_string()
+        let reason = if !relax.converged {
+            NotRelaxationReason::NotConverged
         } else if !explains {
-            format!(
-                "the relaxation model leaves structured residuals with a reduced χ² of {:.1}, {:.0}% of the misfit beyond the noise without relaxation (tyre relaxation leaves at most {:.0}%)",
-                chi2[1],
-                100.0 * lag_share_left,
-                100.0 * LAG_SHARE_MAX
-            )
+            NotRelaxationReason::Unexplained {
+                reduced_chi2: chi2[1],
+                lag_share_left,
+                lag_share_max: LAG_SHARE_MAX,
+            }
         } else {
-            format!(
-                "σ1 = {:.3} m, σ2 = {:.3} m{} lie outside the {}-{} m of a passenger-car tyre",
-                sigma[0],
-                sigma[1],
-                if relax.estimates[1].at_bound {
-                    " (k at its bound)"
-                } else {
-                    ""
-                },
-                SIGMA_PLAUSIBLE.0,
-                SIGMA_PLAUSIBLE.1
-            )
+            NotRelaxationReason::ImplausibleSigma {
+                sigma,
+                k_at_bound,
+                plausible: [SIGMA_PLAUSIBLE.0, SIGMA_PLAUSIBLE.1],
+            }
         };
-        warnings.push(format!("{NOT_RELAXATION}: {why}"));
+        warnings.push(FrfWarning::NotRelaxation { reason });
     } else if remainder {
-        warnings.push(format!(
-            "{REMAINDER}: relaxation leaves {:.1}% of the misfit beyond the noise without it (reduced χ² {:.1} → {:.1}), in structured residuals",
-            100.0 * lag_share_left,
-            chi2[0],
-            chi2[1]
-        ));
+        warnings.push(FrfWarning::Remainder {
+            lag_share_left,
+            reduced_chi2: chi2,
+        });
     } else if !supported {
-        warnings.push(format!(
-            "relaxation not supported by these data: σ1 = {:.4} m{}, F-test p = {:.3}; the tyre lag is not measurable",
-            sigma[0],
-            if relax.estimates[1].at_bound { " (k at its bound)" } else { "" },
-            p
-        ));
+        warnings.push(FrfWarning::NotSupported {
+            sigma1: sigma[0],
+            k_at_bound,
+            p,
+        });
     }
-    for (name, c, rp) in [
-        ("without relaxation", chi2[0], runs[0]),
-        ("with relaxation", chi2[1], runs[1]),
-    ] {
+    for (relaxation, c, rp) in [(false, chi2[0], runs[0]), (true, chi2[1], runs[1])] {
         if c > CHI2_TOO_LARGE {
-            warnings.push(format!(
-                "the model {name} does not explain the data within their noise: reduced χ² = {c:.1} (the intervals are widened by √χ² = {:.1})",
-                c.sqrt()
-            ));
+            warnings.push(FrfWarning::ChiSquareTooLarge {
+                relaxation,
+                reduced_chi2: c,
+            });
         }
         if rp < RUNS_P_STRUCTURED {
-            warnings.push(format!(
-                "the residuals {name} are structured over frequency (runs test p = {rp:.1e})"
-            ));
+            warnings.push(FrfWarning::StructuredResiduals {
+                relaxation,
+                runs_p: rp,
+            });
         }
     }
     Ok(FrfResult {

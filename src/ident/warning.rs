@@ -88,3 +88,80 @@ pub enum FitWarning {
         error: String,
     },
 }
+
+/// A warning of the FRF fit of Izz and the tyre relaxation ([`crate::ident::frf`]).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum FrfWarning {
+    /// A least-squares warning of the fit without relaxation (Izz alone).
+    YawInertia {
+        /// The solver's warning.
+        warning: FitWarning,
+    },
+    /// A least-squares warning of the fit with relaxation (Izz, k).
+    Relaxation {
+        /// The solver's warning.
+        warning: FitWarning,
+    },
+    /// The lag the F-test finds is not tyre relaxation.
+    NotRelaxation {
+        /// Why the relaxation model is not credited with it.
+        reason: NotRelaxationReason,
+    },
+    /// Relaxation explains the lag, leaving a structured remainder within the allowed share.
+    Remainder {
+        /// Share of the misfit beyond the noise left by relaxation [-].
+        lag_share_left: f64,
+        /// Reduced χ² without and with relaxation.
+        reduced_chi2: [f64; 2],
+    },
+    /// The data do not support relaxation: the tyre lag is not measurable.
+    NotSupported {
+        /// Front relaxation length σ1 [m].
+        sigma1: f64,
+        /// Whether k sits at its bound.
+        k_at_bound: bool,
+        /// The F-test's p-value.
+        p: f64,
+    },
+    /// A model does not explain the data within their noise (reduced χ² too large).
+    ChiSquareTooLarge {
+        /// Whether it is the model with relaxation.
+        relaxation: bool,
+        /// Its reduced χ².
+        reduced_chi2: f64,
+    },
+    /// A model's residuals are structured over frequency (runs test).
+    StructuredResiduals {
+        /// Whether it is the model with relaxation.
+        relaxation: bool,
+        /// The runs test's p-value.
+        runs_p: f64,
+    },
+}
+
+/// Why the lag of an FRF record is not credited to tyre relaxation.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum NotRelaxationReason {
+    /// The relaxation fit did not converge.
+    NotConverged,
+    /// The relaxation model leaves too much structured misfit.
+    Unexplained {
+        /// Its reduced χ².
+        reduced_chi2: f64,
+        /// Share of the misfit beyond the noise it leaves [-].
+        lag_share_left: f64,
+        /// The share tyre relaxation may leave [-].
+        lag_share_max: f64,
+    },
+    /// The relaxation lengths are not a passenger-car tyre's.
+    ImplausibleSigma {
+        /// σ1, σ2 [m].
+        sigma: [f64; 2],
+        /// Whether k sits at its bound.
+        k_at_bound: bool,
+        /// The plausible range [m].
+        plausible: [f64; 2],
+    },
+}

@@ -10,11 +10,12 @@
 //! [`FrfResult::remainder`]).
 
 use super::relaxation::{Cause, Evidence, Relaxation};
-use super::{Folder, InputFile, Test};
+use super::{Folder, InputFile, Test, Warning};
 use crate::error::{Error, Result};
 use crate::ident::frf::{self, Band, FrfData, FrfProblem, FrfResult};
 use crate::ident::frf_roll::{self, Comparison, FrfModel, IzzSensitivity, ParamStatus, RollFit};
 use crate::ident::frf_uncertainty::uncertainties;
+use crate::ident::warning::FrfWarning;
 use crate::ident::{Interval, Uncertain};
 use crate::io::config::VehicleFile;
 use crate::io::fitfile::{FitFile, RelaxationSection, RollSection, Section, YawInertiaSection};
@@ -22,6 +23,7 @@ use crate::io::handling::HandlingData;
 use crate::model::single_track::{Params, VehicleCase};
 use crate::model::single_track_roll::RollGiven;
 use crate::signal::{self, Welch};
+use crate::units::ms_to_kmh;
 use num_complex::Complex64;
 use serde::Serialize;
 
@@ -182,8 +184,8 @@ pub struct FrfStudy {
     pub relaxation_improves: bool,
     /// The relaxation model's matrices at the test speed (item 2g).
     pub matrices: Matrices,
-    /// Warnings.
-    pub warnings: Vec<String>,
+    /// Warnings: the FRF fit's, with the speed spread and the roll verdict's.
+    pub warnings: Vec<Warning>,
     /// The measured FRFs.
     #[serde(skip)]
     pub data: FrfData,
@@ -246,7 +248,7 @@ impl FrfStudy {
                 supported: r.relaxation_supported,
                 s2: r.relax.s2,
                 dof: r.relax.dof,
-                warnings: self.warnings.clone(),
+                warnings: super::wording::lines(&self.warnings),
             }));
         }
         v
@@ -387,15 +389,7 @@ pub fn frf_study(
             "check the vx channel",
         ));
     }
-    let mut result = frf::fit(&data, base, u, o.band, &what)?;
-    if (vmax - vmin) / u > SPEED_SPREAD_WARNING {
-        result.warnings.push(format!(
-            "the speed varies by {:.1}% ({:.1} to {:.1} km/h): the FRFs mix speeds",
-            100.0 * (vmax - vmin) / u,
-            vmin * 3.6,
-            vmax * 3.6
-        ));
-    }
+    let result = frf::fit(&data, base, u, o.band, &what)?;
     let (izz_u, izz_relaxed_u, k_u) = uncertainties(&result, &seg, base, c_cov, u, &what)?;
     let comparison = frf_roll::compare(&data, &result, base, given, u, &what)?;
     let evidence = evidence(&result, &comparison);
@@ -408,18 +402,24 @@ pub fn frf_study(
     };
     let izz_sensitivity =
         frf_roll::izz_sensitivity(&data, &result.band_idx, base, sens_fit, u, &what)?;
-    let mut warnings = result.warnings.clone();
-    if relaxation == Relaxation::NotRelaxation(Cause::Roll) {
-        let (ar, ax) = (
-            comparison.row(FrfModel::Roll).aic,
-            comparison.row(FrfModel::Relaxation).aic,
-        );
-        for w in warnings
-            .iter_mut()
-            .filter(|w| w.starts_with(frf::NOT_RELAXATION))
-        {
-            *w = format!("the lag in these data is roll: the roll model explains it (AIC {ar:.1} against {ax:.1} with relaxation), and adding relaxation to it is not supported");
-        }
+    let lag_is_roll = relaxation == Relaxation::NotRelaxation(Cause::Roll);
+    let mut warnings: Vec<Warning> = result
+        .warnings
+        .iter()
+        .map(|w| match w {
+            FrfWarning::NotRelaxation { .. } if lag_is_roll => Warning::LagIsRoll {
+                aic_roll: comparison.row(FrfModel::Roll).aic,
+                aic_relaxation: comparison.row(FrfModel::Relaxation).aic,
+            },
+            _ => Warning::Frf(w.clone()),
+        })
+        .collect();
+    if (vmax - vmin) / u > SPEED_SPREAD_WARNING {
+        warnings.push(Warning::SpeedSpread {
+            percent: 100.0 * (vmax - vmin) / u,
+            min_kmh: ms_to_kmh(vmin),
+            max_kmh: ms_to_kmh(vmax),
+        });
     }
     let k = k_u.default;
     let sig = |c: f64| Interval {

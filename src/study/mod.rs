@@ -275,6 +275,25 @@ impl Provenance {
 pub enum Warning {
     /// A warning of an identification.
     Fit(crate::ident::warning::FitWarning),
+    /// A warning of the FRF fit of Izz and the tyre relaxation.
+    Frf(crate::ident::warning::FrfWarning),
+    /// The speed of a random-steer record varies beyond [`frf::SPEED_SPREAD_WARNING`].
+    SpeedSpread {
+        /// (max − min)/mean [%].
+        percent: f64,
+        /// Smallest speed [km/h].
+        min_kmh: f64,
+        /// Largest speed [km/h].
+        max_kmh: f64,
+    },
+    /// The lag the relaxation F-test finds is explained by the roll model instead (it
+    /// replaces the FRF fit's not-relaxation warning).
+    LagIsRoll {
+        /// AIC of the roll model.
+        aic_roll: f64,
+        /// AIC of the relaxation model.
+        aic_relaxation: f64,
+    },
     /// A record's steering rate is beyond a driver's or a robot's.
     SteeringRate {
         /// Peak steering-wheel rate [deg/s].

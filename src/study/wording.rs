@@ -6,7 +6,7 @@
 use super::verdict::{SpecialSpeed, Steer};
 use super::zeroing::{Zeros, LEAD_IN_MIN};
 use super::Warning;
-use crate::ident::warning::FitWarning;
+use crate::ident::warning::{FitWarning, FrfWarning, NotRelaxationReason};
 use std::fmt;
 
 impl Steer {
@@ -113,10 +113,126 @@ impl fmt::Display for FitWarning {
     }
 }
 
+/// The message for a lag that tyre relaxation does not explain.
+pub const NOT_RELAXATION: &str = "the lag in these data is not tyre relaxation (likely roll or suspension compliance, which the model does not contain)";
+/// The message for a lag that tyre relaxation explains, with a structured remainder.
+pub const REMAINDER: &str = "tyre relaxation explains the lag, with a structured remainder that the model does not contain (roll, suspension compliance or tyre non-linearity), which k may partly absorb";
+
+fn k_bound(at_bound: bool) -> &'static str {
+    if at_bound {
+        " (k at its bound)"
+    } else {
+        ""
+    }
+}
+
+fn model_name(relaxation: bool) -> &'static str {
+    if relaxation {
+        "with relaxation"
+    } else {
+        "without relaxation"
+    }
+}
+
+impl fmt::Display for NotRelaxationReason {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            NotRelaxationReason::NotConverged => {
+                f.write_str("the relaxation fit did not converge")
+            }
+            NotRelaxationReason::Unexplained {
+                reduced_chi2,
+                lag_share_left,
+                lag_share_max,
+            } => write!(
+                f,
+                "the relaxation model leaves structured residuals with a reduced χ² of {:.1}, {:.0}% of the misfit beyond the noise without relaxation (tyre relaxation leaves at most {:.0}%)",
+                reduced_chi2,
+                100.0 * lag_share_left,
+                100.0 * lag_share_max
+            ),
+            NotRelaxationReason::ImplausibleSigma {
+                sigma,
+                k_at_bound,
+                plausible,
+            } => write!(
+                f,
+                "σ1 = {:.3} m, σ2 = {:.3} m{} lie outside the {}-{} m of a passenger-car tyre",
+                sigma[0],
+                sigma[1],
+                k_bound(*k_at_bound),
+                plausible[0],
+                plausible[1]
+            ),
+        }
+    }
+}
+
+impl fmt::Display for FrfWarning {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            FrfWarning::YawInertia { warning } => write!(f, "yaw inertia: {warning}"),
+            FrfWarning::Relaxation { warning } => write!(f, "relaxation: {warning}"),
+            FrfWarning::NotRelaxation { reason } => write!(f, "{NOT_RELAXATION}: {reason}"),
+            FrfWarning::Remainder {
+                lag_share_left,
+                reduced_chi2,
+            } => write!(
+                f,
+                "{REMAINDER}: relaxation leaves {:.1}% of the misfit beyond the noise without it (reduced χ² {:.1} → {:.1}), in structured residuals",
+                100.0 * lag_share_left,
+                reduced_chi2[0],
+                reduced_chi2[1]
+            ),
+            FrfWarning::NotSupported {
+                sigma1,
+                k_at_bound,
+                p,
+            } => write!(
+                f,
+                "relaxation not supported by these data: σ1 = {:.4} m{}, F-test p = {:.3}; the tyre lag is not measurable",
+                sigma1,
+                k_bound(*k_at_bound),
+                p
+            ),
+            FrfWarning::ChiSquareTooLarge {
+                relaxation,
+                reduced_chi2,
+            } => write!(
+                f,
+                "the model {} does not explain the data within their noise: reduced χ² = {reduced_chi2:.1} (the intervals are widened by √χ² = {:.1})",
+                model_name(*relaxation),
+                reduced_chi2.sqrt()
+            ),
+            FrfWarning::StructuredResiduals { relaxation, runs_p } => write!(
+                f,
+                "the residuals {} are structured over frequency (runs test p = {runs_p:.1e})",
+                model_name(*relaxation)
+            ),
+        }
+    }
+}
+
 impl fmt::Display for Warning {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Warning::Fit(w) => w.fmt(f),
+            Warning::Frf(w) => w.fmt(f),
+            Warning::SpeedSpread {
+                percent,
+                min_kmh,
+                max_kmh,
+            } => write!(
+                f,
+                "the speed varies by {percent:.1}% ({min_kmh:.1} to {max_kmh:.1} km/h): the FRFs mix speeds"
+            ),
+            Warning::LagIsRoll {
+                aic_roll,
+                aic_relaxation,
+            } => write!(
+                f,
+                "the lag in these data is roll: the roll model explains it (AIC {aic_roll:.1} against {aic_relaxation:.1} with relaxation), and adding relaxation to it is not supported"
+            ),
             Warning::SteeringRate {
                 deg_s,
                 plausible_deg_s,
@@ -205,6 +321,75 @@ mod tests {
         assert_eq!(
             t.to_string(),
             "the optimum's dynamic tyre load 34.6% exceeds the 30% limit"
+        );
+    }
+
+    #[test]
+    fn frf_warnings_keep_their_sentences() {
+        let not = |reason| FrfWarning::NotRelaxation { reason }.to_string();
+        assert_eq!(
+            not(NotRelaxationReason::ImplausibleSigma {
+                sigma: [0.0012, 0.0034],
+                k_at_bound: true,
+                plausible: [0.1, 1.0],
+            }),
+            format!("{NOT_RELAXATION}: σ1 = 0.001 m, σ2 = 0.003 m (k at its bound) lie outside the 0.1-1 m of a passenger-car tyre")
+        );
+        assert_eq!(
+            not(NotRelaxationReason::Unexplained {
+                reduced_chi2: 7.26,
+                lag_share_left: 0.2,
+                lag_share_max: 0.05,
+            }),
+            format!("{NOT_RELAXATION}: the relaxation model leaves structured residuals with a reduced χ² of 7.3, 20% of the misfit beyond the noise without relaxation (tyre relaxation leaves at most 5%)")
+        );
+        let cases = [
+            (
+                FrfWarning::NotSupported {
+                    sigma1: 0.00051,
+                    k_at_bound: false,
+                    p: 0.5,
+                },
+                "relaxation not supported by these data: σ1 = 0.0005 m, F-test p = 0.500; the tyre lag is not measurable".to_string(),
+            ),
+            (
+                FrfWarning::ChiSquareTooLarge {
+                    relaxation: true,
+                    reduced_chi2: 4.0,
+                },
+                "the model with relaxation does not explain the data within their noise: reduced χ² = 4.0 (the intervals are widened by √χ² = 2.0)".to_string(),
+            ),
+            (
+                FrfWarning::StructuredResiduals {
+                    relaxation: false,
+                    runs_p: 1.5e-5,
+                },
+                "the residuals without relaxation are structured over frequency (runs test p = 1.5e-5)".to_string(),
+            ),
+            (
+                FrfWarning::Remainder {
+                    lag_share_left: 0.0123,
+                    reduced_chi2: [30.0, 2.5],
+                },
+                format!("{REMAINDER}: relaxation leaves 1.2% of the misfit beyond the noise without it (reduced χ² 30.0 → 2.5), in structured residuals"),
+            ),
+        ];
+        for (w, text) in cases {
+            assert_eq!(w.to_string(), text);
+        }
+        let roll = Warning::LagIsRoll {
+            aic_roll: -12.34,
+            aic_relaxation: 5.0,
+        };
+        assert_eq!(roll.to_string(), "the lag in these data is roll: the roll model explains it (AIC -12.3 against 5.0 with relaxation), and adding relaxation to it is not supported");
+        let speed = Warning::SpeedSpread {
+            percent: 6.26,
+            min_kmh: 70.04,
+            max_kmh: 75.0,
+        };
+        assert_eq!(
+            speed.to_string(),
+            "the speed varies by 6.3% (70.0 to 75.0 km/h): the FRFs mix speeds"
         );
     }
 }
