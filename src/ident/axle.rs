@@ -338,6 +338,42 @@ fn fit_curve(
     })
 }
 
+/// The tangents of the chosen curve with each run left out in turn, refitted from the full
+/// fit's values (the converged refits only).
+fn jackknife_tangents(
+    p: &[AxlePoint],
+    chosen: CurveKind,
+    tyre: BrushParams,
+    fz: f64,
+    best: &CurveFit,
+    what: &str,
+) -> Vec<f64> {
+    // Jackknife over the runs for the chosen curve: each run left out, refitted from the
+    // full fit's values.
+    let start = best.fit.values();
+    let mut jack = Vec::new();
+    for k in 0..p.len() {
+        let sub: Vec<AxlePoint> = p
+            .iter()
+            .enumerate()
+            .filter(|(j, _)| *j != k)
+            .map(|(_, q)| *q)
+            .collect();
+        let prob = CurveProblem {
+            pts: &sub,
+            kind: chosen,
+            tyre,
+            fz_tyre: fz,
+        };
+        if let Ok(f) = lsq::solve(&prob, &start, &best.bounds, what) {
+            if f.converged {
+                jack.push(prob.curve(&f.values()).tangent());
+            }
+        }
+    }
+    jack
+}
+
 /// Fits both characteristics to both axles. `axle_load` is the static load of each axle
 /// [N]; `tyre` gives r_f and c_z (and starting values) of the brush axle.
 pub fn fit(
@@ -433,29 +469,7 @@ pub fn fit(
             CurveKind::Linear => li.as_mut(),
         }
         .ok_or_else(|| Error::Internal("axle fit".into()))?;
-        // Jackknife over the runs for the chosen curve: each run left out, refitted from the
-        // full fit's values.
-        let start = best.fit.values();
-        let mut jack = Vec::new();
-        for k in 0..p.len() {
-            let sub: Vec<AxlePoint> = p
-                .iter()
-                .enumerate()
-                .filter(|(j, _)| *j != k)
-                .map(|(_, q)| *q)
-                .collect();
-            let prob = CurveProblem {
-                pts: &sub,
-                kind: chosen,
-                tyre,
-                fz_tyre: fz,
-            };
-            if let Ok(f) = lsq::solve(&prob, &start, &best.bounds, what) {
-                if f.converged {
-                    jack.push(prob.curve(&f.values()).tangent());
-                }
-            }
-        }
+        let jack = jackknife_tangents(&p, chosen, tyre, fz, best, what);
         let noise_sd = {
             let t = &best.tangent;
             let half = (t.noise.ci95[1] - t.noise.ci95[0]) / 2.0;

@@ -331,8 +331,10 @@ pub fn refit(
 }
 
 /// Fits Izz, then (Izz, k), to measured FRFs. `base` carries m, a, b, C1, C2, i_s.
-pub fn fit(d: &FrfData, base: Params, u: f64, band: Band, what: &str) -> Result<FrfResult> {
-    let idx = band_indices(d, &band);
+/// The indices of the fit band whose coherence passes, or an error naming the best
+/// coherence found when fewer than three frequencies are left.
+fn band_checked(d: &FrfData, band: &Band, what: &str) -> Result<Vec<usize>> {
+    let idx = band_indices(d, band);
     if idx.len() < 3 {
         let best =
             d.f.iter()
@@ -353,6 +355,11 @@ pub fn fit(d: &FrfData, base: Params, u: f64, band: Band, what: &str) -> Result<
             "lower --coherence, widen --f-min/--f-max, or use a longer window",
         ));
     }
+    Ok(idx)
+}
+
+pub fn fit(d: &FrfData, base: Params, u: f64, band: Band, what: &str) -> Result<FrfResult> {
+    let idx = band_checked(d, &band, what)?;
     let rule = base.m * base.a * base.b;
     let p1 = FrfProblem {
         data: d,

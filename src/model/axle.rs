@@ -207,15 +207,12 @@ mod tests {
     use crate::lti::drive::Speed;
     use crate::model::single_track::{simulate, Model};
 
+    /// The single-track model's test car with a stiffer front axle and more yaw inertia.
     fn params() -> Params {
         Params {
-            m: 1300.0,
-            a: 1.0,
-            b: 1.5,
             c1: 110_000.0,
-            c2: 90_000.0,
             izz: 2100.0,
-            is: 17.0,
+            ..crate::model::single_track::test_car()
         }
     }
 

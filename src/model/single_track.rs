@@ -278,20 +278,26 @@ pub fn simulate(
     (ay, r)
 }
 
+/// A small understeering car for the model tests of this and the neighbouring models.
+#[cfg(test)]
+pub(crate) fn test_car() -> Params {
+    Params {
+        m: 1300.0,
+        a: 1.0,
+        b: 1.5,
+        c1: 100e3,
+        c2: 90e3,
+        izz: 2000.0,
+        is: 17.0,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     fn p() -> Params {
-        Params {
-            m: 1300.0,
-            a: 1.0,
-            b: 1.5,
-            c1: 100e3,
-            c2: 90e3,
-            izz: 2000.0,
-            is: 17.0,
-        }
+        test_car()
     }
 
     #[test]
