@@ -172,14 +172,7 @@ fn axle_cmd(g: &Globals, a: AxleArgs) -> Result<Output> {
     let mut text = String::new();
     let mut all = Vec::new();
     for c in &cases {
-        let cs = cornering::run(&folder, &vf, c, Options::default())?;
-        let s = crate::study::axle::study(&cs, &tyre)?;
-        fitfile::update(
-            &folder.fit_path(&c.case),
-            &c.case,
-            &[cs.input.pair()],
-            vec![s.section()],
-        )?;
+        let (_, s) = crate::study::axle::fit(&folder, &vf, c, &tyre)?;
         if !a.no_figures {
             plot::cornering::handling_diagram(&s).save(&g.results_dir.join("axle"), g.png)?;
             plot::cornering::axle_curves(&s).save(&g.results_dir.join("axle"), g.png)?;

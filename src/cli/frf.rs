@@ -294,17 +294,7 @@ pub fn frf_exec(g: &Globals, a: FrfArgs) -> Result<Output> {
     let mut text = String::new();
     let mut runs = Vec::new();
     for c in &cases {
-        let s = dynamics::run(&folder, &vf, c, o)?;
-        let mut sections = s.sections(model.relaxation());
-        if model.roll() {
-            sections.push(s.roll_section(model));
-        }
-        fitfile::update(
-            &folder.fit_path(&c.case),
-            &c.case,
-            &[s.input.pair()],
-            sections,
-        )?;
+        let s = crate::study::frf::fit(&folder, &vf, c, o, model)?;
         if !a.no_figures {
             for f in plot::frf::frf_figures(&s, model.relaxation()) {
                 f.save(&g.results_dir.join("frf"), g.png)?;

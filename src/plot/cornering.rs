@@ -188,7 +188,7 @@ pub fn handling_diagram(s: &crate::study::axle::AxleStudy) -> Figure {
 /// Figure 2l.2: the axle characteristics Fy(α) with the runs' points.
 pub fn axle_curves(s: &crate::study::axle::AxleStudy) -> Figure {
     let mut panels = Vec::new();
-    for ax in &s.axles {
+    for (ax, c) in s.axles.iter().zip(&s.curves) {
         let mut p = Panel::new(
             &format!("{} axle slip angle α [deg]", ax.axle),
             &format!("{} axle force Fy [kN]", ax.axle),
@@ -201,29 +201,13 @@ pub fn axle_curves(s: &crate::study::axle::AxleStudy) -> Figure {
             Style::Points,
             0,
         ));
-        let top = ax.points.iter().map(|q| q.alpha.abs()).fold(0.0, f64::max) * 1.3;
-        let grid: Vec<f64> = (-60..=60).map(|i| top * i as f64 / 60.0).collect();
-        for (label, c) in [
-            ("Magic Formula", ax.magic_formula.as_ref()),
-            ("brush axle", ax.brush.as_ref()),
-        ] {
-            let Some(c) = c else { continue };
-            p.line(
-                &format!(
-                    "{label}{}",
-                    if c.kind == ax.chosen { " (chosen)" } else { "" }
-                ),
-                grid.iter().map(|a| a.to_degrees()).collect(),
-                grid.iter().map(|a| c.curve.force(*a) / 1e3).collect(),
-            );
+        for (label, fy) in &c.characteristics {
+            p.line(label, c.alpha_deg.clone(), fy.clone());
         }
         p.line(
             "tangent at α = 0",
-            vec![-top.to_degrees() * 0.5, top.to_degrees() * 0.5],
-            vec![
-                -ax.best().tangent.value * top * 0.5 / 1e3,
-                ax.best().tangent.value * top * 0.5 / 1e3,
-            ],
+            c.tangent.0.to_vec(),
+            c.tangent.1.to_vec(),
         );
         panels.push(p);
     }

@@ -69,6 +69,51 @@ pub struct AxleStudy {
     pub diagram_nonlinear: Vec<DiagramPoint>,
     /// Warnings.
     pub warnings: Vec<Warning>,
+    /// The series of Figure 2l.2, front and rear (drawn by `plot::cornering::axle_curves`).
+    #[serde(skip)]
+    pub curves: [AxleCurveSeries; 2],
+}
+
+/// One axle's panel of Figure 2l.2: the fitted characteristics over a slip-angle grid to 1.3
+/// times the largest run's |α|, and the tangent at α = 0 over half of it.
+#[derive(Clone, Debug, Default)]
+pub struct AxleCurveSeries {
+    /// The grid [deg].
+    pub alpha_deg: Vec<f64>,
+    /// Each fitted full characteristic: its label ("(chosen)" appended for the chosen one)
+    /// and Fy over the grid [kN].
+    pub characteristics: Vec<(String, Vec<f64>)>,
+    /// The tangent line's two ends: α [deg] and Fy [kN].
+    pub tangent: ([f64; 2], [f64; 2]),
+}
+
+impl AxleCurveSeries {
+    /// The series of one axle's fit.
+    pub fn of(ax: &AxleFit) -> Self {
+        let top = ax.points.iter().map(|q| q.alpha.abs()).fold(0.0, f64::max) * 1.3;
+        let grid: Vec<f64> = (-60..=60).map(|i| top * i as f64 / 60.0).collect();
+        let mut characteristics = Vec::new();
+        for (label, c) in [
+            ("Magic Formula", ax.magic_formula.as_ref()),
+            ("brush axle", ax.brush.as_ref()),
+        ] {
+            let Some(c) = c else { continue };
+            let chosen = if c.kind == ax.chosen { " (chosen)" } else { "" };
+            characteristics.push((
+                format!("{label}{chosen}"),
+                grid.iter().map(|a| c.curve.force(*a) / 1e3).collect(),
+            ));
+        }
+        let t = ax.best().tangent.value;
+        AxleCurveSeries {
+            alpha_deg: grid.iter().map(|a| a.to_degrees()).collect(),
+            characteristics,
+            tangent: (
+                [-top.to_degrees() * 0.5, top.to_degrees() * 0.5],
+                [-t * top * 0.5 / 1e3, t * top * 0.5 / 1e3],
+            ),
+        }
+    }
 }
 
 impl AxleStudy {
@@ -118,6 +163,25 @@ impl AxleStudy {
             sigma: relaxation.then_some([frf.sigma1.value, frf.sigma2.value]),
         }
     }
+}
+
+/// `vdyn fit axle` for one case: the cornering study of 2a-2d, [`study`], then writes `[axle]`
+/// of the case's fit file (the other sections kept).
+pub fn fit(
+    folder: &super::Folder,
+    vf: &crate::io::config::VehicleFile,
+    veh: &crate::model::single_track::VehicleCase,
+    tyre: &BrushParams,
+) -> Result<(CorneringStudy, AxleStudy)> {
+    let cs = super::cornering::run(folder, vf, veh, crate::ident::cornering::Options::default())?;
+    let s = study(&cs, tyre)?;
+    crate::io::fitfile::update(
+        &folder.fit_path(&veh.case),
+        &veh.case,
+        &[cs.input.pair()],
+        vec![s.section()],
+    )?;
+    Ok((cs, s))
 }
 
 /// The axle characteristics of a case from its cornering study.
@@ -201,6 +265,10 @@ pub fn study(cs: &CorneringStudy, tyre: &BrushParams) -> Result<AxleStudy> {
         diagram_measured: measured,
         diagram_linear: linear,
         diagram_nonlinear: nonlinear,
+        curves: [
+            AxleCurveSeries::of(&axles[0]),
+            AxleCurveSeries::of(&axles[1]),
+        ],
         axles,
         warnings,
     })

@@ -519,6 +519,30 @@ pub fn after_cornering(
     )
 }
 
+/// `vdyn fit frf` for one case: [`run`], then writes the sections of `model` (`[yaw_inertia]`,
+/// `[relaxation]` with relaxation, `[roll]` with roll) to the case's fit file, the other
+/// sections kept.
+pub fn fit(
+    folder: &Folder,
+    vf: &VehicleFile,
+    veh: &VehicleCase,
+    o: FrfOptions,
+    model: FrfModel,
+) -> Result<FrfStudy> {
+    let s = run(folder, vf, veh, o)?;
+    let mut sections = s.sections(model.relaxation());
+    if model.roll() {
+        sections.push(s.roll_section(model));
+    }
+    crate::io::fitfile::update(
+        &folder.fit_path(&veh.case),
+        &veh.case,
+        &[s.input.pair()],
+        sections,
+    )?;
+    Ok(s)
+}
+
 /// Reads the fit file's `[vehicle]` and `[cornering]` and the random-steer file of a case,
 /// and runs [`frf_study`].
 ///

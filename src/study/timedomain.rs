@@ -226,6 +226,32 @@ impl TimeDomainFit {
     }
 }
 
+/// The standard errors that the fixed C1, C2 add to each estimate: the estimate moves with
+/// them as dp/dC = −(JᵀJ)⁻¹ Jᵀ ∂r/∂C (the implicit-function theorem at the optimum,
+/// Gauss-Newton form), and its variance follows by the delta method with the 2c covariance
+/// `c_cov`. `j4` holds the C columns at 2 and 3; zeros where JᵀJ is singular.
+fn propagated_c(
+    j: &nalgebra::DMatrix<f64>,
+    j4: &nalgebra::DMatrix<f64>,
+    c_cov: &[[f64; 2]; 2],
+    np: usize,
+) -> Vec<f64> {
+    let mut prop = vec![0.0; np];
+    if let Some(inv) = (j.transpose() * j).try_inverse() {
+        let dpdc = -(inv * j.transpose() * j4.columns(2, 2));
+        for (q, pq) in prop.iter_mut().enumerate() {
+            let mut var = 0.0;
+            for a in 0..2 {
+                for b in 0..2 {
+                    var += dpdc[(q, a)] * c_cov[a][b] * dpdc[(q, b)];
+                }
+            }
+            *pq = var.max(0.0).sqrt();
+        }
+    }
+    prop
+}
+
 /// Fits Izz and k (and with `stiffness` C1, C2) to a record, from the FRF models' values.
 pub fn fit(models: &CaseModels, rec: &Record, stiffness: bool) -> Result<TimeDomainFit> {
     // Sensor offsets: zeroed on the straight lead-in where the record has one (the test
@@ -327,21 +353,11 @@ pub fn fit(models: &CaseModels, rec: &Record, stiffness: bool) -> Result<TimeDom
     // With C1, C2 fixed, the estimate moves with them as dp/dC = −(JᵀJ)⁻¹ Jᵀ ∂r/∂C (the
     // implicit-function theorem at the optimum, Gauss-Newton form); its variance follows by
     // the delta method with the 2c covariance.
-    let mut prop = vec![0.0; np];
-    if !stiffness {
-        if let Some(inv) = (j.transpose() * &j).try_inverse() {
-            let dpdc = -(inv * j.transpose() * j4.columns(2, 2));
-            for (q, pq) in prop.iter_mut().enumerate() {
-                let mut var = 0.0;
-                for a in 0..2 {
-                    for b in 0..2 {
-                        var += dpdc[(q, a)] * models.c_cov[a][b] * dpdc[(q, b)];
-                    }
-                }
-                *pq = var.max(0.0).sqrt();
-            }
-        }
-    }
+    let prop = if stiffness {
+        vec![0.0; np]
+    } else {
+        propagated_c(&j, &j4, &models.c_cov, np)
+    };
     let estimate = |k: usize| {
         let e = &r.estimates[k];
         let mut u = Uncertain::new(&e.name, e.value, sw_std[k], sw_dof, &[], prop[k]);
