@@ -57,7 +57,7 @@
 
 use crate::error::{Error, Result};
 use crate::ident::Interval;
-use crate::io::handling::HandlingData;
+use crate::measurement::HandlingData;
 use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 use statrs::distribution::{ChiSquared, ContinuousCDF};
