@@ -37,6 +37,11 @@ pub struct Cli {
     /// Also write every figure as PNG beside its SVG.
     #[arg(long, global = true)]
     pub png: bool,
+    /// Refuse (exit 2) to use a fit file whose inputs changed since the fit, instead of
+    /// warning: a measurement file whose SHA-256 differs from `[meta.inputs]`, or a vehicle.toml
+    /// value that differs from `[vehicle]`.
+    #[arg(long, global = true)]
+    pub strict: bool,
     /// Largest size one MAT file may hold or inflate to, e.g. 512MiB, 2GiB (default 2GiB, or
     /// [limits] max_input_bytes of vehicle.toml).
     #[arg(long, global = true, value_parser = parse_size)]
@@ -179,7 +184,32 @@ fn set_limits(cli: &Cli) {
     mat::set_limits(l);
 }
 
+/// How long a command waits for another vdyn that writes the same results folder.
+const RESULTS_LOCK_WAIT: std::time::Duration = std::time::Duration::from_secs(600);
+
+/// Runs one command as one transaction of its outputs: the results folder locked for the
+/// commands that write fit files (`report`, `fit`), the fit files written last and only
+/// when the command succeeded ([`crate::io::fitfile::Transaction`]), the fits it uses
+/// checked against the data folder ([`crate::io::fitfile_stale`]).
 fn run(cli: Cli) -> Result<Output> {
+    use crate::io::{fitfile, fitfile_stale, lock};
+    fitfile_stale::set_use_policy(fitfile_stale::UsePolicy {
+        data_dir: cli.data_dir.clone(),
+        strict: cli.strict,
+    });
+    let _results = match cli.command {
+        Command::Report(_) | Command::Fit(_) => {
+            Some(lock::results(&cli.results_dir, RESULTS_LOCK_WAIT)?)
+        }
+        _ => None,
+    };
+    let tx = fitfile::Transaction::begin();
+    let out = dispatch(cli)?;
+    tx.commit()?;
+    Ok(out)
+}
+
+fn dispatch(cli: Cli) -> Result<Output> {
     set_limits(&cli);
     let g = Globals {
         data_dir: cli.data_dir,
@@ -212,6 +242,7 @@ fn run(cli: Cli) -> Result<Output> {
 
 /// Runs vdyn with the process arguments; returns the exit code.
 pub fn main() -> i32 {
+    crate::io::atomic::install_signal_handlers();
     std::panic::set_hook(Box::new(|info| {
         let loc = info
             .location()
@@ -264,7 +295,15 @@ pub fn main() -> i32 {
         }
     };
     let json = cli.json;
-    match std::panic::catch_unwind(move || run(cli)) {
+    let result = std::panic::catch_unwind(move || run(cli));
+    for w in crate::io::fitfile_stale::take_warnings() {
+        if json {
+            eprintln!("{}", serde_json::json!({ "warning": w }));
+        } else {
+            eprintln!("warning: {w}");
+        }
+    }
+    match result {
         Ok(Ok(out)) => {
             print(json, &out);
             0

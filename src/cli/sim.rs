@@ -248,7 +248,7 @@ fn export(
             MatArray::column("r_model_nonlinear", n[1].clone()),
         ]);
     }
-    mat::write(path, &a, "vdyn sim export")
+    crate::io::atomic::write_export(path, &mat::encode(&a, "vdyn sim export"))
 }
 
 /// The JSON of `vdyn sim`: `result`, `jturn` and `comparison` hold the linear models and are

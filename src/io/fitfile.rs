@@ -24,10 +24,11 @@ use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::time::{Duration, Instant};
+use std::sync::Mutex;
+use std::time::Duration;
 
 /// The schema version this vdyn writes and reads.
-pub const SCHEMA_VERSION: u32 = 4;
+pub const SCHEMA_VERSION: u32 = 5;
 
 /// The fit file of a case. Case names are checked where they enter
 /// ([`crate::io::names`]); a name that would leave `fits_dir` never reaches a path here
@@ -53,6 +54,10 @@ pub struct Meta {
     pub case: String,
     /// The vdyn version that wrote the file last.
     pub vdyn_version: String,
+    /// SHA-256 (hex) of the file's text as vdyn wrote it, with this value itself blank: a
+    /// file whose text no longer matches was edited since ([`content_hash`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub content_sha256: Option<String>,
     /// Input file name → SHA-256 (hex).
     #[serde(default)]
     pub inputs: BTreeMap<String, String>,
@@ -63,18 +68,24 @@ pub struct Meta {
 #[serde(deny_unknown_fields)]
 pub struct VehicleSection {
     /// Mass m [kg].
+    #[serde(rename = "mass_kg")]
     pub mass: f64,
     /// CG to front axle a [m].
+    #[serde(rename = "a_m")]
     pub a: f64,
     /// CG to rear axle b [m].
+    #[serde(rename = "b_m")]
     pub b: f64,
     /// Wheelbase l [m].
+    #[serde(rename = "wheelbase_m")]
     pub wheelbase: f64,
     /// Steering ratio i_s [-].
     pub steering_ratio: f64,
     /// Front axle mass [kg].
+    #[serde(rename = "front_axle_mass_kg")]
     pub front_axle_mass: f64,
     /// Rear axle mass [kg].
+    #[serde(rename = "rear_axle_mass_kg")]
     pub rear_axle_mass: f64,
 }
 
@@ -83,12 +94,15 @@ pub struct VehicleSection {
 #[serde(deny_unknown_fields)]
 pub struct FormulationSection {
     /// Front axle cornering stiffness C1 [N/rad].
+    #[serde(rename = "c1_n_per_rad")]
     pub c1: Interval,
     /// Rear axle cornering stiffness C2 [N/rad].
+    #[serde(rename = "c2_n_per_rad")]
     pub c2: Interval,
     /// Correlation of the C1 and C2 estimates.
     pub correlation_c1_c2: f64,
     /// Understeer gradient η [rad/(m/s²)], front-wheel angle.
+    #[serde(rename = "understeer_gradient_rad_per_ms2")]
     pub understeer_gradient: Interval,
     /// η [deg/g].
     pub understeer_gradient_deg_per_g: Interval,
@@ -119,13 +133,16 @@ pub struct CorneringSection {
     /// The formulation whose values the top-level keys repeat ("free-intercepts").
     pub formulation: String,
     /// C1 [N/rad] of the chosen formulation.
+    #[serde(rename = "c1_n_per_rad")]
     pub c1: Interval,
     /// C2 [N/rad] of the chosen formulation.
+    #[serde(rename = "c2_n_per_rad")]
     pub c2: Interval,
     /// η [deg/g] of the chosen formulation.
     pub understeer_gradient_deg_per_g: Interval,
     /// Covariance of (C1, C2) behind their default intervals [(N/rad)²] (what the FRF fit
     /// propagates into Izz and k).
+    #[serde(rename = "covariance_c1_c2_n2_per_rad2")]
     pub covariance_c1_c2: [[f64; 2]; 2],
     /// What the default intervals are made of ("noise", "jackknife").
     pub interval_kind: String,
@@ -142,6 +159,7 @@ pub struct CorneringSection {
     /// "average" or "per-run".
     pub radius_mode: String,
     /// |a_y| range of the runs used [m/s²].
+    #[serde(rename = "ay_range_ms2")]
     pub ay_range: [f64; 2],
     /// Runs used.
     pub runs_used: Vec<usize>,
@@ -161,12 +179,15 @@ pub struct CorneringSection {
 #[serde(deny_unknown_fields)]
 pub struct YawInertiaSection {
     /// Izz fitted with the 2-state model [kg m²], default interval.
+    #[serde(rename = "izz_kgm2")]
     pub izz: Interval,
     /// Its noise-only interval.
+    #[serde(rename = "izz_noise_only_kgm2")]
     pub izz_noise_only: Interval,
     /// What the default interval is made of.
     pub interval_kind: String,
     /// Rule of thumb m·a·b [kg m²].
+    #[serde(rename = "izz_rule_of_thumb_kgm2")]
     pub izz_rule_of_thumb: f64,
     /// Izz / (m a b).
     pub dynamic_index: f64,
@@ -179,6 +200,7 @@ pub struct YawInertiaSection {
     /// Frequencies in the band.
     pub band_points: usize,
     /// Welch window [samples].
+    #[serde(rename = "window_samples")]
     pub window: usize,
     /// Welch overlap (fraction).
     pub overlap: f64,
@@ -198,12 +220,16 @@ pub struct YawInertiaSection {
 #[serde(deny_unknown_fields)]
 pub struct RelaxationSection {
     /// Axle lateral stiffness k [N/m] (σ_i = C_i/k), default interval.
+    #[serde(rename = "k_n_per_m")]
     pub k: Interval,
     /// Its noise-only interval.
+    #[serde(rename = "k_noise_only_n_per_m")]
     pub k_noise_only: Interval,
     /// Izz fitted with relaxation [kg m²], default interval.
+    #[serde(rename = "izz_kgm2")]
     pub izz: Interval,
     /// Its noise-only interval.
+    #[serde(rename = "izz_noise_only_kgm2")]
     pub izz_noise_only: Interval,
     /// What the default intervals are made of.
     pub interval_kind: String,
@@ -211,10 +237,6 @@ pub struct RelaxationSection {
     pub reduced_chi2: f64,
     /// Runs-test p of the residuals with relaxation.
     pub runs_test_p: f64,
-    /// Front relaxation length σ1 = C1/k [m].
-    pub sigma1: Interval,
-    /// Rear relaxation length σ2 = C2/k [m].
-    pub sigma2: Interval,
     /// Correlation of the Izz and k estimates.
     pub correlation_izz_k: f64,
     /// Test speed [m/s].
@@ -250,23 +272,31 @@ pub struct RollSection {
     /// The model the FRF comparison selects.
     pub chosen_by_data: crate::ident::frf_roll::FrfModel,
     /// Izz [kg m²], noise-only interval.
+    #[serde(rename = "izz_kgm2")]
     pub izz: Interval,
     /// Tyre lateral stiffness k [N/m] (roll_relaxation only), noise-only interval.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(rename = "k_n_per_m", default, skip_serializing_if = "Option::is_none")]
     pub k: Option<Interval>,
     /// Roll stiffness K_φ [N m/rad], noise-only interval.
+    #[serde(rename = "k_phi_nm_per_rad")]
     pub k_phi: Interval,
     /// Roll damping D_φ [N m s/rad], noise-only interval.
+    #[serde(rename = "d_phi_nms_per_rad")]
     pub d_phi: Interval,
     /// Front axle force per roll angle e1 [N/rad] (interval [0, 0] when held).
+    #[serde(rename = "e1_n_per_rad")]
     pub e1: Interval,
     /// Rear axle force per roll angle e2 [N/rad] (held: not identifiable).
+    #[serde(rename = "e2_n_per_rad")]
     pub e2: f64,
     /// Sprung mass m_s [kg] (given).
+    #[serde(rename = "sprung_mass_kg")]
     pub sprung_mass: f64,
     /// Roll arm h [m] (given).
+    #[serde(rename = "h_m")]
     pub h: f64,
     /// Roll inertia about the roll axis I_xx [kg m²] (given).
+    #[serde(rename = "ixx_kgm2")]
     pub ixx: f64,
     /// Where m_s, h, I_xx come from.
     pub given_source: crate::model::single_track_roll::GivenSource,
@@ -294,9 +324,10 @@ pub struct AxleCurveSection {
     /// Its parameters by name (B, C, D, E or c_p, mu).
     pub parameters: BTreeMap<String, f64>,
     /// Load of one tyre of the brush axle [N].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(rename = "fz_tyre_n", default, skip_serializing_if = "Option::is_none")]
     pub fz_tyre: Option<f64>,
     /// Small-signal stiffness (tangent at α = 0) [N/rad].
+    #[serde(rename = "tangent_n_per_rad")]
     pub tangent: Interval,
     /// AIC of the Magic Formula fit.
     pub aic_magic_formula: f64,
@@ -319,8 +350,10 @@ pub struct AxleSection {
     /// Rear axle.
     pub rear: AxleCurveSection,
     /// Small-signal C1 [N/rad].
+    #[serde(rename = "small_signal_c1_n_per_rad")]
     pub small_signal_c1: Interval,
     /// Small-signal C2 [N/rad].
+    #[serde(rename = "small_signal_c2_n_per_rad")]
     pub small_signal_c2: Interval,
     /// How the small-signal C1, C2 were estimated (absent in files of older vdyn).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -340,16 +373,20 @@ pub struct SmallSignalSection {
     /// Runs in the chosen window.
     pub window_runs: [usize; 2],
     /// Largest |a_y| of the window [m/s²].
+    #[serde(rename = "window_max_abs_ay_ms2")]
     pub window_max_abs_ay: [f64; 2],
     /// χ² test p-value of the chosen window.
     pub chi2_p: [f64; 2],
     /// Nominal standard error [N/rad].
+    #[serde(rename = "nominal_std_n_per_rad")]
     pub nominal_std: [f64; 2],
     /// Model-form standard deviation [N/rad].
+    #[serde(rename = "model_form_std_n_per_rad")]
     pub model_form_std: [f64; 2],
     /// Share of the interval's variance that is model form.
     pub model_form_share: [f64; 2],
     /// Covariance of (C1, C2) [(N/rad)²].
+    #[serde(rename = "covariance_c1_c2_n2_per_rad2")]
     pub covariance_c1_c2: [[f64; 2]; 2],
 }
 
@@ -444,6 +481,7 @@ impl FitFile {
                 schema_version: SCHEMA_VERSION,
                 case: case.into(),
                 vdyn_version: env!("CARGO_PKG_VERSION").into(),
+                content_sha256: None,
                 inputs: BTreeMap::new(),
             },
             vehicle: None,
@@ -456,11 +494,16 @@ impl FitFile {
         }
     }
 
-    /// Reads a fit file; a missing file, an older schema and a bad key are errors that name
-    /// the file and the key.
+    /// Reads a fit file for use: a missing file, a newer or unknown schema, an unknown
+    /// section and a bad key are errors that name the file and the key; a schema 4 file is
+    /// migrated in memory. Then, when the command set a [`UsePolicy`], the inputs the
+    /// file records are checked ([`crate::io::fitfile_stale`]): a stale fit is a warning, or
+    /// with `--strict` an error.
     pub fn load(path: &Path) -> Result<Self> {
         let text = read_text(path)?;
-        parse(path, &text)
+        let f = parse(path, &text)?;
+        crate::io::fitfile_stale::check_use(path, &f)?;
+        Ok(f)
     }
 
     /// Sets one section.
@@ -476,13 +519,27 @@ impl FitFile {
         }
     }
 
-    /// The TOML text of the file.
+    /// The TOML text of the file, `[meta] content_sha256` set to the hash of that text
+    /// ([`content_hash`]).
     pub fn to_toml(&self) -> Result<String> {
-        Ok(format!(
-            "# vdyn fit file (schema {}): one section per identification, written by `vdyn fit`.\n{}",
+        let mut f = self.clone();
+        f.meta.content_sha256 = Some(String::new());
+        let text = format!(
+            "# vdyn fit file (schema {}): one section per identification, written by `vdyn fit`; units in\n# the keys (_kg, _m, _n_per_rad, _kgm2, _ms = m/s, ...). Edit by hand at your own risk: vdyn\n# refuses to overwrite a file edited since it wrote it (see content_sha256).\n{}",
             SCHEMA_VERSION,
-            toml::to_string(self).map_err(|e| Error::Internal(format!("fit file: {e}")))?
-        ))
+            toml::to_string(&f).map_err(|e| Error::Internal(format!("fit file: {e}")))?
+        );
+        let h = content_hash(&text)
+            .ok_or_else(|| Error::Internal("fit file: no content_sha256 written".into()))?;
+        Ok(text.replacen(HASH_BLANK, &format!("{HASH_KEY}\"{h}\""), 1))
+    }
+
+    /// The relaxation lengths σ1 = C1/k and σ2 = C2/k [m] of `[cornering]` and
+    /// `[relaxation]` (stored once, as k: the file holds no second copy of σ).
+    pub fn relaxation_lengths(&self, path: &Path) -> Result<[f64; 2]> {
+        let c = self.cornering(path)?;
+        let k = self.relaxation(path)?.k.value;
+        Ok([c.c1.value / k, c.c2.value / k])
     }
 
     /// `[vehicle]`, or an error naming the command that writes it.
@@ -546,13 +603,61 @@ fn read_text(path: &Path) -> Result<String> {
     })
 }
 
-/// The schema version a fit file's text declares (None: none, an older vdyn's file).
-fn declared_version(text: &str) -> Option<i64> {
-    let t: toml::Table = toml::from_str(text).ok()?;
-    t.get("meta")?.get("schema_version")?.as_integer()
+/// The sections of a fit file, in the order of [`FitFile`].
+const SECTIONS: &[&str] = &[
+    "meta",
+    "vehicle",
+    "cornering",
+    "yaw_inertia",
+    "relaxation",
+    "brush",
+    "axle",
+    "roll",
+];
+
+const HASH_KEY: &str = "content_sha256 = ";
+const HASH_BLANK: &str = "content_sha256 = \"\"";
+
+/// SHA-256 (hex) of a fit file's text with the value of its first `content_sha256 = "…"`
+/// line blanked; None when the text has no such line.
+pub fn content_hash(text: &str) -> Option<String> {
+    let start = text
+        .match_indices(HASH_KEY)
+        .map(|(i, _)| i)
+        .find(|&i| i == 0 || text.as_bytes()[i - 1] == b'\n')?;
+    let value = start + HASH_KEY.len();
+    let rest = text[value..].strip_prefix('"')?;
+    let end = value + 1 + rest.find('"')? + 1;
+    let blanked = format!("{}{}{}", &text[..start], HASH_BLANK, &text[end..]);
+    Some(format!("{:x}", Sha256::digest(blanked.as_bytes())))
 }
 
+/// The hash a fit file's text declares in `content_sha256`.
+fn declared_hash(table: &toml::Table) -> Option<&str> {
+    table.get("meta")?.get("content_sha256")?.as_str()
+}
+
+/// How a fit file on disk stands for a rewrite.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Provenance {
+    /// Its text is what vdyn wrote (the hash matches).
+    AsWritten,
+    /// Its text differs from what vdyn wrote: edited since.
+    Edited,
+    /// Written by an older vdyn that kept no hash (schema 4): taken as written.
+    Unhashed,
+}
+
+/// Parses a fit file's text: schema 5 as it is, schema 4 migrated
+/// ([`crate::io::fitfile_migrate`]); anything else refused with the fix. Then the values are
+/// checked ([`FitFile::check`], the one validation hook).
 fn parse(path: &Path, text: &str) -> Result<FitFile> {
+    parse_with_provenance(path, text).map(|(f, _)| f)
+}
+
+fn parse_with_provenance(path: &Path, text: &str) -> Result<(FitFile, Provenance)> {
+    let keep =
+        "move it away to keep it (e.g. to <case>.toml.kept), then re-run the `vdyn fit` commands";
     if text.trim().is_empty() {
         return Err(Error::file(
             path,
@@ -560,29 +665,86 @@ fn parse(path: &Path, text: &str) -> Result<FitFile> {
             "re-run the `vdyn fit` commands that write it (or delete the file)",
         ));
     }
-    match declared_version(text) {
-        Some(v) if v == SCHEMA_VERSION as i64 => {}
-        Some(v) => {
-            return Err(Error::file(
+    let mut table: toml::Table = crate::io::config::parse_toml(path, text)?;
+    let version =
+        match table.get("meta").map(|m| m.get("schema_version")) {
+            None => return Err(Error::file(
                 path,
-                format!("[meta] schema_version = {v}, this vdyn reads {SCHEMA_VERSION}"),
-                "re-run the `vdyn fit` commands that write it (or delete the file)",
-            ))
-        }
-        None => {
-            // Either not TOML at all (the parser names the line) or an older file.
-            if toml::from_str::<toml::Table>(text).is_ok() {
+                "no [meta] table: vdyn cannot tell which schema the file has",
+                format!(
+                    "restore [meta] (schema_version = {SCHEMA_VERSION}, case = \"…\"), or {keep}"
+                ),
+            )),
+            Some(None) => {
                 return Err(Error::file(
                     path,
-                    "no [meta] schema_version: written by an older vdyn",
-                    "re-run the `vdyn fit` commands that write it (or delete the file)",
-                ));
+                    "[meta] has no schema_version: vdyn cannot tell which schema the file has",
+                    format!("restore schema_version = {SCHEMA_VERSION} in [meta], or {keep}"),
+                ))
             }
-        }
+            Some(Some(v)) => v.as_integer().ok_or_else(|| {
+                Error::file(
+                    path,
+                    format!("[meta] schema_version = {v} is not an integer"),
+                    format!("restore schema_version = {SCHEMA_VERSION}, or {keep}"),
+                )
+            })?,
+        };
+    if let Some(unknown) = table.keys().find(|k| !SECTIONS.contains(&k.as_str())) {
+        return Err(Error::file(
+            path,
+            format!("unknown section [{unknown}] (this vdyn knows [{}])", SECTIONS.join("], [")),
+            "remove it or rename it to a known section; vdyn does not rewrite a file it cannot fully read",
+        ));
     }
-    let f: FitFile = crate::io::config::parse_toml(path, text)?;
+    let provenance = if version == SCHEMA_VERSION as i64 {
+        match declared_hash(&table) {
+            Some(h) if content_hash(text).as_deref() == Some(h) => Provenance::AsWritten,
+            _ => Provenance::Edited,
+        }
+    } else if version == crate::io::fitfile_migrate::FROM as i64 {
+        crate::io::fitfile_migrate::migrate(path, &mut table)?;
+        Provenance::Unhashed
+    } else if version > SCHEMA_VERSION as i64 {
+        return Err(Error::file(
+            path,
+            format!("[meta] schema_version = {version}: written by a newer vdyn (this one reads {} and {SCHEMA_VERSION})", crate::io::fitfile_migrate::FROM),
+            "use that newer vdyn, or move the file away (vdyn does not rewrite a file it cannot fully read)",
+        ));
+    } else {
+        return Err(Error::file(
+            path,
+            format!("[meta] schema_version = {version}: too old to migrate (this vdyn migrates {} to {SCHEMA_VERSION})", crate::io::fitfile_migrate::FROM),
+            keep,
+        ));
+    };
+    let f: FitFile = if provenance == Provenance::Unhashed {
+        crate::io::config::parse_toml(path, &migrated_text(&table)?).map_err(|e| match e {
+            // The line numbers are those of the migrated text: name the key, not the line.
+            Error::Input { what, todo, .. } => Error::file(
+                path,
+                format!(
+                    "schema {} file, migrated to {SCHEMA_VERSION}: {}",
+                    crate::io::fitfile_migrate::FROM,
+                    what.split_once(" (")
+                        .map_or(what.as_str(), |(_, rest)| rest)
+                        .trim_start_matches('(')
+                        .replacen("):", ":", 1)
+                ),
+                todo,
+            ),
+            other => other,
+        })?
+    } else {
+        crate::io::config::parse_toml(path, text)?
+    };
     f.check(path)?;
-    Ok(f)
+    Ok((f, provenance))
+}
+
+/// A table as TOML text, for the typed parse (which names the key at fault).
+fn migrated_text(table: &toml::Table) -> Result<String> {
+    toml::to_string(table).map_err(|e| Error::Internal(format!("fit file: {e}")))
 }
 
 impl FitFile {
@@ -628,62 +790,137 @@ pub fn sha256(path: &Path) -> Result<String> {
     Ok(format!("{:x}", Sha256::digest(&bytes)))
 }
 
-/// An exclusive lock on `<case>.toml.lock` beside the fit file, held for the whole
-/// read-modify-write and released when the file handle closes (also when the process dies,
-/// so no lock is ever left behind). The lock file itself stays: deleting it would let a
-/// second process lock a new file while a third still holds the old one.
-struct Lock(#[allow(dead_code)] std::fs::File);
-
-fn lock(path: &Path) -> Result<Lock> {
+/// The lock of a fit file's read-modify-write ([`crate::io::lock`]): `<case>.toml.lock`
+/// beside it, never followed through a symbolic link.
+fn lock(path: &Path) -> Result<crate::io::lock::Lock> {
     let lp = path.with_extension("toml.lock");
-    if let Some(d) = lp.parent() {
-        if !d.as_os_str().is_empty() {
-            std::fs::create_dir_all(d).map_err(|e| {
-                Error::file(d, format!("cannot create folder ({e})"), "check --fits-dir")
-            })?;
-        }
+    let d = lp
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    crate::io::lock::create_folder(d, "--fits-dir")?;
+    crate::io::lock::acquire(&lp, path, Duration::from_secs(60))
+}
+
+/// One update of a fit file: the sections to set and the inputs to record.
+#[derive(Clone, Debug)]
+struct Update {
+    path: PathBuf,
+    case: String,
+    inputs: Vec<(String, String)>,
+    sections: Vec<Section>,
+}
+
+/// The updates of the open transaction ([`Transaction`]), None when none is open.
+static PENDING: Mutex<Option<Vec<Update>>> = Mutex::new(None);
+
+fn pending() -> std::sync::MutexGuard<'static, Option<Vec<Update>>> {
+    PENDING.lock().unwrap_or_else(|p| p.into_inner())
+}
+
+/// The fit-file writes of one command, held back until [`Transaction::commit`]: while one
+/// is open, [`update`] checks that the file may be rewritten and returns the merged file,
+/// but writes nothing, so that a command writes its results first and its fit files last,
+/// and a command that fails before the commit leaves every fit file as it was. Dropping
+/// the transaction without a commit discards the updates. The `vdyn` binary opens one
+/// around every command; a library caller without one writes at once.
+#[derive(Debug)]
+pub struct Transaction {
+    _private: (),
+}
+
+impl Transaction {
+    /// Opens the transaction (one per process at a time; a second discards the first's
+    /// updates).
+    pub fn begin() -> Self {
+        *pending() = Some(Vec::new());
+        Transaction { _private: () }
     }
-    let f = std::fs::OpenOptions::new()
-        .create(true)
-        .truncate(false)
-        .write(true)
-        .open(&lp)
-        .map_err(|e| {
-            Error::file(
-                &lp,
-                format!("cannot open the lock ({e})"),
-                "check --fits-dir",
-            )
-        })?;
-    let t0 = Instant::now();
-    loop {
-        match f.try_lock() {
-            Ok(()) => return Ok(Lock(f)),
-            Err(std::fs::TryLockError::WouldBlock) => {
-                if t0.elapsed() > Duration::from_secs(60) {
-                    return Err(Error::file(
-                        path,
-                        "another vdyn process has held the fit file's lock for a minute",
-                        "wait for it to finish, then run the command again",
-                    ));
-                }
-                std::thread::sleep(Duration::from_millis(5));
-            }
-            Err(std::fs::TryLockError::Error(e)) => {
-                return Err(Error::file(
-                    &lp,
-                    format!("cannot lock ({e})"),
-                    "check that --fits-dir is on a local file system",
-                ))
+
+    /// Writes the held updates, one fit file after the other (each atomically, under its
+    /// lock, re-read and re-checked so that a concurrent `vdyn fit` of another section is
+    /// kept); returns the files written.
+    pub fn commit(self) -> Result<Vec<PathBuf>> {
+        let updates = pending().take().unwrap_or_default();
+        let mut paths: Vec<PathBuf> = Vec::new();
+        for u in &updates {
+            if !paths.contains(&u.path) {
+                paths.push(u.path.clone());
             }
         }
+        for p in &paths {
+            let mine: Vec<&Update> = updates.iter().filter(|u| &u.path == p).collect();
+            write_updates(p, &mine)?;
+        }
+        Ok(paths)
     }
 }
 
+impl Drop for Transaction {
+    fn drop(&mut self) {
+        *pending() = None;
+    }
+}
+
+/// The file on disk as a rewrite may start from: absent (a new file), as vdyn wrote it, or
+/// a schema 4 file migrated; anything vdyn cannot fully read, or a file edited since vdyn
+/// wrote it, is refused with the fix.
+fn base_for_rewrite(path: &Path, case: &str) -> Result<FitFile> {
+    if std::fs::symlink_metadata(path).is_err() {
+        return Ok(FitFile::new(case));
+    }
+    let text = read_text(path)?;
+    let (f, provenance) = parse_with_provenance(path, &text)?;
+    if provenance == Provenance::Edited {
+        return Err(Error::file(
+            path,
+            "edited since vdyn wrote it ([meta] content_sha256 does not match its text): vdyn does not overwrite it",
+            format!("keep your edit under another name (mv {0} {0}.edited) or delete the file, then run the command again", path.display()),
+        ));
+    }
+    if f.meta.case != case {
+        return Err(Error::file(
+            path,
+            format!(
+                "[meta] case = \"{}\" but this is the fit file of case '{case}'",
+                f.meta.case
+            ),
+            "move the file away or correct [meta] case, then run the command again",
+        ));
+    }
+    Ok(f)
+}
+
+fn apply(f: &mut FitFile, u: &Update) {
+    f.meta.schema_version = SCHEMA_VERSION;
+    f.meta.case = u.case.clone();
+    f.meta.vdyn_version = env!("CARGO_PKG_VERSION").into();
+    for (name, hash) in &u.inputs {
+        f.meta.inputs.insert(name.clone(), hash.clone());
+    }
+    for s in &u.sections {
+        f.set(s.clone());
+    }
+}
+
+fn write_updates(path: &Path, updates: &[&Update]) -> Result<FitFile> {
+    let Some(first) = updates.first() else {
+        return Err(Error::Internal("fit file: no update".into()));
+    };
+    let _lock = lock(path)?;
+    let mut f = base_for_rewrite(path, &first.case)?;
+    for u in updates {
+        apply(&mut f, u);
+    }
+    crate::io::atomic::write_str(path, &f.to_toml()?)?;
+    Ok(f)
+}
+
 /// Replaces the given sections of the fit file (creating it if needed), keeping the others,
-/// and records `inputs` (file name → SHA-256) in `[meta]`. A file of an older schema is
-/// replaced (its sections cannot be read back); a current file that does not parse is an
-/// error, so that a hand edit is never overwritten silently.
+/// and records `inputs` (file name → SHA-256) in `[meta]`. The file on disk must be one vdyn
+/// can fully read (schema 5, or schema 4, migrated with every section kept) and must not
+/// have been edited since vdyn wrote it; otherwise this is an error that names the file,
+/// and nothing is written. Inside a [`Transaction`] the write waits for its commit.
 pub fn update(
     path: &Path,
     case: &str,
@@ -691,28 +928,24 @@ pub fn update(
     sections: Vec<Section>,
 ) -> Result<FitFile> {
     crate::io::names::check(&path.display().to_string(), "case", case)?;
-    let _lock = lock(path)?;
-    let mut f = if path.exists() {
-        let text = read_text(path)?;
-        match declared_version(&text) {
-            Some(v) if v == SCHEMA_VERSION as i64 => parse(path, &text)?,
-            _ if toml::from_str::<toml::Table>(&text).is_ok() => FitFile::new(case),
-            _ => parse(path, &text)?,
-        }
-    } else {
-        FitFile::new(case)
+    let u = Update {
+        path: path.to_path_buf(),
+        case: case.into(),
+        inputs: inputs.to_vec(),
+        sections,
     };
-    f.meta.schema_version = SCHEMA_VERSION;
-    f.meta.case = case.into();
-    f.meta.vdyn_version = env!("CARGO_PKG_VERSION").into();
-    for (name, hash) in inputs {
-        f.meta.inputs.insert(name.clone(), hash.clone());
+    let mut guard = pending();
+    if let Some(held) = guard.as_mut() {
+        let mut f = base_for_rewrite(path, case)?;
+        for earlier in held.iter().filter(|e| e.path == path) {
+            apply(&mut f, earlier);
+        }
+        apply(&mut f, &u);
+        held.push(u);
+        return Ok(f);
     }
-    for s in sections {
-        f.set(s);
-    }
-    crate::io::atomic::write_str(path, &f.to_toml()?)?;
-    Ok(f)
+    drop(guard);
+    write_updates(path, &[&u])
 }
 
 /// A p-value as a fit file writes it: 3 significant digits, 0 below 1e-15.

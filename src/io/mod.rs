@@ -1,9 +1,13 @@
-//! Input and output: MAT files, TOML configurations and fit files, atomic writes.
+//! Input and output: MAT files, TOML configurations and fit files (schema, migration,
+//! staleness), atomic writes and locks.
 
 pub mod atomic;
 pub mod config;
 pub mod fitfile;
+pub mod fitfile_migrate;
+pub mod fitfile_stale;
 pub mod handling;
+pub mod lock;
 pub mod mat;
 pub mod names;
 pub mod road;

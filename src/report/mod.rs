@@ -84,11 +84,11 @@ fn write_case_page(
     let figs = doc.figures();
     check_stems(&figs)?;
     write_figures(&figs, &figdir, png)?;
-    atomic::write_str(&cdir.join(format!("{case}.html")), &doc.to_html())?;
-    atomic::write_str(&cdir.join(format!("{case}.md")), &doc.to_markdown())?;
+    atomic::write_fast_str(&cdir.join(format!("{case}.html")), &doc.to_html())?;
+    atomic::write_fast_str(&cdir.join(format!("{case}.md")), &doc.to_markdown())?;
     let json = serde_json::to_string_pretty(c)
         .map_err(|e| crate::error::Error::Internal(format!("{case}.json: {e}")))?;
-    atomic::write_str(&cdir.join(format!("{case}.json")), &format!("{json}\n"))?;
+    atomic::write_fast_str(&cdir.join(format!("{case}.json")), &format!("{json}\n"))?;
     Ok(())
 }
 
@@ -100,7 +100,8 @@ fn check_stems(figs: &[&FigureBlock]) -> crate::error::Result<()> {
     Ok(())
 }
 
-/// Writes each figure's SVG (and PNG on request) as `<stem>.svg` into `figdir`.
+/// Writes each figure's SVG (and PNG on request) as `<stem>.svg` into `figdir`, atomically
+/// but without fsync: only the fit files and the three documents are made durable.
 fn write_figures(
     figs: &[&FigureBlock],
     figdir: &std::path::Path,
@@ -108,9 +109,9 @@ fn write_figures(
 ) -> crate::error::Result<()> {
     use crate::io::atomic;
     for f in figs {
-        atomic::write_str(&figdir.join(format!("{}.svg", f.stem)), &f.svg)?;
+        atomic::write_fast_str(&figdir.join(format!("{}.svg", f.stem)), &f.svg)?;
         if png {
-            atomic::write(&figdir.join(format!("{}.png", f.stem)), &f.figure.to_png()?)?;
+            atomic::write_fast(&figdir.join(format!("{}.png", f.stem)), &f.figure.to_png()?)?;
         }
     }
     Ok(())

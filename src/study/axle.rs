@@ -488,6 +488,6 @@ pub fn model_from_fit(path: &std::path::Path, case: &str, tyre: &BrushParams) ->
         },
         front: curve(&ax.front)?,
         rear: curve(&ax.rear)?,
-        sigma: Some([rel.sigma1.value, rel.sigma2.value]),
+        sigma: Some(f.relaxation_lengths(path)?),
     })
 }

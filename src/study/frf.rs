@@ -237,8 +237,6 @@ impl FrfStudy {
                 interval_kind: self.k_u.default_kind.clone(),
                 reduced_chi2: r.reduced_chi2[1],
                 runs_test_p: r.runs_test_p[1],
-                sigma1: self.sigma1,
-                sigma2: self.sigma2,
                 correlation_izz_k: r.relax.correlation[0][1],
                 speed_ms: self.speed_ms,
                 weighted_ssr_no_relaxation: r.yaw_metrics.weighted_ssr,
