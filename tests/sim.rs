@@ -179,8 +179,8 @@ fn bad_input_for_the_simulations() {
     std::fs::write(
         &f,
         full.replace(
-            "[relaxation.k]\nvalue = ",
-            "[relaxation.k]\nvalue = \"stiff\" #",
+            "[relaxation.k_n_per_m]\nvalue = ",
+            "[relaxation.k_n_per_m]\nvalue = \"stiff\" #",
         ),
     )
     .unwrap();
@@ -188,11 +188,14 @@ fn bad_input_for_the_simulations() {
     assert_input_error(&r, "value = \"stiff\"");
     std::fs::write(
         &f,
-        full.replace("[relaxation.k]\nvalue = ", "[relaxation.k]\nvalue = -"),
+        full.replace(
+            "[relaxation.k_n_per_m]\nvalue = ",
+            "[relaxation.k_n_per_m]\nvalue = -",
+        ),
     )
     .unwrap();
     let r = vdyn(w.path(), &["sim", "jturn", "--case", "loaded"]);
-    assert_input_error(&r, "relaxation.k.value");
+    assert_input_error(&r, "relaxation.k_n_per_m.value");
     std::fs::write(&f, &full).unwrap();
     assert_input_error(
         &vdyn(
@@ -395,15 +398,19 @@ fn simulations_name_their_fit_file_and_parameters_and_warn_of_a_far_speed() {
         let close = |a: &serde_json::Value, b: f64| (a.as_f64().unwrap() / b - 1.0).abs() < 1e-12;
         assert!(close(
             &p["izz_no_relaxation_kg_m2"],
-            v("yaw_inertia", "izz")
+            v("yaw_inertia", "izz_kgm2")
         ));
-        assert!(close(&p["izz_relaxation_kg_m2"], v("relaxation", "izz")));
-        assert!(close(&p["c1_n_per_rad"], v("cornering", "c1")));
-        assert!(close(&p["c2_n_per_rad"], v("cornering", "c2")));
-        assert!(close(&p["k_n_per_m"], v("relaxation", "k")));
-        // σ_i = C_i/k, against the fit file's own σ (written by the FRF fit, to its rounding).
-        assert!((p["sigma_m"][0].as_f64().unwrap() / v("relaxation", "sigma1") - 1.0).abs() < 1e-6);
-        assert!((p["sigma_m"][1].as_f64().unwrap() / v("relaxation", "sigma2") - 1.0).abs() < 1e-6);
+        assert!(close(
+            &p["izz_relaxation_kg_m2"],
+            v("relaxation", "izz_kgm2")
+        ));
+        assert!(close(&p["c1_n_per_rad"], v("cornering", "c1_n_per_rad")));
+        assert!(close(&p["c2_n_per_rad"], v("cornering", "c2_n_per_rad")));
+        assert!(close(&p["k_n_per_m"], v("relaxation", "k_n_per_m")));
+        // σ_i = C_i/k of the fit file's own C_i and k (the file stores σ once, as k).
+        let k = v("relaxation", "k_n_per_m");
+        assert!(close(&p["sigma_m"][0], v("cornering", "c1_n_per_rad") / k));
+        assert!(close(&p["sigma_m"][1], v("cornering", "c2_n_per_rad") / k));
         assert!(
             j["result"].get("warnings").is_none(),
             "{what}: {}",

@@ -666,30 +666,31 @@ fn parse_with_provenance(path: &Path, text: &str) -> Result<(FitFile, Provenance
         ));
     }
     let mut table: toml::Table = crate::io::config::parse_toml(path, text)?;
-    let version =
-        match table.get("meta").map(|m| m.get("schema_version")) {
-            None => return Err(Error::file(
+    let version = match table.get("meta").map(|m| m.get("schema_version")) {
+        None => {
+            return Err(Error::file(
                 path,
                 "no [meta] table: vdyn cannot tell which schema the file has",
                 format!(
                     "restore [meta] (schema_version = {SCHEMA_VERSION}, case = \"…\"), or {keep}"
                 ),
-            )),
-            Some(None) => {
-                return Err(Error::file(
-                    path,
-                    "[meta] has no schema_version: vdyn cannot tell which schema the file has",
-                    format!("restore schema_version = {SCHEMA_VERSION} in [meta], or {keep}"),
-                ))
-            }
-            Some(Some(v)) => v.as_integer().ok_or_else(|| {
-                Error::file(
-                    path,
-                    format!("[meta] schema_version = {v} is not an integer"),
-                    format!("restore schema_version = {SCHEMA_VERSION}, or {keep}"),
-                )
-            })?,
-        };
+            ))
+        }
+        Some(None) => {
+            return Err(Error::file(
+                path,
+                "[meta] has no schema_version: vdyn cannot tell which schema the file has",
+                format!("restore schema_version = {SCHEMA_VERSION} in [meta], or {keep}"),
+            ))
+        }
+        Some(Some(v)) => v.as_integer().ok_or_else(|| {
+            Error::file(
+                path,
+                format!("[meta] schema_version = {v} is not an integer"),
+                format!("restore schema_version = {SCHEMA_VERSION}, or {keep}"),
+            )
+        })?,
+    };
     if let Some(unknown) = table.keys().find(|k| !SECTIONS.contains(&k.as_str())) {
         return Err(Error::file(
             path,
@@ -763,22 +764,22 @@ impl FitFile {
             }
         };
         if let Some(v) = &self.vehicle {
-            pos("vehicle.mass", v.mass)?;
-            pos("vehicle.a", v.a)?;
-            pos("vehicle.b", v.b)?;
-            pos("vehicle.wheelbase", v.wheelbase)?;
+            pos("vehicle.mass_kg", v.mass)?;
+            pos("vehicle.a_m", v.a)?;
+            pos("vehicle.b_m", v.b)?;
+            pos("vehicle.wheelbase_m", v.wheelbase)?;
             pos("vehicle.steering_ratio", v.steering_ratio)?;
         }
         if let Some(c) = &self.cornering {
-            pos("cornering.c1.value", c.c1.value)?;
-            pos("cornering.c2.value", c.c2.value)?;
+            pos("cornering.c1_n_per_rad.value", c.c1.value)?;
+            pos("cornering.c2_n_per_rad.value", c.c2.value)?;
         }
         if let Some(y) = &self.yaw_inertia {
-            pos("yaw_inertia.izz.value", y.izz.value)?;
+            pos("yaw_inertia.izz_kgm2.value", y.izz.value)?;
         }
         if let Some(r) = &self.relaxation {
-            pos("relaxation.izz.value", r.izz.value)?;
-            pos("relaxation.k.value", r.k.value)?;
+            pos("relaxation.izz_kgm2.value", r.izz.value)?;
+            pos("relaxation.k_n_per_m.value", r.k.value)?;
         }
         Ok(())
     }
@@ -956,4 +957,27 @@ fn p_value<S: serde::Serializer>(p: &f64, s: S) -> std::result::Result<S::Ok, S:
         format!("{p:.2e}").parse().unwrap_or(*p)
     };
     s.serialize_f64(r)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_content_hash_covers_every_byte_but_its_own_value() {
+        let text = FitFile::new("loaded").to_toml().unwrap();
+        let t: toml::Table = toml::from_str(&text).unwrap();
+        let h = declared_hash(&t).unwrap();
+        assert_eq!(content_hash(&text).as_deref(), Some(h));
+        assert_eq!(h.len(), 64);
+        // A changed byte anywhere else changes it.
+        let edited = text.replace("case = \"loaded\"", "case = \"loaded \"");
+        assert_ne!(content_hash(&edited).as_deref(), Some(h));
+        let (_, p) = parse_with_provenance(Path::new("f.toml"), &text).unwrap();
+        assert_eq!(p, Provenance::AsWritten);
+        let comment = format!("{text}# a note\n");
+        let (_, p) = parse_with_provenance(Path::new("f.toml"), &comment).unwrap();
+        assert_eq!(p, Provenance::Edited);
+        assert_eq!(content_hash("no hash here"), None);
+    }
 }

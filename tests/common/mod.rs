@@ -310,8 +310,6 @@ pub fn truth_fit_file(w: &std::path::Path, case: &str) {
         interval_kind: "truth".into(),
         reduced_chi2: 1.0,
         runs_test_p: 1.0,
-        sigma1: iv(g("sigma1")),
-        sigma2: iv(g("sigma2")),
         correlation_izz_k: 0.0,
         speed_ms: 100.0 / 3.6,
         weighted_ssr_no_relaxation: 0.0,
