@@ -187,9 +187,9 @@ fn set_limits(cli: &Cli) {
 /// How long a command waits for another vdyn that writes the same results folder.
 const RESULTS_LOCK_WAIT: std::time::Duration = std::time::Duration::from_secs(600);
 
-/// Runs one command as one transaction of its outputs: the results folder locked for the
-/// commands that write fit files (`report`, `fit`), the fit files written last and only
-/// when the command succeeded ([`crate::io::fitfile::Transaction`]), the fits it uses
+/// Runs one command as one transaction of its outputs: the results folder locked from the
+/// command's first write there to its end, the fit files written last and only when the
+/// command succeeded ([`crate::io::fitfile::Transaction`]), the fits it uses
 /// checked against the data folder ([`crate::io::fitfile_stale`]).
 fn run(cli: Cli) -> Result<Output> {
     use crate::io::{fitfile, fitfile_stale, lock};
@@ -197,12 +197,7 @@ fn run(cli: Cli) -> Result<Output> {
         data_dir: cli.data_dir.clone(),
         strict: cli.strict,
     });
-    let _results = match cli.command {
-        Command::Report(_) | Command::Fit(_) => {
-            Some(lock::results(&cli.results_dir, RESULTS_LOCK_WAIT)?)
-        }
-        _ => None,
-    };
+    lock::guard_results(&cli.results_dir, RESULTS_LOCK_WAIT);
     let tx = fitfile::Transaction::begin();
     let out = dispatch(cli)?;
     tx.commit()?;

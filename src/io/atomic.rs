@@ -195,6 +195,7 @@ fn folder_of(path: &Path) -> PathBuf {
 }
 
 fn commit(path: &Path, bytes: &[u8], durability: Durability, create_parent: bool) -> Result<()> {
+    crate::io::lock::before_write(path)?;
     let dir = folder_of(path);
     if create_parent {
         std::fs::create_dir_all(&dir).map_err(|e| {
@@ -299,7 +300,7 @@ mod tests {
         use std::os::unix::fs::PermissionsExt;
         let d = tempfile::tempdir().unwrap();
         let p = d.path().join("f.toml");
-        write_str(&p, "a").unwrap();
+        std::fs::write(&p, "a").unwrap();
         std::fs::set_permissions(&p, std::fs::Permissions::from_mode(0o600)).unwrap();
         let dead = d.path().join(".f.toml.2147483000-1-00000001.tmp");
         std::fs::write(&dead, "partial").unwrap();

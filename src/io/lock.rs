@@ -7,9 +7,9 @@
 //! followed (a link must not make vdyn create or lock a file outside its folders).
 //!
 //! Two locks exist: `<case>.toml.lock` beside a fit file, for its read-modify-write
-//! ([`crate::io::fitfile`]), and `.vdyn.lock` in the results folder ([`results`]), held by a
-//! command for as long as it writes there, so that two reports into one folder take turns
-//! and the folder holds one coherent set.
+//! ([`crate::io::fitfile`]), and `.vdyn.lock` in the results folder ([`results`]), taken by a
+//! command at its first write there and held until it ends ([`guard_results`]), so that two
+//! reports into one folder take turns and the folder holds one coherent set.
 
 use crate::error::{Error, Result};
 use std::os::unix::fs::OpenOptionsExt;
@@ -111,6 +111,40 @@ pub fn create_folder(dir: &Path, option: &str) -> Result<()> {
 pub fn results(dir: &Path, wait: Duration) -> Result<Lock> {
     create_folder(dir, "--results-dir")?;
     acquire(&dir.join(RESULTS_LOCK), dir, wait)
+}
+
+/// The results folder of this process, its wait and, once taken, its lock.
+struct Guarded {
+    dir: PathBuf,
+    wait: Duration,
+    lock: Option<Lock>,
+}
+
+static GUARDED: std::sync::Mutex<Option<Guarded>> = std::sync::Mutex::new(None);
+
+/// Declares the results folder of this process: the first write below it
+/// ([`before_write`]) takes its lock, held until the process ends, so that a command that
+/// fails before writing a result creates nothing (not even the folder), and two commands
+/// that write results take turns for their whole set.
+pub fn guard_results(dir: &Path, wait: Duration) {
+    *GUARDED.lock().unwrap_or_else(|p| p.into_inner()) = Some(Guarded {
+        dir: dir.to_path_buf(),
+        wait,
+        lock: None,
+    });
+}
+
+/// Called by every atomic write before it writes `path`: takes the results folder's lock
+/// when `path` lies below it and the lock is not yet held.
+pub fn before_write(path: &Path) -> Result<()> {
+    let mut g = GUARDED.lock().unwrap_or_else(|p| p.into_inner());
+    let Some(guarded) = g.as_mut() else {
+        return Ok(());
+    };
+    if guarded.lock.is_none() && path.starts_with(&guarded.dir) {
+        guarded.lock = Some(results(&guarded.dir, guarded.wait)?);
+    }
+    Ok(())
 }
 
 #[cfg(test)]
