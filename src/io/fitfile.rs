@@ -525,8 +525,8 @@ impl FitFile {
         let mut f = self.clone();
         f.meta.content_sha256 = Some(String::new());
         let text = format!(
-            "# vdyn fit file (schema {}): one section per identification, written by `vdyn fit`; units in\n# the keys (_kg, _m, _n_per_rad, _kgm2, _ms = m/s, ...). Edit by hand at your own risk: vdyn\n# refuses to overwrite a file edited since it wrote it (see content_sha256).\n{}",
-            SCHEMA_VERSION,
+            "{}{}",
+            header(),
             toml::to_string(&f).map_err(|e| Error::Internal(format!("fit file: {e}")))?
         );
         let h = content_hash(&text)
@@ -581,6 +581,20 @@ impl FitFile {
     fn cornering_cmd(&self) -> String {
         format!("vdyn fit cornering --case {}", self.meta.case)
     }
+}
+
+/// The comment a fit file opens with: what it is, the units of its keys, and the rule for
+/// hand edits.
+fn header() -> String {
+    format!(
+        "# vdyn fit file (schema {SCHEMA_VERSION}): one section per identification, written by `vdyn fit`.\n\
+         # Units are in the keys: _kg, _m, _kgm2 (kg m²), _n_per_rad, _n_per_m, _nm_per_rad, _nms_per_rad,\n\
+         # _n2_per_rad2 ((N/rad)²), _rad_per_ms2 (rad/(m/s²)), _deg_per_g, _ms (m/s), _ms2 (m/s²), _kmh, _hz,\n\
+         # _rad, _n; keys without one are dimensionless (ratios, correlations, R², s², p, counts). Keys\n\
+         # named by the model: [axle.<axle>.parameters] B [1/rad], C, E [-], D [N], c_p [N/m²], mu [-];\n\
+         # [brush.params] r_f [m], c_z [N/m], c_p [N/m²], mu, contact_scale [-].\n\
+         # vdyn refuses to overwrite a file edited since it wrote it ([meta] content_sha256).\n"
+    )
 }
 
 fn missing(path: &Path, name: &str, cmd: &str) -> Error {
