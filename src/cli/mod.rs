@@ -190,7 +190,8 @@ const RESULTS_LOCK_WAIT: std::time::Duration = std::time::Duration::from_secs(60
 /// Runs one command as one transaction of its outputs: the results folder locked from the
 /// command's first write there to its end, the fit files written last and only when the
 /// command succeeded ([`crate::io::fitfile::Transaction`]), the fits it uses
-/// checked against the data folder ([`crate::io::fitfile_stale`]).
+/// checked against the data folder ([`crate::io::fitfile_stale`]), and the temporary files
+/// that dead processes left in its folders removed first.
 fn run(cli: Cli) -> Result<Output> {
     use crate::io::{fitfile, fitfile_stale, lock};
     fitfile_stale::set_use_policy(fitfile_stale::UsePolicy {
@@ -198,6 +199,9 @@ fn run(cli: Cli) -> Result<Output> {
         strict: cli.strict,
     });
     lock::guard_results(&cli.results_dir, RESULTS_LOCK_WAIT);
+    for dir in [&cli.fits_dir, &cli.results_dir, &cli.data_dir] {
+        crate::io::atomic::clear_dead_temps_at_start(dir);
+    }
     let tx = fitfile::Transaction::begin();
     let out = dispatch(cli)?;
     tx.commit()?;

@@ -16,7 +16,9 @@
 //!   rather than replaced;
 //! - [`write_export`] (the user's `--export FILE`) also requires the folder to exist;
 //! - the temporary files of processes that no longer run (killed with `kill -9`, or a power
-//!   loss) are removed before this process first writes into a folder;
+//!   loss) are removed before this process first writes into a folder (and by the `vdyn`
+//!   binary at its start, [`clear_dead_temps_at_start`], from its fits, results and data
+//!   folders);
 //! - with [`install_signal_handlers`] (the `vdyn` binary calls it first), SIGINT, SIGTERM
 //!   and SIGHUP remove this process's temporary files before it exits (code 128 + signal),
 //!   and SIGXFSZ (a `ulimit -f` reached) turns into a failed write, an error line and the
@@ -164,6 +166,20 @@ pub fn clear_dead_temps(dir: &Path) -> usize {
         let regular = e.file_type().is_ok_and(|t| t.is_file());
         if regular && is_dead_temp(&name) && std::fs::remove_file(e.path()).is_ok() {
             n += 1;
+        }
+    }
+    n
+}
+
+/// [`clear_dead_temps`] of `dir` and of the folders directly in it (what a command does
+/// at its start for its fit, results and data folders); returns how many were removed.
+pub fn clear_dead_temps_at_start(dir: &Path) -> usize {
+    let mut n = clear_dead_temps(dir);
+    if let Ok(entries) = std::fs::read_dir(dir) {
+        for e in entries.flatten() {
+            if e.file_type().is_ok_and(|t| t.is_dir()) {
+                n += clear_dead_temps(&e.path());
+            }
         }
     }
     n
