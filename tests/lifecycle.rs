@@ -339,9 +339,9 @@ fn a_stale_fit_is_named_with_its_input_and_the_command_that_refreshes_it() {
     let r = timed(w.path(), uses[0]);
     assert_eq!(r.code, 0, "{}", r.stderr);
     assert!(!r.stderr.contains("stale"), "{}", r.stderr);
-    // The random-steer record replaced.
+    // The random-steer record replaced (by the other case's).
     std::fs::copy(
-        data_dir().join("Jturn_loaded.mat"),
+        data_dir().join("pseudo_random_unloaded.mat"),
         w.path().join("data/pseudo_random_loaded.mat"),
     )
     .unwrap();
@@ -364,6 +364,12 @@ fn a_stale_fit_is_named_with_its_input_and_the_command_that_refreshes_it() {
         );
     }
     assert_eq!(read(&w.path().join("fits/loaded.toml")), fits_before);
+    // `fit frf` refits the replaced record: no warning about it, even with --strict.
+    let mut refit = vec!["--strict"];
+    refit.extend_from_slice(uses[2]);
+    let r = timed(w.path(), &refit);
+    assert!(!r.stderr.contains("stale"), "{}", r.stderr);
+    std::fs::write(w.path().join("fits/loaded.toml"), &fits_before).unwrap();
     std::fs::copy(
         data_dir().join("pseudo_random_loaded.mat"),
         w.path().join("data/pseudo_random_loaded.mat"),

@@ -194,9 +194,17 @@ const RESULTS_LOCK_WAIT: std::time::Duration = std::time::Duration::from_secs(60
 /// that dead processes left in its folders removed first.
 fn run(cli: Cli) -> Result<Output> {
     use crate::io::{fitfile, fitfile_stale, lock};
+    // `fit frf` refits the random-steer record: its change is no reason to warn.
+    let refreshing = match &cli.command {
+        Command::Fit(fit::Args {
+            what: fit::What::Frf(_),
+        }) => vec!["pseudo_random_".to_string()],
+        _ => Vec::new(),
+    };
     fitfile_stale::set_use_policy(fitfile_stale::UsePolicy {
         data_dir: cli.data_dir.clone(),
         strict: cli.strict,
+        refreshing,
     });
     lock::guard_results(&cli.results_dir, RESULTS_LOCK_WAIT);
     for dir in [&cli.fits_dir, &cli.results_dir, &cli.data_dir] {

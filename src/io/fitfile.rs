@@ -653,7 +653,7 @@ fn declared_hash(table: &toml::Table) -> Option<&str> {
 
 /// How a fit file on disk stands for a rewrite.
 #[derive(Clone, Debug, PartialEq, Eq)]
-pub enum Provenance {
+pub enum TextOrigin {
     /// Its text is what vdyn wrote (the hash matches).
     AsWritten,
     /// Its text differs from what vdyn wrote: edited since.
@@ -669,7 +669,7 @@ fn parse(path: &Path, text: &str) -> Result<FitFile> {
     parse_with_provenance(path, text).map(|(f, _)| f)
 }
 
-fn parse_with_provenance(path: &Path, text: &str) -> Result<(FitFile, Provenance)> {
+fn parse_with_provenance(path: &Path, text: &str) -> Result<(FitFile, TextOrigin)> {
     let keep =
         "move it away to keep it (e.g. to <case>.toml.kept), then re-run the `vdyn fit` commands";
     if text.trim().is_empty() {
@@ -714,12 +714,12 @@ fn parse_with_provenance(path: &Path, text: &str) -> Result<(FitFile, Provenance
     }
     let provenance = if version == SCHEMA_VERSION as i64 {
         match declared_hash(&table) {
-            Some(h) if content_hash(text).as_deref() == Some(h) => Provenance::AsWritten,
-            _ => Provenance::Edited,
+            Some(h) if content_hash(text).as_deref() == Some(h) => TextOrigin::AsWritten,
+            _ => TextOrigin::Edited,
         }
     } else if version == crate::io::fitfile_migrate::FROM as i64 {
         crate::io::fitfile_migrate::migrate(path, &mut table)?;
-        Provenance::Unhashed
+        TextOrigin::Unhashed
     } else if version > SCHEMA_VERSION as i64 {
         return Err(Error::file(
             path,
@@ -733,7 +733,7 @@ fn parse_with_provenance(path: &Path, text: &str) -> Result<(FitFile, Provenance
             keep,
         ));
     };
-    let f: FitFile = if provenance == Provenance::Unhashed {
+    let f: FitFile = if provenance == TextOrigin::Unhashed {
         crate::io::config::parse_toml(path, &migrated_text(&table)?).map_err(|e| match e {
             // The line numbers are those of the migrated text: name the key, not the line.
             Error::Input { what, todo, .. } => Error::file(
@@ -886,7 +886,7 @@ fn base_for_rewrite(path: &Path, case: &str) -> Result<FitFile> {
     }
     let text = read_text(path)?;
     let (f, provenance) = parse_with_provenance(path, &text)?;
-    if provenance == Provenance::Edited {
+    if provenance == TextOrigin::Edited {
         return Err(Error::file(
             path,
             "edited since vdyn wrote it ([meta] content_sha256 does not match its text): vdyn does not overwrite it",
@@ -988,10 +988,10 @@ mod tests {
         let edited = text.replace("case = \"loaded\"", "case = \"loaded \"");
         assert_ne!(content_hash(&edited).as_deref(), Some(h));
         let (_, p) = parse_with_provenance(Path::new("f.toml"), &text).unwrap();
-        assert_eq!(p, Provenance::AsWritten);
+        assert_eq!(p, TextOrigin::AsWritten);
         let comment = format!("{text}# a note\n");
         let (_, p) = parse_with_provenance(Path::new("f.toml"), &comment).unwrap();
-        assert_eq!(p, Provenance::Edited);
+        assert_eq!(p, TextOrigin::Edited);
         assert_eq!(content_hash("no hash here"), None);
     }
 }

@@ -26,6 +26,9 @@ pub struct UsePolicy {
     pub data_dir: PathBuf,
     /// A stale fit is an error (`--strict`) rather than a warning.
     pub strict: bool,
+    /// Name prefixes of the inputs the command itself refits (`pseudo_random_` for
+    /// `vdyn fit frf`): their change is what the command is run for, not a stale fit.
+    pub refreshing: Vec<String>,
 }
 
 struct State {
@@ -153,7 +156,13 @@ pub(crate) fn check_use(path: &Path, fit: &FitFile) -> Result<()> {
         }
         p
     };
-    let stale = stale_inputs(fit, &policy.data_dir);
+    let mut stale = stale_inputs(fit, &policy.data_dir);
+    stale.retain(|st| {
+        !policy
+            .refreshing
+            .iter()
+            .any(|r| st.input.starts_with(r.as_str()))
+    });
     if let (true, Some(first)) = (policy.strict, stale.first()) {
         // Checked again by a later load of this command.
         state().checked.remove(path);
