@@ -666,10 +666,10 @@ pub enum TextOrigin {
 /// ([`crate::io::fitfile_migrate`]); anything else refused with the fix. Then the values are
 /// checked ([`FitFile::check`], the one validation hook).
 fn parse(path: &Path, text: &str) -> Result<FitFile> {
-    parse_with_provenance(path, text).map(|(f, _)| f)
+    parse_with_origin(path, text).map(|(f, _)| f)
 }
 
-fn parse_with_provenance(path: &Path, text: &str) -> Result<(FitFile, TextOrigin)> {
+fn parse_with_origin(path: &Path, text: &str) -> Result<(FitFile, TextOrigin)> {
     let keep =
         "move it away to keep it (e.g. to <case>.toml.kept), then re-run the `vdyn fit` commands";
     if text.trim().is_empty() {
@@ -885,7 +885,7 @@ fn base_for_rewrite(path: &Path, case: &str) -> Result<FitFile> {
         return Ok(FitFile::new(case));
     }
     let text = read_text(path)?;
-    let (f, provenance) = parse_with_provenance(path, &text)?;
+    let (f, provenance) = parse_with_origin(path, &text)?;
     if provenance == TextOrigin::Edited {
         return Err(Error::file(
             path,
@@ -987,10 +987,10 @@ mod tests {
         // A changed byte anywhere else changes it.
         let edited = text.replace("case = \"loaded\"", "case = \"loaded \"");
         assert_ne!(content_hash(&edited).as_deref(), Some(h));
-        let (_, p) = parse_with_provenance(Path::new("f.toml"), &text).unwrap();
+        let (_, p) = parse_with_origin(Path::new("f.toml"), &text).unwrap();
         assert_eq!(p, TextOrigin::AsWritten);
         let comment = format!("{text}# a note\n");
-        let (_, p) = parse_with_provenance(Path::new("f.toml"), &comment).unwrap();
+        let (_, p) = parse_with_origin(Path::new("f.toml"), &comment).unwrap();
         assert_eq!(p, TextOrigin::Edited);
         assert_eq!(content_hash("no hash here"), None);
     }
