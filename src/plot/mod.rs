@@ -121,7 +121,8 @@ pub struct Panel {
     pub yrange: Option<(f64, f64)>,
     /// Vertical marker lines (x, label).
     pub vlines: Vec<(f64, String)>,
-    /// Legend in the upper left corner instead of the upper right.
+    /// Prefer the left corners for the legend (it goes to the corner it hides least of the
+    /// data; this only breaks ties).
     pub legend_left: bool,
     /// Shaded x ranges (from, to, legend label), drawn behind the data.
     pub bands: Vec<(f64, f64, String)>,
@@ -573,24 +574,153 @@ fn draw_panel<DB: DrawingBackend>(
         }
     }
     if has_legend {
+        let pixels: Vec<Vec<(i32, i32)>> = p
+            .series
+            .iter()
+            .map(|s| {
+                s.x.iter()
+                    .zip(&s.y)
+                    .map(|(&x, &y)| (tf(x, p.xlog), tf(y, p.ylog)))
+                    .filter(|(x, y)| x.is_finite() && y.is_finite())
+                    .map(|c| chart.backend_coord(&c))
+                    .collect()
+            })
+            .collect();
+        let labels: Vec<&str> = p
+            .bands
+            .iter()
+            .map(|b| b.2.as_str())
+            .chain(p.series.iter().filter_map(|s| s.label.as_deref()))
+            .filter(|l| !l.is_empty())
+            .collect();
+        let (xr, yr) = chart.plotting_area().get_pixel_range();
+        let corner = legend_corner(&pixels, &labels, (xr, yr), p.legend_left);
         chart
             .configure_series_labels()
             .background_style(WHITE.mix(0.85))
             .border_style(RGBColor(180, 180, 180))
             .label_font(("sans-serif", 13))
-            .position(if p.legend_left {
-                SeriesLabelPosition::UpperLeft
-            } else {
-                SeriesLabelPosition::UpperRight
-            })
+            .position(corner.position())
             .draw()?;
     }
     Ok(())
 }
 
+/// A corner of the plotting area where the legend can go.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Corner {
+    UpperLeft,
+    UpperRight,
+    LowerLeft,
+    LowerRight,
+}
+
+impl Corner {
+    fn position(self) -> SeriesLabelPosition {
+        match self {
+            Corner::UpperLeft => SeriesLabelPosition::UpperLeft,
+            Corner::UpperRight => SeriesLabelPosition::UpperRight,
+            Corner::LowerLeft => SeriesLabelPosition::LowerLeft,
+            Corner::LowerRight => SeriesLabelPosition::LowerRight,
+        }
+    }
+}
+
+/// The corner whose legend box covers the fewest drawn samples (lines sampled every few
+/// pixels between their points). Ties go to the upper corners, the preferred side first.
+///
+/// The box is estimated from the labels as plotters lays it out (13 px font, a 30 px glyph
+/// area, 10 px margins, 5 px from the axes), rounded up so that a near miss counts as a hit.
+fn legend_corner(
+    series: &[Vec<(i32, i32)>],
+    labels: &[&str],
+    (xr, yr): (std::ops::Range<i32>, std::ops::Range<i32>),
+    prefer_left: bool,
+) -> Corner {
+    let chars = labels.iter().map(|l| l.chars().count()).max().unwrap_or(0) as i32;
+    let (w, h) = (chars * 8 + 60, labels.len() as i32 * 17 + 26);
+    let boxes = |c: Corner| {
+        let left = matches!(c, Corner::UpperLeft | Corner::LowerLeft);
+        let upper = matches!(c, Corner::UpperLeft | Corner::UpperRight);
+        let x = if left { xr.start } else { xr.end - w };
+        let y = if upper { yr.start } else { yr.end - h };
+        (x..x + w, y..y + h)
+    };
+    let order = if prefer_left {
+        [
+            Corner::UpperLeft,
+            Corner::UpperRight,
+            Corner::LowerLeft,
+            Corner::LowerRight,
+        ]
+    } else {
+        [
+            Corner::UpperRight,
+            Corner::UpperLeft,
+            Corner::LowerRight,
+            Corner::LowerLeft,
+        ]
+    };
+    let hits = |c: Corner| {
+        let (bx, by) = boxes(c);
+        let inside = |(x, y): (i32, i32)| bx.contains(&x) && by.contains(&y);
+        let mut n = 0usize;
+        for pts in series {
+            n += pts.iter().filter(|&&q| inside(q)).count();
+            for seg in pts.windows(2) {
+                let ((xa, ya), (xb, yb)) = (seg[0], seg[1]);
+                let steps = ((xb - xa).abs().max((yb - ya).abs()) / 4).clamp(1, 400);
+                n += (1..steps)
+                    .map(|k| {
+                        let f = k as f64 / steps as f64;
+                        let x = xa as f64 + f * (xb - xa) as f64;
+                        let y = ya as f64 + f * (yb - ya) as f64;
+                        (x.round() as i32, y.round() as i32)
+                    })
+                    .filter(|&q| inside(q))
+                    .count();
+            }
+        }
+        n
+    };
+    // `min_by_key` keeps the first of equal counts, so the order above breaks ties.
+    order
+        .into_iter()
+        .min_by_key(|&c| hits(c))
+        .unwrap_or(order[0])
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn legend_goes_to_the_corner_the_data_leave_free() {
+        // A 400 x 200 px plotting area (y grows downwards): a step that fills the lower
+        // left and the upper right (like a J-turn) and a line across the upper left: only
+        // the lower right corner is free.
+        let step: Vec<(i32, i32)> = (0..400)
+            .map(|x| (x, if x < 150 { 190 } else { 10 }))
+            .collect();
+        let upper_left = vec![(0, 30), (140, 30)];
+        let area = (0..400, 0..200);
+        let c = legend_corner(
+            &[step.clone(), upper_left],
+            &["measured", "model"],
+            area.clone(),
+            false,
+        );
+        assert_eq!(c, Corner::LowerRight);
+        // Without the line the upper left is free too, and an upper corner wins the tie.
+        let c = legend_corner(&[step], &["measured", "model"], area.clone(), false);
+        assert_eq!(c, Corner::UpperLeft);
+        // With no data the preferred corner wins the tie.
+        assert_eq!(
+            legend_corner(&[], &["a"], area.clone(), true),
+            Corner::UpperLeft
+        );
+        assert_eq!(legend_corner(&[], &["a"], area, false), Corner::UpperRight);
+    }
 
     #[test]
     fn figure_renders_svg_with_labels_and_png() {

@@ -20,7 +20,7 @@ pub fn manoeuvre(res: &ManoeuvreStudy) -> Figure {
             ],
         )
     };
-    let mut pa = panel(
+    let pa = panel(
         "lateral acceleration a_y [m/s²]",
         [d.ay.clone(), s[0].clone(), s[2].clone()],
     );
@@ -42,7 +42,6 @@ pub fn manoeuvre(res: &ManoeuvreStudy) -> Figure {
             "double lane change",
         )
     };
-    pa.legend_left = res.manoeuvre != Manoeuvre::Jturn;
     Figure::new(
         &stem,
         &num,
