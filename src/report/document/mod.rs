@@ -22,8 +22,20 @@ pub struct Equation {
 
 /// The MathML of a LaTeX equation (display style), or None when latex2mathml cannot
 /// convert it.
+///
+/// Bare delimiters `( ) [ ] |` keep their size, as in LaTeX: MathML's operator dictionary
+/// makes them stretchy, so without `stretchy="false"` the parentheses of `x = (v, r)` would
+/// grow to the height of a matrix beside them. `\left…\right` and the matrix environments
+/// are converted with explicit `stretchy="true"` and still stretch.
 pub fn mathml(tex: &str) -> Option<String> {
-    latex2mathml::latex_to_mathml(tex, latex2mathml::DisplayStyle::Block).ok()
+    let mut m = latex2mathml::latex_to_mathml(tex, latex2mathml::DisplayStyle::Block).ok()?;
+    for d in ["(", ")", "[", "]", "|"] {
+        m = m.replace(
+            &format!("<mo>{d}</mo>"),
+            &format!("<mo stretchy=\"false\">{d}</mo>"),
+        );
+    }
+    Some(m)
 }
 
 /// A block of a section.
@@ -206,5 +218,19 @@ mod tests {
             m.starts_with("<math") && m.contains("<mfrac>") && m.contains("δ"),
             "{m}"
         );
+    }
+}
+
+#[cfg(test)]
+mod mathml_tests {
+    use super::mathml;
+
+    #[test]
+    fn bare_parentheses_keep_their_size_and_matrix_brackets_stretch() {
+        let m =
+            mathml(r"x = (v, r), \quad A = \begin{bmatrix} 1 & 0 \\ 0 & 1 \end{bmatrix}").unwrap();
+        assert!(m.contains(r#"<mo stretchy="false">(</mo>"#), "{m}");
+        assert!(!m.contains("<mo>(</mo>"), "{m}");
+        assert!(m.contains(r#"stretchy="true""#), "{m}");
     }
 }
