@@ -6,6 +6,7 @@ use crate::ident::cornering::{Formulation, Interval, Options, RadiusMode};
 use crate::io::fitfile;
 use crate::plot;
 use crate::study::cornering::{self, CorneringStudy};
+use crate::study::wording::with_interval;
 use serde::Serialize;
 use std::fmt::Write;
 
@@ -353,8 +354,9 @@ pub fn cornering_text(s: &CorneringStudy, fits: &std::path::Path) -> String {
     );
     let _ = writeln!(
         t,
-        "  2e  yaw-velocity gain r/δ_s: {:.4} 1/s at 50 km/h, {:.4} 1/s at 100 km/h",
-        s.yaw_gain_50_100[0], s.yaw_gain_50_100[1]
+        "  2e  yaw-velocity gain r/δ_s (95%): {} 1/s at 50 km/h, {} 1/s at 100 km/h",
+        with_interval(s.yaw_gain_50_100[0], s.yaw_gain_ci95_50_100[0], 4),
+        with_interval(s.yaw_gain_50_100[1], s.yaw_gain_ci95_50_100[1], 4)
     );
     for w in &s.warnings {
         let _ = writeln!(t, "  warning: {w}");

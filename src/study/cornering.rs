@@ -55,6 +55,10 @@ pub struct CorneringStudy {
     pub special_speed: SpecialSpeed,
     /// Yaw-velocity gain r/δ_s at 50 and 100 km/h [1/s].
     pub yaw_gain_50_100: [f64; 2],
+    /// Their 95% intervals [1/s], by end points of η's interval (the gain u/(i_s (l + η u²))
+    /// is monotone in η); None where η's interval reaches the speed's instability
+    /// η = −l/u², so that the gain is unbounded.
+    pub yaw_gain_ci95_50_100: [Option<[f64; 2]>; 2],
     /// The runs beyond the fitted range, if any.
     pub departure: Option<Departure>,
     /// Warnings.
@@ -146,7 +150,6 @@ pub fn study(
 ) -> Result<CorneringStudy> {
     let result = cornering::fit(&data, veh, opts)?;
     let f = result.chosen();
-    let eta = f.understeer_gradient.value;
     let p = result.params(veh.steering_ratio, 1.0);
     let departure = departure(&result, veh.steering_ratio);
     let series = super::cornering_series::of(&result, &data, veh.steering_ratio);
@@ -157,11 +160,19 @@ pub fn study(
         verdict: Steer::of(f.understeer_gradient_deg_per_g.value),
         verdict_range: f.understeer_gradient_deg_per_g.ci95.map(Steer::of),
         neutral_tolerance_deg_per_g: NEUTRAL_TOLERANCE_DEG_PER_G,
-        special_speed: SpecialSpeed::of(eta, veh.wheelbase),
+        special_speed: SpecialSpeed::of(&f.understeer_gradient, veh.wheelbase),
         yaw_gain_50_100: [
             p.yaw_gain(crate::units::kmh_to_ms(50.0)),
             p.yaw_gain(crate::units::kmh_to_ms(100.0)),
         ],
+        yaw_gain_ci95_50_100: [50.0, 100.0].map(|kmh| {
+            yaw_gain_interval(
+                &f.understeer_gradient,
+                veh.wheelbase,
+                veh.steering_ratio,
+                kmh,
+            )
+        }),
         departure,
         warnings: super::fit_warnings(&result.warnings),
         result,
@@ -200,10 +211,23 @@ pub fn fit(
     Ok(s)
 }
 
+/// The 95% interval of the yaw-velocity gain r/δ_s = u/(i_s (l + η u²)) [1/s] at `kmh`, from
+/// η's interval [rad/(m/s²)] by end points; None when it reaches η = −l/u².
+pub fn yaw_gain_interval(
+    eta: &crate::stats::Interval,
+    l: f64,
+    is: f64,
+    kmh: f64,
+) -> Option<[f64; 2]> {
+    let u = crate::units::kmh_to_ms(kmh);
+    let gain = |e: f64| u / (is * (l + e * u * u));
+    super::derived::end_points(eta, gain, Some(-l / (u * u))).map(|d| d.ci95)
+}
+
 fn departure(r: &CorneringResult, is: f64) -> Option<Departure> {
     let f = r.chosen();
-    let l = r.a + r.b;
     let eta = f.understeer_gradient.value;
+    let l = r.a + r.b;
     let cd = f.steer_offset.map_or(0.0, |o| o.value / is);
     let resid = |m: &cornering::RunMean| {
         let kappa = m.direction() / r.radius.average;

@@ -22,6 +22,7 @@ pub mod case_models;
 pub mod cornering;
 pub mod cornering_series;
 pub mod coverage;
+pub mod derived;
 pub mod dynamics;
 pub mod eigen;
 pub mod frf;

@@ -6,7 +6,7 @@
 //! | verdict | item | decided from |
 //! |---|---|---|
 //! | [`Steer`] | 2d | η [deg/g] against ±[`NEUTRAL_TOLERANCE_DEG_PER_G`] |
-//! | [`SpecialSpeed`] | 2d-2e | sign of η [rad/(m/s²)], wheelbase [m] |
+//! | [`SpecialSpeed`] | 2d-2e | η's 95% interval [rad/(m/s²)] against 0, wheelbase [m] |
 //! | [`CrestFactor`] | 1g | peak/RMS range of the signals against a Gaussian response's |
 //! | [`Notch`] | 1h | spectrum level at a cancellation frequency against [`NOTCH_DEPTH_MAX`] |
 //! | [`DamperLimit`] | 1+ | optimum against baseline dampers, tyre-load RMS against [`DAMPER_LIMIT_ACTIVE`] × limit |
@@ -50,42 +50,70 @@ impl Steer {
     }
 }
 
-/// The characteristic or critical speed of a case.
+/// The characteristic or critical speed of a case, as far as η's 95% interval determines it.
+///
+/// The speed v = √(l/|η|) is monotone in η on each side of η = 0, so its interval is v at
+/// the ends of η's interval ([`super::derived::end_points`]). When η's interval contains 0 the
+/// car may be under- or oversteering: only lower bounds are known.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum SpecialSpeed {
-    /// η > 0: the speed of the largest yaw-velocity gain √(l/η) [km/h].
+    /// η's interval lies above 0: the speed of the largest yaw-velocity gain √(l/η).
     Characteristic {
-        /// [km/h].
+        /// At the estimate [km/h].
         kmh: f64,
+        /// 95% interval [km/h].
+        ci95_kmh: [f64; 2],
     },
-    /// η < 0: the speed where the car becomes unstable √(−l/η) [km/h].
+    /// η's interval lies below 0: the speed where the car becomes unstable √(−l/η).
     Critical {
-        /// [km/h].
+        /// At the estimate [km/h].
         kmh: f64,
+        /// 95% interval [km/h].
+        ci95_kmh: [f64; 2],
     },
-    /// η = 0 exactly (or not finite): the gain grows linearly with speed.
-    None,
+    /// η's interval contains 0: not determined by the data. The characteristic speed, if the
+    /// car understeers, lies above the first bound; the critical speed, if it oversteers,
+    /// above the second. A bound is None where η's interval does not reach that side (an
+    /// interval [0, 0], or a non-finite η, gives neither).
+    Undetermined {
+        /// √(l/η_high) [km/h], when η_high > 0.
+        characteristic_above_kmh: Option<f64>,
+        /// √(−l/η_low) [km/h], when η_low < 0.
+        critical_above_kmh: Option<f64>,
+    },
 }
 
 impl SpecialSpeed {
-    /// From η [rad/(m/s²)] and the wheelbase l [m].
-    pub fn of(eta: f64, wheelbase: f64) -> Self {
-        if !(eta.is_finite()) || eta == 0.0 {
-            return SpecialSpeed::None;
-        }
-        let kmh = crate::units::ms_to_kmh((wheelbase / eta.abs()).sqrt());
-        if eta > 0.0 {
-            SpecialSpeed::Characteristic { kmh }
-        } else {
-            SpecialSpeed::Critical { kmh }
+    /// From η [rad/(m/s²)] with its 95% interval and the wheelbase l [m].
+    pub fn of(eta: &crate::stats::Interval, wheelbase: f64) -> Self {
+        let speed = |e: f64| crate::units::ms_to_kmh((wheelbase / e.abs()).sqrt());
+        let [lo, hi] = eta.ci95;
+        let finite = eta.value.is_finite() && lo.is_finite() && hi.is_finite();
+        let map = || super::derived::end_points(eta, speed, Some(0.0));
+        match map() {
+            Some(d) if finite && lo > 0.0 => SpecialSpeed::Characteristic {
+                kmh: d.value,
+                ci95_kmh: d.ci95,
+            },
+            Some(d) if finite && hi < 0.0 => SpecialSpeed::Critical {
+                kmh: d.value,
+                ci95_kmh: d.ci95,
+            },
+            _ => SpecialSpeed::Undetermined {
+                characteristic_above_kmh: (finite && hi > 0.0).then(|| speed(hi)),
+                critical_above_kmh: (finite && lo < 0.0).then(|| speed(lo)),
+            },
         }
     }
-    /// The speed [km/h], if any.
+
+    /// The speed at the estimate [km/h], when the data determine it.
     pub fn kmh(self) -> Option<f64> {
         match self {
-            SpecialSpeed::Characteristic { kmh } | SpecialSpeed::Critical { kmh } => Some(kmh),
-            SpecialSpeed::None => None,
+            SpecialSpeed::Characteristic { kmh, .. } | SpecialSpeed::Critical { kmh, .. } => {
+                Some(kmh)
+            }
+            SpecialSpeed::Undetermined { .. } => None,
         }
     }
 }
@@ -612,26 +640,54 @@ mod tests {
     }
 
     #[test]
-    fn special_speed_closed_form_and_sign() {
-        // l = 2.5 m, η = 0.01 rad/(m/s²): √(2.5/0.01) = √250 m/s.
-        let v = 250f64.sqrt() * 3.6;
-        match SpecialSpeed::of(0.01, 2.5) {
-            SpecialSpeed::Characteristic { kmh } => assert!((kmh - v).abs() < 1e-12),
+    fn special_speed_closed_form_sign_and_interval() {
+        let iv = |value: f64, lo: f64, hi: f64| crate::stats::Interval {
+            value,
+            ci95: [lo, hi],
+        };
+        // l = 2.5 m, η = 0.01 [0.008, 0.0125] rad/(m/s²): √(2.5/η) m/s, the larger η the
+        // lower speed.
+        let v = |e: f64| (2.5f64 / e).sqrt() * 3.6;
+        match SpecialSpeed::of(&iv(0.01, 0.008, 0.0125), 2.5) {
+            SpecialSpeed::Characteristic { kmh, ci95_kmh } => {
+                assert!((kmh - v(0.01)).abs() < 1e-12);
+                assert!((ci95_kmh[0] - v(0.0125)).abs() < 1e-9);
+                assert!((ci95_kmh[1] - v(0.008)).abs() < 1e-9);
+            }
             s => panic!("{s:?}"),
         }
-        match SpecialSpeed::of(-0.01, 2.5) {
-            SpecialSpeed::Critical { kmh } => assert!((kmh - v).abs() < 1e-12),
+        match SpecialSpeed::of(&iv(-0.01, -0.0125, -0.008), 2.5) {
+            SpecialSpeed::Critical { kmh, ci95_kmh } => {
+                assert!((kmh - v(0.01)).abs() < 1e-12);
+                assert!(ci95_kmh[0] < kmh && kmh < ci95_kmh[1]);
+            }
             s => panic!("{s:?}"),
         }
-        assert_eq!(SpecialSpeed::of(0.0, 2.5), SpecialSpeed::None);
-        assert_eq!(SpecialSpeed::of(f64::NAN, 2.5), SpecialSpeed::None);
+        // The van of a near-neutral test: η = 0.007 [−0.019, 0.033] in some unit; only lower
+        // bounds are known, the characteristic one from the upper end of η.
+        match SpecialSpeed::of(&iv(0.007, -0.019, 0.033), 2.5) {
+            SpecialSpeed::Undetermined {
+                characteristic_above_kmh: Some(c),
+                critical_above_kmh: Some(k),
+            } => {
+                assert!((c - v(0.033)).abs() < 1e-9);
+                assert!((k - v(0.019)).abs() < 1e-9);
+            }
+            s => panic!("{s:?}"),
+        }
+        let none = SpecialSpeed::Undetermined {
+            characteristic_above_kmh: None,
+            critical_above_kmh: None,
+        };
+        assert_eq!(SpecialSpeed::of(&iv(0.0, 0.0, 0.0), 2.5), none);
+        assert_eq!(SpecialSpeed::of(&iv(f64::NAN, 0.0, 1.0), 2.5), none);
+        // An interval touching 0 is not bounded above.
         assert!(matches!(
-            SpecialSpeed::of(1e-300, 2.5),
-            SpecialSpeed::Characteristic { .. }
-        ));
-        assert!(matches!(
-            SpecialSpeed::of(-1e-300, 2.5),
-            SpecialSpeed::Critical { .. }
+            SpecialSpeed::of(&iv(0.01, 0.0, 0.02), 2.5),
+            SpecialSpeed::Undetermined {
+                critical_above_kmh: None,
+                ..
+            }
         ));
     }
 

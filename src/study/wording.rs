@@ -36,24 +36,102 @@ impl fmt::Display for Steer {
 }
 
 impl SpecialSpeed {
-    /// The kind of speed: "characteristic", "critical", or None when there is none.
-    pub fn kind_word(self) -> Option<&'static str> {
+    /// The speed with its interval, rounded to two significant digits of the interval's
+    /// half-width: "168 [160, 177] km/h".
+    fn determined(kmh: f64, ci: [f64; 2]) -> String {
+        let d = super::derived::decimals(0.5 * (ci[1] - ci[0]), 0).max(-3);
+        let r = |x| super::derived::rounded(x, d);
+        format!("{} [{}, {}] km/h", r(kmh), r(ci[0]), r(ci[1]))
+    }
+
+    /// A lower bound, to three significant digits (it is a bound, not an estimate).
+    fn bound(kmh: f64) -> String {
+        let d = (2 - kmh.abs().log10().floor() as i32).min(1);
+        super::derived::rounded(kmh, d)
+    }
+
+    /// The known bounds of an undetermined speed: "characteristic speed above 739 km/h, or
+    /// critical speed above 974 km/h".
+    fn bounds(characteristic: Option<f64>, critical: Option<f64>) -> String {
+        let parts: Vec<String> = [
+            characteristic.map(|v| format!("characteristic speed above {} km/h", Self::bound(v))),
+            critical.map(|v| format!("critical speed above {} km/h", Self::bound(v))),
+        ]
+        .into_iter()
+        .flatten()
+        .collect();
+        if parts.is_empty() {
+            "no characteristic or critical speed".into()
+        } else {
+            parts.join(", or ")
+        }
+    }
+
+    /// A table cell: "characteristic 168 [160, 177] km/h", or the bounds.
+    pub fn cell(self) -> String {
         match self {
-            SpecialSpeed::Characteristic { .. } => Some("characteristic"),
-            SpecialSpeed::Critical { .. } => Some("critical"),
-            SpecialSpeed::None => None,
+            SpecialSpeed::Characteristic { kmh, ci95_kmh } => {
+                format!("characteristic {}", Self::determined(kmh, ci95_kmh))
+            }
+            SpecialSpeed::Critical { kmh, ci95_kmh } => {
+                format!("critical {}", Self::determined(kmh, ci95_kmh))
+            }
+            SpecialSpeed::Undetermined {
+                characteristic_above_kmh,
+                critical_above_kmh,
+            } => format!(
+                "not determined: {}",
+                Self::bounds(characteristic_above_kmh, critical_above_kmh)
+            ),
+        }
+    }
+
+    /// The end of 2e's sentence on how the yaw-velocity gain grows with speed.
+    pub fn gain_trend(self) -> String {
+        match self {
+            SpecialSpeed::Characteristic { kmh, ci95_kmh } => format!(
+                "the gain rises less than linearly with speed and peaks at the characteristic speed {}",
+                Self::determined(kmh, ci95_kmh)
+            ),
+            SpecialSpeed::Critical { kmh, ci95_kmh } => format!(
+                "the gain rises faster than linearly and grows without bound towards the critical speed {}",
+                Self::determined(kmh, ci95_kmh)
+            ),
+            SpecialSpeed::Undetermined {
+                characteristic_above_kmh: None,
+                critical_above_kmh: None,
+            } => "the gain rises linearly with speed".into(),
+            SpecialSpeed::Undetermined {
+                characteristic_above_kmh,
+                critical_above_kmh,
+            } => format!(
+                "η's interval contains 0, so whether the gain peaks or grows without bound is not determined by these data: {}",
+                Self::bounds(characteristic_above_kmh, critical_above_kmh)
+            ),
         }
     }
 }
 
-/// "characteristic speed 71.3 km/h", "critical speed …" or "neutral: no characteristic
-/// speed", as the CLI prints it.
+/// "characteristic speed 168 [160, 177] km/h", "critical speed …", or, when η's interval
+/// contains 0, "characteristic or critical speed not determined by these data: …", as the
+/// CLI prints it.
 impl fmt::Display for SpecialSpeed {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
-            SpecialSpeed::Characteristic { kmh } => write!(f, "characteristic speed {kmh:.1} km/h"),
-            SpecialSpeed::Critical { kmh } => write!(f, "critical speed {kmh:.1} km/h"),
-            SpecialSpeed::None => f.write_str("neutral: no characteristic speed"),
+            SpecialSpeed::Characteristic { kmh, ci95_kmh } => {
+                write!(f, "characteristic speed {}", Self::determined(kmh, ci95_kmh))
+            }
+            SpecialSpeed::Critical { kmh, ci95_kmh } => {
+                write!(f, "critical speed {}", Self::determined(kmh, ci95_kmh))
+            }
+            SpecialSpeed::Undetermined {
+                characteristic_above_kmh,
+                critical_above_kmh,
+            } => write!(
+                f,
+                "characteristic or critical speed not determined by these data (η's interval contains 0): {}",
+                Self::bounds(characteristic_above_kmh, critical_above_kmh)
+            ),
         }
     }
 }
@@ -483,5 +561,21 @@ mod tests {
             speed.to_string(),
             "the speed varies by 6.3% (70.0 to 75.0 km/h): the FRFs mix speeds"
         );
+    }
+}
+
+/// A value with its 95% interval, both rounded to two significant digits of the interval's
+/// half-width: "0.283 [0.280, 0.286]"; "0.2831 [unbounded above]" without an interval.
+pub fn with_interval(value: f64, ci95: Option<[f64; 2]>, fallback_decimals: i32) -> String {
+    match ci95 {
+        Some([lo, hi]) => {
+            let d = super::derived::decimals(0.5 * (hi - lo), fallback_decimals);
+            let r = |x| super::derived::rounded(x, d);
+            format!("{} [{}, {}]", r(value), r(lo), r(hi))
+        }
+        None => format!(
+            "{} [unbounded above]",
+            super::derived::rounded(value, fallback_decimals)
+        ),
     }
 }

@@ -9,7 +9,8 @@ use crate::plot;
 use crate::report::document::{fig, Section};
 use crate::report::text::{and_list, ci, f, fill, iv};
 use crate::study::all::CaseStudy;
-use crate::study::cornering::{SpecialSpeed, Steer};
+use crate::study::cornering::Steer;
+use crate::study::wording::with_interval;
 
 pub fn gof_rows(cases: &[CaseStudy], pick: fn(&CaseStudy) -> &Formulation) -> Vec<Vec<String>> {
     vec![
@@ -164,15 +165,9 @@ pub fn understeer(s: &Part2, head: &[&str]) -> Section {
                 format!("{:.3e}", c.cornering.chosen().understeer_gradient.value)
             }),
             row("verdict", cases, |c| c.cornering.verdict.word().to_string()),
-            row(
-                "characteristic / critical speed [km/h]",
-                cases,
-                |c| match c.cornering.special_speed {
-                    SpecialSpeed::Characteristic { kmh } => format!("characteristic {}", f(kmh, 0)),
-                    SpecialSpeed::Critical { kmh } => format!("critical {}", f(kmh, 0)),
-                    SpecialSpeed::None => "-".into(),
-                },
-            ),
+            row("characteristic / critical speed [km/h]", cases, |c| {
+                c.cornering.special_speed.cell()
+            }),
         ],
     );
     let verdicts: Vec<String> = cases
@@ -258,22 +253,12 @@ pub fn yaw_gain(s: &Part2) -> Result<Section> {
         .iter()
         .map(|c| {
             let cs = &c.cornering;
-            let tail = match cs.special_speed {
-                SpecialSpeed::Characteristic { kmh } => format!(
-                    "the gain rises less than linearly with speed and peaks at the characteristic speed {} km/h",
-                    f(kmh, 0)
-                ),
-                SpecialSpeed::Critical { kmh } => format!(
-                    "the gain rises faster than linearly and grows without bound towards the critical speed {} km/h",
-                    f(kmh, 0)
-                ),
-                SpecialSpeed::None => "the gain rises linearly with speed".into(),
-            };
+            let tail = cs.special_speed.gain_trend();
             format!(
                 "{}: r/δ_s = {} 1/s at 50 km/h and {} 1/s at 100 km/h; {tail}",
                 cs.case,
-                f(cs.yaw_gain_50_100[0], 4),
-                f(cs.yaw_gain_50_100[1], 4)
+                with_interval(cs.yaw_gain_50_100[0], cs.yaw_gain_ci95_50_100[0], 4),
+                with_interval(cs.yaw_gain_50_100[1], cs.yaw_gain_ci95_50_100[1], 4)
             )
         })
         .collect();

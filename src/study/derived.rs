@@ -1,0 +1,207 @@
+//! Intervals of derived numbers: a quantity computed from fitted parameters carries the
+//! uncertainty of what it is made of.
+//!
+//! Two methods, always named with the result ([`Method`]):
+//! - **end points** for a monotone map y = f(x) of one parameter: the 95% interval of y is
+//!   f at the ends of x's interval. When x's interval contains a singular point of f (as
+//!   η = 0 for the characteristic speed √(l/|η|)), y is unbounded on that side and the
+//!   caller gets `None`, so that it can say which bound is known;
+//! - **delta method** for other maps of several parameters: var y = gᵀ Σ g with the gradient
+//!   g = ∂f/∂x by central differences (relative step 1e-5) and the parameters' covariance Σ,
+//!   the interval y ± 1.96·√var. It is first order: it is exact for linear maps and assumes
+//!   the map is close to linear over the parameters' interval.
+//!
+//! Positive parameters (stiffnesses, inertias, relaxation lengths) get intervals on the log
+//! scale, [`positive`]: a symmetric interval ±h around x becomes [x·e^(−h/x), x·e^(h/x)],
+//! the same width to first order, but never reaching zero. A parameter whose log interval
+//! spans a factor of ten or more is *not determined* by the test that fitted it.
+
+use crate::stats::Interval;
+use serde::Serialize;
+
+/// Two-sided 95% normal quantile.
+const Z_975: f64 = 1.959_963_984_540_054;
+
+/// An upper-to-lower ratio of a positive parameter's interval from which the parameter is
+/// called not determined by the data (a decade).
+pub const UNDETERMINED_RATIO: f64 = 10.0;
+
+/// How a derived interval was obtained.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Method {
+    /// A monotone map evaluated at the ends of the parameter's interval.
+    EndPoints,
+    /// First-order propagation of the parameters' covariance.
+    Delta,
+}
+
+/// A derived number with its 95% interval.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Derived {
+    /// The value at the estimate.
+    pub value: f64,
+    /// 95% interval [low, high].
+    pub ci95: [f64; 2],
+    /// How the interval was obtained.
+    pub method: Method,
+}
+
+impl Derived {
+    /// As a plain interval.
+    pub fn interval(&self) -> Interval {
+        Interval {
+            value: self.value,
+            ci95: self.ci95,
+        }
+    }
+}
+
+/// y = f(x) for a map `f` monotone on x's interval, by end points. `singular`: a point where
+/// f is unbounded; `None` is returned when it lies inside the closed interval (the interval
+/// of y is then unbounded).
+pub fn end_points(x: &Interval, f: impl Fn(f64) -> f64, singular: Option<f64>) -> Option<Derived> {
+    let [lo, hi] = x.ci95;
+    if singular.is_some_and(|s| s >= lo && s <= hi) {
+        return None;
+    }
+    let (a, b) = (f(lo), f(hi));
+    let value = f(x.value);
+    (a.is_finite() && b.is_finite() && value.is_finite()).then(|| Derived {
+        value,
+        ci95: [a.min(b), a.max(b)],
+        method: Method::EndPoints,
+    })
+}
+
+/// y = f(p) for parameters `p` with covariance `cov`, by the delta method. `None` when the
+/// map or its gradient is not finite there.
+pub fn delta(p: &[f64], cov: &[Vec<f64>], f: impl Fn(&[f64]) -> f64) -> Option<Derived> {
+    let value = f(p);
+    let mut g = vec![0.0; p.len()];
+    let mut q = p.to_vec();
+    for i in 0..p.len() {
+        let h = 1e-5 * p[i].abs().max(1e-12);
+        q[i] = p[i] + h;
+        let up = f(&q);
+        q[i] = p[i] - h;
+        let down = f(&q);
+        q[i] = p[i];
+        g[i] = (up - down) / (2.0 * h);
+    }
+    let var: f64 = (0..p.len())
+        .map(|i| (0..p.len()).map(|j| g[i] * cov[i][j] * g[j]).sum::<f64>())
+        .sum();
+    let half = Z_975 * var.max(0.0).sqrt();
+    (value.is_finite() && half.is_finite()).then_some(Derived {
+        value,
+        ci95: [value - half, value + half],
+        method: Method::Delta,
+    })
+}
+
+/// A positive parameter's interval on the log scale (see the module doc).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Positive {
+    /// Estimate and its interval, both ends > 0.
+    pub interval: Interval,
+    /// false: the interval spans a factor of [`UNDETERMINED_RATIO`] or more, the data do not
+    /// determine the parameter.
+    pub determined: bool,
+}
+
+/// The log-scale interval of a positive parameter from a symmetric interval `x` (estimate ±
+/// half-width). `None` when the estimate is not positive and finite: such a fit has not found
+/// a physical value.
+pub fn positive(x: &Interval) -> Option<Positive> {
+    let v = x.value;
+    if !(v > 0.0 && v.is_finite()) {
+        return None;
+    }
+    let h = 0.5 * (x.ci95[1] - x.ci95[0]).abs();
+    let s = (h / v).min(700.0);
+    let interval = Interval {
+        value: v,
+        ci95: [v * (-s).exp(), v * s.exp()],
+    };
+    Some(Positive {
+        interval,
+        determined: (2.0 * s).exp() < UNDETERMINED_RATIO,
+    })
+}
+
+/// The decimal place at which a value with a 95% interval of this half-width is rounded: two
+/// significant digits of the half-width (2 for a half-width of 0.85, 0 for 8.5, −1 for 85:
+/// tens). A zero or non-finite half-width gives `fallback`.
+pub fn decimals(half_width: f64, fallback: i32) -> i32 {
+    if !(half_width > 0.0 && half_width.is_finite()) {
+        return fallback;
+    }
+    1 - half_width.log10().floor() as i32
+}
+
+/// `x` rounded at decimal place `d` (negative: to tens, hundreds, …), as text without an
+/// exponent.
+pub fn rounded(x: f64, d: i32) -> String {
+    if d >= 0 {
+        format!("{x:.*}", d as usize)
+    } else {
+        let step = 10f64.powi(-d);
+        format!("{:.0}", (x / step).round() * step)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn iv(value: f64, lo: f64, hi: f64) -> Interval {
+        Interval {
+            value,
+            ci95: [lo, hi],
+        }
+    }
+
+    #[test]
+    fn end_points_map_a_monotone_function_and_refuse_a_singular_interval() {
+        // y = 1/x on [2, 4]: [0.25, 0.5], decreasing map sorted.
+        let d = end_points(&iv(3.0, 2.0, 4.0), |x| 1.0 / x, Some(0.0)).unwrap();
+        assert_eq!(d.ci95, [0.25, 0.5]);
+        assert!((d.value - 1.0 / 3.0).abs() < 1e-15);
+        assert_eq!(d.method, Method::EndPoints);
+        assert!(end_points(&iv(0.1, -1.0, 1.0), |x| 1.0 / x, Some(0.0)).is_none());
+    }
+
+    #[test]
+    fn delta_method_is_exact_for_a_linear_map() {
+        // y = 2 p0 − p1 with var p0 = 1, var p1 = 4, cov = 1: var y = 4 + 4 − 4 = 4.
+        let cov = vec![vec![1.0, 1.0], vec![1.0, 4.0]];
+        let d = delta(&[1.0, 3.0], &cov, |p| 2.0 * p[0] - p[1]).unwrap();
+        assert!((d.value + 1.0).abs() < 1e-12);
+        assert!((d.ci95[1] - d.value - Z_975 * 2.0).abs() < 1e-6, "{d:?}");
+    }
+
+    #[test]
+    fn positive_intervals_stay_positive_and_flag_a_decade() {
+        // ±343% of the estimate, as a barely determined stiffness: positive, not determined.
+        let p = positive(&iv(171_000.0, -428_346.0, 770_041.0)).unwrap();
+        assert!(p.interval.ci95[0] > 0.0);
+        assert!(!p.determined);
+        // ±2%: the same width to first order and determined.
+        let p = positive(&iv(100.0, 98.0, 102.0)).unwrap();
+        assert!((p.interval.ci95[1] - 102.02).abs() < 0.01, "{p:?}");
+        assert!(p.determined);
+        assert!(positive(&iv(-1.0, -2.0, 0.0)).is_none());
+    }
+
+    #[test]
+    fn rounding_follows_the_half_width() {
+        assert_eq!(decimals(0.85, 3), 2);
+        assert_eq!(decimals(8.5, 3), 1);
+        assert_eq!(decimals(85.0, 3), 0);
+        assert_eq!(decimals(850.0, 3), -1);
+        assert_eq!(decimals(0.0, 3), 3);
+        assert_eq!(rounded(1617.94, -1), "1620");
+        assert_eq!(rounded(1617.94, 1), "1617.9");
+    }
+}
