@@ -67,14 +67,15 @@ impl SpecialSpeed {
         }
     }
 
-    /// A table cell: "characteristic 168 [160, 177] km/h", or the bounds.
+    /// A table cell under a "[km/h]" heading: "characteristic 168 [160, 177]", or the bounds.
     pub fn cell(self) -> String {
+        let bare = |kmh, ci| Self::determined(kmh, ci).replace(" km/h", "");
         match self {
             SpecialSpeed::Characteristic { kmh, ci95_kmh } => {
-                format!("characteristic {}", Self::determined(kmh, ci95_kmh))
+                format!("characteristic {}", bare(kmh, ci95_kmh))
             }
             SpecialSpeed::Critical { kmh, ci95_kmh } => {
-                format!("critical {}", Self::determined(kmh, ci95_kmh))
+                format!("critical {}", bare(kmh, ci95_kmh))
             }
             SpecialSpeed::Undetermined {
                 characteristic_above_kmh,
