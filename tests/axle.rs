@@ -275,6 +275,7 @@ fn output_error_recovers_izz_and_k_from_the_models_own_time_histories() {
         k: 0.8 * k,
         linear_range: 4.0,
         c_cov: [[0.0; 2]; 2],
+        c_source: vdyn::study::dynamics::CSource::SmallSignal,
         roll: None,
     };
     let f = timedomain::fit(&start, &rec, false).unwrap();

@@ -26,7 +26,10 @@ fn intervals_of_izz_and_k_widen_when_c1_c2_are_uncertain() {
         dynamics::frf_study(
             "loaded",
             cs.params(1.0),
-            c,
+            dynamics::HeldStiffness {
+                covariance_c1_c2: c,
+                ..dynamics::secant_stiffness(&cs)
+            },
             &d,
             vdyn::model::single_track_roll::RollGiven::defaults(cs.params(1.0).m),
             input.clone(),

@@ -134,12 +134,13 @@ fn steady_head(m: Manoeuvre) -> &'static str {
 /// The fit file and the parameters taken from it.
 fn params_text(p: &ParamsUsed, nonlinear: bool) -> String {
     format!(
-        "    parameters from {}: Izz {:.0} kg m² (no relaxation, [yaw_inertia]) and {:.0} kg m² (relaxation, [relaxation]); C1 {:.0} N/rad, C2 {:.0} N/rad ([cornering]); k {:.0} N/m, σ1 {:.3} m, σ2 {:.3} m ([relaxation]){}\n",
+        "    parameters from {}: Izz {:.0} kg m² (no relaxation, [yaw_inertia]) and {:.0} kg m² (relaxation, [relaxation]); C1 {:.0} N/rad, C2 {:.0} N/rad ({}); k {:.0} N/m, σ1 {:.3} m, σ2 {:.3} m ([relaxation]){}\n",
         p.fit_file,
         p.izz_no_relaxation_kg_m2,
         p.izz_relaxation_kg_m2,
         p.c1_n_per_rad,
         p.c2_n_per_rad,
+        p.c_source.short(),
         p.k_n_per_m,
         p.sigma_m[0],
         p.sigma_m[1],

@@ -2,11 +2,50 @@
 //! Welch segments (leave one segment out, re-estimate H1, refit) and the propagation of the
 //! covariance of the held C1, C2 by central-difference refits (step 1e-3 of each), combined
 //! by [`Uncertain::new`].
+//!
+//! The C1, C2 a dynamic fit holds travel with it as [`HeldStiffness`]: their values, their
+//! covariance (what the propagation takes) and where they came from ([`CSource`]).
 
 use crate::error::Result;
 use crate::ident::frf::{self, FrfData, FrfResult};
-use crate::ident::Uncertain;
+use crate::ident::{Interval, Uncertain};
 use crate::model::single_track::Params;
+use serde::{Deserialize, Serialize};
+
+/// Which axle cornering stiffnesses C1, C2 a dynamic fit (FRF, time domain) and the models
+/// it feeds hold.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CSource {
+    /// The small-signal tangent of the steady-state runs ([`crate::ident::small_signal`]).
+    SmallSignal,
+    /// The linear-range secant of the steady-state fit (exercise 2c).
+    Secant,
+}
+
+/// The C1, C2 [N/rad] a dynamic fit holds, with their default 95% intervals, their
+/// covariance [(N/rad)²] (propagated into the fitted parameters) and their source.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HeldStiffness {
+    /// Where C1, C2 come from.
+    pub source: CSource,
+    /// Front axle C1 [N/rad].
+    pub c1: Interval,
+    /// Rear axle C2 [N/rad].
+    pub c2: Interval,
+    /// Covariance of (C1, C2) [(N/rad)²].
+    pub covariance_c1_c2: [[f64; 2]; 2],
+}
+
+impl HeldStiffness {
+    /// `p` with these C1, C2.
+    pub fn apply(&self, mut p: Params) -> Params {
+        p.c1 = self.c1.value;
+        p.c2 = self.c2.value;
+        p
+    }
+}
 
 /// Izz (2-state), Izz and k (relaxation) with their noise-only, jackknife and propagated
 /// intervals.

@@ -188,6 +188,9 @@ pub struct YawInertiaSection {
     pub s2: f64,
     /// Degrees of freedom.
     pub dof: usize,
+    /// The C1, C2 the fit held (absent in files of older vdyn: the secant of `[cornering]`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stiffness: Option<crate::ident::frf_uncertainty::HeldStiffness>,
     /// Warnings.
     #[serde(default)]
     pub warnings: Vec<String>,
@@ -235,6 +238,9 @@ pub struct RelaxationSection {
     pub s2: f64,
     /// Degrees of freedom.
     pub dof: usize,
+    /// The C1, C2 the fit held (absent in files of older vdyn: the secant of `[cornering]`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stiffness: Option<crate::ident::frf_uncertainty::HeldStiffness>,
     /// Warnings.
     #[serde(default)]
     pub warnings: Vec<String>,

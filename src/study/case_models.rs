@@ -1,7 +1,12 @@
 //! The fitted single-track models of a case as a fit file holds them ([`CaseModels`]): what
 //! `sim`, `eigen` and the time-domain items run.
+//!
+//! Each model holds the C1, C2 its fit held: `[yaw_inertia]` and `[relaxation]` record them
+//! ([`HeldStiffness`], the small-signal values unless the estimate could not be made); a
+//! section of an older vdyn without them held the secant C1, C2 of `[cornering]`.
 
 use crate::error::{Error, Result};
+use crate::ident::frf_uncertainty::{CSource, HeldStiffness};
 use crate::io::fitfile::FitFile;
 use crate::model::single_track::{Model, Params};
 use crate::model::single_track_roll::{RollModel, RollParams};
@@ -52,6 +57,8 @@ pub struct CaseModels {
     /// Covariance of C1, C2 of the steady-state fit [(N/rad)²], for what their uncertainty
     /// adds to fits that hold them fixed.
     pub c_cov: [[f64; 2]; 2],
+    /// Where the relaxation model's C1, C2 (and `c_cov`) come from.
+    pub c_source: CSource,
     /// The single-track roll model of `[roll]`, when the fit file has one.
     pub roll: Option<RollModel>,
 }
@@ -68,8 +75,17 @@ impl CaseModels {
         let y = f.yaw_inertia(path)?;
         let r = f.relaxation(path)?;
         let c = f.cornering(path)?;
+        let secant = HeldStiffness {
+            source: CSource::Secant,
+            c1: c.c1,
+            c2: c.c2,
+            covariance_c1_c2: c.covariance_c1_c2,
+        };
+        let held_rigid = y.stiffness.unwrap_or(secant);
+        let held = r.stiffness.unwrap_or(secant);
+        // `vdyn fit frf` writes [roll] with [yaw_inertia], from the same C1, C2.
         let roll = f.roll.as_ref().map(|s| {
-            let mut p = base;
+            let mut p = held_rigid.apply(base);
             p.izz = s.izz.value;
             RollModel {
                 p,
@@ -85,9 +101,9 @@ impl CaseModels {
                 k: s.k.map(|k| k.value),
             }
         });
-        let mut rigid = base;
+        let mut rigid = held_rigid.apply(base);
         rigid.izz = y.izz.value;
-        let mut relaxed = base;
+        let mut relaxed = held.apply(base);
         relaxed.izz = r.izz.value;
         Ok(CaseModels {
             case: case.into(),
@@ -95,7 +111,8 @@ impl CaseModels {
             relaxed,
             k: r.k.value,
             linear_range: c.ay_range[1],
-            c_cov: c.covariance_c1_c2,
+            c_cov: held.covariance_c1_c2,
+            c_source: held.source,
             roll,
         })
     }

@@ -1,8 +1,23 @@
 //! Items 2f-2h: the random-steer FRFs, the yaw inertia Izz and the tyre lateral stiffness k
 //! fitted to them (σ_i = C_i/k), and the state-space matrices with relaxation.
 //!
-//! The FRF study takes C1, C2 and the geometry from `[vehicle]` and `[cornering]` of the fit
-//! file. Whether relaxation improves the model is decided per case from the numbers: the
+//! Which C1, C2 the fits hold ([`chain_stiffness`], [`CSource`]): the small-signal tangent
+//! of the steady-state runs ([`super::axle::small_signal`]), with its covariance propagated
+//! into the intervals of Izz and k ([`uncertainties`]). A small-amplitude random steer at
+//! 100 km/h stays well inside the small-signal range, where the FRF's gains are set by the
+//! tangent; the secant of 2c lies 1-2% below it, and Izz and k absorbed that bias. C is held
+//! rather than fitted jointly with Izz and k: at one speed the FRFs' information on C1, C2
+//! is strongly correlated with Izz (both set the yaw natural frequency and damping), so a
+//! joint fit with the steady-state prior would return mostly the prior, and any model-form
+//! misfit of the FRFs (roll, a lag) would leak into C; holding the steady-state value keeps
+//! one source per parameter, and the propagation of its covariance (refits at C ± h) gives
+//! what a prior would add to the intervals. Only when the small-signal estimate cannot be
+//! made (too few runs) do the fits hold the secant of 2c, with a warning; the source is
+//! recorded with every result and in the fit file. The models the FRFs give (2-state,
+//! relaxation, roll) hold the same C1, C2, and so do the manoeuvres, the time-domain fits,
+//! `sim` and `eigen` that run them.
+//!
+//! Whether relaxation improves the model is decided per case from the numbers: the
 //! weighted residual must fall, the F-test must be significant, k must not run to its bound,
 //! the relaxation lengths must be a tyre's, and the relaxation model must explain the lag:
 //! within the noise, or leaving at most [`frf::LAG_SHARE_MAX`] of the misfit beyond it, with
@@ -15,6 +30,7 @@ use crate::error::{Error, Result};
 use crate::ident::frf::{self, Band, FrfData, FrfProblem, FrfResult};
 use crate::ident::frf_roll::{self, Comparison, FrfModel, IzzSensitivity, ParamStatus, RollFit};
 use crate::ident::frf_uncertainty::uncertainties;
+pub use crate::ident::frf_uncertainty::{CSource, HeldStiffness};
 use crate::ident::warning::FrfWarning;
 use crate::ident::{Interval, Uncertain};
 use crate::io::config::VehicleFile;
@@ -157,6 +173,8 @@ pub struct FrfStudy {
     pub k_u: Uncertain,
     /// Covariance of (C1, C2) propagated into Izz and k [(N/rad)²].
     pub c_covariance: [[f64; 2]; 2],
+    /// The C1, C2 every FRF model held, and their source.
+    pub stiffness: HeldStiffness,
     /// How the default intervals were made.
     pub interval_method: String,
     /// m_s, h and I_xx the roll models hold.
@@ -226,6 +244,7 @@ impl FrfStudy {
             weighted_ssr: r.yaw_metrics.weighted_ssr,
             s2: r.yaw.s2,
             dof: r.yaw.dof,
+            stiffness: Some(self.stiffness),
             warnings: super::wording::lines(&r.yaw.warnings),
         })];
         if relaxation {
@@ -248,6 +267,7 @@ impl FrfStudy {
                 supported: r.relaxation_supported,
                 s2: r.relax.s2,
                 dof: r.relax.dof,
+                stiffness: Some(self.stiffness),
                 warnings: super::wording::lines(&self.warnings),
             }));
         }
@@ -344,6 +364,7 @@ impl FrfStudy {
             k: self.k().value,
             linear_range,
             c_cov: self.c_covariance,
+            c_source: self.stiffness.source,
             roll: self
                 .roll_fit(self.roll_model_for(self.chosen))
                 .map(|r| r.model),
@@ -351,17 +372,20 @@ impl FrfStudy {
     }
 }
 
-/// Items 2f-2h from a random-steer measurement, with `base` from the cornering fit.
+/// Items 2f-2h from a random-steer measurement, with the geometry of `base` (from the
+/// cornering fit) and the C1, C2 of `held`, which replace `base`'s.
 pub fn frf_study(
     case: &str,
     base: Params,
-    c_cov: [[f64; 2]; 2],
+    held: HeldStiffness,
     d: &HandlingData,
     given: RollGiven,
     input: InputFile,
     o: FrfOptions,
 ) -> Result<FrfStudy> {
     o.check()?;
+    let base = held.apply(base);
+    let c_cov = held.covariance_c1_c2;
     let welch = Welch {
         fs: d.fs,
         nperseg: o.window,
@@ -491,14 +515,49 @@ pub fn frf_study(
         izz_relaxed_u,
         k_u,
         c_covariance: c_cov,
+        stiffness: held,
         interval_method,
         data,
         curves,
     })
 }
 
+/// The secant C1, C2 of a steady-state study (2c) with their covariance.
+pub fn secant_stiffness(cs: &super::cornering::CorneringStudy) -> HeldStiffness {
+    let f = cs.chosen();
+    HeldStiffness {
+        source: CSource::Secant,
+        c1: f.c1,
+        c2: f.c2,
+        covariance_c1_c2: f.covariance_c1_c2,
+    }
+}
+
+/// The C1, C2 the dynamic chain holds: the small-signal estimate of the steady-state runs
+/// with its covariance, or, when it cannot be made, the secant of 2c and the warning that
+/// says why.
+pub fn chain_stiffness(cs: &super::cornering::CorneringStudy) -> (HeldStiffness, Option<Warning>) {
+    match super::axle::small_signal(cs) {
+        Ok(s) => (
+            HeldStiffness {
+                source: CSource::SmallSignal,
+                c1: s.c1,
+                c2: s.c2,
+                covariance_c1_c2: s.covariance_c1_c2,
+            },
+            None,
+        ),
+        Err(e) => (
+            secant_stiffness(cs),
+            Some(Warning::SecantStiffness {
+                reason: e.to_string(),
+            }),
+        ),
+    }
+}
+
 /// Runs [`frf_study`] on the random-steer file of the case of a steady-state study held in
-/// memory (its C1, C2 and their covariance; the fit file is not read).
+/// memory, with the C1, C2 of [`chain_stiffness`] (the fit file is not read).
 pub fn after_cornering(
     folder: &Folder,
     vf: &VehicleFile,
@@ -508,15 +567,18 @@ pub fn after_cornering(
     let path = folder.test_path(Test::PseudoRandom, &cs.case);
     let d = folder.load(vf, Test::PseudoRandom, &cs.case)?;
     let p = cs.params(1.0);
-    frf_study(
+    let (held, warning) = chain_stiffness(cs);
+    let mut s = frf_study(
         &cs.case,
         p,
-        cs.chosen().covariance_c1_c2,
+        held,
         &d,
         vf.roll_given(&cs.case, p.m),
         InputFile::of(&path)?,
         o,
-    )
+    )?;
+    s.warnings.extend(warning);
+    Ok(s)
 }
 
 /// `vdyn fit frf` for one case: [`run`], then writes the sections of `model` (`[yaw_inertia]`,
@@ -546,9 +608,10 @@ pub fn fit(
 /// Reads the fit file's `[vehicle]` and `[cornering]` and the random-steer file of a case,
 /// and runs [`frf_study`].
 ///
-/// C1, C2 are the secant values of `[cornering]` (exercise 2c). The FRF fits take them as
-/// given through `base` alone: this is the one place that chooses them, where the
-/// small-signal C1, C2 of `[axle]` replace them once `vdyn fit axle` provides them.
+/// C1, C2 are the small-signal values of `[axle]` with the covariance of
+/// `[axle.small_signal]` when the fit file has them (`vdyn fit axle`); else they are
+/// estimated here from the steady-state file by the same call `vdyn fit axle` makes
+/// ([`chain_stiffness`]), so that `vdyn fit frf` needs only `vdyn fit cornering` before it.
 pub fn run(
     folder: &Folder,
     vf: &VehicleFile,
@@ -558,13 +621,29 @@ pub fn run(
     o.check()?;
     let fit_path = folder.fit_path(&veh.case);
     let base = base_params(&fit_path, &veh.case)?;
-    let c_cov = FitFile::load(&fit_path)?
-        .cornering(&fit_path)?
-        .covariance_c1_c2;
+    let fit = FitFile::load(&fit_path)?;
+    let from_axle = fit.axle.as_ref().and_then(|ax| {
+        ax.small_signal.as_ref().map(|s| HeldStiffness {
+            source: CSource::SmallSignal,
+            c1: ax.small_signal_c1,
+            c2: ax.small_signal_c2,
+            covariance_c1_c2: s.covariance_c1_c2,
+        })
+    });
+    let (held, warning) = match from_axle {
+        Some(h) => (h, None),
+        None => {
+            let opts = crate::ident::cornering::Options::default();
+            let cs = super::cornering::run(folder, vf, veh, opts)?;
+            chain_stiffness(&cs)
+        }
+    };
     let path = folder.test_path(Test::PseudoRandom, &veh.case);
     let d = folder.load(vf, Test::PseudoRandom, &veh.case)?;
     let given = vf.roll_given(&veh.case, base.m);
-    frf_study(&veh.case, base, c_cov, &d, given, InputFile::of(&path)?, o)
+    let mut s = frf_study(&veh.case, base, held, &d, given, InputFile::of(&path)?, o)?;
+    s.warnings.extend(warning);
+    Ok(s)
 }
 
 /// The evidence of the relaxation verdict from the fits.

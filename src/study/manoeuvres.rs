@@ -46,10 +46,12 @@ pub struct ParamsUsed {
     pub izz_no_relaxation_kg_m2: f64,
     /// Izz of the model with relaxation ([relaxation]) [kg m²].
     pub izz_relaxation_kg_m2: f64,
-    /// Front axle cornering stiffness C1 ([cornering]) [N/rad].
+    /// Front axle cornering stiffness C1 [N/rad] (of `c_source`).
     pub c1_n_per_rad: f64,
-    /// Rear axle cornering stiffness C2 ([cornering]) [N/rad].
+    /// Rear axle cornering stiffness C2 [N/rad] (of `c_source`).
     pub c2_n_per_rad: f64,
+    /// Where C1, C2 come from.
+    pub c_source: crate::ident::frf_uncertainty::CSource,
     /// Tyre lateral stiffness per axle k ([relaxation]) [N/m].
     pub k_n_per_m: f64,
     /// Relaxation lengths σ1 = C1/k, σ2 = C2/k [m].
@@ -66,6 +68,7 @@ impl ParamsUsed {
             izz_relaxation_kg_m2: m.relaxed.izz,
             c1_n_per_rad: m.relaxed.c1,
             c2_n_per_rad: m.relaxed.c2,
+            c_source: m.c_source,
             k_n_per_m: m.k,
             sigma_m: [s1, s2],
         }

@@ -313,6 +313,11 @@ pub enum Warning {
         /// The record's name.
         record: String,
     },
+    /// The small-signal C1, C2 could not be estimated: the dynamic fits hold the secant.
+    SecantStiffness {
+        /// Why, the estimator's error.
+        reason: String,
+    },
     /// No saturation of the axle characteristics is visible in the steady-state runs.
     NoSaturation {
         /// Largest |a_y| of the runs [m/s²].

@@ -68,6 +68,31 @@ impl LaneFit {
     }
 }
 
+impl crate::ident::frf_uncertainty::CSource {
+    /// The stiffness in words: "the small-signal C1, C2" or "the secant C1, C2 of 2c".
+    pub fn word(self) -> &'static str {
+        use crate::ident::frf_uncertainty::CSource;
+        match self {
+            CSource::SmallSignal => "the small-signal C1, C2",
+            CSource::Secant => "the secant C1, C2 of 2c",
+        }
+    }
+    /// The short form of tables and command output: "small-signal" or "2c secant".
+    pub fn short(self) -> &'static str {
+        use crate::ident::frf_uncertainty::CSource;
+        match self {
+            CSource::SmallSignal => "small-signal",
+            CSource::Secant => "2c secant",
+        }
+    }
+}
+
+impl fmt::Display for crate::ident::frf_uncertainty::CSource {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.word())
+    }
+}
+
 impl TruthCover {
     /// "yes" or "no", the truth table's "truth inside" column.
     pub fn word(self) -> &'static str {
@@ -291,6 +316,10 @@ impl fmt::Display for Warning {
             Warning::SandwichSingular { record } => write!(
                 f,
                 "{record}: the sandwich covariance is singular; the intervals are noise-only and too narrow"
+            ),
+            Warning::SecantStiffness { reason } => write!(
+                f,
+                "the small-signal C1, C2 could not be estimated ({reason}): the dynamic fits hold the secant C1, C2 of 2c"
             ),
             Warning::NoSaturation { ay_max } => write!(
                 f,

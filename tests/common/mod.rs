@@ -300,6 +300,7 @@ pub fn truth_fit_file(w: &std::path::Path, case: &str) {
         weighted_ssr: 0.0,
         s2: 1.0,
         dof: 0,
+        stiffness: None,
         warnings: vec![],
     });
     f.relaxation = Some(RelaxationSection {
@@ -321,6 +322,7 @@ pub fn truth_fit_file(w: &std::path::Path, case: &str) {
         supported: true,
         s2: 1.0,
         dof: 0,
+        stiffness: None,
         warnings: vec![],
     });
     std::fs::create_dir_all(w.join("fits")).unwrap();
