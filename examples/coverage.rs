@@ -4,14 +4,17 @@
 //!
 //! For each seed 1..=SEEDS (default 20), `vdyn synth` generates the whole test programme of
 //! data/vehicle.toml with data/reference_vehicle.toml; the default pipeline fits C1, C2
-//! (steady state) and Izz, k (FRFs with relaxation) of every case. The table counts how often
-//! the default 95% interval contains (a) the truth of truth.toml and (b) the target that the
-//! same pipeline reaches on noise-free data of the same vehicle (sensors without noise or
-//! offsets): (b) measures the intervals, (a) adds the bias of the linear model on the
-//! nonlinear reference vehicle, whose size the last column gives ([`vdyn::study::coverage`]).
+//! (steady state: secant and small-signal), Izz, k (FRFs with relaxation, holding the
+//! small-signal C1, C2), Izz and K_φ of the roll + relaxation model and the time-domain Izz,
+//! k of every case. The table counts how often the default 95% interval contains (a) the
+//! truth of truth.toml and (b) the target that the same pipeline reaches on noise-free data
+//! of the same vehicle (sensors without noise or offsets): (b) measures the intervals, (a)
+//! adds the estimator's bias on the nonlinear reference vehicle, whose size the last column
+//! gives ([`vdyn::study::coverage`]).
 //!
-//! The small-signal C1, C2 ([`vdyn::ident::small_signal`]) are measured the same way on
-//! the further proving-ground cars of tests/fixtures ([`CARS`]), each over the same seeds.
+//! The small-signal C1, C2 ([`vdyn::ident::small_signal`]) and the chain's Izz, k are
+//! measured the same way on the further proving-ground cars of tests/fixtures ([`CARS`]),
+//! each over the same seeds.
 //!
 //! It prints the tables and writes them to data/coverage.toml, which `vdyn report` shows.
 
@@ -77,7 +80,7 @@ fn main() {
         let t = vdyn::study::coverage::run_small_signal(&dir, seeds, &work.join(car)).unwrap();
         print(
             &format!(
-                "{car} ({about}): small-signal C1, C2 over {seeds} seeds ({:.0} s)",
+                "{car} ({about}): small-signal C1, C2 and the chain's Izz, k over {seeds} seeds ({:.0} s)",
                 t1.elapsed().as_secs_f64()
             ),
             &t,

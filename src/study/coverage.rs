@@ -1,14 +1,20 @@
 //! The coverage study of the default intervals on the virtual proving ground (the
 //! `coverage` example runs it over many seeds; a test over a few): the default pipeline's
 //! C1, C2 (steady state: the secant of 2c and the small-signal estimate of
-//! [`crate::ident::small_signal`]), Izz, k (FRFs with relaxation) and the time-domain Izz, k
-//! of each test (output error, 2m) of every case of a data folder, and the noise-free twin
-//! of a reference vehicle whose fit gives the target the intervals should contain.
-//! [`run_small_signal`] measures the small-signal C1, C2 alone on further proving-ground cars.
+//! [`crate::ident::small_signal`]), Izz, k (FRFs with relaxation, holding the small-signal
+//! C1, C2 as the chain does), Izz and K_φ of the roll + relaxation model, and the
+//! time-domain Izz, k of each test (output error, 2m) of every case of a data folder, and
+//! the noise-free twin of a reference vehicle whose fit gives the target the intervals should
+//! contain. [`run_small_signal`] measures the small-signal C1, C2 and the chain's Izz, k on
+//! further proving-ground cars. Rows are matched by case and parameter: an estimate a seed
+//! cannot make (K_φ not measurable) counts as not covering.
 //!
 //! Verdict per row ([`CoverageVerdict::of`]): a count k of n seeds is too narrow when
 //! P(X ≤ k) < [`NARROW_TAIL`] for X ~ Binomial(n, 0.95), i.e. when it lies in the lower 2.5%
-//! tail of what 95% intervals give.
+//! tail of what 95% intervals give. Why the truth is missed ([`TruthShortfall::of`]): too
+//! narrow intervals, or a bias the noise-free fit shows too. The targets ([`Targets`]): at
+//! least [`TRUTH_COVER_TARGET`] of the seeds contain the truth and the bias stays within
+//! ±[`BIAS_TARGET_PERCENT`]%.
 
 use super::manoeuvres::{self, Manoeuvre, SpeedChoice};
 use super::{cornering, dynamics, timedomain, Folder, Provenance, Test, TruthCase};
@@ -22,7 +28,8 @@ use std::path::Path;
 pub struct Estimate {
     /// Case.
     pub case: String,
-    /// "C1", "C2", "Izz" (relaxation model), "k", or "Izz"/"k" of a time-domain fit
+    /// "C1", "C2", "Izz" (relaxation model), "k", "Izz"/"K_phi" of the roll model
+    /// ("K_phi, roll + relaxation model"), or "Izz"/"k" of a time-domain fit
     /// ("Izz, time domain, J-turn").
     pub parameter: String,
     /// Value and default 95% interval.
@@ -36,16 +43,18 @@ impl Estimate {
             "C1" => "c1",
             "C2" => "c2",
             "Izz" => "izz",
+            "K_phi" => "k_phi",
             _ => "k",
         }
     }
-    /// The truth of this estimate's parameter.
-    pub fn truth(&self, t: &TruthCase) -> f64 {
+    /// The truth of this estimate's parameter (None: truth.toml does not record it).
+    pub fn truth(&self, t: &TruthCase) -> Option<f64> {
         match self.truth_key() {
-            "c1" => t.c1,
-            "c2" => t.c2,
-            "izz" => t.izz,
-            _ => t.k,
+            "c1" => Some(t.c1),
+            "c2" => Some(t.c2),
+            "izz" => Some(t.izz),
+            "k_phi" => t.roll.map(|r| r.k_phi),
+            _ => Some(t.k),
         }
     }
     /// True when the default interval contains `x`.
@@ -80,7 +89,8 @@ impl CoverageVerdict {
     }
 }
 
-/// The small-signal C1, C2 of every case of `folder` ("C1, small-signal", "C2, small-signal").
+/// The small-signal C1, C2 and the chain's Izz, k (FRFs with relaxation, holding the
+/// small-signal C1, C2) of every case of `folder`.
 pub fn small_signal_estimates(folder: &Folder) -> Result<Vec<Estimate>> {
     let o = super::all::StudyOptions::default();
     let (vf, cases) = folder.cases(&[], true)?;
@@ -88,7 +98,13 @@ pub fn small_signal_estimates(folder: &Folder) -> Result<Vec<Estimate>> {
     for c in &cases {
         let cs = cornering::run(folder, &vf, c, o.cornering)?;
         let s = super::axle::small_signal(&cs)?;
-        for (parameter, interval) in [("C1, small-signal", s.c1), ("C2, small-signal", s.c2)] {
+        let f = dynamics::after_cornering(folder, &vf, &cs, o.frf)?;
+        for (parameter, interval) in [
+            ("C1, small-signal", s.c1),
+            ("C2, small-signal", s.c2),
+            ("Izz", f.izz_relaxed()),
+            ("k", f.k()),
+        ] {
             out.push(Estimate {
                 case: c.case.clone(),
                 parameter: parameter.into(),
@@ -97,6 +113,30 @@ pub fn small_signal_estimates(folder: &Folder) -> Result<Vec<Estimate>> {
         }
     }
     Ok(out)
+}
+
+/// Izz and K_φ of the roll + relaxation model of an FRF study, with the fit's intervals
+/// (K_φ only where measurable).
+fn roll_estimates(case: &str, f: &dynamics::FrfStudy) -> Vec<Estimate> {
+    let model = crate::ident::frf_roll::FrfModel::RollRelaxation;
+    let Some(rf) = f.roll_fit(model) else {
+        return Vec::new();
+    };
+    rf.fit
+        .estimates
+        .iter()
+        .filter(|e| {
+            e.name == "Izz" || (e.name == "K_phi" && !crate::ident::frf_roll::unmeasurable(e))
+        })
+        .map(|e| Estimate {
+            case: case.into(),
+            parameter: format!("{}, roll + relaxation model", e.name),
+            interval: Interval {
+                value: e.value,
+                ci95: e.ci95,
+            },
+        })
+        .collect()
 }
 
 /// The default pipeline's estimates of every case of `folder`.
@@ -122,6 +162,7 @@ pub fn estimates(folder: &Folder) -> Result<Vec<Estimate>> {
                 interval,
             });
         }
+        out.extend(roll_estimates(&c.case, &f));
         let models = f.models(o.cornering.ay_max);
         let mut recs = Vec::new();
         for m in [Manoeuvre::Jturn, Manoeuvre::LaneChange] {
@@ -213,7 +254,74 @@ pub struct CarCoverage {
     pub table: CoverageTable,
 }
 
+/// Least share of the seeds whose default intervals should contain the truth (the targets of
+/// the small-signal C1, C2 and the chain's Izz, k).
+pub const TRUTH_COVER_TARGET: f64 = 0.9;
+/// Largest |bias| of the noise-free target against the truth the targets allow [%].
+pub const BIAS_TARGET_PERCENT: f64 = 0.5;
+
+/// Why a row's intervals contain the truth less often than 95% intervals may.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TruthShortfall {
+    /// They contain the truth as often as 95% intervals may.
+    None,
+    /// They contain the noise-free target as often as they should: the estimator itself
+    /// lies off the truth on this proving ground by the target's bias, which the intervals
+    /// do not include.
+    Bias {
+        /// Noise-free target against the truth [%].
+        percent: f64,
+    },
+    /// They contain the noise-free target too rarely as well: too narrow.
+    TooNarrow,
+}
+
+impl TruthShortfall {
+    /// The shortfall of `r` over `seeds` seeds.
+    pub fn of(r: &CoverageRow, seeds: usize) -> Self {
+        match (r.truth_verdict(seeds), r.target_verdict(seeds)) {
+            (CoverageVerdict::Consistent, _) => TruthShortfall::None,
+            (CoverageVerdict::TooNarrow, CoverageVerdict::TooNarrow) => TruthShortfall::TooNarrow,
+            (CoverageVerdict::TooNarrow, CoverageVerdict::Consistent) => TruthShortfall::Bias {
+                percent: r.bias_percent,
+            },
+        }
+    }
+}
+
+/// A row against the targets: at least [`TRUTH_COVER_TARGET`] of the seeds contain the
+/// truth, and |bias| ≤ [`BIAS_TARGET_PERCENT`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct Targets {
+    /// The truth-coverage target is met.
+    pub coverage_met: bool,
+    /// The bias target is met.
+    pub bias_met: bool,
+}
+
+impl Targets {
+    /// The targets of `r` over `seeds` seeds.
+    pub fn of(r: &CoverageRow, seeds: usize) -> Self {
+        Targets {
+            coverage_met: r.covers_truth as f64 >= TRUTH_COVER_TARGET * seeds as f64,
+            bias_met: r.bias_percent.abs() <= BIAS_TARGET_PERCENT,
+        }
+    }
+    /// Both are met.
+    pub fn met(self) -> bool {
+        self.coverage_met && self.bias_met
+    }
+}
+
+/// The parameters the targets are set for: the small-signal C1, C2 and the chain's Izz, k.
+pub const TARGET_PARAMETERS: [&str; 4] = ["C1, small-signal", "C2, small-signal", "Izz", "k"];
+
 impl CoverageRow {
+    /// Whether the targets are set for this row's parameter ([`TARGET_PARAMETERS`]).
+    pub fn has_targets(&self) -> bool {
+        TARGET_PARAMETERS.contains(&self.parameter.as_str())
+    }
     /// The verdict of the count against the noise-free target.
     pub fn target_verdict(&self, seeds: usize) -> CoverageVerdict {
         CoverageVerdict::of(self.covers_target, seeds)
@@ -271,33 +379,38 @@ fn run_with(
         data_dir: d.to_path_buf(),
         fits_dir: d.join("fits"),
     };
-    let target = estimates(&folder(&clean))?;
     let truth = Provenance::of(&clean).truth;
-    let true_of = |e: &Estimate| {
-        truth
-            .get(&e.case)
-            .map(|t| e.truth(t))
-            .ok_or_else(|| Error::Internal(format!("no truth of case {}", e.case)))
-    };
+    let true_of = |e: &Estimate| truth.get(&e.case).and_then(|t| e.truth(t));
+    // The rows: every estimate of the noise-free target whose truth truth.toml records.
+    let target: Vec<Estimate> = estimates(&folder(&clean))?
+        .into_iter()
+        .filter(|e| true_of(e).is_some())
+        .collect();
     let mut rows: Vec<CoverageRow> = target
         .iter()
-        .map(|t| {
-            Ok(CoverageRow {
-                case: t.case.clone(),
-                parameter: t.parameter.clone(),
-                mean_half_width_percent: 0.0,
-                covers_truth: 0,
-                covers_target: 0,
-                bias_percent: 100.0 * (t.interval.value / true_of(t)? - 1.0),
-            })
+        .map(|t| CoverageRow {
+            case: t.case.clone(),
+            parameter: t.parameter.clone(),
+            mean_half_width_percent: 0.0,
+            covers_truth: 0,
+            covers_target: 0,
+            bias_percent: 100.0 * (t.interval.value / true_of(t).unwrap_or(f64::NAN) - 1.0),
         })
-        .collect::<Result<_>>()?;
+        .collect();
     for seed in 1..=seeds as u64 {
         crate::synth::generate(&noisy, &noisy, seed)?;
-        for (i, e) in estimates(&folder(&noisy))?.iter().enumerate() {
-            let r = &mut rows[i];
-            r.covers_truth += usize::from(e.covers(true_of(e)?));
-            r.covers_target += usize::from(e.covers(target[i].interval.value));
+        let got = estimates(&folder(&noisy))?;
+        for (r, t) in rows.iter_mut().zip(&target) {
+            // A seed without this estimate (not measurable) counts as not covering, with
+            // the noise-free target's width.
+            let e = got
+                .iter()
+                .find(|e| e.case == t.case && e.parameter == t.parameter)
+                .unwrap_or(t);
+            let found = !std::ptr::eq(e, t);
+            let truth_value = true_of(t).unwrap_or(f64::NAN);
+            r.covers_truth += usize::from(found && e.covers(truth_value));
+            r.covers_target += usize::from(found && e.covers(t.interval.value));
             r.mean_half_width_percent +=
                 50.0 * (e.interval.ci95[1] - e.interval.ci95[0]) / e.interval.value / seeds as f64;
         }
@@ -323,5 +436,35 @@ mod tests {
         // Binomial(50, 0.95): P(X ≤ 44) = 0.0378, P(X ≤ 43) = 0.0118.
         assert_eq!(CoverageVerdict::of(44, 50), CoverageVerdict::Consistent);
         assert_eq!(CoverageVerdict::of(43, 50), CoverageVerdict::TooNarrow);
+    }
+
+    fn row(covers_truth: usize, covers_target: usize, bias_percent: f64) -> CoverageRow {
+        CoverageRow {
+            case: "c".into(),
+            parameter: "Izz".into(),
+            mean_half_width_percent: 1.0,
+            covers_truth,
+            covers_target,
+            bias_percent,
+        }
+    }
+
+    #[test]
+    fn the_shortfall_tells_bias_from_narrow_intervals() {
+        assert_eq!(TruthShortfall::of(&row(17, 20, 2.0), 20), TruthShortfall::None);
+        assert_eq!(
+            TruthShortfall::of(&row(16, 17, 1.1), 20),
+            TruthShortfall::Bias { percent: 1.1 }
+        );
+        assert_eq!(TruthShortfall::of(&row(5, 16, 1.1), 20), TruthShortfall::TooNarrow);
+    }
+
+    #[test]
+    fn the_targets_turn_at_90_percent_and_half_a_percent() {
+        // 18 of 20 is 90%: met; 17 is not. |bias| 0.5% is met, 0.51% is not.
+        assert!(Targets::of(&row(18, 20, 0.5), 20).met());
+        assert!(!Targets::of(&row(17, 20, 0.0), 20).coverage_met);
+        let t = Targets::of(&row(20, 20, -0.51), 20);
+        assert!(t.coverage_met && !t.bias_met);
     }
 }

@@ -213,6 +213,8 @@ pub struct ManoeuvreStudy {
     pub manoeuvre: Manoeuvre,
     /// The measurement file.
     pub input: InputFile,
+    /// The C1, C2 the models hold.
+    pub c_source: crate::ident::frf_uncertainty::CSource,
     /// The speed the models ran at.
     pub speed: RunSpeed,
     /// The speed choice.
@@ -351,6 +353,7 @@ pub fn study(
     Ok(ManoeuvreStudy {
         case: models.case.clone(),
         manoeuvre: which,
+        c_source: models.c_source,
         input,
         speed: desc,
         speed_choice: speed,

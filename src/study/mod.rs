@@ -207,6 +207,18 @@ pub struct TruthCase {
     /// `r` [rad/s], `beta` [rad]).
     #[serde(default)]
     pub sensor_offsets: BTreeMap<String, f64>,
+    /// The roll of the proving ground in the roll model's terms (absent in older files).
+    #[serde(default)]
+    pub roll: Option<TruthRoll>,
+}
+
+/// The roll parameters truth.toml records (`[cases.<case>.roll]`) that a fit is checked on.
+#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
+pub struct TruthRoll {
+    /// Roll stiffness K_φ [N m/rad].
+    pub k_phi: f64,
+    /// Roll damping D_φ [N m s/rad].
+    pub d_phi: f64,
 }
 
 #[derive(Deserialize)]

@@ -2,7 +2,8 @@
 //! `greyest`/`compare`) and the cross-validation of the tests.
 //!
 //! Output error: the measured steering drives the linear single-track model with relaxation
-//! (C1, C2 and the geometry from 2c); Izz and k (optionally C1, C2 too) are fitted by argmin
+//! (the geometry from 2c, C1, C2 those the FRF models hold: the small-signal values,
+//! [`super::frf`]); Izz and k (optionally C1, C2 too) are fitted by argmin
 //! to the measured a_y and r time histories:
 //!
 //! ```text
@@ -14,7 +15,7 @@
 //! the Jacobian's s²(JᵀJ)⁻¹ would be far too narrow; the intervals use the Newey–West
 //! sandwich instead ([`lsq::sandwich`], bandwidth from the residuals' decorrelation) with
 //! the t quantile of the number of independent blocks, plus what the uncertainty of the
-//! fixed C1, C2 adds (refits at C ± h, by the delta method with the 2c covariance). What
+//! fixed C1, C2 adds (refits at C ± h, by the delta method with their covariance). What
 //! neither sees is a bias of the linear model itself (a lane change beyond the linear
 //! range); against the truth of synthetic data the report names it. The cross-validation
 //! table is what tells which test determines which parameter: the parameters of each test
@@ -228,7 +229,7 @@ impl TimeDomainFit {
 
 /// The standard errors that the fixed C1, C2 add to each estimate: the estimate moves with
 /// them as dp/dC = −(JᵀJ)⁻¹ Jᵀ ∂r/∂C (the implicit-function theorem at the optimum,
-/// Gauss-Newton form), and its variance follows by the delta method with the 2c covariance
+/// Gauss-Newton form), and its variance follows by the delta method with the held covariance
 /// `c_cov`. `j4` holds the C columns at 2 and 3; zeros where JᵀJ is singular.
 fn propagated_c(
     j: &nalgebra::DMatrix<f64>,
@@ -352,7 +353,7 @@ pub fn fit(models: &CaseModels, rec: &Record, stiffness: bool) -> Result<TimeDom
     };
     // With C1, C2 fixed, the estimate moves with them as dp/dC = −(JᵀJ)⁻¹ Jᵀ ∂r/∂C (the
     // implicit-function theorem at the optimum, Gauss-Newton form); its variance follows by
-    // the delta method with the 2c covariance.
+    // the delta method with the held C1, C2 covariance.
     let prop = if stiffness {
         vec![0.0; np]
     } else {
@@ -411,6 +412,8 @@ pub struct Prediction {
 pub struct TimeDomainStudy {
     /// Case.
     pub case: String,
+    /// The C1, C2 the fits hold (and, with `stiffness`, start from).
+    pub c_source: crate::ident::frf_uncertainty::CSource,
     /// One fit per test.
     pub fits: Vec<TimeDomainFit>,
     /// Every parameter set (the FRF fit's and each test's) on every test.
@@ -481,6 +484,7 @@ pub fn study(case: &str, frf_models: &CaseModels, recs: &[Record]) -> Result<Tim
     };
     Ok(TimeDomainStudy {
         case: case.into(),
+        c_source: frf_models.c_source,
         izz_determined_by: determined(|f| f.izz.half_width_percent),
         k_determined_by: determined(|f| f.k.half_width_percent),
         predicts: predicts(&cross),

@@ -129,16 +129,56 @@ pub fn stiffness(s: &Part2, head: &[&str]) -> Result<Section> {
                 f(cs.result.runs.iter().map(|m| m.ay.abs()).fold(0.0, f64::max), 2)
             ),
         };
+        let ss = &c.axle.small_signal;
         s2c.p(format!(
-            "{n}: C1 = {} kN/rad, C2 = {} kN/rad. {dep}",
+            "{n}: C1 = {} kN/rad, C2 = {} kN/rad (the linear-range secant, as the exercise asks); the small-signal tangent of the same runs (2l) is C1 = {} kN/rad, C2 = {} kN/rad ({:+.1}% / {:+.1}%). {dep}",
             f(fch.c1.value / 1e3, 1),
-            f(fch.c2.value / 1e3, 1)
+            f(fch.c2.value / 1e3, 1),
+            f(ss[0].value / 1e3, 1),
+            f(ss[1].value / 1e3, 1),
+            c.axle.tangent_vs_secant_percent[0],
+            c.axle.tangent_vs_secant_percent[1]
         ));
         for w in &cs.warnings {
             s2c.p(format!("Warning ({n}): {w}."));
         }
     }
+    s2c.p(format!(
+        "Which C1, C2 the items after 2e hold: the FRF fits of 2f-2h (every model), the eigenvalues of 2i, the manoeuvres of 2j-2k and the time-domain fits of 2m take {}, with its covariance propagated into their intervals; 2c-2e use the secant above.",
+        held_c(cases)
+    ));
     Ok(s2c)
+}
+
+/// The C1, C2 the dynamic chain of each case holds, in words with their values:
+/// "the small-signal C1, C2 (unloaded 111.0 / 86.7 kN/rad, loaded …)", or per case when the
+/// sources differ.
+pub fn held_c(cases: &[CaseStudy]) -> String {
+    let values = |c: &CaseStudy| {
+        let h = &c.frf.stiffness;
+        format!(
+            "{} {} / {} kN/rad",
+            c.cornering.case,
+            f(h.c1.value / 1e3, 1),
+            f(h.c2.value / 1e3, 1)
+        )
+    };
+    let one = cases
+        .windows(2)
+        .all(|w| w[0].frf.stiffness.source == w[1].frf.stiffness.source);
+    match cases.first() {
+        None => "no C1, C2 (no case)".into(),
+        Some(c0) if one => format!(
+            "{} ({})",
+            c0.frf.stiffness.source.word(),
+            cases.iter().map(values).collect::<Vec<_>>().join(", ")
+        ),
+        Some(_) => cases
+            .iter()
+            .map(|c| format!("{}: {}", values(c), c.frf.stiffness.source.word()))
+            .collect::<Vec<_>>()
+            .join("; "),
+    }
 }
 
 /// Section 2d.

@@ -62,6 +62,16 @@ pub fn frf(s: &Part2, head: &[&str]) -> Result<[Section; 3]> {
     Ok([s2f, s2g, s2h])
 }
 
+/// The held C1, C2 in words without values (one source for all cases, or per case).
+fn held_words(cases: &[CaseStudy]) -> String {
+    let mut v: Vec<String> = cases
+        .iter()
+        .map(|c| c.frf.stiffness.source.word().to_string())
+        .collect();
+    v.dedup();
+    v.join(" / ")
+}
+
 /// 2f without its figures: the method and Table 2f.1.
 fn transfer_functions(s: &Part2, head: &[&str]) -> Section {
     let cases = s.cases;
@@ -79,8 +89,9 @@ fn transfer_functions(s: &Part2, head: &[&str]) -> Section {
     ));
     if let Some(c) = cases.first() {
         s2f.p(format!(
-            "Intervals: {}. The noise-only interval assumes the weights are right; the jackknife sees what they miss; C1 and C2 come from item 2c with their own uncertainty.",
-            c.frf.interval_method
+            "Intervals: {}. The noise-only interval assumes the weights are right; the jackknife sees what they miss. Every FRF model holds {}, with their own uncertainty.",
+            c.frf.interval_method,
+            super::cornering::held_c(cases)
         ));
     }
     s2f.table(
@@ -89,6 +100,15 @@ fn transfer_functions(s: &Part2, head: &[&str]) -> Section {
         vec![
             row("speed [km/h]", cases, |c| {
                 f(crate::units::ms_to_kmh(c.frf.speed_ms), 2)
+            }),
+            row("C1 / C2 held [N/rad]", cases, |c| {
+                let h = &c.frf.stiffness;
+                format!(
+                    "{} / {} ({})",
+                    f(h.c1.value, 0),
+                    f(h.c2.value, 0),
+                    h.source.short()
+                )
             }),
             row("Izz rule of thumb m·a·b [kg m²]", cases, |c| {
                 f(c.frf.result.izz_rule_of_thumb, 0)
@@ -356,7 +376,7 @@ fn model_comparison(s2h: &mut Section, cases: &[CaseStudy], head: &[&str]) {
         c.frf.chosen.name().into()
     }));
     s2h.table(
-        "Table 2h.2: the FRF models compared (2-state, relaxation, roll, roll + relaxation; C1, C2 held at the steady-state estimate of 2c)",
+        &format!("Table 2h.2: the FRF models compared (2-state, relaxation, roll, roll + relaxation; C1, C2 held at {})", held_words(cases)),
         head,
         rows,
     );

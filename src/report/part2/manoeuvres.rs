@@ -186,7 +186,8 @@ fn jturn(cases: &[CaseStudy]) -> Result<Section> {
         fig(&mut s2j, plot::sim::manoeuvre(&c.jturn))?;
     }
     s2j.p(format!(
-        "The measured steering drives both models at {}; each record is first zeroed on its straight lead-in, since the models start at rest and a sensor zero would otherwise count as model error: {}. {}",
+        "The measured steering drives both models (Izz and k of 2h, holding {}) at {}; each record is first zeroed on its straight lead-in, since the models start at rest and a sensor zero would otherwise count as model error: {}. {}",
+        super::cornering::held_c(cases),
         cases
             .first()
             .map(|c| c.jturn.speed.to_string())

@@ -15,7 +15,16 @@ pub fn nonlinear(s: &Part2, head: &[&str]) -> Result<Section> {
         "2l",
         "Beyond the exercise: axle characteristics and a nonlinear single-track model",
     );
-    sec.p(fill(include_str!("nonlinear_method.md"), &[]));
+    sec.p(fill(
+        include_str!("nonlinear_method.md"),
+        &[
+            (
+                "window_ay_max",
+                &crate::ident::small_signal::WINDOW_AY_MAX.to_string(),
+            ),
+            ("held_c", &super::cornering::held_c(cases)),
+        ],
+    ));
     sec.eq(
         "Fy = D sin(C atan(Bα − E(Bα − atan Bα))),   C_α = B·C·D",
         r"F_y = D \sin\left(C \arctan\left(B\alpha - E\,(B\alpha - \arctan B\alpha)\right)\right), \quad C_\alpha = B C D",

@@ -18,6 +18,7 @@ pub fn timedomain(s: &Part2) -> Section {
                 "max_samples",
                 &crate::study::timedomain::MAX_SAMPLES.to_string(),
             ),
+            ("held_c", &super::cornering::held_c(s.cases)),
             (
                 "prefilter_hz",
                 &crate::study::timedomain::PREFILTER_HZ.to_string(),
