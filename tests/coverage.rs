@@ -29,11 +29,14 @@ fn default_intervals_cover_the_noise_free_target_on_a_few_seeds() {
     let (mut misses, mut misses_td) = (Vec::new(), Vec::new());
     for seed in [11, 12] {
         vdyn::synth::generate(&data, &data, seed).unwrap();
-        for (e, t) in coverage::estimates(&folder(&data))
-            .unwrap()
-            .iter()
-            .zip(&target)
-        {
+        let got = coverage::estimates(&folder(&data)).unwrap();
+        // The roll model's intervals are the fit's noise-only ones; the 20-seed study
+        // measures them. Estimates are matched by case and parameter.
+        for t in target.iter().filter(|t| !t.parameter.contains("roll")) {
+            let e = got
+                .iter()
+                .find(|e| e.case == t.case && e.parameter == t.parameter)
+                .unwrap();
             let td = e.parameter.contains("time domain");
             if td {
                 checks_td += 1;

@@ -3,6 +3,9 @@
 //! covariance of the held C1, C2 by central-difference refits (step 1e-3 of each), combined
 //! by [`Uncertain::new`].
 //!
+//! The roll models' Izz and k get the same noise-only and propagated intervals
+//! ([`roll_uncertainties`]; no jackknife: each roll refit takes several starts).
+//!
 //! The C1, C2 a dynamic fit holds travel with it as [`HeldStiffness`]: their values, their
 //! covariance (what the propagation takes) and where they came from ([`CSource`]).
 
@@ -132,5 +135,72 @@ pub fn uncertainties(
             &jrk,
             prop(2),
         ),
+    ))
+}
+
+/// Izz (and, with relaxation, k) of the roll-model fit `fit` with the intervals of the other
+/// FRF models: the noise-only one (Jacobian covariance, widened for the Hann window's bin
+/// correlation) and the covariance `c_cov` of the held C1, C2 propagated by central-difference
+/// refits of the roll model at C ± h (step 1e-3 of each), started from its estimate.
+#[allow(clippy::too_many_arguments)]
+pub fn roll_uncertainties(
+    d: &FrfData,
+    r: &FrfResult,
+    fit: &crate::ident::frf_roll::RollFit,
+    base: Params,
+    given: crate::model::single_track_roll::RollGiven,
+    c_cov: [[f64; 2]; 2],
+    u: f64,
+    what: &str,
+) -> Result<(Uncertain, Option<Uncertain>)> {
+    let relax = fit.relaxation;
+    let est = &fit.fit.estimates;
+    let (izz0, k0) = (est[0].value, if relax { est[1].value } else { 1.0 });
+    let mut g = [[0.0; 2]; 2];
+    for c in 0..2 {
+        let h = 1e-3 * if c == 0 { base.c1 } else { base.c2 };
+        let at = |sign: f64| {
+            let mut b = base;
+            if c == 0 {
+                b.c1 += sign * h;
+            } else {
+                b.c2 += sign * h;
+            }
+            let f = crate::ident::frf_roll::fit_roll(
+                d,
+                &r.band_idx,
+                b,
+                given,
+                u,
+                relax,
+                izz0,
+                k0,
+                what,
+            )?;
+            let v = &f.fit.estimates;
+            Ok::<_, crate::error::Error>([v[0].value, if relax { v[1].value } else { 0.0 }])
+        };
+        let (p, m) = (at(1.0)?, at(-1.0)?);
+        for (q, row) in g.iter_mut().enumerate() {
+            row[c] = (p[q] - m[q]) / (2.0 * h);
+        }
+    }
+    let prop = |q: usize| {
+        let mut v = 0.0;
+        for a in 0..2 {
+            for b in 0..2 {
+                v += g[q][a] * c_cov[a][b] * g[q][b];
+            }
+        }
+        v.max(0.0).sqrt()
+    };
+    let enbw = crate::signal::HANN_ENBW_BINS.sqrt();
+    let dof = ((r.n_eff - est.len() as f64).floor() as usize).max(1);
+    let one = |q: usize, name: &str| {
+        Uncertain::new(name, est[q].value, est[q].std_err * enbw, dof, &[], prop(q))
+    };
+    Ok((
+        one(0, "Izz (roll model)"),
+        relax.then(|| one(1, "k (roll model)")),
     ))
 }

@@ -115,28 +115,35 @@ pub fn small_signal_estimates(folder: &Folder) -> Result<Vec<Estimate>> {
     Ok(out)
 }
 
-/// Izz and K_φ of the roll + relaxation model of an FRF study, with the fit's intervals
-/// (K_φ only where measurable).
+/// Izz (default interval, with the propagated C1, C2) and K_φ (the fit's noise-only
+/// interval, only where measurable) of the roll model that goes with the data's choice,
+/// named after it ("Izz, roll+relaxation model").
 fn roll_estimates(case: &str, f: &dynamics::FrfStudy) -> Vec<Estimate> {
-    let model = crate::ident::frf_roll::FrfModel::RollRelaxation;
+    let model = f.roll_model_for(f.chosen);
     let Some(rf) = f.roll_fit(model) else {
         return Vec::new();
     };
-    rf.fit
-        .estimates
-        .iter()
-        .filter(|e| {
-            e.name == "Izz" || (e.name == "K_phi" && !crate::ident::frf_roll::unmeasurable(e))
-        })
-        .map(|e| Estimate {
-            case: case.into(),
-            parameter: format!("{}, roll + relaxation model", e.name),
-            interval: Interval {
-                value: e.value,
-                ci95: e.ci95,
-            },
-        })
-        .collect()
+    let name = |p: &str| format!("{p}, {} model", model.name());
+    let mut out = vec![Estimate {
+        case: case.into(),
+        parameter: name("Izz"),
+        interval: f.roll_izz_u.default,
+    }];
+    out.extend(
+        rf.fit
+            .estimates
+            .iter()
+            .filter(|e| e.name == "K_phi" && !crate::ident::frf_roll::unmeasurable(e))
+            .map(|e| Estimate {
+                case: case.into(),
+                parameter: name("K_phi"),
+                interval: Interval {
+                    value: e.value,
+                    ci95: e.ci95,
+                },
+            }),
+    );
+    out
 }
 
 /// The default pipeline's estimates of every case of `folder`.
@@ -451,12 +458,18 @@ mod tests {
 
     #[test]
     fn the_shortfall_tells_bias_from_narrow_intervals() {
-        assert_eq!(TruthShortfall::of(&row(17, 20, 2.0), 20), TruthShortfall::None);
+        assert_eq!(
+            TruthShortfall::of(&row(17, 20, 2.0), 20),
+            TruthShortfall::None
+        );
         assert_eq!(
             TruthShortfall::of(&row(16, 17, 1.1), 20),
             TruthShortfall::Bias { percent: 1.1 }
         );
-        assert_eq!(TruthShortfall::of(&row(5, 16, 1.1), 20), TruthShortfall::TooNarrow);
+        assert_eq!(
+            TruthShortfall::of(&row(5, 16, 1.1), 20),
+            TruthShortfall::TooNarrow
+        );
     }
 
     #[test]

@@ -29,7 +29,7 @@ use super::{Folder, InputFile, Test, Warning};
 use crate::error::{Error, Result};
 use crate::ident::frf::{self, Band, FrfData, FrfProblem, FrfResult};
 use crate::ident::frf_roll::{self, Comparison, FrfModel, IzzSensitivity, ParamStatus, RollFit};
-use crate::ident::frf_uncertainty::uncertainties;
+use crate::ident::frf_uncertainty::{roll_uncertainties, uncertainties};
 pub use crate::ident::frf_uncertainty::{CSource, HeldStiffness};
 use crate::ident::warning::FrfWarning;
 use crate::ident::{Interval, Uncertain};
@@ -171,6 +171,11 @@ pub struct FrfStudy {
     pub izz_relaxed_u: Uncertain,
     /// k of the relaxation fit, with every interval.
     pub k_u: Uncertain,
+    /// Izz of the roll model that goes with the data's choice ([`FrfStudy::roll_model_for`]),
+    /// with the noise-only and propagated intervals.
+    pub roll_izz_u: Uncertain,
+    /// Its k, when it has relaxation.
+    pub roll_k_u: Option<Uncertain>,
     /// Covariance of (C1, C2) propagated into Izz and k [(N/rad)²].
     pub c_covariance: [[f64; 2]; 2],
     /// The C1, C2 every FRF model held, and their source.
@@ -224,6 +229,21 @@ impl FrfStudy {
     /// k of the relaxation fit [N/m], default interval.
     pub fn k(&self) -> Interval {
         self.k_u.default
+    }
+
+    /// Izz and (where the model has it) k of the model the data support ([`FrfStudy::chosen`]),
+    /// with its default intervals: those of [`FrfStudy::izz`], [`FrfStudy::izz_relaxed`] and
+    /// [`FrfStudy::k`] for the 2-state and relaxation models, the fit's (noise-only) ones for
+    /// the roll models with the propagated C1, C2 covariance ([`FrfStudy::roll_izz_u`]).
+    pub fn chosen_izz_k(&self) -> (Interval, Option<Interval>) {
+        match self.chosen {
+            FrfModel::Rigid => (self.izz(), None),
+            FrfModel::Relaxation => (self.izz_relaxed(), Some(self.k())),
+            FrfModel::Roll | FrfModel::RollRelaxation => (
+                self.roll_izz_u.default,
+                self.roll_k_u.as_ref().map(|k| k.default),
+            ),
+        }
     }
 
     /// The `[yaw_inertia]` and (with `relaxation`) `[relaxation]` sections.
@@ -424,6 +444,21 @@ pub fn frf_study(
     } else {
         &comparison.roll
     };
+    let roll_for_choice = if matches!(chosen, FrfModel::Relaxation | FrfModel::RollRelaxation) {
+        &comparison.roll_relaxation
+    } else {
+        &comparison.roll
+    };
+    let (roll_izz_u, roll_k_u) = roll_uncertainties(
+        &data,
+        &result,
+        roll_for_choice,
+        base,
+        given,
+        c_cov,
+        u,
+        &what,
+    )?;
     let izz_sensitivity =
         frf_roll::izz_sensitivity(&data, &result.band_idx, base, sens_fit, u, &what)?;
     let lag_is_roll = relaxation == Relaxation::NotRelaxation(Cause::Roll);
@@ -514,6 +549,8 @@ pub fn frf_study(
         izz_u,
         izz_relaxed_u,
         k_u,
+        roll_izz_u,
+        roll_k_u,
         c_covariance: c_cov,
         stiffness: held,
         interval_method,

@@ -24,7 +24,7 @@ pub fn truth(s: &Part2) -> Section {
             "Where the truth of C1, C2, Izz or k lies outside an interval, the coverage study below tells noise from bias."
         } else {
             "Where the truth of C1, C2, Izz or k lies outside an interval, the deviation column gives its \
-                size; whether it is noise or a bias of the linear model on the nonlinear reference vehicle \
+                size; whether it is noise or a bias of the estimator on the nonlinear reference vehicle \
                 cannot be told from one data set (the bundled proving ground has a coverage study, data/coverage.toml; \
                 this folder has none)."
         }
@@ -58,15 +58,16 @@ fn truth_rows(s: &Part2) -> Vec<Vec<String>> {
         let ch = c.cornering.chosen();
         let dev = |x: f64, t: f64| format!("{:+.1}%", 100.0 * (x / t - 1.0));
         let inside = |v: &Interval, t: f64| TruthCover::of(v.ci95, t).word();
+        let held = c.frf.stiffness.source.short();
+        let izz_name = format!("Izz (relaxation model, {held} C) [kg m²]");
+        let k_name = format!("k ({held} C) [N/m]");
         for (name, v, truth) in [
-            ("C1 [N/rad]", ch.c1, tr.c1),
-            ("C2 [N/rad]", ch.c2, tr.c2),
-            (
-                "Izz (relaxation model) [kg m²]",
-                c.frf.izz_relaxed(),
-                tr.izz,
-            ),
-            ("k [N/m]", c.frf.k(), tr.k),
+            ("C1, secant of 2c [N/rad]", ch.c1, tr.c1),
+            ("C2, secant of 2c [N/rad]", ch.c2, tr.c2),
+            ("C1, small-signal [N/rad]", c.axle.small_signal[0], tr.c1),
+            ("C2, small-signal [N/rad]", c.axle.small_signal[1], tr.c2),
+            (izz_name.as_str(), c.frf.izz_relaxed(), tr.izz),
+            (k_name.as_str(), c.frf.k(), tr.k),
         ] {
             rows.push(vec![
                 c.cornering.case.clone(),
@@ -144,13 +145,17 @@ fn coverage(t: &mut Section, cov: &crate::study::coverage::CoverageTable) {
         })
         .collect();
     let verdict = if narrow.is_empty() {
-        "Every interval contains the noise-free target as often as a 95% interval should (no count lies in the binomial distribution's lower 2.5% tail): they measure the noise honestly, and the shortfall against the truth is the bias of the last column, of the linear model, not noise.".to_string()
+        "Every interval contains the noise-free target as often as a 95% interval should (no count lies in the binomial distribution's lower 2.5% tail): they measure the noise honestly.".to_string()
     } else {
         format!("These intervals contain the noise-free target less often than a 95% interval may (a count in \
             the binomial distribution's lower 2.5% tail), so they are too narrow: {}. The others measure \
-            the noise honestly, and their shortfall against the truth is the bias of the last column, of \
-            the linear model, not noise.", narrow.join(", "))
+            the noise honestly.", narrow.join(", "))
     };
+    let verdict = format!(
+        "{verdict} {} {}",
+        shortfall_sentence(cov),
+        targets_sentence(cov)
+    );
     t.p(format!("Coverage of the default intervals over {} seeds of this proving ground (data/coverage.toml, \
         written by `cargo run --release --example coverage`): how often they contain the truth, and \
         how often they contain the target that the same pipeline reaches on noise-free data of the \
@@ -162,17 +167,84 @@ fn coverage(t: &mut Section, cov: &crate::study::coverage::CoverageTable) {
     );
     for car in &cov.other_cars {
         t.p(format!(
-            "The small-signal C1, C2 on a further proving-ground car, {} ({}), over {} seeds.",
-            car.car, car.about, car.table.seeds
+            "The small-signal C1, C2 and the chain's Izz, k on a further proving-ground car, {} ({}), over {} seeds. {} {}",
+            car.car,
+            car.about,
+            car.table.seeds,
+            shortfall_sentence(&car.table),
+            targets_sentence(&car.table)
         ));
         t.table(
             &format!(
-                "Table 2+.2 ({}): coverage of the small-signal C1, C2",
+                "Table 2+.2 ({}): coverage of the small-signal C1, C2 and the chain's Izz, k",
                 car.car
             ),
             &COVERAGE_HEAD,
             coverage_rows(&car.table),
         );
+    }
+}
+
+/// Which rows miss the truth although their intervals are honest, and by how much: the bias
+/// of the noise-free fit, from the numbers.
+fn shortfall_sentence(cov: &crate::study::coverage::CoverageTable) -> String {
+    use crate::study::coverage::TruthShortfall;
+    let biased: Vec<String> = cov
+        .rows
+        .iter()
+        .filter_map(|r| match TruthShortfall::of(r, cov.seeds) {
+            TruthShortfall::Bias { percent } => Some(format!(
+                "{} {} ({}/{}, {:+.2}%)",
+                r.case, r.parameter, r.covers_truth, cov.seeds, percent
+            )),
+            TruthShortfall::None | TruthShortfall::TooNarrow => None,
+        })
+        .collect();
+    if biased.is_empty() {
+        "Where an honest interval contains the noise-free target, it contains the truth as often as a 95% interval may.".into()
+    } else {
+        format!(
+            "These contain the noise-free target as they should but the truth too rarely: the estimate lies off the truth even without noise, by the bias in the last column, which their intervals do not include: {}.",
+            biased.join(", ")
+        )
+    }
+}
+
+/// The targets of the small-signal C1, C2 and the chain's Izz, k: met or missed, with the
+/// numbers.
+fn targets_sentence(cov: &crate::study::coverage::CoverageTable) -> String {
+    use crate::study::coverage::{Targets, BIAS_TARGET_PERCENT, TRUTH_COVER_TARGET};
+    let rows: Vec<_> = cov.rows.iter().filter(|r| r.has_targets()).collect();
+    if rows.is_empty() {
+        return String::new();
+    }
+    let missed: Vec<String> = rows
+        .iter()
+        .filter_map(|r| {
+            let t = Targets::of(r, cov.seeds);
+            let mut why = Vec::new();
+            if !t.coverage_met {
+                why.push(format!("truth in {}/{}", r.covers_truth, cov.seeds));
+            }
+            if !t.bias_met {
+                why.push(format!("bias {:+.2}%", r.bias_percent));
+            }
+            (!t.met()).then(|| format!("{} {} ({})", r.case, r.parameter, why.join(", ")))
+        })
+        .collect();
+    let head = format!(
+        "Targets for the small-signal C1, C2 and the chain's Izz, k: the truth inside in at least {:.0}% of the seeds and the bias within ±{BIAS_TARGET_PERCENT}%",
+        100.0 * TRUTH_COVER_TARGET
+    );
+    if missed.is_empty() {
+        format!("{head}: met by all {} rows.", rows.len())
+    } else {
+        format!(
+            "{head}: met by {} of {} rows; missed by {}.",
+            rows.len() - missed.len(),
+            rows.len(),
+            missed.join(", ")
+        )
     }
 }
 
