@@ -196,6 +196,14 @@ pub fn frf_text(run: &FrfStudy, model: FrfModel, show_matrices: bool, fits: &Pat
     let mut t = String::new();
     let _ = writeln!(t, "FRFs from random steering, case {}: speed {:.2} km/h (std {:.2}, {:.1}-{:.1} km/h), {} segments, band {} points {:.2}-{:.2} Hz",
         run.case, ms_to_kmh(r.u), ms_to_kmh(run.speed_std_ms), ms_to_kmh(run.speed_min_ms), ms_to_kmh(run.speed_max_ms), run.segments, r.band_f.len(), r.band_f.first().unwrap_or(&0.0), r.band_f.last().unwrap_or(&0.0));
+    let h = &run.stiffness;
+    let _ = writeln!(
+        t,
+        "  C1, C2 held: {:.0} / {:.0} N/rad, {} (covariance propagated into the intervals)",
+        h.c1.value,
+        h.c2.value,
+        h.source.word()
+    );
     let m = |x: &FrfMetrics| {
         format!(
             "weighted squared error S {:.0} (Σ|H − Ĥ|²/σ_H², χ²-like); |error| a_y {:.2} dB {:.1}°, r {:.2} dB {:.1}°",

@@ -359,6 +359,17 @@ fn model_comparison(s2h: &mut Section, cases: &[CaseStudy], head: &[&str]) {
             },
         ));
     }
+    rows.push(row(
+        "Izz of the roll model that goes with the choice, default 95% (noise + propagated C1, C2)",
+        cases,
+        |c| {
+            format!(
+                "{}: {}",
+                c.frf.roll_model_for(c.frf.chosen).name(),
+                iv(&c.frf.roll_izz_u.default, 0)
+            )
+        },
+    ));
     rows.push(row("m_s, h, I_xx of the roll models", cases, |c| {
         let g = &c.frf.roll_given;
         format!(
