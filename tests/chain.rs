@@ -59,6 +59,15 @@ fn on_the_bundled_data_the_default_intervals_contain_the_truth_in_7_of_8_pairs()
             None => format!("{n}: the model the data select has no k"),
         })
         .collect();
+    for (n, iv, t) in &p {
+        if let Some(iv) = iv {
+            eprintln!(
+                "{n}: {:+.2}% from the truth, inside {}",
+                100.0 * (iv.value / t - 1.0),
+                inside(iv, *t)
+            );
+        }
+    }
     // 95% intervals miss 0.4 of 8 on average; more than one miss fails.
     assert!(misses.len() <= 1, "pairs missing the truth: {misses:?}");
 }
