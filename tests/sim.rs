@@ -398,8 +398,14 @@ fn simulations_name_their_fit_file_and_parameters_and_warn_of_a_far_speed() {
             v("yaw_inertia", "izz")
         ));
         assert!(close(&p["izz_relaxation_kg_m2"], v("relaxation", "izz")));
-        assert!(close(&p["c1_n_per_rad"], v("cornering", "c1")));
-        assert!(close(&p["c2_n_per_rad"], v("cornering", "c2")));
+        // C1, C2 are those the relaxation fit held, recorded with it (the small-signal ones).
+        let held = &fit["relaxation"]["stiffness"];
+        assert_eq!(held["source"].as_str(), Some("small_signal"));
+        assert_eq!(p["c_source"], "small_signal");
+        let c = |k: &str| held[k]["value"].as_float().unwrap();
+        assert!(close(&p["c1_n_per_rad"], c("c1")));
+        assert!(close(&p["c2_n_per_rad"], c("c2")));
+        assert!(!close(&p["c1_n_per_rad"], v("cornering", "c1")));
         assert!(close(&p["k_n_per_m"], v("relaxation", "k")));
         // σ_i = C_i/k, against the fit file's own σ (written by the FRF fit, to its rounding).
         assert!((p["sigma_m"][0].as_f64().unwrap() / v("relaxation", "sigma1") - 1.0).abs() < 1e-6);

@@ -667,6 +667,9 @@ pub fn run(
             covariance_c1_c2: s.covariance_c1_c2,
         })
     });
+    // The random-steer record first: its errors are this command's own.
+    let path = folder.test_path(Test::PseudoRandom, &veh.case);
+    let d = folder.load(vf, Test::PseudoRandom, &veh.case)?;
     let (held, warning) = match from_axle {
         Some(h) => (h, None),
         None => {
@@ -675,8 +678,6 @@ pub fn run(
             chain_stiffness(&cs)
         }
     };
-    let path = folder.test_path(Test::PseudoRandom, &veh.case);
-    let d = folder.load(vf, Test::PseudoRandom, &veh.case)?;
     let given = vf.roll_given(&veh.case, base.m);
     let mut s = frf_study(&veh.case, base, held, &d, given, InputFile::of(&path)?, o)?;
     s.warnings.extend(warning);

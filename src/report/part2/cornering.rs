@@ -131,7 +131,7 @@ pub fn stiffness(s: &Part2, head: &[&str]) -> Result<Section> {
         };
         let ss = &c.axle.small_signal;
         s2c.p(format!(
-            "{n}: C1 = {} kN/rad, C2 = {} kN/rad (the linear-range secant, as the exercise asks); the small-signal tangent of the same runs (2l) is C1 = {} kN/rad, C2 = {} kN/rad ({:+.1}% / {:+.1}%). {dep}",
+            "{n}: C1 = {} kN/rad, C2 = {} kN/rad (the linear-range secant, as the exercise asks); the small-signal tangent of the same runs (2l) is C1 = {} kN/rad, C2 = {} kN/rad ({:+.2}% / {:+.2}% against the secant). {dep}",
             f(fch.c1.value / 1e3, 1),
             f(fch.c2.value / 1e3, 1),
             f(ss[0].value / 1e3, 1),

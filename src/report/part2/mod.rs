@@ -99,10 +99,13 @@ mod tests {
                 include_str!("frf_method.md"),
                 &["window", "overlap", "coherence", "f_min", "f_max"],
             ),
-            (include_str!("nonlinear_method.md"), &[]),
+            (
+                include_str!("nonlinear_method.md"),
+                &["window_ay_max", "held_c"],
+            ),
             (
                 include_str!("timedomain_method.md"),
-                &["max_samples", "prefilter_hz"],
+                &["max_samples", "held_c", "prefilter_hz"],
             ),
         ];
         for (t, names) in templates {
