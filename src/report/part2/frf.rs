@@ -17,9 +17,9 @@ fn metric(m: &crate::ident::frf::FrfMetrics) -> String {
     format!(
         "{} dB {}° / {} dB {}°",
         f(m.mag_err_db_ay, 2),
-        f(m.phase_err_deg_ay, 1),
+        f(m.phase_err_deg_ay, 2),
         f(m.mag_err_db_r, 2),
-        f(m.phase_err_deg_r, 1)
+        f(m.phase_err_deg_r, 2)
     )
 }
 

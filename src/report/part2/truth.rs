@@ -56,7 +56,7 @@ fn truth_rows(s: &Part2) -> Vec<Vec<String>> {
             continue;
         };
         let ch = c.cornering.chosen();
-        let dev = |x: f64, t: f64| format!("{:+.1}%", 100.0 * (x / t - 1.0));
+        let dev = |x: f64, t: f64| format!("{:+.2}%", 100.0 * (x / t - 1.0));
         let inside = |v: &Interval, t: f64| TruthCover::of(v.ci95, t).word();
         let held = c.frf.stiffness.source.short();
         let izz_name = format!("Izz (relaxation model, {held} C) [kg m²]");
