@@ -153,7 +153,7 @@ pub fn nonlinear(s: &Part2, head: &[&str]) -> Result<Section> {
             format!(
                 "{}: the linear model's a_y fit is {} points {} in the lane change than in the J-turn; the non-linear characteristics change the lane change's fit by {:+.1} points and following the measured speed by {:+.1} more, {}",
                 c.cornering.case,
-                f(gap.abs(), 1),
+                f(gap.abs(), 2),
                 c.lane_gap_sides.linear.word(),
                 nonlin,
                 speed,
