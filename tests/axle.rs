@@ -275,6 +275,7 @@ fn output_error_recovers_izz_and_k_from_the_models_own_time_histories() {
         k: 0.8 * k,
         linear_range: 4.0,
         c_cov: [[0.0; 2]; 2],
+        c_source: vdyn::study::dynamics::CSource::SmallSignal,
         roll: None,
     };
     let f = timedomain::fit(&start, &rec, false).unwrap();
@@ -331,8 +332,11 @@ fn fit_timedomain_from_the_command_line() {
     assert_eq!(r.code, 0, "{}", r.stderr);
     let j: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
     let izz = j["estimates"][0]["value"].as_f64().unwrap();
+    // Within 8%: the J-turn reaches beyond the small-signal range, where the held
+    // small-signal C1, C2 overstate the effective stiffness and Izz takes up the rest
+    // (+5.6% on the noise-free twin, data/coverage.toml; +1.3% with the secant of 2c).
     assert!(
-        (izz / truth("unloaded", "izz") - 1.0).abs() < 0.05,
+        (izz / truth("unloaded", "izz") - 1.0).abs() < 0.08,
         "Izz {izz}"
     );
     let r = vdyn(

@@ -404,13 +404,19 @@ fn simulations_name_their_fit_file_and_parameters_and_warn_of_a_far_speed() {
             &p["izz_relaxation_kg_m2"],
             v("relaxation", "izz_kgm2")
         ));
-        assert!(close(&p["c1_n_per_rad"], v("cornering", "c1_n_per_rad")));
-        assert!(close(&p["c2_n_per_rad"], v("cornering", "c2_n_per_rad")));
+        // C1, C2 are those the relaxation fit held, recorded with it (the small-signal ones).
+        let held = &fit["relaxation"]["stiffness"];
+        assert_eq!(held["source"].as_str(), Some("small_signal"));
+        assert_eq!(p["c_source"], "small_signal");
+        let c = |k: &str| held[k]["value"].as_float().unwrap();
+        assert!(close(&p["c1_n_per_rad"], c("c1_n_per_rad")));
+        assert!(close(&p["c2_n_per_rad"], c("c2_n_per_rad")));
+        assert!(!close(&p["c1_n_per_rad"], v("cornering", "c1_n_per_rad")));
         assert!(close(&p["k_n_per_m"], v("relaxation", "k_n_per_m")));
-        // σ_i = C_i/k of the fit file's own C_i and k (the file stores σ once, as k).
+        // σ_i = C_i/k of the C_i the fit held and its k (the file stores σ once, as k).
         let k = v("relaxation", "k_n_per_m");
-        assert!(close(&p["sigma_m"][0], v("cornering", "c1_n_per_rad") / k));
-        assert!(close(&p["sigma_m"][1], v("cornering", "c2_n_per_rad") / k));
+        assert!(close(&p["sigma_m"][0], c("c1_n_per_rad") / k));
+        assert!(close(&p["sigma_m"][1], c("c2_n_per_rad") / k));
         assert!(
             j["result"].get("warnings").is_none(),
             "{what}: {}",
@@ -492,11 +498,13 @@ fn terminal_outputs_name_units_and_models_as_the_rest_of_vdyn() {
         .stdout,
     )
     .unwrap();
-    // The fitted model's fit % on its own (prefiltered) record: a 2-parameter fit of a
-    // model that predicts the J-turn at over 90% (test above) is no worse.
+    // The fitted model's fit % on its own (prefiltered) record: above 85%. With the
+    // small-signal C1, C2 held, which overstate the effective stiffness of a J-turn beyond
+    // the small-signal range, the a_y fit is 89% on the loaded J-turn (above 90% with the
+    // secant of 2c).
     for f in j["fit_percent"].as_array().unwrap() {
         let f = f.as_f64().unwrap();
-        assert!(f > 90.0 && f <= 100.0, "{f}");
+        assert!(f > 85.0 && f <= 100.0, "{f}");
     }
     // eigen: the model is "no relaxation" as everywhere else.
     let r = vdyn(w.path(), &["eigen", "--case", "loaded", "--no-figures"]);

@@ -210,6 +210,9 @@ pub struct YawInertiaSection {
     pub s2: f64,
     /// Degrees of freedom.
     pub dof: usize,
+    /// The C1, C2 the fit held (absent in files of older vdyn: the secant of `[cornering]`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stiffness: Option<crate::ident::frf_uncertainty::HeldStiffness>,
     /// Warnings.
     #[serde(default)]
     pub warnings: Vec<String>,
@@ -257,6 +260,9 @@ pub struct RelaxationSection {
     pub s2: f64,
     /// Degrees of freedom.
     pub dof: usize,
+    /// The C1, C2 the fit held (absent in files of older vdyn: the secant of `[cornering]`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stiffness: Option<crate::ident::frf_uncertainty::HeldStiffness>,
     /// Warnings.
     #[serde(default)]
     pub warnings: Vec<String>,
@@ -534,12 +540,20 @@ impl FitFile {
         Ok(text.replacen(HASH_BLANK, &format!("{HASH_KEY}\"{h}\""), 1))
     }
 
-    /// The relaxation lengths σ1 = C1/k and σ2 = C2/k [m] of `[cornering]` and
-    /// `[relaxation]` (stored once, as k: the file holds no second copy of σ).
+    /// The relaxation lengths σ1 = C1/k and σ2 = C2/k [m] of `[relaxation]`, with the C1, C2
+    /// its fit held (`[relaxation.stiffness]`; `[cornering]` for files without it). σ is
+    /// stored once, as k: the file holds no second copy.
     pub fn relaxation_lengths(&self, path: &Path) -> Result<[f64; 2]> {
-        let c = self.cornering(path)?;
-        let k = self.relaxation(path)?.k.value;
-        Ok([c.c1.value / k, c.c2.value / k])
+        let r = self.relaxation(path)?;
+        let k = r.k.value;
+        let (c1, c2) = match &r.stiffness {
+            Some(h) => (h.c1.value, h.c2.value),
+            None => {
+                let c = self.cornering(path)?;
+                (c.c1.value, c.c2.value)
+            }
+        };
+        Ok([c1 / k, c2 / k])
     }
 
     /// `[vehicle]`, or an error naming the command that writes it.

@@ -15,7 +15,16 @@ pub fn nonlinear(s: &Part2, head: &[&str]) -> Result<Section> {
         "2l",
         "Beyond the exercise: axle characteristics and a nonlinear single-track model",
     );
-    sec.p(fill(include_str!("nonlinear_method.md"), &[]));
+    sec.p(fill(
+        include_str!("nonlinear_method.md"),
+        &[
+            (
+                "window_ay_max",
+                &crate::ident::small_signal::WINDOW_AY_MAX.to_string(),
+            ),
+            ("held_c", &super::cornering::held_c(cases)),
+        ],
+    ));
     sec.eq(
         "Fy = D sin(C atan(Bα − E(Bα − atan Bα))),   C_α = B·C·D",
         r"F_y = D \sin\left(C \arctan\left(B\alpha - E\,(B\alpha - \arctan B\alpha)\right)\right), \quad C_\alpha = B C D",
@@ -144,7 +153,7 @@ pub fn nonlinear(s: &Part2, head: &[&str]) -> Result<Section> {
             format!(
                 "{}: the linear model's a_y fit is {} points {} in the lane change than in the J-turn; the non-linear characteristics change the lane change's fit by {:+.1} points and following the measured speed by {:+.1} more, {}",
                 c.cornering.case,
-                f(gap.abs(), 1),
+                f(gap.abs(), 2),
                 c.lane_gap_sides.linear.word(),
                 nonlin,
                 speed,
