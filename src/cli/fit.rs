@@ -159,6 +159,7 @@ pub fn axle_text(s: &crate::study::axle::AxleStudy) -> String {
             s.tangent_vs_secant_percent[i],
         );
     }
+    let _ = writeln!(t, "  kinematics: {}", s.detail.kinematics.text());
     for w in &s.warnings {
         let _ = writeln!(t, "  warning: {w}");
     }

@@ -58,6 +58,7 @@
 use crate::error::{Error, Result};
 use crate::ident::Interval;
 use crate::measurement::HandlingData;
+use crate::units::G;
 use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 use statrs::distribution::{ChiSquared, ContinuousCDF};
@@ -92,6 +93,60 @@ pub struct Point {
     pub cov_other: f64,
 }
 
+/// The two-track kinematics and load transfer of [`points`] (vehicle.toml's `[geometry]`).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct TwoTrack {
+    /// Track widths t_f, t_r [m].
+    pub track: [f64; 2],
+    /// CG height h above the ground [m] (the longitudinal load transfer).
+    pub cg_height: f64,
+    /// Lateral load transfer per tyre and unit a_y, front and rear, k_f, k_r
+    /// [N/(m/s²)]: the outer tyre gains k a_y, the inner loses it.
+    pub transfer: [f64; 2],
+    /// Ackermann fraction A of the steering [-]: 0 parallel, 1 full Ackermann.
+    pub ackermann: f64,
+    /// Load sensitivity ε = (Fz/C)·∂C/∂Fz of the tyres' cornering stiffness at the static
+    /// load [-].
+    pub load_sensitivity: f64,
+    /// Standard uncertainty of ε [-] (0 when vehicle.toml gives it).
+    pub load_sensitivity_std: f64,
+}
+
+impl TwoTrack {
+    /// k_f, k_r from the front share λ_f of the total lateral load transfer m a_y h of a
+    /// car of mass `m` [kg] with CG height `h` [m] on tracks `track` [m]: k = λ m h / t.
+    pub fn transfer_from_share(m: f64, h: f64, share: f64, track: [f64; 2]) -> [f64; 2] {
+        [share * m * h / track[0], (1.0 - share) * m * h / track[1]]
+    }
+
+    /// k_f, k_r of a car of mass `m` [kg], CG to axles `a`, `b` [m], CG height `h` [m] with
+    /// roll stiffnesses `k` [N m/rad] and roll-centre heights `rc` [m] front and rear, all of
+    /// the mass sprung: roll arm h' = h − (rc_f b + rc_r a)/l, roll gradient
+    /// φ/a_y = m h'/(K_f + K_r − m g h'), and k_i = (K_i φ/a_y + m_i rc_i)/t_i with the axle
+    /// masses m_f = m b/l, m_r = m a/l. None when the roll is unstable (K_f + K_r ≤ m g h').
+    pub fn transfer_from_roll(
+        m: f64,
+        ab: [f64; 2],
+        h: f64,
+        k: [f64; 2],
+        rc: [f64; 2],
+        track: [f64; 2],
+    ) -> Option<[f64; 2]> {
+        let [a, b] = ab;
+        let l = a + b;
+        let arm = h - (rc[0] * b + rc[1] * a) / l;
+        let net = k[0] + k[1] - m * G * arm;
+        if net <= 0.0 || !net.is_finite() {
+            return None;
+        }
+        let gradient = m * arm / net;
+        Some([
+            (k[0] * gradient + m * b / l * rc[0]) / track[0],
+            (k[1] * gradient + m * a / l * rc[1]) / track[1],
+        ])
+    }
+}
+
 /// Geometry and sensor offsets for [`points`].
 #[derive(Clone, Copy, Debug)]
 pub struct Geometry {
@@ -107,6 +162,52 @@ pub struct Geometry {
     pub offsets: (f64, f64),
     /// Starting compliances 1/C1, 1/C2 [rad/N] (the linear-range fit's) for σ_j.
     pub compliance0: [f64; 2],
+    /// The two-track kinematics, or None for the single-track ones.
+    pub two_track: Option<TwoTrack>,
+}
+
+/// Axle slip angles α1, α2 [rad] and axle forces F1, F2 [N] of one sample: u [m/s],
+/// δ the front wheel angle [rad], β [rad], r [rad/s], a_y [m/s²], offsets removed.
+fn axle_sample(g: &Geometry, u: f64, delta: f64, beta: f64, r: f64, ay: f64) -> [[f64; 2]; 2] {
+    let l = g.a + g.b;
+    let (m1, m2) = (g.m * g.b / l, g.m * g.a / l);
+    let Some(k) = g.two_track else {
+        return [
+            [delta - beta - g.a * r / u, -beta + g.b * r / u],
+            [m1 * ay, m2 * ay],
+        ];
+    };
+    let [tf, tr] = k.track;
+    let v = u * beta.tan();
+    let toe = k.ackermann * tf * delta * delta / (2.0 * l);
+    // Wheel slips left, right (left is the inner side in a left turn, r > 0).
+    let front = [
+        delta + toe - ((v + g.a * r) / (u - r * tf / 2.0)).atan(),
+        delta - toe - ((v + g.a * r) / (u + r * tf / 2.0)).atan(),
+    ];
+    let rear = [
+        -((v - g.b * r) / (u - r * tr / 2.0)).atan(),
+        -((v - g.b * r) / (u + r * tr / 2.0)).atan(),
+    ];
+    // Static tyre loads and the load changes: longitudinal m (−a_x) h / (2l) with the
+    // steady-state a_x = −v r onto the front, lateral k a_y onto the right (outer) side.
+    let fz0 = [m1 * G / 2.0, m2 * G / 2.0];
+    let long = g.m * v * r * k.cg_height / (2.0 * l);
+    let weight = |i: usize, side: f64| {
+        let dz = if i == 0 { long } else { -long } + side * k.transfer[i] * ay;
+        1.0 + k.load_sensitivity * dz / fz0[i]
+    };
+    let eq = |i: usize, w: [f64; 2]| {
+        let wl = weight(i, -1.0);
+        let wr = weight(i, 1.0);
+        (0.5 * (wl * w[0] + wr * w[1]), 0.5 * (wr * w[1] - wl * w[0]))
+    };
+    let (a1, d1) = eq(0, front);
+    let (a2, _) = eq(1, rear);
+    // The front pair's yaw moment (t_f/2) sin δ (F_L − F_R), F_R − F_L = C1 d1 from the
+    // linear-range C1, moves force between the axles; F1 is taken in the wheel frame.
+    let mz = tf / (2.0 * l) * delta.sin() * d1 / g.compliance0[0];
+    [[a1, a2], [(m1 * ay + mz) / delta.cos(), m2 * ay - mz]]
 }
 
 fn mean(x: &[f64]) -> f64 {
@@ -135,7 +236,6 @@ pub fn points(d: &HandlingData, g: Geometry) -> Result<[Vec<Point>; 2]> {
             ))
         }
     };
-    let l = g.a + g.b;
     let mut ids: Vec<usize> = run
         .iter()
         .filter(|v| **v >= 0.5)
@@ -158,10 +258,11 @@ pub fn points(d: &HandlingData, g: Geometry) -> Result<[Vec<Point>; 2]> {
             let u = d.vx[i].max(0.5);
             let delta = (d.delta_s[i] - g.offsets.0) / g.is;
             let b = beta[i] - g.offsets.1;
-            al[0].push(delta - b - g.a * d.r[i] / u);
-            al[1].push(-b + g.b * d.r[i] / u);
-            fo[0].push(g.m * d.ay[i] * g.b / l);
-            fo[1].push(g.m * d.ay[i] * g.a / l);
+            let [alpha, force] = axle_sample(&g, u, delta, b, d.r[i], d.ay[i]);
+            for x in 0..2 {
+                al[x].push(alpha[x]);
+                fo[x].push(force[x]);
+            }
         }
         let e: Vec<Vec<f64>> = (0..2)
             .map(|x| {
@@ -332,6 +433,22 @@ pub struct SmallSignalFit {
     /// False when even the smallest window fails the χ² test (the within-run noise
     /// understates the scatter between runs; the covariance was scaled by the reduced χ²).
     pub rule_held: bool,
+}
+
+impl SmallSignalFit {
+    /// Adds a further model-form standard deviation `extra` [N/rad], independent of the
+    /// alternatives' spread, to σ_mf, the interval and the model-form share.
+    pub fn add_model_form(&mut self, extra: f64) {
+        self.model_form_std = self.model_form_std.hypot(extra);
+        let total = self.nominal_std.hypot(self.model_form_std);
+        let c = self.stiffness.value;
+        self.stiffness.ci95 = [c - Z_975 * total, c + Z_975 * total];
+        self.model_form_share = if total > 0.0 {
+            (self.model_form_std / total).powi(2)
+        } else {
+            0.0
+        };
+    }
 }
 
 /// The window rule over points sorted by |F|: the index of the chosen window in the

@@ -117,6 +117,9 @@ pub struct VehicleFile {
     /// Optional m_s, h, I_xx of the single-track roll model, for every case.
     #[serde(default)]
     pub roll: Option<RollTable>,
+    /// Optional two-track geometry of the small-signal stiffness, for every case.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub geometry: Option<crate::io::geometry::GeometryTable>,
 }
 
 /// `[roll]` of vehicle.toml, or `[cases.<name>.roll]` for one case (each key optional; a
@@ -186,6 +189,9 @@ pub struct CaseMasses {
     /// Optional roll quantities of this case.
     #[serde(default)]
     pub roll: Option<RollTable>,
+    /// Optional two-track geometry of this case (over `[geometry]`, key by key).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub geometry: Option<crate::io::geometry::GeometryTable>,
 }
 
 /// One entry of `[channels]`: a variable name, or a name with a scale factor that converts
@@ -272,6 +278,15 @@ impl VehicleFile {
         if let Some(r) = &self.roll {
             r.validate(path, "roll")?;
         }
+        if let Some(g) = &self.geometry {
+            g.validate(path, "geometry")?;
+        }
+        for (name, c) in &self.cases {
+            if let Some(g) = &c.geometry {
+                g.validate(path, &format!("cases.{name}.geometry"))?;
+            }
+            self.two_track(path, name)?;
+        }
         for (key, spec) in &self.channels {
             if !CHANNELS.contains(&key.as_str()) {
                 return Err(Error::file(
@@ -320,6 +335,18 @@ impl VehicleFile {
                 GivenSource::Defaults
             },
         }
+    }
+
+    /// The two-track geometry of case `name` ([`crate::io::geometry::two_track`]), None
+    /// without a `[geometry]` table.
+    pub fn two_track(
+        &self,
+        path: &Path,
+        name: &str,
+    ) -> Result<Option<crate::ident::small_signal::TwoTrack>> {
+        let veh = self.case(path, name)?;
+        let case = self.cases.get(name).and_then(|c| c.geometry.as_ref());
+        crate::io::geometry::two_track(path, &veh, self.geometry.as_ref(), case)
     }
 
     /// The names of the cases, in the order of vehicle.toml.

@@ -3,6 +3,7 @@
 pub mod atomic;
 pub mod config;
 pub mod fitfile;
+pub mod geometry;
 pub mod handling;
 pub mod mat;
 pub mod names;

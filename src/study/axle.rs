@@ -19,7 +19,7 @@ use super::manoeuvres::{ManoeuvreStudy, ModelMetrics};
 use super::Warning;
 use crate::error::Result;
 use crate::ident::axle::{self, AxleFit};
-use crate::ident::small_signal::{self as ss, Geometry, Point, SmallSignalFit};
+use crate::ident::small_signal::{self as ss, Geometry, Point, SmallSignalFit, TwoTrack};
 use crate::ident::Interval;
 use crate::io::fitfile::{AxleCurveSection, AxleSection, Section, SmallSignalSection};
 use crate::model::axle::{AxleCurve, Nonlinear};
@@ -292,6 +292,8 @@ pub struct SmallSignal {
     pub rear: SmallSignalFit,
     /// The run points of the front and rear axle.
     pub points: [Vec<Point>; 2],
+    /// Which kinematics, and the correction or the bound.
+    pub kinematics: Kinematics,
 }
 
 impl SmallSignal {
@@ -299,7 +301,7 @@ impl SmallSignal {
     pub fn section(&self) -> SmallSignalSection {
         let both = |f: &dyn Fn(&SmallSignalFit) -> f64| [f(&self.front), f(&self.rear)];
         SmallSignalSection {
-            method: METHOD.into(),
+            method: format!("{METHOD}; {}", self.kinematics.text()),
             window_runs: [self.front.chosen.runs, self.rear.chosen.runs],
             window_max_abs_ay: both(&|e| e.chosen.max_abs_ay),
             chi2_p: both(&|e| e.chosen.p_value),
@@ -319,8 +321,80 @@ impl SmallSignal {
     }
 }
 
+/// Without vehicle.toml's `[geometry]`, the bound of the two-track bias is the estimate's
+/// change under the kinematics of a car at the upper end of passenger cars and SUVs: CG
+/// height [`BOUND_CG_HEIGHT_PER_WHEELBASE`]·l, [`BOUND_LOAD_TRANSFER_SHARE`] of the lateral
+/// load transfer on the axle in question, load sensitivity [`BOUND_LOAD_SENSITIVITY`],
+/// parallel steering (the track width cancels to first order: the slip difference grows
+/// with it, the load transfer falls with it; [`BOUND_TRACK_PER_WHEELBASE`]·l is taken).
+pub const BOUND_CG_HEIGHT_PER_WHEELBASE: f64 = 0.25;
+/// See [`BOUND_CG_HEIGHT_PER_WHEELBASE`] [-].
+pub const BOUND_LOAD_TRANSFER_SHARE: f64 = 0.75;
+/// See [`BOUND_CG_HEIGHT_PER_WHEELBASE`] [-].
+pub const BOUND_LOAD_SENSITIVITY: f64 = 1.0;
+/// See [`BOUND_CG_HEIGHT_PER_WHEELBASE`] [-].
+pub const BOUND_TRACK_PER_WHEELBASE: f64 = 0.6;
+
+/// Which kinematics the small-signal C1, C2 used (worded once, by [`Kinematics::text`]).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case", tag = "kind")]
+pub enum Kinematics {
+    /// vehicle.toml's `[geometry]`: per-wheel slip angles, lateral and longitudinal load
+    /// transfer with the tyres' load sensitivity ([`crate::ident::small_signal`]).
+    TwoTrack {
+        /// The correction against the single-track estimate, C1 and C2 [%].
+        correction_percent: [f64; 2],
+        /// The load sensitivity ε used [-].
+        load_sensitivity: f64,
+        /// True when vehicle.toml gives ε; false for the default, whose uncertainty is
+        /// added to the model form.
+        load_sensitivity_given: bool,
+        /// The model-form standard deviation from ε's uncertainty, C1 and C2 [N/rad].
+        load_sensitivity_std: [f64; 2],
+    },
+    /// No `[geometry]`: single-track kinematics, biased high on a circle by the outer
+    /// tyres' larger slip and load; the bound is added to the model form as a uniform
+    /// distribution (σ = bound/√3).
+    SingleTrack {
+        /// Bound of the bias of C1 and C2 [%].
+        bound_percent: [f64; 2],
+    },
+}
+
+impl Kinematics {
+    /// The correction in words (`fit axle`, the fit file's method).
+    pub fn text(&self) -> String {
+        match self {
+            Kinematics::TwoTrack {
+                correction_percent: c,
+                load_sensitivity: e,
+                load_sensitivity_given: given,
+                ..
+            } => format!(
+                "two-track kinematics and load transfer of vehicle.toml's [geometry] applied: C1 {:+.2}%, C2 {:+.2}% against single-track kinematics; tyre load sensitivity {e:.2} ({})",
+                c[0],
+                c[1],
+                if *given {
+                    "from vehicle.toml".to_string()
+                } else {
+                    format!(
+                        "default, ±{:.2} in the model form",
+                        crate::io::geometry::DEFAULT_LOAD_SENSITIVITY_STD
+                    )
+                }
+            ),
+            Kinematics::SingleTrack { bound_percent: b } => format!(
+                "single-track kinematics (no [geometry] in vehicle.toml): the circle's two-track bias, up to {:.1}% on C1 and {:.1}% on C2, is in the model form",
+                b[0].abs(),
+                b[1].abs()
+            ),
+        }
+    }
+}
+
 /// The small-signal C1, C2 of a case from the steady-state samples of its cornering study
-/// (the sensor offsets and the linear-range compliances of its chosen formulation).
+/// (the sensor offsets and the linear-range compliances of its chosen formulation), with the
+/// two-track kinematics of [`CorneringStudy::two_track`] when vehicle.toml gives them.
 pub fn small_signal(cs: &CorneringStudy) -> Result<SmallSignal> {
     let r = &cs.result;
     let f = r.chosen();
@@ -334,11 +408,89 @@ pub fn small_signal(cs: &CorneringStudy) -> Result<SmallSignal> {
             f.beta_offset.map_or(0.0, |o| o.value),
         ),
         compliance0: [1.0 / f.c1.value, 1.0 / f.c2.value],
+        two_track: None,
     };
-    let points = ss::points(&cs.data, g)?;
     let what = cs.input.name.clone();
-    let front = ss::estimate(&points[0], &what)?;
-    let rear = ss::estimate(&points[1], &what)?;
+    let both = |two_track: Option<TwoTrack>| -> Result<([SmallSignalFit; 2], [Vec<Point>; 2])> {
+        let points = ss::points(&cs.data, Geometry { two_track, ..g })?;
+        let front = ss::estimate(&points[0], &what)?;
+        let rear = ss::estimate(&points[1], &what)?;
+        Ok(([front, rear], points))
+    };
+    let tangents = |f: &[SmallSignalFit; 2]| [f[0].stiffness.value, f[1].stiffness.value];
+    let (single, single_points) = both(None)?;
+    let c0 = tangents(&single);
+    let ([mut front, mut rear], points, kinematics) = match cs.two_track {
+        Some(k) => {
+            let (fits, points) = both(Some(k))?;
+            let c = tangents(&fits);
+            let mut spread = [0.0; 2];
+            if k.load_sensitivity_std > 0.0 {
+                let at = |e: f64| -> Result<[f64; 2]> {
+                    let (f, _) = both(Some(TwoTrack {
+                        load_sensitivity: e,
+                        ..k
+                    }))?;
+                    Ok(tangents(&f))
+                };
+                let hi = at(k.load_sensitivity + k.load_sensitivity_std)?;
+                let lo = at(k.load_sensitivity - k.load_sensitivity_std)?;
+                spread = [0.5 * (hi[0] - lo[0]).abs(), 0.5 * (hi[1] - lo[1]).abs()];
+            }
+            let kin = Kinematics::TwoTrack {
+                correction_percent: [
+                    super::percent_change(c0[0], c[0]),
+                    super::percent_change(c0[1], c[1]),
+                ],
+                load_sensitivity: k.load_sensitivity,
+                load_sensitivity_given: k.load_sensitivity_std == 0.0,
+                load_sensitivity_std: spread,
+            };
+            (fits, points, kin)
+        }
+        None => {
+            let l = r.a + r.b;
+            let track = [BOUND_TRACK_PER_WHEELBASE * l; 2];
+            let h = BOUND_CG_HEIGHT_PER_WHEELBASE * l;
+            let mut bound = [0.0; 2];
+            for (i, share) in [BOUND_LOAD_TRANSFER_SHARE, 1.0 - BOUND_LOAD_TRANSFER_SHARE]
+                .into_iter()
+                .enumerate()
+            {
+                let worst = TwoTrack {
+                    track,
+                    cg_height: h,
+                    transfer: TwoTrack::transfer_from_share(r.mass, h, share, track),
+                    ackermann: 0.0,
+                    load_sensitivity: BOUND_LOAD_SENSITIVITY,
+                    load_sensitivity_std: 0.0,
+                };
+                let (f, _) = both(Some(worst))?;
+                bound[i] = super::percent_change(f[i].stiffness.value, c0[i]);
+            }
+            (
+                single,
+                single_points,
+                Kinematics::SingleTrack {
+                    bound_percent: bound,
+                },
+            )
+        }
+    };
+    match kinematics {
+        Kinematics::TwoTrack {
+            load_sensitivity_std: s,
+            ..
+        } => {
+            front.add_model_form(s[0]);
+            rear.add_model_form(s[1]);
+        }
+        Kinematics::SingleTrack { bound_percent: b } => {
+            let third = 3f64.sqrt();
+            front.add_model_form(b[0].abs() / 100.0 * front.stiffness.value / third);
+            rear.add_model_form(b[1].abs() / 100.0 * rear.stiffness.value / third);
+        }
+    }
     let var =
         |s: &SmallSignalFit| (s.stiffness.ci95[1] - s.stiffness.value).powi(2) / ss::Z_975.powi(2);
     let c12 = ss::cross_covariance(&front, &rear, &points[0]);
@@ -349,6 +501,7 @@ pub fn small_signal(cs: &CorneringStudy) -> Result<SmallSignal> {
         front,
         rear,
         points,
+        kinematics,
     })
 }
 

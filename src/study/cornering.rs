@@ -62,6 +62,9 @@ pub struct CorneringStudy {
     /// The measurement.
     #[serde(skip)]
     pub data: HandlingData,
+    /// vehicle.toml's two-track geometry of the case, for the small-signal stiffness.
+    #[serde(skip)]
+    pub two_track: Option<crate::ident::small_signal::TwoTrack>,
     /// The series of figures 2b, 2c and 2e (not in the JSON: drawn from the numbers above).
     #[serde(skip)]
     pub series: super::cornering_series::CorneringSeries,
@@ -166,6 +169,7 @@ pub fn study(
         warnings: super::fit_warnings(&result.warnings),
         result,
         data,
+        two_track: None,
         series,
     })
 }
@@ -179,7 +183,9 @@ pub fn run(
 ) -> Result<CorneringStudy> {
     let path = folder.test_path(Test::SteadyState, &veh.case);
     let data = folder.load(vf, Test::SteadyState, &veh.case)?;
-    study(veh, data, InputFile::of(&path)?, opts)
+    let mut s = study(veh, data, InputFile::of(&path)?, opts)?;
+    s.two_track = vf.two_track(&folder.vehicle_path(), &veh.case)?;
+    Ok(s)
 }
 
 /// `vdyn fit cornering` for one case: [`run`], then writes `[vehicle]` and `[cornering]` of
