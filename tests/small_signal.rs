@@ -150,3 +150,185 @@ fn on_a_smooth_characteristic_the_brush_tangent_is_biased_and_the_small_signal_o
     // The window stopped before the runs near the peak.
     assert!(s.chosen.runs < sp.len(), "{}", s.chosen.runs);
 }
+
+/// The noise-free twin of the bundled data (perfect sensors, the same vehicle): the
+/// two-track estimate against the tyre truth, and the single-track one without the table.
+#[test]
+fn on_noise_free_data_the_two_track_kinematics_remove_the_circle_bias() {
+    let w = tempfile::tempdir().unwrap();
+    // Zero seeds: only the noise-free target against the truth (coverage's bias column).
+    let t = vdyn::study::coverage::run_small_signal(&data_dir(), 0, w.path()).unwrap();
+    assert_eq!(t.rows.len(), 4);
+    for r in &t.rows {
+        // Measured +0.05 … +0.23%; ±0.5% is the target (what is left: the curvature of
+        // C(Fz) and the drive force, of second order).
+        assert!(
+            r.bias_percent.abs() < 0.5,
+            "{} {}: {:+.3}%",
+            r.case,
+            r.parameter,
+            r.bias_percent
+        );
+    }
+    let clean = w.path().join("clean");
+    let folder = Folder {
+        fits_dir: clean.join("fits"),
+        data_dir: clean.clone(),
+    };
+    let (vf, cases) = folder.cases(&[], true).unwrap();
+    for c in &cases {
+        let mut cs = cornering::run(&folder, &vf, c, Default::default()).unwrap();
+        let two = axle::small_signal(&cs).unwrap();
+        let truth = [
+            truth_of(&clean, &c.case, "c1"),
+            truth_of(&clean, &c.case, "c2"),
+        ];
+        let axle::Kinematics::TwoTrack {
+            correction_percent,
+            load_sensitivity_given,
+            load_sensitivity_std,
+            ..
+        } = two.kinematics
+        else {
+            panic!("{:?}", two.kinematics)
+        };
+        // The correction is what single-track kinematics overstate: 1-2% on C1 (the first-
+        // order estimate ε λ_f h l (β + a/R) C1/(m_f b g R) is about 1.1% here), a few
+        // tenths on C2; ε is the default, whose uncertainty widens the interval.
+        assert!(
+            (-2.5..-0.7).contains(&correction_percent[0]),
+            "{correction_percent:?}"
+        );
+        assert!(correction_percent[1].abs() < 0.6, "{correction_percent:?}");
+        assert!(!load_sensitivity_given && load_sensitivity_std[0] > 0.0);
+        // Without the table: today's estimator, its bias stated as a bound that covers it,
+        // and the interval widened by it contains the truth.
+        cs.two_track = None;
+        let one = axle::small_signal(&cs).unwrap();
+        let axle::Kinematics::SingleTrack { bound_percent } = one.kinematics else {
+            panic!("{:?}", one.kinematics)
+        };
+        for (i, iv) in [one.c1, one.c2].iter().enumerate() {
+            let dev = 100.0 * (iv.value / truth[i] - 1.0);
+            assert!(
+                bound_percent[i].abs() >= dev.abs(),
+                "{i}: bound {bound_percent:?}, deviation {dev:+.2}%"
+            );
+            assert!(
+                iv.ci95[0] <= truth[i] && truth[i] <= iv.ci95[1],
+                "{i}: {iv:?} {}",
+                truth[i]
+            );
+        }
+        let dev1 = 100.0 * (one.c1.value / truth[0] - 1.0);
+        assert!(dev1 > 0.8, "single-track C1 {dev1:+.2}%");
+        assert!(one.front.model_form_std > two.front.model_form_std);
+    }
+}
+
+/// vehicle.toml with `[geometry]` lines replaced: `from` → `to`.
+fn vehicle_with(from: &str, to: &str) -> tempfile::TempDir {
+    let w = workspace();
+    let p = w.path().join("data/vehicle.toml");
+    let text = std::fs::read_to_string(&p).unwrap();
+    assert!(text.contains(from), "{from}");
+    std::fs::write(&p, text.replacen(from, to, 1)).unwrap();
+    w
+}
+
+#[test]
+fn a_non_physical_geometry_table_is_one_line_with_exit_2() {
+    for (from, to, needle) in [
+        (
+            "cg_height = 0.55 ",
+            "cg_height = -0.55 ",
+            "geometry.cg_height = -0.55",
+        ),
+        (
+            "track_front = 1.48 ",
+            "track_front = 1480.0 ",
+            "geometry.track_front = 1480",
+        ),
+        (
+            "cg_height = 0.565",
+            "cg_height = 0.0",
+            "cases.loaded.geometry.cg_height = 0",
+        ),
+        (
+            "ackermann = 0.0",
+            "ackermann = 60.0",
+            "geometry.ackermann = 60",
+        ),
+        (
+            "ackermann = 0.0",
+            "load_sensitivity = -0.2",
+            "geometry.load_sensitivity = -0.2",
+        ),
+        ("track_rear = 1.46 ", "", "has no track_rear"),
+        (
+            "ackermann = 0.0",
+            "front_load_transfer_share = 0.6",
+            "gives the load transfer twice",
+        ),
+        (
+            "roll_centre_rear = 0.12",
+            "roll_centre_rear = 0.7",
+            "at or above the CG height",
+        ),
+        // Roll stiffnesses per degree instead of per radian cannot hold the body up.
+        (
+            "roll_stiffness_front = 38000.0  # N m/rad\nroll_stiffness_rear = 25000.0",
+            "roll_stiffness_front = 663.0\nroll_stiffness_rear = 436.0",
+            "the roll is unstable",
+        ),
+        (
+            "ackermann = 0.0",
+            "ackerman = 0.0",
+            "unknown field `ackerman`",
+        ),
+    ] {
+        let w = vehicle_with(from, to);
+        let r = vdyn(w.path(), &["fit", "axle", "--all", "--no-figures"]);
+        assert_input_error(&r, needle);
+    }
+}
+
+#[test]
+fn fit_axle_says_which_kinematics_it_used() {
+    let w = workspace();
+    let f = "steady_state_circular_unloaded.mat";
+    std::fs::copy(data_dir().join(f), w.path().join("data").join(f)).unwrap();
+    let r = vdyn(
+        w.path(),
+        &["fit", "axle", "--case", "unloaded", "--no-figures"],
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(
+        r.stdout.contains("kinematics: two-track kinematics and load transfer of vehicle.toml's [geometry] applied: C1 -"),
+        "{}",
+        r.stdout
+    );
+    let fit = std::fs::read_to_string(w.path().join("fits/unloaded.toml")).unwrap();
+    assert!(fit.contains("two-track kinematics"), "{fit}");
+    // Without the table it says so, and names the bound.
+    let w = vehicle_with("[geometry]", "[ignored]");
+    let p = w.path().join("data/vehicle.toml");
+    let text = std::fs::read_to_string(&p).unwrap();
+    let cut: String = text
+        .split("\n[ignored]")
+        .next()
+        .unwrap()
+        .replace("\n[cases.loaded.geometry]\ncg_height = 0.565         # m, from tilting the loaded car on the scales\n", "");
+    std::fs::write(&p, cut).unwrap();
+    std::fs::copy(data_dir().join(f), w.path().join("data").join(f)).unwrap();
+    let r = vdyn(
+        w.path(),
+        &["fit", "axle", "--case", "unloaded", "--no-figures"],
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(
+        r.stdout.contains("kinematics: single-track kinematics (no [geometry] in vehicle.toml): the circle's two-track bias, up to"),
+        "{}",
+        r.stdout
+    );
+}

@@ -8,9 +8,8 @@
 //! Fitting F against a noisy α (errors in the regressor) biases a slope low. This module
 //! instead fits the *compliance* near the origin, with the residuals in α, where the noise is.
 //!
-//! Per axle i and run j, with the run means of the axle force and slip angle (the kinematics
-//! of [`crate::ident::axle`]: F1 = m a_y b/l, F2 = m a_y a/l, α1 = δ − β − a r/u,
-//! α2 = −β + b r/u, sensor offsets of the cornering fit removed):
+//! Per axle i and run j, with the run means of the axle force and slip angle (single- or
+//! two-track kinematics, below; sensor offsets of the cornering fit removed):
 //!
 //! ```text
 //!   α_j = α0 + F_j / C + p3 F_j³ + e_j          (cubic; the linear form drops p3)
@@ -37,13 +36,35 @@
 //! smallest window already fails, it is used, its covariance is scaled by the reduced χ²,
 //! and [`SmallSignalFit::rule_held`] is false.
 //!
-//! **What it measures.** The tangent of the axle characteristic that the single-track
-//! kinematics see on the test's circle. On a constant-radius circle of a two-track car with
-//! parallel steering, the outer and inner front slip angles differ by about (β + a/R)·t/R,
-//! and with lateral load transfer the outer tyre is the stiffer: the front axle then looks
-//! stiffer at small a_y than its tyres at static load are (on the proving ground's 40 m
-//! circle by 1-2%, the rear by a few tenths). No single-track estimate can remove this
-//! without the track widths and roll stiffnesses; the coverage study reports it as bias.
+//! **Two-track kinematics ([`TwoTrack`], vehicle.toml's `[geometry]`).** On a circle of
+//! radius R = u/r the wheels of one axle do not share a slip angle: with parallel steering
+//! the outer front tyre runs at about (β + a/R)·t_f/R more slip than the inner one (≈ l t_f/R²
+//! at low speed), and the lateral load transfer makes it the stiffer one too. Single-track
+//! kinematics read the product as a stiffer front axle, by ε·(ΔFz/Fz0)·δα/(2ᾱ) ≈
+//! ε λ_f h l (β + a/R) C1 / (m_f b g R) (1-2% on a 40 m circle; the rear's δα ∝ β − b/R is
+//! nearly zero). With the geometry given, each sample's slips and forces are (ISO 8855: y
+//! to the left, r > 0 and a_y > 0 in a left turn, whose inner wheels are the left ones;
+//! v = u tan β at the CG; the left wheel steers δ + A t_f δ²/(2l), the right one
+//! δ − A t_f δ²/(2l), A the Ackermann fraction):
+//!
+//! ```text
+//!   α_FL,FR = δ ± A t_f δ²/(2l) − atan((v + a r)/(u ∓ r t_f/2))
+//!   α_RL,RR = −atan((v − b r)/(u ∓ r t_r/2))
+//!   Fz_FL,FR = Fz0_f + m v r h/(2l) ∓ k_f a_y,   Fz_RL,RR = Fz0_r − m v r h/(2l) ∓ k_r a_y
+//!   α_i = ½ Σ_w (1 + ε (Fz_w − Fz0_i)/Fz0_i) α_w              (the equivalent axle slip)
+//!   F1 = (m_f a_y + (t_f/2l) sin δ (F_FR − F_FL)) / cos δ,  F2 = m_r a_y − (t_f/2l) sin δ (F_FR − F_FL)
+//! ```
+//!
+//! with Fz0_i = m_i g/2 the static tyre load, the per-tyre lateral load transfer k_i a_y [N] ([`TwoTrack::transfer_from_roll`] or
+//! [`TwoTrack::transfer_from_share`]), the steady-state deceleration along the body axis
+//! a_x = −v r moving load forward, ε = (Fz/C)·∂C/∂Fz the tyres' load sensitivity, F_FR − F_FL =
+//! C1·½(w_R α_FR − w_L α_FL) from the linear-range C1 (the front pair's yaw moment), and F1
+//! in the wheel frame. Linear in ε·ΔFz: a tyre of stiffness C0(1 + ε ΔFz/Fz0) gives the axle
+//! force 2 C0 α_i exactly, so C of the fit is the axle's stiffness at its static load, 2 C0;
+//! what is left (the curvature of C(Fz), the yaw moment of the rear pair, the drive force)
+//! is of second order in a_y and goes into p3. Without the table the single-track slips
+//! α1 = δ − β − a r/u, α2 = −β + b r/u and F1 = m_f a_y, F2 = m_r a_y are used, and
+//! the study layer (`study::axle`) states the bias bound and adds it to the model form.
 //!
 //! **Interval.** The nominal standard error σ_nom is the delta-method one of s,
 //! σ_nom(C) = σ(s)/s², with the covariance (XᵀWX)⁻¹ scaled by max(1, χ²/dof). The model-form
@@ -620,6 +641,106 @@ mod tests {
             })
             .collect();
         assert_eq!(estimate(&f7, "t").unwrap().chosen.runs, 7);
+    }
+
+    /// A compact car on a 40 m circle at 10 m/s (a_y = 2.5 m/s²) with a state of the
+    /// steady-state relations: δ = l/R + 0.01, β = b/R − 0.01.
+    fn circle(two_track: Option<TwoTrack>) -> (Geometry, [f64; 5]) {
+        let (a, b, radius, u) = (1.0, 1.5, 40.0, 10.0);
+        let g = Geometry {
+            m: 1300.0,
+            a,
+            b,
+            is: 17.0,
+            offsets: (0.0, 0.0),
+            compliance0: [1.0 / 110e3, 1.0 / 130e3],
+            two_track,
+        };
+        let r = u / radius;
+        (g, [u, (a + b) / radius + 0.01, b / radius - 0.01, r, u * r])
+    }
+
+    fn two_track(ackermann: f64, eps: f64, h: f64) -> TwoTrack {
+        TwoTrack {
+            track: [1.5, 1.5],
+            cg_height: h,
+            transfer: [300.0, 200.0],
+            ackermann,
+            load_sensitivity: eps,
+            load_sensitivity_std: 0.0,
+        }
+    }
+
+    #[test]
+    fn the_two_track_slip_difference_and_load_transfer_give_the_first_order_term() {
+        // With ε = 0 and ε = 0.9 the equivalent front slip differs by ε (k a_y/Fz0) δα/2,
+        // δα = (β + a/R) t/R the outer-minus-inner slip of parallel steering (closed form;
+        // neglected: (r t/2u)² and the atan's curvature, both below 0.5%).
+        let [u, delta, beta, r, ay] = circle(None).1;
+        let at = |k: TwoTrack| {
+            let (g, _) = circle(Some(k));
+            axle_sample(&g, u, delta, beta, r, ay)
+        };
+        let (g, _) = circle(None);
+        let radius = u / r;
+        let fz0 = g.m * g.b / (g.a + g.b) * G / 2.0;
+        let dalpha = (beta + g.a / radius) * 1.5 / radius;
+        let expected = 0.9 * 300.0 * ay / fz0 * dalpha / 2.0;
+        let got = at(two_track(0.0, 0.9, 0.0))[0][0] - at(two_track(0.0, 0.0, 0.0))[0][0];
+        assert!((got / expected - 1.0).abs() < 0.01, "{got} {expected}");
+        // The outer tyre's extra slip: the equivalent slip rises, the axle reads stiffer.
+        assert!(got > 0.0);
+        // The rear's δα = (β − b/R) t/R is 0.01·t/R here, a quarter of the front's.
+        let rear = at(two_track(0.0, 0.9, 0.0))[0][1] - at(two_track(0.0, 0.0, 0.0))[0][1];
+        let expected_rear =
+            0.9 * 200.0 * ay / (g.m * g.a / 2.5 * G / 2.0) * (beta - g.b / radius) * 1.5
+                / radius
+                / 2.0;
+        assert!(
+            (rear / expected_rear - 1.0).abs() < 0.01,
+            "{rear} {expected_rear}"
+        );
+        // Full Ackermann at the kinematic state (β = b/R, δ = l/R) steers the inner wheel by
+        // the slip difference: the term vanishes to first order.
+        let (gk, _) = circle(Some(two_track(1.0, 0.9, 0.0)));
+        let (g0, _) = circle(Some(two_track(1.0, 0.0, 0.0)));
+        let kin = |g: &Geometry| axle_sample(g, u, 2.5 / radius, g.b / radius, r, ay)[0][0];
+        assert!(
+            (kin(&gk) - kin(&g0)).abs() < 0.05 * expected,
+            "{}",
+            kin(&gk) - kin(&g0)
+        );
+    }
+
+    #[test]
+    fn the_two_track_sample_is_odd_in_the_turn_direction() {
+        let [u, delta, beta, r, ay] = circle(None).1;
+        for k in [None, Some(two_track(0.5, 0.9, 0.55))] {
+            let (g, _) = circle(k);
+            let left = axle_sample(&g, u, delta, beta, r, ay);
+            let right = axle_sample(&g, u, -delta, -beta, -r, -ay);
+            for (x, y) in left.iter().flatten().zip(right.iter().flatten()) {
+                assert!((x + y).abs() <= 1e-12 * x.abs().max(1.0), "{x} {y}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_roll_load_transfer_carries_the_whole_overturning_moment() {
+        // Σ k_i t_i a_y = m a_y h + m g h' φ: the tyres carry the inertia force's moment
+        // about the ground and that of the sprung CG's lateral shift in roll (closed form
+        // of the steady-state roll balance K φ = m a_y h' + m g h' φ).
+        let (m, a, b, h) = (1300.0, 1.0, 1.5, 0.55);
+        let (k, rc, t) = ([38e3, 25e3], [0.05, 0.12], [1.48, 1.46]);
+        let kt = TwoTrack::transfer_from_roll(m, [a, b], h, k, rc, t).unwrap();
+        let arm = h - (rc[0] * b + rc[1] * a) / (a + b);
+        let phi = m * arm / (k[0] + k[1] - m * G * arm);
+        let total = kt[0] * t[0] + kt[1] * t[1];
+        assert!((total / (m * h + m * G * arm * phi) - 1.0).abs() < 1e-12);
+        // Roll stiffnesses below m g h' cannot hold the body.
+        assert!(TwoTrack::transfer_from_roll(m, [a, b], h, [1e3, 1e3], rc, t).is_none());
+        let s = TwoTrack::transfer_from_share(m, h, 0.6, t);
+        assert!((s[0] * t[0] + s[1] * t[1] - m * h).abs() < 1e-9);
     }
 
     #[test]
