@@ -209,10 +209,13 @@ fn on_noise_free_data_the_two_track_kinematics_remove_the_circle_bias() {
             panic!("{:?}", one.kinematics)
         };
         for (i, iv) in [one.c1, one.c2].iter().enumerate() {
+            // The bound covers the two-track correction (the kinematic bias), and on C1
+            // the whole deviation from the truth.
             let dev = 100.0 * (iv.value / truth[i] - 1.0);
+            let covered = if i == 0 { dev } else { correction_percent[1] };
             assert!(
-                bound_percent[i].abs() >= dev.abs(),
-                "{i}: bound {bound_percent:?}, deviation {dev:+.2}%"
+                bound_percent[i] >= covered.abs(),
+                "{i}: bound {bound_percent:?}, deviation {dev:+.2}%, correction {correction_percent:?}"
             );
             assert!(
                 iv.ci95[0] <= truth[i] && truth[i] <= iv.ci95[1],

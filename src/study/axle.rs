@@ -356,7 +356,7 @@ pub enum Kinematics {
     /// tyres' larger slip and load; the bound is added to the model form as a uniform
     /// distribution (σ = bound/√3).
     SingleTrack {
-        /// Bound of the bias of C1 and C2 [%].
+        /// Bound of |bias| of C1 and C2 [%].
         bound_percent: [f64; 2],
     },
 }
@@ -385,8 +385,8 @@ impl Kinematics {
             ),
             Kinematics::SingleTrack { bound_percent: b } => format!(
                 "single-track kinematics (no [geometry] in vehicle.toml): the circle's two-track bias, up to {:.1}% on C1 and {:.1}% on C2, is in the model form",
-                b[0].abs(),
-                b[1].abs()
+                b[0],
+                b[1]
             ),
         }
     }
@@ -452,11 +452,11 @@ pub fn small_signal(cs: &CorneringStudy) -> Result<SmallSignal> {
             let l = r.a + r.b;
             let track = [BOUND_TRACK_PER_WHEELBASE * l; 2];
             let h = BOUND_CG_HEIGHT_PER_WHEELBASE * l;
-            let mut bound = [0.0; 2];
-            for (i, share) in [BOUND_LOAD_TRANSFER_SHARE, 1.0 - BOUND_LOAD_TRANSFER_SHARE]
-                .into_iter()
-                .enumerate()
-            {
+            // Each axle's bound is its larger change of the two cars with the larger
+            // share on the front or on the rear (the front pair's yaw moment moves force
+            // from the rear axle, so the rear's change also grows with the front's share).
+            let mut bound = [0.0f64; 2];
+            for share in [BOUND_LOAD_TRANSFER_SHARE, 1.0 - BOUND_LOAD_TRANSFER_SHARE] {
                 let worst = TwoTrack {
                     track,
                     cg_height: h,
@@ -466,7 +466,10 @@ pub fn small_signal(cs: &CorneringStudy) -> Result<SmallSignal> {
                     load_sensitivity_std: 0.0,
                 };
                 let (f, _) = both(Some(worst))?;
-                bound[i] = super::percent_change(f[i].stiffness.value, c0[i]);
+                for i in 0..2 {
+                    bound[i] =
+                        bound[i].max(super::percent_change(f[i].stiffness.value, c0[i]).abs());
+                }
             }
             (
                 single,
@@ -487,8 +490,8 @@ pub fn small_signal(cs: &CorneringStudy) -> Result<SmallSignal> {
         }
         Kinematics::SingleTrack { bound_percent: b } => {
             let third = 3f64.sqrt();
-            front.add_model_form(b[0].abs() / 100.0 * front.stiffness.value / third);
-            rear.add_model_form(b[1].abs() / 100.0 * rear.stiffness.value / third);
+            front.add_model_form(b[0] / 100.0 * front.stiffness.value / third);
+            rear.add_model_form(b[1] / 100.0 * rear.stiffness.value / third);
         }
     }
     let var =
