@@ -317,11 +317,10 @@ fn fit_axle_says_which_kinematics_it_used() {
     let w = vehicle_with("[geometry]", "[ignored]");
     let p = w.path().join("data/vehicle.toml");
     let text = std::fs::read_to_string(&p).unwrap();
-    let cut: String = text
-        .split("\n[ignored]")
-        .next()
-        .unwrap()
-        .replace("\n[cases.loaded.geometry]\ncg_height = 0.565         # m, from tilting the loaded car on the scales\n", "");
+    let cut: String = text.split("\n[ignored]").next().unwrap().replace(
+        "geometry = { cg_height = 0.565 }   # CG height [m], from tilting the car on the scales\n",
+        "",
+    );
     std::fs::write(&p, cut).unwrap();
     std::fs::copy(data_dir().join(f), w.path().join("data").join(f)).unwrap();
     let r = vdyn(
