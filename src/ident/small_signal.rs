@@ -8,9 +8,8 @@
 //! Fitting F against a noisy α (errors in the regressor) biases a slope low. This module
 //! instead fits the *compliance* near the origin, with the residuals in α, where the noise is.
 //!
-//! Per axle i and run j, with the run means of the axle force and slip angle (the kinematics
-//! of [`crate::ident::axle`]: F1 = m a_y b/l, F2 = m a_y a/l, α1 = δ − β − a r/u,
-//! α2 = −β + b r/u, sensor offsets of the cornering fit removed):
+//! Per axle i and run j, with the run means of the axle force and slip angle (single- or
+//! two-track kinematics, below; sensor offsets of the cornering fit removed):
 //!
 //! ```text
 //!   α_j = α0 + F_j / C + p3 F_j³ + e_j          (cubic; the linear form drops p3)
@@ -37,13 +36,35 @@
 //! smallest window already fails, it is used, its covariance is scaled by the reduced χ²,
 //! and [`SmallSignalFit::rule_held`] is false.
 //!
-//! **What it measures.** The tangent of the axle characteristic that the single-track
-//! kinematics see on the test's circle. On a constant-radius circle of a two-track car with
-//! parallel steering, the outer and inner front slip angles differ by about (β + a/R)·t/R,
-//! and with lateral load transfer the outer tyre is the stiffer: the front axle then looks
-//! stiffer at small a_y than its tyres at static load are (on the proving ground's 40 m
-//! circle by 1-2%, the rear by a few tenths). No single-track estimate can remove this
-//! without the track widths and roll stiffnesses; the coverage study reports it as bias.
+//! **Two-track kinematics ([`TwoTrack`], vehicle.toml's `[geometry]`).** On a circle of
+//! radius R = u/r the wheels of one axle do not share a slip angle: with parallel steering
+//! the outer front tyre runs at about (β + a/R)·t_f/R more slip than the inner one (≈ l t_f/R²
+//! at low speed), and the lateral load transfer makes it the stiffer one too. Single-track
+//! kinematics read the product as a stiffer front axle, by ε·(ΔFz/Fz0)·δα/(2ᾱ) ≈
+//! ε λ_f h l (β + a/R) C1 / (m_f b g R) (1-2% on a 40 m circle; the rear's δα ∝ β − b/R is
+//! nearly zero). With the geometry given, each sample's slips and forces are (ISO 8855: y
+//! to the left, r > 0 and a_y > 0 in a left turn, whose inner wheels are the left ones;
+//! v = u tan β at the CG; the left wheel steers δ + A t_f δ²/(2l), the right one
+//! δ − A t_f δ²/(2l), A the Ackermann fraction):
+//!
+//! ```text
+//!   α_FL,FR = δ ± A t_f δ²/(2l) − atan((v + a r)/(u ∓ r t_f/2))
+//!   α_RL,RR = −atan((v − b r)/(u ∓ r t_r/2))
+//!   Fz_FL,FR = Fz0_f + m v r h/(2l) ∓ k_f a_y,   Fz_RL,RR = Fz0_r − m v r h/(2l) ∓ k_r a_y
+//!   α_i = ½ Σ_w (1 + ε (Fz_w − Fz0_i)/Fz0_i) α_w              (the equivalent axle slip)
+//!   F1 = (m_f a_y + (t_f/2l) sin δ (F_FR − F_FL)) / cos δ,  F2 = m_r a_y − (t_f/2l) sin δ (F_FR − F_FL)
+//! ```
+//!
+//! with Fz0_i = m_i g/2 the static tyre load, the per-tyre lateral load transfer k_i a_y [N] ([`TwoTrack::transfer_from_roll`] or
+//! [`TwoTrack::transfer_from_share`]), the steady-state deceleration along the body axis
+//! a_x = −v r moving load forward, ε = (Fz/C)·∂C/∂Fz the tyres' load sensitivity, F_FR − F_FL =
+//! C1·½(w_R α_FR − w_L α_FL) from the linear-range C1 (the front pair's yaw moment), and F1
+//! in the wheel frame. Linear in ε·ΔFz: a tyre of stiffness C0(1 + ε ΔFz/Fz0) gives the axle
+//! force 2 C0 α_i exactly, so C of the fit is the axle's stiffness at its static load, 2 C0;
+//! what is left (the curvature of C(Fz), the yaw moment of the rear pair, the drive force)
+//! is of second order in a_y and goes into p3. Without the table the single-track slips
+//! α1 = δ − β − a r/u, α2 = −β + b r/u and F1 = m_f a_y, F2 = m_r a_y are used, and
+//! the study layer (`study::axle`) states the bias bound and adds it to the model form.
 //!
 //! **Interval.** The nominal standard error σ_nom is the delta-method one of s,
 //! σ_nom(C) = σ(s)/s², with the covariance (XᵀWX)⁻¹ scaled by max(1, χ²/dof). The model-form
@@ -58,6 +79,7 @@
 use crate::error::{Error, Result};
 use crate::ident::Interval;
 use crate::measurement::HandlingData;
+use crate::units::G;
 use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 use statrs::distribution::{ChiSquared, ContinuousCDF};
@@ -92,6 +114,60 @@ pub struct Point {
     pub cov_other: f64,
 }
 
+/// The two-track kinematics and load transfer of [`points`] (vehicle.toml's `[geometry]`).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct TwoTrack {
+    /// Track widths t_f, t_r [m].
+    pub track: [f64; 2],
+    /// CG height h above the ground [m] (the longitudinal load transfer).
+    pub cg_height: f64,
+    /// Lateral load transfer per tyre and unit a_y, front and rear, k_f, k_r
+    /// [N/(m/s²)]: the outer tyre gains k a_y, the inner loses it.
+    pub transfer: [f64; 2],
+    /// Ackermann fraction A of the steering [-]: 0 parallel, 1 full Ackermann.
+    pub ackermann: f64,
+    /// Load sensitivity ε = (Fz/C)·∂C/∂Fz of the tyres' cornering stiffness at the static
+    /// load [-].
+    pub load_sensitivity: f64,
+    /// Standard uncertainty of ε [-] (0 when vehicle.toml gives it).
+    pub load_sensitivity_std: f64,
+}
+
+impl TwoTrack {
+    /// k_f, k_r from the front share λ_f of the total lateral load transfer m a_y h of a
+    /// car of mass `m` [kg] with CG height `h` [m] on tracks `track` [m]: k = λ m h / t.
+    pub fn transfer_from_share(m: f64, h: f64, share: f64, track: [f64; 2]) -> [f64; 2] {
+        [share * m * h / track[0], (1.0 - share) * m * h / track[1]]
+    }
+
+    /// k_f, k_r of a car of mass `m` [kg], CG to axles `a`, `b` [m], CG height `h` [m] with
+    /// roll stiffnesses `k` [N m/rad] and roll-centre heights `rc` [m] front and rear, all of
+    /// the mass sprung: roll arm h' = h − (rc_f b + rc_r a)/l, roll gradient
+    /// φ/a_y = m h'/(K_f + K_r − m g h'), and k_i = (K_i φ/a_y + m_i rc_i)/t_i with the axle
+    /// masses m_f = m b/l, m_r = m a/l. None when the roll is unstable (K_f + K_r ≤ m g h').
+    pub fn transfer_from_roll(
+        m: f64,
+        ab: [f64; 2],
+        h: f64,
+        k: [f64; 2],
+        rc: [f64; 2],
+        track: [f64; 2],
+    ) -> Option<[f64; 2]> {
+        let [a, b] = ab;
+        let l = a + b;
+        let arm = h - (rc[0] * b + rc[1] * a) / l;
+        let net = k[0] + k[1] - m * G * arm;
+        if net <= 0.0 || !net.is_finite() {
+            return None;
+        }
+        let gradient = m * arm / net;
+        Some([
+            (k[0] * gradient + m * b / l * rc[0]) / track[0],
+            (k[1] * gradient + m * a / l * rc[1]) / track[1],
+        ])
+    }
+}
+
 /// Geometry and sensor offsets for [`points`].
 #[derive(Clone, Copy, Debug)]
 pub struct Geometry {
@@ -107,6 +183,52 @@ pub struct Geometry {
     pub offsets: (f64, f64),
     /// Starting compliances 1/C1, 1/C2 [rad/N] (the linear-range fit's) for σ_j.
     pub compliance0: [f64; 2],
+    /// The two-track kinematics, or None for the single-track ones.
+    pub two_track: Option<TwoTrack>,
+}
+
+/// Axle slip angles α1, α2 [rad] and axle forces F1, F2 [N] of one sample: u [m/s],
+/// δ the front wheel angle [rad], β [rad], r [rad/s], a_y [m/s²], offsets removed.
+fn axle_sample(g: &Geometry, u: f64, delta: f64, beta: f64, r: f64, ay: f64) -> [[f64; 2]; 2] {
+    let l = g.a + g.b;
+    let (m1, m2) = (g.m * g.b / l, g.m * g.a / l);
+    let Some(k) = g.two_track else {
+        return [
+            [delta - beta - g.a * r / u, -beta + g.b * r / u],
+            [m1 * ay, m2 * ay],
+        ];
+    };
+    let [tf, tr] = k.track;
+    let v = u * beta.tan();
+    let toe = k.ackermann * tf * delta * delta / (2.0 * l);
+    // Wheel slips left, right (left is the inner side in a left turn, r > 0).
+    let front = [
+        delta + toe - ((v + g.a * r) / (u - r * tf / 2.0)).atan(),
+        delta - toe - ((v + g.a * r) / (u + r * tf / 2.0)).atan(),
+    ];
+    let rear = [
+        -((v - g.b * r) / (u - r * tr / 2.0)).atan(),
+        -((v - g.b * r) / (u + r * tr / 2.0)).atan(),
+    ];
+    // Static tyre loads and the load changes: longitudinal m (−a_x) h / (2l) with the
+    // steady-state a_x = −v r onto the front, lateral k a_y onto the right (outer) side.
+    let fz0 = [m1 * G / 2.0, m2 * G / 2.0];
+    let long = g.m * v * r * k.cg_height / (2.0 * l);
+    let weight = |i: usize, side: f64| {
+        let dz = if i == 0 { long } else { -long } + side * k.transfer[i] * ay;
+        1.0 + k.load_sensitivity * dz / fz0[i]
+    };
+    let eq = |i: usize, w: [f64; 2]| {
+        let wl = weight(i, -1.0);
+        let wr = weight(i, 1.0);
+        (0.5 * (wl * w[0] + wr * w[1]), 0.5 * (wr * w[1] - wl * w[0]))
+    };
+    let (a1, d1) = eq(0, front);
+    let (a2, _) = eq(1, rear);
+    // The front pair's yaw moment (t_f/2) sin δ (F_L − F_R), F_R − F_L = C1 d1 from the
+    // linear-range C1, moves force between the axles; F1 is taken in the wheel frame.
+    let mz = tf / (2.0 * l) * delta.sin() * d1 / g.compliance0[0];
+    [[a1, a2], [(m1 * ay + mz) / delta.cos(), m2 * ay - mz]]
 }
 
 fn mean(x: &[f64]) -> f64 {
@@ -135,7 +257,6 @@ pub fn points(d: &HandlingData, g: Geometry) -> Result<[Vec<Point>; 2]> {
             ))
         }
     };
-    let l = g.a + g.b;
     let mut ids: Vec<usize> = run
         .iter()
         .filter(|v| **v >= 0.5)
@@ -158,10 +279,11 @@ pub fn points(d: &HandlingData, g: Geometry) -> Result<[Vec<Point>; 2]> {
             let u = d.vx[i].max(0.5);
             let delta = (d.delta_s[i] - g.offsets.0) / g.is;
             let b = beta[i] - g.offsets.1;
-            al[0].push(delta - b - g.a * d.r[i] / u);
-            al[1].push(-b + g.b * d.r[i] / u);
-            fo[0].push(g.m * d.ay[i] * g.b / l);
-            fo[1].push(g.m * d.ay[i] * g.a / l);
+            let [alpha, force] = axle_sample(&g, u, delta, b, d.r[i], d.ay[i]);
+            for x in 0..2 {
+                al[x].push(alpha[x]);
+                fo[x].push(force[x]);
+            }
         }
         let e: Vec<Vec<f64>> = (0..2)
             .map(|x| {
@@ -334,6 +456,22 @@ pub struct SmallSignalFit {
     pub rule_held: bool,
 }
 
+impl SmallSignalFit {
+    /// Adds a further model-form standard deviation `extra` [N/rad], independent of the
+    /// alternatives' spread, to σ_mf, the interval and the model-form share.
+    pub fn add_model_form(&mut self, extra: f64) {
+        self.model_form_std = self.model_form_std.hypot(extra);
+        let total = self.nominal_std.hypot(self.model_form_std);
+        let c = self.stiffness.value;
+        self.stiffness.ci95 = [c - Z_975 * total, c + Z_975 * total];
+        self.model_form_share = if total > 0.0 {
+            (self.model_form_std / total).powi(2)
+        } else {
+            0.0
+        };
+    }
+}
+
 /// The window rule over points sorted by |F|: the index of the chosen window in the
 /// returned list of cubic fits (every window from [`MIN_RUNS`] runs on until the first
 /// failure, the failing one included, or up to |a_y| = [`WINDOW_AY_MAX`]).
@@ -503,6 +641,106 @@ mod tests {
             })
             .collect();
         assert_eq!(estimate(&f7, "t").unwrap().chosen.runs, 7);
+    }
+
+    /// A compact car on a 40 m circle at 10 m/s (a_y = 2.5 m/s²) with a state of the
+    /// steady-state relations: δ = l/R + 0.01, β = b/R − 0.01.
+    fn circle(two_track: Option<TwoTrack>) -> (Geometry, [f64; 5]) {
+        let (a, b, radius, u) = (1.0, 1.5, 40.0, 10.0);
+        let g = Geometry {
+            m: 1300.0,
+            a,
+            b,
+            is: 17.0,
+            offsets: (0.0, 0.0),
+            compliance0: [1.0 / 110e3, 1.0 / 130e3],
+            two_track,
+        };
+        let r = u / radius;
+        (g, [u, (a + b) / radius + 0.01, b / radius - 0.01, r, u * r])
+    }
+
+    fn two_track(ackermann: f64, eps: f64, h: f64) -> TwoTrack {
+        TwoTrack {
+            track: [1.5, 1.5],
+            cg_height: h,
+            transfer: [300.0, 200.0],
+            ackermann,
+            load_sensitivity: eps,
+            load_sensitivity_std: 0.0,
+        }
+    }
+
+    #[test]
+    fn the_two_track_slip_difference_and_load_transfer_give_the_first_order_term() {
+        // With ε = 0 and ε = 0.9 the equivalent front slip differs by ε (k a_y/Fz0) δα/2,
+        // δα = (β + a/R) t/R the outer-minus-inner slip of parallel steering (closed form;
+        // neglected: (r t/2u)² and the atan's curvature, both below 0.5%).
+        let [u, delta, beta, r, ay] = circle(None).1;
+        let at = |k: TwoTrack| {
+            let (g, _) = circle(Some(k));
+            axle_sample(&g, u, delta, beta, r, ay)
+        };
+        let (g, _) = circle(None);
+        let radius = u / r;
+        let fz0 = g.m * g.b / (g.a + g.b) * G / 2.0;
+        let dalpha = (beta + g.a / radius) * 1.5 / radius;
+        let expected = 0.9 * 300.0 * ay / fz0 * dalpha / 2.0;
+        let got = at(two_track(0.0, 0.9, 0.0))[0][0] - at(two_track(0.0, 0.0, 0.0))[0][0];
+        assert!((got / expected - 1.0).abs() < 0.01, "{got} {expected}");
+        // The outer tyre's extra slip: the equivalent slip rises, the axle reads stiffer.
+        assert!(got > 0.0);
+        // The rear's δα = (β − b/R) t/R is 0.01·t/R here, a quarter of the front's.
+        let rear = at(two_track(0.0, 0.9, 0.0))[0][1] - at(two_track(0.0, 0.0, 0.0))[0][1];
+        let expected_rear =
+            0.9 * 200.0 * ay / (g.m * g.a / 2.5 * G / 2.0) * (beta - g.b / radius) * 1.5
+                / radius
+                / 2.0;
+        assert!(
+            (rear / expected_rear - 1.0).abs() < 0.01,
+            "{rear} {expected_rear}"
+        );
+        // Full Ackermann at the kinematic state (β = b/R, δ = l/R) steers the inner wheel by
+        // the slip difference: the term vanishes to first order.
+        let (gk, _) = circle(Some(two_track(1.0, 0.9, 0.0)));
+        let (g0, _) = circle(Some(two_track(1.0, 0.0, 0.0)));
+        let kin = |g: &Geometry| axle_sample(g, u, 2.5 / radius, g.b / radius, r, ay)[0][0];
+        assert!(
+            (kin(&gk) - kin(&g0)).abs() < 0.05 * expected,
+            "{}",
+            kin(&gk) - kin(&g0)
+        );
+    }
+
+    #[test]
+    fn the_two_track_sample_is_odd_in_the_turn_direction() {
+        let [u, delta, beta, r, ay] = circle(None).1;
+        for k in [None, Some(two_track(0.5, 0.9, 0.55))] {
+            let (g, _) = circle(k);
+            let left = axle_sample(&g, u, delta, beta, r, ay);
+            let right = axle_sample(&g, u, -delta, -beta, -r, -ay);
+            for (x, y) in left.iter().flatten().zip(right.iter().flatten()) {
+                assert!((x + y).abs() <= 1e-12 * x.abs().max(1.0), "{x} {y}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_roll_load_transfer_carries_the_whole_overturning_moment() {
+        // Σ k_i t_i a_y = m a_y h + m g h' φ: the tyres carry the inertia force's moment
+        // about the ground and that of the sprung CG's lateral shift in roll (closed form
+        // of the steady-state roll balance K φ = m a_y h' + m g h' φ).
+        let (m, a, b, h) = (1300.0, 1.0, 1.5, 0.55);
+        let (k, rc, t) = ([38e3, 25e3], [0.05, 0.12], [1.48, 1.46]);
+        let kt = TwoTrack::transfer_from_roll(m, [a, b], h, k, rc, t).unwrap();
+        let arm = h - (rc[0] * b + rc[1] * a) / (a + b);
+        let phi = m * arm / (k[0] + k[1] - m * G * arm);
+        let total = kt[0] * t[0] + kt[1] * t[1];
+        assert!((total / (m * h + m * G * arm * phi) - 1.0).abs() < 1e-12);
+        // Roll stiffnesses below m g h' cannot hold the body.
+        assert!(TwoTrack::transfer_from_roll(m, [a, b], h, [1e3, 1e3], rc, t).is_none());
+        let s = TwoTrack::transfer_from_share(m, h, 0.6, t);
+        assert!((s[0] * t[0] + s[1] * t[1] - m * h).abs() < 1e-9);
     }
 
     #[test]

@@ -6,6 +6,7 @@ pub mod config;
 pub mod fitfile;
 pub mod fitfile_migrate;
 pub mod fitfile_stale;
+pub mod geometry;
 pub mod handling;
 pub mod lock;
 pub mod mat;
