@@ -26,14 +26,28 @@ pub struct Args {
 pub fn text(r: &Inspection) -> String {
     let mut text = String::new();
     let _ = writeln!(text, "{}", r.file);
-    let _ = writeln!(text, "  {:<16} {:>14}  class", "variable", "size");
+    // Columns as wide as the longest name and size, so that long dotted names line up.
+    let wn = r
+        .variables
+        .iter()
+        .map(|v| v.name.chars().count())
+        .fold(16, usize::max);
+    let ws = r
+        .variables
+        .iter()
+        .map(|v| v.size_text.len())
+        .fold(14, usize::max);
+    let _ = writeln!(text, "  {:<wn$} {:>ws$}  class", "variable", "size");
     for v in &r.variables {
         let class = if v.complex {
             format!("{} (complex)", v.class)
         } else {
             v.class.clone()
         };
-        let _ = writeln!(text, "  {:<16} {:>14}  {}", v.name, v.size_text, class);
+        let _ = writeln!(text, "  {:<wn$} {:>ws$}  {}", v.name, v.size_text, class);
+    }
+    for n in &r.notes {
+        let _ = writeln!(text, "note: {n}");
     }
     if let Some(h) = &r.handling {
         let _ = writeln!(

@@ -16,7 +16,7 @@
 
 use crate::error::{Error, Result};
 use crate::io::config::ChannelSpec;
-use crate::io::mat::{self, MatContents};
+use crate::io::mat::{self, dims_text, MatContents};
 pub use crate::measurement::{ChannelSummary, HandlingData};
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -32,13 +32,22 @@ pub const MAX_BETA_RAD: f64 = 0.35;
 /// Largest plausible |roll| in radians (20°: more than a car rolls; a roll angle in degrees
 /// passes it at 0.35°, a few tenths of a g).
 pub const MAX_ROLL_RAD: f64 = 0.35;
+/// Metres per international foot: a lateral acceleration logged in ft/s² is this times too
+/// large a number.
+const M_PER_FT: f64 = 0.3048;
+/// Largest plausible |a_y| [m/s²] (about 3 g: more than any road car's tyres give; a
+/// racing car on slicks reaches 2–3 g with downforce).
+pub const MAX_LATERAL_ACCELERATION: f64 = 30.0;
+/// Lowest sample rate of a handling record [Hz]: the fits resolve yaw dynamics of 1–3 Hz,
+/// which need at least a few samples per period.
+pub const MIN_SAMPLE_RATE: f64 = 10.0;
 /// Largest plausible forward speed [m/s] (360 km/h).
 pub const MAX_SPEED: f64 = 100.0;
 
 /// The units a channel is commonly recorded in by mistake, as the factor by which r·vx then
 /// differs from a_y (kinematics: a_y = vx·(r + β̇) ≈ vx·r wherever the car corners steadily),
 /// with the fix.
-const UNIT_SUSPECTS: [(f64, &str, &str); 5] = [
+const UNIT_SUSPECTS: [(f64, &str, &str); 7] = [
     (
         crate::units::DEG_PER_RAD,
         "r looks like deg/s",
@@ -58,6 +67,16 @@ const UNIT_SUSPECTS: [(f64, &str, &str); 5] = [
         crate::units::G_STANDARD,
         "ay looks like g",
         "convert ay to m/s², or set [channels] ay = { name = \"ay\", scale = 9.80665 }",
+    ),
+    (
+        M_PER_FT,
+        "ay looks like ft/s²",
+        "convert ay to m/s², or set [channels] ay = { name = \"ay\", scale = 0.3048 }",
+    ),
+    (
+        0.001,
+        "ay looks like mm/s² (a logger's integer counts)",
+        "convert ay to m/s², or set [channels] ay = { name = \"ay\", scale = 0.001 }",
     ),
     (
         -1.0,
@@ -131,14 +150,17 @@ fn channel(
         return Ok(None);
     };
     let a = c.get(&var)?;
+    if a.dims.contains(&0) {
+        return Err(Error::file(
+            &c.path,
+            format!("variable '{var}' is empty ({})", dims_text(&a.dims)),
+            "save the channel's samples, or leave the variable out if it is optional",
+        ));
+    }
     if !a.is_vector() {
         return Err(Error::file(
             &c.path,
-            format!(
-                "variable '{var}' is {}x{}, not a vector",
-                a.shape().0,
-                a.shape().1
-            ),
+            format!("variable '{var}' is {}, not a vector", dims_text(&a.dims)),
             "save each channel as an N×1 vector",
         ));
     }
@@ -167,13 +189,17 @@ fn require(
         Some(v) => Ok(v),
         None => {
             let var = map.get(name).map_or(name, |s| s.name());
+            let todo = match c.similar(var) {
+                Some(near) => format!("did you mean '{near}'? Map it in vehicle.toml: [channels] {name} = {{ name = \"{near}\" }}"),
+                None => "add it, or map another variable to it in the [channels] table of vehicle.toml".into(),
+            };
             Err(Error::file(
                 &c.path,
                 format!(
                     "required variable '{var}' ({why}) missing (the file has: {})",
                     mat::describe(&c.vars)
                 ),
-                "add it, or map another variable to it in the [channels] table of vehicle.toml",
+                todo,
             ))
         }
     }
@@ -268,6 +294,90 @@ pub fn from_owned(
         }
     }
     let fs = check_time(path, &t)?;
+    check_rate(path, fs)?;
+    if let Some(x) = &run {
+        check_run(path, x)?;
+    }
+    check_ranges(path, &delta_s, beta.as_deref(), roll.as_deref(), &vx)?;
+    check_kinematics(path, &vx, &ay, &r)?;
+    Ok(HandlingData {
+        path: path.clone(),
+        t,
+        vx,
+        ay,
+        r,
+        delta_s,
+        beta,
+        run,
+        roll,
+        fs,
+    })
+}
+
+/// The sample rate against [`MIN_SAMPLE_RATE`]: a rate of 0.01–10 Hz with t counting whole
+/// steps of 1–100 is t in milliseconds.
+fn check_rate(path: &Path, fs: f64) -> Result<()> {
+    if fs >= MIN_SAMPLE_RATE {
+        return Ok(());
+    }
+    let step = 1.0 / fs;
+    if (1000.0 * fs) >= MIN_SAMPLE_RATE && (1.0..=100.0).contains(&step) {
+        return Err(Error::file(
+            path,
+            format!("t steps by {step} (a sample rate of {fs:.3} Hz in seconds): t looks like milliseconds"),
+            "convert t to seconds, or set [channels] t = { name = \"t\", scale = 0.001 }",
+        ));
+    }
+    Err(Error::file(
+        path,
+        format!("sample rate {fs:.3} Hz, below the {MIN_SAMPLE_RATE} Hz the handling fits need"),
+        "record at 10 Hz or more (100 Hz is usual), or check the unit of t (seconds)",
+    ))
+}
+
+/// The steady-state run index: whole numbers, none negative, at least one run marked.
+fn check_run(path: &Path, run: &[f64]) -> Result<()> {
+    let todo = "number the steady-state runs 1..K and the transients between them 0";
+    if let Some(i) = run.iter().position(|v| (v - v.round()).abs() > 1e-9) {
+        return Err(Error::file(
+            path,
+            format!(
+                "run holds non-integer values (first at sample {}: {})",
+                i + 1,
+                run[i]
+            ),
+            todo,
+        ));
+    }
+    if let Some(i) = run.iter().position(|v| *v < 0.0) {
+        return Err(Error::file(
+            path,
+            format!(
+                "run holds negative values (first at sample {}: {})",
+                i + 1,
+                run[i]
+            ),
+            todo,
+        ));
+    }
+    if run.iter().all(|v| *v <= 0.0) {
+        return Err(Error::file(
+            path,
+            "run is 0 everywhere: no steady-state run is marked",
+            todo,
+        ));
+    }
+    Ok(())
+}
+
+/// Angles in degrees and vx in km/h, from each channel's largest magnitude.
+fn check_ranges(
+    path: &Path,
+    delta_s: &[f64],
+    beta: Option<&[f64]>,
+    roll: Option<&[f64]>,
+    vx: &[f64],
+) -> Result<()> {
     let max_steer = delta_s.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     if max_steer > MAX_STEERING_RAD {
         return Err(Error::file(
@@ -278,7 +388,7 @@ pub fn from_owned(
             "convert to radians, or set [channels] delta_s = { name = \"delta_s\", scale = 0.017453292519943295 } in vehicle.toml",
         ));
     }
-    if let Some(b) = &beta {
+    if let Some(b) = beta {
         let mb = b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         if mb > MAX_BETA_RAD {
             return Err(Error::file(
@@ -288,7 +398,7 @@ pub fn from_owned(
             ));
         }
     }
-    if let Some(x) = &roll {
+    if let Some(x) = roll {
         let mr = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         if mr > MAX_ROLL_RAD {
             return Err(Error::file(
@@ -306,35 +416,50 @@ pub fn from_owned(
             "convert vx to m/s, or set [channels] vx = { name = \"vx\", scale = 0.2777777777777778 }",
         ));
     }
-    // The channels against each other: a wrong unit of r, vx or ay shows as a known factor.
-    if let Some(k) = kinematic_ratio(&vx, &ay, &r) {
+    Ok(())
+}
+
+/// The channels against each other: a wrong unit of r, vx or ay shows as a factor between
+/// r·vx and a_y (refused, naming the unit when the factor is a known one), and a_y above
+/// [`MAX_LATERAL_ACCELERATION`] is refused even where the kinematics say nothing (no
+/// clear cornering), with the unit its size suggests.
+fn check_kinematics(path: &Path, vx: &[f64], ay: &[f64], r: &[f64]) -> Result<()> {
+    if let Some(k) = kinematic_ratio(vx, ay, r) {
         if !(0.6..=1.6).contains(&k) {
             let suspect = UNIT_SUSPECTS
                 .iter()
                 .find(|(f, _, _)| (k / f - 1.0).abs() < 0.25 && k * f > 0.0);
-            if let Some((_, what, fix)) = suspect {
-                return Err(Error::file(
+            return Err(match suspect {
+                Some((_, what, fix)) => Error::file(
                     path,
-                    format!(
-                        "r·vx is {k:.3} times ay where the car corners (1 in SI units): {what}"
-                    ),
+                    format!("r·vx is {k:.3} times ay where the car corners (1 in SI units): {what}"),
                     *fix,
-                ));
-            }
+                ),
+                None => Error::file(
+                    path,
+                    format!("r·vx is {k:.3} times ay where the car corners (1 in SI units), a factor no common unit mistake explains"),
+                    format!("check the units of r (rad/s), vx (m/s) and ay (m/s²); a [channels] scale converts the wrong one, e.g. ay = {{ name = \"ay\", scale = {k:.6} }}"),
+                ),
+            });
         }
     }
-    Ok(HandlingData {
-        path: path.clone(),
-        t,
-        vx,
-        ay,
-        r,
-        delta_s,
-        beta,
-        run,
-        roll,
-        fs,
-    })
+    let peak = ay.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    if peak > MAX_LATERAL_ACCELERATION {
+        // mm/s² makes the numbers 1000 times, ft/s² 3.28 times too large.
+        let (unit, scale) = if peak * 0.001 <= MAX_LATERAL_ACCELERATION && peak > 300.0 {
+            ("mm/s² (a logger's integer counts)", 0.001)
+        } else if peak * M_PER_FT <= MAX_LATERAL_ACCELERATION {
+            ("ft/s²", M_PER_FT)
+        } else {
+            ("another unit than m/s²", 1.0 / peak)
+        };
+        return Err(Error::file(
+            path,
+            format!("peak |ay| {peak:.1}, which as m/s² is more than {MAX_LATERAL_ACCELERATION} m/s² (3 g): it looks like {unit}"),
+            format!("convert ay to m/s², or set [channels] ay = {{ name = \"ay\", scale = {scale} }}"),
+        ));
+    }
+    Ok(())
 }
 
 /// Checks time is strictly increasing and uniform; returns the sample rate [Hz].

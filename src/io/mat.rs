@@ -12,8 +12,8 @@ use std::path::{Path, PathBuf};
 use vdyn_mat::Format;
 
 pub use vdyn_mat::{
-    bytes_text, describe, printable, Limits, MatArray, MatClass, VarInfo, DEFAULT_MAX_INPUT_BYTES,
-    DEFAULT_MAX_SAMPLES,
+    bytes_text, describe, dims_text, printable, Limits, MatArray, MatClass, VarInfo,
+    DEFAULT_MAX_INPUT_BYTES, DEFAULT_MAX_SAMPLES,
 };
 
 /// The limits of this process: set once by the command line from `--max-input`,
@@ -83,9 +83,16 @@ fn hint(e: &vdyn_mat::Error) -> String {
             "add it, or map another variable to it in the [channels] table of vehicle.toml".into()
         }
         Complex { .. } => "vdyn reads real signals; save real(x) instead".into(),
-        NotNumeric { .. } => {
-            "vdyn reads plain numeric vectors; save each channel as its own double variable".into()
-        }
+        NotNumeric { name, class, .. } => match class {
+            MatClass::Char => format!("vdyn reads numbers, not text: save the numbers themselves (e.g. {name} = str2num({name}))"),
+            MatClass::Cell => format!("save the vector itself, not a cell holding it (e.g. {name} = {name}{{1}} or cell2mat({name}))"),
+            MatClass::Sparse => format!("save it as a full matrix ({name} = full({name}))"),
+            _ => "vdyn reads plain numeric vectors; save each channel as its own double variable".into(),
+        },
+        NotMatFormat { .. } => "re-save it from Octave or MATLAB as a MAT file: save('-v7', 'file.mat', ...)".into(),
+        StructArray { name, .. } => format!(
+            "save one record per file as a 1x1 struct (e.g. s = {name}(1); save('-v7', 'file.mat', '-struct', 's'))"
+        ),
         Ambiguous { name, holders } => format!(
             "choose one in the [channels] table of vehicle.toml, e.g. {name} = {{ name = \"{}\" }}",
             holders.first().map_or("", |h| h.as_str())
@@ -162,6 +169,12 @@ impl MatContents {
     /// dotted name.
     pub fn resolve(&self, name: &str) -> Result<Option<String>> {
         self.file.resolve(name).map_err(|e| error(&self.path, e))
+    }
+
+    /// A variable whose name differs from `name` only in letter case (`AY` for `ay`): what
+    /// the user probably meant.
+    pub fn similar(&self, name: &str) -> Option<String> {
+        self.file.similar(name).map(str::to_string)
     }
 
     /// The readable numeric arrays.

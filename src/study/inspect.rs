@@ -57,6 +57,31 @@ pub struct Handling {
 /// the largest, and ISO 7401 asks for much less).
 pub const PLAUSIBLE_STEERING_RATE_DEG_S: f64 = 800.0;
 
+/// A remark of `vdyn inspect` on a file none of whose variables is a handling channel (a
+/// road profile, or a handling file whose names the data contract does not know).
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+#[serde(tag = "note", rename_all = "snake_case")]
+pub enum Note {
+    /// No variable is t, ay, r or delta_s (in any letter case, or as mapped by [channels]).
+    NotHandling,
+    /// A `[channels]` mapping names a variable the file does not have.
+    Unresolved {
+        /// The channel mapped.
+        channel: String,
+        /// The variable it is mapped to.
+        name: String,
+    },
+}
+
+impl std::fmt::Display for Note {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Note::NotHandling => write!(f, "not validated as a handling file: no variable is t, ay, r or delta_s (the data contract's names, or a [channels] mapping of vehicle.toml); `fit` would refuse it"),
+            Note::Unresolved { channel, name } => write!(f, "[channels] {channel} = '{name}' does not resolve: the file has no variable '{name}'"),
+        }
+    }
+}
+
 /// What `vdyn inspect` finds.
 #[derive(Debug, Serialize)]
 pub struct Inspection {
@@ -67,6 +92,8 @@ pub struct Inspection {
     /// The handling validation, when the file holds handling channels and passes the data
     /// contract.
     pub handling: Option<Handling>,
+    /// What the listing alone says about a file that is not a handling file.
+    pub notes: Vec<Note>,
     /// Why a file that holds handling channels fails the data contract (its variables are
     /// still listed).
     #[serde(skip)]
@@ -93,14 +120,33 @@ pub fn inspect(
         })
         .collect();
     let name_of = |c: &str| map.get(c).map_or(c.to_string(), |s| s.name().to_string());
-    let has = |c: &str| vars.iter().any(|v| v.name == name_of(c));
-    let in_struct = |c: &str| vars.iter().any(|v| v.fields.contains(&name_of(c)));
-    let handling_like = ["t", "ay", "r", "delta_s"]
-        .iter()
-        .any(|c| has(c) || in_struct(c));
+    // A channel present in any letter case (`AY`) or as a struct field makes the file a
+    // handling file: its validation then says what is wrong.
+    let found = |c: &str| {
+        let n = name_of(c);
+        let last = |v: &str| v.rsplit('.').next().unwrap_or(v).to_string();
+        vars.iter().any(|v| {
+            v.name.eq_ignore_ascii_case(&n)
+                || last(&v.name).eq_ignore_ascii_case(&n)
+                || v.fields.iter().any(|f| f.eq_ignore_ascii_case(&n))
+        })
+    };
+    let handling_like = ["t", "ay", "r", "delta_s"].iter().any(|c| found(c));
+    let mut notes = Vec::new();
+    if !handling_like {
+        notes.push(Note::NotHandling);
+        for (channel, spec) in map {
+            if !found(channel) {
+                notes.push(Note::Unresolved {
+                    channel: channel.clone(),
+                    name: spec.name().to_string(),
+                });
+            }
+        }
+    }
     let validated = (handling_like && !headers_only).then(|| -> Result<Handling> {
         let contents = mat::read(path)?;
-        let kind = if has("run") || has("beta") && path.to_string_lossy().contains("steady") {
+        let kind = if found("run") || found("beta") && path.to_string_lossy().contains("steady") {
             FileKind::SteadyState
         } else {
             FileKind::Dynamic
@@ -130,10 +176,7 @@ pub fn inspect(
             duration_s: d.duration(),
             sample_rate_hz: d.fs,
             channels: d.summaries(),
-            runs: d
-                .run
-                .as_ref()
-                .map(|r| r.iter().fold(0.0f64, |m, v| m.max(*v)).round() as usize),
+            runs: d.run.as_ref().map(|r| distinct_runs(r)),
         })
     });
     let (handling, contract_error) = match validated {
@@ -145,6 +188,19 @@ pub fn inspect(
         file: path.display().to_string(),
         variables,
         handling,
+        notes,
         contract_error,
     })
+}
+
+/// The number of distinct runs (values ≥ 1) of a validated run channel (whole numbers).
+pub fn distinct_runs(run: &[f64]) -> usize {
+    let mut ids: Vec<i64> = run
+        .iter()
+        .filter(|v| **v >= 1.0)
+        .map(|v| v.round() as i64)
+        .collect();
+    ids.sort_unstable();
+    ids.dedup();
+    ids.len()
 }

@@ -13,6 +13,8 @@ pub enum MatClass {
     Sparse,
     Double,
     Single,
+    /// MATLAB's logical (Level 5: uint8 with the logical flag; Octave's `bool`), read as 0/1.
+    Logical,
     Int8,
     UInt8,
     Int16,
@@ -58,6 +60,7 @@ impl MatClass {
             Sparse => "sparse".into(),
             Double => "double".into(),
             Single => "single".into(),
+            Logical => "logical".into(),
             Int8 => "int8".into(),
             UInt8 => "uint8".into(),
             Int16 => "int16".into(),
@@ -75,7 +78,17 @@ impl MatClass {
         use MatClass::*;
         matches!(
             self,
-            Double | Single | Int8 | UInt8 | Int16 | UInt16 | Int32 | UInt32 | Int64 | UInt64
+            Double
+                | Single
+                | Logical
+                | Int8
+                | UInt8
+                | Int16
+                | UInt16
+                | Int32
+                | UInt32
+                | Int64
+                | UInt64
         )
     }
 }
@@ -220,22 +233,31 @@ impl MatFile {
     }
 
     /// The variable that holds `name`: `name` itself, or the field `s.name` of the file's one
-    /// top-level struct `s` that has such a field (MATLAB's habit of saving a struct of
-    /// channels). None: neither exists. Several structs with the field are
-    /// [`Error::Ambiguous`]: the choice is the caller's, with a dotted name.
+    /// 1x1 struct `s` (at any depth: `data.meas.name`) that has such a field (MATLAB's and
+    /// Octave's habit of saving a struct of channels). None: neither exists. Several
+    /// structs with the field are [`Error::Ambiguous`]: the choice is the caller's, with a
+    /// dotted name. A struct array with the field is [`Error::StructArray`].
     pub fn resolve(&self, name: &str) -> Result<Option<String>> {
         if self.vars.iter().any(|v| v.name == name) {
             return Ok(Some(name.to_string()));
         }
+        let with_field =
+            |v: &&VarInfo| v.class == MatClass::Struct && v.fields.iter().any(|f| f == name);
         let holders: Vec<String> = self
             .vars
             .iter()
-            .filter(|v| v.class == MatClass::Struct && !v.name.contains('.'))
-            .filter(|v| v.fields.iter().any(|f| f == name))
+            .filter(with_field)
+            .filter(|v| v.numel() == 1)
             .map(|v| format!("{}.{name}", v.name))
             .collect();
         match holders.len() {
-            0 => Ok(None),
+            0 => match self.vars.iter().filter(with_field).find(|v| v.numel() != 1) {
+                Some(v) => Err(Error::StructArray {
+                    name: v.name.clone(),
+                    dims: v.dims.clone(),
+                }),
+                None => Ok(None),
+            },
             1 => Ok(holders.into_iter().next()),
             _ => Err(Error::Ambiguous {
                 name: name.to_string(),
@@ -244,14 +266,43 @@ impl MatFile {
         }
     }
 
+    /// A variable whose name differs from `name` only in letter case (`AY` for `ay`), or
+    /// whose last dotted part does (`meas.AY`): what the user probably meant.
+    pub fn similar(&self, name: &str) -> Option<&str> {
+        let last = |n: &str| n.rsplit('.').next().unwrap_or(n).to_string();
+        self.vars
+            .iter()
+            .filter(|v| v.class != MatClass::Struct)
+            .find(|v| {
+                v.name.eq_ignore_ascii_case(name) || last(&v.name).eq_ignore_ascii_case(&last(name))
+            })
+            .map(|v| v.name.as_str())
+    }
+
     /// [`get`](Self::get) without the struct lookup.
     fn get_plain(&self, name: &str) -> Result<&MatArray> {
         if let Some(a) = self.arrays.iter().find(|a| a.name == name) {
             return Ok(a);
         }
         let name = name.to_string();
+        // `meas.t` of a struct array `meas`.
+        let array_of = self.vars.iter().find(|v| {
+            v.class == MatClass::Struct
+                && v.numel() != 1
+                && name.starts_with(&format!("{}.", v.name))
+        });
+        if let Some(v) = array_of {
+            return Err(Error::StructArray {
+                name: v.name.clone(),
+                dims: v.dims.clone(),
+            });
+        }
         Err(match self.vars.iter().find(|v| v.name == name) {
             Some(v) if v.complex => Error::Complex { name },
+            Some(v) if v.class == MatClass::Struct && v.numel() != 1 => Error::StructArray {
+                name,
+                dims: v.dims.clone(),
+            },
             Some(v) => Error::NotNumeric {
                 name,
                 dims: v.dims.clone(),

@@ -17,6 +17,31 @@ pub enum Format {
     Hdf5,
 }
 
+/// A format Octave or MATLAB writes that is not a MAT file this crate reads: recognised
+/// from its first bytes so that the message names it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum OtherFormat {
+    /// Octave's text format (`save` without options, `save -text`): `# Created by Octave`.
+    OctaveText,
+    /// Octave's binary format (`save -binary`): `Octave-1-L` or `Octave-1-B`.
+    OctaveBinary,
+    /// MAT-file Level 4 (`save -v4`, MATLAB 4): no text header, a 20-byte matrix header.
+    Level4,
+}
+
+impl OtherFormat {
+    /// What the format is, for messages.
+    pub fn name(&self) -> &'static str {
+        match self {
+            OtherFormat::OctaveText => {
+                "Octave's text format ('# Created by Octave', what Octave's save writes by default)"
+            }
+            OtherFormat::OctaveBinary => "Octave's binary format (save -binary)",
+            OtherFormat::Level4 => "a MAT-file Level 4 (save -v4)",
+        }
+    }
+}
+
 /// Why a file could not be read, or a variable not returned.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
@@ -41,6 +66,12 @@ pub enum Error {
     /// Neither an HDF5 signature nor the Level 5 header text.
     #[error("not a MAT-file Level 5 (no 'MATLAB 5.0 MAT-file' header)")]
     NotMat,
+    /// A format recognised from its first bytes that is not read ([`OtherFormat`]).
+    #[error("{}, not a MAT-file Level 5 or v7.3", format.name())]
+    NotMatFormat {
+        /// The format found.
+        format: OtherFormat,
+    },
     /// The Level 5 header's endian indicator (bytes 126..128) is neither `IM` nor `MI`.
     #[error("MAT header has no valid endian indicator")]
     NoEndian,
@@ -139,6 +170,15 @@ pub enum Error {
         /// Its class.
         class: MatClass,
     },
+    /// [`crate::MatFile::get`]: the name is (a field of) a struct array, whose fields are not
+    /// arrays of their own: one value per element.
+    #[error("variable '{name}' is a {} struct array (one element per record), not a 1x1 struct of channels", dims_text(dims))]
+    StructArray {
+        /// The struct array's name.
+        name: String,
+        /// Its dimensions.
+        dims: Vec<usize>,
+    },
     /// [`crate::MatFile::resolve`]: the name is a field of several top-level structs.
     #[error("'{name}' is a field of several structs ({})", holders.join(", "))]
     Ambiguous {
@@ -149,8 +189,8 @@ pub enum Error {
     },
 }
 
-/// `3000x1` style dimensions.
-pub(crate) fn dims_text(dims: &[usize]) -> String {
+/// `3000x1` style dimensions (`900x1x2`: every dimension).
+pub fn dims_text(dims: &[usize]) -> String {
     dims.iter()
         .map(|d| d.to_string())
         .collect::<Vec<_>>()
@@ -207,6 +247,19 @@ mod tests {
             (Error::Empty, "empty file (0 bytes), not a MAT file"),
             (Error::NotMat, "not a MAT-file Level 5 (no 'MATLAB 5.0 MAT-file' header)"),
             (Error::NoEndian, "MAT header has no valid endian indicator"),
+            (
+                Error::NotMatFormat { format: OtherFormat::OctaveText },
+                "Octave's text format ('# Created by Octave', what Octave's save writes by default), not a MAT-file Level 5 or v7.3",
+            ),
+            (
+                Error::NotMatFormat { format: OtherFormat::OctaveBinary },
+                "Octave's binary format (save -binary), not a MAT-file Level 5 or v7.3",
+            ),
+            (Error::NotMatFormat { format: OtherFormat::Level4 }, "a MAT-file Level 4 (save -v4), not a MAT-file Level 5 or v7.3"),
+            (
+                Error::StructArray { name: "meas".into(), dims: vec![1, 2] },
+                "variable 'meas' is a 1x2 struct array (one element per record), not a 1x1 struct of channels",
+            ),
             (Error::Truncated { after: None, offset: 128 }, "truncated or corrupt MAT file"),
             (Error::Truncated { after: Some("ay".into()), offset: 400 }, "truncated or corrupt MAT file after variable 'ay'"),
             (Error::StructField { name: "s.t".into(), offset: 96 }, "struct field 's.t' is truncated or corrupt"),

@@ -1,38 +1,67 @@
-//! MATLAB v7.3 MAT files (`save -v7.3`, MATLAB's default for large data): HDF5 behind a
-//! 512-byte MAT header, read with the pure-Rust `hdf5-pure` crate.
+//! HDF5 MAT files: MATLAB v7.3 (`save -v7.3`, MATLAB's default for large data; HDF5 behind
+//! a 512-byte MAT header) and Octave's `save -hdf5`, read with the pure-Rust `hdf5-pure`
+//! crate.
 //!
 //! MATLAB's layout: every variable is a dataset of the root group with a `MATLAB_class`
 //! attribute (`double`, `single`, `int32`, …, `char`, `logical`, `cell`); a struct is a
-//! group with `MATLAB_class = "struct"` whose members are its fields. HDF5 stores the
-//! dimensions in C order, so MATLAB's N×1 column is the HDF5 shape [1, N]: the dimensions are
-//! reversed and the data, read in HDF5's row-major order, is already MATLAB's column-major
-//! order. Octave's `save -hdf5` layout (each variable a group holding `type` and `value`) is
-//! read too: its `value` is the variable.
+//! group with `MATLAB_class = "struct"` whose members are its fields; a sparse matrix is a
+//! group with a `MATLAB_sparse` attribute (its row count) holding `data`, `ir` and `jc`.
+//! HDF5 stores the dimensions in C order, so MATLAB's N×1 column is the HDF5 shape [1, N]:
+//! the dimensions are reversed and the data, read in HDF5's row-major order, is already
+//! MATLAB's column-major order.
 //!
-//! Fields of a struct are listed and read as `struct.field` (nested structs as
-//! `a.b.c`, at most [`MAX_DEPTH`] deep). The [`Limits`] apply to every dataset's declared
-//! size (8 bytes per element) before it is read.
+//! Octave's layout (module [`octave`]): every variable is a group holding a `type` string
+//! dataset and a `value` (dataset or group); its class comes from `type`, never from how
+//! `value` happens to be stored: `matrix`/`scalar` (double), `float matrix` (single),
+//! `int16 matrix` and the like, `bool matrix` (logical), `double_range`/`range` (the range
+//! object of `0:0.01:T`, stored as base, limit and increment and expanded here), `string`
+//! and `sq_string` (char), `cell`, `scalar struct` (its fields are the groups of `value`),
+//! `struct` (a struct array), `sparse matrix`; an empty matrix stores its dimensions in
+//! `value` with the `OCTAVE_EMPTY_MATRIX` attribute. Octave reverses the dimensions as
+//! MATLAB does.
+//!
+//! Fields of a struct are listed and read as `struct.field` (nested structs as `a.b.c`, at
+//! most [`MAX_DEPTH`] deep). The [`Limits`] apply to every dataset's declared size (8 bytes
+//! per element) before it is read, and to a range's element count before it is expanded.
+
+mod octave;
 
 use crate::array::{MatClass, Scanned, VarInfo};
 use crate::error::{Error, Format, Result};
 use crate::limits::{Budget, Limits};
 use crate::printable;
 use hdf5_pure::{AttrValue, File, Group};
+use std::collections::HashMap;
 
 /// Deepest struct nesting read.
 pub const MAX_DEPTH: usize = 4;
 
-fn corrupt(e: impl std::fmt::Display) -> Error {
+pub(crate) fn corrupt(e: impl std::fmt::Display) -> Error {
     Error::Hdf5 {
         message: printable(&e.to_string()),
     }
 }
 
-fn class_of(attrs: &std::collections::HashMap<String, AttrValue>) -> Option<String> {
+fn class_of(attrs: &HashMap<String, AttrValue>) -> Option<String> {
     match attrs.get("MATLAB_class")? {
         AttrValue::String(s) | AttrValue::AsciiString(s) => Some(s.clone()),
         other => Some(format!("{other:?}")),
     }
+}
+
+/// An integer attribute (MATLAB_sparse, OCTAVE_RANGE_NELEM, flags), whatever its width.
+pub(crate) fn int_attr(attrs: &HashMap<String, AttrValue>, key: &str) -> Option<i64> {
+    Some(match attrs.get(key)? {
+        AttrValue::U8(v) => *v as i64,
+        AttrValue::U16(v) => *v as i64,
+        AttrValue::U32(v) => *v as i64,
+        AttrValue::U64(v) => i64::try_from(*v).ok()?,
+        AttrValue::I8(v) => *v as i64,
+        AttrValue::I16(v) => *v as i64,
+        AttrValue::I32(v) => *v as i64,
+        AttrValue::I64(v) => *v,
+        _ => return None,
+    })
 }
 
 fn matlab_class(name: &str) -> MatClass {
@@ -41,7 +70,8 @@ fn matlab_class(name: &str) -> MatClass {
         "double" => Double,
         "single" => Single,
         "int8" => Int8,
-        "uint8" | "logical" => UInt8,
+        "uint8" => UInt8,
+        "logical" => Logical,
         "int16" => Int16,
         "uint16" => UInt16,
         "int32" => Int32,
@@ -59,140 +89,175 @@ fn matlab_class(name: &str) -> MatClass {
 pub(crate) fn read(bytes: &[u8], data: bool, limits: &Limits) -> Result<Vec<Scanned>> {
     let file = File::from_bytes(bytes.to_vec()).map_err(corrupt)?;
     let mut out = Vec::new();
-    let mut budget = Budget::new(limits);
-    walk_group(&file.root(), "", data, 0, &mut budget, &mut out)?;
+    let mut w = Walk {
+        data,
+        budget: Budget::new(limits),
+    };
+    w.group(&file.root(), "", 0, &mut out)?;
     Ok(out)
 }
 
-fn walk_group(
-    g: &Group,
-    prefix: &str,
-    data: bool,
-    depth: usize,
-    budget: &mut Budget,
-    out: &mut Vec<Scanned>,
-) -> Result<()> {
+/// One walk over a file: whether numbers are decoded, and what is left of the budget.
+pub(crate) struct Walk {
+    pub(crate) data: bool,
+    pub(crate) budget: Budget,
+}
+
+/// A listing without numbers.
+pub(crate) fn listed(name: &str, dims: Vec<usize>, class: MatClass) -> Scanned {
+    Scanned {
+        info: VarInfo {
+            name: name.to_string(),
+            dims,
+            class,
+            complex: false,
+            fields: Vec::new(),
+        },
+        data: None,
+        fields: Vec::new(),
+    }
+}
+
+/// Sorted member names of a group: its datasets and (without MATLAB's `#refs#`) its groups.
+pub(crate) fn members(g: &Group) -> Result<(Vec<String>, Vec<String>)> {
     let mut datasets = g.datasets().map_err(corrupt)?;
     datasets.sort();
     let mut groups = g.groups().map_err(corrupt)?;
     groups.sort();
     // MATLAB keeps cell contents and references in "#refs#"; they are not variables.
     groups.retain(|n| !n.starts_with('#'));
-    for name in &datasets {
-        let ds = g.dataset(name).map_err(corrupt)?;
-        let full = format!("{prefix}{}", printable(name));
-        out.push(dataset(&ds, &full, data, budget)?);
-    }
-    for name in &groups {
-        let sub = g.group(name).map_err(corrupt)?;
-        let full = format!("{prefix}{}", printable(name));
-        let attrs = sub.attrs().map_err(corrupt)?;
-        let mut members = sub.datasets().map_err(corrupt)?;
-        members.sort();
-        // Octave's layout: a group with `type` and `value` is one variable.
-        if class_of(&attrs).is_none()
-            && members.iter().any(|m| m == "value")
-            && members.iter().any(|m| m == "type")
-        {
-            let ds = sub.dataset("value").map_err(corrupt)?;
-            let mut v = dataset(&ds, &full, data, budget)?;
-            if v.info.class == MatClass::Other(0) {
-                v.info.class = MatClass::Double;
-            }
-            out.push(v);
-            continue;
-        }
-        let mut fields = members.clone();
-        fields.extend(sub.groups().map_err(corrupt)?);
-        fields.sort();
-        let fields: Vec<String> = fields.iter().map(|f| printable(f)).collect();
-        out.push(Scanned {
-            info: VarInfo {
-                name: full.clone(),
-                dims: vec![1, 1],
-                class: MatClass::Struct,
-                complex: false,
-                fields: fields.clone(),
-            },
-            data: None,
-            fields: Vec::new(),
-        });
-        if depth + 1 < MAX_DEPTH {
-            walk_group(&sub, &format!("{full}."), data, depth + 1, budget, out)?;
-        }
-    }
-    Ok(())
+    Ok((datasets, groups))
 }
 
-fn dataset(
-    ds: &hdf5_pure::Dataset,
-    name: &str,
-    data: bool,
-    budget: &mut Budget,
-) -> Result<Scanned> {
-    let shape = ds.shape().map_err(corrupt)?;
-    let attrs = ds.attrs().map_err(corrupt)?;
-    let mut dims: Vec<usize> = shape.iter().rev().map(|&d| d as usize).collect();
-    if dims.len() == 1 {
-        dims.push(1);
-    }
-    if dims.is_empty() {
-        dims = vec![1, 1];
-    }
-    let numel = dims.iter().try_fold(1usize, |a, &d| a.checked_mul(d));
-    let numel = budget.charge(name, &dims, numel, |n| 8 * n as u64, Format::Hdf5)?;
-    // A MATLAB empty array is stored as its dimensions with MATLAB_empty set.
-    let empty = matches!(
-        attrs.get("MATLAB_empty"),
-        Some(AttrValue::U8(1) | AttrValue::U64(1) | AttrValue::I32(1) | AttrValue::U32(1))
-    );
-    let class_name = class_of(&attrs);
-    let dtype = ds.dtype().map_err(corrupt)?;
-    use hdf5_pure::DType;
-    let numeric_dtype = matches!(
-        dtype,
-        DType::F32
-            | DType::F64
-            | DType::I8
-            | DType::I16
-            | DType::I32
-            | DType::I64
-            | DType::U8
-            | DType::U16
-            | DType::U32
-            | DType::U64
-    );
-    let complex = matches!(dtype, DType::Compound(ref f) if f.iter().any(|(n, _)| n == "real" || n == "imag"));
-    let class = match &class_name {
-        Some(c) => matlab_class(c),
-        None if numeric_dtype => MatClass::Double,
-        None => MatClass::Other(0),
-    };
-    if empty {
-        dims = vec![0, 0];
-    }
-    let values = if data && class.is_numeric() && numeric_dtype && !empty {
-        let v = ds.read_f64().map_err(corrupt)?;
-        if v.len() != numel {
-            return Err(Error::ValueCount {
-                name: name.to_string(),
-                values: v.len(),
-                declared: numel,
-            });
+impl Walk {
+    /// The variables of group `g`, named `prefix` + member name.
+    pub(crate) fn group(
+        &mut self,
+        g: &Group,
+        prefix: &str,
+        depth: usize,
+        out: &mut Vec<Scanned>,
+    ) -> Result<()> {
+        let (datasets, groups) = members(g)?;
+        for name in &datasets {
+            let ds = g.dataset(name).map_err(corrupt)?;
+            let full = format!("{prefix}{}", printable(name));
+            out.push(self.dataset(&ds, &full, None)?);
         }
-        Some(v)
-    } else {
-        None
-    };
-    Ok(Scanned {
-        info: VarInfo {
-            name: name.to_string(),
-            dims,
-            class,
-            complex,
-            fields: Vec::new(),
-        },
-        data: values,
-        fields: Vec::new(),
-    })
+        for name in &groups {
+            let sub = g.group(name).map_err(corrupt)?;
+            let full = format!("{prefix}{}", printable(name));
+            if let Some(ty) = octave::type_of(&sub)? {
+                self.octave(&sub, &ty, &full, depth, out)?;
+            } else {
+                self.matlab_group(&sub, &full, depth, out)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// A group of MATLAB's layout (or a plain HDF5 group): a sparse matrix, or a struct
+    /// whose members are its fields.
+    fn matlab_group(
+        &mut self,
+        g: &Group,
+        name: &str,
+        depth: usize,
+        out: &mut Vec<Scanned>,
+    ) -> Result<()> {
+        let attrs = g.attrs().map_err(corrupt)?;
+        let (datasets, groups) = members(g)?;
+        if let Some(rows) = int_attr(&attrs, "MATLAB_sparse") {
+            // Column pointers: one more than the columns.
+            let cols = match g.dataset("jc") {
+                Ok(jc) => jc.shape().map_err(corrupt)?.iter().product::<u64>(),
+                Err(_) => 1,
+            };
+            let dims = vec![rows.max(0) as usize, cols.saturating_sub(1) as usize];
+            out.push(listed(name, dims, MatClass::Sparse));
+            return Ok(());
+        }
+        let mut fields: Vec<String> = datasets
+            .iter()
+            .chain(&groups)
+            .map(|f| printable(f))
+            .collect();
+        fields.sort();
+        let mut s = listed(name, vec![1, 1], MatClass::Struct);
+        s.info.fields = fields;
+        out.push(s);
+        if depth + 1 < MAX_DEPTH {
+            self.group(g, &format!("{name}."), depth + 1, out)?;
+        }
+        Ok(())
+    }
+
+    /// One dataset as a variable: its class from `class` (Octave's `type`), else from its
+    /// `MATLAB_class` attribute, else from its HDF5 type (a plain h5py array is double).
+    pub(crate) fn dataset(
+        &mut self,
+        ds: &hdf5_pure::Dataset,
+        name: &str,
+        class: Option<MatClass>,
+    ) -> Result<Scanned> {
+        let shape = ds.shape().map_err(corrupt)?;
+        let attrs = ds.attrs().map_err(corrupt)?;
+        let mut dims: Vec<usize> = shape.iter().rev().map(|&d| d as usize).collect();
+        if dims.len() == 1 {
+            dims.push(1);
+        }
+        if dims.is_empty() {
+            dims = vec![1, 1];
+        }
+        let numel = dims.iter().try_fold(1usize, |a, &d| a.checked_mul(d));
+        let numel = self
+            .budget
+            .charge(name, &dims, numel, |n| 8 * n as u64, Format::Hdf5)?;
+        // A MATLAB empty array is stored as its dimensions with MATLAB_empty set.
+        let empty = int_attr(&attrs, "MATLAB_empty") == Some(1);
+        let dtype = ds.dtype().map_err(corrupt)?;
+        use hdf5_pure::DType;
+        let numeric_dtype = matches!(
+            dtype,
+            DType::F32
+                | DType::F64
+                | DType::I8
+                | DType::I16
+                | DType::I32
+                | DType::I64
+                | DType::U8
+                | DType::U16
+                | DType::U32
+                | DType::U64
+        );
+        let complex = matches!(dtype, DType::Compound(ref f) if f.iter().any(|(n, _)| n == "real" || n == "imag"));
+        let class = match (class, class_of(&attrs)) {
+            (Some(c), _) => c,
+            (None, Some(c)) => matlab_class(&c),
+            (None, None) if numeric_dtype => MatClass::Double,
+            (None, None) => MatClass::Other(0),
+        };
+        if empty {
+            dims = vec![0, 0];
+        }
+        let values = if self.data && class.is_numeric() && numeric_dtype && !empty {
+            let v = ds.read_f64().map_err(corrupt)?;
+            if v.len() != numel {
+                return Err(Error::ValueCount {
+                    name: name.to_string(),
+                    values: v.len(),
+                    declared: numel,
+                });
+            }
+            Some(v)
+        } else if self.data && empty && class.is_numeric() {
+            Some(Vec::new())
+        } else {
+            None
+        };
+        let mut s = listed(name, dims, class);
+        s.info.complex = complex;
+        s.data = values;
+        Ok(s)
+    }
 }

@@ -113,8 +113,12 @@ fn parse_header(body: &[u8], big: bool) -> Option<Header> {
     } else {
         u32::from_le_bytes([flags[0], flags[1], flags[2], flags[3]])
     };
-    let class = MatClass::from_code((f & 0xff) as u8);
+    let mut class = MatClass::from_code((f & 0xff) as u8);
     let complex = f & 0x0800 != 0;
+    // MATLAB's logical is a uint8 array with the logical flag.
+    if f & 0x0200 != 0 && class == MatClass::UInt8 {
+        class = MatClass::Logical;
+    }
     let (ty, dims) = c.element()?;
     if ty != MI_INT32 {
         return None;

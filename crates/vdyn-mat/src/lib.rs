@@ -38,7 +38,7 @@ mod limits;
 mod write;
 
 pub use array::{describe, printable, MatArray, MatClass, MatFile, VarInfo};
-pub use error::{Error, Format, Result};
+pub use error::{dims_text, Error, Format, OtherFormat, Result};
 pub use hdf5::MAX_DEPTH as MAX_HDF5_DEPTH;
 pub use level5::MAX_STRUCT_DEPTH;
 pub use limits::{bytes_text, Limits, DEFAULT_MAX_INPUT_BYTES, DEFAULT_MAX_SAMPLES};
@@ -73,7 +73,61 @@ fn walk(bytes: &[u8], data: bool, limits: &Limits) -> Result<Vec<Scanned>> {
     {
         return hdf5::read(bytes, data, limits);
     }
+    if let Some(format) = other_format(bytes) {
+        return Err(Error::NotMatFormat { format });
+    }
     level5::read(bytes, data, limits)
+}
+
+/// Octave's text and binary formats and MAT Level 4, from a file's first bytes.
+fn other_format(bytes: &[u8]) -> Option<OtherFormat> {
+    if bytes.starts_with(b"MATLAB 5.0 MAT-file") {
+        return None;
+    }
+    if bytes.starts_with(b"Octave-1-L") || bytes.starts_with(b"Octave-1-B") {
+        return Some(OtherFormat::OctaveBinary);
+    }
+    let text = bytes.starts_with(b"# Created by Octave")
+        || bytes.starts_with(b"# name:")
+        || (bytes.starts_with(b"# ") && bytes.windows(8).take(4096).any(|w| w == b"# name: "));
+    if text {
+        return Some(OtherFormat::OctaveText);
+    }
+    level4(bytes).then_some(OtherFormat::Level4)
+}
+
+/// A MAT Level 4 matrix header: type MOPT (M: 0 little-, 1 big-endian IEEE; O: 0; P: the
+/// data type 0..5; T: 0 full, 1 text, 2 sparse), rows, columns, imaginary flag 0/1 and a
+/// name length, in either byte order, with the name NUL-terminated where its length says.
+fn level4(bytes: &[u8]) -> bool {
+    let Some(head) = bytes.get(..20) else {
+        return false;
+    };
+    [false, true].iter().any(|&big| {
+        let w = |k: usize| {
+            let a = [
+                head[4 * k],
+                head[4 * k + 1],
+                head[4 * k + 2],
+                head[4 * k + 3],
+            ];
+            if big {
+                u32::from_be_bytes(a)
+            } else {
+                u32::from_le_bytes(a)
+            }
+        };
+        let mopt = w(0);
+        let (m, o, p, t) = (mopt / 1000, mopt / 100 % 10, mopt / 10 % 10, mopt % 10);
+        let namlen = w(4) as usize;
+        m == u32::from(big)
+            && o == 0
+            && p <= 5
+            && t <= 2
+            && w(3) <= 1
+            && (1..=64).contains(&namlen)
+            && bytes.get(20 + namlen - 1) == Some(&0)
+    })
 }
 
 /// Lists the variables of a MAT file from their headers: names, classes and sizes come
@@ -177,6 +231,40 @@ mod tests {
         let l = Limits::default();
         assert!(matches!(read(b"", &l), Err(Error::Empty)));
         assert!(matches!(read(b"t,ay\n0,1\n", &l), Err(Error::NotMat)));
+        let text = b"# Created by Octave 7.3.0\n# name: t\n# type: scalar\n5\n";
+        assert!(matches!(
+            read(text, &l),
+            Err(Error::NotMatFormat {
+                format: OtherFormat::OctaveText
+            })
+        ));
+        assert!(matches!(
+            read(b"Octave-1-L\0\x02\0\0\0sc", &l),
+            Err(Error::NotMatFormat {
+                format: OtherFormat::OctaveBinary
+            })
+        ));
+        // Octave's -v4 of sc = 5: type 0000, 1x1, real, name "sc".
+        let mut v4 = [0u32, 1, 1, 0, 3]
+            .iter()
+            .flat_map(|w| w.to_le_bytes())
+            .collect::<Vec<u8>>();
+        v4.extend(b"sc\0");
+        v4.extend(5.0f64.to_le_bytes());
+        assert!(matches!(
+            read(&v4, &l),
+            Err(Error::NotMatFormat {
+                format: OtherFormat::Level4
+            })
+        ));
+        let mut v4be = [1000u32, 1, 1, 0, 3]
+            .iter()
+            .flat_map(|w| w.to_be_bytes())
+            .collect::<Vec<u8>>();
+        v4be.extend(b"sc\0");
+        assert!(level4(&v4be));
+        v4be[19] = 70;
+        assert!(!level4(&v4be));
         let mut b = file();
         b[126] = b'X';
         assert!(matches!(read(&b, &l), Err(Error::NoEndian)));
