@@ -11,10 +11,20 @@ use std::path::PathBuf;
 
 /// Arguments of `vdyn inspect`.
 #[derive(clap::Args, Debug)]
+#[command(after_long_help = concat!(
+    "Read: MAT-file Level 5 (MATLAB -v6/-v7, Octave -v7, scipy savemat), MATLAB -v7.3 and Octave -hdf5 ",
+    "(by each variable's Octave type: structs, nested structs, ranges, int/single/logical arrays).\n\n",
+    "Refused, naming them: Octave's text format (its default save), -binary and -v4; char, cell, sparse, ",
+    "complex, empty, N-D and struct-array channels.\n\n",
+    "Checked: equal lengths, finite values, uniform increasing t at 10 Hz or more, and units (degrees, km/h, ",
+    "g, ft/s², mm/s², ms, a flipped sign) from each channel's range and from r·vx against a_y; run must be ",
+    "whole numbers 1..K with 0 on transients. The whole contract: docs/data-contract.md."
+))]
 pub struct Args {
     /// The MAT file to list. A file with t, vx, ay, r and delta_s is validated as a handling
-    /// measurement (with beta and run as a steady-state file); the [channels] mapping of
-    /// <data-dir>/vehicle.toml applies when that file exists.
+    /// measurement (with beta and run as a steady-state file), exactly as `vdyn fit` reads
+    /// it; the [channels] mapping of <data-dir>/vehicle.toml applies when that file exists.
+    /// A file with none of them is listed with a note.
     pub file: PathBuf,
     /// Only list names, classes and sizes from the variables' headers (nothing is inflated
     /// beyond them, nothing validated).

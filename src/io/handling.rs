@@ -87,7 +87,8 @@ const UNIT_SUSPECTS: [(f64, &str, &str); 7] = [
 
 /// The least-squares factor k of r·vx ≈ k·a_y over the samples that corner (|a_y| above a
 /// fifth of its peak), in any units; None when the record does not corner clearly (r·vx and
-/// a_y correlate by less than 0.9 in magnitude, as on a straight or in noise).
+/// a_y correlate by less than 0.9 in magnitude, as on a straight or in noise, or one of them
+/// is constant to within rounding: variance below 1e-12 of its mean square).
 pub fn kinematic_ratio(vx: &[f64], ay: &[f64], r: &[f64]) -> Option<f64> {
     let rv: Vec<f64> = r.iter().zip(vx).map(|(r, v)| r * v).collect();
     let n = ay.len().min(rv.len()) as f64;
@@ -101,7 +102,9 @@ pub fn kinematic_ratio(vx: &[f64], ay: &[f64], r: &[f64]) -> Option<f64> {
         saa += (a - ma) * (a - ma);
         sbb += (b - mr) * (b - mr);
     }
-    if !(saa > 0.0 && sbb > 0.0) || (sab / (saa * sbb).sqrt()).abs() < 0.9 {
+    // A constant signal varies only by rounding: its correlation is noise.
+    let varies = |ss: f64, m: f64| ss > 1e-12 * (n * m * m + ss);
+    if !(varies(saa, ma) && varies(sbb, mr)) || (sab / (saa * sbb).sqrt()).abs() < 0.9 {
         return None;
     }
     let peak = ay.iter().fold(0.0f64, |m, v| m.max(v.abs()));

@@ -126,13 +126,19 @@ pub fn scan(path: &Path, bytes: &[u8]) -> Result<Vec<VarInfo>> {
 /// Lists the variables of a file on disk from their headers ([`scan`]).
 pub fn list(path: &Path) -> Result<Vec<VarInfo>> {
     let bytes = read_bytes(path)?;
-    scan(path, &bytes)
+    vdyn_mat::scan_owned(bytes, &limits()).map_err(|e| error(path, e))
 }
 
-/// Reads a MAT file: scans it and decodes its real numeric variables, each inflated once.
+/// Reads a MAT file: scans it and decodes its real numeric variables, each inflated once;
+/// an HDF5 file's bytes are handed to the HDF5 reader, not copied.
 pub fn read(path: &Path) -> Result<MatContents> {
     let bytes = read_bytes(path)?;
-    read_from_bytes(path, &bytes)
+    let file = vdyn_mat::read_owned(bytes, &limits()).map_err(|e| error(path, e))?;
+    Ok(MatContents {
+        path: path.to_path_buf(),
+        vars: file.vars.clone(),
+        file,
+    })
 }
 
 /// [`read`] on bytes already in memory (`path` only names them in errors).

@@ -85,9 +85,10 @@ fn matlab_class(name: &str) -> MatClass {
     }
 }
 
-/// Lists (and with `data` reads) every variable of an HDF5 MAT file.
-pub(crate) fn read(bytes: &[u8], data: bool, limits: &Limits) -> Result<Vec<Scanned>> {
-    let file = File::from_bytes(bytes.to_vec()).map_err(corrupt)?;
+/// Lists (and with `data` reads) every variable of an HDF5 MAT file held in `bytes`, which
+/// the HDF5 reader takes over (no copy of the file is made).
+pub(crate) fn read(bytes: Vec<u8>, data: bool, limits: &Limits) -> Result<Vec<Scanned>> {
+    let file = File::from_bytes(bytes).map_err(corrupt)?;
     let mut out = Vec::new();
     let mut w = Walk {
         data,

@@ -161,6 +161,45 @@ fn parse_header(body: &[u8], big: bool) -> Option<Header> {
     })
 }
 
+/// Bytes per element of a numeric data type (miINT8 .. miUINT64), None for others.
+fn width_of(ty: u32) -> Option<usize> {
+    Some(match ty {
+        1 | 2 => 1,
+        3 | 4 => 2,
+        5..=7 => 4,
+        9 | 12 | 13 => 8,
+        _ => return None,
+    })
+}
+
+/// Appends the values of `real` (whole elements of type `ty`) to `out` as f64.
+fn decode_into(ty: u32, big: bool, real: &[u8], out: &mut Vec<f64>) {
+    macro_rules! conv {
+        ($t:ty, $n:expr) => {
+            out.extend(real.chunks_exact($n).map(|ch| {
+                let a: [u8; $n] = ch.try_into().unwrap_or([0; $n]);
+                (if big {
+                    <$t>::from_be_bytes(a)
+                } else {
+                    <$t>::from_le_bytes(a)
+                }) as f64
+            }))
+        };
+    }
+    match ty {
+        1 => out.extend(real.iter().map(|&b| b as i8 as f64)),
+        2 => out.extend(real.iter().map(|&b| b as f64)),
+        3 => conv!(i16, 2),
+        4 => conv!(u16, 2),
+        5 => conv!(i32, 4),
+        6 => conv!(u32, 4),
+        7 => conv!(f32, 4),
+        9 => conv!(f64, 8),
+        12 => conv!(i64, 8),
+        _ => conv!(u64, 8),
+    }
+}
+
 /// Decodes the real part of a numeric miMATRIX body as f64. `None` means malformed (a real
 /// part of the wrong size or type).
 fn decode_real(body: &[u8], h: &Header, big: bool) -> Option<Vec<f64>> {
@@ -171,43 +210,57 @@ fn decode_real(body: &[u8], h: &Header, big: bool) -> Option<Vec<f64>> {
         big,
     };
     let (ty, real) = c.element()?;
-    let width = match ty {
-        1 | 2 => 1,
-        3 | 4 => 2,
-        5..=7 => 4,
-        9 | 12 | 13 => 8,
-        _ => return None,
-    };
+    let width = width_of(ty)?;
     if real.len() != numel.checked_mul(width)? {
         return None;
     }
-    macro_rules! conv {
-        ($t:ty, $n:expr) => {
-            real.chunks_exact($n)
-                .map(|ch| {
-                    let a: [u8; $n] = ch.try_into().unwrap_or([0; $n]);
-                    (if big {
-                        <$t>::from_be_bytes(a)
-                    } else {
-                        <$t>::from_le_bytes(a)
-                    }) as f64
-                })
-                .collect()
-        };
-    }
-    Some(match ty {
-        1 => real.iter().map(|&b| b as i8 as f64).collect(),
-        2 => real.iter().map(|&b| b as f64).collect(),
-        3 => conv!(i16, 2),
-        4 => conv!(u16, 2),
-        5 => conv!(i32, 4),
-        6 => conv!(u32, 4),
-        7 => conv!(f32, 4),
-        9 => conv!(f64, 8),
-        12 => conv!(i64, 8),
-        _ => conv!(u64, 8),
-    })
+    let mut out = Vec::with_capacity(numel);
+    decode_into(ty, big, real, &mut out);
+    Some(out)
 }
+
+/// Decodes the real part of a numeric miMATRIX whose first bytes are `head` (the header
+/// and the start of the data, cut anywhere) and whose rest comes from the inflater `z`:
+/// inflated in pieces of 64 KiB straight into the final vector, never as a whole. `None`
+/// means malformed or cut short.
+fn decode_streamed(head: &[u8], z: &mut impl Read, h: &Header, big: bool) -> Option<Vec<f64>> {
+    let numel = h.numel?;
+    let tag = head.get(h.rest..h.rest.checked_add(8)?)?;
+    let word = |k: usize| {
+        let a = [tag[k], tag[k + 1], tag[k + 2], tag[k + 3]];
+        if big {
+            u32::from_be_bytes(a)
+        } else {
+            u32::from_le_bytes(a)
+        }
+    };
+    let (ty, n) = (word(0), word(4) as usize);
+    let width = width_of(ty)?;
+    if ty >> 16 != 0 || n != numel.checked_mul(width)? {
+        return None;
+    }
+    let mut out = Vec::with_capacity(numel);
+    let mut pending: Vec<u8> = head[h.rest + 8..].iter().take(n).copied().collect();
+    let mut left = n - pending.len();
+    let mut buf = vec![0u8; 1 << 16];
+    loop {
+        let whole = pending.len() - pending.len() % width;
+        decode_into(ty, big, &pending[..whole], &mut out);
+        pending.drain(..whole);
+        if left == 0 {
+            break;
+        }
+        let want = left.min(buf.len());
+        let got = z.read(&mut buf[..want]).ok()?;
+        if got == 0 {
+            return None;
+        }
+        pending.extend_from_slice(&buf[..got]);
+        left -= got;
+    }
+    (out.len() == numel).then_some(out)
+}
+
 /// One walk over a file: its byte order, whether numbers are decoded, and what is left of
 /// the byte budget.
 struct Walk {
@@ -271,7 +324,7 @@ impl Walk {
     /// checked against the budget, then its header, whose dimensions are checked against
     /// the samples limit, and only then (with `data`) the rest, bounded by the declared
     /// size. Each variable is inflated at most once. None: it holds no miMATRIX.
-    fn inflate(&mut self, body: &[u8], offset: usize) -> Result<Option<Scanned>> {
+    fn inflate(&mut self, body: impl Read, offset: usize) -> Result<Option<Scanned>> {
         let big = self.big;
         let mut z = flate2::read::ZlibDecoder::new(body);
         let mut tag = [0u8; 8];
@@ -309,6 +362,17 @@ impl Walk {
             }));
         }
         let have = head.len() as u64;
+        if !is_struct && have < declared {
+            // A numeric variable: inflated straight into its vector.
+            let Some(values) = decode_streamed(&head, &mut z, &h, big) else {
+                return Err(self.truncated(offset));
+            };
+            return Ok(Some(Scanned {
+                info: h.info,
+                data: Some(values),
+                fields: Vec::new(),
+            }));
+        }
         let mut full = head;
         full.reserve_exact((declared - have) as usize);
         if (&mut z)

@@ -62,16 +62,21 @@ pub fn read_file(path: &Path, limits: &Limits) -> Result<Vec<u8>> {
     Ok(std::fs::read(path)?)
 }
 
+/// True for an HDF5 file: MATLAB v7.3 or Octave's `-hdf5`.
+fn is_hdf5(bytes: &[u8]) -> bool {
+    bytes.starts_with(HDF5_SIGNATURE)
+        || bytes.get(512..520) == Some(HDF5_SIGNATURE)
+        || bytes.starts_with(b"MATLAB 7.3")
+}
+
 /// Walks a file of either format; with `data`, decodes the real numeric variables too.
 fn walk(bytes: &[u8], data: bool, limits: &Limits) -> Result<Vec<Scanned>> {
     if bytes.is_empty() {
         return Err(Error::Empty);
     }
-    if bytes.starts_with(HDF5_SIGNATURE)
-        || bytes.get(512..520) == Some(HDF5_SIGNATURE)
-        || bytes.starts_with(b"MATLAB 7.3")
-    {
-        return hdf5::read(bytes, data, limits);
+    if is_hdf5(bytes) {
+        // The HDF5 reader owns the bytes it reads: a borrowed file is copied once.
+        return hdf5::read(bytes.to_vec(), data, limits);
     }
     if let Some(format) = other_format(bytes) {
         return Err(Error::NotMatFormat { format });
@@ -143,6 +148,24 @@ pub fn scan(bytes: &[u8], limits: &Limits) -> Result<Vec<VarInfo>> {
 /// Reads a MAT file: lists it and decodes its real numeric variables, each inflated once.
 pub fn read(bytes: &[u8], limits: &Limits) -> Result<MatFile> {
     Ok(MatFile::from_scanned(walk(bytes, true, limits)?))
+}
+
+/// [`read`] of a file's bytes handed over: an HDF5 file is read without a copy of its bytes
+/// (they are freed when the variables are read), a Level 5 file as by [`read`].
+pub fn read_owned(bytes: Vec<u8>, limits: &Limits) -> Result<MatFile> {
+    if !bytes.is_empty() && is_hdf5(&bytes) {
+        return Ok(MatFile::from_scanned(hdf5::read(bytes, true, limits)?));
+    }
+    read(&bytes, limits)
+}
+
+/// [`scan`] of a file's bytes handed over (no copy of an HDF5 file's bytes).
+pub fn scan_owned(bytes: Vec<u8>, limits: &Limits) -> Result<Vec<VarInfo>> {
+    if !bytes.is_empty() && is_hdf5(&bytes) {
+        let s = hdf5::read(bytes, false, limits)?;
+        return Ok(s.into_iter().map(|s| s.info).collect());
+    }
+    scan(&bytes, limits)
 }
 
 #[cfg(test)]

@@ -294,7 +294,8 @@ mod tests {
     #[test]
     fn a_range_without_a_stored_count_counts_as_octave_does() {
         // 0:0.1:0.3 has 4 elements although (0.3 - 0)/0.1 is 2.9999999999999996.
-        assert!((0.3f64 - 0.0) / 0.1 < 3.0);
+        let (limit, inc) = (0.3f64, 0.1f64);
+        assert!(limit / inc < 3.0);
         assert_eq!(range_count(0.0, 0.3, 0.1), 4);
         assert_eq!(range_count(0.0, 2.99, 0.01), 300);
         assert_eq!(range_count(5.0, 1.0, -1.0), 5);
