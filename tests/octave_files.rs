@@ -204,3 +204,25 @@ fn the_listing_s_columns_line_up_for_long_dotted_names() {
     assert!(rows.iter().all(|l| at(l) == at(rows[0])), "{}", r.stdout);
     assert!(rows.iter().any(|l| l.contains("data.meas.delta_s")));
 }
+
+#[test]
+fn listing_from_disk_gives_what_scanning_the_whole_file_gives() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut n = 0;
+    for dir in ["data", "tests/fixtures/octave", "tests/fixtures/matlab"] {
+        for e in std::fs::read_dir(root.join(dir)).unwrap() {
+            let p = e.unwrap().path();
+            if p.extension()
+                .is_some_and(|x| x == "txt" || x == "md" || x == "toml" || x == "py" || x == "m")
+            {
+                continue;
+            }
+            let bytes = vdyn::io::mat::read_bytes(&p).unwrap();
+            let whole = vdyn::io::mat::scan(&p, &bytes).map_err(|e| e.to_string());
+            let disk = vdyn::io::mat::list(&p).map_err(|e| e.to_string());
+            assert_eq!(disk, whole, "{}", p.display());
+            n += 1;
+        }
+    }
+    assert!(n >= 30, "{n}");
+}

@@ -125,8 +125,7 @@ pub fn scan(path: &Path, bytes: &[u8]) -> Result<Vec<VarInfo>> {
 
 /// Lists the variables of a file on disk from their headers ([`scan`]).
 pub fn list(path: &Path) -> Result<Vec<VarInfo>> {
-    let bytes = read_bytes(path)?;
-    vdyn_mat::scan_owned(bytes, &limits()).map_err(|e| error(path, e))
+    vdyn_mat::scan_path(path, &limits()).map_err(|e| error(path, e))
 }
 
 /// Reads a MAT file: scans it and decodes its real numeric variables, each inflated once;

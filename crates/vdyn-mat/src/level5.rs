@@ -468,6 +468,89 @@ impl Walk {
 /// Deepest struct nesting read.
 pub const MAX_STRUCT_DEPTH: usize = 4;
 
+/// Lists a Level 5 file on disk from its variables' headers alone, reading at most 4 KiB of
+/// each (inflated) element and seeking past the rest, so that memory does not grow with the
+/// file. None: the file holds something this quick listing leaves to [`read`] (a struct,
+/// whose fields follow its header; an element cut short or malformed, whose precise error
+/// [`read`] gives; a top-level element of the small format).
+pub(crate) fn scan_file(f: &mut std::fs::File, limits: &Limits) -> Option<Vec<Scanned>> {
+    use std::io::{Seek, SeekFrom};
+    let len = f.metadata().ok()?.len();
+    let mut head = [0u8; 128];
+    f.read_exact(&mut head).ok()?;
+    if !head.starts_with(b"MATLAB 5.0 MAT-file") {
+        return None;
+    }
+    let big = match &head[126..128] {
+        b"IM" => false,
+        b"MI" => true,
+        _ => return None,
+    };
+    let mut budget = Budget::new(limits);
+    let mut out = Vec::new();
+    let mut pos = 128u64;
+    let word = |b: &[u8], k: usize| {
+        let a = [b[k], b[k + 1], b[k + 2], b[k + 3]];
+        if big {
+            u32::from_be_bytes(a)
+        } else {
+            u32::from_le_bytes(a)
+        }
+    };
+    while pos < len {
+        if len - pos < 8 {
+            return None;
+        }
+        f.seek(SeekFrom::Start(pos)).ok()?;
+        let mut tag = [0u8; 8];
+        f.read_exact(&mut tag).ok()?;
+        let (ty, n) = (word(&tag, 0), word(&tag, 4) as u64);
+        if ty >> 16 != 0 || pos + 8 + n > len {
+            return None;
+        }
+        let mut body = Vec::with_capacity(4096);
+        let declared = match ty {
+            MI_MATRIX => {
+                (&mut *f).take(n.min(4096)).read_to_end(&mut body).ok()?;
+                n
+            }
+            MI_COMPRESSED => {
+                let mut z = flate2::read::ZlibDecoder::new((&mut *f).take(n));
+                let mut t = [0u8; 8];
+                z.read_exact(&mut t).ok()?;
+                if word(&t, 0) != MI_MATRIX {
+                    return None;
+                }
+                let declared = word(&t, 4) as u64;
+                let _ = (&mut z).take(declared.min(4096)).read_to_end(&mut body);
+                declared
+            }
+            _ => 0,
+        };
+        pos += 8
+            + n
+            + if ty == MI_COMPRESSED {
+                0
+            } else {
+                (8 - n % 8) % 8
+            };
+        if ty != MI_MATRIX && ty != MI_COMPRESSED || declared == 0 {
+            continue;
+        }
+        let h = parse_header(&body, big)?;
+        if h.info.class == MatClass::Struct {
+            return None;
+        }
+        Walk::check(&mut budget, &h, declared).ok()?;
+        out.push(Scanned {
+            info: h.info,
+            data: None,
+            fields: Vec::new(),
+        });
+    }
+    Some(out)
+}
+
 /// Walks a Level 5 file's elements; with `data`, decodes the real numeric variables too.
 pub(crate) fn read(bytes: &[u8], data: bool, limits: &Limits) -> Result<Vec<Scanned>> {
     if bytes.len() < 128 || !bytes.starts_with(b"MATLAB 5.0 MAT-file") {

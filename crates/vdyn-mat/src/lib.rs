@@ -52,6 +52,15 @@ const HDF5_SIGNATURE: &[u8] = b"\x89HDF\r\n\x1a\n";
 /// Reads a file's bytes; a file larger than [`Limits::max_input_bytes`] is refused
 /// ([`Error::FileTooLarge`]) before it is read. Any file, not only MAT files.
 pub fn read_file(path: &Path, limits: &Limits) -> Result<Vec<u8>> {
+    let mut f = open(path, limits)?;
+    let mut bytes = Vec::new();
+    std::io::Read::read_to_end(&mut f, &mut bytes)?;
+    Ok(bytes)
+}
+
+/// Opens a file to read; a file larger than [`Limits::max_input_bytes`] is refused
+/// ([`Error::FileTooLarge`]). The one place the crate opens files.
+fn open(path: &Path, limits: &Limits) -> Result<std::fs::File> {
     let len = std::fs::metadata(path)?.len();
     if len > limits.max_input_bytes {
         return Err(Error::FileTooLarge {
@@ -59,7 +68,7 @@ pub fn read_file(path: &Path, limits: &Limits) -> Result<Vec<u8>> {
             limit: limits.max_input_bytes,
         });
     }
-    Ok(std::fs::read(path)?)
+    Ok(std::fs::File::open(path)?)
 }
 
 /// True for an HDF5 file: MATLAB v7.3 or Octave's `-hdf5`.
@@ -67,6 +76,17 @@ fn is_hdf5(bytes: &[u8]) -> bool {
     bytes.starts_with(HDF5_SIGNATURE)
         || bytes.get(512..520) == Some(HDF5_SIGNATURE)
         || bytes.starts_with(b"MATLAB 7.3")
+}
+
+/// Lists the variables of a MAT file on disk ([`scan`]): a Level 5 file without structs is
+/// listed from its variables' headers read from disk (at most 4 KiB of each), whatever its
+/// size; any other file is read ([`read_file`]) and scanned.
+pub fn scan_path(path: &Path, limits: &Limits) -> Result<Vec<VarInfo>> {
+    let mut f = open(path, limits)?;
+    if let Some(s) = level5::scan_file(&mut f, limits) {
+        return Ok(s.into_iter().map(|s| s.info).collect());
+    }
+    scan_owned(read_file(path, limits)?, limits)
 }
 
 /// Walks a file of either format; with `data`, decodes the real numeric variables too.
