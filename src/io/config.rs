@@ -22,38 +22,62 @@ pub fn load_toml<T: DeserializeOwned>(path: &Path) -> Result<T> {
     parse_toml(path, &text)
 }
 
-/// The text of a configuration file, size-checked; errors name the file.
+/// The text of a configuration file, read as a regular file through a reader bounded by
+/// [`MAX_TOML_BYTES`]; errors name the file.
 pub fn read_text(path: &Path) -> Result<String> {
-    check_size(path)?;
-    std::fs::read_to_string(path).map_err(|e| match e.kind() {
-        std::io::ErrorKind::NotFound => Error::file(
-            path,
-            "file not found",
-            "check the path (or --data-dir / --fits-dir)",
-        ),
-        _ => Error::file(
+    read_toml_text(
+        path,
+        "file not found",
+        "check the path (or --data-dir / --fits-dir)",
+    )
+}
+
+/// [`read_text`] with the words of a missing file (`missing`, `todo`) chosen by the caller.
+pub fn read_toml_text(path: &Path, missing: &str, todo: &str) -> Result<String> {
+    use crate::io::input::{self, ReadError};
+    let bytes = input::read_bounded(path, MAX_TOML_BYTES).map_err(|e| match e {
+        ReadError::Io(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            Error::file(path, missing, todo)
+        }
+        ReadError::Io(e) => Error::file(
             path,
             format!("cannot read file ({e})"),
             "check its permissions",
         ),
+        ReadError::NotRegular(kind) => {
+            Error::file(path, input::not_regular_text(kind), input::NOT_REGULAR_TODO)
+        }
+        ReadError::TooLarge { at_least } => too_large(path, at_least),
+    })?;
+    String::from_utf8(bytes).map_err(|e| {
+        Error::file(
+            path,
+            format!("not UTF-8 text (byte {})", e.utf8_error().valid_up_to()),
+            "save it as UTF-8 text",
+        )
     })
+}
+
+fn too_large(path: &Path, bytes: u64) -> Error {
+    Error::file(
+        path,
+        format!(
+            "{} is too large for a configuration file (at most {})",
+            crate::io::mat::bytes_text(bytes),
+            crate::io::mat::bytes_text(MAX_TOML_BYTES)
+        ),
+        "check that it is the right file",
+    )
 }
 
 /// Largest configuration or fit file vdyn reads [bytes]: a real one is a few kilobytes.
 pub const MAX_TOML_BYTES: u64 = 4 << 20;
 
-/// Refuses a TOML file larger than [`MAX_TOML_BYTES`] before reading it.
+/// Refuses a TOML file larger than [`MAX_TOML_BYTES`] before reading it (by its metadata:
+/// [`read_text`] does not rely on it).
 pub fn check_size(path: &Path) -> Result<()> {
     match std::fs::metadata(path) {
-        Ok(m) if m.len() > MAX_TOML_BYTES => Err(Error::file(
-            path,
-            format!(
-                "{} is too large for a configuration file (at most {})",
-                crate::io::mat::bytes_text(m.len()),
-                crate::io::mat::bytes_text(MAX_TOML_BYTES)
-            ),
-            "check that it is the right file",
-        )),
+        Ok(m) if m.len() > MAX_TOML_BYTES => Err(too_large(path, m.len())),
         _ => Ok(()),
     }
 }

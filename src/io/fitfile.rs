@@ -535,15 +535,11 @@ fn missing(path: &Path, name: &str, cmd: &str) -> Error {
 }
 
 fn read_text(path: &Path) -> Result<String> {
-    crate::io::config::check_size(path)?;
-    std::fs::read_to_string(path).map_err(|e| match e.kind() {
-        std::io::ErrorKind::NotFound => Error::file(
-            path,
-            "fit file not found",
-            "run `vdyn fit cornering --case <case>` first (or give --params FILE)",
-        ),
-        _ => Error::file(path, format!("cannot read ({e})"), "check its permissions"),
-    })
+    crate::io::config::read_toml_text(
+        path,
+        "fit file not found",
+        "run `vdyn fit cornering --case <case>` first (or give --params FILE)",
+    )
 }
 
 /// The schema version a fit file's text declares (None: none, an older vdyn's file).

@@ -104,10 +104,25 @@ pub fn error(path: &Path, e: vdyn_mat::Error) -> Error {
     Error::file(path, what, hint(&e))
 }
 
-/// Reads a file's bytes (any file), mapping I/O errors to input errors that name the file;
-/// a file larger than the input limit is refused before it is read.
+/// Reads a file's bytes (any regular file, through [`crate::io::input::read_bounded`]),
+/// mapping I/O errors to input errors that name the file; a file larger than the input
+/// limit is refused, whatever its metadata says.
 pub fn read_bytes(path: &Path) -> Result<Vec<u8>> {
-    vdyn_mat::read_file(path, &limits()).map_err(|e| error(path, e))
+    use crate::io::input::{self, ReadError};
+    let limit = limits().max_input_bytes;
+    input::read_bounded(path, limit).map_err(|e| match e {
+        ReadError::Io(source) => error(path, vdyn_mat::Error::Io { source }),
+        ReadError::NotRegular(kind) => {
+            Error::file(path, input::not_regular_text(kind), input::NOT_REGULAR_TODO)
+        }
+        ReadError::TooLarge { at_least } => error(
+            path,
+            vdyn_mat::Error::FileTooLarge {
+                bytes: at_least,
+                limit,
+            },
+        ),
+    })
 }
 
 /// Lists the variables of a MAT file from their headers (`path` only names them in

@@ -4,6 +4,7 @@ pub mod atomic;
 pub mod config;
 pub mod fitfile;
 pub mod handling;
+pub mod input;
 pub mod mat;
 pub mod names;
 pub mod road;
