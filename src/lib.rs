@@ -7,7 +7,7 @@
 //!
 //! A module uses only modules below it (checked by tests/architecture.rs): [`cli`] →
 //! [`report`] → [`plot`] → [`study`] → [`synth`] → [`io`] → [`ident`] → [`model`] |
-//! [`signal`] | [`measurement`] → [`stats`] | [`units`] → [`lti`]; [`error`] and
+//! [`signal`] | [`measurement`] → [`stats`] | [`units`] | [`plausible`] → [`lti`]; [`error`] and
 //! [`parallel`] are leaves.
 
 pub mod cli;
@@ -18,6 +18,7 @@ pub mod lti;
 pub mod measurement;
 pub mod model;
 pub mod parallel;
+pub mod plausible;
 pub mod plot;
 pub mod report;
 pub mod signal;

@@ -2,7 +2,7 @@
 //! down the layer order of ARCHITECTURE.md, never up or sideways.
 //!
 //!     cli → report → plot → study → synth → io → ident → model | signal | measurement
-//!         → stats | units → lti;  error and parallel are leaves anyone may use.
+//!         → stats | units | plausible → lti;  error and parallel are leaves anyone may use.
 //!
 //! Modules on one layer (model, signal, measurement; stats, units) do not use each other.
 //! Code under `#[cfg(test)] mod … { }` may reach anywhere (tests build fixtures with synth)
@@ -14,7 +14,7 @@ use std::path::{Path, PathBuf};
 /// The layers, lowest first.
 const LAYERS: &[&[&str]] = &[
     &["lti"],
-    &["stats", "units"],
+    &["stats", "units", "plausible"],
     &["model", "signal", "measurement"],
     &["ident"],
     &["io"],

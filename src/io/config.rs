@@ -1,10 +1,12 @@
 //! Typed, validated configuration files: `vehicle.toml`, `halfcar.toml`, `brush.toml`.
 //!
-//! Every file is read with unknown keys refused (a typo must not silently fall back to a
-//! default), every physical quantity checked to be finite and positive, and every error names
-//! the file and the key.
+//! Every file is read as a regular file through a bounded reader ([`crate::io::input`]),
+//! with unknown keys refused (a typo must not silently fall back to a default, also inside
+//! a `[channels]` entry), every physical quantity checked against its plausible range
+//! ([`crate::plausible`]), and every error names the file, the key, the value and its range.
 
 use crate::error::{Error, Result};
+use crate::plausible;
 use indexmap::IndexMap;
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
@@ -159,20 +161,20 @@ pub struct RollTable {
 
 impl RollTable {
     fn validate(&self, path: &Path, table: &str) -> Result<()> {
+        let src = path.display().to_string();
         if let Some(h) = self.h {
-            positive(path, &format!("{table}.h"), h)?;
+            plausible::ROLL_ARM.check(&src, &format!("{table}.h"), h)?;
         }
         if let Some(i) = self.ixx {
-            positive(path, &format!("{table}.ixx"), i)?;
+            plausible::ROLL_INERTIA.check(&src, &format!("{table}.ixx"), i)?;
         }
         if let Some(s) = self.sprung_mass_share {
-            if !(s.is_finite() && s > 0.0 && s <= 1.0) {
-                return Err(Error::file(
-                    path,
-                    format!("{table}.sprung_mass_share = {s} must be in (0, 1]"),
-                    "give the sprung mass as a share of the case's mass",
-                ));
-            }
+            plausible::SPRUNG_SHARE.check_or(
+                &src,
+                &format!("{table}.sprung_mass_share"),
+                s,
+                "give the sprung mass as a share of the case's mass",
+            )?;
         }
         Ok(())
     }
@@ -213,9 +215,10 @@ pub struct CaseMasses {
 }
 
 /// One entry of `[channels]`: a variable name, or a name with a scale factor that converts
-/// the stored values to SI (`{ name = "SWA_deg", scale = 0.017453292519943295 }`).
+/// the stored values to SI (`{ name = "SWA_deg", scale = 0.017453292519943295 }`). A key
+/// other than `name` and `scale` (a typo such as `scal`) is refused, never ignored.
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
-#[serde(untagged)]
+#[serde(untagged, try_from = "RawChannel")]
 pub enum ChannelSpec {
     /// Another variable name, SI units.
     Name(String),
@@ -223,10 +226,45 @@ pub enum ChannelSpec {
     Scaled {
         /// Variable name in the file.
         name: String,
-        /// Factor to SI units.
-        #[serde(default = "one")]
+        /// Factor to SI units (1 when not given).
         scale: f64,
     },
+}
+
+/// A `[channels]` entry as written, before its keys are checked.
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum RawChannel {
+    Name(String),
+    Table(BTreeMap<String, toml::Value>),
+}
+
+impl TryFrom<RawChannel> for ChannelSpec {
+    type Error = String;
+    fn try_from(raw: RawChannel) -> std::result::Result<Self, String> {
+        let mut t = match raw {
+            RawChannel::Name(n) => return Ok(ChannelSpec::Name(n)),
+            RawChannel::Table(t) => t,
+        };
+        if let Some(k) = t.keys().find(|k| !["name", "scale"].contains(&k.as_str())) {
+            return Err(format!(
+                "unknown key `{}` in a [channels] entry: its keys are `name` and `scale`",
+                k.escape_debug()
+            ));
+        }
+        let name = match t.remove("name") {
+            Some(toml::Value::String(n)) => n,
+            Some(v) => return Err(format!("`name` = {v} is not a string")),
+            None => return Err("a [channels] entry needs `name` (the variable's name)".into()),
+        };
+        let scale = match t.remove("scale") {
+            None => one(),
+            Some(toml::Value::Float(f)) => f,
+            Some(toml::Value::Integer(i)) => i as f64,
+            Some(v) => return Err(format!("`scale` = {v} is not a number")),
+        };
+        Ok(ChannelSpec::Scaled { name, scale })
+    }
 }
 
 fn one() -> f64 {
@@ -261,10 +299,15 @@ impl VehicleFile {
         Ok(v)
     }
 
-    /// Checks every value.
+    /// Checks every value against its plausible range ([`crate::plausible`]).
     pub fn validate(&self, path: &Path) -> Result<()> {
-        positive(path, "vehicle.wheelbase", self.vehicle.wheelbase)?;
-        positive(path, "vehicle.steering_ratio", self.vehicle.steering_ratio)?;
+        let src = path.display().to_string();
+        plausible::WHEELBASE.check(&src, "vehicle.wheelbase", self.vehicle.wheelbase)?;
+        plausible::STEERING_RATIO.check(
+            &src,
+            "vehicle.steering_ratio",
+            self.vehicle.steering_ratio,
+        )?;
         if self.cases.is_empty() {
             return Err(Error::file(
                 path,
@@ -272,22 +315,19 @@ impl VehicleFile {
                 "add at least one case with front_axle_mass and rear_axle_mass",
             ));
         }
-        let src = path.display().to_string();
         for (name, c) in &self.cases {
             crate::io::names::check(
                 &src,
                 &format!("[cases.{}]: case name", name.escape_debug()),
                 name,
             )?;
-            positive(
-                path,
-                &format!("cases.{name}.front_axle_mass"),
-                c.front_axle_mass,
-            )?;
-            positive(
-                path,
-                &format!("cases.{name}.rear_axle_mass"),
-                c.rear_axle_mass,
+            let key = |k: &str| format!("cases.{name}.{k}");
+            plausible::AXLE_MASS.check(&src, &key("front_axle_mass"), c.front_axle_mass)?;
+            plausible::AXLE_MASS.check(&src, &key("rear_axle_mass"), c.rear_axle_mass)?;
+            plausible::VEHICLE_MASS.check(
+                &src,
+                &format!("cases.{name}: front_axle_mass + rear_axle_mass"),
+                c.front_axle_mass + c.rear_axle_mass,
             )?;
             if let Some(r) = &c.roll {
                 r.validate(path, &format!("cases.{name}.roll"))?;
@@ -306,13 +346,12 @@ impl VehicleFile {
             }
             crate::io::names::check(&src, &format!("channels.{key}: variable"), spec.name())?;
             let s = spec.scale();
-            if !(s.is_finite() && s != 0.0) {
-                return Err(Error::file(
-                    path,
-                    format!("channels.{key}.scale = {s} must be finite and non-zero"),
-                    "set the factor that converts the stored values to SI units",
-                ));
-            }
+            plausible::CHANNEL_SCALE.check_or(
+                &src,
+                &format!("|channels.{key}.scale|"),
+                s.abs(),
+                "set the factor that converts the stored values to SI units",
+            )?;
         }
         Ok(())
     }
@@ -383,22 +422,24 @@ pub fn load_halfcar(path: &Path) -> Result<HalfCarParams> {
     Ok(f.halfcar)
 }
 
-/// Checks every half-car value, including that the unsprung masses are lighter than the
-/// corners.
+/// Checks every half-car value against its plausible range ([`crate::plausible`]),
+/// including that the unsprung masses are lighter than the corners.
 pub fn validate_halfcar(h: &HalfCarParams, path: &Path) -> Result<()> {
-    let p = |k: &str, v: f64| positive(path, &format!("halfcar.{k}"), v);
-    p("wheelbase", h.wheelbase)?;
-    p("corner_mass_front", h.corner_mass_front)?;
-    p("corner_mass_rear", h.corner_mass_rear)?;
-    p("pitch_inertia", h.pitch_inertia)?;
-    p("unsprung_mass_front", h.unsprung_mass_front)?;
-    p("unsprung_mass_rear", h.unsprung_mass_rear)?;
-    p("spring_front", h.spring_front)?;
-    p("spring_rear", h.spring_rear)?;
-    p("damper_front", h.damper_front)?;
-    p("damper_rear", h.damper_rear)?;
-    p("tyre_stiffness", h.tyre_stiffness)?;
-    p("gravity", h.gravity)?;
+    use crate::plausible::*;
+    let src = path.display().to_string();
+    let p = |r: &Range, k: &str, v: f64| r.check(&src, &format!("halfcar.{k}"), v);
+    p(&WHEELBASE, "wheelbase", h.wheelbase)?;
+    p(&CORNER_MASS, "corner_mass_front", h.corner_mass_front)?;
+    p(&CORNER_MASS, "corner_mass_rear", h.corner_mass_rear)?;
+    p(&PITCH_INERTIA, "pitch_inertia", h.pitch_inertia)?;
+    p(&UNSPRUNG_MASS, "unsprung_mass_front", h.unsprung_mass_front)?;
+    p(&UNSPRUNG_MASS, "unsprung_mass_rear", h.unsprung_mass_rear)?;
+    p(&SPRING_STIFFNESS, "spring_front", h.spring_front)?;
+    p(&SPRING_STIFFNESS, "spring_rear", h.spring_rear)?;
+    p(&DAMPING, "damper_front", h.damper_front)?;
+    p(&DAMPING, "damper_rear", h.damper_rear)?;
+    p(&TYRE_VERTICAL_STIFFNESS, "tyre_stiffness", h.tyre_stiffness)?;
+    p(&GRAVITY, "gravity", h.gravity)?;
     if h.unsprung_mass_front >= h.corner_mass_front || h.unsprung_mass_rear >= h.corner_mass_rear {
         return Err(Error::file(
             path,
@@ -422,11 +463,13 @@ pub fn load_brush(path: &Path) -> Result<BrushParams> {
     Ok(f.brush)
 }
 
-/// Checks every brush value.
+/// Checks every brush value against its plausible range ([`crate::plausible`]).
 pub fn validate_brush(b: &BrushParams, path: &Path) -> Result<()> {
-    positive(path, "brush.r_f", b.r_f)?;
-    positive(path, "brush.c_z", b.c_z)?;
-    positive(path, "brush.c_p", b.c_p)?;
-    positive(path, "brush.mu", b.mu)?;
-    positive(path, "brush.contact_scale", b.contact_scale)
+    use crate::plausible::*;
+    let src = path.display().to_string();
+    TYRE_RADIUS.check(&src, "brush.r_f", b.r_f)?;
+    TYRE_VERTICAL_STIFFNESS.check(&src, "brush.c_z", b.c_z)?;
+    TREAD_STIFFNESS.check(&src, "brush.c_p", b.c_p)?;
+    FRICTION.check(&src, "brush.mu", b.mu)?;
+    CONTACT_SCALE.check(&src, "brush.contact_scale", b.contact_scale)
 }

@@ -614,7 +614,7 @@ impl FitFile {
             pos("relaxation.izz.value", r.izz.value)?;
             pos("relaxation.k.value", r.k.value)?;
         }
-        Ok(())
+        crate::io::fitcheck::check(self, path)
     }
 }
 

@@ -2,6 +2,7 @@
 
 pub mod atomic;
 pub mod config;
+pub mod fitcheck;
 pub mod fitfile;
 pub mod handling;
 pub mod input;

@@ -16,7 +16,9 @@ fn fit_file(path: &Path, case: &str) -> Result<FitFile> {
             format!("run `vdyn fit cornering --case {case}` first"),
         ));
     }
-    FitFile::load(path)
+    let f = FitFile::load(path)?;
+    crate::io::fitcheck::check_case(&f, path, case)?;
+    Ok(f)
 }
 
 /// Single-track parameters (Izz = 1) from `[vehicle]` and `[cornering]` of a fit file.

@@ -1,0 +1,149 @@
+//! The values of a fit file checked before any model uses them: each against its plausible
+//! range ([`crate::plausible`]) and against the others it must agree with.
+//!
+//! Consistency (every relation holds to rounding in a file vdyn wrote, so the tolerance is
+//! [`REL_TOL`] = 1e-6 relative, a millimetre on 1 km; a hand edit of one value breaks it):
+//! - `[vehicle]`: m = m_front + m_rear, a = l·m_rear/m, b = l·m_front/m, hence a + b = l;
+//! - `[relaxation]`: one σ per axle, σ_i·k = C_i of `[cornering]` (σ is stored beside k
+//!   and C, so an edit of σ alone would change only the nonlinear model);
+//! - `[meta] case` is the case the command asked for ([`check_case`]).
+
+use crate::error::Result;
+use crate::io::fitfile::{AxleCurveSection, FitFile};
+use crate::model::single_track::VehicleCase;
+use crate::plausible::{self, Range};
+use std::path::Path;
+
+/// Relative tolerance of the consistency relations.
+pub const REL_TOL: f64 = 1e-6;
+
+/// What to do about an implausible or inconsistent fit file.
+pub const TODO: &str =
+    "re-run the `vdyn fit` command that writes it instead of editing the file (SI units: kg, m, N/rad)";
+
+/// Checks every value a model takes from the fit file `path`.
+pub fn check(f: &FitFile, path: &Path) -> Result<()> {
+    let src = path.display().to_string();
+    let ck = |r: &Range, key: &str, v: f64| r.check_or(&src, key, v, TODO);
+    let agree = |what: &str, x: f64, y: f64| {
+        plausible::agree(&src, what, x, y, REL_TOL * y.abs(), TODO)
+    };
+    if let Some(v) = &f.vehicle {
+        ck(&plausible::VEHICLE_MASS, "vehicle.mass", v.mass)?;
+        ck(&plausible::AXLE_MASS, "vehicle.front_axle_mass", v.front_axle_mass)?;
+        ck(&plausible::AXLE_MASS, "vehicle.rear_axle_mass", v.rear_axle_mass)?;
+        ck(&plausible::WHEELBASE, "vehicle.wheelbase", v.wheelbase)?;
+        ck(&plausible::CG_DISTANCE, "vehicle.a", v.a)?;
+        ck(&plausible::CG_DISTANCE, "vehicle.b", v.b)?;
+        ck(&plausible::STEERING_RATIO, "vehicle.steering_ratio", v.steering_ratio)?;
+        let scales = VehicleCase {
+            case: f.meta.case.clone(),
+            wheelbase: v.wheelbase,
+            steering_ratio: v.steering_ratio,
+            front_axle_mass: v.front_axle_mass,
+            rear_axle_mass: v.rear_axle_mass,
+        };
+        agree(
+            "vehicle.mass = front_axle_mass + rear_axle_mass",
+            v.mass,
+            scales.mass(),
+        )?;
+        agree("vehicle.a + vehicle.b = wheelbase", v.a + v.b, v.wheelbase)?;
+        agree("vehicle.a = wheelbase · rear_axle_mass / mass", v.a, scales.a())?;
+    }
+    if let Some(c) = &f.cornering {
+        ck(&plausible::CORNERING_STIFFNESS, "cornering.c1.value", c.c1.value)?;
+        ck(&plausible::CORNERING_STIFFNESS, "cornering.c2.value", c.c2.value)?;
+        finite(&src, "cornering.covariance_c1_c2", c.covariance_c1_c2.as_flattened())?;
+    }
+    if let Some(y) = &f.yaw_inertia {
+        ck(&plausible::YAW_INERTIA, "yaw_inertia.izz.value", y.izz.value)?;
+    }
+    if let Some(r) = &f.relaxation {
+        ck(&plausible::YAW_INERTIA, "relaxation.izz.value", r.izz.value)?;
+        ck(&plausible::LATERAL_STIFFNESS, "relaxation.k.value", r.k.value)?;
+        if let Some(c) = &f.cornering {
+            let k = r.k.value;
+            agree(
+                "relaxation.sigma1 · relaxation.k = cornering.c1",
+                r.sigma1.value * k,
+                c.c1.value,
+            )?;
+            agree(
+                "relaxation.sigma2 · relaxation.k = cornering.c2",
+                r.sigma2.value * k,
+                c.c2.value,
+            )?;
+        }
+    }
+    if let Some(a) = &f.axle {
+        axle(&src, "axle.front", &a.front)?;
+        axle(&src, "axle.rear", &a.rear)?;
+        let ss = &plausible::CORNERING_STIFFNESS;
+        ck(ss, "axle.small_signal_c1.value", a.small_signal_c1.value)?;
+        ck(ss, "axle.small_signal_c2.value", a.small_signal_c2.value)?;
+    }
+    if let Some(r) = &f.roll {
+        ck(&plausible::YAW_INERTIA, "roll.izz.value", r.izz.value)?;
+        ck(&plausible::VEHICLE_MASS, "roll.sprung_mass", r.sprung_mass)?;
+        ck(&plausible::ROLL_ARM, "roll.h", r.h)?;
+        ck(&plausible::ROLL_INERTIA, "roll.ixx", r.ixx)?;
+        if let Some(k) = &r.k {
+            ck(&plausible::LATERAL_STIFFNESS, "roll.k.value", k.value)?;
+        }
+    }
+    if let Some(b) = &f.brush {
+        crate::io::config::validate_brush(&b.params, path)?;
+    }
+    Ok(())
+}
+
+/// One axle characteristic of `[axle]`: every parameter finite, the known ones in range.
+fn axle(src: &str, table: &str, a: &AxleCurveSection) -> Result<()> {
+    for (name, &v) in &a.parameters {
+        let key = format!("{table}.parameters.{name}");
+        let range = match name.as_str() {
+            "B" => Some(&plausible::MF_B),
+            "C" => Some(&plausible::MF_C),
+            "D" => Some(&plausible::MF_D),
+            "E" => Some(&plausible::MF_E),
+            "c_p" => Some(&plausible::TREAD_STIFFNESS),
+            "mu" => Some(&plausible::FRICTION),
+            _ => None,
+        };
+        match range {
+            Some(r) => r.check_or(src, &key, v, TODO)?,
+            None => finite(src, &key, &[v])?,
+        }
+    }
+    if let Some(fz) = a.fz_tyre {
+        plausible::WHEEL_LOAD.check_or(src, &format!("{table}.fz_tyre"), fz, TODO)?;
+    }
+    Ok(())
+}
+
+fn finite(src: &str, key: &str, v: &[f64]) -> Result<()> {
+    match v.iter().find(|x| !x.is_finite()) {
+        None => Ok(()),
+        Some(x) => Err(crate::error::Error::input(
+            src,
+            format!("{key} = {x} is not a finite number"),
+            TODO,
+        )),
+    }
+}
+
+/// Checks that the fit file `path` is the one of `case`: its `[meta] case` names it.
+pub fn check_case(f: &FitFile, path: &Path, case: &str) -> Result<()> {
+    if f.meta.case == case {
+        return Ok(());
+    }
+    Err(crate::error::Error::file(
+        path,
+        format!(
+            "[meta] case = \"{}\", but it is read for case '{case}'",
+            f.meta.case.escape_debug()
+        ),
+        format!("give the fit file of case '{case}' (or run `vdyn fit cornering --case {case}`)"),
+    ))
+}
