@@ -195,13 +195,7 @@ pub const LATERAL_STIFFNESS: Range = r(
     "fit files `relaxation.k`, `roll.k`",
 );
 /// Free radius of a tyre.
-pub const TYRE_RADIUS: Range = r(
-    "a tyre radius",
-    "m",
-    0.05,
-    2.0,
-    "brush.toml `r_f`",
-);
+pub const TYRE_RADIUS: Range = r("a tyre radius", "m", 0.05, 2.0, "brush.toml `r_f`");
 /// Tread element stiffness per unit length of the brush model.
 pub const TREAD_STIFFNESS: Range = r(
     "a tread stiffness",
@@ -296,14 +290,14 @@ pub const SPEED_KMH: Range = r(
     "km/h",
     0.5,
     500.0,
-    "`sim --speed`, `eigen --speeds`, `halfcar step|road|optimise --speed`",
+    "`sim --speed`, `eigen --speeds`, `halfcar step`, `road`, `optimise --speed`",
 );
 /// Duration of a simulation.
 pub const DURATION: Range = r(
     "a simulated duration",
     "s",
     0.001,
-    3600.0,
+    600.0,
     "`halfcar flat --duration`",
 );
 /// Length of a road or a distance along it.
@@ -315,13 +309,7 @@ pub const ROAD_LENGTH: Range = r(
     "`halfcar road --length`, `halfcar step --at`",
 );
 /// Height of a road step.
-pub const STEP_HEIGHT: Range = r(
-    "a step height",
-    "m",
-    0.0001,
-    1.0,
-    "`halfcar step --height`",
-);
+pub const STEP_HEIGHT: Range = r("a step height", "m", 0.0001, 1.0, "`halfcar step --height`");
 /// Factor from a channel's stored values to SI units (its magnitude; the sign may flip).
 pub const CHANNEL_SCALE: Range = r(
     "a channel scale factor (its magnitude)",
@@ -380,18 +368,27 @@ impl Range {
         v.is_finite() && v >= self.min && v <= self.max
     }
 
-    /// "[50, 100000] kg".
+    /// "[50, 100000] kg" ("[1, 60]" for a unitless quantity).
     pub fn text(&self) -> String {
-        format!("[{}, {}] {}", num(self.min), num(self.max), self.unit)
+        let unit = if self.unit == "-" {
+            String::new()
+        } else {
+            format!(" {}", self.unit)
+        };
+        format!("[{}, {}]{unit}", num(self.min), num(self.max))
     }
 
-    /// What is wrong with `key = v`, or None when it is plausible.
-    pub fn fault(&self, key: &str, v: f64) -> Option<String> {
+    /// What is wrong with the value `v` ("1e300 kg is outside the plausible range of a
+    /// vehicle mass, [50, 100000] kg"), or None when it is plausible.
+    pub fn value_fault(&self, v: f64) -> Option<String> {
         if self.contains(v) {
             return None;
         }
-        let unit = if self.unit == "-" { "" } else { self.unit };
-        let sep = if unit.is_empty() { "" } else { " " };
+        let unit = if self.unit == "-" {
+            String::new()
+        } else {
+            format!(" {}", self.unit)
+        };
         // "not positive" said in words where the range excludes zero and below.
         let not = if v <= 0.0 && self.min > 0.0 {
             "is not positive, "
@@ -399,11 +396,16 @@ impl Range {
             "is "
         };
         Some(format!(
-            "{key} = {}{sep}{unit} {not}outside the plausible range of {}, {}",
+            "{}{unit} {not}outside the plausible range of {}, {}",
             num(v),
             self.quantity,
             self.text()
         ))
+    }
+
+    /// What is wrong with `key = v`, or None when it is plausible.
+    pub fn fault(&self, key: &str, v: f64) -> Option<String> {
+        self.value_fault(v).map(|f| format!("{key} = {f}"))
     }
 
     /// Checks `key = v` of `source` (a file or an option); the error's hint is `todo`.
@@ -421,7 +423,7 @@ impl Range {
 
     /// Checks an option's value: the error names the option.
     pub fn check_option(&self, option: &str, v: f64) -> Result<()> {
-        match self.fault(option, v) {
+        match self.value_fault(v) {
             None => Ok(()),
             Some(what) => Err(Error::input(
                 option,
@@ -515,20 +517,26 @@ mod tests {
         assert_eq!(e.exit_code(), 2);
         assert_eq!(e.to_string(), format!("fits/loaded.toml: vehicle.mass = 1e300 kg is outside the plausible range of a vehicle mass, [50, 100000] kg — {CHECK_UNIT}"));
         let e = SPEED_KMH.check_option("--speed", 1e-9).unwrap_err();
-        assert_eq!(e.to_string(), "--speed: --speed = 1e-9 km/h is outside the plausible range of a vehicle speed, [0.5, 500] km/h — give a value in [0.5, 500] km/h");
+        assert_eq!(e.to_string(), "--speed: 1e-9 km/h is outside the plausible range of a vehicle speed, [0.5, 500] km/h — give a value in [0.5, 500] km/h");
         // A unitless quantity prints no unit after its value.
         assert_eq!(
             STEERING_RATIO.fault("steering_ratio", 1e300).unwrap(),
-            "steering_ratio = 1e300 is outside the plausible range of a steering ratio, [1, 60] -"
+            "steering_ratio = 1e300 is outside the plausible range of a steering ratio, [1, 60]"
         );
         // Zero and below are said to be not positive.
-        assert!(AXLE_MASS.fault("m", -800.0).unwrap().contains("-800 kg is not positive, outside"));
+        assert!(AXLE_MASS
+            .fault("m", -800.0)
+            .unwrap()
+            .contains("-800 kg is not positive, outside"));
     }
 
     #[test]
     fn every_range_is_ordered_finite_and_documented() {
         for r in ALL {
-            assert!(r.min.is_finite() && r.max.is_finite() && r.min < r.max, "{r:?}");
+            assert!(
+                r.min.is_finite() && r.max.is_finite() && r.min < r.max,
+                "{r:?}"
+            );
         }
         // A cornering stiffness of 100 kN/rad typed in kN/rad falls out of the range.
         assert!(CORNERING_STIFFNESS.contains(100e3) && !CORNERING_STIFFNESS.contains(100.0));

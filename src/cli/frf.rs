@@ -320,11 +320,23 @@ pub struct EigenArgs {
     #[arg(long)]
     pub case: Vec<String>,
     /// Speeds of the table [km/h].
-    #[arg(long, value_delimiter = ',', default_values_t = vec![50.0, 100.0, 150.0])]
+    #[arg(long, value_delimiter = ',', default_values_t = vec![50.0, 100.0, 150.0], value_parser = speed_kmh)]
     pub speeds: Vec<f64>,
     /// Do not write the figure.
     #[arg(long)]
     pub no_figures: bool,
+}
+
+/// A clap value parser for a speed of the eigenvalue table, in its plausible range.
+fn speed_kmh(s: &str) -> std::result::Result<f64, String> {
+    let v: f64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("'{s}' is not a speed in km/h"))?;
+    match crate::plausible::SPEED_KMH.value_fault(v) {
+        None => Ok(v),
+        Some(f) => Err(f),
+    }
 }
 
 /// Text of the eigenvalue table.

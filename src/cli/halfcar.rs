@@ -420,7 +420,7 @@ pub fn exec(g: &Globals, a: Args) -> Result<Output> {
         }
         What::Modes => {
             let p = folder.halfcar()?;
-            let ms = ride::half_car_modes(&p);
+            let ms = ride::half_car_modes(&p)?;
             Ok(Output {
                 text: modes_text(&ms, p.wheelbase),
                 json: to_json(&ms)?,

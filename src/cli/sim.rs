@@ -72,7 +72,10 @@ fn parse_speed(s: &str) -> std::result::Result<SpeedChoice, String> {
         "measured" => Ok(SpeedChoice::Measured),
         "varying" => Ok(SpeedChoice::Varying),
         _ => match s.parse::<f64>() {
-            Ok(v) if v.is_finite() && v > 0.0 => Ok(SpeedChoice::Kmh(v)),
+            Ok(v) if crate::plausible::SPEED_KMH.contains(v) => Ok(SpeedChoice::Kmh(v)),
+            Ok(v) if v.is_finite() && v > 0.0 => Err(crate::plausible::SPEED_KMH
+                .value_fault(v)
+                .unwrap_or_default()),
             Ok(v) => Err(format!(
                 "{v} km/h: the single-track model needs forward motion"
             )),

@@ -86,11 +86,16 @@ pub fn parse_values(opt: &str, spec: &str) -> Result<Vec<f64>> {
         if s == 0.0 || (b - a) / s < 0.0 {
             return Err(bad(format!("range '{spec}' is empty (step {s})")));
         }
-        let n = ((b - a) / s + 0.1).floor() as usize + 1;
-        if n > 1_000_000 {
-            return Err(bad(format!("range '{spec}' has {n} points (at most 1e6)")));
+        // Counted in floating point before anything is allocated: a count past the limit (or
+        // one that would overflow an integer) is refused, never wrapped.
+        let count = ((b - a) / s + 0.1).floor() + 1.0;
+        if !(count.is_finite() && count <= 1e6) {
+            return Err(bad(format!(
+                "range '{spec}' has {} points (at most 1e6)",
+                crate::plausible::num(count)
+            )));
         }
-        return Ok((0..n).map(|i| a + i as f64 * s).collect());
+        return Ok((0..count as usize).map(|i| a + i as f64 * s).collect());
     }
     spec.split(',').map(num).collect()
 }

@@ -14,6 +14,11 @@
 //! level. 95% intervals use Student's t with n − n_p degrees of freedom. Warnings are raised
 //! for a rank-deficient or ill-conditioned JᵀJ, intervals wider than the estimate, and a
 //! parameter at a bound.
+//!
+//! Caps: each solver runs at most 60 iterations, and one fit at most [`SOLVE_TIME_CAP`] of
+//! wall-clock time (argmin's line search has no iteration limit of its own, and on absurd
+//! inputs it can backtrack for ever): past it every residual evaluation fails, the solvers
+//! stop, and [`solve`] returns a one-line error naming the data.
 
 use crate::error::{Error, Result};
 use crate::ident::warning::FitWarning;
@@ -109,6 +114,24 @@ struct Bounded<'a> {
     prob: &'a dyn Problem,
     lo: Vec<f64>,
     hi: Vec<f64>,
+    /// When the fit's time is up ([`SOLVE_TIME_CAP`]).
+    deadline: std::time::Instant,
+}
+
+/// Longest one least-squares fit may run: a fit of vdyn's takes well under a second.
+pub const SOLVE_TIME_CAP: std::time::Duration = std::time::Duration::from_secs(60);
+
+/// The error of an evaluation past the deadline.
+const OUT_OF_TIME: &str = "time limit of the fit reached";
+
+impl Bounded<'_> {
+    fn in_time(&self) -> std::result::Result<(), argmin::core::Error> {
+        if std::time::Instant::now() > self.deadline {
+            Err(argmin::core::Error::msg(OUT_OF_TIME))
+        } else {
+            Ok(())
+        }
+    }
 }
 
 impl Bounded<'_> {
@@ -152,6 +175,7 @@ impl Operator for Bounded<'_> {
     type Param = DVector<f64>;
     type Output = DVector<f64>;
     fn apply(&self, th: &Self::Param) -> std::result::Result<Self::Output, argmin::core::Error> {
+        self.in_time()?;
         Ok(DVector::from_vec(
             self.prob.residuals(&self.to_p(th.as_slice())),
         ))
@@ -165,6 +189,7 @@ impl Jacobian for Bounded<'_> {
         &self,
         th: &Self::Param,
     ) -> std::result::Result<Self::Jacobian, argmin::core::Error> {
+        self.in_time()?;
         let th = th.as_slice();
         let mut out = None::<DMatrix<f64>>;
         for k in 0..th.len() {
@@ -232,16 +257,30 @@ pub fn solve(
     bounds: &[(f64, f64)],
     what: &str,
 ) -> Result<FitResult> {
+    solve_within(prob, p0, bounds, what, SOLVE_TIME_CAP)
+}
+
+/// [`solve`] with a time cap of its own: past `cap`, a one-line error naming `what`.
+pub fn solve_within(
+    prob: &dyn Problem,
+    p0: &[f64],
+    bounds: &[(f64, f64)],
+    what: &str,
+    cap: std::time::Duration,
+) -> Result<FitResult> {
+    let deadline = std::time::Instant::now() + cap;
     let b = Bounded {
         prob,
         lo: bounds.iter().map(|x| x.0).collect(),
         hi: bounds.iter().map(|x| x.1).collect(),
+        deadline,
     };
     let th0 = DVector::from_vec(b.to_theta(p0));
     let mapper = Bounded {
         prob,
         lo: b.lo.clone(),
         hi: b.hi.clone(),
+        deadline,
     };
     let cost0 = 0.5
         * b.apply(&th0)
@@ -258,6 +297,7 @@ pub fn solve(
         prob,
         lo: mapper.lo.clone(),
         hi: mapper.hi.clone(),
+        deadline,
     };
     let best = |st: &dyn BestOf| st.best(&th0);
     // Plain Gauss-Newton first (in the bounded, transformed parameters it cannot run off);
@@ -321,6 +361,16 @@ pub fn solve(
                 }
             }
         }
+    }
+    if std::time::Instant::now() > deadline {
+        return Err(Error::input(
+            what,
+            format!(
+                "the least-squares fit did not finish within {} s ({OUT_OF_TIME})",
+                cap.as_secs_f64()
+            ),
+            "check the values it starts from (fit file, vehicle.toml) against their plausible ranges",
+        ));
     }
     candidates.sort_by(|a, b| a.0.total_cmp(&b.0));
     let (th, iterations, termination) = match candidates.into_iter().next() {
@@ -581,6 +631,25 @@ mod tests {
                 .map(|(x, y)| (y - p[0] * (-p[1] * x).exp()) / self.sigma)
                 .collect()
         }
+    }
+
+    #[test]
+    fn a_fit_past_its_time_cap_ends_in_a_one_line_error_naming_the_data() {
+        let x: Vec<f64> = (0..30).map(|i| i as f64 * 0.1).collect();
+        let y: Vec<f64> = x.iter().map(|x| 2.5 * (-1.3 * x).exp()).collect();
+        let d = Decay { x, y, sigma: 1.0 };
+        let b = [(1e-3, 1e3), (1e-3, 1e3)];
+        let t = std::time::Instant::now();
+        let e = solve_within(&d, &[1.0, 0.5], &b, "decay", std::time::Duration::ZERO).unwrap_err();
+        assert!(t.elapsed().as_secs_f64() < 1.0);
+        assert_eq!(e.exit_code(), 2);
+        assert!(
+            e.to_string()
+                .starts_with("decay: the least-squares fit did not finish within 0 s"),
+            "{e}"
+        );
+        // The same fit with the default cap converges.
+        assert!(solve(&d, &[1.0, 0.5], &b, "decay").is_ok());
     }
 
     #[test]

@@ -25,17 +25,28 @@ pub const TODO: &str =
 pub fn check(f: &FitFile, path: &Path) -> Result<()> {
     let src = path.display().to_string();
     let ck = |r: &Range, key: &str, v: f64| r.check_or(&src, key, v, TODO);
-    let agree = |what: &str, x: f64, y: f64| {
-        plausible::agree(&src, what, x, y, REL_TOL * y.abs(), TODO)
-    };
+    let agree =
+        |what: &str, x: f64, y: f64| plausible::agree(&src, what, x, y, REL_TOL * y.abs(), TODO);
     if let Some(v) = &f.vehicle {
         ck(&plausible::VEHICLE_MASS, "vehicle.mass", v.mass)?;
-        ck(&plausible::AXLE_MASS, "vehicle.front_axle_mass", v.front_axle_mass)?;
-        ck(&plausible::AXLE_MASS, "vehicle.rear_axle_mass", v.rear_axle_mass)?;
+        ck(
+            &plausible::AXLE_MASS,
+            "vehicle.front_axle_mass",
+            v.front_axle_mass,
+        )?;
+        ck(
+            &plausible::AXLE_MASS,
+            "vehicle.rear_axle_mass",
+            v.rear_axle_mass,
+        )?;
         ck(&plausible::WHEELBASE, "vehicle.wheelbase", v.wheelbase)?;
         ck(&plausible::CG_DISTANCE, "vehicle.a", v.a)?;
         ck(&plausible::CG_DISTANCE, "vehicle.b", v.b)?;
-        ck(&plausible::STEERING_RATIO, "vehicle.steering_ratio", v.steering_ratio)?;
+        ck(
+            &plausible::STEERING_RATIO,
+            "vehicle.steering_ratio",
+            v.steering_ratio,
+        )?;
         let scales = VehicleCase {
             case: f.meta.case.clone(),
             wheelbase: v.wheelbase,
@@ -49,19 +60,43 @@ pub fn check(f: &FitFile, path: &Path) -> Result<()> {
             scales.mass(),
         )?;
         agree("vehicle.a + vehicle.b = wheelbase", v.a + v.b, v.wheelbase)?;
-        agree("vehicle.a = wheelbase · rear_axle_mass / mass", v.a, scales.a())?;
+        agree(
+            "vehicle.a = wheelbase · rear_axle_mass / mass",
+            v.a,
+            scales.a(),
+        )?;
     }
     if let Some(c) = &f.cornering {
-        ck(&plausible::CORNERING_STIFFNESS, "cornering.c1.value", c.c1.value)?;
-        ck(&plausible::CORNERING_STIFFNESS, "cornering.c2.value", c.c2.value)?;
-        finite(&src, "cornering.covariance_c1_c2", c.covariance_c1_c2.as_flattened())?;
+        ck(
+            &plausible::CORNERING_STIFFNESS,
+            "cornering.c1.value",
+            c.c1.value,
+        )?;
+        ck(
+            &plausible::CORNERING_STIFFNESS,
+            "cornering.c2.value",
+            c.c2.value,
+        )?;
+        finite(
+            &src,
+            "cornering.covariance_c1_c2",
+            c.covariance_c1_c2.as_flattened(),
+        )?;
     }
     if let Some(y) = &f.yaw_inertia {
-        ck(&plausible::YAW_INERTIA, "yaw_inertia.izz.value", y.izz.value)?;
+        ck(
+            &plausible::YAW_INERTIA,
+            "yaw_inertia.izz.value",
+            y.izz.value,
+        )?;
     }
     if let Some(r) = &f.relaxation {
         ck(&plausible::YAW_INERTIA, "relaxation.izz.value", r.izz.value)?;
-        ck(&plausible::LATERAL_STIFFNESS, "relaxation.k.value", r.k.value)?;
+        ck(
+            &plausible::LATERAL_STIFFNESS,
+            "relaxation.k.value",
+            r.k.value,
+        )?;
         if let Some(c) = &f.cornering {
             let k = r.k.value;
             agree(

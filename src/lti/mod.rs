@@ -218,9 +218,25 @@ fn expm(m: &DMatrix<f64>) -> DMatrix<f64> {
     }
 }
 
-/// Modes of a state matrix.
+/// Most QR iterations of one eigenvalue decomposition. nalgebra's own default is no limit,
+/// and on a matrix of absurd magnitudes (a mass of 1e308 kg) the Schur decomposition can
+/// then spin for ever; a well-posed 8×8 state matrix converges in a few dozen.
+pub const MAX_QR_ITERATIONS: usize = 100_000;
+
+/// Modes of a state matrix; none when the matrix is not finite or its Schur decomposition
+/// does not converge within [`MAX_QR_ITERATIONS`] (see [`try_modes_of`]).
 pub fn modes_of(a: &DMatrix<f64>) -> Vec<Mode> {
-    let eig = a.complex_eigenvalues();
+    try_modes_of(a).unwrap_or_default()
+}
+
+/// Modes of a state matrix, or None when the matrix is not finite or its Schur
+/// decomposition does not converge within [`MAX_QR_ITERATIONS`].
+pub fn try_modes_of(a: &DMatrix<f64>) -> Option<Vec<Mode>> {
+    if !a.iter().all(|v| v.is_finite()) {
+        return None;
+    }
+    let eig = nalgebra::linalg::Schur::try_new(a.clone(), f64::EPSILON, MAX_QR_ITERATIONS)?
+        .complex_eigenvalues();
     let mut out: Vec<Mode> = Vec::new();
     let scale = a.norm().max(1e-300);
     for l in eig.iter() {
@@ -243,7 +259,7 @@ pub fn modes_of(a: &DMatrix<f64>) -> Vec<Mode> {
         });
     }
     out.sort_by(|x, y| x.natural_frequency_hz.total_cmp(&y.natural_frequency_hz));
-    out
+    Some(out)
 }
 
 impl Discrete {
@@ -645,6 +661,27 @@ pub fn rk4<F: FnMut(f64, &[f64]) -> Vec<f64>>(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn eigenvalues_of_absurd_matrices_end_instead_of_spinning() {
+        // A mass-spring of m = 1 kg, k = 4 N/m: λ = ±2i, one mode of 2/(2π) Hz.
+        let a = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -4.0, 0.0]);
+        let m = try_modes_of(&a).unwrap();
+        assert_eq!(m.len(), 1);
+        assert!((m[0].natural_frequency_hz - 1.0 / std::f64::consts::PI).abs() < 1e-12);
+        // Not finite: no modes, at once.
+        let inf = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, f64::INFINITY, 0.0]);
+        assert!(try_modes_of(&inf).is_none());
+        // Magnitudes near f64::MAX (what a corner mass of 1.7e308 kg gives): the capped QR
+        // iteration ends within a second, converged or not.
+        let t = std::time::Instant::now();
+        let mut big = DMatrix::from_element(8, 8, 1.7e308);
+        for i in 0..8 {
+            big[(i, (i + 3) % 8)] = -1e-300;
+        }
+        let _ = try_modes_of(&big);
+        assert!(t.elapsed().as_secs_f64() < 1.0);
+    }
 
     /// Mass-spring-damper m x'' + c x' + k x = F; states (x, x'), output x.
     fn msd(m: f64, c: f64, k: f64) -> StateSpace {

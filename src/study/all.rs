@@ -300,7 +300,7 @@ fn part1(folder: &Folder, o: &StudyOptions) -> Result<Part1> {
         step: ride::step(&hp, o.step)?,
         road: ride::road_psd(&r, &road_name)?,
         ride: ride::ride(&hp, &r, &road_name, o.ride)?,
-        modes: ride::half_car_modes(&hp),
+        modes: ride::half_car_modes(&hp)?,
         dampers: ride::dampers(&hp, &r, o.dampers)?,
     })
 }

@@ -12,6 +12,7 @@ use crate::io::road::Road;
 use crate::model::halfcar::drive::{self, LiftOff, StepTest, Trace};
 use crate::model::halfcar::modes::{self, HalfCarMode};
 use crate::model::halfcar::{out, HalfCar, HalfCarParams, Static};
+use crate::plausible;
 use crate::signal::road::{self as sroad, TrackAnalysis};
 use crate::signal::{self, iso2631, Welch};
 use serde::Serialize;
@@ -88,7 +89,8 @@ pub struct FlatStudy {
 
 /// Item 1d: `duration` s on a flat road from the undeflected geometry.
 pub fn flat(p: &HalfCarParams, preload: bool, duration: f64) -> Result<FlatStudy> {
-    positive("--duration", duration)?;
+    plausible::DURATION.check_option("--duration", duration)?;
+    plausible::work_size("--duration", duration, OUTPUT_STEP)?;
     let car = HalfCar::new(p.clone(), preload);
     let tr = drive::flat(&car, duration, OUTPUT_STEP);
     let s = car.statics();
@@ -183,16 +185,11 @@ pub struct StepStudy {
 
 /// Item 1e: a road step, front axle first.
 pub fn step(p: &HalfCarParams, o: StepOptions) -> Result<StepStudy> {
-    positive("--speed", o.speed_kmh)?;
-    positive("--at", o.at)?;
+    plausible::SPEED_KMH.check_option("--speed", o.speed_kmh)?;
+    plausible::ROAD_LENGTH.check_option("--at", o.at)?;
+    // A step up or down: its height's magnitude is bounded.
+    plausible::STEP_HEIGHT.check_option("|--height|", o.height.abs())?;
     let speed = crate::units::kmh_to_ms(o.speed_kmh);
-    if !o.height.is_finite() {
-        return Err(Error::input(
-            "--height",
-            "not a finite number",
-            "e.g. --height 0.1",
-        ));
-    }
     let car = HalfCar::new(p.clone(), true);
     let s = StepTest {
         height: o.height,
@@ -201,6 +198,7 @@ pub fn step(p: &HalfCarParams, o: StepOptions) -> Result<StepStudy> {
         duration: (o.at + p.wheelbase) / speed + 2.0,
         dt: OUTPUT_STEP,
     };
+    plausible::work_size("--speed/--at", s.duration, OUTPUT_STEP)?;
     let (tr, lift) = drive::step(&car, &s, o.unilateral, 10);
     let linear = o.unilateral.then(|| drive::step(&car, &s, false, 1).0);
     let jump = ARRIVAL_JUMP_SHARE * p.tyre_stiffness * o.height.abs();
@@ -440,10 +438,11 @@ fn spectra_features(
 
 /// Items 1g-1h.
 pub fn ride(p: &HalfCarParams, road: &Road, file: &str, o: RideOptions) -> Result<RideStudy> {
-    positive("--speed", o.speed_kmh)?;
-    positive("--length", o.length_m)?;
+    plausible::SPEED_KMH.check_option("--speed", o.speed_kmh)?;
+    plausible::ROAD_LENGTH.check_option("--length", o.length_m)?;
     let car = HalfCar::new(p.clone(), true);
     let speed = crate::units::kmh_to_ms(o.speed_kmh);
+    plausible::work_size("--speed/--length", o.length_m / speed, OUTPUT_STEP)?;
     let tr = drive::road_ride(
         &car,
         &drive::Track {
@@ -504,7 +503,7 @@ pub fn ride(p: &HalfCarParams, road: &Road, file: &str, o: RideOptions) -> Resul
         psd_f = f;
         psd.push(v);
     }
-    let modes = modes::modes(&car);
+    let modes = half_car_modes(p)?;
     let spectra = spectra_features(&psd_f, &psd, &modes, &heave, &pitch);
     Ok(RideStudy {
         file: file.into(),
@@ -530,9 +529,19 @@ pub fn ride(p: &HalfCarParams, road: &Road, file: &str, o: RideOptions) -> Resul
     })
 }
 
-/// The modes of the half car.
-pub fn half_car_modes(p: &HalfCarParams) -> Vec<HalfCarMode> {
-    modes::modes(&HalfCar::new(p.clone(), true))
+/// The modes of the half car; an error when they cannot be computed (parameters that
+/// passed their ranges yet give no finite modes).
+pub fn half_car_modes(p: &HalfCarParams) -> Result<Vec<HalfCarMode>> {
+    modes::modes(&HalfCar::new(p.clone(), true)).ok_or_else(|| {
+        Error::input(
+            "halfcar.toml",
+            format!(
+                "the half car's modes are not finite or did not converge in {} iterations",
+                crate::lti::MAX_QR_ITERATIONS
+            ),
+            "check its masses, inertia and stiffnesses against their plausible ranges",
+        )
+    })
 }
 
 /// Options of the damper optimisation.
@@ -587,12 +596,14 @@ impl From<&damper::DamperPoint> for DamperSetting {
 
 /// Front/rear damping minimising a_w with the dynamic tyre load limited.
 pub fn dampers(p: &HalfCarParams, road: &Road, o: DamperOptions) -> Result<DamperStudy> {
-    positive("--speed", o.speed_kmh)?;
+    plausible::SPEED_KMH.check_option("--speed", o.speed_kmh)?;
     positive("--limit", o.limit)?;
     let car = HalfCar::new(p.clone(), true);
     let length = o
         .length_m
         .min(road.x[road.x.len() - 1] - road.x[0] - p.wheelbase);
+    let speed = crate::units::kmh_to_ms(o.speed_kmh);
+    plausible::work_size("--speed", length / speed, o.step_s)?;
     let opt = damper::optimise_dampers(
         &car,
         &drive::Track {

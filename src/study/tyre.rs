@@ -12,6 +12,7 @@ use crate::ident::tyre::{self as tfit, BrushFitResult, Sweep, TyrePoint};
 use crate::io::fitfile::{self, BrushSection, EstimateSection, Section};
 use crate::io::tyre_curve;
 use crate::model::brush::{self, BrushParams, Forces};
+use crate::plausible;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 
@@ -51,21 +52,9 @@ pub struct ContactRow {
 
 /// The contact-length table from 0 to `fz_max` in steps of `step` [N].
 pub fn contact_table(p: &BrushParams, fz_max: f64, step: f64) -> Result<Vec<ContactRow>> {
-    if !(fz_max > 0.0 && step > 0.0 && fz_max.is_finite() && step.is_finite()) {
-        return Err(Error::input(
-            "--fz-max/--step",
-            "must be positive",
-            "e.g. --fz-max 10000 --step 1000",
-        ));
-    }
-    let n = (fz_max / step).floor() as usize;
-    if n > 1_000_000 {
-        return Err(Error::input(
-            "--fz-max/--step",
-            format!("{n} rows (at most 1e6)"),
-            "use a larger --step",
-        ));
-    }
+    plausible::WHEEL_LOAD_MAX.check_option("--fz-max", fz_max)?;
+    plausible::WHEEL_LOAD_MAX.check_option("--step", step)?;
+    let n = plausible::work_size("--fz-max/--step", fz_max, step)? - 1;
     Ok((0..=n)
         .map(|i| {
             let fz = i as f64 * step;
@@ -120,7 +109,19 @@ pub fn brush_table(
     alphas_deg: &[f64],
     fzs: &[f64],
 ) -> Result<Vec<BrushPoint>> {
-    let total = kappas.len() * alphas_deg.len() * fzs.len();
+    for (opt, range, values) in [
+        ("--kappa", &plausible::SLIP_RATIO, kappas),
+        ("--alpha", &plausible::SLIP_ANGLE_DEG, alphas_deg),
+        ("--fz", &plausible::WHEEL_LOAD, fzs),
+    ] {
+        for &v in values {
+            range.check_option(opt, v)?;
+        }
+    }
+    let total = kappas
+        .len()
+        .saturating_mul(alphas_deg.len())
+        .saturating_mul(fzs.len());
     if total > 1_000_000 {
         return Err(Error::input(
             "--kappa/--alpha/--fz",
@@ -145,6 +146,13 @@ pub fn brush_table(
                         "use κ ≥ −1, |α| ≤ 90°, Fz ≥ 0",
                     )
                 })?;
+                if ![r.fx, r.fy, r.mz].iter().all(|v| v.is_finite()) {
+                    return Err(Error::input(
+                        "--kappa/--alpha/--fz",
+                        format!("the brush model gives no finite force at κ = {k}, α = {a}°, Fz = {fz} N"),
+                        "use κ ≥ −1, |α| ≤ 90°, Fz ≥ 0 within the plausible ranges",
+                    ));
+                }
                 rows.push(BrushPoint {
                     kappa: k,
                     alpha_deg: a,

@@ -2,7 +2,6 @@
 //! wheelbase-filtering frequencies of a road input.
 
 use super::HalfCar;
-use crate::lti::modes_of;
 use nalgebra::DMatrix;
 use serde::Serialize;
 
@@ -22,8 +21,9 @@ pub struct HalfCarMode {
 }
 
 /// Modes: undamped from M⁻¹K (symmetrised), damped from the eigenvalues of A, matched by
-/// frequency.
-pub fn modes(car: &HalfCar) -> Vec<HalfCarMode> {
+/// frequency. None when a decomposition does not converge within
+/// [`crate::lti::MAX_QR_ITERATIONS`] or a number is not finite (absurd parameters).
+pub fn modes(car: &HalfCar) -> Option<Vec<HalfCarMode>> {
     let ss = car.state_space();
     let a = &ss.a;
     // −M⁻¹K is the lower-left block; M is diagonal.
@@ -46,7 +46,10 @@ pub fn modes(car: &HalfCar) -> Vec<HalfCarMode> {
             s[(i, j)] = 0.5 * (k[(i, j)] + k[(j, i)]) / (m[i] * m[j]).sqrt();
         }
     }
-    let eig = s.symmetric_eigen();
+    if !s.iter().all(|v| v.is_finite()) {
+        return None;
+    }
+    let eig = nalgebra::SymmetricEigen::try_new(s, f64::EPSILON, crate::lti::MAX_QR_ITERATIONS)?;
     let mut und: Vec<(f64, [f64; 4])> = (0..4)
         .map(|c| {
             let w2 = eig.eigenvalues[c].max(0.0);
@@ -73,8 +76,9 @@ pub fn modes(car: &HalfCar) -> Vec<HalfCarMode> {
         })
         .collect();
     und.sort_by(|x, y| x.0.total_cmp(&y.0));
-    let damped = modes_of(a);
-    und.iter()
+    let damped = crate::lti::try_modes_of(a)?;
+    let out: Vec<HalfCarMode> = und
+        .iter()
         .enumerate()
         .map(|(i, (f, phi))| {
             let l = car.p.wheelbase;
@@ -101,7 +105,10 @@ pub fn modes(car: &HalfCar) -> Vec<HalfCarMode> {
                 shape: *phi,
             }
         })
-        .collect()
+        .collect();
+    let finite =
+        |m: &HalfCarMode| m.undamped_hz.is_finite() && m.shape.iter().all(|v| v.is_finite());
+    out.iter().all(finite).then_some(out)
 }
 
 /// Wheelbase-filtering frequencies up to `f_max` [Hz]: heave input cancels at
