@@ -141,6 +141,16 @@ fn edit(text: &str, table: &str, key: &str, f: impl Fn(&str) -> String) -> Strin
     )
 }
 
+/// A change of a value's text.
+type Edit = Box<dyn Fn(&str) -> String>;
+
+/// An input file, the command that reads it, and its numeric keys (table, key).
+type Input = (
+    &'static str,
+    &'static [&'static str],
+    Vec<(&'static str, &'static str)>,
+);
+
 fn number(v: &str) -> f64 {
     v.trim().parse().unwrap()
 }
@@ -202,7 +212,7 @@ fn fifos_and_devices_are_refused_instead_of_hanging() {
 
 #[test]
 fn implausible_or_inconsistent_fit_files_are_refused_with_key_value_and_range() {
-    let cases: Vec<(&str, &str, Box<dyn Fn(&str) -> String>, &str)> = vec![
+    let cases: Vec<(&str, &str, Edit, &str)> = vec![
         // The mass ten times the scales' sum.
         (
             "vehicle",
@@ -373,11 +383,7 @@ fn absurd() -> impl Strategy<Value = &'static str> {
 }
 
 /// Each input file, the command that reads it, and its numeric keys.
-fn inputs() -> Vec<(
-    &'static str,
-    &'static [&'static str],
-    Vec<(&'static str, &'static str)>,
-)> {
+fn inputs() -> Vec<Input> {
     let halfcar = [
         "wheelbase",
         "corner_mass_front",
