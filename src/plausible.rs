@@ -282,7 +282,7 @@ pub const SLIP_ANGLE_DEG: Range = r(
     "deg",
     -90.0,
     90.0,
-    "`tyre brush --alpha`",
+    "`tyre brush --alpha` (the brush model's own check)",
 );
 /// Forward speed, as the command line takes it.
 pub const SPEED_KMH: Range = r(
@@ -389,9 +389,11 @@ impl Range {
         } else {
             format!(" {}", self.unit)
         };
-        // "not positive" said in words where the range excludes zero and below.
+        // "not positive" or "negative" said in words where the range excludes them.
         let not = if v <= 0.0 && self.min > 0.0 {
             "is not positive, "
+        } else if v < 0.0 && self.min >= 0.0 {
+            "is negative, "
         } else {
             "is "
         };

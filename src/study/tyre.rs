@@ -110,8 +110,8 @@ pub fn brush_table(
     fzs: &[f64],
 ) -> Result<Vec<BrushPoint>> {
     for (opt, range, values) in [
+        // α's range, ±90°, is the brush model's own check (below).
         ("--kappa", &plausible::SLIP_RATIO, kappas),
-        ("--alpha", &plausible::SLIP_ANGLE_DEG, alphas_deg),
         ("--fz", &plausible::WHEEL_LOAD, fzs),
     ] {
         for &v in values {

@@ -366,7 +366,9 @@ pub fn generate(data_dir: &Path, out: &Path, seed: u64) -> Result<Generated> {
     sorted.sort_unstable();
     // Every case's records are independent (their own random streams), so the cases are
     // simulated on the machine's cores, each thread taking the next case; the files are
-    // written afterwards in case order, identical to a serial run.
+    // written in case order, identical to a serial run. The cases go in batches of one per
+    // core, each batch written before the next is simulated, so that the memory of a
+    // campaign of hundreds of cases stays that of one batch.
     let records = |v: &Vehicle| -> Result<CaseRecords> {
         let ci = sorted.iter().position(|c| *c == v.case).unwrap_or(0);
         let base = seed
@@ -377,24 +379,26 @@ pub fn generate(data_dir: &Path, out: &Path, seed: u64) -> Result<Generated> {
     let jobs = std::thread::available_parallelism()
         .map(|n| n.get())
         .unwrap_or(1);
-    let mut slots = Vec::new();
-    for (v, slot) in vs
-        .iter()
-        .zip(crate::parallel::map_in_order(&vs, jobs, records))
-    {
-        slots.push(
-            slot.ok_or_else(|| Error::Internal(format!("case {}: simulation panicked", v.case)))??,
-        );
-    }
-    for (v, (files, programme)) in vs.iter().zip(slots) {
-        let desc = format!("vdyn synth, synthetic data, case {}, seed {seed}", v.case);
-        for (name, arrays) in files {
-            let p = out.join(name);
-            mat::write(&p, &arrays, &desc)?;
-            written.push(p);
+    for batch in vs.chunks(jobs) {
+        let mut slots = Vec::new();
+        for (v, slot) in batch
+            .iter()
+            .zip(crate::parallel::map_in_order(batch, jobs, records))
+        {
+            slots.push(slot.ok_or_else(|| {
+                Error::Internal(format!("case {}: simulation panicked", v.case))
+            })??);
         }
-        programmes.push((v.case.clone(), programme.clone()));
-        cases.insert(v.case.clone(), truth_of(v, &rf.sensors, programme));
+        for (v, (files, programme)) in batch.iter().zip(slots) {
+            let desc = format!("vdyn synth, synthetic data, case {}, seed {seed}", v.case);
+            for (name, arrays) in files {
+                let p = out.join(name);
+                mat::write(&p, &arrays, &desc)?;
+                written.push(p);
+            }
+            programmes.push((v.case.clone(), programme.clone()));
+            cases.insert(v.case.clone(), truth_of(v, &rf.sensors, programme));
+        }
     }
     let mut rr = rng::Rng::new(seed.wrapping_mul(1_000_003).wrapping_add(7));
     let (zl, zr) = road::generate(ROAD_GD, 2.0, ROAD_POINTS, ROAD_DX, &mut rr);
