@@ -3,11 +3,13 @@
 
 pub mod atomic;
 pub mod config;
+pub mod fitcheck;
 pub mod fitfile;
 pub mod fitfile_migrate;
 pub mod fitfile_stale;
 pub mod geometry;
 pub mod handling;
+pub mod input;
 pub mod lock;
 pub mod mat;
 pub mod names;
