@@ -337,6 +337,172 @@ fn solve3(m: &[[Complex64; 3]; 3], r: &[Complex64; 3]) -> [Complex64; 3] {
     out
 }
 
+/// A parameter of [`RollModel`] that [`RollModel::frequency_response_jacobian`]
+/// differentiates by.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RollParam {
+    /// Yaw inertia I_zz [kg m²].
+    Izz,
+    /// Relaxation stiffness k [N/m] (the model must have relaxation).
+    K,
+    /// Roll stiffness K_φ [N m/rad].
+    KPhi,
+    /// Roll damping D_φ [N m s/rad].
+    DPhi,
+    /// Roll steer of the front axle e1 [N/rad].
+    E1,
+}
+
+/// Tangent of the closed form's intermediate quantities with respect to one parameter:
+/// g_i = L_i C_i, ε_i = L_i e_i, I_zz, K_φ − m_s g h and D_φ.
+#[derive(Clone, Copy, Default)]
+struct Tangent {
+    g1: Complex64,
+    g2: Complex64,
+    e1: Complex64,
+    e2: Complex64,
+    izz: f64,
+    net: f64,
+    d_phi: f64,
+}
+
+impl RollModel {
+    /// The frequency responses of [`RollModel::frequency_response`] and their derivatives
+    /// with respect to each of `by`, in closed form: with M x = b the 3 × 3 system
+    /// (x = (v, r, φ)), dx = M⁻¹(db − dM x), and d(a_y) from the tyre forces
+    /// F_1 = g_1(δ − (v + a r)/u) + ε_1 φ, F_2 = −g_2 (v − b r)/u + ε_2 φ, where
+    /// g_i = L_i C_i, ε_i = L_i e_i and L_i = 1/(1 + s C_i/(k u)) (1 without relaxation):
+    /// dL_i/dk = L_i² s C_i/(k² u). Units as the responses per unit of each parameter.
+    pub fn frequency_response_jacobian(
+        &self,
+        u: f64,
+        f_hz: f64,
+        by: &[RollParam],
+    ) -> ([Complex64; 3], Vec<[Complex64; 3]>) {
+        let Params {
+            m,
+            a,
+            b,
+            c1,
+            c2,
+            is,
+            ..
+        } = self.p;
+        let q = self.roll;
+        let s = Complex64::new(0.0, 2.0 * std::f64::consts::PI * f_hz);
+        let (l1, l2) = match self.k {
+            Some(k) => (
+                1.0 / (1.0 + s * (c1 / (k * u))),
+                1.0 / (1.0 + s * (c2 / (k * u))),
+            ),
+            None => (Complex64::from(1.0), Complex64::from(1.0)),
+        };
+        let (g1, g2) = (l1 * c1, l2 * c2);
+        let (e1, e2) = (l1 * q.e1, l2 * q.e2);
+        let mh = q.ms * q.h;
+        let mm = [
+            [
+                s * m + (g1 + g2) / u,
+                (g1 * a - g2 * b) / u + m * u,
+                -(s * s) * mh - e1 - e2,
+            ],
+            [
+                (g1 * a - g2 * b) / u,
+                s * self.p.izz + (g1 * (a * a) + g2 * (b * b)) / u,
+                -e1 * a + e2 * b,
+            ],
+            [
+                -s * mh,
+                Complex64::from(-mh * u),
+                s * s * q.ixx + s * q.d_phi + q.net_stiffness(),
+            ],
+        ];
+        let delta = 1.0 / is;
+        let inv = inverse3(&mm);
+        let mul = |v: &[Complex64; 3]| -> [Complex64; 3] {
+            std::array::from_fn(|i| inv[i][0] * v[0] + inv[i][1] * v[1] + inv[i][2] * v[2])
+        };
+        let [v, r, phi] = mul(&[g1 * delta, g1 * (a * delta), Complex64::from(0.0)]);
+        let f1 = g1 * (delta - (v + r * a) / u) + e1 * phi;
+        let f2 = -g2 * ((v - r * b) / u) + e2 * phi;
+        let h = [(f1 + f2) / m, r, phi];
+        let jac = by
+            .iter()
+            .map(|w| {
+                let t = match w {
+                    RollParam::Izz => Tangent {
+                        izz: 1.0,
+                        ..Tangent::default()
+                    },
+                    RollParam::K => {
+                        let k = self.k.unwrap_or(f64::INFINITY);
+                        let (d1, d2) = (
+                            l1 * l1 * s * (c1 / (k * k * u)),
+                            l2 * l2 * s * (c2 / (k * k * u)),
+                        );
+                        Tangent {
+                            g1: d1 * c1,
+                            g2: d2 * c2,
+                            e1: d1 * q.e1,
+                            e2: d2 * q.e2,
+                            ..Tangent::default()
+                        }
+                    }
+                    RollParam::KPhi => Tangent {
+                        net: 1.0,
+                        ..Tangent::default()
+                    },
+                    RollParam::DPhi => Tangent {
+                        d_phi: 1.0,
+                        ..Tangent::default()
+                    },
+                    RollParam::E1 => Tangent {
+                        e1: l1,
+                        ..Tangent::default()
+                    },
+                };
+                let dm = [
+                    [(t.g1 + t.g2) / u, (t.g1 * a - t.g2 * b) / u, -t.e1 - t.e2],
+                    [
+                        (t.g1 * a - t.g2 * b) / u,
+                        s * t.izz + (t.g1 * (a * a) + t.g2 * (b * b)) / u,
+                        -t.e1 * a + t.e2 * b,
+                    ],
+                    [
+                        Complex64::from(0.0),
+                        Complex64::from(0.0),
+                        s * t.d_phi + t.net,
+                    ],
+                ];
+                let x = [v, r, phi];
+                let db = [t.g1 * delta, t.g1 * (a * delta), Complex64::from(0.0)];
+                let rhs: [Complex64; 3] = std::array::from_fn(|i| {
+                    db[i] - (dm[i][0] * x[0] + dm[i][1] * x[1] + dm[i][2] * x[2])
+                });
+                let [dv, dr, dphi] = mul(&rhs);
+                let df1 = t.g1 * (delta - (v + r * a) / u) - g1 * ((dv + dr * a) / u)
+                    + t.e1 * phi
+                    + e1 * dphi;
+                let df2 =
+                    -t.g2 * ((v - r * b) / u) - g2 * ((dv - dr * b) / u) + t.e2 * phi + e2 * dphi;
+                [(df1 + df2) / m, dr, dphi]
+            })
+            .collect();
+        (h, jac)
+    }
+}
+
+/// Inverse of a 3 × 3 complex matrix by its adjugate.
+fn inverse3(m: &[[Complex64; 3]; 3]) -> [[Complex64; 3]; 3] {
+    let c = |i: usize, j: usize| {
+        let (r0, r1) = ((i + 1) % 3, (i + 2) % 3);
+        let (c0, c1) = ((j + 1) % 3, (j + 2) % 3);
+        m[r0][c0] * m[r1][c1] - m[r0][c1] * m[r1][c0]
+    };
+    let det = m[0][0] * c(0, 0) + m[0][1] * c(0, 1) + m[0][2] * c(0, 2);
+    std::array::from_fn(|i| std::array::from_fn(|j| c(j, i) / det))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -370,6 +536,69 @@ mod tests {
             p: planar(),
             roll: roll(),
             k,
+        }
+    }
+
+    #[test]
+    fn analytic_jacobian_equals_central_differences() {
+        // Central differences with a relative step of 1e-5 (≈ ε^(1/3)): truncation error
+        // ~ step² ≈ 1e-10 and rounding ~ ε/step ≈ 2e-11 of the derivative, so 1e-6
+        // relative is four orders above the reference's own error. The floor (1e-9 of
+        // the response per unit of the parameter) only matters where a derivative is
+        // (near) zero, such as dφ/dI_zz at f = 0.
+        for k in [None, Some(2.4e5)] {
+            let m = model(k);
+            let mut by = vec![
+                RollParam::Izz,
+                RollParam::KPhi,
+                RollParam::DPhi,
+                RollParam::E1,
+            ];
+            if k.is_some() {
+                by.push(RollParam::K);
+            }
+            let set = |w: RollParam, v: f64| {
+                let mut x = m;
+                match w {
+                    RollParam::Izz => x.p.izz = v,
+                    RollParam::K => x.k = Some(v),
+                    RollParam::KPhi => x.roll.k_phi = v,
+                    RollParam::DPhi => x.roll.d_phi = v,
+                    RollParam::E1 => x.roll.e1 = v,
+                }
+                x
+            };
+            let get = |w: RollParam| match w {
+                RollParam::Izz => m.p.izz,
+                RollParam::K => m.k.unwrap_or(0.0),
+                RollParam::KPhi => m.roll.k_phi,
+                RollParam::DPhi => m.roll.d_phi,
+                RollParam::E1 => m.roll.e1,
+            };
+            for u in [8.0, 27.8, 45.0] {
+                for f in [0.0, 0.07, 0.5, 1.3, 2.9, 11.0] {
+                    let (h, jac) = m.frequency_response_jacobian(u, f, &by);
+                    let h0 = m.frequency_response(u, f);
+                    for o in 0..3 {
+                        assert!((h[o] - h0[o]).norm() <= 1e-10 * h0[o].norm().max(1e-300));
+                    }
+                    for (w, col) in by.iter().zip(&jac) {
+                        let p = get(*w);
+                        let st = 1e-5 * p.abs();
+                        let hp = set(*w, p + st).frequency_response(u, f);
+                        let hm = set(*w, p - st).frequency_response(u, f);
+                        for o in 0..3 {
+                            let fd = (hp[o] - hm[o]) / (2.0 * st);
+                            let floor = 1e-9 * h0[o].norm() / p.abs();
+                            assert!(
+                                (col[o] - fd).norm() <= 1e-6 * fd.norm() + floor,
+                                "{w:?} k={k:?} u={u} f={f} output {o}: {} vs {fd}",
+                                col[o]
+                            );
+                        }
+                    }
+                }
+            }
         }
     }
 
