@@ -4,6 +4,9 @@
 //! Residual generator: as [`super::frf`] (each FRF's error over its H1 random error σ_H,
 //! real and imaginary parts), over δ_s → a_y and δ_s → r, and δ_s → φ when the record has a
 //! `roll` channel, with the model of [`crate::model::single_track_roll`].
+//! The solver's Jacobian is the closed-form one of
+//! [`RollModel::frequency_response_jacobian`] (central differences cost two model
+//! evaluations per free parameter); the covariance keeps the central differences.
 //!
 //! **Free**: Izz, (k with relaxation), K_φ, D_φ, e1. **Held**: C1, C2 at the values the
 //! caller gives (the steady-state estimate; their covariance is propagated by the caller),
@@ -26,9 +29,10 @@ use super::frf::{FrfData, FrfMetrics, IZZ_BOUNDS, K_BOUNDS};
 use crate::error::Result;
 use crate::ident::lsq::{self, FitResult, Problem};
 use crate::model::single_track::Params;
-use crate::model::single_track_roll::{RollGiven, RollModel, RollParams};
+use crate::model::single_track_roll::{RollGiven, RollModel, RollParam, RollParams};
 use crate::stats::f_test_p;
 use crate::units::G;
+use nalgebra::DMatrix;
 use num_complex::Complex64;
 use serde::Serialize;
 
@@ -125,6 +129,19 @@ impl RollProblem<'_> {
         }
     }
 
+    /// The parameters of the vector `p`, in order, for the analytic Jacobian.
+    fn free(&self) -> Vec<RollParam> {
+        let mut v = vec![RollParam::Izz];
+        if self.relaxation {
+            v.push(RollParam::K);
+        }
+        v.extend([RollParam::KPhi, RollParam::DPhi]);
+        if self.e1_free {
+            v.push(RollParam::E1);
+        }
+        v
+    }
+
     /// Bounds of the parameter vector.
     pub fn bounds(&self) -> Vec<(f64, f64)> {
         let mut b = vec![IZZ_BOUNDS];
@@ -187,6 +204,33 @@ impl Problem for RollProblem<'_> {
             }
         }
         r
+    }
+    fn analytic_jacobian(&self, p: &[f64]) -> Option<DMatrix<f64>> {
+        // Residual (H_meas − H_model)/σ: its derivative is −dH_model/σ, real and imaginary
+        // parts, in the rows of `residuals`.
+        let m = self.model(p);
+        let by = self.free();
+        let roll = self.data.roll.as_ref();
+        let per = if roll.is_some() { 6 } else { 4 };
+        let mut j = DMatrix::zeros(per * self.idx.len(), by.len());
+        for (n, &i) in self.idx.iter().enumerate() {
+            let (_, d) = m.frequency_response_jacobian(self.u, self.data.f[i], &by);
+            let mut w = vec![
+                (0, self.sigma(self.data.h_ay[i], self.data.coh_ay[i])),
+                (1, self.sigma(self.data.h_r[i], self.data.coh_r[i])),
+            ];
+            if let Some(rc) = roll {
+                w.push((2, self.sigma(rc.h[i], rc.coherence[i])));
+            }
+            for (row, (o, sg)) in w.into_iter().enumerate() {
+                for (k, col) in d.iter().enumerate() {
+                    let v = -col[o] / sg;
+                    j[(per * n + 2 * row, k)] = v.re;
+                    j[(per * n + 2 * row + 1, k)] = v.im;
+                }
+            }
+        }
+        Some(j)
     }
 }
 
@@ -735,4 +779,98 @@ pub fn izz_sensitivity(
         refits,
         max_change_percent,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ident::frf::RollFrf;
+    use crate::model::single_track_roll::GivenSource;
+
+    #[test]
+    fn analytic_jacobian_of_the_residuals_equals_central_differences() {
+        // Against lsq::jacobian (central differences, relative step 1e-6: truncation
+        // ~1e-12, rounding ~ε·|r|/step ≈ 1e-9 of a column): 1e-6 of each column's norm.
+        // FRFs of one model fitted at another parameter vector, so the residuals are not
+        // zero; with and without relaxation, e1 and a roll channel.
+        let base = Params {
+            m: 1500.0,
+            a: 1.15,
+            b: 1.45,
+            c1: 150e3,
+            c2: 120e3,
+            izz: 2100.0,
+            is: 16.0,
+        };
+        let given = RollGiven {
+            ms: 1350.0,
+            h: 0.5,
+            ixx: 750.0,
+            source: GivenSource::Defaults,
+        };
+        let u = 22.0;
+        for (relaxation, e1_free, roll) in [
+            (false, true, false),
+            (true, true, true),
+            (true, false, false),
+        ] {
+            let truth = RollModel {
+                p: base,
+                roll: RollParams {
+                    ms: given.ms,
+                    h: given.h,
+                    ixx: given.ixx,
+                    k_phi: 75e3,
+                    d_phi: 5e3,
+                    e1: -6e3,
+                    e2: 0.0,
+                },
+                k: Some(2.6e5),
+            };
+            let f: Vec<f64> = (1..=40).map(|k| 0.075 * k as f64).collect();
+            let h: Vec<[Complex64; 3]> =
+                f.iter().map(|&x| truth.frequency_response(u, x)).collect();
+            let data = FrfData {
+                h_ay: h.iter().map(|x| x[0]).collect(),
+                h_r: h.iter().map(|x| x[1]).collect(),
+                coh_ay: vec![0.98; f.len()],
+                coh_r: vec![0.95; f.len()],
+                roll: roll.then(|| RollFrf {
+                    h: h.iter().map(|x| x[2]).collect(),
+                    coherence: vec![0.97; f.len()],
+                }),
+                segments: 20,
+                f,
+            };
+            let prob = RollProblem {
+                data: &data,
+                idx: (2..38).collect(),
+                base,
+                given,
+                u,
+                relaxation,
+                e1_free,
+            };
+            let mut p = vec![2300.0];
+            if relaxation {
+                p.push(2.0e5);
+            }
+            p.extend([90e3, 4e3]);
+            if e1_free {
+                p.push(-4e3);
+            }
+            let ja = prob.analytic_jacobian(&p).expect("closed form");
+            let jf = lsq::jacobian(&prob, &p);
+            assert_eq!(ja.shape(), jf.shape());
+            for k in 0..p.len() {
+                let (a, b) = (ja.column(k), jf.column(k));
+                let e = (a - b).norm();
+                assert!(
+                    e <= 1e-6 * b.norm(),
+                    "column {k} ({relaxation}, {e1_free}, {roll}): {e} of {}",
+                    b.norm()
+                );
+            }
+        }
+    }
 }

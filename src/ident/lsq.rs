@@ -3,7 +3,8 @@
 //! A [`Problem`] gives weighted residuals r(p) (each residual divided by its noise level).
 //! The solver minimises ½‖r(p)‖² with argmin's Gauss-Newton method in transformed parameters
 //! θ, p = lo + (hi − lo)·s(θ) with a logistic s, so that every parameter stays inside its
-//! bounds (argmin has no bounds); the Jacobian is a central difference in p. At the optimum
+//! bounds (argmin has no bounds); the Jacobian is the problem's closed form when it has one
+//! ([`Problem::analytic_jacobian`], times dp/dθ), else a central difference. At the optimum
 //! the covariance follows from the Jacobian J in the physical parameters:
 //!
 //! ```text
@@ -31,6 +32,11 @@ pub trait Problem {
     fn names(&self) -> Vec<String>;
     /// Weighted residuals at `p`.
     fn residuals(&self, p: &[f64]) -> Vec<f64>;
+    /// The Jacobian of [`Problem::residuals`] in the physical parameters when the problem
+    /// has it in closed form; `None` (the default) makes the solver use central differences.
+    fn analytic_jacobian(&self, _p: &[f64]) -> Option<DMatrix<f64>> {
+        None
+    }
 }
 
 /// An estimated parameter.
@@ -135,6 +141,17 @@ impl Bounded<'_> {
             })
             .collect()
     }
+    /// dp/dθ of parameter `i` at θ = `t` (the chain rule of an analytic Jacobian).
+    fn dp_dtheta(&self, i: usize, t: f64) -> f64 {
+        let (l, h, log) = self.map(i);
+        let sg = 1.0 / (1.0 + (-t).exp());
+        let dq = (h - l) * sg * (1.0 - sg);
+        if log {
+            (l + (h - l) * sg).exp() * dq
+        } else {
+            dq
+        }
+    }
     fn to_theta(&self, p: &[f64]) -> Vec<f64> {
         p.iter()
             .enumerate()
@@ -166,6 +183,12 @@ impl Jacobian for Bounded<'_> {
         th: &Self::Param,
     ) -> std::result::Result<Self::Jacobian, argmin::core::Error> {
         let th = th.as_slice();
+        if let Some(mut j) = self.prob.analytic_jacobian(&self.to_p(th)) {
+            for (k, t) in th.iter().enumerate() {
+                j.column_mut(k).scale_mut(self.dp_dtheta(k, *t));
+            }
+            return Ok(j);
+        }
         let mut out = None::<DMatrix<f64>>;
         for k in 0..th.len() {
             let h = 1e-6 * th[k].abs().max(1.0);
