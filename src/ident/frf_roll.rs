@@ -283,10 +283,48 @@ pub struct RollFit {
     pub metrics: FrfMetrics,
 }
 
-/// Fits the roll model (with relaxation when `relaxation`) from `izz0` (and `k0`); four
-/// starts of the roll stiffness (roll frequencies of 1, 2 and 3.5 Hz, and
-/// [`K_PHI_STIFF_START`], which starts next to the model without roll, of which this one is
-/// the K_φ → ∞ limit), the best kept; e1 fixed when not identifiable ([`E1_IDENTIFIABLE`]).
+/// Roll frequencies of the starting grid [Hz]: K_φ = m_s g h + I_xx (2π f)², D_φ at ζ 0.3.
+pub const ROLL_START_HZ: [f64; 6] = [0.7, 1.0, 1.4, 2.0, 2.8, 3.5];
+
+/// Share of a parameter's (log-)range kept between a start and its bounds: the bounded
+/// solver's sigmoid map is flat at the bounds, and a start there could not move.
+const START_MARGIN: f64 = 0.02;
+
+/// `p` moved inside `bounds` by [`START_MARGIN`] of each (log-)range.
+fn inside(p: &[f64], bounds: &[(f64, f64)]) -> Vec<f64> {
+    p.iter()
+        .zip(bounds)
+        .map(|(&v, &(lo, hi))| {
+            if lo > 0.0 {
+                let (l, h) = (lo.ln(), hi.ln());
+                let m = START_MARGIN * (h - l);
+                v.max(lo).ln().clamp(l + m, h - m).exp()
+            } else {
+                let m = START_MARGIN * (hi - lo);
+                v.clamp(lo + m, hi - m)
+            }
+        })
+        .collect()
+}
+
+/// Warm start of a roll fit: the nested model's estimate, (Izz) of the 2-state fit for the
+/// roll model and (Izz, k) of the relaxation fit for roll + relaxation, and for roll +
+/// relaxation also the roll fit's (K_φ, D_φ, e1).
+#[derive(Clone, Copy, Debug)]
+pub struct WarmStart<'a> {
+    /// The nested model's parameters: [Izz] or [Izz, k].
+    pub nested: &'a [f64],
+    /// The roll fit whose roll parameters start roll + relaxation.
+    pub roll: Option<&'a RollFit>,
+}
+
+/// Fits the roll model (with relaxation when `relaxation`) from a warm start (the nested
+/// model's estimate, [`WarmStart`]). The roll parameters start at the best, by weighted
+/// residual, of: the roll fit's (when given), the nested model's own limit
+/// ([`K_PHI_STIFF_START`]: K_φ → ∞ is the model without roll) and the roll frequencies of
+/// [`ROLL_START_HZ`]. Only residuals are evaluated to rank them, so one Gauss-Newton solve
+/// runs. e1 starts free; when it is not identifiable ([`E1_IDENTIFIABLE`]) the fit is
+/// repeated with e1 fixed at 0 from the first fit's estimate.
 #[allow(clippy::too_many_arguments)]
 pub fn fit_roll(
     d: &FrfData,
@@ -295,57 +333,10 @@ pub fn fit_roll(
     given: RollGiven,
     u: f64,
     relaxation: bool,
-    izz0: f64,
-    k0: f64,
+    warm: WarmStart,
     what: &str,
 ) -> Result<RollFit> {
-    let mut best: Option<(FitResult, bool)> = None;
-    for e1_free in [true, false] {
-        let prob = RollProblem {
-            data: d,
-            idx: idx.to_vec(),
-            base,
-            given,
-            u,
-            relaxation,
-            e1_free,
-        };
-        let mut cand: Option<FitResult> = None;
-        for f0 in [1.0, 2.0, 3.5, f64::INFINITY] {
-            let w = 2.0 * std::f64::consts::PI * f0;
-            let kp = if f0.is_finite() {
-                given.ms * G * given.h + given.ixx * w * w
-            } else {
-                K_PHI_STIFF_START
-            };
-            let dp = 2.0 * 0.3 * (given.ixx * (kp - given.ms * G * given.h)).sqrt();
-            let mut p0 = vec![izz0];
-            if relaxation {
-                p0.push(k0);
-            }
-            p0.extend([kp, dp]);
-            if e1_free {
-                p0.push(0.0);
-            }
-            let r = lsq::solve(&prob, &p0, &prob.bounds(), what)?;
-            if cand.as_ref().is_none_or(|c| r.ssr < c.ssr) {
-                cand = Some(r);
-            }
-        }
-        let r = cand.expect("four starts");
-        if e1_free {
-            let e = r.estimates.last().expect("e1");
-            let half = 0.5 * (e.ci95[1] - e.ci95[0]);
-            if half.is_finite() && half <= E1_IDENTIFIABLE * base.c1 && !e.at_bound {
-                best = Some((r, true));
-                break;
-            }
-        } else {
-            best = Some((r, false));
-        }
-    }
-    let (fit, e1_free) = best.expect("the fixed-e1 fit always runs");
-    let prob = RollProblem {
+    let prob = |e1_free: bool| RollProblem {
         data: d,
         idx: idx.to_vec(),
         base,
@@ -354,6 +345,45 @@ pub fn fit_roll(
         relaxation,
         e1_free,
     };
+    let free = prob(true);
+    let bounds = free.bounds();
+    let with = |kp: f64, dp: f64, e1: f64| {
+        let mut p = warm.nested.to_vec();
+        p.extend([kp, dp, e1]);
+        inside(&p, &bounds)
+    };
+    let damping = |kp: f64| 2.0 * 0.3 * (given.ixx * (kp - given.ms * G * given.h)).abs().sqrt();
+    let mut starts = Vec::new();
+    if let Some(rf) = warm.roll {
+        let q = rf.model.roll;
+        starts.push(with(q.k_phi, q.d_phi, q.e1));
+    }
+    starts.push(with(K_PHI_STIFF_START, damping(K_PHI_STIFF_START), 0.0));
+    for f0 in ROLL_START_HZ {
+        let w = 2.0 * std::f64::consts::PI * f0;
+        let kp = given.ms * G * given.h + given.ixx * w * w;
+        starts.push(with(kp, damping(kp), 0.0));
+    }
+    let cost = |p: &Vec<f64>| free.residuals(p).iter().map(|v| v * v).sum::<f64>();
+    let p0 = starts
+        .into_iter()
+        .map(|p| (cost(&p), p))
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|x| x.1)
+        .expect("at least the stiff start");
+    let r = lsq::solve(&free, &p0, &bounds, what)?;
+    let e = r.estimates.last().expect("e1");
+    let half = 0.5 * (e.ci95[1] - e.ci95[0]);
+    let (fit, e1_free) = if half.is_finite() && half <= E1_IDENTIFIABLE * base.c1 && !e.at_bound {
+        (r, true)
+    } else {
+        let fixed = prob(false);
+        let b = fixed.bounds();
+        let mut p = r.values();
+        p.pop();
+        (lsq::solve(&fixed, &inside(&p, &b), &b, what)?, false)
+    };
+    let prob = prob(e1_free);
     let p = fit.values();
     let model = prob.model(&p);
     let metrics = roll_metrics(&prob, &p);
@@ -583,9 +613,21 @@ pub fn compare(
     what: &str,
 ) -> Result<Comparison> {
     let idx = &res.band_idx;
-    let izz0 = res.yaw.values()[0];
-    let k0 = res.relax.values()[1];
-    let roll = fit_roll(d, idx, base, given, u, false, izz0, k0, what)?;
+    let rigid = res.yaw.values();
+    let relax = res.relax.values();
+    let roll = fit_roll(
+        d,
+        idx,
+        base,
+        given,
+        u,
+        false,
+        WarmStart {
+            nested: &rigid,
+            roll: None,
+        },
+        what,
+    )?;
     let roll_relaxation = fit_roll(
         d,
         idx,
@@ -593,8 +635,10 @@ pub fn compare(
         given,
         u,
         true,
-        res.relax.values()[0],
-        k0,
+        WarmStart {
+            nested: &relax,
+            roll: Some(&roll),
+        },
         what,
     )?;
     // a_y and r only, for all four models alike.
