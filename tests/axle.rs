@@ -276,6 +276,7 @@ fn output_error_recovers_izz_and_k_from_the_models_own_time_histories() {
         linear_range: 4.0,
         c_cov: [[0.0; 2]; 2],
         roll: None,
+        roll_chosen: false,
     };
     let f = timedomain::fit(&start, &rec, false).unwrap();
     let (izz, kk) = (f.estimates[0].value, f.estimates[1].value);

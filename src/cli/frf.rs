@@ -405,11 +405,7 @@ pub fn eigen_text(e: &EigenStudy) -> String {
             t,
             "    {}, {}: unstable from about {:.0} km/h (critical speed)",
             c.case,
-            if c.relaxation {
-                "relaxation"
-            } else {
-                "no relaxation"
-            },
+            c.model.label(),
             c.critical_kmh.unwrap_or(f64::NAN)
         );
     }

@@ -68,6 +68,15 @@ impl FrfModel {
             FrfModel::RollRelaxation => "roll+relaxation",
         }
     }
+    /// Name in tables, figures and sentences ("no relaxation" for the 2-state model).
+    pub fn label(self) -> &'static str {
+        match self {
+            FrfModel::Rigid => "no relaxation",
+            FrfModel::Relaxation => "relaxation",
+            FrfModel::Roll => "roll",
+            FrfModel::RollRelaxation => "roll + relaxation",
+        }
+    }
     /// True for the models with tyre relaxation.
     pub fn relaxation(self) -> bool {
         matches!(self, FrfModel::Relaxation | FrfModel::RollRelaxation)

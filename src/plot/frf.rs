@@ -1,7 +1,7 @@
 //! Bode figures of the FRF identification and the eigenvalue-versus-speed figure
 //! (exercise 2f, 2h, 2i).
 
-use super::{Figure, Panel, Series, Style};
+use super::{Figure, Panel, Series, Style, LINE_STYLES, PALETTE};
 use crate::study::dynamics::{EigenStudy, FrfStudy};
 use crate::units::ms_to_kmh;
 use num_complex::Complex64;
@@ -199,31 +199,69 @@ pub fn frf_figures(s: &FrfStudy, relaxation: bool) -> Vec<Figure> {
     figs
 }
 
-/// Figure 2i: natural frequency and damping ratio of the yaw/side-slip mode against speed.
+/// Contiguous runs of `ok` indices of `0..n`.
+fn runs(n: usize, ok: impl Fn(usize) -> bool) -> Vec<Vec<usize>> {
+    let mut out: Vec<Vec<usize>> = Vec::new();
+    let mut open = false;
+    for i in 0..n {
+        if ok(i) {
+            if !open {
+                out.push(Vec::new());
+            }
+            if let Some(last) = out.last_mut() {
+                last.push(i);
+            }
+        }
+        open = ok(i);
+    }
+    out
+}
+
+/// Figure 2i: natural frequency and damping ratio of the yaw/side-slip mode (and the roll
+/// mode of a selected roll model) against speed, each on its branch tracked by continuity
+/// ([`crate::lti::track`]). Real stretches of a branch are crosses in the frequency panel
+/// (f_n = |σ|/2π) and absent from the damping panel: a real eigenvalue has no ζ.
 pub fn eigen_figure(e: &EigenStudy) -> Figure {
     let mut pf = Panel::new("forward speed [km/h]", "natural frequency [Hz]");
     let mut pz = Panel::new("forward speed [km/h]", "damping ratio ζ [-]");
+    let mut real_labelled = false;
+    let mut k = 0;
     for c in &e.curves {
-        let label = format!(
-            "{}, {}",
-            c.case,
-            if c.relaxation {
-                "relaxation"
-            } else {
-                "no relaxation"
+        let mut branches = vec![("yaw/side-slip", &c.yaw_mode)];
+        if let Some(r) = &c.roll_mode {
+            branches.push(("roll", r));
+        }
+        for (mode, b) in branches {
+            let label = format!("{}, {}, {mode}", c.case, c.model.label());
+            let style = LINE_STYLES[k % LINE_STYLES.len()];
+            let color = (k + 1) % PALETTE.len();
+            k += 1;
+            let pick = |idx: &[usize], f: &dyn Fn(&crate::lti::Mode) -> f64| {
+                (
+                    idx.iter().map(|&i| c.speeds_kmh[i]).collect::<Vec<_>>(),
+                    idx.iter().map(|&i| f(&b[i])).collect::<Vec<_>>(),
+                )
+            };
+            for (j, idx) in runs(b.len(), |i| b[i].oscillatory).iter().enumerate() {
+                let l = if j == 0 { label.as_str() } else { "" };
+                let (x, y) = pick(idx, &|m| m.natural_frequency_hz);
+                pf.add(Series::new(l, x, y, style, color));
+                let (x, y) = pick(idx, &|m| m.damping_ratio);
+                pz.add(Series::new(l, x, y, style, color));
             }
-        );
-        pf.line(
-            &label,
-            c.speeds_kmh.clone(),
-            c.yaw_mode.iter().map(|m| m.natural_frequency_hz).collect(),
-        );
-        pz.line(
-            &label,
-            c.speeds_kmh.clone(),
-            c.yaw_mode.iter().map(|m| m.damping_ratio).collect(),
-        );
+            for idx in runs(b.len(), |i| !b[i].oscillatory) {
+                let l = if real_labelled {
+                    String::new()
+                } else {
+                    real_labelled = true;
+                    "real eigenvalue (no ζ)".to_string()
+                };
+                let (x, y) = pick(&idx, &|m| m.natural_frequency_hz);
+                pf.add(Series::new(&l, x, y, Style::Crosses, color));
+            }
+        }
         if let Some(v) = c.critical_kmh {
+            let label = format!("{}, {}", c.case, c.model.label());
             pf.vlines.push((v, format!("critical speed {label}")));
             pz.vlines.push((v, String::new()));
         }
@@ -231,7 +269,7 @@ pub fn eigen_figure(e: &EigenStudy) -> Figure {
     Figure::new(
         "fig_2i_eigen_speed",
         "Figure 2i.1",
-        "yaw/side-slip mode against speed",
+        "yaw/side-slip mode against speed, tracked by continuity",
         vec![pf, pz],
     )
 }

@@ -54,6 +54,9 @@ pub struct CaseModels {
     pub c_cov: [[f64; 2]; 2],
     /// The single-track roll model of `[roll]`, when the fit file has one.
     pub roll: Option<RollModel>,
+    /// True when the FRF comparison selected a roll model (`chosen_by_data` of `[roll]` is
+    /// roll or roll+relaxation): then `eigen` lists the roll model's modes.
+    pub roll_chosen: bool,
 }
 
 impl CaseModels {
@@ -97,6 +100,7 @@ impl CaseModels {
             linear_range: c.ay_range[1],
             c_cov: c.covariance_c1_c2,
             roll,
+            roll_chosen: f.roll.as_ref().is_some_and(|s| s.chosen_by_data.roll()),
         })
     }
 

@@ -1,9 +1,23 @@
 //! Item 2i: the eigenvalues of the fitted models against speed.
+//!
+//! The table lists every mode at a few speeds. The sweep follows each mode by continuity
+//! over speed ([`crate::lti::track`]: the eigenvalues at each speed are assigned to the
+//! previous speed's so that the squared distances in the complex plane are smallest), so a
+//! curve stays on one mode where modes cross or a pair turns real. A real eigenvalue σ is
+//! listed as real: f_n = |σ|/2π and no damping ratio (the [`Mode`] convention ζ = ±1 is
+//! kept in the numbers, and the figure draws real stretches apart). The yaw/side-slip mode
+//! is the branch that is the slowest oscillatory mode at the top of the sweep, followed
+//! down to the lowest speed. The roll model's modes are listed when the FRF comparison
+//! selected a roll model, with the roll mode the branch nearest in natural frequency to
+//! √((K_φ − m_s g h)/I_xx)/2π at the top of the sweep.
 
 use super::case_models::CaseModels;
 use crate::error::{Error, Result};
-use crate::lti::Mode;
+use crate::ident::frf_roll::FrfModel;
+use crate::lti::track::{self, Point};
+use crate::lti::{Mode, StateSpace};
 use crate::units::kmh_to_ms;
+use num_complex::Complex64;
 use serde::Serialize;
 
 /// One row of the eigenvalue table.
@@ -19,23 +33,114 @@ pub struct EigenRow {
     pub modes: Vec<Mode>,
 }
 
-/// The yaw/side-slip mode of one model against speed.
+/// The modes of one model against speed, each followed by continuity.
 #[derive(Clone, Debug, Serialize)]
 pub struct EigenCurve {
     /// Case.
     pub case: String,
+    /// Which model: rigid, relaxation, roll or roll+relaxation.
+    pub model: FrfModel,
     /// With relaxation.
     pub relaxation: bool,
     /// Speeds [km/h].
     pub speeds_kmh: Vec<f64>,
-    /// The yaw mode at each speed.
+    /// The yaw/side-slip mode at each speed, on one tracked branch.
     pub yaw_mode: Vec<Mode>,
+    /// The roll mode at each speed, on one tracked branch (roll models only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub roll_mode: Option<Vec<Mode>>,
+    /// Every tracked branch: one mode per speed, `None` where the branch holds the
+    /// conjugate of another branch's pair (each pair is listed once).
+    pub branches: Vec<Vec<Option<Mode>>>,
     /// Critical speed within the sweep: the first speed with an unstable mode [km/h].
     pub critical_kmh: Option<f64>,
 }
 
-/// The sweep of item 2i [km/h]: from, to, step.
-pub const SWEEP_KMH: (f64, f64, f64) = (20.0, 200.0, 5.0);
+/// The [`Mode`] of a tracked point with Im λ ≥ 0 (the conjugate's mode for Im λ < 0).
+pub fn mode_of(p: &Point) -> Mode {
+    let l = match *p {
+        Point::Real(s) => Complex64::new(s, 0.0),
+        Point::Oscillatory { lambda, .. } => Complex64::new(lambda.re, lambda.im.abs()),
+    };
+    let wn = l.norm();
+    let oscillatory = matches!(p, Point::Oscillatory { .. });
+    Mode {
+        re: l.re,
+        im: l.im,
+        natural_frequency_hz: wn / (2.0 * std::f64::consts::PI),
+        damping_ratio: if wn > 0.0 { -l.re / wn } else { 0.0 },
+        damped_frequency_hz: l.im / (2.0 * std::f64::consts::PI),
+        oscillatory,
+    }
+}
+
+/// Every eigenvalue of `ss` (both members of each pair).
+fn eigenvalues(ss: &StateSpace) -> Vec<Complex64> {
+    ss.a.complex_eigenvalues().iter().copied().collect()
+}
+
+/// The modes of the systems `ss` (one per speed of `speeds_kmh`) tracked by continuity:
+/// every branch, the yaw/side-slip branch, the branch nearest `f_roll_hz` at the top speed
+/// (when given) and the critical speed.
+fn tracked(
+    case: &str,
+    model: FrfModel,
+    speeds_kmh: &[f64],
+    ss: &[StateSpace],
+    f_roll_hz: Option<f64>,
+) -> EigenCurve {
+    let eig: Vec<Vec<Complex64>> = ss.iter().map(eigenvalues).collect();
+    let critical_kmh = eig
+        .iter()
+        .position(|e| e.iter().any(|l| l.re > 0.0))
+        .map(|i| speeds_kmh[i]);
+    let branches = track::track(&eig).unwrap_or_default();
+    let last = speeds_kmh.len().saturating_sub(1);
+    let shown = |p: &Point| match p {
+        Point::Real(_) => true,
+        Point::Oscillatory { lambda, .. } => lambda.im > 0.0,
+    };
+    let f_at_top = |b: &Vec<Point>| mode_of(&b[last]).natural_frequency_hz;
+    // Yaw: the slowest branch oscillatory at the top speed (else the slowest).
+    let yaw = branches.iter().filter(|b| shown(&b[last])).min_by(|a, b| {
+        let key = |x: &Vec<Point>| (!matches!(x[last], Point::Oscillatory { .. }), f_at_top(x));
+        key(a)
+            .partial_cmp(&key(b))
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
+    let roll = f_roll_hz.and_then(|fr| {
+        branches.iter().filter(|b| shown(&b[last])).min_by(|a, b| {
+            (f_at_top(a) - fr)
+                .abs()
+                .total_cmp(&(f_at_top(b) - fr).abs())
+        })
+    });
+    let along = |b: &Vec<Point>| b.iter().map(mode_of).collect::<Vec<Mode>>();
+    EigenCurve {
+        case: case.to_string(),
+        model,
+        relaxation: model.relaxation(),
+        speeds_kmh: speeds_kmh.to_vec(),
+        yaw_mode: yaw.map(along).unwrap_or_default(),
+        roll_mode: roll.map(along),
+        branches: branches
+            .iter()
+            .map(|b| {
+                b.iter()
+                    .map(|p| shown(p).then(|| mode_of(p)))
+                    .collect::<Vec<_>>()
+            })
+            .filter(|b| b.iter().any(Option::is_some))
+            .collect(),
+        critical_kmh,
+    }
+}
+
+/// The sweep of item 2i [km/h]: from, to, step. 2.5 km/h: at 20-40 km/h the relaxation
+/// model's two pairs near 3 Hz change their damping by about 0.02 per km/h (0.1 per 5 km/h
+/// on the bundled car), so the step keeps neighbouring points of one mode well apart from a
+/// switch between modes.
+pub const SWEEP_KMH: (f64, f64, f64) = (20.0, 200.0, 2.5);
 
 /// Item 2i.
 #[derive(Clone, Debug, Serialize)]
@@ -100,13 +205,13 @@ pub fn eigen(models: &[CaseModels], speeds_kmh: &[f64]) -> Result<EigenStudy> {
     let mut rows = Vec::new();
     let mut curves = Vec::new();
     for m in models {
-        for relax in [false, true] {
-            let modes_at = |kmh: f64| {
+        for (model, relax) in [(FrfModel::Rigid, false), (FrfModel::Relaxation, true)] {
+            let system = |kmh: f64| {
                 let u = kmh_to_ms(kmh);
                 if relax {
-                    m.relaxed.state_space_relaxed(u, m.k).modes()
+                    m.relaxed.state_space_relaxed(u, m.k)
                 } else {
-                    m.rigid.state_space(u).modes()
+                    m.rigid.state_space(u)
                 }
             };
             for &s in speeds_kmh {
@@ -114,36 +219,39 @@ pub fn eigen(models: &[CaseModels], speeds_kmh: &[f64]) -> Result<EigenStudy> {
                     case: m.case.clone(),
                     relaxation: relax,
                     speed_kmh: s,
-                    modes: modes_at(s),
+                    modes: system(s).modes(),
                 });
             }
-            let all: Vec<Vec<Mode>> = sweep.iter().map(|s| modes_at(*s)).collect();
-            let critical_kmh = all
-                .iter()
-                .position(|ms| ms.iter().any(|x| x.re > 0.0))
-                .map(|i| sweep[i]);
-            curves.push(EigenCurve {
-                case: m.case.clone(),
-                relaxation: relax,
-                speeds_kmh: sweep.clone(),
-                yaw_mode: all.iter().filter_map(|ms| yaw_mode(ms)).collect(),
-                critical_kmh,
-            });
+            let ss: Vec<StateSpace> = sweep.iter().map(|s| system(*s)).collect();
+            curves.push(tracked(&m.case, model, &sweep, &ss, None));
         }
     }
     let mut roll_rows = Vec::new();
     for m in models {
-        let Some(rm) = &m.roll else { continue };
+        let Some(rm) = m.roll.as_ref().filter(|_| m.roll_chosen) else {
+            continue;
+        };
+        let f_roll = rm.roll.roll_frequency_hz();
         for &s in speeds_kmh {
             let modes = rm.state_space(kmh_to_ms(s)).modes();
             roll_rows.push(RollEigenRow {
                 case: m.case.clone(),
                 relaxation: rm.k.is_some(),
                 speed_kmh: s,
-                roll_mode: roll_mode(&modes, rm.roll.roll_frequency_hz()),
+                roll_mode: roll_mode(&modes, f_roll),
                 modes,
             });
         }
+        let model = if rm.k.is_some() {
+            FrfModel::RollRelaxation
+        } else {
+            FrfModel::Roll
+        };
+        let ss: Vec<StateSpace> = sweep
+            .iter()
+            .map(|s| rm.state_space(kmh_to_ms(*s)))
+            .collect();
+        curves.push(tracked(&m.case, model, &sweep, &ss, Some(f_roll)));
     }
     Ok(EigenStudy {
         speeds_kmh: speeds_kmh.to_vec(),
@@ -157,4 +265,116 @@ pub fn eigen(models: &[CaseModels], speeds_kmh: &[f64]) -> Result<EigenStudy> {
 /// The yaw mode of a table row.
 pub fn row_yaw_mode(r: &EigenRow) -> Option<Mode> {
     yaw_mode(&r.modes)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::single_track::Params;
+
+    /// The committed fits of the bundled data (what Figure 2i.1 of the report shows).
+    fn bundled() -> Vec<CaseModels> {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fits");
+        ["unloaded", "loaded"]
+            .iter()
+            .map(|c| CaseModels::from_fit(&dir.join(format!("{c}.toml")), c).unwrap())
+            .collect()
+    }
+
+    fn zeta_jumps(b: &[Option<Mode>]) -> Vec<(usize, f64)> {
+        b.windows(2)
+            .enumerate()
+            .filter_map(|(i, w)| match (&w[0], &w[1]) {
+                (Some(x), Some(y)) if x.oscillatory && y.oscillatory => {
+                    Some((i, (y.damping_ratio - x.damping_ratio).abs()))
+                }
+                _ => None,
+            })
+            .filter(|(_, d)| *d > 0.1)
+            .collect()
+    }
+
+    #[test]
+    fn no_damping_ratio_jumps_by_more_than_0_1_along_a_tracked_branch() {
+        // 5 km/h apart, a mode's ζ moves by a few hundredths; a jump above 0.1 between
+        // neighbouring speeds is a switch to another mode (the zigzag of the slowest mode
+        // picked per speed).
+        let mut models = bundled();
+        // Also a selected roll model: the roll model of each case's fit file.
+        for m in &mut models {
+            m.roll_chosen = m.roll.is_some();
+        }
+        let e = eigen(&models, &[50.0, 100.0, 150.0]).unwrap();
+        assert!(e.curves.len() >= 4);
+        for c in &e.curves {
+            let yaw: Vec<Option<Mode>> = c.yaw_mode.iter().cloned().map(Some).collect();
+            assert_eq!(yaw.len(), c.speeds_kmh.len());
+            assert!(
+                zeta_jumps(&yaw).is_empty(),
+                "{} {:?}: {:?}",
+                c.case,
+                c.model,
+                zeta_jumps(&yaw)
+            );
+            for b in &c.branches {
+                assert!(
+                    zeta_jumps(b).is_empty(),
+                    "{} {:?}: {:?}",
+                    c.case,
+                    c.model,
+                    zeta_jumps(b)
+                );
+            }
+            // The slowest mode picked per speed (the figure before tracking) does switch
+            // modes on the relaxation models of these data: the test can fail.
+            if c.model == FrfModel::Relaxation {
+                let (s0, s1, ds) = SWEEP_KMH;
+                let m = models.iter().find(|m| m.case == c.case).unwrap();
+                let n = ((s1 - s0) / ds).round() as usize;
+                let slowest: Vec<Option<Mode>> = (0..=n)
+                    .map(|i| {
+                        let u = kmh_to_ms(s0 + i as f64 * ds);
+                        yaw_mode(&m.relaxed.state_space_relaxed(u, m.k).modes())
+                    })
+                    .collect();
+                assert!(!zeta_jumps(&slowest).is_empty(), "{}", c.case);
+            }
+            // The yaw mode is oscillatory at the top of the sweep.
+            assert!(c.yaw_mode.last().unwrap().oscillatory, "{c:?}");
+        }
+    }
+
+    #[test]
+    fn a_real_pair_is_labelled_real_and_the_conjugates_are_listed_once() {
+        // The 2-state model at 20 km/h: (tr/2)² > det for this understeering car, so the
+        // yaw pair is two real eigenvalues there and a complex pair at 200 km/h.
+        let p = crate::model::single_track::test_car();
+        let m = CaseModels {
+            case: "t".into(),
+            rigid: Params { izz: 800.0, ..p },
+            relaxed: p,
+            k: 2e5,
+            linear_range: 4.0,
+            c_cov: [[0.0; 2]; 2],
+            roll: None,
+            roll_chosen: false,
+        };
+        let e = eigen(&[m], &[50.0]).unwrap();
+        let c = &e.curves[0];
+        assert!(!c.yaw_mode[0].oscillatory && c.yaw_mode[0].im == 0.0);
+        assert!(c.yaw_mode.last().unwrap().oscillatory);
+        // Two branches (two real roots low, one pair high): at the top speed one of them
+        // holds the pair once, the other its conjugate (None).
+        assert_eq!(c.branches.len(), 2);
+        let top: Vec<bool> = c
+            .branches
+            .iter()
+            .map(|b| b.last().unwrap().is_some())
+            .collect();
+        assert_eq!(top.iter().filter(|x| **x).count(), 1, "{top:?}");
+        assert!(c
+            .branches
+            .iter()
+            .all(|b| b[0].as_ref().is_some_and(|m| !m.oscillatory)));
+    }
 }

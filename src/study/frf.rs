@@ -347,6 +347,7 @@ impl FrfStudy {
             roll: self
                 .roll_fit(self.roll_model_for(self.chosen))
                 .map(|r| r.model),
+            roll_chosen: self.chosen.roll(),
         }
     }
 }

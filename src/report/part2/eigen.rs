@@ -6,7 +6,7 @@ use crate::error::Result;
 use crate::plot;
 use crate::report::document::{fig, Section};
 use crate::report::text::{and_list, f};
-use crate::study::dynamics::row_yaw_mode;
+use crate::study::dynamics::EigenStudy;
 
 /// Section 2i.
 pub fn eigen(s: &Part2) -> Result<Section> {
@@ -56,6 +56,7 @@ pub fn eigen(s: &Part2) -> Result<Section> {
         ],
         rows,
     );
+    roll_table(&mut s2i, e);
     fig(&mut s2i, plot::frf::eigen_figure(e))?;
     let (lo, hi) = (
         e.speeds_kmh.iter().cloned().fold(f64::INFINITY, f64::min),
@@ -63,22 +64,32 @@ pub fn eigen(s: &Part2) -> Result<Section> {
     );
     let mut trends = Vec::new();
     for c in cases {
-        for relax in [false, true] {
+        for curve in e.curves.iter().filter(|x| x.case == c.frf.case) {
+            // The tracked yaw branch at the sweep speed nearest each table speed.
             let at = |v: f64| {
-                e.rows
+                curve
+                    .speeds_kmh
                     .iter()
-                    .find(|r| r.case == c.frf.case && r.relaxation == relax && r.speed_kmh == v)
-                    .and_then(row_yaw_mode)
+                    .enumerate()
+                    .min_by(|a, b| (a.1 - v).abs().total_cmp(&(b.1 - v).abs()))
+                    .and_then(|(i, _)| curve.yaw_mode.get(i))
+            };
+            let zeta = |m: &crate::lti::Mode| {
+                if m.oscillatory {
+                    f(m.damping_ratio, 3)
+                } else {
+                    "real".to_string()
+                }
             };
             if let (Some(a), Some(b)) = (at(lo), at(hi)) {
                 trends.push(format!(
                     "{}, {}: f_n {} → {} Hz and ζ {} → {}",
                     c.frf.case,
-                    if relax { "relaxation" } else { "no relaxation" },
+                    curve.model.label(),
                     f(a.natural_frequency_hz, 3),
                     f(b.natural_frequency_hz, 3),
-                    f(a.damping_ratio, 3),
-                    f(b.damping_ratio, 3)
+                    zeta(a),
+                    zeta(b)
                 ));
             }
         }
@@ -92,11 +103,7 @@ pub fn eigen(s: &Part2) -> Result<Section> {
                 format!(
                     "{} ({}) from about {} km/h",
                     c.case,
-                    if c.relaxation {
-                        "relaxation"
-                    } else {
-                        "no relaxation"
-                    },
+                    c.model.label(),
                     f(v, 0)
                 )
             })
@@ -108,10 +115,59 @@ pub fn eigen(s: &Part2) -> Result<Section> {
         format!("Unstable within {s0:.0}-{s1:.0} km/h: {}.", and_list(&crit))
     };
     s2i.p(format!(
-        "The yaw/side-slip mode (the slowest mode) from {} to {} km/h: {}. {crit_text} The tyre-lag modes of the relaxation model are the fast ones in the table.",
+        "The yaw/side-slip mode from {} to {} km/h, followed by continuity over the sweep (Figure 2i.1: at each speed the eigenvalues are assigned to the previous speed's by the smallest squared distances, from the slowest oscillatory mode at {s1:.0} km/h down; a stretch where the pair has split into two real eigenvalues is marked real, without ζ): {}. {crit_text} The tyre-lag modes of the relaxation model are the fast ones in the table.",
         f(lo, 0),
         f(hi, 0),
         trends.join("; ")
     ));
     Ok(s2i)
+}
+
+/// Table 2i.2: the modes of the roll models the FRF comparison selected, or the sentence
+/// that none was selected.
+fn roll_table(s2i: &mut Section, e: &EigenStudy) {
+    if e.roll_rows.is_empty() {
+        s2i.p("The FRF comparison (Table 2h.2) selected no roll model for any case, so the roll model's modes are not listed: the models above are the ones the data support.");
+        return;
+    }
+    let mut rows = Vec::new();
+    for r in &e.roll_rows {
+        for (j, m) in r.modes.iter().enumerate() {
+            let first = j == 0;
+            rows.push(vec![
+                if first { r.case.clone() } else { String::new() },
+                match (first, r.relaxation) {
+                    (false, _) => String::new(),
+                    (true, true) => "roll + relaxation".into(),
+                    (true, false) => "roll".into(),
+                },
+                if first {
+                    f(r.speed_kmh, 0)
+                } else {
+                    String::new()
+                },
+                if m.oscillatory {
+                    format!("{} ± {}i", f(m.re, 3), f(m.im, 3))
+                } else {
+                    f(m.re, 3)
+                },
+                f(m.natural_frequency_hz, 3),
+                if m.oscillatory {
+                    f(m.damping_ratio, 3)
+                } else {
+                    "real".into()
+                },
+                if r.roll_mode.as_ref() == Some(m) {
+                    "roll".into()
+                } else {
+                    String::new()
+                },
+            ]);
+        }
+    }
+    s2i.table(
+        "Table 2i.2: eigenvalues of the roll model the FRF comparison selected (the roll mode is the one nearest √((K_φ − m_s g h)/I_xx)/2π)",
+        &["case", "model", "speed [km/h]", "eigenvalue [1/s]", "f_n [Hz]", "ζ [-]", "mode"],
+        rows,
+    );
 }
