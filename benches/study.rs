@@ -180,8 +180,9 @@ fn main() {
         );
     }
     {
-        // The roll model's FRF fit of one case: the roll and roll + relaxation fits (four
-        // starts each, e1 identifiability check) and the comparison table of all four models.
+        // The roll model's FRF fit of one case: the roll and roll + relaxation fits (warm
+        // starts from the nested models, e1 identifiability check) and the comparison table
+        // of all four models.
         let w = vdyn::signal::Welch::new(pr.fs, 1024);
         let seg = w.segments(&pr.delta_s, &[&pr.ay, &pr.r], "b").unwrap();
         let e = seg.h1(None);
@@ -193,6 +194,31 @@ fn main() {
             5.0,
             20,
             || vdyn::ident::frf_roll::compare(&d, &full, base, given, u, "b").unwrap(),
+        );
+        // The roll + relaxation fit alone, warm-started from the relaxation fit's (Izz, k)
+        // and the roll fit's roll parameters, as the comparison runs it.
+        let c = vdyn::ident::frf_roll::compare(&d, &full, base, given, u, "b").unwrap();
+        let nested = full.relax.values();
+        time(
+            "fit frf: the roll + relaxation fit alone (warm start from relaxation and roll), one case",
+            5.0,
+            20,
+            || {
+                vdyn::ident::frf_roll::fit_roll(
+                    &d,
+                    &full.band_idx,
+                    base,
+                    given,
+                    u,
+                    true,
+                    vdyn::ident::frf_roll::WarmStart {
+                        nested: &nested,
+                        roll: Some(&c.roll),
+                    },
+                    "b",
+                )
+                .unwrap()
+            },
         );
     }
 

@@ -518,3 +518,86 @@ fn terminal_outputs_name_units_and_models_as_the_rest_of_vdyn() {
         .unwrap();
     assert!(iso.contains("peak no overshoot;"), "{iso}");
 }
+
+#[test]
+fn the_roll_model_of_the_fit_file_runs_with_model_roll() {
+    // The committed fit file has [roll] (roll + relaxation): `--model roll` runs it alone,
+    // names its parameters, and its a_y, r fits are those of a model close to the
+    // relaxation one on these data (the bundled car's roll barely reaches a_y and r).
+    let w = sim_workspace();
+    let args = |json: bool| {
+        let mut a = vec![];
+        if json {
+            a.push("--json");
+        }
+        a.extend([
+            "sim",
+            "jturn",
+            "--case",
+            "loaded",
+            "--no-figures",
+            "--model",
+            "roll",
+        ]);
+        a
+    };
+    let r = vdyn(w.path(), &args(false));
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(
+        r.stdout.contains("roll model (roll + relaxation)"),
+        "{}",
+        r.stdout
+    );
+    assert!(
+        r.stdout.contains("K_φ") && r.stdout.contains("peak |φ|"),
+        "{}",
+        r.stdout
+    );
+    assert!(!r.stdout.contains("no relaxation, a_y"), "{}", r.stdout);
+    let j: serde_json::Value = serde_json::from_str(&vdyn(w.path(), &args(true)).stdout).unwrap();
+    assert!(j.get("result").is_none() && j.get("nonlinear").is_none());
+    assert_eq!(j["roll"]["model"], "roll_relaxation");
+    let fit = j["roll"]["metrics"]["ay"]["fit_percent"].as_f64().unwrap();
+    assert!(fit > 80.0, "a_y fit {fit}%");
+    // `all` runs it beside the others.
+    let a = vdyn(
+        w.path(),
+        &[
+            "sim",
+            "jturn",
+            "--case",
+            "loaded",
+            "--no-figures",
+            "--model",
+            "all",
+        ],
+    );
+    assert!(
+        a.stdout.contains("roll model (roll + relaxation)")
+            && a.stdout.contains("no relaxation, a_y")
+    );
+    // Without [roll]: exit 2, naming the section and the command that writes it.
+    let p = w.path().join("fits/loaded.toml");
+    let t = std::fs::read_to_string(&p).unwrap();
+    let cut = t.find("[roll]").unwrap();
+    let rest = t[cut..]
+        .find("\n[relaxation]")
+        .map_or(t.len(), |e| cut + e + 1);
+    let without = format!(
+        "{}{}",
+        &t[..cut],
+        if rest < t.len() { &t[rest..] } else { "" }
+    );
+    assert!(
+        !without.contains("[roll"),
+        "the [roll] tables are cut: {without}"
+    );
+    std::fs::write(&p, without).unwrap();
+    let r = vdyn(w.path(), &args(false));
+    assert_input_error(&r, "loaded.toml");
+    assert!(
+        r.stderr.contains("[roll]") && r.stderr.contains("--model roll"),
+        "{}",
+        r.stderr
+    );
+}

@@ -9,6 +9,7 @@ use crate::study::dynamics::CaseModels;
 use crate::study::manoeuvres::{
     self, Comparison, Manoeuvre, ManoeuvreStudy, ParamsUsed, SpeedChoice,
 };
+use crate::study::roll_sim::{self, RollRun};
 use serde::Serialize;
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
@@ -45,7 +46,9 @@ pub struct SimArgs {
     #[arg(long, value_parser = parse_speed)]
     pub speed: Option<SpeedChoice>,
     /// Which models: the linear ones (with and without relaxation), the nonlinear one (axle
-    /// characteristics of [axle], with relaxation), or all.
+    /// characteristics of [axle], with relaxation), the roll model of [roll] (roll or
+    /// roll + relaxation, as `vdyn fit frf --model` wrote it), or all (the roll model too
+    /// when the fit file has [roll]).
     #[arg(long, value_enum, default_value_t = ModelChoice::Linear)]
     pub model: ModelChoice,
     /// Write time, inputs, measured and simulated outputs to this MAT file.
@@ -63,6 +66,9 @@ pub enum ModelChoice {
     Linear,
     /// The nonlinear model (needs `vdyn fit axle`).
     Nonlinear,
+    /// The single-track roll model of [roll] (needs `vdyn fit frf --model roll` or
+    /// `roll+relaxation`).
+    Roll,
     /// Both.
     All,
 }
@@ -147,6 +153,34 @@ fn params_text(p: &ParamsUsed, nonlinear: bool) -> String {
     )
 }
 
+/// The roll model's parameters (from `fit`'s [roll]) and its fit to the record.
+fn roll_text(fit: &Path, r: &RollRun) -> String {
+    let p = &r.params;
+    let q = &p.roll;
+    let k = p.k.map_or(String::new(), |k| format!(", k {k:.0} N/m"));
+    format!(
+        "    roll model ({}) from {} [roll]: Izz {:.0} kg m², C1 {:.0} N/rad, C2 {:.0} N/rad{k}, K_φ {:.0} N m/rad, D_φ {:.0} N m s/rad, e1 {:.0} N/rad, e2 {:.0} N/rad; m_s {:.0} kg, h {:.3} m, I_xx {:.0} kg m² (given)\n    roll model: fit % a_y / r {:.1} / {:.1}, RMS error a_y {:.4} m/s², r {:.4} rad/s; peak |φ| {:.4} rad ({:.2} deg; the record has no roll channel to compare)\n",
+        r.model.label(),
+        fit.display(),
+        p.p.izz,
+        p.p.c1,
+        p.p.c2,
+        q.k_phi,
+        q.d_phi,
+        q.e1,
+        q.e2,
+        q.ms,
+        q.h,
+        q.ixx,
+        r.metrics.ay.fit_percent,
+        r.metrics.r.fit_percent,
+        r.metrics.ay.rms_error,
+        r.metrics.r.rms_error,
+        r.peak_roll_rad,
+        r.peak_roll_rad.to_degrees()
+    )
+}
+
 /// The linear models' table, their ISO 7401 response times and the record's range.
 fn linear_text(r: &ManoeuvreStudy) -> String {
     let mut t = String::new();
@@ -224,6 +258,7 @@ fn export(
     r: &ManoeuvreStudy,
     linear: bool,
     nonlinear: Option<&[Vec<f64>; 2]>,
+    roll: Option<&[Vec<f64>; 3]>,
 ) -> Result<()> {
     let d = &r.data;
     let s = &r.sims;
@@ -248,6 +283,13 @@ fn export(
             MatArray::column("r_model_nonlinear", n[1].clone()),
         ]);
     }
+    if let Some(n) = roll {
+        a.extend([
+            MatArray::column("ay_model_roll", n[0].clone()),
+            MatArray::column("r_model_roll", n[1].clone()),
+            MatArray::column("roll_model_roll", n[2].clone()),
+        ]);
+    }
     mat::write(path, &a, "vdyn sim export")
 }
 
@@ -267,6 +309,8 @@ struct SimOutput<'a> {
     comparison: Option<Comparison>,
     #[serde(skip_serializing_if = "Option::is_none")]
     nonlinear: Option<crate::study::axle::NonlinearRun>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    roll: Option<&'a RollRun>,
 }
 
 /// Runs `vdyn sim`.
@@ -284,10 +328,18 @@ pub fn exec(g: &Globals, a: Args) -> Result<Output> {
     let models = CaseModels::from_fit(&fit, &args.case)?;
     let speed = args.speed.unwrap_or(SpeedChoice::Default);
     let res = manoeuvres::run(&folder, &vf, &models, which, speed)?;
-    let linear = args.model != ModelChoice::Nonlinear;
+    let linear = matches!(args.model, ModelChoice::Linear | ModelChoice::All);
+    let with_nonlinear = matches!(args.model, ModelChoice::Nonlinear | ModelChoice::All);
+    let roll = match args.model {
+        ModelChoice::Roll => Some(roll_sim::run(&fit, &models, &res)?),
+        ModelChoice::All if models.roll.is_some() => Some(roll_sim::run(&fit, &models, &res)?),
+        _ => None,
+    };
     let params = ParamsUsed::of(&fit, &models);
     let mut t = header(&res);
-    t.push_str(&params_text(&params, args.model != ModelChoice::Linear));
+    if linear || with_nonlinear {
+        t.push_str(&params_text(&params, with_nonlinear));
+    }
     for w in &res.warnings {
         let _ = writeln!(t, "  warning: {w}");
     }
@@ -311,7 +363,7 @@ pub fn exec(g: &Globals, a: Args) -> Result<Output> {
     if let Some(c) = &comparison {
         t.push_str(&comparison_text(c));
     }
-    let nonlinear = if args.model != ModelChoice::Linear {
+    let nonlinear = if with_nonlinear {
         let nl = crate::study::axle::model_from_fit(&fit, &args.case, &folder.brush()?)?;
         let run = crate::study::axle::nonlinear_run(&nl, &res);
         let _ = write!(
@@ -331,6 +383,11 @@ pub fn exec(g: &Globals, a: Args) -> Result<Output> {
     } else {
         None
     };
+    if let Some(rr) = &roll {
+        t.push_str(&roll_text(&fit, rr));
+    } else if args.model == ModelChoice::All {
+        let _ = writeln!(t, "    roll model: not run ({} has no [roll]; `vdyn fit frf --model roll+relaxation` writes it)", fit.display());
+    }
     // The figure shows the linear models.
     if linear && !args.no_figures {
         plot::sim::manoeuvre(&res).save(&g.results_dir.join("sim"), g.png)?;
@@ -339,7 +396,13 @@ pub fn exec(g: &Globals, a: Args) -> Result<Output> {
         if p.is_dir() {
             return Err(Error::file(p, "is a folder", "give a .mat file name"));
         }
-        export(p, &res, linear, nonlinear.as_ref().map(|n| &n.sims))?;
+        export(
+            p,
+            &res,
+            linear,
+            nonlinear.as_ref().map(|n| &n.sims),
+            roll.as_ref().map(|r| &r.sims),
+        )?;
         let _ = writeln!(t, "    exported {}", p.display());
     }
     let json = to_json(&SimOutput {
@@ -351,6 +414,7 @@ pub fn exec(g: &Globals, a: Args) -> Result<Output> {
         jturn: jt.as_ref(),
         comparison,
         nonlinear,
+        roll: roll.as_ref(),
     })?;
     Ok(Output { text: t, json })
 }

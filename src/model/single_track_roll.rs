@@ -318,6 +318,25 @@ impl RollModel {
     }
 }
 
+impl RollModel {
+    /// Simulated (a_y, r, φ) of the steering-wheel input `delta_s` [rad] sampled every
+    /// `dt` [s] at `speed` (the state-space system of [`RollModel::state_space`] at each
+    /// speed, discretised exactly with a first-order hold of the input, from rest).
+    pub fn simulate(
+        &self,
+        delta_s: &[f64],
+        dt: f64,
+        speed: &crate::lti::drive::Speed,
+    ) -> [Vec<f64>; 3] {
+        let mut y =
+            crate::lti::drive::simulate_scheduled(|u| self.state_space(u), delta_s, dt, speed);
+        let phi = y.remove(PHI);
+        let r = y.remove(R);
+        let ay = y.remove(AY);
+        [ay, r, phi]
+    }
+}
+
 /// Cramer's rule for a 3 × 3 complex system.
 fn solve3(m: &[[Complex64; 3]; 3], r: &[Complex64; 3]) -> [Complex64; 3] {
     let det = |c: &[[Complex64; 3]; 3]| {
@@ -637,6 +656,59 @@ mod tests {
                 assert!((h[AY] - ay).norm() < 1e-6 * ay.norm(), "f={f}");
                 assert!((h[R] - r).norm() < 1e-6 * r.norm(), "f={f}");
                 assert!(h[PHI].norm() < 1e-6 * ay.norm());
+            }
+        }
+    }
+
+    #[test]
+    fn simulated_step_settles_on_the_steady_state_and_stiff_roll_is_the_planar_simulation() {
+        use crate::lti::drive::Speed;
+        use crate::model::single_track::{simulate, Model};
+        // A 0.02 rad steering step held 12 s at 25 m/s: the slowest mode (the roll mode,
+        // ζ ≈ 0.4 at about 1.5 Hz, or the yaw mode) has decayed by e^-30 or more, so the
+        // end is the steady state of the module docs: r = yaw_gain δ_s, a_y = u r,
+        // φ = (φ/a_y) a_y, to 1e-6 relative (the discretisation is exact for a held input).
+        let (u, dt, level) = (25.0, 0.01, 0.02);
+        let steps = vec![level; 1200];
+        for k in [None, Some(2.4e5)] {
+            let m = model(k);
+            let [ay, r, phi] = m.simulate(&steps, dt, &Speed::Constant(u));
+            let r_ss = m.yaw_gain(u) * level;
+            let (ay_end, r_end, phi_end) = (ay[1199], r[1199], phi[1199]);
+            assert!(
+                (r_end / r_ss - 1.0).abs() < 1e-6,
+                "{k:?}: r {r_end} vs {r_ss}"
+            );
+            assert!(
+                (ay_end / (u * r_ss) - 1.0).abs() < 1e-6,
+                "{k:?}: a_y {ay_end}"
+            );
+            let phi_ss = m.roll.roll_gradient() * u * r_ss;
+            assert!(
+                (phi_end / phi_ss - 1.0).abs() < 1e-6,
+                "{k:?}: φ {phi_end} vs {phi_ss}"
+            );
+            // K_φ → ∞ (1e10 N m/rad against 7e4): the planar model's time history, to 1e-5
+            // of its peak (the roll's share is of the order m_s h/K_φ ≈ 5e-8 rad per m/s²).
+            let mut stiff = m;
+            stiff.roll.k_phi = 1e10;
+            stiff.roll.d_phi = 1e6;
+            let [ay_s, r_s, _] = stiff.simulate(&steps, dt, &Speed::Constant(u));
+            let planar = match k {
+                Some(k) => Model::Relaxed(m.p, k),
+                None => Model::Rigid(m.p),
+            };
+            let (ay_p, r_p) = simulate(&planar, &steps, dt, &Speed::Constant(u));
+            let peak = |v: &[f64]| v.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+            for i in 0..steps.len() {
+                assert!(
+                    (ay_s[i] - ay_p[i]).abs() < 1e-5 * peak(&ay_p),
+                    "{k:?} a_y at {i}"
+                );
+                assert!(
+                    (r_s[i] - r_p[i]).abs() < 1e-5 * peak(&r_p),
+                    "{k:?} r at {i}"
+                );
             }
         }
     }

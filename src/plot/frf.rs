@@ -169,10 +169,26 @@ pub fn frf_figures(s: &FrfStudy, relaxation: bool) -> Vec<Figure> {
         ],
     )];
     if relaxation {
+        let split = |h: &[[Complex64; 3]]| -> (Vec<Complex64>, Vec<Complex64>) {
+            h.iter().map(|x| (x[0], x[1])).unzip()
+        };
+        let (roll_ay, roll_r) = split(&c.roll);
+        let (rr_ay, rr_r) = split(&c.roll_relaxed);
+        let cmp = &s.comparison;
+        let roll_label = |m: crate::ident::frf_roll::FrfModel| {
+            let fit = s.roll_fit(m).map(|x| &x.model);
+            format!(
+                "{}, Izz {:.0}, K_φ {:.3e} N m/rad, misfit {:.2}%",
+                m.label(),
+                fit.map_or(f64::NAN, |x| x.p.izz),
+                fit.map_or(f64::NAN, |x| x.roll.k_phi),
+                100.0 * cmp.row(m).misfit_rms
+            )
+        };
         figs.push(bode(
             &format!("fig_2h_bode_{case}"),
             &format!("Figure 2h.1 ({case})"),
-            "FRFs without and with tyre relaxation",
+            "FRFs of the four models: without and with tyre relaxation, with roll",
             &data.f,
             &c.band_idx,
             &meas,
@@ -192,6 +208,16 @@ pub fn frf_figures(s: &FrfStudy, relaxation: bool) -> Vec<Figure> {
                     ),
                     ay: &c.relaxed.0,
                     r: &c.relaxed.1,
+                },
+                BodeCurve {
+                    label: roll_label(crate::ident::frf_roll::FrfModel::Roll),
+                    ay: &roll_ay,
+                    r: &roll_r,
+                },
+                BodeCurve {
+                    label: roll_label(crate::ident::frf_roll::FrfModel::RollRelaxation),
+                    ay: &rr_ay,
+                    r: &rr_r,
                 },
             ],
         ));

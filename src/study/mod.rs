@@ -29,6 +29,7 @@ pub mod inspect;
 pub mod manoeuvres;
 pub mod relaxation;
 pub mod ride;
+pub mod roll_sim;
 pub mod summary;
 pub mod timedomain;
 pub mod tyre;
