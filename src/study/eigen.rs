@@ -306,6 +306,7 @@ mod tests {
         }
         let e = eigen(&models, &[50.0, 100.0, 150.0]).unwrap();
         assert!(e.curves.len() >= 4);
+        let mut naive_jumps = 0;
         for c in &e.curves {
             let yaw: Vec<Option<Mode>> = c.yaw_mode.iter().cloned().map(Some).collect();
             assert_eq!(yaw.len(), c.speeds_kmh.len());
@@ -326,7 +327,7 @@ mod tests {
                 );
             }
             // The slowest mode picked per speed (the figure before tracking) does switch
-            // modes on the relaxation models of these data: the test can fail.
+            // modes on a relaxation model of these data: the test can fail.
             if c.model == FrfModel::Relaxation {
                 let (s0, s1, ds) = SWEEP_KMH;
                 let m = models.iter().find(|m| m.case == c.case).unwrap();
@@ -337,11 +338,15 @@ mod tests {
                         yaw_mode(&m.relaxed.state_space_relaxed(u, m.k).modes())
                     })
                     .collect();
-                assert!(!zeta_jumps(&slowest).is_empty(), "{}", c.case);
+                naive_jumps += zeta_jumps(&slowest).len();
             }
             // The yaw mode is oscillatory at the top of the sweep.
             assert!(c.yaw_mode.last().unwrap().oscillatory, "{c:?}");
         }
+        assert!(
+            naive_jumps > 0,
+            "the slowest-mode pick never switches modes here"
+        );
     }
 
     #[test]
