@@ -159,6 +159,7 @@ pub fn roll_uncertainties(
     let relax = fit.relaxation;
     let est = &fit.fit.estimates;
     let (izz0, k0) = (est[0].value, if relax { est[1].value } else { 1.0 });
+    let nested = [izz0, k0];
     let mut g = [[0.0; 2]; 2];
     for c in 0..2 {
         let h = 1e-3 * if c == 0 { base.c1 } else { base.c2 };
@@ -176,8 +177,10 @@ pub fn roll_uncertainties(
                 given,
                 u,
                 relax,
-                izz0,
-                k0,
+                crate::ident::frf_roll::WarmStart {
+                    nested: &nested[..if relax { 2 } else { 1 }],
+                    roll: Some(fit),
+                },
                 what,
             )?;
             let v = &f.fit.estimates;

@@ -63,6 +63,9 @@ pub struct CaseModels {
     pub c_source: CSource,
     /// The single-track roll model of `[roll]`, when the fit file has one.
     pub roll: Option<RollModel>,
+    /// True when the FRF comparison selected a roll model (`chosen_by_data` of `[roll]` is
+    /// roll or roll+relaxation): then `eigen` lists the roll model's modes.
+    pub roll_chosen: bool,
 }
 
 impl CaseModels {
@@ -116,6 +119,7 @@ impl CaseModels {
             c_cov: held.covariance_c1_c2,
             c_source: held.source,
             roll,
+            roll_chosen: f.roll.as_ref().is_some_and(|s| s.chosen_by_data.roll()),
         })
     }
 
