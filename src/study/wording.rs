@@ -486,6 +486,22 @@ impl crate::ident::axle::CurveKind {
     }
 }
 
+/// A value with its 95% interval, both rounded to two significant digits of the interval's
+/// half-width: "0.283 [0.280, 0.286]"; "0.2831 [unbounded above]" without an interval.
+pub fn with_interval(value: f64, ci95: Option<[f64; 2]>, fallback_decimals: i32) -> String {
+    match ci95 {
+        Some([lo, hi]) => {
+            let d = super::derived::decimals(0.5 * (hi - lo), fallback_decimals);
+            let r = |x| super::derived::rounded(x, d);
+            format!("{} [{}, {}]", r(value), r(lo), r(hi))
+        }
+        None => format!(
+            "{} [unbounded above]",
+            super::derived::rounded(value, fallback_decimals)
+        ),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -591,21 +607,5 @@ mod tests {
             speed.to_string(),
             "the speed varies by 6.3% (70.0 to 75.0 km/h): the FRFs mix speeds"
         );
-    }
-}
-
-/// A value with its 95% interval, both rounded to two significant digits of the interval's
-/// half-width: "0.283 [0.280, 0.286]"; "0.2831 [unbounded above]" without an interval.
-pub fn with_interval(value: f64, ci95: Option<[f64; 2]>, fallback_decimals: i32) -> String {
-    match ci95 {
-        Some([lo, hi]) => {
-            let d = super::derived::decimals(0.5 * (hi - lo), fallback_decimals);
-            let r = |x| super::derived::rounded(x, d);
-            format!("{} [{}, {}]", r(value), r(lo), r(hi))
-        }
-        None => format!(
-            "{} [unbounded above]",
-            super::derived::rounded(value, fallback_decimals)
-        ),
     }
 }

@@ -219,11 +219,6 @@ mod tests {
             "{m}"
         );
     }
-}
-
-#[cfg(test)]
-mod mathml_tests {
-    use super::mathml;
 
     #[test]
     fn bare_parentheses_keep_their_size_and_matrix_brackets_stretch() {
