@@ -216,44 +216,39 @@ fn implausible_or_inconsistent_fit_files_are_refused_with_key_value_and_range() 
         // The mass ten times the scales' sum.
         (
             "vehicle",
-            "mass",
+            "mass_kg",
             Box::new(|v| format!("{}", 10.0 * number(v))),
-            "vehicle.mass = front_axle_mass + rear_axle_mass: ",
+            "vehicle.mass_kg = front_axle_mass_kg + rear_axle_mass_kg: ",
         ),
         // a moved by half a metre: a + b ≠ l.
         (
             "vehicle",
-            "a",
+            "a_m",
             Box::new(|v| format!("{}", number(v) + 0.5)),
-            "vehicle.a + vehicle.b = wheelbase: ",
+            "vehicle.a_m + vehicle.b_m = wheelbase_m: ",
         ),
         // An axle mass changed (unused by the models, yet it no longer sums to the mass).
         (
             "vehicle",
-            "front_axle_mass",
+            "front_axle_mass_kg",
             Box::new(|v| format!("{}", number(v) + 100.0)),
-            "vehicle.mass = front_axle_mass + rear_axle_mass: ",
+            "vehicle.mass_kg = front_axle_mass_kg + rear_axle_mass_kg: ",
         ),
         // C1 typed in kN/rad.
         (
-            "cornering.c1",
+            "cornering.c1_n_per_rad",
             "value",
             Box::new(|v| format!("{}", number(v) / 1000.0)),
             "outside the plausible range of an axle cornering stiffness, [1000, 1e7] N/rad",
         ),
-        // C2 far below C1 (an unstable car): it no longer agrees with σ2·k.
+        // The C2 the relaxation fit held set far below C1 (an unstable car): it no longer
+        // agrees with the small-signal C2 it was copied from. (σ is stored once, as k, so it
+        // cannot be edited apart from C and k.)
         (
-            "cornering.c2",
+            "relaxation.stiffness.c2_n_per_rad",
             "value",
             Box::new(|_| "2318.6".into()),
-            "relaxation.sigma2 · relaxation.k = cornering.c2: ",
-        ),
-        // σ1 edited alone: two σ would be in use.
-        (
-            "relaxation.sigma1",
-            "value",
-            Box::new(|v| format!("{}", 2.0 * number(v))),
-            "relaxation.sigma1 · relaxation.k = cornering.c1: ",
+            "relaxation.stiffness.c2_n_per_rad = axle.small_signal_c2_n_per_rad: ",
         ),
         (
             "axle.front.parameters",
@@ -274,16 +269,16 @@ fn implausible_or_inconsistent_fit_files_are_refused_with_key_value_and_range() 
             "[meta] case = \"unloaded\", but it is read for case 'loaded'",
         ),
         (
-            "cornering.c1",
+            "cornering.c1_n_per_rad",
             "value",
             Box::new(|_| "1e300".into()),
-            "cornering.c1.value = 1e300 N/rad is outside",
+            "cornering.c1_n_per_rad.value = 1e300 N/rad is outside",
         ),
         (
             "vehicle",
-            "mass",
+            "mass_kg",
             Box::new(|_| "1e300".into()),
-            "vehicle.mass = 1e300 kg is outside",
+            "vehicle.mass_kg = 1e300 kg is outside",
         ),
         (
             "vehicle",
@@ -297,10 +292,24 @@ fn implausible_or_inconsistent_fit_files_are_refused_with_key_value_and_range() 
     let good = std::fs::read(&fit).unwrap();
     for (table, key, f, needle) in &cases {
         edit_file(&fit, table, key, f);
+        if *table == "meta" {
+            // A file of another case is also stale against this case's vehicle.toml values;
+            // the warnings come first, the refusal is the last line.
+            let r = vdyn(w.path(), &SIM);
+            assert_eq!(r.code, 2, "{}", r.stderr);
+            let last = r.stderr.lines().last().unwrap_or_default();
+            assert!(
+                last.starts_with("error: fits/loaded.toml: ") && last.contains(needle),
+                "{}",
+                r.stderr
+            );
+            std::fs::write(&fit, &good).unwrap();
+            continue;
+        }
         let l = refused(w.path(), &SIM, needle);
         assert!(l.starts_with("error: fits/loaded.toml: "), "{l}");
         // The fits that start from the file refuse it too, before the line search.
-        if *key == "value" && *table == "cornering.c1" {
+        if *key == "value" && *table == "cornering.c1_n_per_rad" {
             refused(w.path(), &["fit", "frf", "--case", "loaded"], needle);
         }
         std::fs::write(&fit, &good).unwrap();
@@ -426,17 +435,17 @@ fn inputs() -> Vec<Input> {
             "fits/loaded.toml",
             &SIM[..],
             vec![
-                ("vehicle", "mass"),
-                ("vehicle", "a"),
-                ("vehicle", "b"),
-                ("vehicle", "wheelbase"),
+                ("vehicle", "mass_kg"),
+                ("vehicle", "a_m"),
+                ("vehicle", "b_m"),
+                ("vehicle", "wheelbase_m"),
                 ("vehicle", "steering_ratio"),
-                ("vehicle", "rear_axle_mass"),
-                ("cornering.c1", "value"),
-                ("cornering.c2", "value"),
-                ("yaw_inertia.izz", "value"),
-                ("relaxation.k", "value"),
-                ("relaxation.izz", "value"),
+                ("vehicle", "rear_axle_mass_kg"),
+                ("cornering.c1_n_per_rad", "value"),
+                ("cornering.c2_n_per_rad", "value"),
+                ("yaw_inertia.izz_kgm2", "value"),
+                ("relaxation.k_n_per_m", "value"),
+                ("relaxation.izz_kgm2", "value"),
                 ("axle.rear.parameters", "C"),
                 ("axle.rear.parameters", "D"),
             ],

@@ -539,7 +539,27 @@ fn the_roll_model_of_the_fit_file_runs_with_model_roll() {
     // The committed fit file has [roll] (roll + relaxation): `--model roll` runs it alone,
     // names its parameters, and its a_y, r fits are those of a model close to the
     // relaxation one on these data (the bundled car's roll barely reaches a_y and r).
+    // The committed fits hold no [roll] when the data select relaxation: fit the roll +
+    // relaxation model into the workspace's fit file first.
     let w = sim_workspace();
+    for f in [
+        "steady_state_circular_loaded.mat",
+        "pseudo_random_loaded.mat",
+    ] {
+        std::fs::copy(data_dir().join(f), w.path().join("data").join(f)).unwrap();
+    }
+    let fit = vdyn(
+        w.path(),
+        &[
+            "fit",
+            "frf",
+            "--case",
+            "loaded",
+            "--model",
+            "roll+relaxation",
+        ],
+    );
+    assert_eq!(fit.code, 0, "{}", fit.stderr);
     let args = |json: bool| {
         let mut a = vec![];
         if json {

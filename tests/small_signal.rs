@@ -158,8 +158,13 @@ fn on_noise_free_data_the_two_track_kinematics_remove_the_circle_bias() {
     let w = tempfile::tempdir().unwrap();
     // Zero seeds: only the noise-free target against the truth (coverage's bias column).
     let t = vdyn::study::coverage::run_small_signal(&data_dir(), 0, w.path()).unwrap();
-    assert_eq!(t.rows.len(), 4);
-    for r in &t.rows {
+    let small: Vec<_> = t
+        .rows
+        .iter()
+        .filter(|r| r.parameter.contains("small-signal"))
+        .collect();
+    assert_eq!(small.len(), 4);
+    for r in small {
         // Measured +0.05 … +0.23%; ±0.5% is the target (what is left: the curvature of
         // C(Fz) and the drive force, of second order).
         assert!(

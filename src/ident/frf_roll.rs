@@ -476,7 +476,9 @@ pub struct NestedTest {
     pub p: f64,
 }
 
-/// The F-test of `a` nested in `b` (`n` residuals).
+/// The F-test of `a` nested in `b` (`n` residuals). A larger model whose weighted residual
+/// lies above the nested one's has not reached its optimum (the nested model is one of its
+/// points): it is credited with no improvement, F = 0 and p = 1, never a negative F.
 pub fn nested(a: &ModelRow, b: &ModelRow, n: usize) -> NestedTest {
     let enbw = crate::signal::HANN_ENBW_BINS;
     let d1 = b.n_params.saturating_sub(a.n_params).max(1);
@@ -485,12 +487,13 @@ pub fn nested(a: &ModelRow, b: &ModelRow, n: usize) -> NestedTest {
     let f = ((a.weighted_ssr - b.weighted_ssr) / d1 as f64)
         / (b.weighted_ssr / (n - b.n_params) as f64)
         / enbw;
+    let f = f.max(0.0);
     NestedTest {
         from: a.model,
         to: b.model,
         f,
         dof: (d1, d2),
-        p: f_test_p(f.max(0.0), d1, d2),
+        p: f_test_p(f, d1, d2),
     }
 }
 

@@ -20,6 +20,56 @@ pub const REL_TOL: f64 = 1e-6;
 pub const TODO: &str =
     "re-run the `vdyn fit` command that writes it instead of editing the file (SI units: kg, m, N/rad)";
 
+/// The C1, C2 a dynamic fit held (`[<table>.stiffness]`): in range, and equal to the values
+/// they were copied from (`[axle]`'s small-signal or `[cornering]`'s secant), so that an edit
+/// of one copy cannot give the simulations a car the fits never saw.
+fn held(
+    f: &FitFile,
+    h: &crate::ident::frf_uncertainty::HeldStiffness,
+    table: &str,
+    ck: &dyn Fn(&Range, &str, f64) -> Result<()>,
+    agree: &dyn Fn(&str, f64, f64) -> Result<()>,
+) -> Result<()> {
+    use crate::ident::frf_uncertainty::CSource;
+    let cs = &plausible::CORNERING_STIFFNESS;
+    ck(
+        cs,
+        &format!("{table}.stiffness.c1_n_per_rad.value"),
+        h.c1.value,
+    )?;
+    ck(
+        cs,
+        &format!("{table}.stiffness.c2_n_per_rad.value"),
+        h.c2.value,
+    )?;
+    let source = match h.source {
+        CSource::SmallSignal => f.axle.as_ref().map(|a| {
+            (
+                "axle.small_signal_",
+                a.small_signal_c1.value,
+                a.small_signal_c2.value,
+            )
+        }),
+        CSource::Secant => f
+            .cornering
+            .as_ref()
+            .map(|c| ("cornering.", c.c1.value, c.c2.value)),
+    };
+    if let Some((from, c1, c2)) = source {
+        agree(
+            &format!("{table}.stiffness.c1_n_per_rad = {from}c1_n_per_rad"),
+            h.c1.value,
+            c1,
+        )?;
+        agree(
+            &format!("{table}.stiffness.c2_n_per_rad = {from}c2_n_per_rad"),
+            h.c2.value,
+            c2,
+        )?;
+    }
+    Ok(())
+}
+
 /// Checks every value a model takes from the fit file `path`.
 pub fn check(f: &FitFile, path: &Path) -> Result<()> {
     let src = path.display().to_string();
@@ -92,6 +142,9 @@ pub fn check(f: &FitFile, path: &Path) -> Result<()> {
             "yaw_inertia.izz_kgm2.value",
             y.izz.value,
         )?;
+        if let Some(h) = &y.stiffness {
+            held(f, h, "yaw_inertia", &ck, &agree)?;
+        }
     }
     if let Some(r) = &f.relaxation {
         ck(
@@ -105,9 +158,7 @@ pub fn check(f: &FitFile, path: &Path) -> Result<()> {
             r.k.value,
         )?;
         if let Some(h) = &r.stiffness {
-            let cs = &plausible::CORNERING_STIFFNESS;
-            ck(cs, "relaxation.stiffness.c1_n_per_rad.value", h.c1.value)?;
-            ck(cs, "relaxation.stiffness.c2_n_per_rad.value", h.c2.value)?;
+            held(f, h, "relaxation", &ck, &agree)?;
         }
     }
     if let Some(a) = &f.axle {

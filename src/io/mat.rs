@@ -138,8 +138,26 @@ pub fn scan(path: &Path, bytes: &[u8]) -> Result<Vec<VarInfo>> {
     vdyn_mat::scan(bytes, &limits()).map_err(|e| error(path, e))
 }
 
-/// Lists the variables of a file on disk from their headers ([`scan`]).
+/// Lists the variables of a file on disk from their headers ([`scan`]). The path is checked
+/// to be a regular file first, as every input is ([`crate::io::input`]): a FIFO or device is
+/// refused before it is opened.
 pub fn list(path: &Path) -> Result<Vec<VarInfo>> {
+    use crate::io::input::{self, ReadError};
+    if let Err(e) = input::open_regular(path) {
+        return Err(match e {
+            ReadError::NotRegular(kind) => {
+                Error::file(path, input::not_regular_text(kind), input::NOT_REGULAR_TODO)
+            }
+            ReadError::Io(source) => error(path, vdyn_mat::Error::Io { source }),
+            ReadError::TooLarge { at_least } => error(
+                path,
+                vdyn_mat::Error::FileTooLarge {
+                    bytes: at_least,
+                    limit: limits().max_input_bytes,
+                },
+            ),
+        });
+    }
     vdyn_mat::scan_path(path, &limits()).map_err(|e| error(path, e))
 }
 

@@ -275,8 +275,8 @@ fn relaxation_answer(cases: &[CaseStudy]) -> String {
                 f(r.yaw_metrics.weighted_ssr, 0),
                 f(r.relax_metrics.weighted_ssr, 0),
                 c.frf.relaxation_ssr_change_percent,
-                f(r.yaw_metrics.phase_err_deg_ay, 1),
-                f(r.relax_metrics.phase_err_deg_ay, 1),
+                f(r.yaw_metrics.phase_err_deg_ay, 2),
+                f(r.relax_metrics.phase_err_deg_ay, 2),
                 r.f_test_p
             )
         })
