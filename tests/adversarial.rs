@@ -469,3 +469,30 @@ proptest! {
         prop_assert!(l.contains(k), "{l}");
     }
 }
+
+#[test]
+fn a_consistent_fit_file_of_an_unstable_car_is_simulated_with_a_warning() {
+    // C2 of every copy set to 30 kN/rad (C1 stays about 113 kN/rad): η < 0, a critical speed
+    // near 40 km/h, far below the J-turn's 100 km/h. The file is consistent, so it is used;
+    // the output says the models are unstable instead of printing a fit % alone.
+    let w = folder();
+    let fit = w.path().join("fits/loaded.toml");
+    for table in [
+        "axle.small_signal_c2_n_per_rad",
+        "yaw_inertia.stiffness.c2_n_per_rad",
+        "relaxation.stiffness.c2_n_per_rad",
+    ] {
+        edit_file(&fit, table, "value", |_| "30000.0".into());
+    }
+    let r = vdyn(w.path(), &SIM);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    for model in ["2-state model", "relaxation model"] {
+        assert!(
+            r.stdout.contains(&format!(
+                "warning: the {model} is unstable at 100.0 km/h, above its critical speed"
+            )),
+            "{}",
+            r.stdout
+        );
+    }
+}

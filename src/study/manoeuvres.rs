@@ -312,6 +312,26 @@ pub fn study(
             });
         }
     }
+    // A linear single-track model is unstable above its critical speed √(−l/η) (η < 0): its
+    // response grows without bound, which the fit % alone would not say.
+    let top = match &sp {
+        Speed::Constant(v) => *v,
+        Speed::Varying(v) => v.iter().copied().fold(0.0, f64::max),
+    };
+    for (model, p) in [
+        ("2-state model", &models.rigid),
+        ("relaxation model", &models.relaxed),
+    ] {
+        if let Some(crit) = p.characteristic_speed() {
+            if p.understeer_gradient() < 0.0 && top > crit {
+                warnings.push(super::Warning::UnstableModel {
+                    model,
+                    speed_kmh: crate::units::ms_to_kmh(top),
+                    critical_kmh: crate::units::ms_to_kmh(crit),
+                });
+            }
+        }
+    }
     let dt = d.dt();
     let (ay1, r1) = simulate(&models.rigid_model(), &d.delta_s, dt, &sp);
     let (ay2, r2) = simulate(&models.relaxed_model(), &d.delta_s, dt, &sp);

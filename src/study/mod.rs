@@ -346,6 +346,15 @@ pub enum Warning {
         /// The largest departure not warned about [% of the mean].
         limit_percent: f64,
     },
+    /// A linear model is simulated above its critical speed (it oversteers: η < 0).
+    UnstableModel {
+        /// Which model.
+        model: &'static str,
+        /// The highest speed of the simulation [km/h].
+        speed_kmh: f64,
+        /// The model's critical speed √(−l/η) [km/h].
+        critical_kmh: f64,
+    },
 }
 
 impl From<crate::ident::warning::FitWarning> for Warning {

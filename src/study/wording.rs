@@ -404,6 +404,14 @@ impl fmt::Display for Warning {
                 f,
                 "no saturation is visible up to |a_y| = {ay_max:.2} m/s²: the characteristics are the linear stiffness"
             ),
+            Warning::UnstableModel {
+                model,
+                speed_kmh,
+                critical_kmh,
+            } => write!(
+                f,
+                "the {model} is unstable at {speed_kmh:.1} km/h, above its critical speed {critical_kmh:.1} km/h: its a_y and r grow without bound, so its fit says nothing of the car (check C1, C2 of the fit file)"
+            ),
             Warning::SpeedFarFromRecord {
                 speed_kmh,
                 measured_kmh,
