@@ -163,7 +163,13 @@ fn roll_text(fit: &Path, r: &RollRun) -> String {
     let q = &p.roll;
     let k = p.k.map_or(String::new(), |k| format!(", k {k:.0} N/m"));
     format!(
-        "    roll model ({}) from {} [roll]: Izz {:.0} kg m², C1 {:.0} N/rad, C2 {:.0} N/rad{k}, K_φ {:.0} N m/rad, D_φ {:.0} N m s/rad, e1 {:.0} N/rad, e2 {:.0} N/rad; m_s {:.0} kg, h {:.3} m, I_xx {:.0} kg m² (given)\n    roll model: fit % a_y / r {:.1} / {:.1}, RMS error a_y {:.4} m/s², r {:.4} rad/s; peak |φ| {:.4} rad ({:.2} deg; the record has no roll channel to compare)\n",
+        concat!(
+            "    roll model ({}) from {} [roll]: Izz {:.0} kg m², C1 {:.0} N/rad, C2 {:.0} N/rad{k}, ",
+            "K_φ {:.0} N m/rad, D_φ {:.0} N m s/rad, e1 {:.0} N/rad, e2 {:.0} N/rad; ",
+            "m_s {:.0} kg, h {:.3} m, I_xx {:.0} kg m² (given)\n",
+            "    roll model: fit % a_y / r {:.1} / {:.1}, RMS error a_y {:.4} m/s², r {:.4} rad/s; ",
+            "peak |φ| {:.4} rad ({:.2} deg, not compared with a measured roll angle)\n"
+        ),
         r.model.label(),
         fit.display(),
         p.p.izz,
@@ -181,7 +187,8 @@ fn roll_text(fit: &Path, r: &RollRun) -> String {
         r.metrics.ay.rms_error,
         r.metrics.r.rms_error,
         r.peak_roll_rad,
-        r.peak_roll_rad.to_degrees()
+        r.peak_roll_rad.to_degrees(),
+        k = k,
     )
 }
 

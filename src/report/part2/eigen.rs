@@ -115,10 +115,19 @@ pub fn eigen(s: &Part2) -> Result<Section> {
         format!("Unstable within {s0:.0}-{s1:.0} km/h: {}.", and_list(&crit))
     };
     s2i.p(format!(
-        "The yaw/side-slip mode from {} to {} km/h, followed by continuity over the sweep (Figure 2i.1: at each speed the eigenvalues are assigned to the previous speed's by the smallest squared distances, from the slowest oscillatory mode at {s1:.0} km/h down; a stretch where the pair has split into two real eigenvalues is marked real, without ζ): {}. {crit_text} The tyre-lag modes of the relaxation model are the fast ones in the table.",
+        concat!(
+            "The yaw/side-slip mode from {} to {} km/h, followed by continuity over the sweep ",
+            "(Figure 2i.1: at each speed the eigenvalues are assigned to the previous speed's by ",
+            "the smallest squared distances, from the slowest oscillatory mode at {s1:.0} km/h ",
+            "down; a stretch where the pair has split into two real eigenvalues is marked real, ",
+            "without ζ): {}. {crit_text} The tyre-lag modes of the relaxation model are the fast ",
+            "ones in the table."
+        ),
         f(lo, 0),
         f(hi, 0),
-        trends.join("; ")
+        trends.join("; "),
+        s1 = s1,
+        crit_text = crit_text,
     ));
     Ok(s2i)
 }
