@@ -82,34 +82,12 @@ pub fn uncertainties(
         let e = seg.h1(None);
         FrfData::from_estimates(&e[0], &e[1])
     };
-    let mut g = [[0.0; 2]; 3];
-    for c in 0..2 {
-        let h = 1e-3 * if c == 0 { base.c1 } else { base.c2 };
-        let at = |sign: f64| {
-            let mut b = base;
-            if c == 0 {
-                b.c1 += sign * h;
-            } else {
-                b.c2 += sign * h;
-            }
-            let y = frf::refit(&data, b, u, idx, &y0, false, what)?;
-            let v = frf::refit(&data, b, u, idx, &r0, true, what)?;
-            Ok::<_, crate::error::Error>([y[0], v[0], v[1]])
-        };
-        let (p, m) = (at(1.0)?, at(-1.0)?);
-        for (q, row) in g.iter_mut().enumerate() {
-            row[c] = (p[q] - m[q]) / (2.0 * h);
-        }
-    }
-    let prop = |q: usize| {
-        let mut v = 0.0;
-        for a in 0..2 {
-            for b in 0..2 {
-                v += g[q][a] * c_cov[a][b] * g[q][b];
-            }
-        }
-        v.max(0.0).sqrt()
-    };
+    let g = c_sensitivity(base, |b| {
+        let y = frf::refit(&data, b, u, idx, &y0, false, what)?;
+        let v = frf::refit(&data, b, u, idx, &r0, true, what)?;
+        Ok([y[0], v[0], v[1]])
+    })?;
+    let prop = |q: usize| propagated_std(g[q], c_cov);
     // Noise-only: the Jacobian covariance, widened for the window's bin correlation.
     let enbw = crate::signal::HANN_ENBW_BINS.sqrt();
     let dof = |np: usize| ((r.n_eff - np as f64).floor() as usize).max(1);
@@ -160,46 +138,24 @@ pub fn roll_uncertainties(
     let est = &fit.fit.estimates;
     let (izz0, k0) = (est[0].value, if relax { est[1].value } else { 1.0 });
     let nested = [izz0, k0];
-    let mut g = [[0.0; 2]; 2];
-    for c in 0..2 {
-        let h = 1e-3 * if c == 0 { base.c1 } else { base.c2 };
-        let at = |sign: f64| {
-            let mut b = base;
-            if c == 0 {
-                b.c1 += sign * h;
-            } else {
-                b.c2 += sign * h;
-            }
-            let f = crate::ident::frf_roll::fit_roll(
-                d,
-                &r.band_idx,
-                b,
-                given,
-                u,
-                relax,
-                crate::ident::frf_roll::WarmStart {
-                    nested: &nested[..if relax { 2 } else { 1 }],
-                    roll: Some(fit),
-                },
-                what,
-            )?;
-            let v = &f.fit.estimates;
-            Ok::<_, crate::error::Error>([v[0].value, if relax { v[1].value } else { 0.0 }])
-        };
-        let (p, m) = (at(1.0)?, at(-1.0)?);
-        for (q, row) in g.iter_mut().enumerate() {
-            row[c] = (p[q] - m[q]) / (2.0 * h);
-        }
-    }
-    let prop = |q: usize| {
-        let mut v = 0.0;
-        for a in 0..2 {
-            for b in 0..2 {
-                v += g[q][a] * c_cov[a][b] * g[q][b];
-            }
-        }
-        v.max(0.0).sqrt()
-    };
+    let g = c_sensitivity(base, |b| {
+        let f = crate::ident::frf_roll::fit_roll(
+            d,
+            &r.band_idx,
+            b,
+            given,
+            u,
+            relax,
+            crate::ident::frf_roll::WarmStart {
+                nested: &nested[..if relax { 2 } else { 1 }],
+                roll: Some(fit),
+            },
+            what,
+        )?;
+        let v = &f.fit.estimates;
+        Ok([v[0].value, if relax { v[1].value } else { 0.0 }])
+    })?;
+    let prop = |q: usize| propagated_std(g[q], c_cov);
     let enbw = crate::signal::HANN_ENBW_BINS.sqrt();
     let dof = ((r.n_eff - est.len() as f64).floor() as usize).max(1);
     let one = |q: usize, name: &str| {
@@ -209,4 +165,42 @@ pub fn roll_uncertainties(
         one(0, "Izz (roll model)"),
         relax.then(|| one(1, "k (roll model)")),
     ))
+}
+
+/// d(p)/d(C1, C2) of the parameters `refit` returns, by central differences (steps of 1e-3 of
+/// C1 and C2) of refits on the same data.
+fn c_sensitivity<const N: usize>(
+    base: Params,
+    refit: impl Fn(Params) -> Result<[f64; N]>,
+) -> Result<[[f64; 2]; N]> {
+    let mut g = [[0.0; 2]; N];
+    for c in 0..2 {
+        let h = 1e-3 * if c == 0 { base.c1 } else { base.c2 };
+        let at = |sign: f64| {
+            let mut b = base;
+            if c == 0 {
+                b.c1 += sign * h;
+            } else {
+                b.c2 += sign * h;
+            }
+            refit(b)
+        };
+        let (p, m) = (at(1.0)?, at(-1.0)?);
+        for (q, row) in g.iter_mut().enumerate() {
+            row[c] = (p[q] - m[q]) / (2.0 * h);
+        }
+    }
+    Ok(g)
+}
+
+/// The standard deviation a parameter with sensitivity `g` = dp/d(C1, C2) inherits from the
+/// C1, C2 covariance: √(gᵀ Σ g).
+fn propagated_std(g: [f64; 2], c_cov: [[f64; 2]; 2]) -> f64 {
+    let mut v = 0.0;
+    for a in 0..2 {
+        for b in 0..2 {
+            v += g[a] * c_cov[a][b] * g[b];
+        }
+    }
+    v.max(0.0).sqrt()
 }
