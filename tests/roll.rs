@@ -212,9 +212,21 @@ fn izz_moves_little_with_the_given_roll_arm_and_inertia() {
     assert!(s.max_change_percent < 3.0, "{s:?}");
 }
 
+/// vehicle.toml of the workspace `w` without its roll tables, with `extra` appended.
 fn write_vehicle_with(w: &std::path::Path, extra: &str) {
     let p = w.join("data/vehicle.toml");
-    let mut t = std::fs::read_to_string(&p).unwrap();
+    let text = std::fs::read_to_string(&p).unwrap();
+    let mut t = String::new();
+    let mut in_roll = false;
+    for line in text.lines() {
+        if line.starts_with('[') {
+            in_roll = line.starts_with("[roll]");
+        }
+        if !in_roll && !line.starts_with("roll = {") {
+            t.push_str(line);
+            t.push('\n');
+        }
+    }
     t.push_str(extra);
     std::fs::write(p, t).unwrap();
 }
@@ -314,14 +326,52 @@ fn bundled_proving_ground_with_relaxation_and_no_coupled_roll_selects_relaxation
         if case == "loaded" {
             assert_eq!(s.chosen, FrfModel::Relaxation, "{case}");
         }
+        // The records carry a roll channel, which pins K_φ to the body's roll; the roll
+        // model then puts that roll into a_y and r (through h φ̇/u and m_s h φ̈), where the
+        // proving ground has none, so on δ_s → a_y, r both roll models fit worse than
+        // relaxation: the reason relaxation is chosen.
+        assert!(s.comparison.roll_channel, "{case}");
         let re = s.comparison.row(FrfModel::Relaxation).weighted_ssr;
-        let rr = s.comparison.row(FrfModel::RollRelaxation).weighted_ssr;
-        // The roll model's K_φ bound is finite, so it nests relaxation only nearly: within
-        // a χ² of 0.05 per residual, far below the noise.
-        let n = s.comparison.n_residuals as f64;
+        for m in [FrfModel::Roll, FrfModel::RollRelaxation] {
+            let rr = s.comparison.row(m).weighted_ssr;
+            assert!(rr > re, "{case}: {m:?} S {rr} vs relaxation {re}");
+        }
+    }
+}
+
+#[test]
+fn bundled_roll_channel_gives_k_phi_within_10_percent_of_the_truth() {
+    // The bundled handling records carry the proving ground's roll angle, and vehicle.toml
+    // gives m_s, h and I_xx as a test engineer measures them ([roll]). From δ_s → φ the
+    // roll models recover K_φ: 10% is the identification's acceptance (the roll arm h and
+    // I_xx given to 3 digits, the reference vehicle's tyres load-sensitive and the roll
+    // model's slip angles carrying h φ̇/u, which the reference vehicle's do not; measured
+    // −0.2%/+1.3% unloaded, −3.1%/+3.7% loaded for roll / roll+relaxation).
+    let folder = common::bundled_folder();
+    let (vf, cases) = folder.cases(&[], true).unwrap();
+    let truth: toml::Value =
+        toml::from_str(&std::fs::read_to_string(common::data_dir().join("truth.toml")).unwrap())
+            .unwrap();
+    assert_eq!(cases.len(), 2);
+    for c in &cases {
+        let case = c.case.as_str();
+        let k_true = truth["cases"][case]["roll"]["k_phi"].as_float().unwrap();
+        let cs = vdyn::study::cornering::run(&folder, &vf, c, Default::default()).unwrap();
+        let s =
+            vdyn::study::dynamics::after_cornering(&folder, &vf, &cs, Default::default()).unwrap();
         assert!(
-            rr <= re + 0.05 * n,
-            "{case}: roll+relaxation S {rr} vs relaxation {re}"
+            s.comparison.roll_channel,
+            "{case}: the roll channel was not used"
         );
+        for (name, fit) in [
+            ("roll", &s.comparison.roll),
+            ("roll+relaxation", &s.comparison.roll_relaxation),
+        ] {
+            let k = fit.model.roll.k_phi;
+            assert!(
+                (k / k_true - 1.0).abs() < 0.10,
+                "{case} {name}: K_φ {k:.0} against the truth's {k_true:.0}"
+            );
+        }
     }
 }

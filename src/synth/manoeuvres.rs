@@ -32,6 +32,8 @@ pub struct Trace {
     pub delta_s: Vec<f64>,
     /// Side slip at the CG [rad].
     pub beta: Vec<f64>,
+    /// Roll angle φ [rad], positive right side down.
+    pub roll: Vec<f64>,
     /// Run index (0 = transient).
     pub run: Vec<f64>,
     /// Ground position X [m].
@@ -50,6 +52,7 @@ impl Trace {
             &mut self.r,
             &mut self.delta_s,
             &mut self.beta,
+            &mut self.roll,
             &mut self.run,
             &mut self.x,
             &mut self.y,
@@ -66,6 +69,7 @@ impl Trace {
             self.r[i],
             self.delta_s[i],
             self.beta[i],
+            self.roll[i],
             self.x[i],
             self.y[i],
         ]
@@ -81,6 +85,7 @@ impl Trace {
         self.r.push(x[ix::R]);
         self.delta_s.push(inp.delta_s);
         self.beta.push(x[ix::V].atan2(x[ix::U]));
+        self.roll.push(x[ix::PHI]);
         self.run.push(run);
         self.x.push(x[ix::X]);
         self.y.push(x[ix::Y]);
@@ -96,6 +101,9 @@ impl Trace {
         let r = noisy(&self.r, s.noise_r, s.offset_r);
         let ds = noisy(&self.delta_s, s.noise_delta_s, s.offset_delta_s);
         let beta = noisy(&self.beta, s.noise_beta, s.offset_beta);
+        // Drawn after every other channel, so that adding the roll channel left them as
+        // they were.
+        let roll = noisy(&self.roll, s.noise_roll, s.offset_roll);
         let mut out = vec![
             MatArray::column("t", self.t.clone()),
             MatArray::column("vx", vx),
@@ -107,6 +115,7 @@ impl Trace {
         if with_steady {
             out.push(MatArray::column("run", self.run.clone()));
         }
+        out.push(MatArray::column("roll", roll));
         out
     }
 }

@@ -220,6 +220,7 @@ fn truth_of(v: &Vehicle, s: &vehicle::Sensors, programme: Programme) -> CaseTrut
             ("r".to_string(), s.offset_r),
             ("beta".to_string(), s.offset_beta),
             ("delta_s".to_string(), s.offset_delta_s),
+            ("roll".to_string(), s.offset_roll),
         ]
         .into_iter()
         .collect(),

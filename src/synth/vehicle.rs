@@ -91,6 +91,12 @@ pub struct Sensors {
     pub offset_r: f64,
     pub offset_beta: f64,
     pub offset_delta_s: f64,
+    /// Roll-angle noise (standard deviation) [rad]; 0 when omitted.
+    #[serde(default)]
+    pub noise_roll: f64,
+    /// Roll-angle offset [rad]; 0 when omitted.
+    #[serde(default)]
+    pub offset_roll: f64,
 }
 
 /// reference_vehicle.toml.
@@ -173,7 +179,7 @@ impl ReferenceFile {
             &self.sensors,
             &self.driver,
         );
-        let checks: [(&str, f64, Range); 38] = [
+        let checks: [(&str, f64, Range); 40] = [
             ("body.izz_unloaded", b.izz_unloaded, positive),
             ("body.ixx_unloaded", b.ixx_unloaded, positive),
             ("body.h_cg_unloaded", b.h_cg_unloaded, (0.0, 3.0, false)),
@@ -230,6 +236,8 @@ impl ReferenceFile {
             ("sensors.offset_r", s.offset_r, finite),
             ("sensors.offset_beta", s.offset_beta, finite),
             ("sensors.offset_delta_s", s.offset_delta_s, finite),
+            ("sensors.noise_roll", s.noise_roll, (0.0, 0.05, true)),
+            ("sensors.offset_roll", s.offset_roll, (-0.1, 0.1, true)),
             ("driver.steering_lag", d.steering_lag, (0.0, 1.0, true)),
             (
                 "driver.steering_rate_limit_deg_s",
