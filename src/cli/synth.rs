@@ -20,14 +20,18 @@ pub struct Args {
     /// and truth.toml.
     #[arg(long, value_name = "N", requires = "out", value_parser = clap::value_parser!(u64).range(1..=synth::CAMPAIGN_MAX as u64))]
     pub campaign: Option<u64>,
+    /// Record through ideal sensors (every channel at the CG, road-parallel, unfiltered, on
+    /// time; noise and offsets kept), ignoring the mounting of `[sensors]`.
+    #[arg(long)]
+    pub ideal_sensors: bool,
 }
 
 /// Runs the command.
 pub fn exec(g: &Globals, a: Args) -> Result<Output> {
     let out = a.out.unwrap_or_else(|| g.data_dir.clone());
     let made = match a.campaign {
-        Some(n) => synth::campaign(&g.data_dir, &out, n as usize, a.seed)?,
-        None => synth::generate(&g.data_dir, &out, a.seed)?,
+        Some(n) => synth::campaign(&g.data_dir, &out, n as usize, a.seed, a.ideal_sensors)?,
+        None => synth::generate_with(&g.data_dir, &out, a.seed, a.ideal_sensors)?,
     };
     let mut text = match a.campaign {
         Some(n) => format!(

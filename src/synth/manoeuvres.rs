@@ -9,6 +9,7 @@
 
 use super::driver::{Driver, LaneChangeCourse, Path, SpeedCommand};
 use super::rng::Rng;
+use super::sensors::{self, Fine, Motion};
 use super::vehicle::{ix, Input, Sensors, State, Vehicle};
 use crate::io::mat::MatArray;
 
@@ -40,6 +41,8 @@ pub struct Trace {
     pub x: Vec<f64>,
     /// Ground position Y [m].
     pub y: Vec<f64>,
+    /// The motion at every internal step, for the mounted sensors.
+    pub fine: Fine,
 }
 
 impl Trace {
@@ -59,6 +62,7 @@ impl Trace {
         ] {
             c.truncate(n);
         }
+        self.fine.truncate(n);
     }
 
     /// Whether every recorded signal is finite at sample `i`.
@@ -91,19 +95,43 @@ impl Trace {
         self.y.push(x[ix::Y]);
     }
 
-    /// The record through the sensors: white noise and constant offsets.
-    pub fn measured(&self, s: &Sensors, rng: &mut Rng, with_steady: bool) -> Vec<MatArray> {
+    /// The record through the sensors: with `mounting` None the ideal sensors (every
+    /// channel at the CG, road-parallel, at the sample instant), else the mounted sensors of
+    /// [`sensors`] (positions, filters, delays); then white noise and constant offsets, and
+    /// the quantisation of δ_s.
+    pub fn measured(
+        &self,
+        s: &Sensors,
+        mounting: Option<&sensors::Mounting>,
+        rng: &mut Rng,
+        with_steady: bool,
+    ) -> Vec<MatArray> {
+        let mounted = mounting.map(|m| sensors::record(&self.fine, m));
+        let truth: [&[f64]; 6] = match &mounted {
+            Some(c) => [&c[0], &c[1], &c[2], &c[3], &c[4], &c[5]],
+            None => [
+                &self.vx,
+                &self.ay,
+                &self.r,
+                &self.delta_s,
+                &self.beta,
+                &self.roll,
+            ],
+        };
         let mut noisy = |x: &[f64], sd: f64, off: f64| -> Vec<f64> {
             x.iter().map(|v| v + off + sd * rng.normal()).collect()
         };
-        let vx = noisy(&self.vx, s.noise_vx, 0.0);
-        let ay = noisy(&self.ay, s.noise_ay, s.offset_ay);
-        let r = noisy(&self.r, s.noise_r, s.offset_r);
-        let ds = noisy(&self.delta_s, s.noise_delta_s, s.offset_delta_s);
-        let beta = noisy(&self.beta, s.noise_beta, s.offset_beta);
+        let vx = noisy(truth[0], s.noise_vx, 0.0);
+        let ay = noisy(truth[1], s.noise_ay, s.offset_ay);
+        let r = noisy(truth[2], s.noise_r, s.offset_r);
+        let mut ds = noisy(truth[3], s.noise_delta_s, s.offset_delta_s);
+        let beta = noisy(truth[4], s.noise_beta, s.offset_beta);
         // Drawn after every other channel, so that adding the roll channel left them as
         // they were.
-        let roll = noisy(&self.roll, s.noise_roll, s.offset_roll);
+        let roll = noisy(truth[5], s.noise_roll, s.offset_roll);
+        if let Some(m) = mounting {
+            ds = sensors::quantise(&ds, m.quantisation_delta_s);
+        }
         let mut out = vec![
             MatArray::column("t", self.t.clone()),
             MatArray::column("vx", vx),
@@ -117,6 +145,21 @@ impl Trace {
         }
         out.push(MatArray::column("roll", roll));
         out
+    }
+}
+
+/// The motion at state `x` with input `inp`, for the mounted sensors.
+fn motion(v: &Vehicle, x: &State, inp: Input) -> Motion {
+    let (dx, out) = v.deriv(x, inp);
+    Motion {
+        u: x[ix::U],
+        v: x[ix::V],
+        r: x[ix::R],
+        r_dot: dx[ix::R],
+        ay: out.ay,
+        phi: x[ix::PHI],
+        phi_dot: x[ix::PHID],
+        phi_ddot: dx[ix::PHID],
     }
 }
 
@@ -147,7 +190,18 @@ pub fn simulate(
             inp.delta_s = s(t);
         }
         trace.push(t, v, &x, inp, run(t));
+        trace.fine.h = h;
+        trace.fine.per_sample = substeps;
         for j in 0..substeps {
+            // The motion at the step's start, for the mounted sensors.
+            let at = match steer {
+                Some(s) if j > 0 => Input {
+                    delta_s: s(t + j as f64 * h),
+                    ..inp
+                },
+                _ => inp,
+            };
+            trace.fine.push(motion(v, &x, at), at.delta_s);
             if let Some(s) = steer {
                 inp.delta_s = s(t + (j as f64 + 0.5) * h);
             }

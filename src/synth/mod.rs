@@ -11,6 +11,7 @@ pub mod driver;
 pub mod manoeuvres;
 pub mod rng;
 pub mod road;
+pub mod sensors;
 pub mod vehicle;
 
 use crate::error::{Error, Result};
@@ -73,6 +74,69 @@ pub struct CaseTruth {
     pub sensor_offsets: BTreeMap<String, f64>,
     /// How the case's test programme was driven.
     pub programme: Programme,
+    /// The sensors the case's records were taken through.
+    pub sensors: SensorTruth,
+}
+
+/// The sensors of one case's records (truth.toml's `[cases.<case>.sensors]`): the mounting
+/// as reference_vehicle.toml gives it and, per case, the lever arms from the CG.
+#[derive(Clone, Debug, Serialize)]
+pub struct SensorTruth {
+    /// "mounted" or "ideal" (every channel at the CG, road-parallel, unfiltered, on time).
+    pub recording: String,
+    /// IMU position from the front axle's centre at ground level [m] (x, y, z).
+    pub imu_position_m: [f64; 3],
+    /// IMU lever arm from this case's CG [m]: (x + a, y, z − h_cg).
+    pub imu_lever_arm_m: [f64; 3],
+    /// The IMU rolls with the body (else levelled).
+    pub imu_body_fixed: bool,
+    /// Slip-sensor position from the front axle's centre at ground level [m].
+    pub slip_sensor_position_m: [f64; 3],
+    /// Slip-sensor lever arm from this case's CG [m].
+    pub slip_sensor_lever_arm_m: [f64; 3],
+    /// Delay per channel [s] (positive = late); channels not listed: none.
+    pub delay_s: BTreeMap<String, f64>,
+    /// Butterworth low-pass per channel; channels not listed: none.
+    pub filter: BTreeMap<String, sensors::FilterSpec>,
+    /// Quantisation step of δ_s [rad] (0: none).
+    pub quantisation_delta_s: f64,
+    /// Noise standard deviation per channel.
+    pub noise: BTreeMap<String, f64>,
+}
+
+fn sensor_truth(v: &Vehicle, s: &vehicle::Sensors, m: Option<&sensors::Mounting>) -> SensorTruth {
+    let cg = [-v.a, 0.0, v.h_cg];
+    let (imu, slip) = match m {
+        Some(m) => (m.imu, m.slip),
+        None => ([0.0; 3], [0.0; 3]),
+    };
+    // As the file gives them (the CG where omitted or ideal).
+    let given = |p: Option<[f64; 3]>| match (m, p) {
+        (Some(_), Some(p)) => p,
+        _ => cg,
+    };
+    SensorTruth {
+        recording: if m.is_some() { "mounted" } else { "ideal" }.into(),
+        imu_position_m: given(s.imu_position_m),
+        imu_lever_arm_m: imu,
+        imu_body_fixed: m.is_some_and(|m| m.imu_body_fixed),
+        slip_sensor_position_m: given(s.slip_sensor_position_m),
+        slip_sensor_lever_arm_m: slip,
+        delay_s: m.map(|m| m.delays.clone()).unwrap_or_default(),
+        filter: m.map(|m| m.filters.clone()).unwrap_or_default(),
+        quantisation_delta_s: m.map_or(0.0, |m| m.quantisation_delta_s),
+        noise: [
+            ("vx", s.noise_vx),
+            ("ay", s.noise_ay),
+            ("r", s.noise_r),
+            ("delta_s", s.noise_delta_s),
+            ("beta", s.noise_beta),
+            ("roll", s.noise_roll),
+        ]
+        .into_iter()
+        .map(|(k, v)| (k.to_string(), v))
+        .collect(),
+    }
 }
 
 /// The proving ground's roll in the terms of [`crate::model::single_track_roll`]
@@ -192,12 +256,18 @@ pub fn vehicles(data_dir: &Path) -> Result<Vec<Vehicle>> {
                 "list the lightest case first",
             ));
         }
+        rf.sensors.check_length(&rpath, case.wheelbase)?;
         out.push(Vehicle::new(&rf, &case, &base));
     }
     Ok(out)
 }
 
-fn truth_of(v: &Vehicle, s: &vehicle::Sensors, programme: Programme) -> CaseTruth {
+fn truth_of(
+    v: &Vehicle,
+    s: &vehicle::Sensors,
+    m: Option<&sensors::Mounting>,
+    programme: Programme,
+) -> CaseTruth {
     let p = v.linear_params();
     let (s1, s2) = v.relaxation_lengths();
     let eta = p.understeer_gradient();
@@ -225,6 +295,7 @@ fn truth_of(v: &Vehicle, s: &vehicle::Sensors, programme: Programme) -> CaseTrut
         .into_iter()
         .collect(),
         programme,
+        sensors: sensor_truth(v, s, m),
     }
 }
 
@@ -242,7 +313,13 @@ type CaseRecords = (Vec<(String, Vec<MatArray>)>, Programme);
 /// steady-state sessions up to the car's limit, the lane change at the highest entry speed
 /// from [`LANE_CHANGE_ENTRY`] down that passes. A car that keeps too few steady-state runs
 /// or loses control in a test gives an error naming the case and the test.
-fn case_records(v: &Vehicle, rf: &ReferenceFile, rpath: &Path, base: u64) -> Result<CaseRecords> {
+fn case_records(
+    v: &Vehicle,
+    rf: &ReferenceFile,
+    rpath: &Path,
+    base: u64,
+    mounting: Option<&sensors::Mounting>,
+) -> Result<CaseRecords> {
     let refuse =
         |what: String, todo: &str| Error::file(rpath, format!("case '{}': {what}", v.case), todo);
     let ss = manoeuvres::steady_state(v, manoeuvres::SUBSTEPS);
@@ -284,7 +361,7 @@ fn case_records(v: &Vehicle, rf: &ReferenceFile, rpath: &Path, base: u64) -> Res
         ));
     }
     let mut r1 = rng::Rng::new(base + 1);
-    let ss = ss.trace.measured(&rf.sensors, &mut r1, true);
+    let ss = ss.trace.measured(&rf.sensors, mounting, &mut r1, true);
     let mut r2 = rng::Rng::new(base + 2);
     let pr = manoeuvres::pseudo_random(
         v,
@@ -299,7 +376,7 @@ fn case_records(v: &Vehicle, rf: &ReferenceFile, rpath: &Path, base: u64) -> Res
             "check the vehicle's parameters: the test steers 0.18 rad RMS, which a car that is stable at 100 km/h takes",
         ));
     }
-    let pr = pr.measured(&rf.sensors, &mut r2, false);
+    let pr = pr.measured(&rf.sensors, mounting, &mut r2, false);
     let mut r3 = rng::Rng::new(base + 3);
     let jt = manoeuvres::jturn(v, jturn_level(v), manoeuvres::SUBSTEPS);
     if let Some(why) = manoeuvres::lost_control(&jt) {
@@ -308,7 +385,7 @@ fn case_records(v: &Vehicle, rf: &ReferenceFile, rpath: &Path, base: u64) -> Res
             "give the tyres more grip (mu0 in [tyre]) or check the vehicle's parameters",
         ));
     }
-    let jt = jt.measured(&rf.sensors, &mut r3, false);
+    let jt = jt.measured(&rf.sensors, mounting, &mut r3, false);
     let lc = manoeuvres::lane_change_as_driven(v, LANE_CHANGE_ENTRY, manoeuvres::SUBSTEPS)
         .map_err(|failed| {
             let tries: Vec<String> = failed
@@ -333,7 +410,7 @@ fn case_records(v: &Vehicle, rf: &ReferenceFile, rpath: &Path, base: u64) -> Res
         ));
     }
     let mut r4 = rng::Rng::new(base + 4);
-    let lane = lc.trace.measured(&rf.sensors, &mut r4, false);
+    let lane = lc.trace.measured(&rf.sensors, mounting, &mut r4, false);
     let programme = Programme {
         steady_state_held: held,
         steady_state_runs: runs,
@@ -352,9 +429,17 @@ fn case_records(v: &Vehicle, rf: &ReferenceFile, rpath: &Path, base: u64) -> Res
 }
 
 /// Runs the whole programme; writes the files into `out`. Configuration comes from
-/// `data_dir`. Returns the paths written and how each case's programme was driven. Nothing
-/// is written when a case's programme fails.
+/// `data_dir`, the records are taken through the sensors of its reference_vehicle.toml.
+/// Returns the paths written and how each case's programme was driven. Nothing is written
+/// when a case's programme fails.
 pub fn generate(data_dir: &Path, out: &Path, seed: u64) -> Result<Generated> {
+    generate_with(data_dir, out, seed, false)
+}
+
+/// [`generate`], through ideal sensors when `ideal` is set (the mounting of `[sensors]`
+/// ignored; its noise and offsets kept): every channel at the CG, road-parallel, unfiltered
+/// and on time, as vdyn's sample data were recorded before the sensors were mounted.
+pub fn generate_with(data_dir: &Path, out: &Path, seed: u64, ideal: bool) -> Result<Generated> {
     let rpath = data_dir.join("reference_vehicle.toml");
     let rf = ReferenceFile::load(&rpath)?;
     let vs = vehicles(data_dir)?;
@@ -375,7 +460,8 @@ pub fn generate(data_dir: &Path, out: &Path, seed: u64) -> Result<Generated> {
         let base = seed
             .wrapping_mul(1_000_003)
             .wrapping_add(100 * ci as u64 + 1);
-        case_records(v, &rf, &rpath, base)
+        let m = rf.sensors.mounting(v.a, v.h_cg, ideal);
+        case_records(v, &rf, &rpath, base, m.as_ref())
     };
     let jobs = std::thread::available_parallelism()
         .map(|n| n.get())
@@ -398,7 +484,11 @@ pub fn generate(data_dir: &Path, out: &Path, seed: u64) -> Result<Generated> {
                 written.push(p);
             }
             programmes.push((v.case.clone(), programme.clone()));
-            cases.insert(v.case.clone(), truth_of(v, &rf.sensors, programme));
+            let m = rf.sensors.mounting(v.a, v.h_cg, ideal);
+            cases.insert(
+                v.case.clone(),
+                truth_of(v, &rf.sensors, m.as_ref(), programme),
+            );
         }
     }
     let mut rr = rng::Rng::new(seed.wrapping_mul(1_000_003).wrapping_add(7));
@@ -468,7 +558,13 @@ pub const CAMPAIGN_TYRE_SETS: [(&str, f64, f64); 4] = [
 /// [`CAMPAIGN_TYRE_SETS`] in turn), the reference vehicle with the tyre set of every case,
 /// halfcar.toml and brush.toml copied, then every measurement file and truth.toml as
 /// [`generate`] writes them.
-pub fn campaign(data_dir: &Path, out: &Path, n: usize, seed: u64) -> Result<Generated> {
+pub fn campaign(
+    data_dir: &Path,
+    out: &Path,
+    n: usize,
+    seed: u64,
+    ideal: bool,
+) -> Result<Generated> {
     if n == 0 || n > CAMPAIGN_MAX {
         return Err(Error::input(
             "--campaign",
@@ -550,7 +646,7 @@ pub fn campaign(data_dir: &Path, out: &Path, n: usize, seed: u64) -> Result<Gene
         let text = crate::io::config::read_text(&data_dir.join(f))?;
         w(f, &text, &mut written)?;
     }
-    let mut g = generate(out, out, seed)?;
+    let mut g = generate_with(out, out, seed, ideal)?;
     written.append(&mut g.files);
     g.files = written;
     Ok(g)

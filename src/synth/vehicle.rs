@@ -77,8 +77,10 @@ pub struct Tyre {
     pub lateral_stiffness: f64,
 }
 
-/// `[sensors]` of reference_vehicle.toml.
-#[derive(Clone, Copy, Debug, Deserialize, Serialize)]
+/// `[sensors]` of reference_vehicle.toml: noise and offsets of every channel, and the
+/// mounting of [`super::sensors`] (every mounting key optional; with none given, or with
+/// `recording = "ideal"`, the records are taken through ideal sensors).
+#[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 #[allow(missing_docs)]
 pub struct Sensors {
@@ -97,6 +99,182 @@ pub struct Sensors {
     /// Roll-angle offset [rad]; 0 when omitted.
     #[serde(default)]
     pub offset_roll: f64,
+    /// Through the mounted sensors (default) or ideal ones.
+    #[serde(default)]
+    pub recording: Recording,
+    /// IMU position from the front axle's centre at ground level, body axes [m].
+    #[serde(default)]
+    pub imu_position_m: Option<[f64; 3]>,
+    /// The IMU rolls with the body (else it is levelled to the road).
+    #[serde(default)]
+    pub imu_body_fixed: bool,
+    /// Slip-sensor position from the front axle's centre at ground level [m].
+    #[serde(default)]
+    pub slip_sensor_position_m: Option<[f64; 3]>,
+    /// Low-pass filter per channel (`[sensors.filter.<channel>]`).
+    #[serde(default)]
+    pub filter: BTreeMap<String, super::sensors::FilterSpec>,
+    /// Delay per channel [s], positive = the channel arrives late.
+    #[serde(default)]
+    pub delay_s: BTreeMap<String, f64>,
+    /// Quantisation step of the recorded δ_s (steering wheel) [rad]; 0 = none.
+    #[serde(default)]
+    pub quantisation_delta_s: f64,
+}
+
+/// How the proving ground records: through the mounted sensors of `[sensors]`, or ideal
+/// ones (every channel at the CG, road-parallel, unfiltered and at the sample instant).
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum Recording {
+    /// The mounting of `[sensors]`.
+    #[default]
+    Mounted,
+    /// Ideal sensors.
+    Ideal,
+}
+
+/// Largest distance of a sensor ahead of the front axle or behind the rear axle [m]
+/// (passenger-car overhangs are 0.7-1.2 m).
+pub const SENSOR_OVERHANG_MAX: f64 = 1.5;
+/// Highest sensor position above the ground [m].
+pub const SENSOR_HEIGHT_MAX: f64 = 2.5;
+/// Longest channel delay accepted [s].
+pub const DELAY_MAX: f64 = 1.0;
+/// Largest δ_s quantisation step accepted [rad] (1°; steering-angle sensors resolve 0.1°).
+pub const QUANTISATION_MAX: f64 = 0.017453292519943295;
+
+impl Sensors {
+    /// Whether any mounting key is given.
+    pub fn has_mounting(&self) -> bool {
+        self.imu_position_m.is_some()
+            || self.slip_sensor_position_m.is_some()
+            || !self.filter.is_empty()
+            || !self.delay_s.is_empty()
+            || self.quantisation_delta_s > 0.0
+            || self.imu_body_fixed
+    }
+
+    /// The mounting of a case with CG `a` behind the front axle and height `h_cg` [m]; None
+    /// for ideal sensors (`recording = "ideal"`, `ideal` set, or no mounting key given). An
+    /// omitted position is the CG.
+    pub fn mounting(&self, a: f64, h_cg: f64, ideal: bool) -> Option<super::sensors::Mounting> {
+        if ideal || self.recording == Recording::Ideal || !self.has_mounting() {
+            return None;
+        }
+        let at =
+            |p: Option<[f64; 3]>| p.map_or([0.0; 3], |p| super::sensors::lever_arm(p, a, h_cg));
+        Some(super::sensors::Mounting {
+            imu: at(self.imu_position_m),
+            imu_body_fixed: self.imu_body_fixed,
+            slip: at(self.slip_sensor_position_m),
+            filters: self.filter.clone(),
+            delays: self.delay_s.clone(),
+            quantisation_delta_s: self.quantisation_delta_s,
+        })
+    }
+
+    /// The mounting keys inside their ranges: a one-line error naming the key otherwise.
+    /// Positions within the car (`width` [m]; the x range is checked per case by
+    /// [`Sensors::check_length`]), delays from 0 to [`DELAY_MAX`], filters of order 1 to
+    /// [`super::sensors::FILTER_ORDER_MAX`] with a cut-off below the internal step's
+    /// Nyquist frequency `nyquist` [Hz], channels among [`super::sensors::CHANNELS`].
+    pub fn validate_mounting(&self, path: &Path, width: f64, nyquist: f64) -> Result<()> {
+        let bad = |key: String, what: String| {
+            Error::file(
+                path,
+                format!("{key} = {what}"),
+                "correct the value in this file",
+            )
+        };
+        for (key, p) in [
+            ("sensors.imu_position_m", self.imu_position_m),
+            (
+                "sensors.slip_sensor_position_m",
+                self.slip_sensor_position_m,
+            ),
+        ] {
+            let Some(p) = p else { continue };
+            if !p.iter().all(|v| v.is_finite()) {
+                return Err(bad(
+                    key.into(),
+                    format!("{p:?}: every coordinate must be finite"),
+                ));
+            }
+            if p[1].abs() > width / 2.0 {
+                return Err(bad(
+                    key.into(),
+                    format!(
+                        "{p:?}: y = {} m lies outside the car (|y| at most half the width, {} m)",
+                        p[1],
+                        width / 2.0
+                    ),
+                ));
+            }
+            if !(0.0..=SENSOR_HEIGHT_MAX).contains(&p[2]) {
+                return Err(bad(key.into(), format!("{p:?}: z = {} m lies outside the car (0 to {SENSOR_HEIGHT_MAX} m above the ground)", p[2])));
+            }
+        }
+        let known = |c: &str| super::sensors::CHANNELS.contains(&c);
+        let list = super::sensors::CHANNELS.join(", ");
+        for (c, d) in &self.delay_s {
+            if !known(c) {
+                return Err(bad(
+                    format!("sensors.delay_s.{c}"),
+                    format!("{d}: no such channel (one of {list})"),
+                ));
+            }
+            if !(d.is_finite() && (0.0..=DELAY_MAX).contains(d)) {
+                return Err(bad(format!("sensors.delay_s.{c}"), format!("{d} s is outside its range (0 to {DELAY_MAX} s; positive = the channel arrives late)")));
+            }
+        }
+        for (c, f) in &self.filter {
+            let key = format!("sensors.filter.{c}");
+            if !known(c) {
+                return Err(bad(key, format!("no such channel (one of {list})")));
+            }
+            if !(1..=super::sensors::FILTER_ORDER_MAX).contains(&f.order) {
+                return Err(bad(
+                    format!("{key}.order"),
+                    format!(
+                        "{} is outside its range (1 to {})",
+                        f.order,
+                        super::sensors::FILTER_ORDER_MAX
+                    ),
+                ));
+            }
+            if !(f.cutoff_hz.is_finite() && f.cutoff_hz > 0.0 && f.cutoff_hz < nyquist) {
+                return Err(bad(format!("{key}.cutoff_hz"), format!("{} Hz is outside its range (above 0 and below {nyquist} Hz, the Nyquist frequency of the proving ground's internal step)", f.cutoff_hz)));
+            }
+        }
+        let q = self.quantisation_delta_s;
+        if !(q.is_finite() && (0.0..=QUANTISATION_MAX).contains(&q)) {
+            return Err(bad("sensors.quantisation_delta_s".into(), format!("{q} rad is outside its range (0 to {QUANTISATION_MAX} rad, 1° at the steering wheel)")));
+        }
+        Ok(())
+    }
+
+    /// The sensors' x positions within the car of wheelbase `l` [m]: at most
+    /// [`SENSOR_OVERHANG_MAX`] ahead of the front axle or behind the rear axle.
+    pub fn check_length(&self, path: &Path, l: f64) -> Result<()> {
+        for (key, p) in [
+            ("sensors.imu_position_m", self.imu_position_m),
+            (
+                "sensors.slip_sensor_position_m",
+                self.slip_sensor_position_m,
+            ),
+        ] {
+            let Some(p) = p else { continue };
+            if !(-(l + SENSOR_OVERHANG_MAX)..=SENSOR_OVERHANG_MAX).contains(&p[0]) {
+                return Err(Error::file(
+                    path,
+                    format!("{key} = {p:?}: x = {} m lies outside the car (x from the front axle, forward positive: {} to {SENSOR_OVERHANG_MAX} m for the wheelbase of {l} m)", p[0], -(l + SENSOR_OVERHANG_MAX)),
+                    "correct the value in this file",
+                ));
+            }
+        }
+        Ok(())
+    }
 }
 
 /// reference_vehicle.toml.
@@ -269,6 +447,8 @@ impl ReferenceFile {
                 ));
             }
         }
+        let nyquist = super::manoeuvres::FS * super::manoeuvres::SUBSTEPS as f64 / 2.0;
+        s.validate_mounting(path, b.width, nyquist)?;
         for (case, set) in &self.variants {
             for (side, v) in [("front", set.front), ("rear", set.rear)] {
                 if !(v.is_finite() && v > 0.0) {
