@@ -16,6 +16,32 @@ pub struct Interval {
     pub ci95: [f64; 2],
 }
 
+/// The 95% interval of a positive parameter `value` with a symmetric (Wald) half-width
+/// `half`, taken on the log scale: log x ± half/x, i.e. [x·e^(−h/x), x·e^(h/x)]. To first
+/// order it is the Wald interval (the same coverage for a well-determined parameter), but
+/// both ends stay positive however wide it is. A value that is not positive and finite, or a
+/// half-width that is not finite, gives the Wald interval unchanged (nothing physical to
+/// rescale).
+pub fn log_scale_ci(value: f64, half: f64) -> [f64; 2] {
+    if !(value > 0.0 && value.is_finite() && half.is_finite()) {
+        return [value - half, value + half];
+    }
+    // e^700 is still finite: the interval of an undetermined parameter stays a number.
+    let s = (half.abs() / value).min(700.0);
+    [value * (-s).exp(), value * s.exp()]
+}
+
+impl Interval {
+    /// The same interval on the log scale ([`log_scale_ci`] of its half-width), for a
+    /// positive parameter.
+    pub fn log_scale(&self) -> Interval {
+        Interval {
+            value: self.value,
+            ci95: log_scale_ci(self.value, 0.5 * (self.ci95[1] - self.ci95[0])),
+        }
+    }
+}
+
 /// Two-sided 95% Student-t quantile t_{0.975}(dof); the normal quantile for dof = 0 (unknown).
 pub fn t_quantile_975(dof: usize) -> f64 {
     if dof == 0 {

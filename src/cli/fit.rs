@@ -512,14 +512,18 @@ fn timedomain_cmd(g: &Globals, a: TimeDomainArgs) -> Result<Output> {
         let u = &p.uncertain;
         let _ = writeln!(
             text,
-            "  {:<4} {:>9.0} {unit:<5}  95% [{:.0}, {:.0}] (±{:.1}%, {}){}",
+            "  {:<4} {:>9.0} {unit:<5}  95% [{:.0}, {:.0}] (log scale, {}){}{}",
             u.name,
             u.value,
             u.default.ci95[0],
             u.default.ci95[1],
-            p.half_width_percent,
             u.default_kind,
-            if e.at_bound { "  (at bound)" } else { "" }
+            if e.at_bound { "  (at bound)" } else { "" },
+            if p.determination.determined() {
+                String::new()
+            } else {
+                format!("  ({})", p.determination)
+            }
         );
     }
     let _ = writeln!(

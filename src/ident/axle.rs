@@ -325,7 +325,7 @@ fn fit_curve(
         CurveKind::Linear => vec![1.0, 0.0],
     };
     let se = lsq::delta_variance(&fit.covariance, &grad).max(0.0).sqrt();
-    let tangent = Uncertain::new("tangent", curve.tangent(), se, fit.dof, &[], 0.0);
+    let tangent = Uncertain::new("tangent", curve.tangent(), se, fit.dof, &[], 0.0).positive();
     Ok(CurveFit {
         bounds: bounds.clone(),
         kind,
@@ -472,7 +472,8 @@ pub fn fit(
         let jack = jackknife_tangents(&p, chosen, tyre, fz, best, what);
         let noise_sd = {
             let t = &best.tangent;
-            let half = (t.noise.ci95[1] - t.noise.ci95[0]) / 2.0;
+            // The noise interval is on the log scale: t·s/x = ln(high/x).
+            let half = t.value * (t.noise.ci95[1] / t.value).ln();
             half / crate::stats::t_quantile_975(best.fit.dof.max(1))
         };
         best.tangent = Uncertain::new(
@@ -482,7 +483,8 @@ pub fn fit(
             best.fit.dof,
             &jack,
             0.0,
-        );
+        )
+        .positive();
         let best = &*best;
         let secant = far.force / far.alpha;
         out.push(AxleFit {

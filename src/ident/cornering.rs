@@ -579,8 +579,9 @@ fn formulation(prob: &SteadyStateProblem, is: f64, what: &str) -> Result<Formula
         } else {
             "fixed-intercepts".into()
         },
-        c1: u_c1.default,
-        c2: u_c2.default,
+        // Stiffnesses: their intervals on the log scale (the covariance above is the Wald one).
+        c1: u_c1.default.log_scale(),
+        c2: u_c2.default.log_scale(),
         correlation_c1_c2: fit.correlation[0][1],
         understeer_gradient: Interval {
             value: eta,

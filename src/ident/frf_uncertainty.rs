@@ -99,7 +99,8 @@ pub fn uncertainties(
             dof(1),
             &jy,
             prop(0),
-        ),
+        )
+        .positive(),
         Uncertain::new(
             "Izz (relaxation)",
             r0[0],
@@ -107,7 +108,8 @@ pub fn uncertainties(
             dof(2),
             &jri,
             prop(1),
-        ),
+        )
+        .positive(),
         Uncertain::new(
             "k",
             r0[1],
@@ -115,7 +117,8 @@ pub fn uncertainties(
             dof(2),
             &jrk,
             prop(2),
-        ),
+        )
+        .positive(),
     ))
 }
 
@@ -159,7 +162,7 @@ pub fn roll_uncertainties(
     let enbw = crate::signal::HANN_ENBW_BINS.sqrt();
     let dof = ((r.n_eff - est.len() as f64).floor() as usize).max(1);
     let one = |q: usize, name: &str| {
-        Uncertain::new(name, est[q].value, est[q].std_err * enbw, dof, &[], prop(q))
+        Uncertain::new(name, est[q].value, est[q].std_err * enbw, dof, &[], prop(q)).positive()
     };
     Ok((
         one(0, "Izz (roll model)"),

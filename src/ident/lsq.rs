@@ -514,7 +514,12 @@ pub fn finish(
             name: names[k].clone(),
             value: p[k],
             std_err: se,
-            ci95: [p[k] - t * se, p[k] + t * se],
+            // A magnitude (positive lower bound) gets its interval on the log scale.
+            ci95: if lo > 0.0 {
+                crate::stats::log_scale_ci(p[k], t * se)
+            } else {
+                [p[k] - t * se, p[k] + t * se]
+            },
             at_bound,
         });
     }

@@ -100,4 +100,14 @@ impl Uncertain {
             default_kind: kind,
         }
     }
+
+    /// The intervals of a positive parameter (a stiffness, an inertia, a damping, a length)
+    /// on the log scale ([`crate::stats::log_scale_ci`]): the same width to first order, but
+    /// never reaching zero.
+    pub fn positive(mut self) -> Self {
+        self.noise = self.noise.log_scale();
+        self.resampled = self.resampled.map(|r| r.log_scale());
+        self.default = self.default.log_scale();
+        self
+    }
 }

@@ -463,7 +463,7 @@ impl SmallSignalFit {
         self.model_form_std = self.model_form_std.hypot(extra);
         let total = self.nominal_std.hypot(self.model_form_std);
         let c = self.stiffness.value;
-        self.stiffness.ci95 = [c - Z_975 * total, c + Z_975 * total];
+        self.stiffness.ci95 = crate::stats::log_scale_ci(c, Z_975 * total);
         self.model_form_share = if total > 0.0 {
             (self.model_form_std / total).powi(2)
         } else {
@@ -561,7 +561,7 @@ pub fn estimate(pts: &[Point], what: &str) -> Result<SmallSignalFit> {
     Ok(SmallSignalFit {
         stiffness: Interval {
             value: c,
-            ci95: [c - Z_975 * total, c + Z_975 * total],
+            ci95: crate::stats::log_scale_ci(c, Z_975 * total),
         },
         nominal_std: best.std_err,
         model_form_std: mf,

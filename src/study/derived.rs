@@ -100,33 +100,55 @@ pub fn delta(p: &[f64], cov: &[Vec<f64>], f: impl Fn(&[f64]) -> f64) -> Option<D
     })
 }
 
+/// Whether a test determines a positive parameter: typed once here, worded in
+/// [`super::wording`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Determination {
+    /// The log-scale interval spans less than a factor of [`UNDETERMINED_RATIO`].
+    Determined,
+    /// The interval spans a decade or more: the data barely constrain the parameter.
+    NotDetermined,
+}
+
+impl Determination {
+    /// Of a positive parameter's (log-scale) interval; an interval that is not finite or
+    /// not positive is not determined either.
+    pub fn of(iv: &Interval) -> Self {
+        let [lo, hi] = iv.ci95;
+        if lo > 0.0 && hi.is_finite() && hi / lo < UNDETERMINED_RATIO {
+            Determination::Determined
+        } else {
+            Determination::NotDetermined
+        }
+    }
+    /// True for [`Determination::Determined`].
+    pub fn determined(self) -> bool {
+        self == Determination::Determined
+    }
+}
+
 /// A positive parameter's interval on the log scale (see the module doc).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Positive {
     /// Estimate and its interval, both ends > 0.
     pub interval: Interval,
-    /// false: the interval spans a factor of [`UNDETERMINED_RATIO`] or more, the data do not
-    /// determine the parameter.
-    pub determined: bool,
+    /// Whether the data determine the parameter.
+    pub determination: Determination,
 }
 
 /// The log-scale interval of a positive parameter from a symmetric interval `x` (estimate ±
-/// half-width). `None` when the estimate is not positive and finite: such a fit has not found
-/// a physical value.
+/// half-width, [`crate::stats::log_scale_ci`]). `None` when the estimate is not positive and
+/// finite: such a fit has not found a physical value.
 pub fn positive(x: &Interval) -> Option<Positive> {
     let v = x.value;
     if !(v > 0.0 && v.is_finite()) {
         return None;
     }
-    let h = 0.5 * (x.ci95[1] - x.ci95[0]).abs();
-    let s = (h / v).min(700.0);
-    let interval = Interval {
-        value: v,
-        ci95: [v * (-s).exp(), v * s.exp()],
-    };
+    let interval = x.log_scale();
     Some(Positive {
         interval,
-        determined: (2.0 * s).exp() < UNDETERMINED_RATIO,
+        determination: Determination::of(&interval),
     })
 }
 
@@ -186,11 +208,11 @@ mod tests {
         // ±343% of the estimate, as a barely determined stiffness: positive, not determined.
         let p = positive(&iv(171_000.0, -428_346.0, 770_041.0)).unwrap();
         assert!(p.interval.ci95[0] > 0.0);
-        assert!(!p.determined);
+        assert_eq!(p.determination, Determination::NotDetermined);
         // ±2%: the same width to first order and determined.
         let p = positive(&iv(100.0, 98.0, 102.0)).unwrap();
         assert!((p.interval.ci95[1] - 102.02).abs() < 0.01, "{p:?}");
-        assert!(p.determined);
+        assert!(p.determination.determined());
         assert!(positive(&iv(-1.0, -2.0, 0.0)).is_none());
     }
 

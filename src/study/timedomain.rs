@@ -158,15 +158,22 @@ pub struct TdEstimate {
     /// Value and intervals: the sandwich for correlated residuals, plus what the fixed C1,
     /// C2 add (not when they are fitted).
     pub uncertain: Uncertain,
-    /// Half-width of the default interval [% of the estimate].
+    /// Half-width of the default interval on the log scale, 100·ln(high/estimate) [%]: the
+    /// symmetric interval's half-width relative to the estimate, which it came from.
     pub half_width_percent: f64,
+    /// Whether this test determines the parameter (its log-scale interval spans less than
+    /// a decade).
+    pub determination: super::derived::Determination,
 }
 
 impl TdEstimate {
+    /// Of a positive parameter: its intervals on the log scale.
     fn of(uncertain: Uncertain) -> Self {
+        let uncertain = uncertain.positive();
         let d = &uncertain.default;
         TdEstimate {
-            half_width_percent: 50.0 * (d.ci95[1] - d.ci95[0]) / uncertain.value.abs(),
+            half_width_percent: 100.0 * (d.ci95[1] / d.value).ln(),
+            determination: super::derived::Determination::of(d),
             uncertain,
         }
     }

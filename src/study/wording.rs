@@ -35,6 +35,15 @@ impl fmt::Display for Steer {
     }
 }
 
+impl fmt::Display for super::derived::Determination {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            super::derived::Determination::Determined => "determined",
+            super::derived::Determination::NotDetermined => "not determined by this test",
+        })
+    }
+}
+
 impl SpecialSpeed {
     /// The speed with its interval, rounded to two significant digits of the interval's
     /// half-width: "168 [160, 177] km/h".

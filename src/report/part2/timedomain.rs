@@ -39,13 +39,21 @@ pub fn timedomain(s: &Part2) -> Section {
             )
         }
     };
+    // A parameter the test barely constrains says so beside its (log-scale) interval.
+    let undetermined = |cell: String, e: &crate::study::timedomain::TdEstimate| {
+        if e.determination.determined() {
+            cell
+        } else {
+            format!("{cell}, {}", e.determination)
+        }
+    };
     for c in s.cases {
         for fit in &c.timedomain.fits {
             rows.push(vec![
                 c.cornering.case.clone(),
                 fit.test.clone(),
-                iv(&fit.izz.uncertain, false),
-                iv(&fit.k.uncertain, true),
+                undetermined(iv(&fit.izz.uncertain, false), &fit.izz),
+                undetermined(iv(&fit.k.uncertain, true), &fit.k),
                 match fit.zeroed_on_lead_in {
                     Some(t) => format!("zeroed on {} s lead-in", f(t, 2)),
                     None => "fitted".into(),
@@ -70,14 +78,28 @@ pub fn timedomain(s: &Part2) -> Section {
     for c in s.cases {
         let td = &c.timedomain;
         let mut parts = Vec::new();
-        for (bw, name) in [(&td.izz_determined_by, "Izz"), (&td.k_determined_by, "k")] {
+        type Pick =
+            fn(&crate::study::timedomain::TimeDomainFit) -> &crate::study::timedomain::TdEstimate;
+        let picks: [(&Option<_>, &str, Pick); 2] = [
+            (&td.izz_determined_by, "Izz", |f| &f.izz),
+            (&td.k_determined_by, "k", |f| &f.k),
+        ];
+        for (bw, name, pick) in picks {
             if let Some(bw) = bw {
+                let worst_determined = td
+                    .fits
+                    .iter()
+                    .find(|x| x.test == bw.worst)
+                    .is_none_or(|x| pick(x).determination.determined());
+                let worst = if worst_determined {
+                    format!("worst by the {} (±{}%)", bw.worst, f(bw.worst_score, 1))
+                } else {
+                    format!("is not determined by the {}", bw.worst)
+                };
                 parts.push(format!(
-                    "{name} is determined best by the {} (±{}%) and worst by the {} (±{}%)",
+                    "{name} is determined best by the {} (±{}%) and {worst}",
                     bw.best,
                     f(bw.best_score, 1),
-                    bw.worst,
-                    f(bw.worst_score, 1)
                 ));
             }
         }
