@@ -278,6 +278,7 @@ fn output_error_recovers_izz_and_k_from_the_models_own_time_histories() {
         c_source: vdyn::study::dynamics::CSource::SmallSignal,
         roll: None,
         roll_chosen: false,
+        spread: Default::default(),
     };
     let f = timedomain::fit(&start, &rec, false).unwrap();
     let (izz, kk) = (f.estimates[0].value, f.estimates[1].value);

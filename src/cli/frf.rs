@@ -350,8 +350,28 @@ fn speed_kmh(s: &str) -> std::result::Result<f64, String> {
 /// Text of the eigenvalue table.
 pub fn eigen_text(e: &EigenStudy) -> String {
     let mut t = String::from("2i  case       model          speed [km/h]   eigenvalue [1/s]               f_n [Hz]   ζ [-]\n");
+    let _ = writeln!(
+        t,
+        "    (f_n and ζ with 95% intervals from {} draws of C1, C2, Izz, k)",
+        e.draws
+    );
     for r in &e.rows {
         for (j, m) in r.modes.iter().enumerate() {
+            let iv = crate::study::derived::with_interval;
+            let (fname, zeta) = match r.intervals.get(j) {
+                Some(b) => (
+                    iv(m.natural_frequency_hz, b.natural_frequency_hz, 3),
+                    if m.oscillatory {
+                        iv(m.damping_ratio, b.damping_ratio, 3)
+                    } else {
+                        "real".to_string()
+                    },
+                ),
+                None => (
+                    format!("{:.3}", m.natural_frequency_hz),
+                    format!("{:.3}", m.damping_ratio),
+                ),
+            };
             let ev = if m.oscillatory {
                 format!("{:.3} ± {:.3}i", m.re, m.im)
             } else {
@@ -360,7 +380,7 @@ pub fn eigen_text(e: &EigenStudy) -> String {
             let first = j == 0;
             let _ = writeln!(
                 t,
-                "    {:<10} {:<14} {:>12}   {:<28} {:>9.3} {:>7.3}",
+                "    {:<10} {:<14} {:>12}   {:<28} {:>9} {:>7}",
                 if first { r.case.as_str() } else { "" },
                 match (first, r.relaxation) {
                     (false, _) => "",
@@ -373,8 +393,8 @@ pub fn eigen_text(e: &EigenStudy) -> String {
                     String::new()
                 },
                 ev,
-                m.natural_frequency_hz,
-                m.damping_ratio
+                fname,
+                zeta
             );
         }
     }

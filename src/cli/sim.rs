@@ -222,14 +222,21 @@ fn linear_text(r: &ManoeuvreStudy) -> String {
         t.push('\n');
     }
     for row in &r.response_times {
-        let f = |x: Option<f64>| x.map_or("-".to_string(), |v| format!("{v:.3} s"));
+        // With its 95% interval (see `ResponseInterval`).
+        let f = |x: Option<f64>, ci: Option<[f64; 2]>| match (x, ci) {
+            (Some(v), Some(ci)) => {
+                format!("{} s", crate::study::derived::with_interval(v, ci, 3))
+            }
+            (Some(v), None) => format!("{v:.3} s"),
+            (None, _) => "-".to_string(),
+        };
         let _ = writeln!(
             t,
             "    ISO 7401 {:<14} a_y: response {} peak {};  r: response {} peak {}",
             row.source,
-            f(row.ay.response_time),
+            f(row.ay.response_time, row.response_time_ci95[0]),
             crate::study::wording::peak(row.ay.peak),
-            f(row.r.response_time),
+            f(row.r.response_time, row.response_time_ci95[1]),
             crate::study::wording::peak(row.r.peak)
         );
     }

@@ -1,4 +1,4 @@
-function vdynKey(c){var t=c.textContent.trim(),v=parseFloat(t);return isNaN(v)?t:v}
+function vdynKey(c){var d=c.getAttribute('data-value');if(d!==null&&!isNaN(parseFloat(d))){return parseFloat(d)}var t=c.textContent.trim(),v=parseFloat(t);return isNaN(v)?t:v}
 function vdynSort(th){var tr=th.parentNode,i=Array.prototype.indexOf.call(tr.children,th),tb=tr.parentNode.parentNode.tBodies[0],rows=Array.prototype.slice.call(tb.rows),up=th.getAttribute('data-sorted')!=='up';
 for(var j=0;j<tr.children.length;j++){tr.children[j].removeAttribute('data-sorted')}th.setAttribute('data-sorted',up?'up':'down');
 rows.sort(function(a,b){var x=vdynKey(a.cells[i]),y=vdynKey(b.cells[i]);var c=(typeof x==='number'&&typeof y==='number')?x-y:String(x).localeCompare(String(y));

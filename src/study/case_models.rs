@@ -66,6 +66,45 @@ pub struct CaseModels {
     /// True when the FRF comparison selected a roll model (`chosen_by_data` of `[roll]` is
     /// roll or roll+relaxation): then `eigen` lists the roll model's modes.
     pub roll_chosen: bool,
+    /// The spread of the fitted Izz and k, for the intervals of what is derived from them.
+    pub spread: Spread,
+}
+
+/// The standard deviations of the logs of the fitted positive parameters [-] (their 95%
+/// intervals are on the log scale: sd = ln(high/estimate)/1.96); 0 where no interval is
+/// known. Their correlation with the held C1, C2 is not recorded (see [`super::eigen`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct Spread {
+    /// Izz of the 2-state model.
+    pub izz_rigid: f64,
+    /// Izz of the relaxation model.
+    pub izz_relaxed: f64,
+    /// k of the relaxation model.
+    pub k: f64,
+}
+
+impl Spread {
+    /// The log-scale standard deviation of a positive parameter's 95% interval.
+    pub fn log_sd(iv: &crate::stats::Interval) -> f64 {
+        let s = (iv.ci95[1] / iv.value).ln() / 1.959_963_984_540_054;
+        if s.is_finite() && s > 0.0 {
+            s
+        } else {
+            0.0
+        }
+    }
+    /// From the intervals of Izz (2-state), Izz (relaxation) and k.
+    pub fn of(
+        izz_rigid: &crate::stats::Interval,
+        izz_relaxed: &crate::stats::Interval,
+        k: &crate::stats::Interval,
+    ) -> Self {
+        Spread {
+            izz_rigid: Self::log_sd(izz_rigid),
+            izz_relaxed: Self::log_sd(izz_relaxed),
+            k: Self::log_sd(k),
+        }
+    }
 }
 
 impl CaseModels {
@@ -120,7 +159,31 @@ impl CaseModels {
             c_source: held.source,
             roll,
             roll_chosen: f.roll.as_ref().is_some_and(|s| s.chosen_by_data.roll()),
+            spread: Spread::of(&y.izz, &r.izz, &r.k),
         })
+    }
+
+    /// The models at one draw of their parameters, `z` standard normal deviates: C1, C2
+    /// normal with the covariance `c_cov` (z0, z1 through its Cholesky factor), each model's
+    /// Izz (z2) and k (z3) log-normal with the spread of their log-scale intervals,
+    /// independent of C1, C2 (a fit file does not record that correlation).
+    pub fn drawn(&self, z: &[f64; 4]) -> CaseModels {
+        let c = self.c_cov;
+        let l11 = c[0][0].max(0.0).sqrt();
+        let l21 = if l11 > 0.0 { c[1][0] / l11 } else { 0.0 };
+        let l22 = (c[1][1] - l21 * l21).max(0.0).sqrt();
+        let (dc1, dc2) = (l11 * z[0], l21 * z[0] + l22 * z[1]);
+        let mut d = self.clone();
+        for (p, sd) in [
+            (&mut d.rigid, self.spread.izz_rigid),
+            (&mut d.relaxed, self.spread.izz_relaxed),
+        ] {
+            p.c1 += dc1;
+            p.c2 += dc2;
+            p.izz *= (sd * z[2]).exp();
+        }
+        d.k *= (self.spread.k * z[3]).exp();
+        d
     }
 
     /// The 2-state model.

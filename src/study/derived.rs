@@ -34,6 +34,9 @@ pub enum Method {
     EndPoints,
     /// First-order propagation of the parameters' covariance.
     Delta,
+    /// The 2.5% and 97.5% percentiles of the quantity over draws of the parameters from
+    /// their distribution.
+    Sampling,
 }
 
 /// A derived number with its 95% interval.
@@ -173,6 +176,47 @@ pub fn rounded(x: f64, d: i32) -> String {
     }
 }
 
+/// `n` draws of `D` independent standard normal deviates from a generator seeded with
+/// `seed` (the same draws every run: sampled intervals regenerate bit for bit).
+pub fn standard_normals<const D: usize>(n: usize, seed: u64) -> Vec<[f64; D]> {
+    let mut rng = crate::synth::rng::Rng::new(seed);
+    (0..n)
+        .map(|_| std::array::from_fn(|_| rng.normal()))
+        .collect()
+}
+
+/// The 2.5% and 97.5% sample quantiles of `v` (sorted in place; linear between order
+/// statistics); NaN for no values.
+pub fn percentiles95(v: &mut [f64]) -> [f64; 2] {
+    v.sort_by(f64::total_cmp);
+    if v.is_empty() {
+        return [f64::NAN; 2];
+    }
+    let q = |p: f64| {
+        let h = p * (v.len() - 1) as f64;
+        let (i, f) = (h.floor() as usize, h - h.floor());
+        let j = (i + 1).min(v.len() - 1);
+        v[i] + f * (v[j] - v[i])
+    };
+    [q(0.025), q(0.975)]
+}
+
+/// "value [low, high]", each rounded at [`decimals`] of the interval's half-width (at most
+/// `max_decimals`); a non-finite interval gives the value at `max_decimals` alone.
+pub fn with_interval(value: f64, ci: [f64; 2], max_decimals: i32) -> String {
+    let half = 0.5 * (ci[1] - ci[0]);
+    if !(ci[0].is_finite() && ci[1].is_finite()) {
+        return rounded(value, max_decimals);
+    }
+    let d = decimals(half, max_decimals).min(max_decimals);
+    format!(
+        "{} [{}, {}]",
+        rounded(value, d),
+        rounded(ci[0], d),
+        rounded(ci[1], d)
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -225,5 +269,11 @@ mod tests {
         assert_eq!(decimals(0.0, 3), 3);
         assert_eq!(rounded(1617.94, -1), "1620");
         assert_eq!(rounded(1617.94, 1), "1617.9");
+        assert_eq!(with_interval(1.2345, [1.1, 1.4], 3), "1.23 [1.10, 1.40]");
+        assert_eq!(
+            with_interval(0.5, [0.49999, 0.50001], 3),
+            "0.500 [0.500, 0.500]"
+        );
+        assert_eq!(with_interval(2.0, [f64::NAN, 3.0], 2), "2.00");
     }
 }

@@ -10,6 +10,14 @@
 //! down to the lowest speed. The roll model's modes are listed when the FRF comparison
 //! selected a roll model, with the roll mode the branch nearest in natural frequency to
 //! √((K_φ − m_s g h)/I_xx)/2π at the top of the sweep.
+//!
+//! Every mode of the table's 2-state and relaxation models carries a 95% interval of its
+//! natural frequency, damping ratio and real part, by sampling ([`mode_intervals`]): C1, C2
+//! drawn normal with the held covariance, Izz and k log-normal with the spread of their
+//! log-scale intervals, independent of C1, C2 (the fit file does not record the correlation
+//! of the fitted Izz, k with the held C1, C2; taking it as zero errs on the wide side, since
+//! the fit moves Izz with C so as to keep the measured response). The roll model's rows have
+//! no intervals: the covariance of K_φ, D_φ with Izz is not kept.
 
 use super::case_models::CaseModels;
 use crate::error::{Error, Result};
@@ -31,6 +39,108 @@ pub struct EigenRow {
     pub speed_kmh: f64,
     /// Modes.
     pub modes: Vec<Mode>,
+    /// The 95% intervals of each mode of `modes`, in the same order ([`mode_intervals`]).
+    pub intervals: Vec<ModeInterval>,
+}
+
+/// Draws of the parameters behind the modes' intervals. With 1000 draws the 2.5% and 97.5%
+/// sample quantiles scatter by about 4% of the interval's half-width (√(p(1−p)/N)/φ(1.96)
+/// standard deviations of a normal variable).
+pub const DRAWS: usize = 1000;
+
+/// The seed of the draws: the intervals regenerate bit for bit.
+pub const SEED: u64 = 0x5eed_0f_e16e;
+
+/// A mode's 95% intervals (percentiles of [`DRAWS`] draws of the parameters).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct ModeInterval {
+    /// Natural frequency |λ|/2π [Hz].
+    pub natural_frequency_hz: [f64; 2],
+    /// Damping ratio −Re λ/|λ| [-]; a draw in which the mode is real counts with the real
+    /// root's convention ζ = ±1.
+    pub damping_ratio: [f64; 2],
+    /// Real part of the eigenvalue [1/s].
+    pub re: [f64; 2],
+    /// Imaginary part of the eigenvalue, ≥ 0 [rad/s].
+    pub im: [f64; 2],
+    /// Share of the draws in which the mode is a complex pair [-].
+    pub oscillatory_share: f64,
+}
+
+/// The 95% intervals of the modes `at` of a model, from draws `draws` of the same model's
+/// modes: each draw's mode nearest in the complex plane (Im λ ≥ 0) to each mode of `at`.
+fn intervals_of(at: &[Mode], draws: &[Vec<Mode>]) -> Vec<ModeInterval> {
+    at.iter()
+        .map(|m| {
+            let mut fs = Vec::with_capacity(draws.len());
+            let mut zs = Vec::with_capacity(draws.len());
+            let mut res = Vec::with_capacity(draws.len());
+            let mut ims = Vec::with_capacity(draws.len());
+            let mut osc = 0usize;
+            for d in draws {
+                let dist = |x: &Mode| (x.re - m.re).hypot(x.im - m.im);
+                if let Some(x) = d.iter().min_by(|a, b| dist(a).total_cmp(&dist(b))) {
+                    fs.push(x.natural_frequency_hz);
+                    zs.push(x.damping_ratio);
+                    res.push(x.re);
+                    ims.push(x.im);
+                    osc += usize::from(x.oscillatory);
+                }
+            }
+            let band = |v: &mut Vec<f64>| super::derived::percentiles95(v);
+            ModeInterval {
+                natural_frequency_hz: band(&mut fs),
+                damping_ratio: band(&mut zs),
+                re: band(&mut res),
+                im: band(&mut ims),
+                oscillatory_share: osc as f64 / fs.len().max(1) as f64,
+            }
+        })
+        .collect()
+}
+
+/// The 95% intervals of the modes of case `m`'s 2-state (`relax` false) or relaxation model
+/// at `kmh`, by sampling the parameters ([`CaseModels::drawn`]): percentiles of each mode's natural
+/// frequency, damping ratio and real part over the draws.
+///
+/// Sampling rather than the delta method: near the speed where the yaw pair of an
+/// understeering car turns into two real roots, f_n and ζ are not differentiable in the
+/// parameters (ζ is capped at 1, a pair splits), and the draws carry that switch into the
+/// interval; where both apply they agree (tests/derived.rs). The sampling costs about
+/// [`DRAWS`] eigenvalue decompositions of a 2×2 or 4×4 matrix per row.
+pub fn mode_intervals(m: &CaseModels, relax: bool, kmh: f64) -> Vec<ModeInterval> {
+    mode_intervals_with(
+        m,
+        relax,
+        kmh,
+        &super::derived::standard_normals(DRAWS, SEED),
+    )
+}
+
+fn mode_intervals_with(
+    m: &CaseModels,
+    relax: bool,
+    kmh: f64,
+    draws: &[[f64; 4]],
+) -> Vec<ModeInterval> {
+    let u = kmh_to_ms(kmh);
+    let at = if relax {
+        m.relaxed.state_space_relaxed(u, m.k).modes()
+    } else {
+        m.rigid.state_space(u).modes()
+    };
+    let sampled: Vec<Vec<Mode>> = draws
+        .iter()
+        .map(|z| {
+            let d = m.drawn(z);
+            if relax {
+                d.relaxed.state_space_relaxed(u, d.k).modes()
+            } else {
+                d.rigid.state_space(u).modes()
+            }
+        })
+        .collect();
+    intervals_of(&at, &sampled)
 }
 
 /// The modes of one model against speed, each followed by continuity.
@@ -155,6 +265,10 @@ pub struct EigenStudy {
     pub curves: Vec<EigenCurve>,
     /// The roll models of the cases whose fit file has `[roll]`, at the table's speeds.
     pub roll_rows: Vec<RollEigenRow>,
+    /// How the rows' intervals were obtained (sampling, [`mode_intervals`]).
+    pub interval_method: super::derived::Method,
+    /// Draws behind them.
+    pub draws: usize,
 }
 
 /// One row of the roll model's eigenvalue table.
@@ -204,6 +318,7 @@ pub fn eigen(models: &[CaseModels], speeds_kmh: &[f64]) -> Result<EigenStudy> {
     let sweep: Vec<f64> = (0..=n).map(|i| s0 + i as f64 * ds).collect();
     let mut rows = Vec::new();
     let mut curves = Vec::new();
+    let sample = super::derived::standard_normals(DRAWS, SEED);
     for m in models {
         for (model, relax) in [(FrfModel::Rigid, false), (FrfModel::Relaxation, true)] {
             let system = |kmh: f64| {
@@ -220,6 +335,7 @@ pub fn eigen(models: &[CaseModels], speeds_kmh: &[f64]) -> Result<EigenStudy> {
                     relaxation: relax,
                     speed_kmh: s,
                     modes: system(s).modes(),
+                    intervals: mode_intervals_with(m, relax, s, &sample),
                 });
             }
             let ss: Vec<StateSpace> = sweep.iter().map(|s| system(*s)).collect();
@@ -259,6 +375,8 @@ pub fn eigen(models: &[CaseModels], speeds_kmh: &[f64]) -> Result<EigenStudy> {
         rows,
         curves,
         roll_rows,
+        interval_method: super::derived::Method::Sampling,
+        draws: DRAWS,
     })
 }
 
@@ -364,6 +482,7 @@ mod tests {
             c_source: crate::ident::frf_uncertainty::CSource::SmallSignal,
             roll: None,
             roll_chosen: false,
+            spread: Default::default(),
         };
         let e = eigen(&[m], &[50.0]).unwrap();
         let c = &e.curves[0];

@@ -387,6 +387,7 @@ impl FrfStudy {
                 .roll_fit(self.roll_model_for(self.chosen))
                 .map(|r| r.model),
             roll_chosen: self.chosen.roll(),
+            spread: super::case_models::Spread::of(&self.izz(), &self.izz_relaxed(), &self.k()),
         }
     }
 }

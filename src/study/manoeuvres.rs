@@ -158,6 +158,90 @@ pub struct ResponseRow {
     pub ay: ResponseTimes,
     /// Of r.
     pub r: ResponseTimes,
+    /// 95% intervals of the a_y and r response times [s] (None: no response time).
+    pub response_time_ci95: [Option<[f64; 2]>; 2],
+    /// How they were obtained.
+    pub interval: ResponseInterval,
+}
+
+/// How the interval of an ISO 7401 response time was obtained.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ResponseInterval {
+    /// A measured response time: the sensor noise moves the 90% crossing by σ_y/|ẏ| (σ_y
+    /// the output's scatter over its last second about the steady state, ẏ the slope at the
+    /// crossing, first order), and the 50% steering instant and the 90% crossing each lie
+    /// somewhere within one sampling period (uniform, variance dt²/12 each): half-width
+    /// 1.96·√(σ_t² + dt²/6).
+    NoiseAndSampling,
+    /// A model's response time: the 2.5% and 97.5% percentiles over [`RESPONSE_DRAWS`]
+    /// simulations at draws of C1, C2, Izz, k ([`CaseModels::drawn`]); a model's response
+    /// time has no noise, but it moves in steps of the sampling period, which the
+    /// percentiles keep.
+    Parameters,
+}
+
+/// Draws of the parameters behind a model's response-time interval (each a J-turn
+/// simulation): the 2.5% and 97.5% quantiles of 200 draws scatter by about 9% of the
+/// half-width, below the sampling period's step on these records.
+pub const RESPONSE_DRAWS: usize = 200;
+
+/// The 95% interval of the measured response time `rt` of `y` (found by the definitions of
+/// [`iso7401::response_times`]), [`ResponseInterval::NoiseAndSampling`]; None without one.
+fn measured_interval(t: &[f64], delta_s: &[f64], y: &[f64], rt: Option<f64>) -> Option<[f64; 2]> {
+    let rt = rt?;
+    let n = t.len().min(delta_s.len()).min(y.len());
+    if n < 3 {
+        return None;
+    }
+    let dt = t[1] - t[0];
+    let last = ((1.0 / dt).round() as usize).clamp(1, n);
+    let ds = delta_s[n - last..n].iter().sum::<f64>() / last as f64;
+    let ys = y[n - last..n].iter().sum::<f64>() / last as f64;
+    let d0 = delta_s[0];
+    let k50 = (0..n).find(|&k| (delta_s[k] - d0).abs() >= 0.5 * (ds - d0).abs())?;
+    let k90 = k50 + (rt / dt).round() as usize;
+    if k90 < 1 || k90 + 1 >= n {
+        return None;
+    }
+    let sigma = (y[n - last..n].iter().map(|v| (v - ys).powi(2)).sum::<f64>() / last as f64).sqrt();
+    let slope = ((y[k90 + 1] - y[k90 - 1]) / (2.0 * dt)).abs();
+    // y(t) − 0.1·y0 − 0.9·ys crosses zero: noise variance σ²(1 + 0.01 + 0.81/last).
+    let sigma_t = sigma * (1.01 + 0.81 / last as f64).sqrt() / slope;
+    let half = 1.959_963_984_540_054 * (sigma_t * sigma_t + dt * dt / 6.0).sqrt();
+    half.is_finite()
+        .then_some([(rt - half).max(0.0), rt + half])
+}
+
+/// The response-time intervals of a model (`relax`: with relaxation) of `models`, by
+/// simulations at [`RESPONSE_DRAWS`] draws of the parameters.
+fn model_intervals(
+    models: &CaseModels,
+    relax: bool,
+    d: &HandlingData,
+    sp: &Speed,
+) -> [Option<[f64; 2]>; 2] {
+    let draws = super::derived::standard_normals::<4>(RESPONSE_DRAWS, super::eigen::SEED);
+    let (mut ay, mut r) = (Vec::new(), Vec::new());
+    for z in &draws {
+        let m = models.drawn(z);
+        let model = if relax {
+            m.relaxed_model()
+        } else {
+            m.rigid_model()
+        };
+        let (a, y) = simulate(&model, &d.delta_s, d.dt(), sp);
+        if let Some(v) = iso7401::response_times(&d.t, &d.delta_s, &a).response_time {
+            ay.push(v);
+        }
+        if let Some(v) = iso7401::response_times(&d.t, &d.delta_s, &y).response_time {
+            r.push(v);
+        }
+    }
+    // A draw without a response time (never reaching 90%) leaves the interval open.
+    let band =
+        |v: &mut Vec<f64>| (v.len() == draws.len()).then(|| super::derived::percentiles95(v));
+    [band(&mut ay), band(&mut r)]
 }
 
 /// Does relaxation improve an output's fit?
@@ -337,15 +421,32 @@ pub fn study(
     let (ay2, r2) = simulate(&models.relaxed_model(), &d.delta_s, dt, &sp);
     let mut rt = Vec::new();
     if which == Manoeuvre::Jturn {
-        for (name, a, r) in [
-            ("measured", &d.ay, &d.r),
-            ("no relaxation", &ay1, &r1),
-            ("relaxation", &ay2, &r2),
+        for (name, a, r, relax) in [
+            ("measured", &d.ay, &d.r, None),
+            ("no relaxation", &ay1, &r1, Some(false)),
+            ("relaxation", &ay2, &r2, Some(true)),
         ] {
+            let ay = iso7401::response_times(&d.t, &d.delta_s, a);
+            let rr = iso7401::response_times(&d.t, &d.delta_s, r);
+            let (ci, interval) = match relax {
+                None => (
+                    [
+                        measured_interval(&d.t, &d.delta_s, a, ay.response_time),
+                        measured_interval(&d.t, &d.delta_s, r, rr.response_time),
+                    ],
+                    ResponseInterval::NoiseAndSampling,
+                ),
+                Some(x) => (
+                    model_intervals(models, x, &d, &sp),
+                    ResponseInterval::Parameters,
+                ),
+            };
             rt.push(ResponseRow {
                 source: name.into(),
-                ay: iso7401::response_times(&d.t, &d.delta_s, a),
-                r: iso7401::response_times(&d.t, &d.delta_s, r),
+                ay,
+                r: rr,
+                response_time_ci95: ci,
+                interval,
             });
         }
     }

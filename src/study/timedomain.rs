@@ -383,11 +383,17 @@ pub fn fit(models: &CaseModels, rec: &Record, stiffness: bool) -> Result<TimeDom
             q.c2 = v[3];
         }
     }
+    let (izz, k) = (estimate(0), estimate(1));
+    m.spread = super::case_models::Spread::of(
+        &izz.uncertain.default,
+        &izz.uncertain.default,
+        &k.uncertain.default,
+    );
     Ok(TimeDomainFit {
         test: rec.name.clone(),
         samples: n,
-        izz: estimate(0),
-        k: estimate(1),
+        izz,
+        k,
         stiffness: stiffness.then(|| [estimate(2), estimate(3)]),
         offsets: prob.offsets.then(|| OutputOffsets {
             ay: v[physical],

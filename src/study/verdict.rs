@@ -107,6 +107,20 @@ impl SpecialSpeed {
         }
     }
 
+    /// The speed a table sorts by [km/h]: the estimate, else the lowest known bound.
+    pub fn sort_key_kmh(self) -> Option<f64> {
+        match self {
+            SpecialSpeed::Undetermined {
+                characteristic_above_kmh: a,
+                critical_above_kmh: b,
+            } => match (a, b) {
+                (Some(x), Some(y)) => Some(x.min(y)),
+                (x, y) => x.or(y),
+            },
+            s => s.kmh(),
+        }
+    }
+
     /// The speed at the estimate [km/h], when the data determine it.
     pub fn kmh(self) -> Option<f64> {
         match self {

@@ -134,16 +134,23 @@ impl Document {
                             ));
                         }
                         h.push_str("</tr></thead><tbody>\n");
-                        for (r, link) in t.rows.iter().zip(&t.links) {
+                        for (j, (r, link)) in t.rows.iter().zip(&t.links).enumerate() {
                             h.push_str("<tr>");
                             for (i, x) in r.iter().enumerate() {
+                                // The number a numeric cell sorts by, not its text.
+                                let key = t
+                                    .values
+                                    .get(j)
+                                    .and_then(|v| v.get(i).copied().flatten())
+                                    .filter(|v| v.is_finite())
+                                    .map_or(String::new(), |v| format!(" data-value=\"{v}\""));
                                 match link {
                                     Some(l) if i == 0 => h.push_str(&format!(
-                                        "<td><a href=\"{}\">{}</a></td>",
+                                        "<td{key}><a href=\"{}\">{}</a></td>",
                                         esc(l),
                                         esc(x)
                                     )),
-                                    _ => h.push_str(&format!("<td>{}</td>", esc(x))),
+                                    _ => h.push_str(&format!("<td{key}>{}</td>", esc(x))),
                                 }
                             }
                             h.push_str("</tr>\n");

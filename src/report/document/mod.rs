@@ -67,6 +67,9 @@ pub struct SortTable {
     pub rows: Vec<Vec<String>>,
     /// Per row: the page its first cell links to (relative), or None.
     pub links: Vec<Option<String>>,
+    /// Per row and cell: the number the column sorts by (the page's `data-value`), or None
+    /// to sort by the cell's text; a row shorter than its cells sorts the rest by text.
+    pub values: Vec<Vec<Option<f64>>>,
 }
 
 /// A figure of the report.

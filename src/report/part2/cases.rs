@@ -31,12 +31,14 @@ pub fn case_table(rows: &[crate::study::summary::CaseRow], links: &[Option<Strin
                 iv(&r.c2, 0),
                 iv(&r.understeer_gradient_deg_per_g, 3),
                 r.verdict.word().to_string(),
-                r.special_speed_kmh.map_or("–".into(), |v| f(v, 0)),
+                r.special_speed.to_string(),
                 iv(&r.izz, 0),
                 format!(
                     "{:.3e} [{:.3e}, {:.3e}]",
                     r.k.value, r.k.ci95[0], r.k.ci95[1]
                 ),
+                mode_cell(r.yaw_mode.map(|m| m.natural_frequency_hz)),
+                mode_cell(r.yaw_mode.map(|m| m.damping_ratio)),
                 f(r.jturn_ay_fit_percent, 1),
                 format!(
                     "{} / {}",
@@ -44,6 +46,29 @@ pub fn case_table(rows: &[crate::study::summary::CaseRow], links: &[Option<Strin
                     f(r.lane_ay_fit_percent[1], 1)
                 ),
                 f(r.lane_peak_ay, 2),
+            ]
+        })
+        .collect();
+    // Each numeric column sorts by its value, not by the text "1.23 [1.10, 1.36]".
+    let values = rows
+        .iter()
+        .map(|r| {
+            vec![
+                None,
+                Some(r.axle_masses[0]),
+                Some(r.a),
+                Some(r.c1.value),
+                Some(r.c2.value),
+                Some(r.understeer_gradient_deg_per_g.value),
+                None,
+                r.special_speed.sort_key_kmh(),
+                Some(r.izz.value),
+                Some(r.k.value),
+                r.yaw_mode.map(|m| m.natural_frequency_hz.value),
+                r.yaw_mode.map(|m| m.damping_ratio.value),
+                Some(r.jturn_ay_fit_percent),
+                Some(r.lane_ay_fit_percent[0]),
+                Some(r.lane_peak_ay),
             ]
         })
         .collect();
@@ -60,6 +85,8 @@ pub fn case_table(rows: &[crate::study::summary::CaseRow], links: &[Option<Strin
             "characteristic / critical speed [km/h]",
             "Izz [kg m²]",
             "k [N/m]",
+            "yaw mode f_n at 100 km/h [Hz]",
+            "yaw mode ζ at 100 km/h [-]",
             "J-turn a_y fit [%]",
             "lane change a_y fit, linear / nonlinear [%]",
             "lane change peak a_y [m/s²]",
@@ -68,8 +95,16 @@ pub fn case_table(rows: &[crate::study::summary::CaseRow], links: &[Option<Strin
         .to_vec(),
         rows: body,
         links: links.to_vec(),
+        values,
     });
     sec
+}
+
+/// A derived number with its interval, rounded as the interval allows; "–" without one.
+fn mode_cell(x: Option<crate::ident::Interval>) -> String {
+    x.map_or("–".into(), |m| {
+        crate::study::derived::with_interval(m.value, m.ci95, 3)
+    })
 }
 
 #[cfg(test)]
@@ -92,9 +127,13 @@ mod tests {
             c2: i(1.2e5),
             understeer_gradient_deg_per_g: i(1.5),
             verdict,
-            special_speed_kmh: None,
+            special_speed: crate::study::verdict::SpecialSpeed::Undetermined {
+                characteristic_above_kmh: None,
+                critical_above_kmh: None,
+            },
             izz: i(2500.0),
             k: i(2e5),
+            yaw_mode: None,
             jturn_ay_fit_percent: 90.0,
             lane_ay_fit_percent: [80.0, 85.0],
             lane_peak_ay: 4.0,

@@ -14,8 +14,11 @@ pub fn eigen(s: &Part2) -> Result<Section> {
     let e = &s.eigen;
     let mut s2i = Section::new("2i", "Eigenvalues against speed");
     let mut rows = Vec::new();
+    let iv = crate::study::derived::with_interval;
     for r in &e.rows {
         for (j, m) in r.modes.iter().enumerate() {
+            let band = r.intervals.get(j);
+            let nan = [f64::NAN; 2];
             rows.push(vec![
                 if j == 0 {
                     r.case.clone()
@@ -35,17 +38,42 @@ pub fn eigen(s: &Part2) -> Result<Section> {
                     String::new()
                 },
                 if m.oscillatory {
-                    format!("{} ± {}i", f(m.re, 3), f(m.im, 3))
+                    format!(
+                        "{} ± {}i",
+                        iv(m.re, band.map_or(nan, |b| b.re), 3),
+                        iv(m.im, band.map_or(nan, |b| b.im), 3)
+                    )
                 } else {
-                    f(m.re, 3)
+                    iv(m.re, band.map_or(nan, |b| b.re), 3)
                 },
-                f(m.natural_frequency_hz, 3),
-                f(m.damping_ratio, 3),
+                iv(
+                    m.natural_frequency_hz,
+                    band.map_or(nan, |b| b.natural_frequency_hz),
+                    3,
+                ),
+                match band {
+                    Some(b) if m.oscillatory && b.oscillatory_share < 1.0 => format!(
+                        "{} (real in {}% of the draws)",
+                        iv(m.damping_ratio, b.damping_ratio, 3),
+                        f(100.0 * (1.0 - b.oscillatory_share), 0)
+                    ),
+                    Some(b) if m.oscillatory => iv(m.damping_ratio, b.damping_ratio, 3),
+                    None if m.oscillatory => f(m.damping_ratio, 3),
+                    Some(b) if b.oscillatory_share > 0.0 => format!(
+                        "real (a pair in {}% of the draws)",
+                        f(100.0 * b.oscillatory_share, 0)
+                    ),
+                    _ => "real".into(),
+                },
             ]);
         }
     }
+    let caption = format!(
+        "Table 2i.1: eigenvalues, natural frequencies and damping ratios, with 95% intervals ({} draws of C1, C2, Izz and k)",
+        e.draws
+    );
     s2i.table(
-        "Table 2i.1: eigenvalues, natural frequencies and damping ratios",
+        &caption,
         &[
             "case",
             "model",
@@ -74,9 +102,33 @@ pub fn eigen(s: &Part2) -> Result<Section> {
                     .min_by(|a, b| (a.1 - v).abs().total_cmp(&(b.1 - v).abs()))
                     .and_then(|(i, _)| curve.yaw_mode.get(i))
             };
-            let zeta = |m: &crate::lti::Mode| {
+            // Rounded as the table's interval of the same mode allows (3 decimals for the
+            // roll models, whose rows have no intervals).
+            let band = |m: &crate::lti::Mode, v: f64| {
+                let r = e.rows.iter().find(|r| {
+                    r.case == curve.case
+                        && !curve.model.roll()
+                        && r.relaxation == curve.relaxation
+                        && (r.speed_kmh - v).abs() < 1e-9
+                })?;
+                let dist = |x: &crate::lti::Mode| (x.re - m.re).hypot(x.im - m.im);
+                let j = (0..r.modes.len())
+                    .min_by(|a, b| dist(&r.modes[*a]).total_cmp(&dist(&r.modes[*b])))?;
+                r.intervals.get(j).copied()
+            };
+            let digits = |ci: Option<[f64; 2]>| {
+                ci.map_or(3, |c| {
+                    crate::study::derived::decimals(0.5 * (c[1] - c[0]), 3).min(3)
+                })
+            };
+            let fnat = |m: &crate::lti::Mode, v: f64| {
+                let d = digits(band(m, v).map(|b| b.natural_frequency_hz));
+                crate::study::derived::rounded(m.natural_frequency_hz, d)
+            };
+            let zeta = |m: &crate::lti::Mode, v: f64| {
                 if m.oscillatory {
-                    f(m.damping_ratio, 3)
+                    let d = digits(band(m, v).map(|b| b.damping_ratio));
+                    crate::study::derived::rounded(m.damping_ratio, d)
                 } else {
                     "real".to_string()
                 }
@@ -86,10 +138,10 @@ pub fn eigen(s: &Part2) -> Result<Section> {
                     "{}, {}: f_n {} → {} Hz and ζ {} → {}",
                     c.frf.case,
                     curve.model.label(),
-                    f(a.natural_frequency_hz, 3),
-                    f(b.natural_frequency_hz, 3),
-                    zeta(a),
-                    zeta(b)
+                    fnat(a, lo),
+                    fnat(b, hi),
+                    zeta(a, lo),
+                    zeta(b, hi)
                 ));
             }
         }

@@ -159,19 +159,26 @@ fn jturn(cases: &[CaseStudy]) -> Result<Section> {
     let mut rt_rows = Vec::new();
     for c in cases {
         for r in &c.jturn.response_times {
-            let t = |x: Option<f64>| x.map_or("-".to_string(), |v| f(v, 3));
+            let t = |x: Option<f64>, ci: Option<[f64; 2]>| match (x, ci) {
+                (Some(v), Some(ci)) => crate::study::derived::with_interval(v, ci, 3),
+                (Some(v), None) => f(v, 3),
+                (None, _) => "-".to_string(),
+            };
             rt_rows.push(vec![
                 c.jturn.case.clone(),
                 r.source.clone(),
-                t(r.ay.response_time),
+                t(r.ay.response_time, r.response_time_ci95[0]),
                 crate::study::wording::peak(r.ay.peak),
-                t(r.r.response_time),
+                t(r.r.response_time, r.response_time_ci95[1]),
                 crate::study::wording::peak(r.r.peak),
             ]);
         }
     }
     s2j.table(
-        "Table 2j.2: ISO 7401 response times [s] and peaks (peak response time and overshoot over the steady state; a response without overshoot has no peak)",
+        &format!(
+            "Table 2j.2: ISO 7401 response times [s] with 95% intervals (measured: sensor noise and the sampling period; models: {} draws of C1, C2, Izz and k) and peaks (peak response time and overshoot over the steady state; a response without overshoot has no peak)",
+            crate::study::manoeuvres::RESPONSE_DRAWS
+        ),
         &[
             "case",
             "record",
