@@ -494,8 +494,8 @@ pub fn small_signal(cs: &CorneringStudy) -> Result<SmallSignal> {
             rear.add_model_form(b[1] / 100.0 * rear.stiffness.value / third);
         }
     }
-    let var =
-        |s: &SmallSignalFit| (s.stiffness.ci95[1] - s.stiffness.value).powi(2) / ss::Z_975.powi(2);
+    // The variance behind the (log-scale) interval: nominal and model-form parts.
+    let var = |s: &SmallSignalFit| s.nominal_std.hypot(s.model_form_std).powi(2);
     let c12 = ss::cross_covariance(&front, &rear, &points[0]);
     Ok(SmallSignal {
         c1: front.stiffness,

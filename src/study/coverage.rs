@@ -34,6 +34,92 @@ pub struct Estimate {
     pub parameter: String,
     /// Value and default 95% interval.
     pub interval: Interval,
+    /// For a derived number (the yaw mode of 2i): what its truth is computed from.
+    pub mode: Option<ModeOf>,
+}
+
+/// A yaw-mode number of the relaxation model ("f_n, yaw mode, 100 km/h"): its truth is the
+/// same mode of the proving ground's linearised model, the geometry of the fit with C1, C2,
+/// Izz and k of truth.toml.
+#[derive(Clone, Copy, Debug)]
+pub struct ModeOf {
+    /// The fitted model's geometry (m, a, b, steering ratio).
+    pub params: crate::model::single_track::Params,
+    /// Speed [km/h].
+    pub speed_kmh: f64,
+    /// true: the damping ratio; false: the natural frequency [Hz].
+    pub damping: bool,
+}
+
+/// The speeds of the yaw-mode rows of the coverage table [km/h].
+pub const MODE_SPEEDS_KMH: [f64; 2] = [60.0, 100.0];
+
+impl ModeOf {
+    /// The slowest mode's natural frequency or damping ratio of the relaxation model with
+    /// C1, C2, Izz of `p` (the geometry of `self`) and `k`.
+    fn of(&self, c1: f64, c2: f64, izz: f64, k: f64) -> Option<(usize, f64)> {
+        let p = crate::model::single_track::Params {
+            c1,
+            c2,
+            izz,
+            ..self.params
+        };
+        let modes = p
+            .state_space_relaxed(crate::units::kmh_to_ms(self.speed_kmh), k)
+            .modes();
+        let j = (0..modes.len()).min_by(|a, b| {
+            modes[*a]
+                .natural_frequency_hz
+                .total_cmp(&modes[*b].natural_frequency_hz)
+        })?;
+        let m = &modes[j];
+        Some((
+            j,
+            if self.damping {
+                m.damping_ratio
+            } else {
+                m.natural_frequency_hz
+            },
+        ))
+    }
+}
+
+/// The yaw-mode rows of the relaxation model of `m` (at [`MODE_SPEEDS_KMH`], with the
+/// sampled intervals of [`super::eigen::mode_intervals`]).
+fn mode_estimates(m: &dynamics::CaseModels) -> Vec<Estimate> {
+    let mut out = Vec::new();
+    for v in MODE_SPEEDS_KMH {
+        let bands = super::eigen::mode_intervals(m, true, v);
+        for damping in [false, true] {
+            let of = ModeOf {
+                params: m.relaxed,
+                speed_kmh: v,
+                damping,
+            };
+            let p = &m.relaxed;
+            let Some((j, value)) = of.of(p.c1, p.c2, p.izz, m.k) else {
+                continue;
+            };
+            let Some(b) = bands.get(j) else { continue };
+            out.push(Estimate {
+                case: m.case.clone(),
+                parameter: format!(
+                    "{}, yaw mode, {v:.0} km/h",
+                    if damping { "ζ" } else { "f_n" }
+                ),
+                interval: Interval {
+                    value,
+                    ci95: if damping {
+                        b.damping_ratio
+                    } else {
+                        b.natural_frequency_hz
+                    },
+                },
+                mode: Some(of),
+            });
+        }
+    }
+    out
 }
 
 impl Estimate {
@@ -49,6 +135,9 @@ impl Estimate {
     }
     /// The truth of this estimate's parameter (None: truth.toml does not record it).
     pub fn truth(&self, t: &TruthCase) -> Option<f64> {
+        if let Some(m) = &self.mode {
+            return m.of(t.c1, t.c2, t.izz, t.k).map(|x| x.1);
+        }
         match self.truth_key() {
             "c1" => Some(t.c1),
             "c2" => Some(t.c2),
@@ -109,6 +198,7 @@ pub fn small_signal_estimates(folder: &Folder) -> Result<Vec<Estimate>> {
                 case: c.case.clone(),
                 parameter: parameter.into(),
                 interval,
+                mode: None,
             });
         }
     }
@@ -128,6 +218,7 @@ fn roll_estimates(case: &str, f: &dynamics::FrfStudy) -> Vec<Estimate> {
         case: case.into(),
         parameter: name("Izz"),
         interval: f.roll_izz_u.default,
+        mode: None,
     }];
     out.extend(
         rf.fit
@@ -141,6 +232,7 @@ fn roll_estimates(case: &str, f: &dynamics::FrfStudy) -> Vec<Estimate> {
                     value: e.value,
                     ci95: e.ci95,
                 },
+                mode: None,
             }),
     );
     out
@@ -167,10 +259,12 @@ pub fn estimates(folder: &Folder) -> Result<Vec<Estimate>> {
                 case: c.case.clone(),
                 parameter: parameter.into(),
                 interval,
+                mode: None,
             });
         }
         out.extend(roll_estimates(&c.case, &f));
         let models = f.models(o.cornering.ay_max);
+        out.extend(mode_estimates(&models));
         let mut recs = Vec::new();
         for m in [Manoeuvre::Jturn, Manoeuvre::LaneChange] {
             let ms = manoeuvres::run(folder, &vf, &models, m, SpeedChoice::Default)?;
@@ -185,6 +279,7 @@ pub fn estimates(folder: &Folder) -> Result<Vec<Estimate>> {
                     case: c.case.clone(),
                     parameter: format!("{}, time domain, {}", p.uncertain.name, rec.name),
                     interval: p.uncertain.default,
+                    mode: None,
                 });
             }
         }
