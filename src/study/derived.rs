@@ -11,6 +11,11 @@
 //!   the interval y ± 1.96·√var. It is first order: it is exact for linear maps and assumes
 //!   the map is close to linear over the parameters' interval.
 //!
+//! - **sampling** where a map is not smooth in the parameters (the modes of 2i, whose pair
+//!   can split into two real roots; the ISO 7401 response times, which move in steps of the
+//!   sampling period): the 2.5% and 97.5% percentiles over seeded draws
+//!   ([`standard_normals`], [`percentiles95`]).
+//!
 //! Positive parameters (stiffnesses, inertias, relaxation lengths) get intervals on the log
 //! scale, [`positive`]: a symmetric interval ±h around x becomes [x·e^(−h/x), x·e^(h/x)],
 //! the same width to first order, but never reaching zero. A parameter whose log interval

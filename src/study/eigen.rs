@@ -49,7 +49,7 @@ pub struct EigenRow {
 pub const DRAWS: usize = 1000;
 
 /// The seed of the draws: the intervals regenerate bit for bit.
-pub const SEED: u64 = 0x5eed_0f_e16e;
+pub const SEED: u64 = 0x005e_ed0f_e16e;
 
 /// A mode's 95% intervals (percentiles of [`DRAWS`] draws of the parameters).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]

@@ -84,6 +84,20 @@ pub fn eigen(s: &Part2) -> Result<Section> {
         ],
         rows,
     );
+    s2i.p(format!(
+        concat!(
+            "The intervals of Table 2i.1 are the 2.5% and 97.5% percentiles of each mode over {} ",
+            "draws of the parameters (sampling rather than the delta method, since near the speed ",
+            "where a pair splits into two real eigenvalues f_n and ζ are not smooth in the ",
+            "parameters; where both apply they agree): C1, C2 normal with the covariance of the C1, C2 ",
+            "the fits hold, Izz and k log-normal with the widths of their intervals, drawn ",
+            "independently of C1, C2. The fit moves Izz and k with the C1, C2 it holds so as to ",
+            "keep the measured response, a correlation the fit file does not keep, so the ",
+            "intervals err on the wide side. Each number is rounded to two significant digits of ",
+            "its interval's half-width."
+        ),
+        e.draws
+    ));
     roll_table(&mut s2i, e);
     fig(&mut s2i, plot::frf::eigen_figure(e))?;
     let (lo, hi) = (
