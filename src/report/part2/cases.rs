@@ -31,7 +31,7 @@ pub fn case_table(rows: &[crate::study::summary::CaseRow], links: &[Option<Strin
                 iv(&r.c2, 0),
                 iv(&r.understeer_gradient_deg_per_g, 3),
                 r.verdict.word().to_string(),
-                r.special_speed.to_string(),
+                r.special_speed.cell(),
                 iv(&r.izz, 0),
                 format!(
                     "{:.3e} [{:.3e}, {:.3e}]",
@@ -174,6 +174,13 @@ mod tests {
         assert_eq!(t.rows[0].len(), t.head.len());
         assert_eq!(t.rows[2][6], "oversteer");
         assert_eq!(t.rows[0][3], "100000 [90000, 110000]");
-        assert_eq!(t.rows[0][7], "–");
+        assert_eq!(
+            t.rows[0][7],
+            "not determined: no characteristic or critical speed"
+        );
+        // Numeric cells sort by their value, not by the text "100000 [90000, 110000]".
+        assert_eq!(t.values[0][3], Some(1e5));
+        assert_eq!(t.values[0][7], None);
+        assert_eq!(t.values[0].len(), t.head.len());
     }
 }
