@@ -25,8 +25,8 @@ fn default_intervals_cover_the_noise_free_target_on_a_few_seeds() {
         fits_dir: d.join("fits"),
     };
     let target = coverage::estimates(&folder(&clean)).unwrap();
-    let (mut checks, mut checks_td) = (0, 0);
-    let (mut misses, mut misses_td) = (Vec::new(), Vec::new());
+    let (mut checks, mut checks_td, mut checks_mode) = (0, 0, 0);
+    let (mut misses, mut misses_td, mut misses_mode) = (Vec::new(), Vec::new(), Vec::new());
     for seed in [11, 12] {
         vdyn::synth::generate(&data, &data, seed).unwrap();
         let got = coverage::estimates(&folder(&data)).unwrap();
@@ -38,6 +38,13 @@ fn default_intervals_cover_the_noise_free_target_on_a_few_seeds() {
                 .find(|e| e.case == t.case && e.parameter == t.parameter)
                 .unwrap();
             let td = e.parameter.contains("time domain");
+            if e.mode.is_some() {
+                checks_mode += 1;
+                if !e.covers(t.interval.value) {
+                    misses_mode.push(format!("seed {seed} {} {}", e.case, e.parameter));
+                }
+                continue;
+            }
             if td {
                 checks_td += 1;
             } else {
@@ -53,7 +60,10 @@ fn default_intervals_cover_the_noise_free_target_on_a_few_seeds() {
             }
         }
     }
-    assert_eq!((checks, checks_td), (24, 24));
+    assert_eq!((checks, checks_td, checks_mode), (24, 24, 16));
+    // The yaw mode's f_n and ζ at 60 and 100 km/h (sampled intervals, 2i): 16 checks miss
+    // 0.8 on average at 95%; more than two misses fails the test.
+    assert!(misses_mode.len() <= 2, "{misses_mode:?}");
     // At 95% nominal, 24 checks (C1, C2 secant and small-signal, Izz, k) miss 1.2 on
     // average; more than two misses fails the test.
     assert!(misses.len() <= 2, "{misses:?}");
