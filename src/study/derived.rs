@@ -11,6 +11,11 @@
 //!   the interval y ± 1.96·√var. It is first order: it is exact for linear maps and assumes
 //!   the map is close to linear over the parameters' interval.
 //!
+//! - **sampling** where a map is not smooth in the parameters (the modes of 2i, whose pair
+//!   can split into two real roots; the ISO 7401 response times, which move in steps of the
+//!   sampling period): the 2.5% and 97.5% percentiles over seeded draws
+//!   ([`standard_normals`], [`percentiles95`]).
+//!
 //! Positive parameters (stiffnesses, inertias, relaxation lengths) get intervals on the log
 //! scale, [`positive`]: a symmetric interval ±h around x becomes [x·e^(−h/x), x·e^(h/x)],
 //! the same width to first order, but never reaching zero. A parameter whose log interval
@@ -34,6 +39,9 @@ pub enum Method {
     EndPoints,
     /// First-order propagation of the parameters' covariance.
     Delta,
+    /// The 2.5% and 97.5% percentiles of the quantity over draws of the parameters from
+    /// their distribution.
+    Sampling,
 }
 
 /// A derived number with its 95% interval.
@@ -100,33 +108,55 @@ pub fn delta(p: &[f64], cov: &[Vec<f64>], f: impl Fn(&[f64]) -> f64) -> Option<D
     })
 }
 
+/// Whether a test determines a positive parameter: typed once here, worded in
+/// [`super::wording`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Determination {
+    /// The log-scale interval spans less than a factor of [`UNDETERMINED_RATIO`].
+    Determined,
+    /// The interval spans a decade or more: the data barely constrain the parameter.
+    NotDetermined,
+}
+
+impl Determination {
+    /// Of a positive parameter's (log-scale) interval; an interval that is not finite or
+    /// not positive is not determined either.
+    pub fn of(iv: &Interval) -> Self {
+        let [lo, hi] = iv.ci95;
+        if lo > 0.0 && hi.is_finite() && hi / lo < UNDETERMINED_RATIO {
+            Determination::Determined
+        } else {
+            Determination::NotDetermined
+        }
+    }
+    /// True for [`Determination::Determined`].
+    pub fn determined(self) -> bool {
+        self == Determination::Determined
+    }
+}
+
 /// A positive parameter's interval on the log scale (see the module doc).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Positive {
     /// Estimate and its interval, both ends > 0.
     pub interval: Interval,
-    /// false: the interval spans a factor of [`UNDETERMINED_RATIO`] or more, the data do not
-    /// determine the parameter.
-    pub determined: bool,
+    /// Whether the data determine the parameter.
+    pub determination: Determination,
 }
 
 /// The log-scale interval of a positive parameter from a symmetric interval `x` (estimate ±
-/// half-width). `None` when the estimate is not positive and finite: such a fit has not found
-/// a physical value.
+/// half-width, [`crate::stats::log_scale_ci`]). `None` when the estimate is not positive and
+/// finite: such a fit has not found a physical value.
 pub fn positive(x: &Interval) -> Option<Positive> {
     let v = x.value;
     if !(v > 0.0 && v.is_finite()) {
         return None;
     }
-    let h = 0.5 * (x.ci95[1] - x.ci95[0]).abs();
-    let s = (h / v).min(700.0);
-    let interval = Interval {
-        value: v,
-        ci95: [v * (-s).exp(), v * s.exp()],
-    };
+    let interval = x.log_scale();
     Some(Positive {
         interval,
-        determined: (2.0 * s).exp() < UNDETERMINED_RATIO,
+        determination: Determination::of(&interval),
     })
 }
 
@@ -149,6 +179,47 @@ pub fn rounded(x: f64, d: i32) -> String {
         let step = 10f64.powi(-d);
         format!("{:.0}", (x / step).round() * step)
     }
+}
+
+/// `n` draws of `D` independent standard normal deviates from a generator seeded with
+/// `seed` (the same draws every run: sampled intervals regenerate bit for bit).
+pub fn standard_normals<const D: usize>(n: usize, seed: u64) -> Vec<[f64; D]> {
+    let mut rng = crate::synth::rng::Rng::new(seed);
+    (0..n)
+        .map(|_| std::array::from_fn(|_| rng.normal()))
+        .collect()
+}
+
+/// The 2.5% and 97.5% sample quantiles of `v` (sorted in place; linear between order
+/// statistics); NaN for no values.
+pub fn percentiles95(v: &mut [f64]) -> [f64; 2] {
+    v.sort_by(f64::total_cmp);
+    if v.is_empty() {
+        return [f64::NAN; 2];
+    }
+    let q = |p: f64| {
+        let h = p * (v.len() - 1) as f64;
+        let (i, f) = (h.floor() as usize, h - h.floor());
+        let j = (i + 1).min(v.len() - 1);
+        v[i] + f * (v[j] - v[i])
+    };
+    [q(0.025), q(0.975)]
+}
+
+/// "value [low, high]", each rounded at [`decimals`] of the interval's half-width (at most
+/// `max_decimals`); a non-finite interval gives the value at `max_decimals` alone.
+pub fn with_interval(value: f64, ci: [f64; 2], max_decimals: i32) -> String {
+    let half = 0.5 * (ci[1] - ci[0]);
+    if !(ci[0].is_finite() && ci[1].is_finite()) {
+        return rounded(value, max_decimals);
+    }
+    let d = decimals(half, max_decimals).min(max_decimals);
+    format!(
+        "{} [{}, {}]",
+        rounded(value, d),
+        rounded(ci[0], d),
+        rounded(ci[1], d)
+    )
 }
 
 #[cfg(test)]
@@ -186,11 +257,11 @@ mod tests {
         // ±343% of the estimate, as a barely determined stiffness: positive, not determined.
         let p = positive(&iv(171_000.0, -428_346.0, 770_041.0)).unwrap();
         assert!(p.interval.ci95[0] > 0.0);
-        assert!(!p.determined);
+        assert_eq!(p.determination, Determination::NotDetermined);
         // ±2%: the same width to first order and determined.
         let p = positive(&iv(100.0, 98.0, 102.0)).unwrap();
         assert!((p.interval.ci95[1] - 102.02).abs() < 0.01, "{p:?}");
-        assert!(p.determined);
+        assert!(p.determination.determined());
         assert!(positive(&iv(-1.0, -2.0, 0.0)).is_none());
     }
 
@@ -203,5 +274,11 @@ mod tests {
         assert_eq!(decimals(0.0, 3), 3);
         assert_eq!(rounded(1617.94, -1), "1620");
         assert_eq!(rounded(1617.94, 1), "1617.9");
+        assert_eq!(with_interval(1.2345, [1.1, 1.4], 3), "1.23 [1.10, 1.40]");
+        assert_eq!(
+            with_interval(0.5, [0.49999, 0.50001], 3),
+            "0.500 [0.500, 0.500]"
+        );
+        assert_eq!(with_interval(2.0, [f64::NAN, 3.0], 2), "2.00");
     }
 }
