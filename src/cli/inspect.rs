@@ -26,8 +26,9 @@ pub struct Args {
     /// it; the [channels] mapping of <data-dir>/vehicle.toml applies when that file exists.
     /// A file with none of them is listed with a note.
     pub file: PathBuf,
-    /// Only list names, classes and sizes from the variables' headers (nothing is inflated
-    /// beyond them, nothing validated).
+    /// Only list names, classes and sizes from the variables' headers, reading no data
+    /// (except that a compressed -v7 struct is inflated through, its data discarded, to
+    /// reach its fields' headers); nothing validated.
     #[arg(long)]
     pub headers_only: bool,
 }

@@ -90,33 +90,82 @@ const UNIT_SUSPECTS: [(f64, &str, &str); 7] = [
 /// a_y correlate by less than 0.9 in magnitude, as on a straight or in noise, or one of them
 /// is constant to within rounding: variance below 1e-12 of its mean square).
 pub fn kinematic_ratio(vx: &[f64], ay: &[f64], r: &[f64]) -> Option<f64> {
-    let rv: Vec<f64> = r.iter().zip(vx).map(|(r, v)| r * v).collect();
-    let n = ay.len().min(rv.len()) as f64;
-    if n < 10.0 {
+    let s = Scan::of(ay);
+    kinematic_ratio_of(vx, ay, r, s.sum / ay.len() as f64, s.peak())
+}
+
+/// [`kinematic_ratio`] given a_y's mean and peak magnitude: one pass over the three
+/// channels together, r·vx never stored. Its sums are shifted by the first r·vx (and a_y
+/// centred on its mean), so that they do not cancel when r·vx has a large mean.
+fn kinematic_ratio_of(vx: &[f64], ay: &[f64], r: &[f64], ma: f64, peak: f64) -> Option<f64> {
+    let n = ay.len().min(r.len()).min(vx.len());
+    if n < 10 {
         return None;
     }
-    let (ma, mr) = (ay.iter().sum::<f64>() / n, rv.iter().sum::<f64>() / n);
-    let (mut sab, mut saa, mut sbb) = (0.0, 0.0, 0.0);
-    for (a, b) in ay.iter().zip(&rv) {
-        sab += (a - ma) * (b - mr);
-        saa += (a - ma) * (a - ma);
-        sbb += (b - mr) * (b - mr);
-    }
-    // A constant signal varies only by rounding: its correlation is noise.
-    let varies = |ss: f64, m: f64| ss > 1e-12 * (n * m * m + ss);
-    if !(varies(saa, ma) && varies(sbb, mr)) || (sab / (saa * sbb).sqrt()).abs() < 0.9 {
-        return None;
-    }
-    let peak = ay.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let c = r[0] * vx[0];
+    let (mut sb, mut sbb, mut sa, mut saa, mut sab) = (0.0, 0.0, 0.0, 0.0, 0.0);
     let (mut num, mut den, mut k) = (0.0, 0.0, 0usize);
-    for (a, b) in ay.iter().zip(&rv) {
+    for ((a, r), v) in ay.iter().zip(r).zip(vx) {
+        let rv = r * v;
+        let (da, db) = (a - ma, rv - c);
+        sa += da;
+        sb += db;
+        saa += da * da;
+        sbb += db * db;
+        sab += da * db;
         if a.abs() > 0.2 * peak {
-            num += b * a;
+            num += rv * a;
             den += a * a;
             k += 1;
         }
     }
+    let nf = n as f64;
+    let (saa, sbb, sab) = (saa - sa * sa / nf, sbb - sb * sb / nf, sab - sa * sb / nf);
+    let mr = c + sb / nf;
+    // A constant signal varies only by rounding: its correlation is noise.
+    let varies = |ss: f64, m: f64| ss > 1e-12 * (nf * m * m + ss);
+    if !(varies(saa, ma) && varies(sbb, mr)) || (sab / (saa * sbb).sqrt()).abs() < 0.9 {
+        return None;
+    }
     (k >= 10 && den > 0.0).then(|| num / den)
+}
+
+/// What one pass over a channel finds: its non-finite values (how many, the first), its
+/// range, its sum.
+#[derive(Clone, Copy, Debug)]
+struct Scan {
+    bad: usize,
+    first_bad: Option<usize>,
+    min: f64,
+    max: f64,
+    sum: f64,
+}
+
+impl Scan {
+    fn of(x: &[f64]) -> Scan {
+        let mut s = Scan {
+            bad: 0,
+            first_bad: None,
+            min: f64::INFINITY,
+            max: f64::NEG_INFINITY,
+            sum: 0.0,
+        };
+        for (i, &v) in x.iter().enumerate() {
+            if !v.is_finite() {
+                s.bad += 1;
+                s.first_bad.get_or_insert(i);
+            }
+            s.min = s.min.min(v);
+            s.max = s.max.max(v);
+            s.sum += v;
+        }
+        s
+    }
+
+    /// The largest magnitude (0 for no samples).
+    fn peak(&self) -> f64 {
+        0.0f64.max(-self.min).max(self.max)
+    }
 }
 
 /// Which file of the test programme: decides the required channels.
@@ -277,32 +326,41 @@ pub fn from_owned(
             "use a longer record",
         ));
     }
-    for (name, x) in &all {
-        let bad: Vec<usize> = x
-            .iter()
-            .enumerate()
-            .filter(|(_, v)| !v.is_finite())
-            .map(|(i, _)| i)
-            .collect();
-        if let Some(first) = bad.first() {
+    // One pass over each channel: non-finite values, range and sum together.
+    let scans: Vec<Scan> = all.iter().map(|(_, x)| Scan::of(x)).collect();
+    for ((name, _), s) in all.iter().zip(&scans) {
+        if let Some(first) = s.first_bad {
             return Err(Error::file(
                 path,
                 format!(
                     "channel '{name}' has {} NaN/Inf values (first at sample {}, t index from 1)",
-                    bad.len(),
+                    s.bad,
                     first + 1
                 ),
                 "remove or interpolate the gaps before fitting",
             ));
         }
     }
+    let peak = |name: &str| {
+        all.iter()
+            .zip(&scans)
+            .find(|((n, _), _)| *n == name)
+            .map(|(_, s)| s.peak())
+    };
     let fs = check_time(path, &t)?;
     check_rate(path, fs)?;
     if let Some(x) = &run {
         check_run(path, x)?;
     }
-    check_ranges(path, &delta_s, beta.as_deref(), roll.as_deref(), &vx)?;
-    check_kinematics(path, &vx, &ay, &r)?;
+    let peaks = Peaks {
+        delta_s: peak("delta_s").unwrap_or(0.0),
+        beta: peak("beta"),
+        roll: peak("roll"),
+        vx: peak("vx").unwrap_or(0.0),
+        ay: peak("ay").unwrap_or(0.0),
+    };
+    check_ranges(path, &peaks)?;
+    check_kinematics(path, &vx, &ay, &r, scans[2].sum / n as f64, peaks.ay)?;
     Ok(HandlingData {
         path: path.clone(),
         t,
@@ -341,7 +399,17 @@ fn check_rate(path: &Path, fs: f64) -> Result<()> {
 /// The steady-state run index: whole numbers, none negative, at least one run marked.
 fn check_run(path: &Path, run: &[f64]) -> Result<()> {
     let todo = "number the steady-state runs 1..K and the transients between them 0";
-    if let Some(i) = run.iter().position(|v| (v - v.round()).abs() > 1e-9) {
+    let (mut fraction, mut negative, mut marked) = (None, None, false);
+    for (i, v) in run.iter().enumerate() {
+        if (v - v.round()).abs() > 1e-9 {
+            fraction.get_or_insert(i);
+        }
+        if *v < 0.0 {
+            negative.get_or_insert(i);
+        }
+        marked |= *v > 0.0;
+    }
+    if let Some(i) = fraction {
         return Err(Error::file(
             path,
             format!(
@@ -352,7 +420,7 @@ fn check_run(path: &Path, run: &[f64]) -> Result<()> {
             todo,
         ));
     }
-    if let Some(i) = run.iter().position(|v| *v < 0.0) {
+    if let Some(i) = negative {
         return Err(Error::file(
             path,
             format!(
@@ -363,7 +431,7 @@ fn check_run(path: &Path, run: &[f64]) -> Result<()> {
             todo,
         ));
     }
-    if run.iter().all(|v| *v <= 0.0) {
+    if !marked {
         return Err(Error::file(
             path,
             "run is 0 everywhere: no steady-state run is marked",
@@ -373,15 +441,18 @@ fn check_run(path: &Path, run: &[f64]) -> Result<()> {
     Ok(())
 }
 
+/// The largest magnitudes of the channels the range checks need.
+struct Peaks {
+    delta_s: f64,
+    beta: Option<f64>,
+    roll: Option<f64>,
+    vx: f64,
+    ay: f64,
+}
+
 /// Angles in degrees and vx in km/h, from each channel's largest magnitude.
-fn check_ranges(
-    path: &Path,
-    delta_s: &[f64],
-    beta: Option<&[f64]>,
-    roll: Option<&[f64]>,
-    vx: &[f64],
-) -> Result<()> {
-    let max_steer = delta_s.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+fn check_ranges(path: &Path, p: &Peaks) -> Result<()> {
+    let max_steer = p.delta_s;
     if max_steer > MAX_STEERING_RAD {
         return Err(Error::file(
             path,
@@ -391,8 +462,7 @@ fn check_ranges(
             "convert to radians, or set [channels] delta_s = { name = \"delta_s\", scale = 0.017453292519943295 } in vehicle.toml",
         ));
     }
-    if let Some(b) = beta {
-        let mb = b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    if let Some(mb) = p.beta {
         if mb > MAX_BETA_RAD {
             return Err(Error::file(
                 path,
@@ -401,8 +471,7 @@ fn check_ranges(
             ));
         }
     }
-    if let Some(x) = roll {
-        let mr = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    if let Some(mr) = p.roll {
         if mr > MAX_ROLL_RAD {
             return Err(Error::file(
                 path,
@@ -411,7 +480,7 @@ fn check_ranges(
             ));
         }
     }
-    let max_vx = vx.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let max_vx = p.vx;
     if max_vx > MAX_SPEED {
         return Err(Error::file(
             path,
@@ -426,8 +495,15 @@ fn check_ranges(
 /// r·vx and a_y (refused, naming the unit when the factor is a known one), and a_y above
 /// [`MAX_LATERAL_ACCELERATION`] is refused even where the kinematics say nothing (no
 /// clear cornering), with the unit its size suggests.
-fn check_kinematics(path: &Path, vx: &[f64], ay: &[f64], r: &[f64]) -> Result<()> {
-    if let Some(k) = kinematic_ratio(vx, ay, r) {
+fn check_kinematics(
+    path: &Path,
+    vx: &[f64],
+    ay: &[f64],
+    r: &[f64],
+    ay_mean: f64,
+    peak: f64,
+) -> Result<()> {
+    if let Some(k) = kinematic_ratio_of(vx, ay, r, ay_mean, peak) {
         if !(0.6..=1.6).contains(&k) {
             let suspect = UNIT_SUSPECTS
                 .iter()
@@ -446,7 +522,6 @@ fn check_kinematics(path: &Path, vx: &[f64], ay: &[f64], r: &[f64]) -> Result<()
             });
         }
     }
-    let peak = ay.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     if peak > MAX_LATERAL_ACCELERATION {
         // mm/s² makes the numbers 1000 times, ft/s² 3.28 times too large.
         let (unit, scale) = if peak * 0.001 <= MAX_LATERAL_ACCELERATION && peak > 300.0 {
@@ -465,10 +540,29 @@ fn check_kinematics(path: &Path, vx: &[f64], ay: &[f64], r: &[f64]) -> Result<()
     Ok(())
 }
 
-/// Checks time is strictly increasing and uniform; returns the sample rate [Hz].
+/// Checks time is strictly increasing and uniform (every step within 1% of the median
+/// step); returns the sample rate [Hz], 1 / the median step. One pass over the steps finds
+/// the first that does not increase and the smallest and largest; the median is the exact
+/// middle step ([`middle_step`]), found without a copy of the steps, and the record is
+/// uniform when the smallest and largest steps are within 1% of it.
 pub fn check_time(path: &Path, t: &[f64]) -> Result<f64> {
-    let mut dts: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
-    if let Some(i) = dts.iter().position(|&d| d <= 0.0) {
+    if t.len() < 2 {
+        return Err(Error::file(
+            path,
+            format!("only {} samples: no time step", t.len()),
+            "use a longer record",
+        ));
+    }
+    let (mut first_bad, mut lo, mut hi) = (None, f64::INFINITY, f64::NEG_INFINITY);
+    for (i, w) in t.windows(2).enumerate() {
+        let d = w[1] - w[0];
+        if d <= 0.0 {
+            first_bad.get_or_insert(i);
+        }
+        lo = lo.min(d);
+        hi = hi.max(d);
+    }
+    if let Some(i) = first_bad {
         return Err(Error::file(
             path,
             format!(
@@ -480,15 +574,16 @@ pub fn check_time(path: &Path, t: &[f64]) -> Result<f64> {
             "sort the record by time or remove repeated samples",
         ));
     }
-    let raw = dts.clone();
-    dts.sort_by(f64::total_cmp);
-    let median = dts[dts.len() / 2];
-    if let Some(i) = raw.iter().position(|&d| (d - median).abs() > 0.01 * median) {
+    let median = middle_step(t);
+    let off = |d: f64| (d - median).abs() > 0.01 * median;
+    if off(lo) || off(hi) {
+        // Only a refused record is passed over again, for the first step that is off.
+        let i = t.windows(2).position(|w| off(w[1] - w[0])).unwrap_or(0);
         return Err(Error::file(
             path,
             format!(
                 "time is not uniformly sampled: step {} s at sample {} against the usual {} s (a gap or a jitter)",
-                raw[i],
+                t[i + 1] - t[i],
                 i + 2,
                 median
             ),
@@ -496,4 +591,126 @@ pub fn check_time(path: &Path, t: &[f64]) -> Result<f64> {
         ));
     }
     Ok(1.0 / median)
+}
+
+/// The median step of a strictly increasing t: the step of rank ⌊(n−1)/2⌋ among the n−1
+/// steps in ascending order (the upper middle one for an even count), exactly. Positive
+/// doubles order as their bit patterns do, so it is selected by radix on the bits, 16 at a
+/// time from the top: each of four passes over the steps counts the next 16 bits of those
+/// that share the digits found so far, and the count locates the rank. No copy of the
+/// steps is made (the counts take 512 KiB).
+fn middle_step(t: &[f64]) -> f64 {
+    let mut rank = (t.len() - 1) / 2;
+    let (mut prefix, mut mask) = (0u64, 0u64);
+    let mut counts = vec![0usize; 1 << 16];
+    for shift in [48u32, 32, 16, 0] {
+        counts.fill(0);
+        for w in t.windows(2) {
+            let b = (w[1] - w[0]).to_bits();
+            if b & mask == prefix {
+                counts[((b >> shift) & 0xffff) as usize] += 1;
+            }
+        }
+        let mut digit = 0u64;
+        for (d, &c) in counts.iter().enumerate() {
+            if rank < c {
+                digit = d as u64;
+                break;
+            }
+            rank -= c;
+        }
+        prefix |= digit << shift;
+        mask |= 0xffff << shift;
+    }
+    f64::from_bits(prefix)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A reproducible stream of uniform numbers in [0, 1) (a linear congruential
+    /// generator: the test needs variety, not quality).
+    fn uniform(seed: u64) -> impl FnMut() -> f64 {
+        let mut s = seed;
+        move || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    #[test]
+    fn the_median_step_is_the_sorted_steps_middle_one_exactly() {
+        let mut u = uniform(7);
+        for n in [2usize, 3, 16, 17, 1000, 4097] {
+            // Jitter of ±0.4% keeps the record uniform; every step a distinct double.
+            let mut t = vec![0.0];
+            for _ in 1..n {
+                let last = *t.last().unwrap();
+                t.push(last + 0.01 * (1.0 + 0.008 * (u() - 0.5)));
+            }
+            let mut steps: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
+            steps.sort_by(f64::total_cmp);
+            let median = steps[steps.len() / 2];
+            assert_eq!(middle_step(&t), median, "n = {n}");
+            assert_eq!(check_time(Path::new("t"), &t).unwrap(), 1.0 / median);
+        }
+        // A gap is found where the first step off the median by more than 1% is.
+        let mut t: Vec<f64> = (0..100).map(|i| i as f64 * 0.01).collect();
+        t[60..].iter_mut().for_each(|x| *x += 0.005);
+        let e = check_time(Path::new("t"), &t).unwrap_err().to_string();
+        assert!(e.contains("at sample 61"), "{e}");
+    }
+
+    /// r·vx against a_y the straightforward way: r·vx stored, means first, then centred
+    /// sums, then the ratio over the samples that corner.
+    fn two_pass_ratio(vx: &[f64], ay: &[f64], r: &[f64]) -> Option<f64> {
+        let rv: Vec<f64> = r.iter().zip(vx).map(|(r, v)| r * v).collect();
+        let n = ay.len() as f64;
+        let (ma, mr) = (ay.iter().sum::<f64>() / n, rv.iter().sum::<f64>() / n);
+        let (mut sab, mut saa, mut sbb) = (0.0, 0.0, 0.0);
+        for (a, b) in ay.iter().zip(&rv) {
+            sab += (a - ma) * (b - mr);
+            saa += (a - ma) * (a - ma);
+            sbb += (b - mr) * (b - mr);
+        }
+        if (sab / (saa * sbb).sqrt()).abs() < 0.9 {
+            return None;
+        }
+        let peak = ay.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let (num, den) = ay
+            .iter()
+            .zip(&rv)
+            .filter(|(a, _)| a.abs() > 0.2 * peak)
+            .fold((0.0, 0.0), |(n, d), (a, b)| (n + a * b, d + a * a));
+        Some(num / den)
+    }
+
+    #[test]
+    fn the_one_pass_kinematic_ratio_agrees_with_the_two_pass_one() {
+        let mut u = uniform(11);
+        for factor in [1.0, 57.29577951308232, 3.6, 0.3048, -1.0] {
+            let n = 5000;
+            let t: Vec<f64> = (0..n).map(|i| i as f64 * 0.01).collect();
+            // A large mean speed and a cornering yaw rate with noise.
+            let vx: Vec<f64> = t.iter().map(|t| 25.0 + 0.5 * (0.1 * t).sin()).collect();
+            let r: Vec<f64> = t
+                .iter()
+                .map(|t| 0.2 * (0.3 * t).sin() + 0.002 * (u() - 0.5))
+                .collect();
+            let ay: Vec<f64> = r.iter().zip(&vx).map(|(r, v)| r * v / factor).collect();
+            let one = kinematic_ratio(&vx, &ay, &r).unwrap();
+            let two = two_pass_ratio(&vx, &ay, &r).unwrap();
+            // Rounding only: the sums differ in the order of their terms.
+            assert!((one / two - 1.0).abs() < 1e-12, "{factor}: {one} vs {two}");
+            assert!((one / factor - 1.0).abs() < 1e-3, "{factor}: {one}");
+        }
+        // A straight: no clear cornering, no ratio.
+        let vx = vec![20.0; 100];
+        let r: Vec<f64> = (0..100).map(|i| 1e-4 * (i as f64).sin()).collect();
+        let ay: Vec<f64> = (0..100).map(|i| 0.05 * (i as f64 * 0.37).cos()).collect();
+        assert_eq!(kinematic_ratio(&vx, &ay, &r), None);
+    }
 }

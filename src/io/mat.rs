@@ -138,34 +138,36 @@ pub fn scan(path: &Path, bytes: &[u8]) -> Result<Vec<VarInfo>> {
     vdyn_mat::scan(bytes, &limits()).map_err(|e| error(path, e))
 }
 
-/// Lists the variables of a file on disk from their headers ([`scan`]). The path is checked
-/// to be a regular file first, as every input is ([`crate::io::input`]): a FIFO or device is
-/// refused before it is opened.
-pub fn list(path: &Path) -> Result<Vec<VarInfo>> {
+/// Opens `path` to read if it is a regular file ([`crate::io::input::open_regular`]): a
+/// FIFO or device is refused before it is opened.
+fn open(path: &Path) -> Result<std::fs::File> {
     use crate::io::input::{self, ReadError};
-    if let Err(e) = input::open_regular(path) {
-        return Err(match e {
-            ReadError::NotRegular(kind) => {
-                Error::file(path, input::not_regular_text(kind), input::NOT_REGULAR_TODO)
-            }
-            ReadError::Io(source) => error(path, vdyn_mat::Error::Io { source }),
-            ReadError::TooLarge { at_least } => error(
-                path,
-                vdyn_mat::Error::FileTooLarge {
-                    bytes: at_least,
-                    limit: limits().max_input_bytes,
-                },
-            ),
-        });
-    }
-    vdyn_mat::scan_path(path, &limits()).map_err(|e| error(path, e))
+    input::open_regular(path).map_err(|e| match e {
+        ReadError::NotRegular(kind) => {
+            Error::file(path, input::not_regular_text(kind), input::NOT_REGULAR_TODO)
+        }
+        ReadError::Io(source) => error(path, vdyn_mat::Error::Io { source }),
+        ReadError::TooLarge { at_least } => error(
+            path,
+            vdyn_mat::Error::FileTooLarge {
+                bytes: at_least,
+                limit: limits().max_input_bytes,
+            },
+        ),
+    })
 }
 
-/// Reads a MAT file: scans it and decodes its real numeric variables, each inflated once;
-/// an HDF5 file's bytes are handed to the HDF5 reader, not copied.
+/// Lists the variables of a file on disk from their headers alone, in one pass that reads
+/// no data ([`vdyn_mat::scan_open`]); the path is checked to be a regular file first.
+pub fn list(path: &Path) -> Result<Vec<VarInfo>> {
+    vdyn_mat::scan_open(open(path)?, &limits()).map_err(|e| error(path, e))
+}
+
+/// Reads a MAT file in one streaming pass ([`vdyn_mat::read_open`]): each variable is read
+/// or inflated from the file straight into its vector, and the file's bytes are never held
+/// beside them; nothing beyond the input limit is read.
 pub fn read(path: &Path) -> Result<MatContents> {
-    let bytes = read_bytes(path)?;
-    let file = vdyn_mat::read_owned(bytes, &limits()).map_err(|e| error(path, e))?;
+    let file = vdyn_mat::read_open(open(path)?, &limits()).map_err(|e| error(path, e))?;
     Ok(MatContents {
         path: path.to_path_buf(),
         vars: file.vars.clone(),

@@ -89,19 +89,130 @@ fn matlab_class(name: &str) -> MatClass {
 /// the HDF5 reader takes over (no copy of the file is made).
 pub(crate) fn read(bytes: Vec<u8>, data: bool, limits: &Limits) -> Result<Vec<Scanned>> {
     let file = File::from_bytes(bytes).map_err(corrupt)?;
+    walk(&file, None, data, limits)
+}
+
+/// Lists (and with `data` reads) every variable of the HDF5 MAT file `f` of `len` bytes,
+/// read through a bounded source: the metadata as the walk needs it, and each numeric
+/// dataset's data into its final vector ([`FileSource`]). The file is never held whole.
+pub(crate) fn read_file(
+    f: std::fs::File,
+    len: u64,
+    data: bool,
+    limits: &Limits,
+) -> Result<Vec<Scanned>> {
+    let source = std::sync::Arc::new(FileSource::new(f, len));
+    read_source(source, data, limits)
+}
+
+/// [`read_file`] through a shared source (which a test may count the reads of).
+pub(crate) fn read_source(
+    source: std::sync::Arc<FileSource>,
+    data: bool,
+    limits: &Limits,
+) -> Result<Vec<Scanned>> {
+    let file = File::from_source(Shared(std::sync::Arc::clone(&source))).map_err(corrupt)?;
+    walk(&file, Some(&source), data, limits)
+}
+
+fn walk(
+    file: &File,
+    source: Option<&std::sync::Arc<FileSource>>,
+    data: bool,
+    limits: &Limits,
+) -> Result<Vec<Scanned>> {
     let mut out = Vec::new();
     let mut w = Walk {
         data,
         budget: Budget::new(limits),
+        source: source.cloned(),
     };
     w.group(&file.root(), "", 0, &mut out)?;
     Ok(out)
+}
+
+/// A file read through positioned reads that never go beyond the length it was opened
+/// with (at most [`Limits::max_input_bytes`]), counting the bytes it hands out.
+pub(crate) struct FileSource {
+    file: std::sync::Mutex<std::fs::File>,
+    len: u64,
+    read: std::sync::atomic::AtomicU64,
+}
+
+impl FileSource {
+    pub(crate) fn new(file: std::fs::File, len: u64) -> Self {
+        FileSource {
+            file: std::sync::Mutex::new(file),
+            len,
+            read: std::sync::atomic::AtomicU64::new(0),
+        }
+    }
+
+    /// Bytes read so far.
+    #[cfg(test)]
+    pub(crate) fn bytes_read(&self) -> u64 {
+        self.read.load(std::sync::atomic::Ordering::Relaxed)
+    }
+}
+
+/// The HDF5 reader's handle on a [`FileSource`] the walk reads data from too.
+struct Shared(std::sync::Arc<FileSource>);
+
+impl hdf5_pure::Source for Shared {
+    fn len(&self) -> u64 {
+        self.0.len
+    }
+
+    fn read_at(
+        &self,
+        offset: u64,
+        buf: &mut [u8],
+    ) -> std::result::Result<(), hdf5_pure::FormatError> {
+        hdf5_pure::Source::read_at(&*self.0, offset, buf)
+    }
+}
+
+impl hdf5_pure::Source for FileSource {
+    fn len(&self) -> u64 {
+        self.len
+    }
+
+    fn read_at(
+        &self,
+        offset: u64,
+        buf: &mut [u8],
+    ) -> std::result::Result<(), hdf5_pure::FormatError> {
+        use std::io::{Read, Seek, SeekFrom};
+        let past = offset
+            .checked_add(buf.len() as u64)
+            .is_none_or(|end| end > self.len);
+        if past {
+            return Err(hdf5_pure::FormatError::Source(format!(
+                "read of {} bytes at {offset} beyond the file's {} bytes",
+                buf.len(),
+                self.len
+            )));
+        }
+        let mut f = self
+            .file
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
+        f.seek(SeekFrom::Start(offset))
+            .and_then(|_| f.read_exact(buf))
+            .map_err(|e| hdf5_pure::FormatError::Source(e.to_string()))?;
+        self.read
+            .fetch_add(buf.len() as u64, std::sync::atomic::Ordering::Relaxed);
+        Ok(())
+    }
 }
 
 /// One walk over a file: whether numbers are decoded, and what is left of the budget.
 pub(crate) struct Walk {
     pub(crate) data: bool,
     pub(crate) budget: Budget,
+    /// The file's source, when it is read from disk: contiguous data is read from it
+    /// straight into the vectors.
+    source: Option<std::sync::Arc<FileSource>>,
 }
 
 /// A listing without numbers.
@@ -242,7 +353,10 @@ impl Walk {
             dims = vec![0, 0];
         }
         let values = if self.data && class.is_numeric() && numeric_dtype && !empty {
-            let v = ds.read_f64().map_err(corrupt)?;
+            let v = match self.contiguous(ds, numel)? {
+                Some(v) => v,
+                None => ds.read_f64().map_err(corrupt)?,
+            };
             if v.len() != numel {
                 return Err(Error::ValueCount {
                     name: name.to_string(),
@@ -260,5 +374,93 @@ impl Walk {
         s.info.complex = complex;
         s.data = values;
         Ok(s)
+    }
+}
+
+/// The Level 5 type code (see [`crate::level5::decode_into`]) and byte order of an HDF5
+/// numeric datatype in a standard layout (IEEE single or double; integers of their full
+/// width), None for anything else.
+fn plain_type(dt: &hdf5_pure::Datatype) -> Option<(u32, bool)> {
+    use hdf5_pure::{Datatype, DatatypeByteOrder, FloatingPointLayout};
+    let order = |o: &DatatypeByteOrder| match o {
+        DatatypeByteOrder::LittleEndian => Some(false),
+        DatatypeByteOrder::BigEndian => Some(true),
+        _ => None,
+    };
+    match dt {
+        Datatype::FloatingPoint {
+            size: 8,
+            byte_order,
+            layout,
+        } if *layout == FloatingPointLayout::IEEE754_BINARY64 => Some((9, order(byte_order)?)),
+        Datatype::FloatingPoint {
+            size: 4,
+            byte_order,
+            layout,
+        } if *layout == FloatingPointLayout::IEEE754_BINARY32 => Some((7, order(byte_order)?)),
+        Datatype::FixedPoint {
+            size,
+            byte_order,
+            layout,
+        } if layout.bit_offset == 0 && u32::from(layout.bit_precision) == 8 * size => {
+            let ty = match (size, layout.signed) {
+                (1, true) => 1,
+                (1, false) => 2,
+                (2, true) => 3,
+                (2, false) => 4,
+                (4, true) => 5,
+                (4, false) => 6,
+                (8, true) => 12,
+                (8, false) => 13,
+                _ => return None,
+            };
+            Some((ty, order(byte_order)?))
+        }
+        _ => None,
+    }
+}
+
+impl Walk {
+    /// The values of a dataset stored contiguously in a standard numeric type, read from
+    /// the file in windows of 64 KiB straight into a vector of `numel` values. None: the
+    /// file is not read from disk, or the dataset is stored otherwise (chunked, compact,
+    /// unallocated, an unusual type), which `hdf5-pure` then reads.
+    fn contiguous(&self, ds: &hdf5_pure::Dataset, numel: usize) -> Result<Option<Vec<f64>>> {
+        let Some(source) = &self.source else {
+            return Ok(None);
+        };
+        let Some((ty, big)) = plain_type(&ds.datatype().map_err(corrupt)?) else {
+            return Ok(None);
+        };
+        let hdf5_pure::Layout::Contiguous {
+            address: Some(address),
+            size,
+        } = ds.layout().map_err(corrupt)?
+        else {
+            return Ok(None);
+        };
+        let width = crate::level5::width_of(ty).unwrap_or(8);
+        if !ds.filters().is_empty() || Some(size) != numel.checked_mul(width).map(|b| b as u64) {
+            return Ok(None);
+        }
+        let mut out = Vec::with_capacity(numel);
+        let mut at = address;
+        let mut failed = None;
+        crate::level5::decode_windows(ty, big, size as usize, &mut out, |buf| {
+            match hdf5_pure::Source::read_at(&**source, at, buf) {
+                Ok(()) => {
+                    at += buf.len() as u64;
+                    Some(())
+                }
+                Err(e) => {
+                    failed = Some(e);
+                    None
+                }
+            }
+        });
+        match failed {
+            Some(e) => Err(corrupt(e)),
+            None => Ok(Some(out)),
+        }
     }
 }

@@ -1,5 +1,6 @@
 //! MAT-file Level 5 (MATLAB `-v6`, `-v7` with compressed variables; Octave and scipy write
-//! it too): a bounds-checked walk over the file's top-level data elements.
+//! it too): a bounds-checked walk over the file's top-level data elements, read in one
+//! streaming pass.
 //!
 //! Layout: a 128-byte header (text, subsystem offset, version, endian indicator `IM` or
 //! `MI` at bytes 126..128), then data elements, each a tag (type, byte count; or the small
@@ -10,15 +11,25 @@
 //! its field names as miMATRIX elements of their own, read as `struct.field` to
 //! [`MAX_STRUCT_DEPTH`].
 //!
-//! Every variable's declared size is checked against the [`Limits`] before its data is
-//! touched, and each compressed variable is inflated once and never beyond its declared
-//! size; without `data` a compressed variable is inflated only as far as its header.
+//! The walk reads each element from its source (a file, or bytes in memory) in order and
+//! once: the header's sub-elements one by one, then the real part in windows of 64 KiB
+//! decoded straight into the variable's final vector, whose size the dimensions give before
+//! anything is read. Nothing of the file is held beside the vectors: an uncompressed
+//! element's data is read from the source into the vector, a compressed one is inflated
+//! into it. Every variable's declared size is checked against the [`Limits`] before its
+//! data is touched, and no element is read beyond its declared size or the file's end.
+//!
+//! Without `data` (a listing), an uncompressed element's data is seeked past and a
+//! compressed variable is inflated only as far as its header. A compressed 1×1 struct is
+//! the exception: its fields' headers lie between their data in one zlib stream, which
+//! cannot be seeked, so listing it inflates the whole struct, discarding the data through a
+//! 64 KiB buffer (memory stays bounded; time grows with the struct's size).
 
 use crate::array::{MatClass, Scanned, VarInfo};
 use crate::error::{Error, Format, Result};
 use crate::limits::{Budget, Limits};
 use crate::printable;
-use std::io::Read;
+use std::io::{Read, Seek, SeekFrom};
 
 pub(crate) const MI_INT8: u32 = 1;
 pub(crate) const MI_UINT32: u32 = 6;
@@ -27,49 +38,141 @@ pub(crate) const MI_DOUBLE: u32 = 9;
 pub(crate) const MI_MATRIX: u32 = 14;
 pub(crate) const MI_COMPRESSED: u32 = 15;
 
-/// A bounds-checked little/big-endian byte cursor.
-struct Cursor<'a> {
-    b: &'a [u8],
-    pos: usize,
+/// Bytes read or inflated at a time into a variable's vector (a multiple of every width).
+const WINDOW: usize = 1 << 16;
+/// Largest dimensions sub-element read (bytes): 1024 dimensions.
+const MAX_DIMS_BYTES: usize = 4096;
+/// Largest name or field-names sub-element read (bytes).
+const MAX_NAMES_BYTES: usize = 1 << 22;
+
+/// A source a walk reads from, in order: a file or bytes in memory (skipping seeks), or a
+/// compressed variable's inflater (skipping inflates and discards).
+pub(crate) trait Input: Read {
+    /// Moves `n` bytes ahead.
+    fn skip(&mut self, n: u64) -> std::io::Result<()>;
+}
+
+/// A seekable source: a file (through a buffered reader) or bytes in memory.
+pub(crate) struct Seekable<R>(pub(crate) R);
+
+impl<R: Read> Read for Seekable<R> {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        self.0.read(buf)
+    }
+}
+
+impl<R: Read + Seek> Input for Seekable<R> {
+    fn skip(&mut self, n: u64) -> std::io::Result<()> {
+        let n = i64::try_from(n).map_err(std::io::Error::other)?;
+        self.0.seek_relative(n)
+    }
+}
+
+/// A compressed element's inflater: a zlib stream cannot be seeked.
+struct Inflating<R: Read>(flate2::read::ZlibDecoder<R>);
+
+impl<R: Read> Read for Inflating<R> {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        self.0.read(buf)
+    }
+}
+
+impl<R: Read> Input for Inflating<R> {
+    fn skip(&mut self, n: u64) -> std::io::Result<()> {
+        let got = std::io::copy(&mut (&mut self.0).take(n), &mut std::io::sink())?;
+        if got < n {
+            return Err(std::io::ErrorKind::UnexpectedEof.into());
+        }
+        Ok(())
+    }
+}
+
+/// The unread rest of one data element's payload in its source: reads never go beyond the
+/// declared byte count. `None` from any method means malformed or cut short.
+struct Body<'a, I: Input> {
+    input: &'a mut I,
+    /// Bytes of the payload not yet read.
+    left: u64,
+    /// Bytes of the payload read so far (offsets in messages).
+    done: u64,
     big: bool,
 }
 
-impl<'a> Cursor<'a> {
-    fn u32(&mut self) -> Option<u32> {
-        let s = self.b.get(self.pos..self.pos.checked_add(4)?)?;
-        self.pos += 4;
-        let a = [s[0], s[1], s[2], s[3]];
-        Some(if self.big {
+impl<'a, I: Input> Body<'a, I> {
+    fn new(input: &'a mut I, len: u64, big: bool) -> Self {
+        Body {
+            input,
+            left: len,
+            done: 0,
+            big,
+        }
+    }
+
+    fn bytes(&mut self, buf: &mut [u8]) -> Option<()> {
+        let n = buf.len() as u64;
+        if n > self.left {
+            return None;
+        }
+        self.input.read_exact(buf).ok()?;
+        self.left -= n;
+        self.done += n;
+        Some(())
+    }
+
+    fn skip(&mut self, n: u64) -> Option<()> {
+        if n > self.left {
+            return None;
+        }
+        self.input.skip(n).ok()?;
+        self.left -= n;
+        self.done += n;
+        Some(())
+    }
+
+    /// Skips the padding after a sub-element of `n` bytes (to 8 bytes; a payload may end
+    /// without it).
+    fn pad(&mut self, n: u64) -> Option<()> {
+        self.skip(((8 - n % 8) % 8).min(self.left))
+    }
+
+    fn word(&self, b: &[u8]) -> u32 {
+        let a = [b[0], b[1], b[2], b[3]];
+        if self.big {
             u32::from_be_bytes(a)
         } else {
             u32::from_le_bytes(a)
-        })
+        }
     }
 
-    /// Reads one data element: (type, payload); advances past the payload and its padding
-    /// to 8 bytes (compressed elements are not padded).
-    fn element(&mut self) -> Option<(u32, &'a [u8])> {
-        let first = self.u32()?;
+    /// A sub-element's tag: type, byte count, and the data of the small format (type and
+    /// count in one word, up to 4 bytes of data in the next).
+    fn tag(&mut self) -> Option<(u32, usize, Option<[u8; 4]>)> {
+        let mut t = [0u8; 8];
+        self.bytes(&mut t)?;
+        let first = self.word(&t[..4]);
         if first >> 16 != 0 {
-            // Small data element format: type and size in one word, data in the next four.
             let n = (first >> 16) as usize;
-            let ty = first & 0xffff;
             if n > 4 {
                 return None;
             }
-            let s = self.b.get(self.pos..self.pos + n)?;
-            self.pos += 4;
-            return Some((ty, s));
+            return Some((first & 0xffff, n, Some([t[4], t[5], t[6], t[7]])));
         }
-        let n = self.u32()? as usize;
-        let end = self.pos.checked_add(n)?;
-        let s = self.b.get(self.pos..end)?;
-        self.pos = if first == MI_COMPRESSED {
-            end
-        } else {
-            end.checked_add((8 - n % 8) % 8)?.min(self.b.len())
-        };
-        Some((first, s))
+        Some((first, self.word(&t[4..]) as usize, None))
+    }
+
+    /// A whole sub-element of at most `max` bytes (a header part): type and payload.
+    fn element(&mut self, max: usize) -> Option<(u32, Vec<u8>)> {
+        let (ty, n, small) = self.tag()?;
+        if let Some(d) = small {
+            return Some((ty, d[..n].to_vec()));
+        }
+        if n > max {
+            return None;
+        }
+        let mut v = vec![0u8; n];
+        self.bytes(&mut v)?;
+        self.pad(n as u64)?;
+        Some((ty, v))
     }
 }
 
@@ -86,60 +189,49 @@ fn i32s(data: &[u8], big: bool) -> Vec<i64> {
         .collect()
 }
 
-/// The header of a miMATRIX element: flags, dimensions, name (and a struct's field names),
-/// and where the real part starts.
+/// The header of a miMATRIX element: flags, dimensions, name (and a struct's field names).
 struct Header {
     info: VarInfo,
-    /// Offset of the data after the name (or the field names) in the body.
-    rest: usize,
     /// Number of elements, when the dimensions multiply without overflow.
     numel: Option<usize>,
 }
 
-/// Parses the header of a miMATRIX body (which may be cut short after the header). `None`
-/// means malformed.
-fn parse_header(body: &[u8], big: bool) -> Option<Header> {
-    let mut c = Cursor {
-        b: body,
-        pos: 0,
-        big,
-    };
-    let (ty, flags) = c.element()?;
+/// Reads the header of a miMATRIX payload, sub-element by sub-element; the body is left at
+/// the real part (or a struct's first field). `None` means malformed or cut short.
+fn read_header<I: Input>(b: &mut Body<I>) -> Option<Header> {
+    let big = b.big;
+    let (ty, flags) = b.element(64)?;
     if ty != MI_UINT32 || flags.len() < 8 {
         return None;
     }
-    let f = if big {
-        u32::from_be_bytes([flags[0], flags[1], flags[2], flags[3]])
-    } else {
-        u32::from_le_bytes([flags[0], flags[1], flags[2], flags[3]])
-    };
+    let f = b.word(&flags[..4]);
     let mut class = MatClass::from_code((f & 0xff) as u8);
     let complex = f & 0x0800 != 0;
     // MATLAB's logical is a uint8 array with the logical flag.
     if f & 0x0200 != 0 && class == MatClass::UInt8 {
         class = MatClass::Logical;
     }
-    let (ty, dims) = c.element()?;
+    let (ty, dims) = b.element(MAX_DIMS_BYTES)?;
     if ty != MI_INT32 {
         return None;
     }
-    let dims = i32s(dims, big);
+    let dims = i32s(&dims, big);
     if dims.len() < 2 || dims.iter().any(|&d| d < 0) {
         return None;
     }
     let dims: Vec<usize> = dims.into_iter().map(|d| d as usize).collect();
     let numel = dims.iter().try_fold(1usize, |a, &d| a.checked_mul(d));
-    let (ty, name) = c.element()?;
+    let (ty, name) = b.element(MAX_NAMES_BYTES)?;
     if ty != MI_INT8 && ty != 2 {
         return None;
     }
-    let name = printable(String::from_utf8_lossy(name).trim_end_matches('\0'));
+    let name = printable(String::from_utf8_lossy(&name).trim_end_matches('\0'));
     let mut fields = Vec::new();
-    if class == MatClass::Struct {
+    if class == MatClass::Struct && b.left > 0 {
         // Field name length, then the names, fixed width.
-        if let Some((_, len)) = c.element() {
-            let len = i32s(len, big).first().copied().unwrap_or(0).max(1) as usize;
-            if let Some((_, names)) = c.element() {
+        if let Some((_, len)) = b.element(64) {
+            let len = i32s(&len, big).first().copied().unwrap_or(0).max(1) as usize;
+            if let Some((_, names)) = b.element(MAX_NAMES_BYTES) {
                 fields = names
                     .chunks(len)
                     .map(|n| printable(String::from_utf8_lossy(n).trim_end_matches('\0')))
@@ -156,13 +248,12 @@ fn parse_header(body: &[u8], big: bool) -> Option<Header> {
             complex,
             fields,
         },
-        rest: c.pos,
         numel,
     })
 }
 
 /// Bytes per element of a numeric data type (miINT8 .. miUINT64), None for others.
-fn width_of(ty: u32) -> Option<usize> {
+pub(crate) fn width_of(ty: u32) -> Option<usize> {
     Some(match ty {
         1 | 2 => 1,
         3 | 4 => 2,
@@ -172,8 +263,10 @@ fn width_of(ty: u32) -> Option<usize> {
     })
 }
 
-/// Appends the values of `real` (whole elements of type `ty`) to `out` as f64.
-fn decode_into(ty: u32, big: bool, real: &[u8], out: &mut Vec<f64>) {
+/// Appends the values of `real` (whole elements of the Level 5 type `ty`: 1 int8, 2 uint8,
+/// 3 int16, 4 uint16, 5 int32, 6 uint32, 7 single, 9 double, 12 int64, 13 uint64) to `out`
+/// as f64, in one vectorisable pass.
+pub(crate) fn decode_into(ty: u32, big: bool, real: &[u8], out: &mut Vec<f64>) {
     macro_rules! conv {
         ($t:ty, $n:expr) => {
             out.extend(real.chunks_exact($n).map(|ch| {
@@ -200,65 +293,61 @@ fn decode_into(ty: u32, big: bool, real: &[u8], out: &mut Vec<f64>) {
     }
 }
 
-/// Decodes the real part of a numeric miMATRIX body as f64. `None` means malformed (a real
-/// part of the wrong size or type).
-fn decode_real(body: &[u8], h: &Header, big: bool) -> Option<Vec<f64>> {
-    let numel = h.numel?;
-    let mut c = Cursor {
-        b: body,
-        pos: h.rest,
-        big,
-    };
-    let (ty, real) = c.element()?;
+/// Reads `n` bytes of values of type `ty` from `read` (which fills a buffer exactly or
+/// fails) in windows of 64 KiB, decoding each into `out`. None: the source failed.
+pub(crate) fn decode_windows(
+    ty: u32,
+    big: bool,
+    n: usize,
+    out: &mut Vec<f64>,
+    mut read: impl FnMut(&mut [u8]) -> Option<()>,
+) -> Option<()> {
+    let mut buf = vec![0u8; WINDOW.min(n)];
+    let mut left = n;
+    while left > 0 {
+        let k = left.min(buf.len());
+        read(&mut buf[..k])?;
+        decode_into(ty, big, &buf[..k], out);
+        left -= k;
+    }
+    Some(())
+}
+
+/// The real part of a numeric variable (the sub-element after its header): `numel` values
+/// of one numeric type, decoded into a vector of exactly that capacity when `keep`, else
+/// checked present and of the declared size and skipped. None: malformed or cut short.
+fn real_part<I: Input>(b: &mut Body<I>, numel: Option<usize>, keep: bool) -> Option<Vec<f64>> {
+    let numel = numel?;
+    let (ty, n, small) = b.tag()?;
     let width = width_of(ty)?;
-    if real.len() != numel.checked_mul(width)? {
+    if n != numel.checked_mul(width)? {
         return None;
     }
-    let mut out = Vec::with_capacity(numel);
-    decode_into(ty, big, real, &mut out);
+    let mut out = Vec::new();
+    if let Some(d) = small {
+        decode_into(ty, b.big, &d[..n], &mut out);
+    } else if keep {
+        out.reserve_exact(numel);
+        let big = b.big;
+        decode_windows(ty, big, n, &mut out, |buf| b.bytes(buf))?;
+        b.pad(n as u64)?;
+    } else {
+        b.skip(n as u64)?;
+        b.pad(n as u64)?;
+    }
     Some(out)
 }
 
-/// Decodes the real part of a numeric miMATRIX whose first bytes are `head` (the header
-/// and the start of the data, cut anywhere) and whose rest comes from the inflater `z`:
-/// inflated in pieces of 64 KiB straight into the final vector, never as a whole. `None`
-/// means malformed or cut short.
-fn decode_streamed(head: &[u8], z: &mut impl Read, h: &Header, big: bool) -> Option<Vec<f64>> {
-    let numel = h.numel?;
-    let tag = head.get(h.rest..h.rest.checked_add(8)?)?;
-    let word = |k: usize| {
-        let a = [tag[k], tag[k + 1], tag[k + 2], tag[k + 3]];
-        if big {
-            u32::from_be_bytes(a)
-        } else {
-            u32::from_le_bytes(a)
-        }
-    };
-    let (ty, n) = (word(0), word(4) as usize);
-    let width = width_of(ty)?;
-    if ty >> 16 != 0 || n != numel.checked_mul(width)? {
-        return None;
+/// Why a part of a walk failed: malformed (the caller names where), or an error of its own.
+enum Fail {
+    Bad,
+    Err(Error),
+}
+
+impl From<Error> for Fail {
+    fn from(e: Error) -> Self {
+        Fail::Err(e)
     }
-    let mut out = Vec::with_capacity(numel);
-    let mut pending: Vec<u8> = head[h.rest + 8..].iter().take(n).copied().collect();
-    let mut left = n - pending.len();
-    let mut buf = vec![0u8; 1 << 16];
-    loop {
-        let whole = pending.len() - pending.len() % width;
-        decode_into(ty, big, &pending[..whole], &mut out);
-        pending.drain(..whole);
-        if left == 0 {
-            break;
-        }
-        let want = left.min(buf.len());
-        let got = z.read(&mut buf[..want]).ok()?;
-        if got == 0 {
-            return None;
-        }
-        pending.extend_from_slice(&buf[..got]);
-        left -= got;
-    }
-    (out.len() == numel).then_some(out)
 }
 
 /// One walk over a file: its byte order, whether numbers are decoded, and what is left of
@@ -272,10 +361,10 @@ struct Walk {
 }
 
 impl Walk {
-    fn truncated(&self, offset: usize) -> Error {
+    fn truncated(&self, offset: u64) -> Error {
         Error::Truncated {
             after: self.last.clone(),
-            offset,
+            offset: offset as usize,
         }
     }
 
@@ -292,27 +381,33 @@ impl Walk {
         Ok(())
     }
 
-    /// The real numbers of a numeric variable (checked present and of the declared size
-    /// even when not kept), None for other classes.
-    fn values(&self, body: &[u8], h: &Header) -> Option<Option<Vec<f64>>> {
-        if !h.info.class.is_numeric() {
-            return Some(None);
+    /// One miMATRIX payload in `b`: its header (checked against the limits, charged
+    /// `bytes`), then a numeric variable's real part (read into its vector with `data`,
+    /// else checked and skipped; with `lazy`, not touched: a top-level compressed
+    /// variable's rest is never inflated) or a 1×1 struct's fields. What follows (an
+    /// imaginary part) is left in `b` for the caller. `name` renames a struct field.
+    fn matrix<I: Input>(
+        &mut self,
+        b: &mut Body<I>,
+        bytes: u64,
+        name: Option<String>,
+        lazy: bool,
+        depth: usize,
+    ) -> std::result::Result<Scanned, Fail> {
+        let mut h = read_header(b).ok_or(Fail::Bad)?;
+        if let Some(n) = name {
+            h.info.name = n;
         }
-        let v = decode_real(body, h, self.big)?;
-        Some((self.data && !h.info.complex).then_some(v))
-    }
-
-    /// A miMATRIX element at `offset` in the file.
-    fn matrix(&mut self, body: &[u8], offset: usize) -> Result<Scanned> {
-        let Some(h) = parse_header(body, self.big) else {
-            return Err(self.truncated(offset));
+        Self::check(&mut self.budget, &h, bytes)?;
+        let numeric = h.info.class.is_numeric();
+        let keep = self.data && numeric && !h.info.complex;
+        let data = if numeric && !(lazy && !keep) {
+            let v = real_part(b, h.numel, keep).ok_or(Fail::Bad)?;
+            keep.then_some(v)
+        } else {
+            None
         };
-        Self::check(&mut self.budget, &h, body.len() as u64)?;
-        // The real part must be present and hold as many values as declared.
-        let Some(data) = self.values(body, &h) else {
-            return Err(self.truncated(offset));
-        };
-        let fields = self.struct_fields(body, &h, 0)?;
+        let fields = self.struct_fields(b, &h, depth)?;
         Ok(Scanned {
             info: h.info,
             data,
@@ -320,118 +415,36 @@ impl Walk {
         })
     }
 
-    /// Inflates a compressed element at `offset`: first its tag, whose declared size is
-    /// checked against the budget, then its header, whose dimensions are checked against
-    /// the samples limit, and only then (with `data`) the rest, bounded by the declared
-    /// size. Each variable is inflated at most once. None: it holds no miMATRIX.
-    fn inflate(&mut self, body: impl Read, offset: usize) -> Result<Option<Scanned>> {
-        let big = self.big;
-        let mut z = flate2::read::ZlibDecoder::new(body);
-        let mut tag = [0u8; 8];
-        if z.read_exact(&mut tag).is_err() {
-            return Err(self.truncated(offset));
-        }
-        let word = |k: usize| {
-            let a = [tag[k], tag[k + 1], tag[k + 2], tag[k + 3]];
-            if big {
-                u32::from_be_bytes(a)
-            } else {
-                u32::from_le_bytes(a)
-            }
-        };
-        if word(0) != MI_MATRIX {
-            return Ok(None);
-        }
-        let declared = word(4) as u64;
-        // The header: flags, dimensions and name lie within the first few hundred bytes.
-        let head_len = declared.min(4096);
-        let mut head = Vec::with_capacity(head_len as usize);
-        // A short read is judged by the header parse; the declared size is checked below.
-        let _ = (&mut z).take(head_len).read_to_end(&mut head);
-        let Some(h) = parse_header(&head, big) else {
-            return Err(self.truncated(offset));
-        };
-        Self::check(&mut self.budget, &h, declared)?;
-        // A struct is inflated in full (within its declared size) to list its fields.
-        let is_struct = h.info.class == MatClass::Struct && h.numel == Some(1);
-        if !is_struct && (!self.data || !h.info.class.is_numeric() || h.info.complex) {
-            return Ok(Some(Scanned {
-                info: h.info,
-                data: None,
-                fields: Vec::new(),
-            }));
-        }
-        let have = head.len() as u64;
-        if !is_struct && have < declared {
-            // A numeric variable: inflated straight into its vector.
-            let Some(values) = decode_streamed(&head, &mut z, &h, big) else {
-                return Err(self.truncated(offset));
-            };
-            return Ok(Some(Scanned {
-                info: h.info,
-                data: Some(values),
-                fields: Vec::new(),
-            }));
-        }
-        let mut full = head;
-        full.reserve_exact((declared - have) as usize);
-        if (&mut z)
-            .take(declared - have)
-            .read_to_end(&mut full)
-            .is_err()
-            || (full.len() as u64) < declared
-        {
-            return Err(self.truncated(offset));
-        }
-        if is_struct {
-            // The struct's own size was charged to the budget; its fields are within it.
-            let fields = self.struct_fields(&full, &h, 0)?;
-            return Ok(Some(Scanned {
-                info: h.info,
-                data: None,
-                fields,
-            }));
-        }
-        let Some(values) = decode_real(&full, &h, big) else {
-            return Err(self.truncated(offset));
-        };
-        Ok(Some(Scanned {
-            info: h.info,
-            data: Some(values),
-            fields: Vec::new(),
-        }))
-    }
-
-    /// The fields of a 1×1 struct variable whose header is `h` (empty for anything else):
-    /// each field's miMATRIX follows the field names, in their order; fields are named
-    /// `struct.field`, nested structs recursively to [`MAX_STRUCT_DEPTH`]. Struct arrays
-    /// (more than one element) are listed without fields: their fields are not arrays of
-    /// their own. A field's bytes are within its struct's, already charged: a field is
-    /// checked against the samples limit only.
-    fn struct_fields(&mut self, body: &[u8], h: &Header, depth: usize) -> Result<Vec<Scanned>> {
+    /// The fields of a 1×1 struct variable whose header is `h` (empty for anything else),
+    /// read from `b`: each field's miMATRIX follows the field names, in their order; fields
+    /// are named `struct.field`, nested structs recursively to [`MAX_STRUCT_DEPTH`]. Struct
+    /// arrays (more than one element) are listed without fields: their fields are not
+    /// arrays of their own. A field's bytes are within its struct's, already charged: a
+    /// field is checked against the samples limit only.
+    fn struct_fields<I: Input>(
+        &mut self,
+        b: &mut Body<I>,
+        h: &Header,
+        depth: usize,
+    ) -> std::result::Result<Vec<Scanned>, Fail> {
         if h.info.class != MatClass::Struct || h.numel != Some(1) || depth >= MAX_STRUCT_DEPTH {
             return Ok(Vec::new());
         }
-        let mut c = Cursor {
-            b: body,
-            pos: h.rest,
-            big: self.big,
-        };
         let mut out = Vec::new();
         for field in &h.info.fields {
             let name = format!("{}.{field}", h.info.name);
-            let offset = c.pos;
-            let bad_field = || Error::StructField {
-                name: name.clone(),
-                offset,
+            let offset = b.done as usize;
+            let bad_field = || {
+                Fail::Err(Error::StructField {
+                    name: name.clone(),
+                    offset,
+                })
             };
-            let Some((ty, fb)) = c.element() else {
-                return Err(bad_field());
-            };
-            if ty != MI_MATRIX {
+            let (ty, n, small) = b.tag().ok_or_else(bad_field)?;
+            if ty != MI_MATRIX || (small.is_some() && n > 0) {
                 return Err(bad_field());
             }
-            if fb.is_empty() {
+            if n == 0 {
                 // An empty field ([]) is a 0x0 double.
                 out.push(Scanned {
                     info: VarInfo {
@@ -446,117 +459,83 @@ impl Walk {
                 });
                 continue;
             }
-            let Some(mut fh) = parse_header(fb, self.big) else {
+            if n as u64 > b.left {
                 return Err(bad_field());
+            }
+            let mut fb = Body::new(&mut *b.input, n as u64, b.big);
+            let s = match self.matrix(&mut fb, 0, Some(name.clone()), false, depth + 1) {
+                Ok(s) => s,
+                Err(Fail::Bad) => return Err(bad_field()),
+                Err(e) => return Err(e),
             };
-            fh.info.name = name.clone();
-            Self::check(&mut self.budget, &fh, 0)?;
-            let Some(data) = self.values(fb, &fh) else {
-                return Err(bad_field());
-            };
-            let sub = self.struct_fields(fb, &fh, depth + 1)?;
-            out.push(Scanned {
-                info: fh.info,
-                data,
-                fields: sub,
-            });
+            let rest = fb.left;
+            fb.skip(rest).ok_or_else(bad_field)?;
+            b.left -= n as u64;
+            b.done += n as u64;
+            b.pad(n as u64).ok_or_else(bad_field)?;
+            out.push(s);
         }
         Ok(out)
+    }
+
+    /// Inflates a compressed element (`n` bytes of `r` from the current position): first
+    /// its tag, whose declared size is checked against the budget with its header, then
+    /// (with `data`) the real part straight into its vector, or a 1×1 struct's fields.
+    /// Nothing beyond the declared size is inflated, and nothing at all beyond the header
+    /// of a variable whose numbers are not wanted.
+    fn inflate<R: Read>(&mut self, r: R, offset: u64) -> Result<Scanned> {
+        let mut z = Inflating(flate2::read::ZlibDecoder::new(r));
+        let mut tag = [0u8; 8];
+        if z.read_exact(&mut tag).is_err() {
+            return Err(self.truncated(offset));
+        }
+        let mut b = Body::new(&mut z, 0, self.big);
+        let (ty, declared) = (b.word(&tag[..4]), b.word(&tag[4..]) as u64);
+        if ty != MI_MATRIX {
+            return Err(self.truncated(offset));
+        }
+        b.left = declared;
+        let s = match self.matrix(&mut b, declared, None, true, 0) {
+            Ok(s) => s,
+            Err(Fail::Bad) => return Err(self.truncated(offset)),
+            Err(Fail::Err(e)) => return Err(e),
+        };
+        // A struct was inflated to its end: it must hold as many bytes as declared.
+        let rest = b.left;
+        if s.info.class == MatClass::Struct && s.info.numel() == 1 && b.skip(rest).is_none() {
+            return Err(self.truncated(offset));
+        }
+        Ok(s)
     }
 }
 
 /// Deepest struct nesting read.
 pub const MAX_STRUCT_DEPTH: usize = 4;
 
-/// Lists a Level 5 file on disk from its variables' headers alone, reading at most 4 KiB of
-/// each (inflated) element and seeking past the rest, so that memory does not grow with the
-/// file. None: the file holds something this quick listing leaves to [`read`] (a struct,
-/// whose fields follow its header; an element cut short or malformed, whose precise error
-/// [`read`] gives; a top-level element of the small format).
-pub(crate) fn scan_file(f: &mut std::fs::File, limits: &Limits) -> Option<Vec<Scanned>> {
-    use std::io::{Seek, SeekFrom};
-    let len = f.metadata().ok()?.len();
-    let mut head = [0u8; 128];
-    f.read_exact(&mut head).ok()?;
-    if !head.starts_with(b"MATLAB 5.0 MAT-file") {
-        return None;
-    }
-    let big = match &head[126..128] {
-        b"IM" => false,
-        b"MI" => true,
-        _ => return None,
-    };
-    let mut budget = Budget::new(limits);
-    let mut out = Vec::new();
-    let mut pos = 128u64;
-    let word = |b: &[u8], k: usize| {
-        let a = [b[k], b[k + 1], b[k + 2], b[k + 3]];
-        if big {
-            u32::from_be_bytes(a)
-        } else {
-            u32::from_le_bytes(a)
-        }
-    };
-    while pos < len {
-        if len - pos < 8 {
-            return None;
-        }
-        f.seek(SeekFrom::Start(pos)).ok()?;
-        let mut tag = [0u8; 8];
-        f.read_exact(&mut tag).ok()?;
-        let (ty, n) = (word(&tag, 0), word(&tag, 4) as u64);
-        if ty >> 16 != 0 || pos + 8 + n > len {
-            return None;
-        }
-        let mut body = Vec::with_capacity(4096);
-        let declared = match ty {
-            MI_MATRIX => {
-                (&mut *f).take(n.min(4096)).read_to_end(&mut body).ok()?;
-                n
-            }
-            MI_COMPRESSED => {
-                let mut z = flate2::read::ZlibDecoder::new((&mut *f).take(n));
-                let mut t = [0u8; 8];
-                z.read_exact(&mut t).ok()?;
-                if word(&t, 0) != MI_MATRIX {
-                    return None;
-                }
-                let declared = word(&t, 4) as u64;
-                let _ = (&mut z).take(declared.min(4096)).read_to_end(&mut body);
-                declared
-            }
-            _ => 0,
-        };
-        pos += 8
-            + n
-            + if ty == MI_COMPRESSED {
-                0
-            } else {
-                (8 - n % 8) % 8
-            };
-        if ty != MI_MATRIX && ty != MI_COMPRESSED || declared == 0 {
-            continue;
-        }
-        let h = parse_header(&body, big)?;
-        if h.info.class == MatClass::Struct {
-            return None;
-        }
-        Walk::check(&mut budget, &h, declared).ok()?;
-        out.push(Scanned {
-            info: h.info,
-            data: None,
-            fields: Vec::new(),
-        });
-    }
-    Some(out)
+/// Walks a Level 5 file held in memory; with `data`, decodes the real numeric variables.
+pub(crate) fn read(bytes: &[u8], data: bool, limits: &Limits) -> Result<Vec<Scanned>> {
+    read_from(
+        std::io::Cursor::new(bytes),
+        bytes.len() as u64,
+        data,
+        limits,
+    )
 }
 
-/// Walks a Level 5 file's elements; with `data`, decodes the real numeric variables too.
-pub(crate) fn read(bytes: &[u8], data: bool, limits: &Limits) -> Result<Vec<Scanned>> {
-    if bytes.len() < 128 || !bytes.starts_with(b"MATLAB 5.0 MAT-file") {
+/// Walks a Level 5 file of `len` bytes read from `r` (positioned anywhere) in one pass,
+/// element by element; with `data`, decodes the real numeric variables into their vectors.
+pub(crate) fn read_from<R: Read + Seek>(
+    mut r: R,
+    len: u64,
+    data: bool,
+    limits: &Limits,
+) -> Result<Vec<Scanned>> {
+    let mut head = [0u8; 128];
+    r.seek(SeekFrom::Start(0))?;
+    if len < 128 || r.read_exact(&mut head).is_err() || !head.starts_with(b"MATLAB 5.0 MAT-file") {
         return Err(Error::NotMat);
     }
-    let big = match &bytes[126..128] {
+    let big = match &head[126..128] {
         b"IM" => false,
         b"MI" => true,
         _ => return Err(Error::NoEndian),
@@ -567,31 +546,62 @@ pub(crate) fn read(bytes: &[u8], data: bool, limits: &Limits) -> Result<Vec<Scan
         budget: Budget::new(limits),
         last: None,
     };
-    let mut c = Cursor {
-        b: bytes,
-        pos: 128,
-        big,
+    let word = |b: &[u8]| {
+        let a = [b[0], b[1], b[2], b[3]];
+        if big {
+            u32::from_be_bytes(a)
+        } else {
+            u32::from_le_bytes(a)
+        }
     };
     let mut out: Vec<Scanned> = Vec::new();
-    while c.pos < bytes.len() {
-        let offset = c.pos;
-        if bytes.len() - c.pos < 8 {
+    let mut pos = 128u64;
+    while pos < len {
+        let offset = pos;
+        r.seek(SeekFrom::Start(pos))?;
+        if len - pos < 8 {
             // Trailing padding after the last element.
-            if bytes[c.pos..].iter().all(|&b| b == 0) {
+            let mut tail = Vec::new();
+            (&mut r).take(8).read_to_end(&mut tail)?;
+            if tail.iter().all(|&b| b == 0) {
                 break;
             }
             return Err(w.truncated(offset));
         }
-        let Some((ty, body)) = c.element() else {
+        let mut tag = [0u8; 8];
+        r.read_exact(&mut tag).map_err(|_| w.truncated(offset))?;
+        let first = word(&tag[..4]);
+        if first >> 16 != 0 {
+            // A small element at the top level holds no variable.
+            let (ty, n) = (first & 0xffff, first >> 16);
+            if n > 4 || (n > 0 && (ty == MI_MATRIX || ty == MI_COMPRESSED)) {
+                return Err(w.truncated(offset));
+            }
+            pos += 8;
+            continue;
+        }
+        let n = word(&tag[4..]) as u64;
+        let end = pos + 8 + n;
+        if end > len {
             return Err(w.truncated(offset));
+        }
+        pos = if first == MI_COMPRESSED {
+            end
+        } else {
+            (end + (8 - n % 8) % 8).min(len)
         };
-        let scanned = match ty {
-            MI_MATRIX if body.is_empty() => continue,
-            MI_MATRIX => w.matrix(body, offset)?,
-            MI_COMPRESSED => match w.inflate(body, offset)? {
-                Some(s) => s,
-                None => return Err(w.truncated(offset)),
-            },
+        let scanned = match first {
+            MI_MATRIX if n == 0 => continue,
+            MI_MATRIX => {
+                let mut input = Seekable(&mut r);
+                let mut b = Body::new(&mut input, n, big);
+                match w.matrix(&mut b, n, None, false, 0) {
+                    Ok(s) => s,
+                    Err(Fail::Bad) => return Err(w.truncated(offset)),
+                    Err(Fail::Err(e)) => return Err(e),
+                }
+            }
+            MI_COMPRESSED => w.inflate((&mut r).take(n), offset)?,
             _ => continue,
         };
         w.last = Some(scanned.info.name.clone());

@@ -17,7 +17,13 @@
 //! A file is untrusted input: its size and every variable's declared size are checked
 //! against the [`Limits`] passed to each call before anything is read or inflated, each
 //! compressed variable is inflated once and never beyond its declared size, and [`scan`]
-//! lists a file from the headers alone. The crate keeps no global state and does not panic
+//! lists a file from the headers alone.
+//!
+//! A file on disk is read in one streaming pass ([`read_open`], [`read_path`]): every
+//! variable is read or inflated from the file in windows of 64 KiB straight into its final
+//! vector, sized from its header, so that memory holds the decoded variables and not the
+//! file; [`scan_open`] and [`scan_path`] read the headers only (HDF5: the metadata). The
+//! in-memory [`read`] and [`scan`] walk the same way over bytes already held. The crate keeps no global state and does not panic
 //! on any input (fuzzed: `tests/fuzz.rs` over the seed corpus in `tests/fuzz_corpus/`).
 //!
 //! Writing ([`encode`]) produces uncompressed Level 5 files holding real double matrices.
@@ -36,6 +42,9 @@ mod hdf5;
 mod level5;
 mod limits;
 mod write;
+
+#[cfg(test)]
+mod stream_tests;
 
 pub use array::{describe, printable, MatArray, MatClass, MatFile, VarInfo};
 pub use error::{dims_text, Error, Format, OtherFormat, Result};
@@ -78,16 +87,70 @@ fn is_hdf5(bytes: &[u8]) -> bool {
         || bytes.starts_with(b"MATLAB 7.3")
 }
 
-/// Lists the variables of a MAT file on disk ([`scan`]): a Level 5 file without structs is
-/// listed from its variables' headers read from disk (at most 4 KiB of each), whatever its
-/// size; any other file is read ([`read_file`]) and scanned.
+/// Lists the variables of a MAT file on disk from their headers ([`scan`]), in one pass
+/// that reads only the headers (see [`scan_open`]).
 pub fn scan_path(path: &Path, limits: &Limits) -> Result<Vec<VarInfo>> {
-    let mut f = open(path, limits)?;
-    if let Some(s) = level5::scan_file(&mut f, limits) {
-        return Ok(s.into_iter().map(|s| s.info).collect());
-    }
-    scan_owned(read_file(path, limits)?, limits)
+    scan_open(open(path, limits)?, limits)
 }
+
+/// Reads a MAT file on disk in one streaming pass ([`read_open`]).
+pub fn read_path(path: &Path, limits: &Limits) -> Result<MatFile> {
+    read_open(open(path, limits)?, limits)
+}
+
+/// Reads an open MAT file in one streaming pass: each variable's numbers are read (or
+/// inflated) from the file straight into their final vector, so that memory holds the
+/// decoded variables and buffers of 64 KiB, never the file's bytes. A Level 5 file is
+/// walked element by element; an HDF5 file through a bounded source, its contiguous
+/// datasets read into their vectors and other layouts by `hdf5-pure`. Nothing beyond the
+/// file's length (at most [`Limits::max_input_bytes`]) is read.
+pub fn read_open(file: std::fs::File, limits: &Limits) -> Result<MatFile> {
+    Ok(MatFile::from_scanned(walk_file(file, true, limits)?))
+}
+
+/// Lists the variables of an open MAT file from their headers: a Level 5 file's elements
+/// are read as far as their headers and seeked past (a compressed struct is inflated to
+/// list its fields, discarding the data), an HDF5 file's metadata (groups, dataspaces,
+/// datatypes, attributes, Octave's `type` strings) is read and no dataset's data. Memory
+/// does not grow with the file.
+pub fn scan_open(file: std::fs::File, limits: &Limits) -> Result<Vec<VarInfo>> {
+    Ok(walk_file(file, false, limits)?
+        .into_iter()
+        .map(|s| s.info)
+        .collect())
+}
+
+/// Walks an open file of either format in one pass; with `data`, decodes the real numeric
+/// variables too.
+fn walk_file(mut f: std::fs::File, data: bool, limits: &Limits) -> Result<Vec<Scanned>> {
+    use std::io::{Read, Seek};
+    let len = f.metadata()?.len();
+    if len > limits.max_input_bytes {
+        return Err(Error::FileTooLarge {
+            bytes: len,
+            limit: limits.max_input_bytes,
+        });
+    }
+    if len == 0 {
+        return Err(Error::Empty);
+    }
+    // The first bytes name the format.
+    let mut prefix = Vec::with_capacity(PREFIX);
+    (&mut f).take(PREFIX as u64).read_to_end(&mut prefix)?;
+    if is_hdf5(&prefix) {
+        return hdf5::read_file(f, len, data, limits);
+    }
+    if let Some(format) = other_format(&prefix) {
+        return Err(Error::NotMatFormat { format });
+    }
+    f.rewind()?;
+    let r = std::io::BufReader::with_capacity(1 << 16, f);
+    level5::read_from(r, len, data, limits)
+}
+
+/// Bytes of a file's start that name its format (Octave's text format is recognised
+/// within its first 4 KiB).
+const PREFIX: usize = 8192;
 
 /// Walks a file of either format; with `data`, decodes the real numeric variables too.
 fn walk(bytes: &[u8], data: bool, limits: &Limits) -> Result<Vec<Scanned>> {
