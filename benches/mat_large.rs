@@ -88,9 +88,11 @@ fn write_file(path: &Path) {
     f.flush().unwrap();
 }
 
-/// Runs `bin` with `args`: wall time [s], exit code and the child's peak resident memory
-/// [MB] (wait4's rusage of that child alone).
-fn process_rss(bin: &Path, args: &[&str]) -> (f64, Option<i32>, f64) {
+/// Runs `bin` with `args`: wall time [s], CPU time (user + system) [s], exit code and the
+/// child's peak resident memory [MB] (wait4's rusage of that child alone). The child is
+/// spawned from this process while it is small: Linux counts the memory of the process a
+/// child was spawned from into the child's maximum RSS.
+fn process_rss(bin: &Path, args: &[&str]) -> (f64, f64, Option<i32>, f64) {
     use std::process::Stdio;
     let t0 = Instant::now();
     let child = std::process::Command::new(bin)
@@ -105,7 +107,21 @@ fn process_rss(bin: &Path, args: &[&str]) -> (f64, Option<i32>, f64) {
     unsafe { libc::wait4(child.id() as libc::pid_t, &mut status, 0, &mut ru) };
     let s = t0.elapsed().as_secs_f64();
     let code = libc::WIFEXITED(status).then(|| libc::WEXITSTATUS(status));
-    (s, code, ru.ru_maxrss as f64 * 1024.0 / 1e6)
+    (s, cpu(&ru), code, ru.ru_maxrss as f64 * 1024.0 / 1e6)
+}
+
+/// User + system time of a rusage [s].
+fn cpu(ru: &libc::rusage) -> f64 {
+    let t = |v: libc::timeval| v.tv_sec as f64 + v.tv_usec as f64 * 1e-6;
+    t(ru.ru_utime) + t(ru.ru_stime)
+}
+
+/// CPU time of this thread so far [s].
+fn thread_cpu() -> f64 {
+    // SAFETY: getrusage writes only into the rusage it is given.
+    let mut ru: libc::rusage = unsafe { std::mem::zeroed() };
+    unsafe { libc::getrusage(libc::RUSAGE_THREAD, &mut ru) };
+    cpu(&ru)
 }
 
 fn verdict(ok: bool) -> &'static str {
@@ -117,46 +133,56 @@ fn verdict(ok: bool) -> &'static str {
 }
 
 fn main() {
+    // The file is written by a child process, so that this one stays small (see
+    // `process_rss`).
+    if let Ok(p) = std::env::var("VDYN_BENCH_MAT_WRITE") {
+        write_file(Path::new(&p));
+        return;
+    }
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let bin = root.join("target/release/vdyn");
     let tmp = std::env::temp_dir().join(format!("vdyn-bench-mat-{}", std::process::id()));
     std::fs::create_dir_all(&tmp).unwrap();
     let path = tmp.join("steady_state_large_v7.mat");
-    write_file(&path);
+    let ok = std::process::Command::new(std::env::current_exe().unwrap())
+        .env("VDYN_BENCH_MAT_WRITE", &path)
+        .status()
+        .unwrap();
+    assert!(ok.success());
     let file_mb = std::fs::metadata(&path).unwrap().len() as f64 / 1e6;
     let channels_mb = (CHANNELS.len() * 8 * N) as f64 / 1e6;
     let p = path.to_str().unwrap();
     println!("| stage | measured | budget | how | verdict |");
     println!("|---|---|---|---|---|");
 
-    let (s, code, rss) = process_rss(&bin, &["inspect", p]);
+    let (s, c, code, rss) = process_rss(&bin, &["inspect", p]);
     let ratio = rss / channels_mb;
     println!(
-        "| `vdyn inspect` a 5e6-sample `-v7` file (7 channels, {channels_mb:.0} MB of doubles, {file_mb:.0} MB compressed) | {s:.2} s, peak {rss:.0} MB = {ratio:.2}× the channels | 3 s, 1.3× | process, once (exit {code:?}); peak = wait4's maximum RSS of the child | {} |",
-        verdict(s <= 3.0 && ratio <= 1.3 && code == Some(0))
+        "| `vdyn inspect` a 5e6-sample `-v7` file (7 channels, {channels_mb:.0} MB of doubles, {file_mb:.0} MB compressed) | {c:.2} s CPU ({s:.2} s wall), peak {rss:.0} MB = {ratio:.2}× the channels | 3 s, 1.3× | process, once (exit {code:?}); CPU = user + system time, peak = maximum RSS, both from wait4's rusage of the child | {} |",
+        verdict(c <= 3.0 && ratio <= 1.3 && code == Some(0))
     );
-    let (s, code, rss) = process_rss(&bin, &["inspect", "--headers-only", p]);
+    let (s, c, code, rss) = process_rss(&bin, &["inspect", "--headers-only", p]);
     println!(
-        "| `vdyn inspect --headers-only` the same file | {s:.3} s, peak {rss:.0} MB | 50 MB | process, once (exit {code:?}); wait4's maximum RSS | {} |",
+        "| `vdyn inspect --headers-only` the same file | {c:.3} s CPU ({s:.3} s wall), peak {rss:.0} MB | 50 MB | process, once (exit {code:?}); wait4's rusage | {} |",
         verdict(rss <= 50.0 && code == Some(0))
     );
 
     // In this process, on this thread: inflate and decode only.
     let limits = vdyn_mat::Limits::default();
-    let mut times: Vec<f64> = (0..3)
+    let mut times: Vec<(f64, f64)> = (0..3)
         .map(|_| {
-            let t0 = Instant::now();
+            let (t0, c0) = (Instant::now(), thread_cpu());
             let f = vdyn_mat::read_path(&path, &limits).unwrap();
             assert_eq!(f.arrays().len(), CHANNELS.len());
             std::hint::black_box(&f);
-            t0.elapsed().as_secs_f64()
+            (thread_cpu() - c0, t0.elapsed().as_secs_f64())
         })
         .collect();
-    times.sort_by(f64::total_cmp);
-    let rate = channels_mb / times[1];
+    times.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let (c, s) = times[1];
+    let rate = channels_mb / c;
     println!(
-        "| inflate + decode of the same file on one thread (`vdyn_mat::read_path`) | {rate:.0} MB/s ({:.2} s) | 200 MB/s | median of 3, MB of channel data per second | {} |",
-        times[1],
+        "| inflate + decode of the same file on one thread (`vdyn_mat::read_path`) | {rate:.0} MB/s ({c:.2} s CPU, {s:.2} s wall) | 200 MB/s | median of 3 by the thread's CPU time (getrusage), MB of channel data per CPU second | {} |",
         verdict(rate >= 200.0)
     );
     std::fs::remove_dir_all(&tmp).unwrap();

@@ -401,7 +401,7 @@ impl Walk {
         Self::check(&mut self.budget, &h, bytes)?;
         let numeric = h.info.class.is_numeric();
         let keep = self.data && numeric && !h.info.complex;
-        let data = if numeric && !(lazy && !keep) {
+        let data = if numeric && (keep || !lazy) {
             let v = real_part(b, h.numel, keep).ok_or(Fail::Bad)?;
             keep.then_some(v)
         } else {
