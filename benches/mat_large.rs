@@ -95,7 +95,7 @@ fn write_file(path: &Path) {
 fn process_rss(bin: &Path, args: &[&str]) -> (f64, f64, Option<i32>, f64) {
     use std::process::Stdio;
     let t0 = Instant::now();
-    let child = std::process::Command::new(bin)
+    let mut child = std::process::Command::new(bin)
         .args(args)
         .stdout(Stdio::null())
         .stderr(Stdio::null())
@@ -105,6 +105,8 @@ fn process_rss(bin: &Path, args: &[&str]) -> (f64, f64, Option<i32>, f64) {
     // SAFETY: wait4 writes only into the status and rusage it is given.
     let mut ru: libc::rusage = unsafe { std::mem::zeroed() };
     unsafe { libc::wait4(child.id() as libc::pid_t, &mut status, 0, &mut ru) };
+    // Already reaped: std's wait returns at once (ECHILD), and the handle is done.
+    let _ = child.wait();
     let s = t0.elapsed().as_secs_f64();
     let code = libc::WIFEXITED(status).then(|| libc::WEXITSTATUS(status));
     (s, cpu(&ru), code, ru.ru_maxrss as f64 * 1024.0 / 1e6)

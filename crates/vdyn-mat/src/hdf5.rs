@@ -187,11 +187,13 @@ impl hdf5_pure::Source for FileSource {
             .checked_add(buf.len() as u64)
             .is_none_or(|end| end > self.len);
         if past {
-            return Err(hdf5_pure::FormatError::Source(format!(
-                "read of {} bytes at {offset} beyond the file's {} bytes",
-                buf.len(),
-                self.len
-            )));
+            // As hdf5-pure's own sources say it, so that a truncated file is described
+            // alike whether it is read from memory or from disk.
+            let end = offset.saturating_add(buf.len() as u64);
+            return Err(hdf5_pure::FormatError::UnexpectedEof {
+                expected: usize::try_from(end).unwrap_or(usize::MAX),
+                available: usize::try_from(self.len).unwrap_or(usize::MAX),
+            });
         }
         let mut f = self
             .file
