@@ -319,6 +319,49 @@ pub const CHANNEL_SCALE: Range = r(
     "vehicle.toml `channels.*.scale`",
 );
 
+/// Height of a sensor above the ground.
+pub const SENSOR_HEIGHT: Range = r(
+    "a sensor height above the ground",
+    "m",
+    0.0,
+    3.0,
+    "vehicle.toml `sensors.*_position_m` z",
+);
+/// Delay of a measured channel (positive: it arrives late), a bus's or a filter's.
+pub const CHANNEL_DELAY: Range = r(
+    "a channel delay",
+    "s",
+    -0.5,
+    0.5,
+    "vehicle.toml `sensors.delay_s.*`",
+);
+/// Cut-off of a channel's anti-alias or smoothing filter.
+pub const FILTER_CUTOFF: Range = r(
+    "a filter cut-off frequency",
+    "Hz",
+    0.5,
+    10_000.0,
+    "vehicle.toml `sensors.filter.*.cutoff_hz`",
+);
+/// Peak body roll angle of a handling record (17°: more than a car rolls before it tips;
+/// a roll angle in degrees exceeds it from 0.3° on).
+pub const ROLL_ANGLE: Range = r(
+    "a peak roll angle",
+    "rad",
+    0.0,
+    0.3,
+    "the `roll` channel of a handling file with `[sensors]`",
+);
+/// Steady roll gradient |φ/a_y| of a road vehicle (0 to 6.7°/g; soft SUVs reach 5-6°/g): in
+/// degrees a gradient is 57 times larger and leaves it from 0.12°/g on.
+pub const ROLL_GRADIENT: Range = r(
+    "a roll gradient",
+    "rad/(m/s²)",
+    0.0,
+    0.012,
+    "the `roll` and `ay` channels of a handling file with `[sensors]`",
+);
+
 /// Every range, in the order of the documentation's table.
 pub const ALL: &[&Range] = &[
     &VEHICLE_MASS,
@@ -356,6 +399,11 @@ pub const ALL: &[&Range] = &[
     &ROAD_LENGTH,
     &STEP_HEIGHT,
     &CHANNEL_SCALE,
+    &SENSOR_HEIGHT,
+    &CHANNEL_DELAY,
+    &FILTER_CUTOFF,
+    &ROLL_ANGLE,
+    &ROLL_GRADIENT,
 ];
 
 /// Largest number of samples (or points) one command allocates for one signal: 20 million

@@ -5,7 +5,7 @@ use crate::error::Result;
 use crate::io::config::VehicleFile;
 use crate::io::handling::FileKind;
 use crate::study::inspect::{self, Inspection};
-use std::collections::BTreeMap;
+use crate::study::mounting::Uncorrected;
 use std::fmt::Write;
 use std::path::PathBuf;
 
@@ -94,6 +94,31 @@ pub fn text(r: &Inspection) -> String {
         for w in &h.warnings {
             let _ = writeln!(text, "  warning: {w}");
         }
+        let _ = writeln!(text, "  mounting: {}", h.mounting_in_use);
+        match &h.mounting {
+            Some(m) => {
+                for c in &m.corrections {
+                    let _ = writeln!(text, "  corrected: {c}");
+                }
+                for u in &m.uncorrected {
+                    let head = match u {
+                        Uncorrected::Kinematics(_) => "warning",
+                        _ => "uncorrected",
+                    };
+                    let _ = writeln!(text, "  {head}: {u}");
+                }
+                // A corrected record's kinematics (the uncorrected one's is listed above).
+                if let Some(k) = m
+                    .kinematics
+                    .filter(|k| k.disagrees() && m.uncorrected.is_empty())
+                {
+                    let _ = writeln!(text, "  warning: {k}");
+                }
+            }
+            None => {
+                let _ = writeln!(text, "  corrections not shown: the file's name ends in no case of vehicle.toml (<test>_<case>.mat)");
+            }
+        }
     }
     text
 }
@@ -101,12 +126,13 @@ pub fn text(r: &Inspection) -> String {
 /// Runs the command.
 pub fn exec(g: &Globals, a: Args) -> Result<Output> {
     let vehicle_toml = g.data_dir.join("vehicle.toml");
-    let map = if vehicle_toml.exists() {
-        VehicleFile::load(&vehicle_toml)?.channels
+    let vf = if vehicle_toml.exists() {
+        Some(VehicleFile::load(&vehicle_toml)?)
     } else {
-        BTreeMap::new()
+        None
     };
-    let mut r = inspect::inspect(&a.file, &map, a.headers_only)?;
+    let vehicle = vf.as_ref().map(|v| (v, vehicle_toml.as_path()));
+    let mut r = inspect::inspect(&a.file, vehicle, a.headers_only)?;
     let contract_error = r.contract_error.take();
     let out = Output {
         text: text(&r),

@@ -146,6 +146,9 @@ pub struct VehicleFile {
     /// Optional two-track geometry of the small-signal stiffness, for every case.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub geometry: Option<crate::io::geometry::GeometryTable>,
+    /// Optional mounting of the sensors: positions, body-fixed or levelled, delays.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sensors: Option<crate::io::sensors::SensorsTable>,
 }
 
 /// `[roll]` of vehicle.toml, or `[cases.<name>.roll]` for one case (each key optional; a
@@ -350,6 +353,18 @@ impl VehicleFile {
                 g.validate(path, &format!("cases.{name}.geometry"))?;
             }
             self.two_track(path, name)?;
+        }
+        if let Some(t) = &self.sensors {
+            let tracks = [self.geometry.as_ref()]
+                .into_iter()
+                .chain(self.cases.values().map(|c| c.geometry.as_ref()))
+                .flatten()
+                .flat_map(|g| [g.track_front, g.track_rear])
+                .flatten()
+                .fold(None, |m: Option<f64>, t| {
+                    Some(m.unwrap_or(0.0).max(0.5 * t))
+                });
+            t.validate(path, self.vehicle.wheelbase, tracks)?;
         }
         for (key, spec) in &self.channels {
             if !CHANNELS.contains(&key.as_str()) {

@@ -14,4 +14,5 @@ pub mod lock;
 pub mod mat;
 pub mod names;
 pub mod road;
+pub mod sensors;
 pub mod tyre_curve;

@@ -18,6 +18,7 @@ pub mod iri;
 pub mod iso2631;
 pub mod iso7401;
 pub mod iso8608;
+pub mod mounting;
 pub mod road;
 
 use crate::error::{Error, Result};

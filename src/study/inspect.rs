@@ -3,11 +3,10 @@
 
 use super::Warning;
 use crate::error::Result;
-use crate::io::config::ChannelSpec;
+use crate::io::config::VehicleFile;
 use crate::io::handling::{self, ChannelSummary, FileKind};
 use crate::io::mat;
 use serde::Serialize;
-use std::collections::BTreeMap;
 use std::path::Path;
 
 /// A variable of the file.
@@ -50,6 +49,35 @@ pub struct Handling {
     pub peak_ay: f64,
     /// What looks implausible, with its number.
     pub warnings: Vec<Warning>,
+    /// The `[sensors]` mounting in use.
+    pub mounting_in_use: super::mounting::InUse,
+    /// The case the file belongs to by its name (`<test>_<case>.mat`), when it names one.
+    pub case: Option<String>,
+    /// The record's corrections (with `[sensors]` and a known case) or its uncorrected
+    /// effects and kinematic check.
+    pub mounting: Option<super::mounting::RecordMounting>,
+}
+
+/// The case of vehicle.toml a file's name ends in (`pseudo_random_loaded.mat` → `loaded`;
+/// the longest such name), and the test it is when its name is the test programme's.
+pub fn case_of(path: &Path, vf: &VehicleFile) -> Option<(String, Option<super::Test>)> {
+    use super::Test;
+    let stem = path.file_stem()?.to_string_lossy().to_string();
+    let file = path.file_name()?.to_string_lossy().to_string();
+    let case = vf
+        .case_names()
+        .into_iter()
+        .filter(|c| stem.ends_with(&format!("_{c}")))
+        .max_by_key(|c| c.len())?;
+    let test = [
+        Test::SteadyState,
+        Test::PseudoRandom,
+        Test::Jturn,
+        Test::LaneChange,
+    ]
+    .into_iter()
+    .find(|t| t.file_name(&case) == file);
+    Some((case, test))
 }
 
 /// Steering-wheel rates above this are beyond what a driver or a steering robot can do
@@ -101,12 +129,15 @@ pub struct Inspection {
 }
 
 /// Lists `path` from its headers and, for a handling file unless `headers_only`, reads
-/// and validates its channels with the mapping `map`.
+/// and validates its channels with the mapping of `vehicle` (vehicle.toml and its path, when
+/// it exists), and checks its mounting ([`super::mounting`]).
 pub fn inspect(
     path: &Path,
-    map: &BTreeMap<String, ChannelSpec>,
+    vehicle: Option<(&VehicleFile, &Path)>,
     headers_only: bool,
 ) -> Result<Inspection> {
+    let empty = Default::default();
+    let map = vehicle.map_or(&empty, |(v, _)| &v.channels);
     let vars = mat::list(path)?;
     let variables = vars
         .iter()
@@ -166,7 +197,18 @@ pub fn inspect(
                 plausible_deg_s: PLAUSIBLE_STEERING_RATE_DEG_S,
             });
         }
+        let case = vehicle.and_then(|(vf, _)| case_of(path, vf));
+        let mounting = match (vehicle, &case) {
+            (Some((vf, vpath)), Some((case, test))) => {
+                Some(super::mounting::record(vf, vpath, case, *test, d.clone())?)
+            }
+            (Some((vf, _)), None) if vf.sensors.is_some() => None,
+            _ => Some(super::mounting::record_uncorrected(&d)),
+        };
         Ok(Handling {
+            mounting_in_use: super::mounting::InUse(vehicle.and_then(|(v, _)| v.sensors.clone())),
+            case: case.map(|c| c.0),
+            mounting,
             peak_steering_rate_deg_s: rate,
             peak_ay: d.ay.iter().fold(0.0f64, |m, v| m.max(v.abs())),
             warnings,

@@ -28,6 +28,7 @@ pub mod eigen;
 pub mod frf;
 pub mod inspect;
 pub mod manoeuvres;
+pub mod mounting;
 pub mod relaxation;
 pub mod ride;
 pub mod roll_sim;
@@ -135,8 +136,16 @@ impl Folder {
         self.data_dir.join(test.file_name(case))
     }
 
-    /// Reads and validates a case's measurement file.
+    /// Reads and validates a case's measurement file, corrected to the CG and the road frame
+    /// by `[sensors]` of vehicle.toml ([`mounting::apply`]; unchanged without it).
     pub fn load(&self, vf: &VehicleFile, test: Test, case: &str) -> Result<HandlingData> {
+        let mut d = self.load_raw(vf, test, case)?;
+        mounting::apply(vf, &self.vehicle_path(), case, &mut d)?;
+        Ok(d)
+    }
+
+    /// Reads and validates a case's measurement file as recorded (no mounting correction).
+    pub fn load_raw(&self, vf: &VehicleFile, test: Test, case: &str) -> Result<HandlingData> {
         handling::load(&self.test_path(test, case), test.kind(), &vf.channels)
     }
 

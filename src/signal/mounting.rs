@@ -1,0 +1,284 @@
+//! Measured handling channels corrected to the vehicle's reference point (the CG) in a frame
+//! parallel to the road, from where the sensors sit and how late their channels arrive.
+//!
+//! Axes ISO 8855 (x forward, y left, z up); ρ = (ρx, ρy, ρz) is a sensor's position relative
+//! to the CG [m]; φ the body's roll angle [rad], positive right side down (a left turn,
+//! a_y > 0, rolls the body to φ > 0); p = φ̇ the roll rate [rad/s]; r the yaw rate [rad/s];
+//! u = vx the forward speed [m/s]; g [m/s²]. The corrections, in the order applied:
+//!
+//! 1. **Known delays.** A channel recorded d late holds x(t) = x_true(t − d), so
+//!    x_true(t_k) = x(t_k + d). Each channel is read at t_k + d_c, by linear interpolation
+//!    between its two neighbouring samples (exact when d_c is a whole number of samples;
+//!    otherwise a gain of cos(π f/f_s) at worst, 0.44% at 3 Hz and 100 Hz). Only the samples
+//!    k for which every channel's t_k + d_c lies inside the record are kept: the record is
+//!    shortened by ⌈max(d, 0) f_s⌉ samples at the end and ⌈max(−d, 0) f_s⌉ at the start,
+//!    never padded.
+//! 2. **Roll angle.** From the record's roll channel; without one, quasi-static from a roll
+//!    gradient K = φ/a_y: a body-fixed accelerometer reads a_s ≈ a_y (1 + g K), so
+//!    φ = K a_s/(1 + g K). p and ṗ are its derivatives (below).
+//! 3. **Lever arm of the IMU.** A point at ρ on the rigid body turning at ω = (p, 0, r)
+//!    accelerates at a_P = a_CG + ω̇ × ρ + ω × (ω × ρ), whose y component is
+//!    a_P,y = a_CG,y + ṙ ρx − ṗ ρz − (r² + p²) ρy, so
+//!    `a_y,CG = a_y,s − ṙ ρx + ṗ ρz + (r² + p²) ρy`
+//!    (pitch, its rate and the vertical acceleration taken as zero). Without a roll angle the
+//!    p terms are left out.
+//! 4. **Body-fixed accelerometer to the road frame.** The body's y axis is (0, cos φ, sin φ)
+//!    in road axes and the specific force is (a_x, a_y, a_z + g), so the sensor reads
+//!    a_y cos φ + (a_z + g) sin φ; with a_z = 0 (a flat road, the body's heave neglected),
+//!    `a_y,road = (a_y,s − g sin φ)/cos φ`. sin and cos are kept whole (no small-angle
+//!    expansion); the neglected a_z sin φ is of order ż̈ φ. A body-fixed yaw gyro reads
+//!    r cos φ (the roll axis taken horizontal), so `r = r_s / cos φ`. A levelled IMU needs
+//!    neither.
+//! 5. **Slip sensor to the CG.** Its velocity is v_CG + ω × ρ_s: forward u − r ρy, lateral
+//!    v + r ρx − p ρz, and it reads β_s = (v + r ρx − p ρz)/(u − r ρy), so
+//!    `β = [β_s (u − r ρy) − r ρx + p ρz] / u` (β small: tan β ≈ β, error O(β³)); left
+//!    uncorrected where u < [`MIN_SPEED`]. vx is taken as measured at the CG.
+//!
+//! **Derivatives** ṙ, p, ṗ are slopes of a least-squares line through the 2M + 1 samples
+//! centred on each one, M = round([`SLOPE_HALF_WINDOW_S`] f_s) (zero phase; the window
+//! shrinks symmetrically at the record's ends, and the two end samples take one-sided
+//! differences). Its gain relative to jω is 1 − (ωT)² Σj⁴/(6 Σj²) + …: 1.8% low at 2 Hz for
+//! M = 3 at 100 Hz. White noise σ on the channel gives σ/(T √(Σj²)) = σ/(T √(M(M+1)(2M+1)/3))
+//! on its derivative, 19 σ f_s/100 for M = 3 (central differences would give 71 σ).
+
+use crate::measurement::HandlingData;
+
+/// Half-width of the derivative's least-squares window [s].
+pub const SLOPE_HALF_WINDOW_S: f64 = 0.03;
+/// Below this forward speed [m/s] β is not corrected (r/u is undefined at rest).
+pub const MIN_SPEED: f64 = 1.0;
+
+/// A sensor's mounting relative to the CG.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Mounting {
+    /// The IMU (a_y, r, and roll when the roll channel is the IMU's): ρ [m] and whether its
+    /// axes turn with the body.
+    pub imu: Option<([f64; 3], bool)>,
+    /// The slip sensor's ρ [m].
+    pub slip: Option<[f64; 3]>,
+    /// Delays to remove [s] of delta_s, ay, r, beta, roll, vx (positive: late).
+    pub delays: [f64; 6],
+    /// The roll gradient φ/a_y [rad/(m/s²)] to use without a roll channel.
+    pub roll_gradient: Option<f64>,
+    /// Gravity [m/s²].
+    pub g: f64,
+}
+
+/// Where the roll angle of the corrections came from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum RollSource {
+    /// The record's roll channel.
+    Channel,
+    /// Quasi-static from this roll gradient [rad/(m/s²)].
+    Gradient(f64),
+    /// None: a body-fixed accelerometer's roll is not corrected.
+    Unknown,
+    /// No correction needs it (a levelled IMU or none).
+    NotNeeded,
+}
+
+/// What the corrections changed, at the sample of the largest corrected |a_y| (for a_y) and
+/// at the largest |r| (for β).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Effects {
+    /// Samples dropped at the start and at the end by the delays.
+    pub trimmed: (usize, usize),
+    /// The roll angle used.
+    pub roll: RollSource,
+    /// Corrected a_y there [m/s²].
+    pub ay: f64,
+    /// The roll angle there [rad] (0 when unknown).
+    pub phi: f64,
+    /// Correction of a_y by the lever arm there [m/s²] (corrected − measured).
+    pub lever: f64,
+    /// Correction of a_y by the road-frame rotation there [m/s²].
+    pub frame: f64,
+    /// At the largest |r|: r [rad/s], u [m/s] and the correction of β [rad].
+    pub beta: Option<(f64, f64, f64)>,
+}
+
+/// The samples `first..end` of a record of `n` samples at step `dt` [s] for which every
+/// channel delayed by `delays` [s] can be read at t_k + d inside the record.
+pub fn kept(n: usize, dt: f64, delays: &[f64]) -> (usize, usize) {
+    let eps = 1e-9;
+    let lo = delays.iter().fold(0.0f64, |m, d| m.max(-d / dt));
+    let hi = delays.iter().fold(0.0f64, |m, d| m.max(d / dt));
+    let first = (lo - eps).ceil().max(0.0) as usize;
+    let drop = (hi - eps).ceil().max(0.0) as usize;
+    (first.min(n), n.saturating_sub(drop).max(first.min(n)))
+}
+
+/// x read at t_k + d for k in `first..end` (linear interpolation; see the module doc).
+pub fn shift(x: &[f64], d: f64, dt: f64, first: usize, end: usize) -> Vec<f64> {
+    let s = d / dt;
+    (first..end)
+        .map(|k| {
+            let pos = k as f64 + s;
+            let i = (pos + 1e-9).floor().max(0.0) as usize;
+            let f = pos - i as f64;
+            if f.abs() < 1e-9 || i + 1 >= x.len() {
+                x[i.min(x.len() - 1)]
+            } else {
+                x[i] + (x[i + 1] - x[i]) * f
+            }
+        })
+        .collect()
+}
+
+/// dx/dt of `x` sampled at `fs` [Hz] by the least-squares slope of the module doc.
+pub fn derivative(x: &[f64], fs: f64) -> Vec<f64> {
+    let n = x.len();
+    let m = ((SLOPE_HALF_WINDOW_S * fs).round() as usize).max(1);
+    (0..n)
+        .map(|k| {
+            let w = m.min(k).min(n - 1 - k);
+            if w == 0 {
+                return match (k, n) {
+                    (_, 0 | 1) => 0.0,
+                    (0, _) => (x[1] - x[0]) * fs,
+                    _ => (x[k] - x[k - 1]) * fs,
+                };
+            }
+            let (mut num, mut den) = (0.0, 0.0);
+            for j in 1..=w {
+                num += j as f64 * (x[k + j] - x[k - j]);
+                den += 2.0 * (j * j) as f64;
+            }
+            num / den * fs
+        })
+        .collect()
+}
+
+/// Corrects `d` in place (module doc, steps 1-5) and says by how much.
+pub fn correct(d: &mut HandlingData, m: &Mounting) -> Effects {
+    let (first, end) = remove_delays(d, &m.delays);
+    let body_fixed = m.imu.is_some_and(|(_, b)| b);
+    let (phi, roll) = match (&d.roll, m.roll_gradient) {
+        (Some(x), _) => (Some(x.clone()), RollSource::Channel),
+        (None, Some(k)) if body_fixed => {
+            let s = 1.0 + m.g * k;
+            (
+                Some(d.ay.iter().map(|a| k * a / s).collect()),
+                RollSource::Gradient(k),
+            )
+        }
+        (None, _) if body_fixed => (None, RollSource::Unknown),
+        _ => (None, RollSource::NotNeeded),
+    };
+    let n = d.ay.len();
+    let p = phi.as_ref().map_or(vec![0.0; n], |x| derivative(x, d.fs));
+    let p_dot = derivative(&p, d.fs);
+    let mut lever = vec![0.0; n];
+    let mut frame = vec![0.0; n];
+    if let Some((rho, _)) = m.imu {
+        let r_dot = derivative(&d.r, d.fs);
+        for k in 0..n {
+            let r = d.r[k];
+            lever[k] = -r_dot[k] * rho[0] + p_dot[k] * rho[2] + (r * r + p[k] * p[k]) * rho[1];
+            d.ay[k] += lever[k];
+        }
+    }
+    if let (true, Some(phi)) = (body_fixed, &phi) {
+        for k in 0..n {
+            let (s, c) = phi[k].sin_cos();
+            let a = (d.ay[k] - m.g * s) / c;
+            frame[k] = a - d.ay[k];
+            d.ay[k] = a;
+            d.r[k] /= c;
+        }
+    }
+    let mut beta = None;
+    if let (Some(rho), Some(b)) = (m.slip, d.beta.as_mut()) {
+        let mut best: Option<(f64, f64, f64)> = None;
+        for k in 0..n {
+            let (u, r) = (d.vx[k], d.r[k]);
+            if u < MIN_SPEED {
+                continue;
+            }
+            let new = (b[k] * (u - r * rho[1]) - r * rho[0] + p[k] * rho[2]) / u;
+            if best.is_none_or(|(rb, _, _)| r.abs() > rb.abs()) {
+                best = Some((r, u, new - b[k]));
+            }
+            b[k] = new;
+        }
+        beta = best;
+    }
+    let k = (0..n)
+        .max_by(|&i, &j| d.ay[i].abs().total_cmp(&d.ay[j].abs()))
+        .unwrap_or(0);
+    let at = |v: &[f64]| v.get(k).copied().unwrap_or(0.0);
+    Effects {
+        trimmed: (first, end),
+        roll,
+        ay: at(&d.ay),
+        phi: phi.as_deref().map_or(0.0, at),
+        lever: at(&lever),
+        frame: at(&frame),
+        beta,
+    }
+}
+
+/// Step 1 on every channel of `d`; returns the samples dropped at the start and the end.
+fn remove_delays(d: &mut HandlingData, delays: &[f64; 6]) -> (usize, usize) {
+    let n = d.t.len();
+    if delays.iter().all(|x| *x == 0.0) || n == 0 {
+        return (0, 0);
+    }
+    let dt = 1.0 / d.fs;
+    let (first, end) = kept(n, dt, delays);
+    let sh = |x: &mut Vec<f64>, delay: f64| *x = shift(x, delay, dt, first, end);
+    sh(&mut d.delta_s, delays[0]);
+    sh(&mut d.ay, delays[1]);
+    sh(&mut d.r, delays[2]);
+    if let Some(b) = d.beta.as_mut() {
+        sh(b, delays[3]);
+    }
+    if let Some(x) = d.roll.as_mut() {
+        sh(x, delays[4]);
+    }
+    sh(&mut d.vx, delays[5]);
+    d.t = d.t[first..end].to_vec();
+    if let Some(x) = d.run.as_mut() {
+        *x = x[first..end].to_vec();
+    }
+    (first, n - end)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn kept_samples_and_shift_read_each_channel_at_t_plus_its_delay() {
+        // 10 samples at 0.01 s; a channel 0.02 s late loses the last 2, one 0.015 s early the
+        // first 2 (1.5 samples, rounded up).
+        assert_eq!(kept(10, 0.01, &[0.02, -0.015]), (2, 8));
+        let x: Vec<f64> = (0..10).map(|k| 3.0 * k as f64).collect();
+        assert_eq!(
+            shift(&x, 0.02, 0.01, 0, 8),
+            (2..10).map(|k| 3.0 * k as f64).collect::<Vec<_>>()
+        );
+        // A fractional delay of a linear signal is exact with linear interpolation.
+        let y = shift(&x, 0.005, 0.01, 0, 9);
+        for (k, v) in y.iter().enumerate() {
+            assert!((v - 3.0 * (k as f64 + 0.5)).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn the_slope_derivative_is_exact_on_a_quadratic_and_within_its_stated_gain_on_a_sine() {
+        let fs = 100.0;
+        let q: Vec<f64> = (0..200).map(|k| (k as f64 / fs).powi(2)).collect();
+        let dq = derivative(&q, fs);
+        for k in 3..197 {
+            assert!((dq[k] - 2.0 * k as f64 / fs).abs() < 1e-9, "{k}");
+        }
+        // 2 Hz: gain 1 − (ωT)² Σj⁴/(6Σj²) = 1 − 0.0158·98/84 = 0.9816 for M = 3.
+        let w = 2.0 * std::f64::consts::PI * 2.0;
+        let s: Vec<f64> = (0..400).map(|k| (w * k as f64 / fs).sin()).collect();
+        let ds = derivative(&s, fs);
+        let gain = ds[100] / (w * (w * 100.0 / fs).cos());
+        let predicted = 1.0 - (w / fs).powi(2) * 98.0 / (6.0 * 14.0);
+        assert!((gain - predicted).abs() < 2e-4, "{gain} {predicted}");
+    }
+}
