@@ -135,8 +135,9 @@ pub struct Kinematics {
     pub percent: f64,
     /// Its standard error [%].
     pub se_percent: f64,
-    /// g K [%] the roll correction explains (0 when the record is corrected or K unknown).
-    pub explained_percent: f64,
+    /// g K [%]: what an uncorrected body-fixed accelerometer adds, when K is known (None for
+    /// a corrected record, which should agree with u r).
+    pub explained_percent: Option<f64>,
     /// Largest |a_y| of the steady samples [m/s²].
     pub ay: f64,
     /// Steady samples used.
@@ -144,10 +145,25 @@ pub struct Kinematics {
 }
 
 impl Kinematics {
-    /// The departure is beyond its tolerance.
+    fn tolerance(&self) -> f64 {
+        (100.0 * KINEMATIC_TOLERANCE).max(3.0 * self.se_percent)
+    }
+
+    /// a_y and u r disagree beyond the tolerance by more than roll explains (neither a
+    /// levelled or corrected accelerometer, 0, nor a body-fixed one, g K, fits).
     pub fn disagrees(&self) -> bool {
-        let excess = (self.percent - self.explained_percent).abs();
-        excess > (100.0 * KINEMATIC_TOLERANCE).max(3.0 * self.se_percent)
+        let off = self.explained_percent.map_or(self.percent.abs(), |e| {
+            self.percent.abs().min((self.percent - e).abs())
+        });
+        off > self.tolerance()
+    }
+
+    /// The disagreement is a body-fixed accelerometer's roll contamination (uncorrected).
+    pub fn roll_explains(&self) -> bool {
+        self.percent.abs() > self.tolerance()
+            && self
+                .explained_percent
+                .is_some_and(|e| (self.percent - e).abs() <= self.tolerance())
     }
 }
 
@@ -312,9 +328,9 @@ pub fn apply(
     Ok(out)
 }
 
-/// The kinematic check of the module doc on `d`, with `explained` = g K [-] (0 when the
+/// The kinematic check of the module doc on `d`, with `explained` = g K [-] (None when the
 /// record is corrected); None with fewer than half a second of steady samples.
-pub fn kinematics(d: &HandlingData, explained: f64) -> Option<Kinematics> {
+pub fn kinematics(d: &HandlingData, explained: Option<f64>) -> Option<Kinematics> {
     let r_dot = mounting::derivative(&d.r, d.fs);
     let peak = d.ay.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let steady: Vec<usize> = (0..d.ay.len())
@@ -345,7 +361,7 @@ pub fn kinematics(d: &HandlingData, explained: f64) -> Option<Kinematics> {
     Some(Kinematics {
         percent: 100.0 * (q - 1.0),
         se_percent: 100.0 * se,
-        explained_percent: 100.0 * explained,
+        explained_percent: explained.map(|e| 100.0 * e),
         ay,
         samples: steady.len(),
     })
@@ -384,8 +400,8 @@ pub fn uncorrected(
         size: (G * lo * ay, G * hi * ay),
         source,
     }];
-    let kin = kinematics(d, k.map_or(0.0, |(k, _)| G * k));
-    if let Some(kin) = kin.filter(Kinematics::disagrees) {
+    let kin = kinematics(d, k.map(|(k, _)| G * k));
+    if let Some(kin) = kin.filter(|k| k.disagrees() || k.roll_explains()) {
         out.push(Uncorrected::Kinematics(kin));
     }
     if d.beta.is_some() {
@@ -417,7 +433,7 @@ pub fn record(
             test,
             corrections,
             uncorrected: Vec::new(),
-            kinematics: kinematics(&d, 0.0),
+            kinematics: kinematics(&d, None),
         })
     } else {
         let (uncorrected, kinematics) = uncorrected(&d, geometry_roll_gradient(vf, vpath, case));
@@ -555,15 +571,16 @@ impl std::fmt::Display for Uncorrected {
 
 impl std::fmt::Display for Kinematics {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let verdict = if self.disagrees() {
-            "more than"
-        } else {
-            "within what"
-        };
         write!(
             f,
-            "steady a_y reads {:+.2} ± {:.2}% against u·r (at up to {:.2} m/s², {} samples): {verdict} the roll correction explains ({:+.2}%)",
-            self.percent, self.se_percent, self.ay, self.samples, self.explained_percent
-        )
+            "steady a_y reads {:+.2} ± {:.2}% against u·r (at up to {:.2} m/s², {} samples)",
+            self.percent, self.se_percent, self.ay, self.samples
+        )?;
+        match (self.roll_explains(), self.disagrees(), self.explained_percent) {
+            (true, _, Some(e)) => write!(f, ": as a body-fixed IMU's roll contamination would ({e:+.2}%); give its [sensors] imu_position_m and imu_body_fixed = true"),
+            (_, true, Some(e)) => write!(f, ": more than the roll correction explains (0 or {e:+.2}%): check the speed's scale, the IMU's alignment or its lever arm"),
+            (_, true, None) => write!(f, ": the corrected channels disagree beyond {:.1}%: check [sensors] and the speed's scale", self.tolerance()),
+            _ => write!(f, ": they agree"),
+        }
     }
 }
