@@ -14,6 +14,9 @@
 //!   (exit 2, key and range); without [sensors] inspect names the uncorrected effects with
 //!   their sizes.
 
+// The forward model indexes several channels by sample.
+#![allow(clippy::needless_range_loop)]
+
 mod common;
 
 use common::*;

@@ -270,8 +270,8 @@ mod tests {
         let fs = 100.0;
         let q: Vec<f64> = (0..200).map(|k| (k as f64 / fs).powi(2)).collect();
         let dq = derivative(&q, fs);
-        for k in 3..197 {
-            assert!((dq[k] - 2.0 * k as f64 / fs).abs() < 1e-9, "{k}");
+        for (k, v) in dq.iter().enumerate().take(197).skip(3) {
+            assert!((v - 2.0 * k as f64 / fs).abs() < 1e-9, "{k}");
         }
         // 2 Hz: gain 1 − (ωT)² Σj⁴/(6Σj²) = 1 − 0.0158·98/84 = 0.9816 for M = 3.
         let w = 2.0 * std::f64::consts::PI * 2.0;
