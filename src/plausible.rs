@@ -352,13 +352,14 @@ pub const ROLL_ANGLE: Range = r(
     0.3,
     "the `roll` channel of a handling file with `[sensors]`",
 );
-/// Steady roll gradient |φ/a_y| of a road vehicle (0 to 6.7°/g; soft SUVs reach 5-6°/g): in
-/// degrees a gradient is 57 times larger and leaves it from 0.12°/g on.
+/// Steady roll gradient |φ/a_y| of a road vehicle (0 to 14°/g; soft SUVs and vans on a
+/// tall CG reach 8-10°/g): in degrees a gradient is 57 times larger and leaves it from
+/// 0.25°/g on.
 pub const ROLL_GRADIENT: Range = r(
     "a roll gradient",
     "rad/(m/s²)",
     0.0,
-    0.012,
+    0.025,
     "the `roll` and `ay` channels of a handling file with `[sensors]`",
 );
 

@@ -227,13 +227,13 @@ fn an_imu_beyond_the_car_and_a_roll_channel_in_degrees_are_refused_with_key_and_
     let ay = a[2].data.clone();
     a.push(MatArray::column(
         "roll",
-        ay.iter().map(|v| (0.0004 * v).to_degrees()).collect(),
+        ay.iter().map(|v| (0.0006 * v).to_degrees()).collect(),
     ));
     let p = w.path().join("data/Jturn_loaded.mat");
     write_mat(&p, &a);
     let r = vdyn(w.path(), &["inspect", p.to_str().unwrap()]);
     assert_input_error(&r, "roll / ay (roll gradient) = ");
-    assert!(r.stderr.contains("[0, 0.012] rad/(m/s²)"), "{}", r.stderr);
+    assert!(r.stderr.contains("[0, 0.025] rad/(m/s²)"), "{}", r.stderr);
 }
 
 #[test]

@@ -290,7 +290,7 @@ mod tests {
         let e = check_roll_channel(p, &deg, &ay).unwrap_err();
         assert!(e.to_string().contains("roll (peak |φ|) = 2.4"), "{e}");
         // Small roll in degrees (under 0.3 "rad" at its peak) is caught by its gradient.
-        let small: Vec<f64> = ay.iter().map(|a| (0.0004 * a).to_degrees()).collect();
+        let small: Vec<f64> = ay.iter().map(|a| (0.0006 * a).to_degrees()).collect();
         let e = check_roll_channel(p, &small, &ay).unwrap_err();
         assert!(e.to_string().contains("roll / ay (roll gradient)"), "{e}");
     }
