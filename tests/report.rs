@@ -147,6 +147,14 @@ fn check_titles(w: &Path) {
     assert!(figs.len() > 20);
     for f in figs {
         let fig = &f.figure;
+        // The caption under the figure keeps its number and says how to read it; the title
+        // is drawn in the figure and not repeated.
+        assert!(
+            f.caption.starts_with(&format!("{}: ", fig.number)) && !f.caption.contains(&fig.title),
+            "{}: the caption repeats the title or lost its number: {}",
+            fig.stem,
+            f.caption
+        );
         assert!(
             fig.title_fits() && fig.title_font_size() >= 14,
             "{}: '{}' is {} px wide at {} px in a {} px frame",
@@ -169,6 +177,62 @@ fn check_titles(w: &Path) {
     }
 }
 
+/// Numbers in e-notation ("2.379e5", "1.0e-3") in a text: a digit, optionally a fraction,
+/// then `e`, an optional sign and a digit.
+fn e_notation(text: &str) -> Vec<String> {
+    let b = text.as_bytes();
+    let mut out = Vec::new();
+    for i in 0..b.len() {
+        if !b[i].is_ascii_digit()
+            || (i > 0 && (b[i - 1].is_ascii_alphanumeric() || b[i - 1] == b'.'))
+        {
+            continue;
+        }
+        let mut j = i;
+        while j < b.len() && (b[j].is_ascii_digit() || b[j] == b'.') {
+            j += 1;
+        }
+        let mut k = j + 1;
+        if j < b.len() && b[j] == b'e' {
+            if k < b.len() && (b[k] == b'-' || b[k] == b'+') {
+                k += 1;
+            }
+            if k < b.len() && b[k].is_ascii_digit() {
+                out.push(text[i..(k + 1).min(b.len())].to_string());
+            }
+        }
+    }
+    out
+}
+
+/// The page's tables, its matrices (preformatted blocks) and its figure captions print no
+/// number in e-notation; the figures' own SVG text (log-axis ticks) is not checked.
+fn check_plain_numbers(res: &Path) {
+    let html = std::fs::read_to_string(res.join("index.html")).unwrap();
+    let mut found = Vec::new();
+    for (open, close) in [
+        ("<table", "</table>"),
+        ("<pre>", "</pre>"),
+        ("<figcaption>", "</figcaption>"),
+    ] {
+        for (i, _) in html.match_indices(open) {
+            let end = html[i..].find(close).map_or(html.len(), |e| i + e);
+            for n in e_notation(&html[i..end]) {
+                let at = &html[i..end];
+                let cap = at
+                    .find("<caption>")
+                    .map_or("", |c| &at[c..(c + 60).min(at.len())]);
+                found.push(format!("{n} in {open} {cap}"));
+            }
+        }
+    }
+    assert!(found.is_empty(), "e-notation on the page: {found:?}");
+    assert_eq!(
+        e_notation("k 2.379e5 [2.3e-3, 1e+2] text e1 x2e3 v0.5e"),
+        ["2.379e5", "2.3e-3", "1e+2"]
+    );
+}
+
 #[test]
 fn report_has_every_item_is_up_to_date_and_passes_the_browser_check() {
     let w = full_workspace();
@@ -176,6 +240,7 @@ fn report_has_every_item_is_up_to_date_and_passes_the_browser_check() {
     assert_eq!(r.code, 0, "{}", r.stderr);
     let res = w.path().join("results");
     check_page(&res);
+    check_plain_numbers(&res);
     check_titles(w.path());
     // No PNG unless asked for.
     assert!(!std::fs::read_dir(res.join("figures")).unwrap().any(|e| e
@@ -339,6 +404,7 @@ fn report_of_another_vehicle_is_true_for_that_vehicle() {
     assert_eq!(r.code, 0, "{}", r.stderr);
     let res = w.path().join("results");
     check_page(&res);
+    check_plain_numbers(&res);
     check_titles(w.path());
     let md = std::fs::read_to_string(res.join("report.md")).unwrap();
     let summary: Value =

@@ -178,10 +178,10 @@ pub fn frf_figures(s: &FrfStudy, relaxation: bool) -> Vec<Figure> {
         let roll_label = |m: crate::ident::frf_roll::FrfModel| {
             let fit = s.roll_fit(m).map(|x| &x.model);
             format!(
-                "{}, Izz {:.0}, K_φ {:.3e} N m/rad, misfit {:.2}%",
+                "{}, Izz {:.0}, K_φ {:.0} kN m/rad, misfit {:.2}%",
                 m.label(),
                 fit.map_or(f64::NAN, |x| x.p.izz),
-                fit.map_or(f64::NAN, |x| x.roll.k_phi),
+                fit.map_or(f64::NAN, |x| x.roll.k_phi / 1e3),
                 100.0 * cmp.row(m).misfit_rms
             )
         };

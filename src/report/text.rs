@@ -2,6 +2,12 @@
 //! decimals ([`f`]), a 95% interval ([`ci`], [`iv`]), a list of values ([`list`]) and "a, b
 //! and c" ([`and_list`]). Comparisons at the printed precision are decided in
 //! `study::verdict`.
+//!
+//! Tables print plain numbers, never e-notation: a value with an interval is rounded where
+//! two significant digits of the interval's half-width end ([`ivr`], the rule of
+//! `study::derived::decimals`), a value without one to a number of significant digits
+//! ([`sig`]), and a large force per unit in kN (`scale` 1e-3 with the unit in the header).
+//! A p value prints with three decimals, or as "< 0.001" ([`p_value`]).
 
 use crate::stats::Interval;
 
@@ -18,6 +24,115 @@ pub fn ci(v: [f64; 2], p: usize) -> String {
 /// A value and its 95% interval, `value [lo, hi]`, with `p` decimals.
 pub fn iv(v: &Interval, p: usize) -> String {
     format!("{:.p$} {}", v.value, ci(v.ci95, p))
+}
+
+/// `x` in plain notation rounded at decimal place `d` (negative: to tens, hundreds, …); a
+/// value that rounds to zero prints without a minus sign.
+pub fn plain(x: f64, d: i32) -> String {
+    let s = crate::study::derived::rounded(x, d);
+    match s.strip_prefix('-') {
+        Some(rest) if rest.chars().all(|c| c == '0' || c == '.') => rest.to_string(),
+        _ => s,
+    }
+}
+
+/// The decimal place of `n` significant digits of `x` (n − 1 decimals for zero or a
+/// non-finite value).
+pub fn sig_decimals(x: f64, n: i32) -> i32 {
+    if x == 0.0 || !x.is_finite() {
+        return n - 1;
+    }
+    n - 1 - x.abs().log10().floor() as i32
+}
+
+/// `x` with `n` significant digits in plain notation.
+pub fn sig(x: f64, n: i32) -> String {
+    plain(x, sig_decimals(x, n))
+}
+
+/// The decimal place of a value with this 95% interval: two significant digits of the
+/// half-width; four significant digits of `value` when the interval has no width.
+pub fn interval_decimals(value: f64, ci95: [f64; 2]) -> i32 {
+    crate::study::derived::decimals(0.5 * (ci95[1] - ci95[0]).abs(), sig_decimals(value, 4))
+}
+
+/// A value and its 95% interval, `value [lo, hi]`, times `scale` (1e-3 for kN), in plain
+/// notation rounded at two significant digits of the half-width.
+pub fn ivr(v: &Interval, scale: f64) -> String {
+    let (x, lo, hi) = (v.value * scale, v.ci95[0] * scale, v.ci95[1] * scale);
+    let d = interval_decimals(x, [lo, hi]);
+    format!("{} [{}, {}]", plain(x, d), plain(lo, d), plain(hi, d))
+}
+
+/// A matrix as text, one `  [a  b  c]` line a row: every entry with five significant digits
+/// in plain notation (trailing zeros dropped, an exact zero as `0`), columns right-aligned.
+pub fn matrix(m: &[Vec<f64>]) -> String {
+    let cell = |x: f64| {
+        if x == 0.0 {
+            return "0".to_string();
+        }
+        let s = sig(x, 5);
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s
+        }
+    };
+    let cells: Vec<Vec<String>> = m
+        .iter()
+        .map(|r| r.iter().map(|&x| cell(x)).collect())
+        .collect();
+    let cols = cells.iter().map(Vec::len).max().unwrap_or(0);
+    let width: Vec<usize> = (0..cols)
+        .map(|j| {
+            cells
+                .iter()
+                .filter_map(|r| r.get(j))
+                .map(|c| c.chars().count())
+                .max()
+                .unwrap_or(0)
+        })
+        .collect();
+    cells
+        .iter()
+        .map(|r| {
+            let row: Vec<String> = r
+                .iter()
+                .zip(&width)
+                .map(|(c, w)| format!("{c:>w$}"))
+                .collect();
+            format!("  [{}]\n", row.join("  "))
+        })
+        .collect()
+}
+
+/// `x` in scientific notation with `n` significant digits and a superscript power of ten,
+/// "3.2 × 10⁻¹³", for a number too small or too large for plain notation (a solver's
+/// round-off); zero prints as "0".
+pub fn sci(x: f64, n: usize) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return if x == 0.0 { "0".into() } else { x.to_string() };
+    }
+    let e = format!("{:.*e}", n.saturating_sub(1), x);
+    let (mantissa, exp) = e.split_once('e').unwrap_or((&e, "0"));
+    let sup: String = exp
+        .chars()
+        .map(|c| match c {
+            '-' => '⁻',
+            d => ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹']
+                [d.to_digit(10).unwrap_or(0) as usize],
+        })
+        .collect();
+    format!("{mantissa} × 10{sup}")
+}
+
+/// A p value: three decimals, or "< 0.001" below that.
+pub fn p_value(p: f64) -> String {
+    if p < 0.001 {
+        "< 0.001".into()
+    } else {
+        f(p, 3)
+    }
 }
 
 /// Values with `p` decimals, comma-separated.
@@ -61,6 +176,44 @@ mod tests {
         assert_eq!(iv(&v, 2), "1.23 [3.00, 3.30]");
         assert_eq!(list(&[1.0, 2.5], 1), "1.0, 2.5");
         assert_eq!(list(&[], 1), "");
+    }
+
+    #[test]
+    fn plain_numbers_follow_the_interval_or_the_significant_digits() {
+        let v = |value, lo, hi| Interval {
+            value,
+            ci95: [lo, hi],
+        };
+        // Half-width 1076 N/rad = 1.076 kN/rad: two significant digits end at 0.1 kN/rad.
+        assert_eq!(
+            ivr(&v(109058.0, 107982.0, 110134.0), 1e-3),
+            "109.1 [108.0, 110.1]"
+        );
+        // Half-width 387 kN/m: tens; a lower end below zero keeps its sign.
+        assert_eq!(ivr(&v(250.9e3, -136.0e3, 637.9e3), 1e-3), "250 [-140, 640]");
+        // An interval that rounds to zero at one end prints "0.0", not "-0.0".
+        assert_eq!(ivr(&v(1.0887, -0.0444, 2.2218), 1.0), "1.1 [0.0, 2.2]");
+        // No width: four significant digits of the value.
+        assert_eq!(ivr(&v(2.5, 2.5, 2.5), 1.0), "2.500 [2.500, 2.500]");
+        assert_eq!(sig(0.031443, 3), "0.0314");
+        assert_eq!(sig(237880.0, 3), "238000");
+        assert_eq!(sig(0.0, 3), "0.00");
+        assert_eq!(p_value(0.0153), "0.015");
+        assert_eq!(p_value(2.67e-103), "< 0.001");
+        assert_eq!(p_value(1.0), "1.000");
+        assert_eq!(sci(3.2e-13, 2), "3.2 × 10⁻¹³");
+        assert_eq!(sci(6.089e7, 3), "6.09 × 10⁷");
+        assert_eq!(
+            matrix(&[vec![0.0, -27.7778, 7.654e-4], vec![-237880.4, 1.0, -59.974]]),
+            "  [      0  -27.778  0.0007654]\n  [-237880        1    -59.974]\n"
+        );
+        for s in [
+            ivr(&v(1e-7, 0.0, 2e-7), 1.0),
+            sig(6.0e-6, 2),
+            sig(8.256e7, 4),
+        ] {
+            assert!(!s.contains('e'), "{s}");
+        }
     }
 
     #[test]

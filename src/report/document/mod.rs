@@ -2,6 +2,7 @@
 //! figures and listings, written as one self-contained HTML page ([`html`]) and as
 //! Markdown ([`markdown`]).
 
+mod captions;
 mod html;
 mod markdown;
 
@@ -74,7 +75,7 @@ pub struct SortTable {
 pub struct FigureBlock {
     /// File stem (`fig_2c_steer_loaded`).
     pub stem: String,
-    /// Caption ("Figure 2c.1 (loaded): ...").
+    /// Caption: the figure's number and how to read it (`captions`), not its title.
     pub caption: String,
     /// The SVG document.
     #[serde(skip)]
@@ -168,11 +169,12 @@ impl Document {
     }
 }
 
-/// Adds a figure; its SVG is rendered by [`render_figures`] once every section is built.
+/// Adds a figure with its caption; its SVG is rendered by [`render_figures`] once every
+/// section is built. A figure without a caption in `captions` is an error.
 pub fn fig(sec: &mut Section, figure: Figure) -> Result<()> {
     sec.fig(FigureBlock {
         stem: figure.stem.clone(),
-        caption: figure.caption(),
+        caption: captions::caption(&figure)?,
         svg: String::new(),
         figure,
     });

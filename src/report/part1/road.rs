@@ -23,7 +23,7 @@ pub fn road_psd(p1: &Part1) -> Result<Section> {
             "track",
             "slope, 95%",
             "−2 slope",
-            "Gd(n0) [1e-6 m³]",
+            "Gd(n0) [10⁻⁶ m³]",
             "ISO 8608 class",
             "IRI [m/km]",
             "RMS [mm]",

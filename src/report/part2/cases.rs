@@ -1,7 +1,7 @@
 //! 2all: every case side by side, one row per case of the study, sortable in the page.
 
 use crate::report::document::{Section, SortTable};
-use crate::report::text::{f, iv};
+use crate::report::text::{f, ivr};
 use crate::study::verdict::Steer;
 
 /// Every case side by side: Table 2all.1, sortable in the page.
@@ -27,16 +27,13 @@ pub fn case_table(rows: &[crate::study::summary::CaseRow], links: &[Option<Strin
                 r.case.clone(),
                 format!("{} / {}", f(r.axle_masses[0], 1), f(r.axle_masses[1], 1)),
                 f(r.a, 3),
-                iv(&r.c1, 0),
-                iv(&r.c2, 0),
-                iv(&r.understeer_gradient_deg_per_g, 3),
+                ivr(&r.c1, 1e-3),
+                ivr(&r.c2, 1e-3),
+                ivr(&r.understeer_gradient_deg_per_g, 1.0),
                 r.verdict.word().to_string(),
                 r.special_speed_kmh.map_or("–".into(), |v| f(v, 0)),
-                iv(&r.izz, 0),
-                format!(
-                    "{:.3e} [{:.3e}, {:.3e}]",
-                    r.k.value, r.k.ci95[0], r.k.ci95[1]
-                ),
+                ivr(&r.izz, 1.0),
+                ivr(&r.k, 1e-3),
                 f(r.jturn_ay_fit_percent, 1),
                 format!(
                     "{} / {}",
@@ -53,13 +50,13 @@ pub fn case_table(rows: &[crate::study::summary::CaseRow], links: &[Option<Strin
             "case",
             "front / rear axle mass [kg]",
             "a [m]",
-            "C1 [N/rad]",
-            "C2 [N/rad]",
+            "C1 [kN/rad]",
+            "C2 [kN/rad]",
             "η [deg/g]",
             "verdict",
             "characteristic / critical speed [km/h]",
             "Izz [kg m²]",
-            "k [N/m]",
+            "k [kN/m]",
             "J-turn a_y fit [%]",
             "lane change a_y fit, linear / nonlinear [%]",
             "lane change peak a_y [m/s²]",
@@ -134,7 +131,16 @@ mod tests {
         assert_eq!(t.rows.len(), 3);
         assert_eq!(t.rows[0].len(), t.head.len());
         assert_eq!(t.rows[2][6], "oversteer");
-        assert_eq!(t.rows[0][3], "100000 [90000, 110000]");
+        // C1 = 100 kN/rad ± 10%: plain kN/rad, rounded where two significant digits of the
+        // half-width (10 kN/rad) end; k likewise in kN/m.
+        assert_eq!(t.rows[0][3], "100 [90, 110]");
+        assert_eq!(t.rows[0][9], "200 [180, 220]");
+        let e_notation = |c: &str| {
+            c.as_bytes()
+                .windows(2)
+                .any(|w| w[0].is_ascii_digit() && w[1] == b'e')
+        };
+        assert!(!t.rows.iter().flatten().any(|c| e_notation(c)));
         assert_eq!(t.rows[0][7], "–");
     }
 }

@@ -62,7 +62,7 @@ pub fn gof_rows(cases: &[CaseStudy], pick: fn(&CaseStudy) -> &Formulation) -> Ve
             )
         }),
         row("QP vs argmin", cases, |c| {
-            format!("{:.1e}", pick(c).qp_argmin_difference)
+            crate::report::text::sci(pick(c).qp_argmin_difference, 2)
         }),
     ]
 }
@@ -202,7 +202,7 @@ pub fn understeer(s: &Part2, head: &[&str]) -> Section {
                 iv(&c.cornering.chosen().understeer_gradient_deg_per_g, 3)
             }),
             row("η [rad/(m/s²)]", cases, |c| {
-                format!("{:.3e}", c.cornering.chosen().understeer_gradient.value)
+                crate::report::text::sig(c.cornering.chosen().understeer_gradient.value, 4)
             }),
             row("verdict", cases, |c| c.cornering.verdict.word().to_string()),
             row("characteristic / critical speed [km/h]", cases, |c| {

@@ -8,7 +8,7 @@ use crate::ident::frf_roll::{FrfModel, ParamStatus};
 use crate::model::single_track_roll::GivenSource;
 use crate::plot;
 use crate::report::document::{fig, Section};
-use crate::report::text::{ci, f, fill, iv};
+use crate::report::text::{ci, f, fill, interval_decimals, iv, ivr, p_value, plain, sig};
 use crate::study::all::CaseStudy;
 use crate::study::relaxation::{Cause, Relaxation};
 
@@ -42,15 +42,7 @@ pub fn frf(s: &Part2, head: &[&str]) -> Result<[Section; 3]> {
         let mut t = format!("{} at {} m/s:\n", c.frf.case, f(m.speed_ms, 2));
         for (n, mm) in [("A", &m.a), ("B", &m.b), ("C", &m.c), ("D", &m.d)] {
             t.push_str(&format!("{n} =\n"));
-            for r in mm.iter() {
-                t.push_str(&format!(
-                    "  [{}]\n",
-                    r.iter()
-                        .map(|v| format!("{v:>12.4e}"))
-                        .collect::<Vec<_>>()
-                        .join(" ")
-                ));
-            }
+            t.push_str(&crate::report::text::matrix(mm));
         }
         s2g.pre(t.trim_end());
         for w in &c.frf.warnings {
@@ -129,9 +121,9 @@ fn transfer_functions(s: &Part2, head: &[&str]) -> Section {
             }),
             row("reduced χ², runs test p (2-state)", cases, |c| {
                 format!(
-                    "{}, {:.1e}",
+                    "{}, {}",
                     f(c.frf.result.reduced_chi2[0], 2),
-                    c.frf.result.runs_test_p[0]
+                    p_value(c.frf.result.runs_test_p[0])
                 )
             }),
             row("band: points, Hz", cases, |c| {
@@ -179,13 +171,15 @@ fn relaxation_table(cases: &[CaseStudy], head: &[&str]) -> Section {
         "Table 2h.1: relaxation fit",
         head,
         vec![
-            row("k, default 95% [N/m]", cases, |c| {
-                let k = c.frf.k();
-                format!("{:.3e} [{:.3e}, {:.3e}]", k.value, k.ci95[0], k.ci95[1])
-            }),
-            row("k noise-only 95% [N/m]", cases, |c| {
+            row("k, default 95% [kN/m]", cases, |c| ivr(&c.frf.k(), 1e-3)),
+            row("k noise-only 95% [kN/m]", cases, |c| {
                 let k = c.frf.k_u.noise;
-                format!("[{:.3e}, {:.3e}]", k.ci95[0], k.ci95[1])
+                let d = interval_decimals(1e-3 * k.value, k.ci95.map(|x| 1e-3 * x));
+                format!(
+                    "[{}, {}]",
+                    plain(1e-3 * k.ci95[0], d),
+                    plain(1e-3 * k.ci95[1], d)
+                )
             }),
             row("Izz with relaxation, default 95% [kg m²]", cases, |c| {
                 iv(&c.frf.izz_relaxed(), 0)
@@ -198,9 +192,9 @@ fn relaxation_table(cases: &[CaseStudy], head: &[&str]) -> Section {
             }),
             row("reduced χ², runs test p (relaxation)", cases, |c| {
                 format!(
-                    "{}, {:.1e}",
+                    "{}, {}",
                     f(c.frf.result.reduced_chi2[1], 2),
-                    c.frf.result.runs_test_p[1]
+                    p_value(c.frf.result.runs_test_p[1])
                 )
             }),
             row("adequacy", cases, |c| {
@@ -237,9 +231,9 @@ fn relaxation_table(cases: &[CaseStudy], head: &[&str]) -> Section {
             }),
             row("F-test: F, p", cases, |c| {
                 format!(
-                    "{}, {:.2e}",
+                    "{}, {}",
                     f(c.frf.result.f_statistic, 1),
-                    c.frf.result.f_test_p
+                    p_value(c.frf.result.f_test_p)
                 )
             }),
         ],
@@ -330,7 +324,7 @@ fn model_comparison(s2h: &mut Section, cases: &[CaseStudy], head: &[&str]) {
             &format!("F-test {} → {}: F, p", a.name(), b.name()),
             cases,
             |c| match c.frf.comparison.test(a, b) {
-                Some(t) => format!("{}, {:.1e}", f(t.f, 1), t.p),
+                Some(t) => format!("{}, {}", f(t.f, 1), p_value(t.p)),
                 None => "-".into(),
             },
         ));
@@ -344,14 +338,18 @@ fn model_comparison(s2h: &mut Section, cases: &[CaseStudy], head: &[&str]) {
                 match r.params.iter().find(|p| p.name == name) {
                     Some(p) => match (p.status, p.ci95) {
                         (ParamStatus::Estimated, Some(v)) => {
-                            format!("{:.3e} [{:.3e}, {:.3e}] {}", p.value, v[0], v[1], p.unit)
+                            let iv = crate::stats::Interval {
+                                value: p.value,
+                                ci95: v,
+                            };
+                            format!("{} {}", ivr(&iv, 1.0), p.unit)
                         }
-                        (ParamStatus::Estimated, None) => format!("{:.3e} {}", p.value, p.unit),
+                        (ParamStatus::Estimated, None) => format!("{} {}", sig(p.value, 4), p.unit),
                         (ParamStatus::AtBound, _) => "at its bound: not measurable".into(),
                         (ParamStatus::NotIdentifiable, _) => "fixed / not identifiable".into(),
                         (ParamStatus::NotMeasurable, _) => "not measurable from these data".into(),
                         (ParamStatus::Given, _) | (ParamStatus::SteadyState, _) => {
-                            format!("{:.3e} {} (held)", p.value, p.unit)
+                            format!("{} {} (held)", sig(p.value, 4), p.unit)
                         }
                     },
                     None => "-".into(),

@@ -26,18 +26,9 @@ pub fn timedomain(s: &Part2) -> Section {
         ],
     ));
     let mut rows = Vec::new();
-    let iv = |u: &crate::ident::Uncertain, sci: bool| {
-        let d = &u.default;
-        if sci {
-            format!("{:.3e} [{:.3e}, {:.3e}]", d.value, d.ci95[0], d.ci95[1])
-        } else {
-            format!(
-                "{} [{}, {}]",
-                f(d.value, 0),
-                f(d.ci95[0], 0),
-                f(d.ci95[1], 0)
-            )
-        }
+    // Plain numbers rounded at two significant digits of the half-width; k in kN/m.
+    let iv = |u: &crate::ident::Uncertain, kilo: bool| {
+        crate::report::text::ivr(&u.default, if kilo { 1e-3 } else { 1.0 })
     };
     for c in s.cases {
         for fit in &c.timedomain.fits {
@@ -60,7 +51,7 @@ pub fn timedomain(s: &Part2) -> Section {
             "case",
             "test",
             "Izz [kg m²]",
-            "k [N/m]",
+            "k [kN/m]",
             "sensor offsets",
             "sandwich bandwidth [samples]",
         ],

@@ -3,6 +3,7 @@
 
 use super::Part2;
 use crate::report::document::Section;
+use crate::report::text::{interval_decimals, plain, sig_decimals};
 use crate::stats::Interval;
 use crate::study::verdict::TruthCover;
 
@@ -60,65 +61,100 @@ fn truth_rows(s: &Part2) -> Vec<Vec<String>> {
         let inside = |v: &Interval, t: f64| TruthCover::of(v.ci95, t).word();
         let held = c.frf.stiffness.source.short();
         let izz_name = format!("Izz (relaxation model, {held} C) [kg m²]");
-        let k_name = format!("k ({held} C) [N/m]");
-        for (name, v, truth) in [
-            ("C1, secant of 2c [N/rad]", ch.c1, tr.c1),
-            ("C2, secant of 2c [N/rad]", ch.c2, tr.c2),
-            ("C1, small-signal [N/rad]", c.axle.small_signal[0], tr.c1),
-            ("C2, small-signal [N/rad]", c.axle.small_signal[1], tr.c2),
-            (izz_name.as_str(), c.frf.izz_relaxed(), tr.izz),
-            (k_name.as_str(), c.frf.k(), tr.k),
+        let k_name = format!("k ({held} C) [kN/m]");
+        // Plain numbers in the unit of the row (kN for the stiffnesses, mrad for the angle
+        // offsets), rounded where two significant digits of the interval's half-width end;
+        // the truth at the same decimal place, so the two columns compare digit by digit.
+        for (name, v, truth, scale) in [
+            ("C1, secant of 2c [kN/rad]", ch.c1, tr.c1, 1e-3),
+            ("C2, secant of 2c [kN/rad]", ch.c2, tr.c2, 1e-3),
+            (
+                "C1, small-signal [kN/rad]",
+                c.axle.small_signal[0],
+                tr.c1,
+                1e-3,
+            ),
+            (
+                "C2, small-signal [kN/rad]",
+                c.axle.small_signal[1],
+                tr.c2,
+                1e-3,
+            ),
+            (izz_name.as_str(), c.frf.izz_relaxed(), tr.izz, 1.0),
+            (k_name.as_str(), c.frf.k(), tr.k, 1e-3),
         ] {
+            let [lo, hi] = v.ci95.map(|x| x * scale);
+            let d = interval_decimals(v.value * scale, [lo, hi]);
             rows.push(vec![
                 c.cornering.case.clone(),
                 name.to_string(),
-                format!("{:.4e}", v.value),
-                format!("[{:.4e}, {:.4e}]", v.ci95[0], v.ci95[1]),
-                format!("{truth:.4e}"),
+                plain(v.value * scale, d),
+                format!("[{}, {}]", plain(lo, d), plain(hi, d)),
+                plain(truth * scale, d),
                 dev(v.value, truth),
                 inside(&v, truth).into(),
             ]);
         }
         // The sensor offsets: 2c's free intercepts (with intervals) and the zeros of the
-        // J-turn's straight lead-in (2j), against the offsets the proving ground added.
+        // J-turn's straight lead-in (2j), against the offsets the proving ground added; angles
+        // and yaw velocity in mrad (scale 1e3).
         let off = |k: &str| tr.sensor_offsets.get(k).copied();
-        let mut offset_rows: Vec<(&str, f64, Option<Interval>, Option<f64>)> = Vec::new();
+        let mut offset_rows: Vec<(&str, f64, Option<Interval>, Option<f64>, f64)> = Vec::new();
         if let Some(o) = ch.steer_offset {
             offset_rows.push((
-                "δ_s offset, 2c intercept [rad]",
+                "δ_s offset, 2c intercept [mrad]",
                 o.value,
                 Some(o),
                 off("delta_s"),
+                1e3,
             ));
         }
         if let Some(o) = ch.beta_offset {
             offset_rows.push((
-                "β offset, 2c intercept [rad]",
+                "β offset, 2c intercept [mrad]",
                 o.value,
                 Some(o),
                 off("beta"),
+                1e3,
             ));
         }
         if let Some(z) = c.jturn.zeros {
             offset_rows.push((
-                "δ_s zero, J-turn lead-in [rad]",
+                "δ_s zero, J-turn lead-in [mrad]",
                 z.delta_s,
                 None,
                 off("delta_s"),
+                1e3,
             ));
-            offset_rows.push(("a_y zero, J-turn lead-in [m/s²]", z.ay, None, off("ay")));
-            offset_rows.push(("r zero, J-turn lead-in [rad/s]", z.r, None, off("r")));
+            offset_rows.push((
+                "a_y zero, J-turn lead-in [m/s²]",
+                z.ay,
+                None,
+                off("ay"),
+                1.0,
+            ));
+            offset_rows.push(("r zero, J-turn lead-in [mrad/s]", z.r, None, off("r"), 1e3));
         }
-        for (name, value, iv95, truth) in offset_rows {
+        for (name, value, iv95, truth, scale) in offset_rows {
             let Some(truth) = truth else { continue };
+            // With an interval: its half-width sets the digits; without: three significant
+            // digits of the estimate.
+            let d = match iv95 {
+                Some(v) => interval_decimals(value * scale, v.ci95.map(|x| x * scale)),
+                None => sig_decimals(value * scale, 3),
+            };
             rows.push(vec![
                 c.cornering.case.clone(),
                 name.to_string(),
-                format!("{value:.4e}"),
+                plain(value * scale, d),
                 iv95.map_or("–".into(), |v| {
-                    format!("[{:.4e}, {:.4e}]", v.ci95[0], v.ci95[1])
+                    format!(
+                        "[{}, {}]",
+                        plain(v.ci95[0] * scale, d),
+                        plain(v.ci95[1] * scale, d)
+                    )
                 }),
-                format!("{truth:.4e}"),
+                plain(truth * scale, d),
                 if truth != 0.0 {
                     dev(value, truth)
                 } else {

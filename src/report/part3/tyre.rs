@@ -61,7 +61,7 @@ pub fn part3(t: &TyreStudy, doc: &mut Document) -> Result<()> {
     s3c.p(fill(
         include_str!("pure_slip.md"),
         &[
-            ("c_p", &format!("{:.3e}", bp.c_p)),
+            ("c_p_kn", &f(bp.c_p / 1e3, 0)),
             ("mu", &bp.mu.to_string()),
             ("fz", &fz.to_string()),
             ("slip_stiffness_kn", &f(t.slip_stiffness / 1e3, 1)),
