@@ -88,7 +88,7 @@ const READINGS: [(&str, &str); 27] = [
     ),
     (
         "fig_3a_contact_length",
-        "The brush tyre's contact half-length against vertical load, computed from the contact-length formula of 3a (a model curve, not a measurement): steep at small loads, where the square-root term dominates, and close to linear beyond.",
+        "How long the brush tyre's contact patch is at each wheel load, from the formula of 3a (a model curve, not a measurement): steep at small loads, where the square-root term dominates, and close to linear beyond.",
     ),
     (
         "fig_3c_fx_kappa",
