@@ -49,6 +49,10 @@ pub fn truth(s: &Part2) -> Section {
     t
 }
 
+/// A sensor-offset row of Table 2+.1: name, estimate, its interval (if any), the truth (if
+/// recorded) and the display scale (1e3 for mrad).
+type OffsetRow<'a> = (&'a str, f64, Option<Interval>, Option<f64>, f64);
+
 /// The rows of Table 2+.1: every case's identified values and offsets against the truth.
 fn truth_rows(s: &Part2) -> Vec<Vec<String>> {
     let mut rows = Vec::new();
@@ -99,7 +103,7 @@ fn truth_rows(s: &Part2) -> Vec<Vec<String>> {
         // J-turn's straight lead-in (2j), against the offsets the proving ground added; angles
         // and yaw velocity in mrad (scale 1e3).
         let off = |k: &str| tr.sensor_offsets.get(k).copied();
-        let mut offset_rows: Vec<(&str, f64, Option<Interval>, Option<f64>, f64)> = Vec::new();
+        let mut offset_rows: Vec<OffsetRow> = Vec::new();
         if let Some(o) = ch.steer_offset {
             offset_rows.push((
                 "δ_s offset, 2c intercept [mrad]",
