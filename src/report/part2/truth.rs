@@ -50,7 +50,7 @@ pub fn truth(s: &Part2) -> Section {
 }
 
 /// A sensor-offset row of Table 2+.1: name, estimate, its interval (if any), the truth (if
-/// recorded) and the display scale (1e3 for mrad).
+/// recorded) and the display scale.
 type OffsetRow<'a> = (&'a str, f64, Option<Interval>, Option<f64>, f64);
 
 /// The rows of Table 2+.1: every case's identified values and offsets against the truth.
@@ -66,8 +66,7 @@ fn truth_rows(s: &Part2) -> Vec<Vec<String>> {
         let held = c.frf.stiffness.source.short();
         let izz_name = format!("Izz (relaxation model, {held} C) [kg m²]");
         let k_name = format!("k ({held} C) [kN/m]");
-        // Plain numbers in the unit of the row (kN for the stiffnesses, mrad for the angle
-        // offsets), rounded where two significant digits of the interval's half-width end;
+        // Plain numbers in the unit of the row (kN for the stiffnesses), rounded where two significant digits of the interval's half-width end;
         // the truth at the same decimal place, so the two columns compare digit by digit.
         for (name, v, truth, scale) in [
             ("C1, secant of 2c [kN/rad]", ch.c1, tr.c1, 1e-3),
@@ -100,35 +99,35 @@ fn truth_rows(s: &Part2) -> Vec<Vec<String>> {
             ]);
         }
         // The sensor offsets: 2c's free intercepts (with intervals) and the zeros of the
-        // J-turn's straight lead-in (2j), against the offsets the proving ground added; angles
-        // and yaw velocity in mrad (scale 1e3).
+        // J-turn's straight lead-in (2j), against the offsets the proving ground added, in SI
+        // units (scale 1).
         let off = |k: &str| tr.sensor_offsets.get(k).copied();
         let mut offset_rows: Vec<OffsetRow> = Vec::new();
         if let Some(o) = ch.steer_offset {
             offset_rows.push((
-                "δ_s offset, 2c intercept [mrad]",
+                "δ_s offset, 2c intercept [rad]",
                 o.value,
                 Some(o),
                 off("delta_s"),
-                1e3,
+                1.0,
             ));
         }
         if let Some(o) = ch.beta_offset {
             offset_rows.push((
-                "β offset, 2c intercept [mrad]",
+                "β offset, 2c intercept [rad]",
                 o.value,
                 Some(o),
                 off("beta"),
-                1e3,
+                1.0,
             ));
         }
         if let Some(z) = c.jturn.zeros {
             offset_rows.push((
-                "δ_s zero, J-turn lead-in [mrad]",
+                "δ_s zero, J-turn lead-in [rad]",
                 z.delta_s,
                 None,
                 off("delta_s"),
-                1e3,
+                1.0,
             ));
             offset_rows.push((
                 "a_y zero, J-turn lead-in [m/s²]",
@@ -137,7 +136,7 @@ fn truth_rows(s: &Part2) -> Vec<Vec<String>> {
                 off("ay"),
                 1.0,
             ));
-            offset_rows.push(("r zero, J-turn lead-in [mrad/s]", z.r, None, off("r"), 1e3));
+            offset_rows.push(("r zero, J-turn lead-in [rad/s]", z.r, None, off("r"), 1.0));
         }
         for (name, value, iv95, truth, scale) in offset_rows {
             let Some(truth) = truth else { continue };
