@@ -83,6 +83,9 @@ pub fn relaxation_verdict(s: &FrfStudy) -> &'static str {
         Relaxation::NotRelaxation(Cause::LagShape) => {
             "not tyre relaxation: the lag has another shape, which neither relaxation nor the roll model explains"
         }
+        Relaxation::NotRelaxation(Cause::Delay) => {
+            "not tyre relaxation: a constant delay between δ_s and a_y, r explains the lag"
+        }
         Relaxation::NotRelaxation(Cause::ImplausibleLengths) => {
             "not tyre relaxation: the relaxation lengths are not a tyre's"
         }
@@ -333,6 +336,9 @@ pub struct EigenArgs {
     /// Do not write the figure.
     #[arg(long)]
     pub no_figures: bool,
+    /// Use a `[relaxation]` whose fit did not converge (`converged = false`) as it stands.
+    #[arg(long)]
+    pub unconverged: bool,
 }
 
 /// A clap value parser for a speed of the eigenvalue table, in its plausible range.
@@ -438,7 +444,7 @@ pub fn eigen_exec(g: &Globals, a: EigenArgs) -> Result<Output> {
     let (_, cases) = folder.cases(&a.case, a.case.is_empty())?;
     let models = cases
         .iter()
-        .map(|c| CaseModels::from_fit(&folder.fit_path(&c.case), &c.case))
+        .map(|c| CaseModels::from_fit_allowing(&folder.fit_path(&c.case), &c.case, a.unconverged))
         .collect::<Result<Vec<_>>>()?;
     let e = dynamics::eigen(&models, &a.speeds)?;
     if !a.no_figures {

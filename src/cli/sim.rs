@@ -57,6 +57,9 @@ pub struct SimArgs {
     /// Do not write figures.
     #[arg(long)]
     pub no_figures: bool,
+    /// Use a `[relaxation]` whose fit did not converge (`converged = false`) as it stands.
+    #[arg(long)]
+    pub unconverged: bool,
 }
 
 /// The models a simulation runs.
@@ -336,7 +339,7 @@ pub fn exec(g: &Globals, a: Args) -> Result<Output> {
         .params
         .clone()
         .unwrap_or_else(|| folder.fit_path(&args.case));
-    let models = CaseModels::from_fit(&fit, &args.case)?;
+    let models = CaseModels::from_fit_allowing(&fit, &args.case, args.unconverged)?;
     let speed = args.speed.unwrap_or(SpeedChoice::Default);
     let res = manoeuvres::run(&folder, &vf, &models, which, speed)?;
     let linear = matches!(args.model, ModelChoice::Linear | ModelChoice::All);

@@ -14,6 +14,9 @@
 //! The band is where the coherence of both outputs is at least the threshold (0.8) within
 //! 0.1-3 Hz by default.
 //!
+//! Beside them, the same models with a constant delay of δ_s against a_y, r are fitted
+//! ([`crate::ident::frf_delay`]), so that a delay is not read as tyre relaxation.
+//!
 //! The nested models are compared by the F-test F = ((S₁ − S₂)/1)/(S₂/(n − 2)) on the
 //! weighted residual sums S; a k at its upper bound (σ below a millimetre) means the data
 //! carry no measurable tyre lag, and is reported as such.
@@ -273,6 +276,9 @@ pub struct FrfResult {
     /// most [`CHI2_TOO_LARGE`] or unstructured residuals), or leaving at most
     /// [`LAG_SHARE_MAX`] of the misfit beyond it.
     pub relaxation_explains: bool,
+    /// The rigid and relaxation models with a constant delay of δ_s against a_y, r
+    /// ([`crate::ident::frf_delay`]): the adequacy check that tells a delay from a tyre lag.
+    pub delay: crate::ident::frf_delay::DelayComparison,
     /// Warnings, worded in `study::wording`.
     pub warnings: Vec<FrfWarning>,
 }
@@ -383,6 +389,7 @@ pub fn fit(d: &FrfData, base: Params, u: f64, band: Band, what: &str) -> Result<
     let relax = lsq::solve(&p2, &[yaw.values()[0], k0], &[IZZ_BOUNDS, K_BOUNDS], what)?;
     let rv = relax.values();
     let relax_metrics = metrics(&p2, &rv);
+    let delay = crate::ident::frf_delay::compare(d, &idx, base, u, [&yaw, &relax], what)?;
     let r1 = p1.residuals(&yaw.values());
     let r2 = p2.residuals(&rv);
     let n = r2.len();
@@ -492,6 +499,7 @@ pub fn fit(d: &FrfData, base: Params, u: f64, band: Band, what: &str) -> Result<
         remainder,
         not_relaxation,
         relaxation_explains: explains,
+        delay,
         warnings,
     })
 }

@@ -16,7 +16,24 @@
 //! for a rank-deficient or ill-conditioned JᵀJ, intervals wider than the estimate, and a
 //! parameter at a bound.
 //!
-//! Caps: each solver runs at most 60 iterations, and one fit at most [`SOLVE_TIME_CAP`] of
+//! Where both Gauss-Newton variants fail (a singular JᵀJ: "Non-invertible matrix") or end
+//! above their starting cost, a damped Levenberg-Marquardt step takes over from the start
+//! ([`levenberg_marquardt`]): with Marquardt's scaling D = diag(JᵀJ) it solves
+//!
+//! ```text
+//!   (JᵀJ + λ D) δ = −Jᵀr,   ρ = (c(θ) − c(θ + δ)) / (−Jᵀr·δ − ½ δᵀJᵀJ δ),   c = ½‖r‖²
+//! ```
+//!
+//! accepting the step when the gain ratio ρ > 10⁻⁴ (then λ ← λ·max(⅓, 1 − (2ρ − 1)³)),
+//! else λ ← λ·ν, ν ← 2ν (Nielsen's update). λ D is positive definite wherever a column of
+//! J is non-zero, so a singular Gauss-Newton system does not end the fit. It stops on a
+//! relative cost change below 10⁻¹⁴, a step below 10⁻¹² of ‖θ‖, or a scaled gradient
+//! max_k |Jᵀr|_k / √((JᵀJ)_kk · 2c) below 10⁻¹⁰ (the cosine of r with each column of J,
+//! scale-free); a Jacobian that is zero at the start gives no direction and is a failure.
+//! [`set_method`] makes every fit use it alone, to compare the solvers on the same fits.
+//!
+//! Caps: each solver runs at most 60 iterations (the damped one 200 steps, rejected ones
+//! counted), and one fit at most [`SOLVE_TIME_CAP`] of
 //! wall-clock time (argmin's line search has no iteration limit of its own, and on absurd
 //! inputs it can backtrack for ever): past it every residual evaluation fails, the solvers
 //! stop, and [`solve`] returns a one-line error naming the data.
@@ -272,6 +289,137 @@ impl<S: State<Param = DVector<f64>>> BestOf for S {
     }
 }
 
+/// Which solver [`solve`] uses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Method {
+    /// Gauss-Newton, then with line search, then the damped step where both fail (default).
+    GaussNewtonFirst,
+    /// The damped (Levenberg-Marquardt) step alone.
+    Damped,
+}
+
+static METHOD: std::sync::atomic::AtomicU8 = std::sync::atomic::AtomicU8::new(0);
+
+/// Sets the solver of every later fit in this process (default
+/// [`Method::GaussNewtonFirst`]): for comparing the solvers on the same fits.
+pub fn set_method(m: Method) {
+    METHOD.store(
+        u8::from(m == Method::Damped),
+        std::sync::atomic::Ordering::SeqCst,
+    );
+}
+
+/// The solver in use ([`set_method`]).
+pub fn method() -> Method {
+    if METHOD.load(std::sync::atomic::Ordering::SeqCst) == 1 {
+        Method::Damped
+    } else {
+        Method::GaussNewtonFirst
+    }
+}
+
+/// Largest number of damped steps (accepted and rejected) of [`levenberg_marquardt`].
+pub const LM_MAX_STEPS: u64 = 200;
+
+/// How [`levenberg_marquardt`] ended.
+struct LmEnd {
+    theta: DVector<f64>,
+    steps: u64,
+    /// Met a stopping criterion (not the step cap).
+    converged: bool,
+    why: String,
+}
+
+/// The damped least-squares minimisation of ½‖r(θ)‖² from `th0` (module docs).
+fn levenberg_marquardt(
+    b: &Bounded,
+    th0: &DVector<f64>,
+) -> std::result::Result<LmEnd, argmin::core::Error> {
+    let mut th = th0.clone();
+    let mut r = b.apply(&th)?;
+    let mut c = 0.5 * r.norm_squared();
+    let mut j = Jacobian::jacobian(b, &th)?;
+    if j.iter().all(|v| *v == 0.0) {
+        return Err(argmin::core::Error::msg(
+            "the Jacobian is zero at the start: no direction to move",
+        ));
+    }
+    let (mut lambda, mut nu) = (1e-3, 2.0);
+    let n = th.len();
+    let mut steps = 0;
+    while steps < LM_MAX_STEPS {
+        let a = j.transpose() * &j;
+        let g = j.transpose() * &r;
+        let dmax = (0..n).map(|k| a[(k, k)]).fold(0.0, f64::max);
+        // Scaled gradient: the cosine of r with each column of J.
+        let cos = (0..n)
+            .map(|k| g[k].abs() / (a[(k, k)] * 2.0 * c).sqrt().max(1e-300))
+            .fold(0.0, f64::max);
+        if cos <= 1e-10 || c == 0.0 {
+            return Ok(LmEnd {
+                theta: th,
+                steps,
+                converged: true,
+                why: "gradient orthogonal to the residuals".into(),
+            });
+        }
+        steps += 1;
+        let mut m = a.clone();
+        for k in 0..n {
+            m[(k, k)] += lambda * a[(k, k)].max(1e-12 * dmax).max(1e-300);
+        }
+        let Some(delta) = m.cholesky().map(|ch| ch.solve(&(-&g))) else {
+            lambda *= nu;
+            nu *= 2.0;
+            continue;
+        };
+        let pred = -g.dot(&delta) - 0.5 * (delta.transpose() * &a * &delta)[(0, 0)];
+        let tn = &th + &delta;
+        let rn = b.apply(&tn)?;
+        let cn = 0.5 * rn.norm_squared();
+        let rho = if pred > 0.0 { (c - cn) / pred } else { -1.0 };
+        if rho > 1e-4 && cn.is_finite() {
+            let small_step = delta.norm() <= 1e-12 * (th.norm() + 1e-12);
+            let small_change = c - cn <= 1e-14 * c;
+            th = tn;
+            r = rn;
+            c = cn;
+            lambda *= (1.0 - (2.0 * rho - 1.0).powi(3)).max(1.0 / 3.0);
+            nu = 2.0;
+            if small_step || small_change {
+                return Ok(LmEnd {
+                    theta: th,
+                    steps,
+                    converged: true,
+                    why: if small_step {
+                        "step below 1e-12 of the parameters".into()
+                    } else {
+                        "relative cost change below 1e-14".into()
+                    },
+                });
+            }
+            j = Jacobian::jacobian(b, &th)?;
+        } else {
+            lambda *= nu;
+            nu *= 2.0;
+            if lambda > 1e16 {
+                return Ok(LmEnd {
+                    theta: th,
+                    steps,
+                    converged: true,
+                    why: "no downhill step left at the largest damping".into(),
+                });
+            }
+        }
+    }
+    Ok(LmEnd {
+        theta: th,
+        steps,
+        converged: false,
+        why: format!("{LM_MAX_STEPS} damped steps without meeting a stopping criterion"),
+    })
+}
+
 /// Minimises the problem from `p0` within `bounds` (lo < hi; positive bounds are searched on
 /// a log scale). `what` names the data in errors.
 pub fn solve(
@@ -334,24 +482,27 @@ pub fn solve_within(
             .map(|r| 0.5 * r.norm_squared())
             .unwrap_or(f64::INFINITY)
     };
-    let solver = GaussNewton::<f64>::new()
-        .with_tolerance(tol)
-        .map_err(|e| Error::Internal(format!("argmin: {e}")))?;
-    let plain = Executor::new(b, solver)
-        .configure(|s| s.param(th0.clone()).max_iters(60))
-        .run();
-    let mut failure = None;
+    let damped_only = method() == Method::Damped;
     let mut candidates = Vec::new();
     let mut why_plain = String::new();
-    match plain {
-        Ok(r) => {
-            let (t, i, why) = best(r.state());
-            candidates.push((cost_of(&t), t, i, why));
+    let mut why_ls = String::new();
+    if !damped_only {
+        let solver = GaussNewton::<f64>::new()
+            .with_tolerance(tol)
+            .map_err(|e| Error::Internal(format!("argmin: {e}")))?;
+        match Executor::new(b, solver)
+            .configure(|s| s.param(th0.clone()).max_iters(60))
+            .run()
+        {
+            Ok(r) => {
+                let (t, i, why) = best(r.state());
+                candidates.push((cost_of(&t), t, i, why));
+            }
+            Err(e) => why_plain = e.to_string(),
         }
-        Err(e) => why_plain = e.to_string(),
     }
     let plain_ok = candidates.first().is_some_and(|c| c.0 <= cost0);
-    if !plain_ok {
+    if !damped_only && !plain_ok {
         let ls = BacktrackingLineSearch::new(
             ArmijoCondition::new(1e-4).map_err(|e| Error::Internal(format!("argmin: {e}")))?,
         );
@@ -375,11 +526,45 @@ pub fn solve_within(
                     ),
                 ));
             }
+            Err(e) => why_ls = e.to_string(),
+        }
+    }
+    // The damped step where neither Gauss-Newton variant reached a cost at or below the
+    // start (module docs).
+    let mut failure = None;
+    let mut capped = None;
+    if !candidates.iter().any(|c| c.0 <= cost0) {
+        let gn = if damped_only {
+            String::new()
+        } else {
+            format!(
+                "; Gauss-Newton: {}; with line search: {}",
+                if why_plain.is_empty() {
+                    "ended above its start"
+                } else {
+                    &why_plain
+                },
+                if why_ls.is_empty() {
+                    "ended above its start"
+                } else {
+                    &why_ls
+                }
+            )
+        };
+        match levenberg_marquardt(&fresh(), &th0) {
+            Ok(end) => {
+                if !end.converged {
+                    capped = Some(FitWarning::StepCap { steps: end.steps });
+                }
+                let why = format!("{} (damped least squares{gn})", end.why);
+                candidates.push((cost_of(&end.theta), end.theta, end.steps, why));
+            }
             Err(e) => {
                 if candidates.is_empty() {
                     failure = Some(FitWarning::SolverFailed {
                         plain: why_plain.clone(),
-                        line_search: e.to_string(),
+                        line_search: why_ls.clone(),
+                        damped: e.to_string(),
                     });
                 }
             }
@@ -402,7 +587,7 @@ pub fn solve_within(
     };
     let p = mapper.to_p(th.as_slice());
     let mut r = finish(prob, &p, bounds, iterations, termination, what)?;
-    if let Some(f) = failure {
+    if let Some(f) = failure.or(capped) {
         r.converged = false;
         r.warnings.insert(0, f);
     }
@@ -708,6 +893,80 @@ mod tests {
             )),
             "{w:?}"
         );
+    }
+
+    /// r_i = a·b − 2 + e_i: only the product is determined, so JᵀJ is singular along the
+    /// curve a·b = 2 + mean(e) (rank 1 of 2). Closed-form minimum: a·b = 2 + mean(e), cost
+    /// ½ Σ (e_i − mean e)².
+    struct Product;
+    impl Problem for Product {
+        fn names(&self) -> Vec<String> {
+            vec!["a".into(), "b".into()]
+        }
+        fn residuals(&self, p: &[f64]) -> Vec<f64> {
+            (0..10)
+                .map(|i| p[0] * p[1] - 2.0 + 0.01 * (i as f64 - 4.0))
+                .collect()
+        }
+    }
+
+    fn bounded<'a>(prob: &'a dyn Problem, b: &[(f64, f64)]) -> Bounded<'a> {
+        Bounded {
+            prob,
+            lo: b.iter().map(|x| x.0).collect(),
+            hi: b.iter().map(|x| x.1).collect(),
+            deadline: std::time::Instant::now() + SOLVE_TIME_CAP,
+        }
+    }
+
+    #[test]
+    fn the_damped_step_converges_where_the_gauss_newton_system_is_singular() {
+        let bd = [(-10.0, 10.0), (-10.0, 10.0)];
+        let b = bounded(&Product, &bd);
+        // At a = b = 0 (θ = 0) the Jacobian of a·b is zero in b's column and a's: every
+        // column vanishes, GN has nothing to solve; start beside it on the ridge instead,
+        // where JᵀJ = J₀ᵀJ₀ is rank one.
+        let th0 = DVector::from_vec(b.to_theta(&[1.0, 1.0]));
+        let j = Jacobian::jacobian(&b, &th0).unwrap();
+        let jtj = j.transpose() * &j;
+        assert!(jtj.determinant().abs() < 1e-12 * jtj.norm_squared());
+        let end = levenberg_marquardt(&b, &th0).unwrap();
+        assert!(end.converged, "{}", end.why);
+        let p = b.to_p(end.theta.as_slice());
+        // mean(e) = 0.01·(4.5 − 4) = 0.005; the product to 1e-9 (stopping tolerances 1e-14
+        // on the cost, whose curvature along the product is 10 per unit²).
+        assert!((p[0] * p[1] - 2.005).abs() < 1e-9, "{p:?}");
+        // solve() gets there too (through the damped step if GN fails) and says the split
+        // is not identifiable.
+        let f = solve(&Product, &[1.0, 1.0], &bd, "product").unwrap();
+        assert!((f.values()[0] * f.values()[1] - 2.005).abs() < 1e-9);
+        assert!(f.converged);
+        assert!(f
+            .warnings
+            .iter()
+            .any(|w| matches!(w, FitWarning::RankDeficient { .. })));
+    }
+
+    #[test]
+    fn the_damped_step_and_gauss_newton_reach_the_same_minimum() {
+        // The decay fit with noise: both minima equal to 1e-9 relative (both stop far
+        // below that: GN on a norm change of 1e-12, the damped step on 1e-14 of the cost).
+        let x: Vec<f64> = (0..30).map(|i| i as f64 * 0.1).collect();
+        let y: Vec<f64> = x
+            .iter()
+            .enumerate()
+            .map(|(i, x)| 2.5 * (-1.3 * x).exp() + 0.02 * ((i * 7 % 5) as f64 - 2.0))
+            .collect();
+        let d = Decay { x, y, sigma: 0.02 };
+        let bd = [(1e-3, 1e3), (1e-3, 1e3)];
+        let gn = solve(&d, &[1.0, 0.5], &bd, "decay").unwrap();
+        let b = bounded(&d, &bd);
+        let end = levenberg_marquardt(&b, &DVector::from_vec(b.to_theta(&[1.0, 0.5]))).unwrap();
+        assert!(end.converged, "{}", end.why);
+        let lm = b.to_p(end.theta.as_slice());
+        for (g, l) in gn.values().iter().zip(&lm) {
+            assert!((g / l - 1.0).abs() < 1e-9, "{g} {l}");
+        }
     }
 
     #[test]

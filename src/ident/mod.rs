@@ -6,6 +6,7 @@ pub mod axle;
 pub mod cornering;
 pub mod damper;
 pub mod frf;
+pub mod frf_delay;
 pub mod frf_roll;
 pub mod frf_uncertainty;
 pub mod lsq;

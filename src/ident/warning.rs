@@ -14,6 +14,13 @@ pub enum FitWarning {
         plain: String,
         /// Gauss-Newton with line search's error.
         line_search: String,
+        /// The damped (Levenberg-Marquardt) step's error.
+        damped: String,
+    },
+    /// The damped solver reached its step cap without meeting a stopping criterion.
+    StepCap {
+        /// Steps taken.
+        steps: u64,
     },
     /// The Jacobian is rank-deficient: no covariance.
     RankDeficient {

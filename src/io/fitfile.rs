@@ -256,6 +256,15 @@ pub struct RelaxationSection {
     pub f_test_p: f64,
     /// False when the data carry no measurable tyre lag.
     pub supported: bool,
+    /// False when the relaxation fit did not converge: then k and Izz are not estimates,
+    /// and `sim` and `eigen` refuse the section unless told `--unconverged` (absent in
+    /// files of older vdyn: true).
+    #[serde(default = "converged_default")]
+    pub converged: bool,
+    /// A constant delay of δ_s against a_y, r found in the FRFs [s] (> 0: δ_s late), with
+    /// its 95% interval: then k is not the tyres' lateral stiffness.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub delay_s: Option<Interval>,
     /// Residual variance factor.
     pub s2: f64,
     /// Degrees of freedom.
@@ -266,6 +275,10 @@ pub struct RelaxationSection {
     /// Warnings.
     #[serde(default)]
     pub warnings: Vec<String>,
+}
+
+fn converged_default() -> bool {
+    true
 }
 
 /// `[roll]`: a single-track roll model fitted to the random-steer FRFs

@@ -70,8 +70,15 @@ pub struct CaseModels {
 
 impl CaseModels {
     /// Both models from a fit file; a missing section names the `vdyn fit` command that
-    /// writes it.
+    /// writes it, and a `[relaxation]` whose fit did not converge (`converged = false`) is
+    /// refused ([`CaseModels::from_fit_allowing`]).
     pub fn from_fit(path: &Path, case: &str) -> Result<Self> {
+        Self::from_fit_allowing(path, case, false)
+    }
+
+    /// [`CaseModels::from_fit`]; with `unconverged`, a `[relaxation]` marked
+    /// `converged = false` is used as it stands (its values are the fit's starting point).
+    pub fn from_fit_allowing(path: &Path, case: &str, unconverged: bool) -> Result<Self> {
         if !path.exists() {
             return Err(Error::file(path, "fit file not found", format!("run `vdyn fit cornering --case {case}` and `vdyn fit frf --case {case} --relaxation` first, or give --params FILE")));
         }
@@ -79,6 +86,13 @@ impl CaseModels {
         let base = base_params(path, case)?;
         let y = f.yaw_inertia(path)?;
         let r = f.relaxation(path)?;
+        if !r.converged && !unconverged {
+            return Err(Error::file(
+                path,
+                "[relaxation] has converged = false: its k and Izz are the fit's starting point, not estimates",
+                format!("refit with `vdyn fit frf --case {case} --relaxation` on a record where it converges, or pass --unconverged to use them as they stand"),
+            ));
+        }
         let c = f.cornering(path)?;
         let secant = HeldStiffness {
             source: CSource::Secant,

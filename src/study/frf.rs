@@ -24,7 +24,7 @@
 //! the structured remainder named ([`FrfResult::relaxation_supported`],
 //! [`FrfResult::remainder`]).
 
-use super::relaxation::{Cause, Evidence, Relaxation};
+use super::relaxation::{Cause, Delay, DelayEvidence, Evidence, Relaxation};
 use super::{Folder, InputFile, Test, Warning};
 use crate::error::{Error, Result};
 use crate::ident::frf::{self, Band, FrfData, FrfProblem, FrfResult};
@@ -188,8 +188,10 @@ pub struct FrfStudy {
     pub comparison: Comparison,
     /// The evidence of the relaxation verdict.
     pub evidence: Evidence,
-    /// Whether the data support tyre relaxation, decided with the roll model in the
-    /// comparison ([`super::relaxation`]).
+    /// Whether the FRFs carry a constant delay of δ_s against a_y, r ([`super::relaxation`]).
+    pub delay: Delay,
+    /// Whether the data support tyre relaxation, decided with the delay and the roll model
+    /// in the comparison ([`super::relaxation`]).
     pub relaxation: Relaxation,
     /// The model the data support.
     pub chosen: FrfModel,
@@ -282,7 +284,17 @@ impl FrfStudy {
                 weighted_ssr_relaxation: r.relax_metrics.weighted_ssr,
                 f_statistic: r.f_statistic,
                 f_test_p: r.f_test_p,
-                supported: r.relaxation_supported,
+                supported: r.relaxation_supported && !matches!(self.delay, Delay::Found { .. }),
+                converged: r.relax.converged,
+                delay_s: match self.delay {
+                    Delay::Found {
+                        delay_s, ci95_s, ..
+                    } => Some(Interval {
+                        value: delay_s,
+                        ci95: ci95_s,
+                    }),
+                    Delay::NotFound => None,
+                },
                 s2: r.relax.s2,
                 dof: r.relax.dof,
                 stiffness: Some(self.stiffness),
@@ -436,7 +448,8 @@ pub fn frf_study(
     let (izz_u, izz_relaxed_u, k_u) = uncertainties(&result, &seg, base, c_cov, u, &what)?;
     let comparison = frf_roll::compare(&data, &result, base, given, u, &what)?;
     let evidence = evidence(&result, &comparison);
-    let relaxation = super::relaxation::decide(&evidence);
+    let delay = super::relaxation::decide_delay(&delay_evidence(&result, &comparison));
+    let relaxation = super::relaxation::decide_after(&evidence, delay);
     let chosen = super::relaxation::chosen(&evidence, relaxation);
     let sens_fit = if chosen == FrfModel::RollRelaxation {
         &comparison.roll_relaxation
@@ -464,6 +477,16 @@ pub fn frf_study(
     let mut warnings: Vec<Warning> = result
         .warnings
         .iter()
+        .filter(|w| {
+            // A delay replaces the FRF fit's own verdict on the lag.
+            !(matches!(delay, Delay::Found { .. })
+                && matches!(
+                    w,
+                    FrfWarning::NotRelaxation { .. }
+                        | FrfWarning::NotSupported { .. }
+                        | FrfWarning::Remainder { .. }
+                ))
+        })
         .map(|w| match w {
             FrfWarning::NotRelaxation { .. } if lag_is_roll => Warning::LagIsRoll {
                 aic_roll: comparison.row(FrfModel::Roll).aic,
@@ -472,6 +495,21 @@ pub fn frf_study(
             _ => Warning::Frf(w.clone()),
         })
         .collect();
+    if let Delay::Found {
+        delay_s, ci95_s, ..
+    } = delay
+    {
+        let de = delay_evidence(&result, &comparison);
+        warnings.insert(
+            0,
+            Warning::LagIsDelay {
+                delay_s,
+                ci95_s,
+                aic_delay: de.aic_delay[0].min(de.aic_delay[1]),
+                aic_no_delay: de.aic_no_delay,
+            },
+        );
+    }
     if (vmax - vmin) / u > SPEED_SPREAD_WARNING {
         warnings.push(Warning::SpeedSpread {
             percent: 100.0 * (vmax - vmin) / u,
@@ -532,6 +570,7 @@ pub fn frf_study(
         roll_given: given,
         comparison,
         evidence,
+        delay,
         relaxation,
         chosen,
         izz_sensitivity,
@@ -702,5 +741,29 @@ pub fn evidence(r: &FrfResult, c: &Comparison) -> Evidence {
         roll_relaxation_measurable: c.roll_relaxation.roll_measurable(),
         roll_relaxation_k_at_bound: c.roll_relaxation.k_at_upper_bound(),
         aic,
+    }
+}
+
+/// The evidence of the delay verdict from the fits.
+pub fn delay_evidence(r: &FrfResult, c: &Comparison) -> DelayEvidence {
+    let dc = &r.delay;
+    let mut aic_no_delay = c
+        .row(FrfModel::Rigid)
+        .aic
+        .min(c.row(FrfModel::Relaxation).aic);
+    if c.roll.roll_measurable() {
+        aic_no_delay = aic_no_delay.min(c.row(FrfModel::Roll).aic);
+    }
+    if c.roll_relaxation.roll_measurable() {
+        aic_no_delay = aic_no_delay.min(c.row(FrfModel::RollRelaxation).aic);
+    }
+    let d = |f: &crate::ident::frf_delay::DelayFit| {
+        [f.delay_s.value, f.delay_s.ci95[0], f.delay_s.ci95[1]]
+    };
+    DelayEvidence {
+        aic_delay: [dc.rigid.row.aic, dc.relaxation.row.aic],
+        aic_no_delay,
+        p_delay: [dc.p_rigid_to_delay, dc.p_relaxation_to_delay],
+        delay_s: [d(&dc.rigid), d(&dc.relaxation)],
     }
 }

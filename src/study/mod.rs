@@ -308,6 +308,18 @@ pub enum Warning {
         /// AIC of the relaxation model.
         aic_relaxation: f64,
     },
+    /// The lag is a constant delay of δ_s against a_y, r, not tyre relaxation
+    /// ([`relaxation::Delay::Found`]).
+    LagIsDelay {
+        /// d [s] (> 0: δ_s late).
+        delay_s: f64,
+        /// Its 95% interval [s].
+        ci95_s: [f64; 2],
+        /// AIC of the delay model.
+        aic_delay: f64,
+        /// Smallest AIC of the models without a delay.
+        aic_no_delay: f64,
+    },
     /// A record's steering rate is beyond a driver's or a robot's.
     SteeringRate {
         /// Peak steering-wheel rate [deg/s].

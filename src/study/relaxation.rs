@@ -17,6 +17,16 @@
 //! relaxation when roll adds significantly to it with a smaller AIC; `NotRelaxation(Roll)` →
 //! roll; otherwise roll when it beats the 2-state model significantly with a smaller AIC and
 //! a measurable K_φ, else the 2-state model.
+//!
+//! Before all of these, a constant delay of δ_s against a_y, r ([`crate::ident::frf_delay`],
+//! [`decide_delay`]): the delay model with the smaller AIC (rigid + delay or relaxation +
+//! delay) is a [`Delay::Found`] when it beats every model without a delay by AIC (rigid,
+//! relaxation, and the roll models whose K_φ is measurable), its F-test against the model it
+//! extends is significant (p < [`ALPHA`]), its 95% interval of d excludes zero, and |d| is
+//! at least [`crate::ident::frf_delay::DELAY_MIN_S`]. Then the
+//! lag is `NotRelaxation(Delay)`: k is not the tyres' until the delay is given in the
+//! `[sensors.delay_s]` table of vehicle.toml and removed, and the chosen model is the 2-state
+//! one (none of the four has the delay).
 
 use crate::ident::frf_roll::FrfModel;
 use serde::Serialize;
@@ -48,6 +58,66 @@ pub enum Cause {
     LagShape,
     /// σ1, σ2 outside a passenger-car tyre's range, or k at a bound.
     ImplausibleLengths,
+    /// A constant delay of δ_s against a_y, r explains it ([`Delay::Found`]).
+    Delay,
+}
+
+/// Whether the FRFs carry a constant delay of δ_s against a_y, r (module docs).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Delay {
+    /// A delay d [s] (> 0: δ_s late against a_y, r) with its 95% interval.
+    Found {
+        /// d [s].
+        delay_s: f64,
+        /// Its 95% interval [s].
+        ci95_s: [f64; 2],
+        /// Found with the relaxation model (relaxation + delay had the smaller AIC).
+        with_relaxation: bool,
+    },
+    /// No delay the data support.
+    NotFound,
+}
+
+/// The evidence of the delay verdict.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct DelayEvidence {
+    /// AIC of rigid + delay and relaxation + delay.
+    pub aic_delay: [f64; 2],
+    /// Smallest AIC of the models without a delay (roll models only when K_φ is measurable).
+    pub aic_no_delay: f64,
+    /// F-test p of rigid → rigid + delay and relaxation → relaxation + delay.
+    pub p_delay: [f64; 2],
+    /// d of both delay models [s], with their 95% intervals.
+    pub delay_s: [[f64; 3]; 2],
+}
+
+/// The delay verdict (module docs).
+pub fn decide_delay(e: &DelayEvidence) -> Delay {
+    let w = usize::from(e.aic_delay[1] < e.aic_delay[0]);
+    let [d, lo, hi] = e.delay_s[w];
+    if e.aic_delay[w] < e.aic_no_delay
+        && e.p_delay[w] < ALPHA
+        && (lo > 0.0 || hi < 0.0)
+        && d.abs() >= crate::ident::frf_delay::DELAY_MIN_S
+    {
+        Delay::Found {
+            delay_s: d,
+            ci95_s: [lo, hi],
+            with_relaxation: w == 1,
+        }
+    } else {
+        Delay::NotFound
+    }
+}
+
+/// The relaxation verdict with the delay verdict first (module docs).
+pub fn decide_after(e: &Evidence, delay: Delay) -> Relaxation {
+    if matches!(delay, Delay::Found { .. }) {
+        Relaxation::NotRelaxation(Cause::Delay)
+    } else {
+        decide(e)
+    }
 }
 
 /// The evidence the verdict is decided from.
@@ -131,6 +201,9 @@ pub fn chosen(e: &Evidence, v: Relaxation) -> FrfModel {
             }
         }
         Relaxation::NotRelaxation(Cause::Roll) => FrfModel::Roll,
+        // None of the four models has the delay: the 2-state model, which the delay model
+        // extends (its Izz is biased by the delay until it is removed).
+        Relaxation::NotRelaxation(Cause::Delay) => FrfModel::Rigid,
         Relaxation::NotRelaxation(_) | Relaxation::NoImprovement => {
             if e.roll_measurable
                 && e.p_roll < ALPHA

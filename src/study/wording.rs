@@ -206,9 +206,17 @@ impl fmt::Display for RunSpeed {
 impl fmt::Display for FitWarning {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            FitWarning::SolverFailed { plain, line_search } => write!(
+            FitWarning::SolverFailed {
+                plain,
+                line_search,
+                damped,
+            } => write!(
                 f,
-                "the solver failed (Gauss-Newton: {plain}; with line search: {line_search}): the values are the starting point, not an estimate"
+                "the solver failed (Gauss-Newton: {plain}; with line search: {line_search}; damped: {damped}): the values are the starting point, not an estimate"
+            ),
+            FitWarning::StepCap { steps } => write!(
+                f,
+                "the damped solver stopped at its cap of {steps} steps without converging: the values are not an estimate"
             ),
             FitWarning::RankDeficient { condition } => write!(
                 f,
@@ -379,6 +387,24 @@ impl fmt::Display for Warning {
                 f,
                 "the lag in these data is roll: the roll model explains it (AIC {aic_roll:.1} against {aic_relaxation:.1} with relaxation), and adding relaxation to it is not supported"
             ),
+            Warning::LagIsDelay {
+                delay_s,
+                ci95_s,
+                aic_delay,
+                aic_no_delay,
+            } => {
+                let half = 0.5e3 * (ci95_s[1] - ci95_s[0]);
+                let ms = 1e3 * delay_s.abs();
+                let (late, key) = if *delay_s > 0.0 {
+                    ("δ_s late", format!("delta_s = {:.3}", delay_s.abs()))
+                } else {
+                    ("a_y, r late", format!("ay = {0:.3} and r = {0:.3}", delay_s.abs()))
+                };
+                write!(
+                    f,
+                    "a constant delay of {ms:.1} ± {half:.1} ms between δ_s and a_y, r ({late}) — not tyre relaxation, so k and σ of the relaxation fit are not the tyres' (AIC {aic_delay:.1} with the delay against {aic_no_delay:.1} without); give it in `[sensors.delay_s] {key}` of vehicle.toml"
+                )
+            }
             Warning::SteeringRate {
                 deg_s,
                 plausible_deg_s,

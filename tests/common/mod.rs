@@ -318,6 +318,8 @@ pub fn truth_fit_file(w: &std::path::Path, case: &str) {
         f_statistic: 0.0,
         f_test_p: 0.0,
         supported: true,
+        converged: true,
+        delay_s: None,
         s2: 1.0,
         dof: 0,
         stiffness: None,

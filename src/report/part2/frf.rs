@@ -172,6 +172,20 @@ fn state_space() -> Section {
     s2g
 }
 
+/// What Table 2h.1 shows instead of a relaxation fit's k that did not converge.
+const NOT_CONVERGED: &str = "not converged: no estimate";
+
+/// Instead of k: the fit did not converge, or the lag is a delay (k not the tyres').
+fn unconverged_or_delay(c: &CaseStudy) -> Option<&'static str> {
+    if !c.frf.result.relax.converged {
+        Some(NOT_CONVERGED)
+    } else if c.frf.relaxation == Relaxation::NotRelaxation(Cause::Delay) {
+        Some("not the tyres': the lag is a constant delay")
+    } else {
+        None
+    }
+}
+
 /// 2h's Table 2h.1.
 fn relaxation_table(cases: &[CaseStudy], head: &[&str]) -> Section {
     let mut s2h = Section::new("2h", "Tyre relaxation fitted");
@@ -181,14 +195,24 @@ fn relaxation_table(cases: &[CaseStudy], head: &[&str]) -> Section {
         vec![
             row("k, default 95% [N/m]", cases, |c| {
                 let k = c.frf.k();
-                format!("{:.3e} [{:.3e}, {:.3e}]", k.value, k.ci95[0], k.ci95[1])
+                match unconverged_or_delay(c) {
+                    Some(w) => w.into(),
+                    None => format!("{:.3e} [{:.3e}, {:.3e}]", k.value, k.ci95[0], k.ci95[1]),
+                }
             }),
             row("k noise-only 95% [N/m]", cases, |c| {
                 let k = c.frf.k_u.noise;
-                format!("[{:.3e}, {:.3e}]", k.ci95[0], k.ci95[1])
+                match unconverged_or_delay(c) {
+                    Some(w) => w.into(),
+                    None => format!("[{:.3e}, {:.3e}]", k.ci95[0], k.ci95[1]),
+                }
             }),
             row("Izz with relaxation, default 95% [kg m²]", cases, |c| {
-                iv(&c.frf.izz_relaxed(), 0)
+                if c.frf.result.relax.converged {
+                    iv(&c.frf.izz_relaxed(), 0)
+                } else {
+                    NOT_CONVERGED.into()
+                }
             }),
             row("Izz with relaxation, noise-only 95%", cases, |c| {
                 ci(c.frf.izz_relaxed_u.noise.ci95, 0)
@@ -210,17 +234,21 @@ fn relaxation_table(cases: &[CaseStudy], head: &[&str]) -> Section {
                     }
                     Relaxation::Supported => "tyre relaxation",
                     Relaxation::NotRelaxation(Cause::Roll) => "the lag is roll",
+                    Relaxation::NotRelaxation(Cause::Delay) => {
+                        "a constant delay, not tyre relaxation"
+                    }
                     Relaxation::NotRelaxation(_) => "not tyre relaxation",
                     Relaxation::NoImprovement => "no measurable lag",
                 }
                 .into()
             }),
-            row("σ1 / σ2 [m]", cases, |c| {
-                format!(
+            row("σ1 / σ2 [m]", cases, |c| match unconverged_or_delay(c) {
+                Some(w) => w.into(),
+                None => format!(
                     "{} / {}",
                     f(c.frf.sigma1.value, 3),
                     f(c.frf.sigma2.value, 3)
-                )
+                ),
             }),
             row("correlation Izz-k", cases, |c| {
                 f(c.frf.result.relax.correlation[0][1], 3)
@@ -263,6 +291,9 @@ fn relaxation_answer(cases: &[CaseStudy]) -> String {
                 Relaxation::Supported => "relaxation makes the model more accurate",
                 Relaxation::NotRelaxation(Cause::Roll) => {
                     "the fit improves, but the lag in these data is roll: the roll model explains it, so k and σ of the relaxation fit are not the tyres'"
+                }
+                Relaxation::NotRelaxation(Cause::Delay) => {
+                    "the lag in these data is a constant delay between δ_s and a_y, r (its warning gives it), so k and σ of the relaxation fit are not the tyres'"
                 }
                 Relaxation::NotRelaxation(_) => {
                     "the fit improves, but the lag in these data is not tyre relaxation, so its k and σ are not the tyres'"

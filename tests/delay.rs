@@ -1,0 +1,187 @@
+//! A constant delay between δ_s and a_y, r is found from the FRFs and is not read as tyre
+//! relaxation; a relaxation fit that did not converge is never a parameter set for `sim`.
+//!
+//! Records: the bundled proving ground's random-steer records (true relaxation, no delay)
+//! and those `vdyn synth` makes of tests/fixtures/other_car, each also with δ_s shifted 30 ms
+//! late against a_y, r (the first samples of a_y, r, vx dropped, the last of δ_s: the record
+//! is shortened, no sample invented).
+
+mod common;
+
+use common::*;
+use vdyn::measurement::HandlingData;
+use vdyn::study::dynamics::{self, FrfStudy};
+use vdyn::study::relaxation::{Cause, Delay, Relaxation};
+use vdyn::study::{cornering, Folder, Test};
+
+/// `d` with δ_s recorded `n` samples late against every other channel.
+fn delta_late(d: &HandlingData, n: usize) -> HandlingData {
+    let len = d.t.len() - n;
+    let late = |x: &[f64]| x[n..].to_vec();
+    HandlingData {
+        path: d.path.clone(),
+        t: d.t[..len].to_vec(),
+        vx: late(&d.vx),
+        ay: late(&d.ay),
+        r: late(&d.r),
+        delta_s: d.delta_s[..len].to_vec(),
+        beta: d.beta.as_deref().map(late),
+        run: d.run.as_deref().map(late),
+        roll: d.roll.as_deref().map(late),
+        fs: d.fs,
+    }
+}
+
+fn generated(w: &std::path::Path, car: &str) -> Folder {
+    let data = w.join(car);
+    std::fs::create_dir_all(&data).unwrap();
+    for f in std::fs::read_dir(vehicle_fixture(car)).unwrap() {
+        let f = f.unwrap().path();
+        std::fs::copy(&f, data.join(f.file_name().unwrap())).unwrap();
+    }
+    vdyn::synth::generate(&data, &data, vdyn::synth::DEFAULT_SEED).unwrap();
+    Folder {
+        fits_dir: data.join("fits"),
+        data_dir: data,
+    }
+}
+
+/// The FRF study of every case of `folder`, its random-steer record with δ_s `late_s` late.
+fn studies(folder: &Folder, late_s: f64) -> Vec<(FrfStudy, f64)> {
+    let (vf, cases) = folder.cases(&[], true).unwrap();
+    cases
+        .iter()
+        .map(|c| {
+            let cs = cornering::run(folder, &vf, c, Default::default()).unwrap();
+            let d = folder.load(&vf, Test::PseudoRandom, &c.case).unwrap();
+            let n = (late_s * d.fs).round() as usize;
+            let d = delta_late(&d, n);
+            let p = cs.params(1.0);
+            let (held, _) = dynamics::chain_stiffness(&cs);
+            let input =
+                vdyn::study::InputFile::of(&folder.test_path(Test::PseudoRandom, &c.case)).unwrap();
+            let s = dynamics::frf_study(
+                &c.case,
+                p,
+                held,
+                &d,
+                vf.roll_given(&c.case, p.m),
+                input,
+                Default::default(),
+            )
+            .unwrap();
+            (s, n as f64 / d.fs)
+        })
+        .collect()
+}
+
+fn show(s: &FrfStudy) -> String {
+    let dc = &s.result.delay;
+    format!(
+        "{}: delay {:?} relaxation {:?} chosen {:?}; rigid+d {:.4} [{:.4},{:.4}] AIC {:.1} p {:.2e}; relax+d {:.4} [{:.4},{:.4}] AIC {:.1} p {:.2e}; AIC rigid {:.1} relax {:.1} roll {:.1} rr {:.1}; relax conv {} k {:.3e} chi2 {:?}",
+        s.case,
+        s.delay,
+        s.relaxation,
+        s.chosen,
+        dc.rigid.delay_s.value,
+        dc.rigid.delay_s.ci95[0],
+        dc.rigid.delay_s.ci95[1],
+        dc.rigid.row.aic,
+        dc.p_rigid_to_delay,
+        dc.relaxation.delay_s.value,
+        dc.relaxation.delay_s.ci95[0],
+        dc.relaxation.delay_s.ci95[1],
+        dc.relaxation.row.aic,
+        dc.p_relaxation_to_delay,
+        s.comparison.rows[0].aic,
+        s.comparison.rows[1].aic,
+        s.comparison.rows[2].aic,
+        s.comparison.rows[3].aic,
+        s.result.relax.converged,
+        s.result.relax.values()[1],
+        s.result.reduced_chi2,
+    )
+}
+
+/// δ_s 30 ms late (an integer number of samples, so the truth is exact).
+const LATE_S: f64 = 0.03;
+
+/// The delay verdict, the relaxation verdict and the fit file's `[relaxation]` of a delayed
+/// record: d within ±3 ms of the shift, "delay" not relaxation, k not the tyres'.
+fn assert_delay_found(name: &str, s: &FrfStudy, late: f64) {
+    let Delay::Found {
+        delay_s, ci95_s, ..
+    } = s.delay
+    else {
+        panic!("{name} {}: no delay found: {}", s.case, show(s));
+    };
+    assert!(
+        (delay_s - late).abs() <= 0.003,
+        "{name} {}: {}",
+        s.case,
+        show(s)
+    );
+    assert!(ci95_s[0] < delay_s && delay_s < ci95_s[1]);
+    assert_eq!(
+        s.relaxation,
+        Relaxation::NotRelaxation(Cause::Delay),
+        "{name}"
+    );
+    // The verdict is worded once, with the delay and the key of vehicle.toml.
+    let w: Vec<String> = s.warnings.iter().map(ToString::to_string).collect();
+    let line = w
+        .iter()
+        .find(|l| l.starts_with("a constant delay of "))
+        .unwrap_or_else(|| panic!("{name}: {w:?}"));
+    assert!(line.contains("not tyre relaxation"), "{line}");
+    assert!(line.contains("[sensors.delay_s] delta_s = 0.03"), "{line}");
+    assert!(line.contains(&format!("{:.1} ± ", 1e3 * delay_s)), "{line}");
+    // The fit file's [relaxation] says so: not supported, the delay recorded, the sentence
+    // among its warnings.
+    let sec = s.sections(true);
+    let r = sec
+        .iter()
+        .find_map(|x| match x {
+            vdyn::io::fitfile::Section::Relaxation(r) => Some(r),
+            _ => None,
+        })
+        .unwrap();
+    assert!(!r.supported);
+    assert_eq!(r.delay_s.map(|d| d.value), Some(delay_s));
+    assert!(r.warnings.iter().any(|l| l == line));
+    // No other warning calls the lag tyre relaxation.
+    assert!(
+        !w.iter().any(|l| l.contains("structured remainder")),
+        "{w:?}"
+    );
+}
+
+fn assert_relaxation_selected(name: &str, s: &FrfStudy) {
+    assert_eq!(s.delay, Delay::NotFound, "{name}: {}", show(s));
+    assert_eq!(s.relaxation, Relaxation::Supported, "{name}: {}", show(s));
+}
+
+#[test]
+fn on_the_bundled_proving_ground_a_30_ms_late_steering_angle_is_a_delay_not_relaxation() {
+    let folder = bundled_folder();
+    for (s, _) in studies(&folder, 0.0) {
+        assert_relaxation_selected("bundled", &s);
+    }
+    for (s, late) in studies(&folder, LATE_S) {
+        assert_delay_found("bundled", &s, late);
+    }
+}
+
+#[test]
+fn on_the_other_car_a_30_ms_late_steering_angle_is_a_delay_not_relaxation() {
+    let w = tempfile::tempdir().unwrap();
+    let folder = generated(w.path(), "other_car");
+    for (s, _) in studies(&folder, 0.0) {
+        // The cargo case's relaxation leaves a significant d of 0.5 ms (model form), below
+        // the smallest delay reported: still relaxation.
+        assert_relaxation_selected("other_car", &s);
+    }
+    for (s, late) in studies(&folder, LATE_S) {
+        assert_delay_found("other_car", &s, late);
+    }
+}
