@@ -185,3 +185,42 @@ fn on_the_other_car_a_30_ms_late_steering_angle_is_a_delay_not_relaxation() {
         assert_delay_found("other_car", &s, late);
     }
 }
+
+#[test]
+fn a_relaxation_fit_that_did_not_converge_is_marked_and_sim_and_eigen_refuse_it() {
+    // A forced non-convergence: the study's relaxation fit marked as not converged writes
+    // `converged = false` into [relaxation].
+    let (mut s, _) = studies(&bundled_folder(), 0.0).remove(0);
+    s.result.relax.converged = false;
+    let marked = s
+        .sections(true)
+        .into_iter()
+        .any(|x| matches!(x, vdyn::io::fitfile::Section::Relaxation(r) if !r.converged));
+    assert!(marked);
+    // A fit file so marked is refused by sim and eigen: exit 2, one line naming the file,
+    // the table and the fix; with --unconverged they run.
+    let w = workspace();
+    std::fs::copy(
+        data_dir().join("Jturn_loaded.mat"),
+        w.path().join("data/Jturn_loaded.mat"),
+    )
+    .unwrap();
+    truth_fit_file(w.path(), "loaded");
+    let f = w.path().join("fits/loaded.toml");
+    let full = std::fs::read_to_string(&f).unwrap();
+    assert!(full.contains("converged = true"), "{full}");
+    std::fs::write(&f, full.replace("converged = true", "converged = false")).unwrap();
+    for args in [
+        &["sim", "jturn", "--case", "loaded", "--no-figures"][..],
+        &["eigen", "--case", "loaded", "--no-figures"][..],
+    ] {
+        let r = vdyn(w.path(), args);
+        assert_input_error(&r, "[relaxation] has converged = false");
+        assert!(r.stderr.contains("loaded.toml"), "{}", r.stderr);
+        assert!(r.stderr.contains("--unconverged"), "{}", r.stderr);
+        let mut ok = args.to_vec();
+        ok.push("--unconverged");
+        let r = vdyn(w.path(), &ok);
+        assert_eq!(r.code, 0, "{args:?}: {}", r.stderr);
+    }
+}
