@@ -33,12 +33,25 @@ fn delta_late(d: &HandlingData, n: usize) -> HandlingData {
 }
 
 fn generated(w: &std::path::Path, car: &str) -> Folder {
-    let data = w.join(car);
+    generated_with(w, car, car, |t| t)
+}
+
+/// The records of fixture `car`'s proving ground, its reference vehicle edited by `edit`,
+/// in `w/name`.
+fn generated_with(
+    w: &std::path::Path,
+    car: &str,
+    name: &str,
+    edit: impl Fn(String) -> String,
+) -> Folder {
+    let data = w.join(name);
     std::fs::create_dir_all(&data).unwrap();
     for f in std::fs::read_dir(vehicle_fixture(car)).unwrap() {
         let f = f.unwrap().path();
         std::fs::copy(&f, data.join(f.file_name().unwrap())).unwrap();
     }
+    let rv = data.join("reference_vehicle.toml");
+    std::fs::write(&rv, edit(std::fs::read_to_string(&rv).unwrap())).unwrap();
     vdyn::synth::generate(&data, &data, vdyn::synth::DEFAULT_SEED).unwrap();
     Folder {
         fits_dir: data.join("fits"),
@@ -134,7 +147,8 @@ fn assert_delay_found(name: &str, s: &FrfStudy, late: f64) {
         .find(|l| l.starts_with("a constant delay of "))
         .unwrap_or_else(|| panic!("{name}: {w:?}"));
     assert!(line.contains("not tyre relaxation"), "{line}");
-    assert!(line.contains("[sensors.delay_s] delta_s = 0.03"), "{line}");
+    let key = format!("`[sensors.delay_s] delta_s = {delay_s:.3}` of vehicle.toml");
+    assert!(line.ends_with(&key), "{line}");
     assert!(line.contains(&format!("{:.1} ± ", 1e3 * delay_s)), "{line}");
     // The fit file's [relaxation] says so: not supported, the delay recorded, the sentence
     // among its warnings.
@@ -183,6 +197,25 @@ fn on_the_other_car_a_30_ms_late_steering_angle_is_a_delay_not_relaxation() {
     }
     for (s, late) in studies(&folder, LATE_S) {
         assert_delay_found("other_car", &s, late);
+    }
+}
+
+#[test]
+fn on_a_car_without_tyre_relaxation_a_30_ms_late_steering_angle_is_a_delay() {
+    // other_car with a carcass 8.3 times stiffer: σ about 0.025 m at fz0, near the
+    // shortest the proving ground integrates (0.02 m): a tyre lag of σ/u ≈ 1 ms at 100 km/h.
+    let w = tempfile::tempdir().unwrap();
+    let folder = generated_with(w.path(), "other_car", "no_relaxation", |t| {
+        let old = "lateral_stiffness = 300000.0";
+        assert!(t.contains(old));
+        t.replace(old, "lateral_stiffness = 2500000.0")
+    });
+    for (s, _) in studies(&folder, 0.0) {
+        assert_eq!(s.delay, Delay::NotFound, "{}", show(&s));
+        assert_ne!(s.relaxation, Relaxation::Supported, "{}", show(&s));
+    }
+    for (s, late) in studies(&folder, LATE_S) {
+        assert_delay_found("no relaxation", &s, late);
     }
 }
 
