@@ -896,7 +896,7 @@ mod tests {
     }
 
     /// r_i = a·b − 2 + e_i: only the product is determined, so JᵀJ is singular along the
-    /// curve a·b = 2 + mean(e) (rank 1 of 2). Closed-form minimum: a·b = 2 + mean(e), cost
+    /// curve of minima (rank 1 of 2). Closed-form minimum: a·b = 2 − mean(e), cost
     /// ½ Σ (e_i − mean e)².
     struct Product;
     impl Problem for Product {
@@ -935,11 +935,11 @@ mod tests {
         let p = b.to_p(end.theta.as_slice());
         // mean(e) = 0.01·(4.5 − 4) = 0.005; the product to 1e-9 (stopping tolerances 1e-14
         // on the cost, whose curvature along the product is 10 per unit²).
-        assert!((p[0] * p[1] - 2.005).abs() < 1e-9, "{p:?}");
+        assert!((p[0] * p[1] - 1.995).abs() < 1e-9, "{p:?}");
         // solve() gets there too (through the damped step if GN fails) and says the split
         // is not identifiable.
         let f = solve(&Product, &[1.0, 1.0], &bd, "product").unwrap();
-        assert!((f.values()[0] * f.values()[1] - 2.005).abs() < 1e-9);
+        assert!((f.values()[0] * f.values()[1] - 1.995).abs() < 1e-9);
         assert!(f.converged);
         assert!(f
             .warnings

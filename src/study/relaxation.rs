@@ -332,6 +332,57 @@ mod tests {
         assert_eq!(chosen(&e, decide(&e)), FrfModel::Rigid);
     }
 
+    /// A delay of 30 ms the relaxation + delay model finds.
+    fn late_steering() -> DelayEvidence {
+        DelayEvidence {
+            aic_delay: [3600.0, 80.0],
+            aic_no_delay: 33_000.0,
+            p_delay: [1e-40, 1e-100],
+            delay_s: [[0.017, 0.016, 0.018], [0.030, 0.0297, 0.0303]],
+        }
+    }
+
+    #[test]
+    fn a_delay_is_found_by_aic_significance_a_nonzero_interval_and_its_size() {
+        let e = late_steering();
+        assert_eq!(
+            decide_delay(&e),
+            Delay::Found {
+                delay_s: 0.030,
+                ci95_s: [0.0297, 0.0303],
+                with_relaxation: true
+            }
+        );
+        // It replaces the relaxation verdict, and the 2-state model is the one chosen.
+        let v = decide_after(&tyre_lag(), decide_delay(&e));
+        assert_eq!(v, Relaxation::NotRelaxation(Cause::Delay));
+        assert_eq!(chosen(&tyre_lag(), v), FrfModel::Rigid);
+        // Each condition can fail it: AIC not below every model without a delay, the F-test
+        // at α, an interval through zero, a delay below the smallest reported.
+        let no = |e: DelayEvidence| decide_delay(&e) == Delay::NotFound;
+        assert!(no(DelayEvidence {
+            aic_no_delay: 80.0,
+            ..e
+        }));
+        assert!(no(DelayEvidence {
+            p_delay: [1e-40, ALPHA],
+            ..e
+        }));
+        assert!(no(DelayEvidence {
+            delay_s: [e.delay_s[0], [0.030, -0.001, 0.061]],
+            ..e
+        }));
+        assert!(no(DelayEvidence {
+            delay_s: [e.delay_s[0], [0.0019, 0.0018, 0.0020]],
+            ..e
+        }));
+        // Without a delay the relaxation verdict is the one without it.
+        assert_eq!(
+            decide_after(&tyre_lag(), Delay::NotFound),
+            Relaxation::Supported
+        );
+    }
+
     #[test]
     fn roll_adds_to_relaxation_selects_roll_plus_relaxation() {
         let e = Evidence {
