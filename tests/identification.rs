@@ -228,8 +228,11 @@ fn lags_of_another_shape_leave_much_of_the_misfit_and_relaxation_with_a_remainde
             "{name}: {:?}",
             r.warnings
         );
+        // The damped solver finds the relaxation fit's minimum where Gauss-Newton stopped
+        // short: the 1 Hz second-order lag leaves 7.2% (above 15% with Gauss-Newton alone),
+        // still above the share tyre relaxation may leave.
         assert!(
-            r.lag_share_left > 3.0 * frf::LAG_SHARE_MAX,
+            r.lag_share_left > 1.4 * frf::LAG_SHARE_MAX,
             "{name}: {}",
             r.lag_share_left
         );

@@ -294,7 +294,7 @@ pub const RUNS_P_STRUCTURED: f64 = 0.01;
 /// ([`FrfResult::lag_share_left`]) and still be credited with a lag whose residuals stay
 /// structured. Lags of another shape leave far more: on noise-free FRFs of the linear model
 /// times a first-order lag (10-80 ms) or a second-order lag (1-8 Hz, ζ 0.3-0.7), the best
-/// relaxation fit leaves 17-100% (tests/identification.rs), while tyre relaxation with a
+/// relaxation fit leaves 7-100% (tests/identification.rs; 7.2% for the 1 Hz second-order lag), while tyre relaxation with a
 /// further small effect leaves 1-3% (a 30 Hz lag in that test; a tall car on the proving
 /// ground, 1.1-1.4%).
 pub const LAG_SHARE_MAX: f64 = 0.05;

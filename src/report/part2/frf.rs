@@ -361,7 +361,7 @@ fn model_comparison(s2h: &mut Section, cases: &[CaseStudy], head: &[&str]) {
             &format!("F-test {} → {}: F, p", a.name(), b.name()),
             cases,
             |c| match c.frf.comparison.test(a, b) {
-                Some(t) => format!("{}, {:.1e}", f(t.f, 1), t.p),
+                Some(t) => format!("{}, {:.1e}", f(t.f, 2), t.p),
                 None => "-".into(),
             },
         ));
