@@ -420,6 +420,26 @@ fn levenberg_marquardt(
     })
 }
 
+/// What became of both Gauss-Newton variants, for the termination reason of the damped step.
+fn gauss_newton_note(damped_only: bool, plain: &str, line_search: &str) -> String {
+    let why = |w: &str| {
+        if w.is_empty() {
+            "ended above its start".to_string()
+        } else {
+            w.to_string()
+        }
+    };
+    if damped_only {
+        String::new()
+    } else {
+        format!(
+            "; Gauss-Newton: {}; with line search: {}",
+            why(plain),
+            why(line_search)
+        )
+    }
+}
+
 /// Minimises the problem from `p0` within `bounds` (lo < hi; positive bounds are searched on
 /// a log scale). `what` names the data in errors.
 pub fn solve(
@@ -534,23 +554,7 @@ pub fn solve_within(
     let mut failure = None;
     let mut capped = None;
     if !candidates.iter().any(|c| c.0 <= cost0) {
-        let gn = if damped_only {
-            String::new()
-        } else {
-            format!(
-                "; Gauss-Newton: {}; with line search: {}",
-                if why_plain.is_empty() {
-                    "ended above its start"
-                } else {
-                    &why_plain
-                },
-                if why_ls.is_empty() {
-                    "ended above its start"
-                } else {
-                    &why_ls
-                }
-            )
-        };
+        let gn = gauss_newton_note(damped_only, &why_plain, &why_ls);
         match levenberg_marquardt(&fresh(), &th0) {
             Ok(end) => {
                 if !end.converged {

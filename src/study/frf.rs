@@ -473,43 +473,7 @@ pub fn frf_study(
     )?;
     let izz_sensitivity =
         frf_roll::izz_sensitivity(&data, &result.band_idx, base, sens_fit, u, &what)?;
-    let lag_is_roll = relaxation == Relaxation::NotRelaxation(Cause::Roll);
-    let mut warnings: Vec<Warning> = result
-        .warnings
-        .iter()
-        .filter(|w| {
-            // A delay replaces the FRF fit's own verdict on the lag.
-            !(matches!(delay, Delay::Found { .. })
-                && matches!(
-                    w,
-                    FrfWarning::NotRelaxation { .. }
-                        | FrfWarning::NotSupported { .. }
-                        | FrfWarning::Remainder { .. }
-                ))
-        })
-        .map(|w| match w {
-            FrfWarning::NotRelaxation { .. } if lag_is_roll => Warning::LagIsRoll {
-                aic_roll: comparison.row(FrfModel::Roll).aic,
-                aic_relaxation: comparison.row(FrfModel::Relaxation).aic,
-            },
-            _ => Warning::Frf(w.clone()),
-        })
-        .collect();
-    if let Delay::Found {
-        delay_s, ci95_s, ..
-    } = delay
-    {
-        let de = delay_evidence(&result, &comparison);
-        warnings.insert(
-            0,
-            Warning::LagIsDelay {
-                delay_s,
-                ci95_s,
-                aic_delay: de.aic_delay[0].min(de.aic_delay[1]),
-                aic_no_delay: de.aic_no_delay,
-            },
-        );
-    }
+    let mut warnings = lag_warnings(&result, &comparison, delay, relaxation);
     if (vmax - vmin) / u > SPEED_SPREAD_WARNING {
         warnings.push(Warning::SpeedSpread {
             percent: 100.0 * (vmax - vmin) / u,
@@ -525,11 +489,7 @@ pub fn frf_study(
     let mut p4 = base;
     p4.izz = result.relax.estimates[0].value;
     let ss = p4.state_space_relaxed(u, k.value);
-    let interval_method = format!(
-        "default intervals: the wider of the noise-only interval (Jacobian covariance scaled by the reduced χ², bins correlated over the Hann window's {} bins) and a jackknife over the {} Welch segments, with the covariance of C1, C2 propagated by refits",
-        crate::signal::HANN_ENBW_BINS,
-        seg.segments()
-    );
+    let interval_method = interval_method(seg.segments());
     let band_idx: Vec<usize> = (0..data.f.len())
         .filter(|&i| result.band_f.contains(&data.f[i]))
         .collect();
@@ -766,4 +726,60 @@ pub fn delay_evidence(r: &FrfResult, c: &Comparison) -> DelayEvidence {
         p_delay: [dc.p_rigid_to_delay, dc.p_relaxation_to_delay],
         delay_s: [d(&dc.rigid), d(&dc.relaxation)],
     }
+}
+
+/// The FRF fit's warnings as the verdicts word them: the roll or delay verdict in place of
+/// the fit's own verdict on the lag.
+fn lag_warnings(
+    result: &FrfResult,
+    comparison: &Comparison,
+    delay: Delay,
+    relaxation: Relaxation,
+) -> Vec<Warning> {
+    let lag_is_roll = relaxation == Relaxation::NotRelaxation(Cause::Roll);
+    let mut warnings: Vec<Warning> = result
+        .warnings
+        .iter()
+        .filter(|w| {
+            // A delay replaces the FRF fit's own verdict on the lag.
+            !(matches!(delay, Delay::Found { .. })
+                && matches!(
+                    w,
+                    FrfWarning::NotRelaxation { .. }
+                        | FrfWarning::NotSupported { .. }
+                        | FrfWarning::Remainder { .. }
+                ))
+        })
+        .map(|w| match w {
+            FrfWarning::NotRelaxation { .. } if lag_is_roll => Warning::LagIsRoll {
+                aic_roll: comparison.row(FrfModel::Roll).aic,
+                aic_relaxation: comparison.row(FrfModel::Relaxation).aic,
+            },
+            _ => Warning::Frf(w.clone()),
+        })
+        .collect();
+    if let Delay::Found {
+        delay_s, ci95_s, ..
+    } = delay
+    {
+        let de = delay_evidence(result, comparison);
+        warnings.insert(
+            0,
+            Warning::LagIsDelay {
+                delay_s,
+                ci95_s,
+                aic_delay: de.aic_delay[0].min(de.aic_delay[1]),
+                aic_no_delay: de.aic_no_delay,
+            },
+        );
+    }
+    warnings
+}
+
+/// How the default intervals of Izz and k are made, with `segments` Welch segments.
+fn interval_method(segments: usize) -> String {
+    format!(
+        "default intervals: the wider of the noise-only interval (Jacobian covariance scaled by the reduced χ², bins correlated over the Hann window's {} bins) and a jackknife over the {segments} Welch segments, with the covariance of C1, C2 propagated by refits",
+        crate::signal::HANN_ENBW_BINS,
+    )
 }
