@@ -24,7 +24,7 @@
 //! the structured remainder named ([`FrfResult::relaxation_supported`],
 //! [`FrfResult::remainder`]).
 
-use super::relaxation::{Cause, Evidence, Relaxation};
+use super::relaxation::{Cause, Delay, DelayEvidence, Evidence, Relaxation};
 use super::{Folder, InputFile, Test, Warning};
 use crate::error::{Error, Result};
 use crate::ident::frf::{self, Band, FrfData, FrfProblem, FrfResult};
@@ -188,8 +188,10 @@ pub struct FrfStudy {
     pub comparison: Comparison,
     /// The evidence of the relaxation verdict.
     pub evidence: Evidence,
-    /// Whether the data support tyre relaxation, decided with the roll model in the
-    /// comparison ([`super::relaxation`]).
+    /// Whether the FRFs carry a constant delay of δ_s against a_y, r ([`super::relaxation`]).
+    pub delay: Delay,
+    /// Whether the data support tyre relaxation, decided with the delay and the roll model
+    /// in the comparison ([`super::relaxation`]).
     pub relaxation: Relaxation,
     /// The model the data support.
     pub chosen: FrfModel,
@@ -282,7 +284,17 @@ impl FrfStudy {
                 weighted_ssr_relaxation: r.relax_metrics.weighted_ssr,
                 f_statistic: r.f_statistic,
                 f_test_p: r.f_test_p,
-                supported: r.relaxation_supported,
+                supported: r.relaxation_supported && !matches!(self.delay, Delay::Found { .. }),
+                converged: r.relax.converged,
+                delay_s: match self.delay {
+                    Delay::Found {
+                        delay_s, ci95_s, ..
+                    } => Some(Interval {
+                        value: delay_s,
+                        ci95: ci95_s,
+                    }),
+                    Delay::NotFound => None,
+                },
                 s2: r.relax.s2,
                 dof: r.relax.dof,
                 stiffness: Some(self.stiffness),
@@ -437,7 +449,8 @@ pub fn frf_study(
     let (izz_u, izz_relaxed_u, k_u) = uncertainties(&result, &seg, base, c_cov, u, &what)?;
     let comparison = frf_roll::compare(&data, &result, base, given, u, &what)?;
     let evidence = evidence(&result, &comparison);
-    let relaxation = super::relaxation::decide(&evidence);
+    let delay = super::relaxation::decide_delay(&delay_evidence(&result, &comparison));
+    let relaxation = super::relaxation::decide_after(&evidence, delay);
     let chosen = super::relaxation::chosen(&evidence, relaxation);
     let sens_fit = if chosen == FrfModel::RollRelaxation {
         &comparison.roll_relaxation
@@ -461,18 +474,7 @@ pub fn frf_study(
     )?;
     let izz_sensitivity =
         frf_roll::izz_sensitivity(&data, &result.band_idx, base, sens_fit, u, &what)?;
-    let lag_is_roll = relaxation == Relaxation::NotRelaxation(Cause::Roll);
-    let mut warnings: Vec<Warning> = result
-        .warnings
-        .iter()
-        .map(|w| match w {
-            FrfWarning::NotRelaxation { .. } if lag_is_roll => Warning::LagIsRoll {
-                aic_roll: comparison.row(FrfModel::Roll).aic,
-                aic_relaxation: comparison.row(FrfModel::Relaxation).aic,
-            },
-            _ => Warning::Frf(w.clone()),
-        })
-        .collect();
+    let mut warnings = lag_warnings(&result, &comparison, delay, relaxation);
     if (vmax - vmin) / u > SPEED_SPREAD_WARNING {
         warnings.push(Warning::SpeedSpread {
             percent: 100.0 * (vmax - vmin) / u,
@@ -488,11 +490,7 @@ pub fn frf_study(
     let mut p4 = base;
     p4.izz = result.relax.estimates[0].value;
     let ss = p4.state_space_relaxed(u, k.value);
-    let interval_method = format!(
-        "default intervals: the wider of the noise-only interval (Jacobian covariance scaled by the reduced χ², bins correlated over the Hann window's {} bins) and a jackknife over the {} Welch segments, with the covariance of C1, C2 propagated by refits",
-        crate::signal::HANN_ENBW_BINS,
-        seg.segments()
-    );
+    let interval_method = interval_method(seg.segments());
     let band_idx: Vec<usize> = (0..data.f.len())
         .filter(|&i| result.band_f.contains(&data.f[i]))
         .collect();
@@ -533,6 +531,7 @@ pub fn frf_study(
         roll_given: given,
         comparison,
         evidence,
+        delay,
         relaxation,
         chosen,
         izz_sensitivity,
@@ -704,4 +703,84 @@ pub fn evidence(r: &FrfResult, c: &Comparison) -> Evidence {
         roll_relaxation_k_at_bound: c.roll_relaxation.k_at_upper_bound(),
         aic,
     }
+}
+
+/// The evidence of the delay verdict from the fits.
+pub fn delay_evidence(r: &FrfResult, c: &Comparison) -> DelayEvidence {
+    let dc = &r.delay;
+    let mut aic_no_delay = c
+        .row(FrfModel::Rigid)
+        .aic
+        .min(c.row(FrfModel::Relaxation).aic);
+    if c.roll.roll_measurable() {
+        aic_no_delay = aic_no_delay.min(c.row(FrfModel::Roll).aic);
+    }
+    if c.roll_relaxation.roll_measurable() {
+        aic_no_delay = aic_no_delay.min(c.row(FrfModel::RollRelaxation).aic);
+    }
+    let d = |f: &crate::ident::frf_delay::DelayFit| {
+        [f.delay_s.value, f.delay_s.ci95[0], f.delay_s.ci95[1]]
+    };
+    DelayEvidence {
+        aic_delay: [dc.rigid.row.aic, dc.relaxation.row.aic],
+        aic_no_delay,
+        p_delay: [dc.p_rigid_to_delay, dc.p_relaxation_to_delay],
+        delay_s: [d(&dc.rigid), d(&dc.relaxation)],
+    }
+}
+
+/// The FRF fit's warnings as the verdicts word them: the roll or delay verdict in place of
+/// the fit's own verdict on the lag.
+fn lag_warnings(
+    result: &FrfResult,
+    comparison: &Comparison,
+    delay: Delay,
+    relaxation: Relaxation,
+) -> Vec<Warning> {
+    let lag_is_roll = relaxation == Relaxation::NotRelaxation(Cause::Roll);
+    let mut warnings: Vec<Warning> = result
+        .warnings
+        .iter()
+        .filter(|w| {
+            // A delay replaces the FRF fit's own verdict on the lag.
+            !(matches!(delay, Delay::Found { .. })
+                && matches!(
+                    w,
+                    FrfWarning::NotRelaxation { .. }
+                        | FrfWarning::NotSupported { .. }
+                        | FrfWarning::Remainder { .. }
+                ))
+        })
+        .map(|w| match w {
+            FrfWarning::NotRelaxation { .. } if lag_is_roll => Warning::LagIsRoll {
+                aic_roll: comparison.row(FrfModel::Roll).aic,
+                aic_relaxation: comparison.row(FrfModel::Relaxation).aic,
+            },
+            _ => Warning::Frf(w.clone()),
+        })
+        .collect();
+    if let Delay::Found {
+        delay_s, ci95_s, ..
+    } = delay
+    {
+        let de = delay_evidence(result, comparison);
+        warnings.insert(
+            0,
+            Warning::LagIsDelay {
+                delay_s,
+                ci95_s,
+                aic_delay: de.aic_delay[0].min(de.aic_delay[1]),
+                aic_no_delay: de.aic_no_delay,
+            },
+        );
+    }
+    warnings
+}
+
+/// How the default intervals of Izz and k are made, with `segments` Welch segments.
+fn interval_method(segments: usize) -> String {
+    format!(
+        "default intervals: the wider of the noise-only interval (Jacobian covariance scaled by the reduced χ², bins correlated over the Hann window's {} bins) and a jackknife over the {segments} Welch segments, with the covariance of C1, C2 propagated by refits",
+        crate::signal::HANN_ENBW_BINS,
+    )
 }

@@ -164,6 +164,20 @@ fn state_space() -> Section {
     s2g
 }
 
+/// What Table 2h.1 shows instead of a relaxation fit's k that did not converge.
+const NOT_CONVERGED: &str = "not converged: no estimate";
+
+/// Instead of k: the fit did not converge, or the lag is a delay (k not the tyres').
+fn unconverged_or_delay(c: &CaseStudy) -> Option<&'static str> {
+    if !c.frf.result.relax.converged {
+        Some(NOT_CONVERGED)
+    } else if c.frf.relaxation == Relaxation::NotRelaxation(Cause::Delay) {
+        Some("not the tyres': the lag is a constant delay")
+    } else {
+        None
+    }
+}
+
 /// 2h's Table 2h.1.
 fn relaxation_table(cases: &[CaseStudy], head: &[&str]) -> Section {
     let mut s2h = Section::new("2h", "Tyre relaxation fitted");
@@ -171,18 +185,28 @@ fn relaxation_table(cases: &[CaseStudy], head: &[&str]) -> Section {
         "Table 2h.1: relaxation fit",
         head,
         vec![
-            row("k, default 95% [kN/m]", cases, |c| ivr(&c.frf.k(), 1e-3)),
+            row("k, default 95% [kN/m]", cases, |c| match unconverged_or_delay(c) {
+                Some(w) => w.into(),
+                None => ivr(&c.frf.k(), 1e-3),
+            }),
             row("k noise-only 95% [kN/m]", cases, |c| {
                 let k = c.frf.k_u.noise;
                 let d = interval_decimals(1e-3 * k.value, k.ci95.map(|x| 1e-3 * x));
-                format!(
-                    "[{}, {}]",
-                    plain(1e-3 * k.ci95[0], d),
-                    plain(1e-3 * k.ci95[1], d)
-                )
+                match unconverged_or_delay(c) {
+                    Some(w) => w.into(),
+                    None => format!(
+                        "[{}, {}]",
+                        plain(1e-3 * k.ci95[0], d),
+                        plain(1e-3 * k.ci95[1], d)
+                    ),
+                }
             }),
             row("Izz with relaxation, default 95% [kg m²]", cases, |c| {
-                iv(&c.frf.izz_relaxed(), 0)
+                if c.frf.result.relax.converged {
+                    iv(&c.frf.izz_relaxed(), 0)
+                } else {
+                    NOT_CONVERGED.into()
+                }
             }),
             row("Izz with relaxation, noise-only 95%", cases, |c| {
                 ci(c.frf.izz_relaxed_u.noise.ci95, 0)
@@ -204,17 +228,21 @@ fn relaxation_table(cases: &[CaseStudy], head: &[&str]) -> Section {
                     }
                     Relaxation::Supported => "tyre relaxation",
                     Relaxation::NotRelaxation(Cause::Roll) => "the lag is roll",
+                    Relaxation::NotRelaxation(Cause::Delay) => {
+                        "a constant delay, not tyre relaxation"
+                    }
                     Relaxation::NotRelaxation(_) => "not tyre relaxation",
                     Relaxation::NoImprovement => "no measurable lag",
                 }
                 .into()
             }),
-            row("σ1 / σ2 [m]", cases, |c| {
-                format!(
+            row("σ1 / σ2 [m]", cases, |c| match unconverged_or_delay(c) {
+                Some(w) => w.into(),
+                None => format!(
                     "{} / {}",
                     f(c.frf.sigma1.value, 3),
                     f(c.frf.sigma2.value, 3)
-                )
+                ),
             }),
             row("correlation Izz-k", cases, |c| {
                 f(c.frf.result.relax.correlation[0][1], 3)
@@ -257,6 +285,9 @@ fn relaxation_answer(cases: &[CaseStudy]) -> String {
                 Relaxation::Supported => "relaxation makes the model more accurate",
                 Relaxation::NotRelaxation(Cause::Roll) => {
                     "the fit improves, but the lag in these data is roll: the roll model explains it, so k and σ of the relaxation fit are not the tyres'"
+                }
+                Relaxation::NotRelaxation(Cause::Delay) => {
+                    "the lag in these data is a constant delay between δ_s and a_y, r (its warning gives it), so k and σ of the relaxation fit are not the tyres'"
                 }
                 Relaxation::NotRelaxation(_) => {
                     "the fit improves, but the lag in these data is not tyre relaxation, so its k and σ are not the tyres'"
@@ -324,7 +355,7 @@ fn model_comparison(s2h: &mut Section, cases: &[CaseStudy], head: &[&str]) {
             &format!("F-test {} → {}: F, p", a.name(), b.name()),
             cases,
             |c| match c.frf.comparison.test(a, b) {
-                Some(t) => format!("{}, {}", f(t.f, 1), p_value(t.p)),
+                Some(t) => format!("{}, {}", f(t.f, 2), p_value(t.p)),
                 None => "-".into(),
             },
         ));
