@@ -185,10 +185,14 @@ fn relaxation_table(cases: &[CaseStudy], head: &[&str]) -> Section {
         "Table 2h.1: relaxation fit",
         head,
         vec![
-            row("k, default 95% [kN/m]", cases, |c| match unconverged_or_delay(c) {
-                Some(w) => w.into(),
-                None => ivr(&c.frf.k(), 1e-3),
-            }),
+            row(
+                "k, default 95% [kN/m]",
+                cases,
+                |c| match unconverged_or_delay(c) {
+                    Some(w) => w.into(),
+                    None => ivr(&c.frf.k(), 1e-3),
+                },
+            ),
             row("k noise-only 95% [kN/m]", cases, |c| {
                 let k = c.frf.k_u.noise;
                 let d = interval_decimals(1e-3 * k.value, k.ci95.map(|x| 1e-3 * x));
