@@ -1,10 +1,11 @@
 //! The walls between vdyn's top-level modules: every `crate::X` reference in `src/` goes
 //! down the layer order of ARCHITECTURE.md, never up or sideways.
 //!
-//!     cli → report → plot → study → synth → io → ident → model | signal | measurement
+//!     cli → report → plot → study → synth → io → ident → model | signal → measurement
 //!         → stats | units | plausible → lti;  error and parallel are leaves anyone may use.
 //!
-//! Modules on one layer (model, signal, measurement; stats, units) do not use each other.
+//! Modules on one layer (model, signal; stats, units) do not use each other. The measurement
+//! records sit below signal, whose mounting corrections transform them.
 //! Code under `#[cfg(test)] mod … { }` may reach anywhere (tests build fixtures with synth)
 //! and is skipped, as are comments and string literals (doc links name higher modules).
 
@@ -15,7 +16,8 @@ use std::path::{Path, PathBuf};
 const LAYERS: &[&[&str]] = &[
     &["lti"],
     &["stats", "units", "plausible"],
-    &["model", "signal", "measurement"],
+    &["measurement"],
+    &["model", "signal"],
     &["ident"],
     &["io"],
     &["synth"],

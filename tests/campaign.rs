@@ -123,10 +123,12 @@ fn a_campaign_report_has_a_page_and_a_row_per_case_true_to_its_truth() {
                 "{n} {key}: {} vs {want}",
                 got.value
             );
-            let cell = format!(
-                "<td>{:.0} [{:.0}, {:.0}]</td>",
-                got.value, got.ci95[0], got.ci95[1]
-            );
+            // Table 2all.1 prints C1, C2 in kN/rad, rounded at the interval (two
+            // significant digits of each side's distance from the value).
+            let (x, lo, hi) = (1e-3 * got.value, 1e-3 * got.ci95[0], 1e-3 * got.ci95[1]);
+            let [dv, dl, dh] = vdyn::study::derived::interval_places(x, [lo, hi], 3);
+            let r = vdyn::study::derived::rounded;
+            let cell = format!(">{} [{}, {}]</td>", r(x, dv), r(lo, dl), r(hi, dh));
             assert!(index.contains(&cell), "{n} {key}: {cell} not in the page");
         }
     }

@@ -251,7 +251,7 @@ fn without_sensors_inspect_names_the_uncorrected_effects_with_their_sizes() {
         "{}",
         r.stdout
     );
-    // The roll gradient of [geometry] sizes the contamination of a body-fixed IMU.
+    // The record's own roll channel sizes the contamination of a body-fixed IMU.
     assert!(
         r.stdout
             .contains("uncorrected: a_y not corrected for roll: if the IMU is body-fixed it reads"),
@@ -259,7 +259,7 @@ fn without_sensors_inspect_names_the_uncorrected_effects_with_their_sizes() {
         r.stdout
     );
     assert!(
-        r.stdout.contains("(the roll gradient of [geometry])"),
+        r.stdout.contains("(the record's roll gradient)"),
         "{}",
         r.stdout
     );

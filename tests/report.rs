@@ -553,19 +553,41 @@ fn report_of_another_vehicle_is_true_for_that_vehicle() {
         assert_eq!(ch["cg_shift"]["m"].as_f64().unwrap(), da.abs(), "{ch}");
     }
 
-    // (c) No parameter value of the bundled vehicle, half car or tyre appears.
-    let tokens: Vec<&str> = md
-        .split(|c: char| !(c.is_ascii_digit() || c == '.'))
-        .filter(|t| !t.is_empty())
-        .collect();
-    for bundled in [
-        "2.51", "784.0", "522.5", "809.5", "840.0", "1306.5", "1649.5", "3139.2", "1962.0",
-        "24000", "21500", "1800", "1500", "200000", "250000", "520.0", "0.3",
+    // (c) No parameter value of the bundled vehicle, half car or tyre appears: the vehicle's
+    // anywhere, the half car's in part 1 and the tyre's in part 3, where they would mean
+    // something (elsewhere a value such as an interval's rounded end may equal one by chance).
+    let tokens = |text: &str| -> Vec<String> {
+        text.split(|c: char| !(c.is_ascii_digit() || c == '.'))
+            .filter(|t| !t.is_empty())
+            .map(str::to_string)
+            .collect()
+    };
+    let part = |from: &str, to: Option<&str>| {
+        let a = md.find(from).unwrap_or(0);
+        let b = to.and_then(|t| md.find(t)).unwrap_or(md.len());
+        md[a..b].to_string()
+    };
+    for (text, bundled) in [
+        (
+            md.clone(),
+            &[
+                "2.51", "784.0", "522.5", "809.5", "840.0", "1306.5", "1649.5", "3139.2", "1962.0",
+                "520.0", "0.3",
+            ][..],
+        ),
+        (
+            part("", Some("## 2a ")),
+            &["24000", "21500", "1800", "1500", "200000"][..],
+        ),
+        (part("## 3a ", None), &["250000"][..]),
     ] {
-        assert!(
-            !tokens.contains(&bundled),
-            "the bundled value {bundled} appears in the other car's report"
-        );
+        let tokens = tokens(&text);
+        for b in bundled {
+            assert!(
+                !tokens.iter().any(|t| t == b),
+                "the bundled value {b} appears in the other car's report"
+            );
+        }
     }
     // The synthetic banner is there because this folder declares itself synthetic.
     assert!(md.contains("are synthetic"));

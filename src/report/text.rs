@@ -57,11 +57,12 @@ pub fn interval_decimals(value: f64, ci95: [f64; 2]) -> i32 {
 }
 
 /// A value and its 95% interval, `value [lo, hi]`, times `scale` (1e-3 for kN), in plain
-/// notation rounded at two significant digits of the half-width.
+/// notation rounded at two significant digits of the half-width (of each side's distance
+/// for an asymmetric, log-scale interval: [`crate::study::derived::interval_places`]).
 pub fn ivr(v: &Interval, scale: f64) -> String {
     let (x, lo, hi) = (v.value * scale, v.ci95[0] * scale, v.ci95[1] * scale);
-    let d = interval_decimals(x, [lo, hi]);
-    format!("{} [{}, {}]", plain(x, d), plain(lo, d), plain(hi, d))
+    let [dv, dl, dh] = crate::study::derived::interval_places(x, [lo, hi], sig_decimals(x, 4));
+    format!("{} [{}, {}]", plain(x, dv), plain(lo, dl), plain(hi, dh))
 }
 
 /// A matrix as text, one `  [a  b  c]` line a row: every entry with five significant digits

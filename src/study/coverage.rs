@@ -287,13 +287,17 @@ pub fn estimates(folder: &Folder) -> Result<Vec<Estimate>> {
     Ok(out)
 }
 
-/// reference_vehicle.toml with perfect sensors: every `[sensors]` noise and offset zero.
+/// reference_vehicle.toml with noise-free sensors: every `[sensors]` noise and offset zero.
+/// The mounting (positions, filters, delays, quantisation) stays: it is deterministic, part
+/// of what the same pipeline meets on noise-free data.
 pub fn noise_free(reference_toml: &str) -> Result<String> {
     let mut rf: toml::Table = toml::from_str(reference_toml)
         .map_err(|e| Error::input("reference_vehicle.toml", e.to_string(), "fix the file"))?;
     if let Some(toml::Value::Table(s)) = rf.get_mut("sensors") {
-        for (_, v) in s.iter_mut() {
-            *v = toml::Value::Float(0.0);
+        for (k, v) in s.iter_mut() {
+            if k.starts_with("noise_") || k.starts_with("offset_") {
+                *v = toml::Value::Float(0.0);
+            }
         }
     }
     toml::to_string(&rf).map_err(|e| Error::Internal(e.to_string()))

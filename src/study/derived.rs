@@ -206,25 +206,61 @@ pub fn percentiles95(v: &mut [f64]) -> [f64; 2] {
     [q(0.025), q(0.975)]
 }
 
-/// "value [low, high]", each rounded at [`decimals`] of the interval's half-width (at most
-/// `max_decimals`); a non-finite interval gives the value at `max_decimals` alone.
+/// The decimal places of `value`, `low` and `high` of a 95% interval. A symmetric interval
+/// rounds all three at [`decimals`] of its half-width. An asymmetric one (a log-scale interval
+/// of a positive parameter) rounds each end at two significant digits of its distance from the
+/// value, the value at the finer of the two, and a positive lower end keeps two significant
+/// digits of its own, so that "0.41 [0.0000070, 24000]" never prints as "0 [0, 24000]".
+/// `fallback` where a distance is zero or not finite.
+pub fn interval_places(value: f64, ci: [f64; 2], fallback: i32) -> [i32; 3] {
+    let low = decimals((value - ci[0]).abs(), fallback);
+    let high = decimals((ci[1] - value).abs(), fallback);
+    let own = |x: f64| {
+        if x > 0.0 && x.is_finite() {
+            1 - x.log10().floor() as i32
+        } else {
+            i32::MIN
+        }
+    };
+    let symmetric = decimals(0.5 * (ci[1] - ci[0]).abs(), fallback);
+    if low == high {
+        return [symmetric, symmetric.max(own(ci[0])), symmetric];
+    }
+    [low.max(high), low.max(own(ci[0])), high]
+}
+
+/// "value [low, high]", rounded by [`interval_places`] (at most `max_decimals` each); a
+/// non-finite interval gives the value at `max_decimals` alone.
 pub fn with_interval(value: f64, ci: [f64; 2], max_decimals: i32) -> String {
-    let half = 0.5 * (ci[1] - ci[0]);
     if !(ci[0].is_finite() && ci[1].is_finite()) {
         return rounded(value, max_decimals);
     }
-    let d = decimals(half, max_decimals).min(max_decimals);
+    let [dv, dl, dh] = interval_places(value, ci, max_decimals).map(|d| d.min(max_decimals));
     format!(
         "{} [{}, {}]",
-        rounded(value, d),
-        rounded(ci[0], d),
-        rounded(ci[1], d)
+        rounded(value, dv),
+        rounded(ci[0], dl),
+        rounded(ci[1], dh)
     )
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn asymmetric_intervals_round_each_end_at_its_own_distance() {
+        // A symmetric interval: every number at two significant digits of the half-width.
+        assert_eq!(interval_places(237.9, [234.8, 241.0], 4), [1, 1, 1]);
+        // A log-scale interval a test barely determines: the value at two significant
+        // digits of its distance to the low end, the low end at two of its own, the high
+        // end at two of its distance: "0.41 [0.0000070, 24000]", not "0 [0, 24000]".
+        assert_eq!(interval_places(0.41, [7e-6, 24000.0], 4), [2, 7, -3]);
+        assert_eq!(
+            with_interval(0.41, [7e-6, 24000.0], 9),
+            "0.41 [0.0000070, 24000]"
+        );
+    }
 
     fn iv(value: f64, lo: f64, hi: f64) -> Interval {
         Interval {
