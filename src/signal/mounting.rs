@@ -30,9 +30,14 @@
 //!    r cos φ (the roll axis taken horizontal), so `r = r_s / cos φ`. A levelled IMU needs
 //!    neither.
 //! 5. **Slip sensor to the CG.** Its velocity is v_CG + ω × ρ_s: forward u − r ρy, lateral
-//!    v + r ρx − p ρz, and it reads β_s = (v + r ρx − p ρz)/(u − r ρy), so
-//!    `β = [β_s (u − r ρy) − r ρx + p ρz] / u` (β small: tan β ≈ β, error O(β³)); left
-//!    uncorrected where u < [`MIN_SPEED`]. vx is taken as measured at the CG.
+//!    v + r ρx − p ρz; the optical sensor is fixed to the body, whose y axis is rolled by φ,
+//!    so it reads tan β_s = (v + r ρx − p ρz) cos φ/(u − r ρy), and
+//!    `β = atan{[tan β_s (u − r ρy)/cos φ − r ρx + p ρz] / u}` (φ = 0 without a roll angle;
+//!    the body's vertical velocity at the sensor, p ρy, times sin φ is neglected). The
+//!    tangents are kept: with β_s − β ≈ ρx/R = 0.05 rad on a 40 m circle, the small-angle
+//!    form β_s − ρx r/u is 0.3% short of the shift, ±1.4·10⁻⁴ rad with the turn's sign,
+//!    which moved the steady-state C1, C2 by −2%. Left uncorrected where u < [`MIN_SPEED`].
+//!    vx is taken as measured at the CG.
 //!
 //! **Derivatives** ṙ, p, ṗ are slopes of a least-squares line through the 2M + 1 samples
 //! centred on each one, M = round([`SLOPE_HALF_WINDOW_S`] f_s) (zero phase; the window
@@ -195,7 +200,9 @@ pub fn correct(d: &mut HandlingData, m: &Mounting) -> Effects {
             if u < MIN_SPEED {
                 continue;
             }
-            let new = (b[k] * (u - r * rho[1]) - r * rho[0] + p[k] * rho[2]) / u;
+            let cos_phi = phi.as_ref().map_or(1.0, |x| x[k].cos());
+            let v = b[k].tan() * (u - r * rho[1]) / cos_phi - r * rho[0] + p[k] * rho[2];
+            let new = (v / u).atan();
             if best.is_none_or(|(rb, _, _)| r.abs() > rb.abs()) {
                 best = Some((r, u, new - b[k]));
             }
