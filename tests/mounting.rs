@@ -75,10 +75,11 @@ fn imu_reads(rho: [f64; 3], a_cg: f64, phi: f64, p: f64, p_dot: f64, r: f64, r_d
     c * ay + s * az
 }
 
-/// The slip sensor at ρ_s reads atan of its lateral over its forward velocity.
-fn slip_reads(rho: [f64; 3], u: f64, beta: f64, p: f64, r: f64) -> f64 {
+/// The slip sensor at ρ_s, fixed to the body rolled by φ, reads atan of its lateral (in the
+/// body's y axis) over its forward velocity.
+fn slip_reads(rho: [f64; 3], u: f64, beta: f64, p: f64, r: f64, phi: f64) -> f64 {
     let v = u * beta.tan();
-    ((v + r * rho[0] - p * rho[2]) / (u - r * rho[1])).atan()
+    ((v + r * rho[0] - p * rho[2]) * phi.cos() / (u - r * rho[1])).atan()
 }
 
 #[test]
@@ -97,7 +98,7 @@ fn a_steady_circle_read_by_a_body_fixed_imu_off_the_cg_and_a_slip_sensor_ahead_i
         vec![u; n],
         vec![ay_s; n],
         vec![r * phi.cos(); n],
-        vec![slip_reads(slip, u, beta, 0.0, r); n],
+        vec![slip_reads(slip, u, beta, 0.0, r, phi); n],
         vec![phi; n],
     );
     let m = Mounting {
@@ -113,8 +114,8 @@ fn a_steady_circle_read_by_a_body_fixed_imu_off_the_cg_and_a_slip_sensor_ahead_i
         // here) is the neglected term of order φ.
         assert!((d.ay[k] - a).abs() < 2e-3, "a_y {} against {a}", d.ay[k]);
         assert!((d.r[k] - r).abs() < 1e-12);
-        // tan β ≈ β: the correction is linear in β, error β_s³/3 ≈ 1e-5 at β_s = 0.03 rad.
-        assert!((d.beta.as_ref().unwrap()[k] - beta).abs() < 1.5e-5);
+        // The correction keeps the tangents and the roll: exact on a steady circle (p = 0).
+        assert!((d.beta.as_ref().unwrap()[k] - beta).abs() < 1e-9);
     }
     // The contamination removed at 7 m/s²: g sin φ (cos φ ≈ 1) ≈ 0.51 m/s², and the lever arm
     // r² ρy = −0.037 m/s².
@@ -251,7 +252,8 @@ fn without_sensors_inspect_names_the_uncorrected_effects_with_their_sizes() {
         "{}",
         r.stdout
     );
-    // The roll gradient of [geometry] sizes the contamination of a body-fixed IMU.
+    // The bundled records carry a roll channel: its gradient sizes the contamination of a
+    // body-fixed IMU.
     assert!(
         r.stdout
             .contains("uncorrected: a_y not corrected for roll: if the IMU is body-fixed it reads"),
@@ -259,7 +261,7 @@ fn without_sensors_inspect_names_the_uncorrected_effects_with_their_sizes() {
         r.stdout
     );
     assert!(
-        r.stdout.contains("(the roll gradient of [geometry])"),
+        r.stdout.contains("(the record's roll gradient)"),
         "{}",
         r.stdout
     );

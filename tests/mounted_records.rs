@@ -1,0 +1,192 @@
+//! Realistic records of the proving ground (a body-fixed IMU off the CG, a slip sensor at
+//! the front bumper, anti-alias filters, δ_s late on the bus and quantised) fitted by vdyn
+//! with the `[sensors]` table a test engineer writes for that installation, against the
+//! truth.toml of the same `vdyn synth` run; and the same records without the table, where
+//! the output must name what it did not correct.
+
+mod common;
+
+use common::{data_dir, vdyn};
+use std::path::Path;
+
+/// The `[sensors]` table of the installation described in reference_vehicle.toml's
+/// `[sensors]`, as vehicle.toml states it (positions from the front axle's centre at ground
+/// level; the filters are the loggers' anti-alias filters, removed as their group delay).
+const SENSORS: &str = r#"
+[sensors]
+imu_position_m = [-0.75, 0.0, 0.35]
+imu_body_fixed = true
+slip_sensor_position_m = [0.85, 0.0, 0.35]
+
+[sensors.delay_s]
+delta_s = 0.02
+
+[sensors.filter.ay]
+order = 2
+cutoff_hz = 25.0
+
+[sensors.filter.r]
+order = 2
+cutoff_hz = 25.0
+
+[sensors.filter.roll]
+order = 2
+cutoff_hz = 25.0
+
+[sensors.filter.beta]
+order = 2
+cutoff_hz = 20.0
+
+[sensors.filter.vx]
+order = 2
+cutoff_hz = 20.0
+"#;
+
+/// A data folder with data/'s configuration, its proving ground recording through the
+/// mounted sensors (the `recording = "ideal"` line removed), and the records `vdyn synth`
+/// writes from it.
+fn realistic_records() -> tempfile::TempDir {
+    let d = tempfile::tempdir().unwrap();
+    for f in ["vehicle.toml", "halfcar.toml", "brush.toml"] {
+        std::fs::copy(data_dir().join(f), d.path().join(f)).unwrap();
+    }
+    let reference = std::fs::read_to_string(data_dir().join("reference_vehicle.toml")).unwrap();
+    let mounted: String = reference
+        .lines()
+        .filter(|l| !l.trim_start().starts_with("recording ="))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    assert_ne!(
+        mounted.len(),
+        reference.len(),
+        "reference_vehicle.toml names no recording"
+    );
+    std::fs::write(d.path().join("reference_vehicle.toml"), mounted).unwrap();
+    let r = vdyn(
+        d.path(),
+        &["synth", "--data-dir", ".", "--fits-dir", "fits"],
+    );
+    assert_eq!(r.code, 0, "synth: {}", r.stderr);
+    d
+}
+
+fn toml_at(path: &Path) -> toml::Value {
+    toml::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+fn number(v: &toml::Value, keys: &[&str]) -> f64 {
+    let mut x = v;
+    for k in keys {
+        x = x.get(k).unwrap_or_else(|| panic!("{keys:?}: no {k}"));
+    }
+    x.as_float()
+        .unwrap_or_else(|| panic!("{keys:?} not a number"))
+}
+
+fn fit(dir: &Path, args: &[&str]) -> common::Run {
+    let mut a = vec!["fit"];
+    a.extend_from_slice(args);
+    a.extend_from_slice(&[
+        "--data-dir",
+        ".",
+        "--fits-dir",
+        "fits",
+        "--results-dir",
+        "results",
+        "--case",
+        "unloaded",
+    ]);
+    vdyn(dir, &a)
+}
+
+/// With `[sensors]`: the small-signal C1, C2 and the FRF's Izz and k with relaxation come
+/// back near the truth. The ideal records give C1, C2 within ~1% and Izz, k within ~1-2%
+/// (tests/chain.rs, tests/small_signal.rs); these realistic records, corrected, were
+/// measured at C1 +0.13%, C2 −0.52%, Izz +0.33%, k +2.0% (unloaded; the same seed, so the
+/// same numbers on every run). Held to 1.5% (C1, C2, Izz: the ideal data's tolerance with
+/// the margin of the records' own noise draw) and 3% (k: its 95% interval is ±1.9%), and C1,
+/// C2 to their own 95% interval. The small-angle slip-sensor correction this replaced gave
+/// C1 −2.0%, C2 −2.5%, Izz −1.4%. Uncorrected, the same records give no small-signal
+/// stiffness at all (the slip sensor 1.85 m ahead bends β(a_y)).
+#[test]
+fn corrected_realistic_records_recover_the_truth_and_uncorrected_ones_name_their_effects() {
+    let d = realistic_records();
+    let dir = d.path();
+    let truth = toml_at(&dir.join("truth.toml"));
+    let t = |k: &str| number(&truth, &["cases", "unloaded", k]);
+
+    // Without [sensors]: inspect names each uncorrected effect with its size.
+    for file in [
+        "steady_state_circular_unloaded.mat",
+        "pseudo_random_unloaded.mat",
+    ] {
+        let r = vdyn(dir, &["inspect", "--data-dir", ".", file]);
+        assert_eq!(r.code, 0, "{}", r.stderr);
+        let out = format!("{}{}", r.stdout, r.stderr);
+        for needle in [
+            "uncorrected: a_y not corrected for roll",
+            "uncorrected: β taken as at the CG",
+            "uncorrected: no channel delay removed",
+        ] {
+            let line = out.lines().find(|l| l.contains(needle));
+            let line = line.unwrap_or_else(|| panic!("{file}: no '{needle}' in {out}"));
+            assert!(
+                line.chars().any(|c| c.is_ascii_digit()),
+                "{file}: no size in '{line}'"
+            );
+        }
+    }
+    let raw = fit(dir, &["axle"]);
+    assert_eq!(
+        raw.code, 2,
+        "uncorrected small-signal fit: {}{}",
+        raw.stdout, raw.stderr
+    );
+
+    // With [sensors].
+    let mut vehicle = std::fs::read_to_string(dir.join("vehicle.toml")).unwrap();
+    vehicle.push_str(SENSORS);
+    std::fs::write(dir.join("vehicle.toml"), vehicle).unwrap();
+    let r = vdyn(
+        dir,
+        &[
+            "inspect",
+            "--data-dir",
+            ".",
+            "steady_state_circular_unloaded.mat",
+        ],
+    );
+    let out = format!("{}{}", r.stdout, r.stderr);
+    assert!(out.contains("corrected: a_y: roll contamination"), "{out}");
+    assert!(
+        out.contains("corrected: β: slip sensor 1.85 m ahead of the CG"),
+        "{out}"
+    );
+    for args in [&["cornering"][..], &["axle"], &["frf", "--relaxation"]] {
+        let r = fit(dir, args);
+        assert_eq!(r.code, 0, "fit {args:?}: {}", r.stderr);
+    }
+    let f = toml_at(&dir.join("fits/unloaded.toml"));
+    for (name, keys, truth, tol) in [
+        ("C1", ["axle", "small_signal_c1_n_per_rad"], t("c1"), 0.015),
+        ("C2", ["axle", "small_signal_c2_n_per_rad"], t("c2"), 0.015),
+        ("Izz", ["relaxation", "izz_kgm2"], t("izz"), 0.015),
+        ("k", ["relaxation", "k_n_per_m"], t("k"), 0.03),
+    ] {
+        let v = number(&f, &[keys[0], keys[1], "value"]);
+        let err = v / truth - 1.0;
+        assert!(
+            err.abs() < tol,
+            "{name} = {v:.1}, truth {truth:.1}: {:+.2}%",
+            100.0 * err
+        );
+        if name.starts_with('C') {
+            let ci = f[keys[0]][keys[1]]["ci95"].as_array().unwrap();
+            let (lo, hi) = (ci[0].as_float().unwrap(), ci[1].as_float().unwrap());
+            assert!(
+                lo <= truth && truth <= hi,
+                "{name}: truth {truth:.1} not in [{lo:.1}, {hi:.1}]"
+            );
+        }
+    }
+}
