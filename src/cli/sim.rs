@@ -238,9 +238,17 @@ fn linear_text(r: &ManoeuvreStudy) -> String {
             "    ISO 7401 {:<14} a_y: response {} peak {};  r: response {} peak {}",
             row.source,
             f(row.ay.response_time, row.response_time_ci95[0]),
-            crate::study::wording::peak(row.ay.peak),
+            crate::study::wording::peak(
+                row.ay.peak,
+                row.peak_ci95[0],
+                row.overshooting_draws.map(|n| n[0])
+            ),
             f(row.r.response_time, row.response_time_ci95[1]),
-            crate::study::wording::peak(row.r.peak)
+            crate::study::wording::peak(
+                row.r.peak,
+                row.peak_ci95[1],
+                row.overshooting_draws.map(|n| n[1])
+            )
         );
     }
     let _ = writeln!(t, "    peak |a_y| {:.2} m/s² (linear range fitted up to {:.1}); 90% of the steering power below {:.2} Hz", r.peak_ay, r.linear_range, r.steer_f90_hz);

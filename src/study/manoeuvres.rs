@@ -26,6 +26,7 @@ use crate::lti::drive::Speed;
 use crate::model::single_track::simulate;
 use crate::signal;
 use crate::signal::compare::{self, Metrics};
+use crate::signal::iso7401::Peak;
 use crate::signal::iso7401::{self, ResponseTimes};
 use serde::Serialize;
 
@@ -160,11 +161,27 @@ pub struct ResponseRow {
     pub r: ResponseTimes,
     /// 95% intervals of the a_y and r response times [s] (None: no response time).
     pub response_time_ci95: [Option<[f64; 2]>; 2],
+    /// 95% intervals of the a_y and r peaks (None: no overshoot, or not in every draw).
+    pub peak_ci95: [Option<PeakInterval>; 2],
+    /// Of a model: how many of the [`RESPONSE_DRAWS`] draws overshoot, for a_y and r.
+    pub overshooting_draws: Option<[usize; 2]>,
     /// How they were obtained.
     pub interval: ResponseInterval,
 }
 
-/// How the interval of an ISO 7401 response time was obtained.
+/// The 95% interval of an ISO 7401 peak: its peak response time and its overshoot.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct PeakInterval {
+    /// Peak response time [s].
+    pub time_s: [f64; 2],
+    /// Overshoot over the steady state [%].
+    pub overshoot_percent: [f64; 2],
+}
+
+/// How the interval of an ISO 7401 response time was obtained. A peak's interval is got
+/// the same way: a measured peak's from the noise (the samples within 1.96·√2·σ_y of the
+/// peak's height around it, and 1.96·σ_y·√(1 + 1/n_last) over the rise for the overshoot), a
+/// model's from the same draws (only when every draw overshoots).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ResponseInterval {
@@ -213,16 +230,104 @@ fn measured_interval(t: &[f64], delta_s: &[f64], y: &[f64], rt: Option<f64>) -> 
         .then_some([(rt - half).max(0.0), rt + half])
 }
 
-/// The response-time intervals of a model (`relax`: with relaxation) of `models`, by
-/// simulations at [`RESPONSE_DRAWS`] draws of the parameters.
+/// The 95% interval of the measured peak `peak` of `y` by the noise (see [`ResponseInterval`]):
+/// a parabola y ≈ c0 + c1 τ + c2 τ² fitted by least squares to the samples around the
+/// highest one, out to where the response has fallen by a quarter of its overshoot (at least
+/// 3 σ_y and 3 samples a side), gives the peak time τ* = −c1/(2 c2) and its variance by the
+/// delta method with σ_y² (XᵀX)⁻¹ (σ_y the scatter over the last second), clipped to the
+/// window (a flat top gives the window itself) and widened to hold the highest sample; never narrower
+/// than ±dt: a step response's peak is not symmetric, and the vertex of the parabola over that
+/// window sits up to about one sampling period off it (8 ms at 100 Hz for ζ = 0.5, 1 Hz,
+/// tested); the overshoot's
+/// half-width is 1.96·σ_y·√(1 + 1/n_last) over the rise.
+fn measured_peak_interval(
+    t: &[f64],
+    delta_s: &[f64],
+    y: &[f64],
+    peak: Option<Peak>,
+) -> Option<PeakInterval> {
+    let Some(Peak::At { time_s, .. }) = peak else {
+        return None;
+    };
+    let n = t.len().min(delta_s.len()).min(y.len());
+    let dt = t[1] - t[0];
+    let last = ((1.0 / dt).round() as usize).clamp(1, n);
+    let mean = |x: &[f64]| x[n - last..n].iter().sum::<f64>() / last as f64;
+    let (ds, ys, d0, y0) = (mean(delta_s), mean(y), delta_s[0], y[0]);
+    let k50 = (0..n).find(|&k| (delta_s[k] - d0).abs() >= 0.5 * (ds - d0).abs())?;
+    let kp = (k50 + (time_s / dt).round() as usize).min(n - 1);
+    let sigma = (y[n - last..n].iter().map(|v| (v - ys).powi(2)).sum::<f64>() / last as f64).sqrt();
+    let rise = (ys - y0).abs();
+    let height = |k: usize| (y[k] - y0).abs();
+    let over = height(kp) - rise;
+    let drop = (0.25 * over).max(3.0 * sigma);
+    let reach = |step: isize| {
+        let mut m = 0usize;
+        loop {
+            let k = kp as isize + step * (m as isize + 1);
+            if k <= k50 as isize
+                || k >= n as isize
+                || (m >= 3 && height(k as usize) < height(kp) - drop)
+            {
+                return m;
+            }
+            m += 1;
+        }
+    };
+    let (lo, hi) = (kp - reach(-1), kp + reach(1));
+    // Normal equations of the parabola in τ = t − t[kp].
+    let mut xtx = nalgebra::Matrix3::<f64>::zeros();
+    let mut xty = nalgebra::Vector3::<f64>::zeros();
+    for k in lo..=hi {
+        let tau = t[k] - t[kp];
+        let x = nalgebra::Vector3::new(1.0, tau, tau * tau);
+        xtx += x * x.transpose();
+        xty += x * height(k);
+    }
+    // The peak lies among the samples of the window; the parabola narrows that where it
+    // has a clear maximum (c2 < 0), and the interval always holds the highest sample.
+    let window = [t[lo] - t[k50], t[hi] - t[k50]];
+    let z = 1.959_963_984_540_054;
+    let vertex = xtx.try_inverse().and_then(|inv| {
+        let c = inv * xty;
+        let (c1, c2) = (c[1], c[2]);
+        // ∂τ*/∂c = (0, −1/(2 c2), c1/(2 c2²)).
+        let g = nalgebra::Vector3::new(0.0, -1.0 / (2.0 * c2), c1 / (2.0 * c2 * c2));
+        let sd = sigma * (g.transpose() * inv * g)[(0, 0)].sqrt();
+        let tp = t[kp] - t[k50] - c1 / (2.0 * c2);
+        let half = (z * sd).max(dt);
+        (c2 < 0.0 && tp.is_finite() && half.is_finite()).then_some([tp - half, tp + half])
+    });
+    let time = match vertex {
+        Some(v) => [v[0].max(window[0]), v[1].min(window[1])],
+        None => window,
+    };
+    let half = 100.0 * z * sigma * (1.0 + 1.0 / last as f64).sqrt() / rise;
+    let over = 100.0 * over / rise;
+    (rise > 0.0 && half.is_finite()).then_some(PeakInterval {
+        time_s: [time[0].min(time_s), time[1].max(time_s)],
+        overshoot_percent: [(over - half).max(0.0), over + half],
+    })
+}
+
+/// The response-time and peak intervals of a model (`relax`: with relaxation) of `models`,
+/// by simulations at [`RESPONSE_DRAWS`] draws of the parameters.
+type ModelIntervals = (
+    [Option<[f64; 2]>; 2],
+    [Option<PeakInterval>; 2],
+    Option<[usize; 2]>,
+);
+
+/// See [`ModelIntervals`].
 fn model_intervals(
     models: &CaseModels,
     relax: bool,
     d: &HandlingData,
     sp: &Speed,
-) -> [Option<[f64; 2]>; 2] {
+) -> ModelIntervals {
     let draws = super::derived::standard_normals::<4>(RESPONSE_DRAWS, super::eigen::SEED);
     let (mut ay, mut r) = (Vec::new(), Vec::new());
+    let mut peaks: [Vec<(f64, f64)>; 2] = [Vec::new(), Vec::new()];
     for z in &draws {
         let m = models.drawn(z);
         let model = if relax {
@@ -231,17 +336,37 @@ fn model_intervals(
             m.rigid_model()
         };
         let (a, y) = simulate(&model, &d.delta_s, d.dt(), sp);
-        if let Some(v) = iso7401::response_times(&d.t, &d.delta_s, &a).response_time {
-            ay.push(v);
-        }
-        if let Some(v) = iso7401::response_times(&d.t, &d.delta_s, &y).response_time {
-            r.push(v);
+        for (i, (out, rt)) in [(&a, &mut ay), (&y, &mut r)].into_iter().enumerate() {
+            let times = iso7401::response_times(&d.t, &d.delta_s, out);
+            if let Some(v) = times.response_time {
+                rt.push(v);
+            }
+            if let Some(Peak::At {
+                time_s,
+                overshoot_percent,
+            }) = times.peak
+            {
+                peaks[i].push((time_s, overshoot_percent));
+            }
         }
     }
-    // A draw without a response time (never reaching 90%) leaves the interval open.
+    // A draw without a response time (never reaching 90%) leaves the interval open, and a
+    // draw without overshoot the peak's.
     let band =
         |v: &mut Vec<f64>| (v.len() == draws.len()).then(|| super::derived::percentiles95(v));
-    [band(&mut ay), band(&mut r)]
+    let peak = |p: &[(f64, f64)]| {
+        (p.len() == draws.len()).then(|| PeakInterval {
+            time_s: super::derived::percentiles95(&mut p.iter().map(|x| x.0).collect::<Vec<_>>()),
+            overshoot_percent: super::derived::percentiles95(
+                &mut p.iter().map(|x| x.1).collect::<Vec<_>>(),
+            ),
+        })
+    };
+    (
+        [band(&mut ay), band(&mut r)],
+        [peak(&peaks[0]), peak(&peaks[1])],
+        Some([peaks[0].len(), peaks[1].len()]),
+    )
 }
 
 /// Does relaxation improve an output's fit?
@@ -428,12 +553,19 @@ pub fn study(
         ] {
             let ay = iso7401::response_times(&d.t, &d.delta_s, a);
             let rr = iso7401::response_times(&d.t, &d.delta_s, r);
-            let (ci, interval) = match relax {
+            let ((ci, peak_ci, overshooting), interval) = match relax {
                 None => (
-                    [
-                        measured_interval(&d.t, &d.delta_s, a, ay.response_time),
-                        measured_interval(&d.t, &d.delta_s, r, rr.response_time),
-                    ],
+                    (
+                        [
+                            measured_interval(&d.t, &d.delta_s, a, ay.response_time),
+                            measured_interval(&d.t, &d.delta_s, r, rr.response_time),
+                        ],
+                        [
+                            measured_peak_interval(&d.t, &d.delta_s, a, ay.peak),
+                            measured_peak_interval(&d.t, &d.delta_s, r, rr.peak),
+                        ],
+                        None,
+                    ),
                     ResponseInterval::NoiseAndSampling,
                 ),
                 Some(x) => (
@@ -446,6 +578,8 @@ pub fn study(
                 ay,
                 r: rr,
                 response_time_ci95: ci,
+                peak_ci95: peak_ci,
+                overshooting_draws: overshooting,
                 interval,
             });
         }
@@ -557,5 +691,74 @@ pub fn compare(j: &ManoeuvreStudy, l: &ManoeuvreStudy) -> Comparison {
         speed_variation_percent: [j.speed_variation_percent, l.speed_variation_percent],
         steer_f90_hz: [j.steer_f90_hz, l.steer_f90_hz],
         verdict,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A steering step at 1 s and the step response of a second-order system (ζ = 0.5,
+    /// f_n = 1 Hz) with white noise σ, at 100 Hz for 12 s.
+    fn noisy_step(seed: u64, sigma: f64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+        let (z, w) = (0.5_f64, 2.0 * std::f64::consts::PI);
+        let wd = w * (1.0 - z * z).sqrt();
+        let mut rng = crate::synth::rng::Rng::new(seed);
+        let t: Vec<f64> = (0..1200).map(|i| i as f64 * 0.01).collect();
+        let d = t
+            .iter()
+            .map(|&t| if t >= 1.0 { 1.0 } else { 0.0 })
+            .collect();
+        let y = t
+            .iter()
+            .map(|&t| {
+                let s = t - 1.0;
+                let clean = if s < 0.0 {
+                    0.0
+                } else {
+                    1.0 - (-z * w * s).exp()
+                        * ((wd * s).cos() + z / (1.0 - z * z).sqrt() * (wd * s).sin())
+                };
+                clean + sigma * rng.normal()
+            })
+            .collect();
+        (t, d, y)
+    }
+
+    #[test]
+    fn a_measured_peak_interval_contains_the_closed_form_peak() {
+        // Peak at π/ω_d = 0.577 s after the step, overshoot exp(−ζπ/√(1−ζ²)) = 16.30%. The
+        // noise (σ = 0.01, 1% of the rise) makes a 95% interval; over 20 seeds it must hold
+        // the closed form in at least 17 (the binomial 2.5% tail of 20 draws at p = 0.95 is
+        // 16 or fewer).
+        let (z, w) = (0.5_f64, 2.0 * std::f64::consts::PI);
+        let (tp, over) = (
+            std::f64::consts::PI / (w * (1.0 - z * z).sqrt()),
+            100.0 * (-z * std::f64::consts::PI / (1.0 - z * z).sqrt()).exp(),
+        );
+        let (mut time_in, mut over_in) = (0, 0);
+        for seed in 1..=20 {
+            let (t, d, y) = noisy_step(seed, 0.01);
+            let peak = iso7401::response_times(&t, &d, &y).peak;
+            let ci = measured_peak_interval(&t, &d, &y, peak).expect("an overshoot");
+            assert!(
+                ci.time_s[0] <= ci.time_s[1] && ci.overshoot_percent[0] < ci.overshoot_percent[1]
+            );
+            time_in += usize::from(ci.time_s[0] <= tp && tp <= ci.time_s[1]);
+            over_in +=
+                usize::from(ci.overshoot_percent[0] <= over && over <= ci.overshoot_percent[1]);
+        }
+        assert!(time_in >= 17, "peak time inside in {time_in} of 20");
+        assert!(over_in >= 17, "overshoot inside in {over_in} of 20");
+        // Without noise the interval closes to ±dt about the parabola's vertex, which holds
+        // the peak.
+        let (t, d, y) = noisy_step(1, 0.0);
+        let peak = iso7401::response_times(&t, &d, &y).peak;
+        let ci = measured_peak_interval(&t, &d, &y, peak).unwrap();
+        assert!((ci.time_s[1] - ci.time_s[0] - 0.02).abs() < 1e-9, "{ci:?}");
+        assert!(
+            ci.time_s[0] <= tp && tp <= ci.time_s[1],
+            "{ci:?} against {tp}"
+        );
     }
 }

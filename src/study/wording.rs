@@ -488,16 +488,43 @@ pub fn zeroing(z: Option<&Zeros>) -> String {
     )
 }
 
-/// An ISO 7401 peak: "0.512 s, overshoot 12.3%", "no overshoot", or "-" without a step.
-pub fn peak(p: Option<crate::signal::iso7401::Peak>) -> String {
+/// An ISO 7401 peak: "0.512 [0.49, 0.53] s, overshoot 12.3 [10.1, 14.4]%", "no overshoot", or
+/// "-" without a step; with its 95% interval where there is one. `draws`: of a model, how many
+/// of its draws overshoot (fewer than all: no interval, and the text says how many).
+pub fn peak(
+    p: Option<crate::signal::iso7401::Peak>,
+    ci: Option<super::manoeuvres::PeakInterval>,
+    draws: Option<usize>,
+) -> String {
+    use super::derived::with_interval;
     use crate::signal::iso7401::Peak;
-    match p {
-        Some(Peak::At {
-            time_s,
-            overshoot_percent,
-        }) => format!("{time_s:.3} s, overshoot {overshoot_percent:.1}%"),
-        Some(Peak::NoOvershoot) => "no overshoot".into(),
-        None => "-".into(),
+    match (p, ci) {
+        (
+            Some(Peak::At {
+                time_s,
+                overshoot_percent,
+            }),
+            Some(ci),
+        ) => format!(
+            "{} s, overshoot {}%",
+            with_interval(time_s, ci.time_s, 3),
+            with_interval(overshoot_percent, ci.overshoot_percent, 1)
+        ),
+        (
+            Some(Peak::At {
+                time_s,
+                overshoot_percent,
+            }),
+            None,
+        ) => match draws {
+            Some(n) => format!(
+                "{time_s:.3} s, overshoot {overshoot_percent:.1}% (in {n} of {} draws: no interval)",
+                super::manoeuvres::RESPONSE_DRAWS
+            ),
+            None => format!("{time_s:.3} s, overshoot {overshoot_percent:.1}%"),
+        },
+        (Some(Peak::NoOvershoot), _) => "no overshoot".into(),
+        (None, _) => "-".into(),
     }
 }
 

@@ -168,9 +168,17 @@ fn jturn(cases: &[CaseStudy]) -> Result<Section> {
                 c.jturn.case.clone(),
                 r.source.clone(),
                 t(r.ay.response_time, r.response_time_ci95[0]),
-                crate::study::wording::peak(r.ay.peak),
+                crate::study::wording::peak(
+                    r.ay.peak,
+                    r.peak_ci95[0],
+                    r.overshooting_draws.map(|n| n[0]),
+                ),
                 t(r.r.response_time, r.response_time_ci95[1]),
-                crate::study::wording::peak(r.r.peak),
+                crate::study::wording::peak(
+                    r.r.peak,
+                    r.peak_ci95[1],
+                    r.overshooting_draws.map(|n| n[1]),
+                ),
             ]);
         }
     }
