@@ -24,6 +24,7 @@
 //! most [`MAX_DEPTH`] deep). The [`Limits`] apply to every dataset's declared size (8 bytes
 //! per element) before it is read, and to a range's element count before it is expanded.
 
+mod chunked;
 mod octave;
 
 use crate::array::{MatClass, Scanned, VarInfo};
@@ -357,7 +358,10 @@ impl Walk {
         let values = if self.data && class.is_numeric() && numeric_dtype && !empty {
             let v = match self.contiguous(ds, numel)? {
                 Some(v) => v,
-                None => ds.read_f64().map_err(corrupt)?,
+                None => match self.chunked(ds, numel)? {
+                    Some(v) => v,
+                    None => ds.read_f64().map_err(corrupt)?,
+                },
             };
             if v.len() != numel {
                 return Err(Error::ValueCount {
@@ -382,7 +386,7 @@ impl Walk {
 /// The Level 5 type code (see [`crate::level5::decode_into`]) and byte order of an HDF5
 /// numeric datatype in a standard layout (IEEE single or double; integers of their full
 /// width), None for anything else.
-fn plain_type(dt: &hdf5_pure::Datatype) -> Option<(u32, bool)> {
+pub(crate) fn plain_type(dt: &hdf5_pure::Datatype) -> Option<(u32, bool)> {
     use hdf5_pure::{Datatype, DatatypeByteOrder, FloatingPointLayout};
     let order = |o: &DatatypeByteOrder| match o {
         DatatypeByteOrder::LittleEndian => Some(false),
