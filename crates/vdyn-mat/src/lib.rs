@@ -102,7 +102,8 @@ pub fn read_path(path: &Path, limits: &Limits) -> Result<MatFile> {
 /// inflated) from the file straight into their final vector, so that memory holds the
 /// decoded variables and buffers of 64 KiB, never the file's bytes. A Level 5 file is
 /// walked element by element; an HDF5 file through a bounded source, its contiguous
-/// datasets read into their vectors and other layouts by `hdf5-pure`. Nothing beyond the
+/// datasets read into their vectors, its chunked ones (deflate, shuffle) chunk by chunk
+/// into their vectors, and other layouts by `hdf5-pure`. Nothing beyond the
 /// file's length (at most [`Limits::max_input_bytes`]) is read.
 pub fn read_open(file: std::fs::File, limits: &Limits) -> Result<MatFile> {
     Ok(MatFile::from_scanned(walk_file(file, true, limits)?))
