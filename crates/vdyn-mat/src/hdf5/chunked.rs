@@ -54,6 +54,15 @@ impl Walk {
         if chunks.len() != grid.count() {
             return Ok(None);
         }
+        // A chunk larger than the dataset (declared for growth) is left to `hdf5-pure`: the
+        // buffers here are bounded by the dataset's budgeted size.
+        if grid
+            .chunk_rows
+            .checked_mul(grid.chunk_cols)
+            .is_none_or(|c| c > numel)
+        {
+            return Ok(None);
+        }
         let width = crate::level5::width_of(ty).unwrap_or(8);
         let raw_len = grid
             .chunk_rows
@@ -152,7 +161,7 @@ impl Grid {
             [r, c] => (usize::try_from(*r).ok()?, usize::try_from(*c).ok()?),
             _ => return None,
         };
-        let on_grid = r % self.chunk_rows == 0 && c % self.chunk_cols == 0;
+        let on_grid = r.is_multiple_of(self.chunk_rows) && c.is_multiple_of(self.chunk_cols);
         (on_grid && r < self.rows && c < self.cols).then_some((r, c))
     }
 
@@ -187,7 +196,7 @@ fn inflate(stored: &[u8], want: usize, raw: &mut Vec<u8>) -> Result<()> {
 /// Undoes HDF5's shuffle filter: byte k of every element was stored in the k-th block of
 /// `data.len() / width` bytes.
 fn unshuffle(data: &[u8], width: usize, out: &mut Vec<u8>) -> Result<()> {
-    if data.len() % width != 0 {
+    if !data.len().is_multiple_of(width) {
         return Err(corrupt("a shuffled chunk is not whole elements"));
     }
     let n = data.len() / width;
