@@ -210,7 +210,7 @@ pub fn percentiles95(v: &mut [f64]) -> [f64; 2] {
 /// rounds all three at [`decimals`] of its half-width. An asymmetric one (a log-scale interval
 /// of a positive parameter) rounds each end at two significant digits of its distance from the
 /// value, the value at the finer of the two, and a positive lower end keeps two significant
-/// digits of its own, so that "0.41 [0.0000070, 24000]" never prints as "0 [0, 24000]".
+/// digits of its own, so that "0.37 [0.0000052, 31000]" never prints as "0 [0, 31000]".
 /// `fallback` where a distance is zero or not finite.
 pub fn interval_places(value: f64, ci: [f64; 2], fallback: i32) -> [i32; 3] {
     let low = decimals((value - ci[0]).abs(), fallback);
@@ -254,11 +254,11 @@ mod tests {
         assert_eq!(interval_places(237.9, [234.8, 241.0], 4), [1, 1, 1]);
         // A log-scale interval a test barely determines: the value at two significant
         // digits of its distance to the low end, the low end at two of its own, the high
-        // end at two of its distance: "0.41 [0.0000070, 24000]", not "0 [0, 24000]".
-        assert_eq!(interval_places(0.41, [7e-6, 24000.0], 4), [2, 7, -3]);
+        // end at two of its distance: "0.37 [0.0000052, 31000]", not "0 [0, 31000]".
+        assert_eq!(interval_places(0.37, [5.2e-6, 31000.0], 4), [2, 7, -3]);
         assert_eq!(
-            with_interval(0.41, [7e-6, 24000.0], 9),
-            "0.41 [0.0000070, 24000]"
+            with_interval(0.37, [5.2e-6, 31000.0], 9),
+            "0.37 [0.0000052, 31000]"
         );
     }
 
