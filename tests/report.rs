@@ -233,6 +233,22 @@ fn check_plain_numbers(res: &Path) {
     );
 }
 
+/// No sentence of report.md (paragraphs, warnings, answers: [`sentences`]) prints a number
+/// in e-notation: p values read "p < 0.001" or with three decimals, round-off "zero to
+/// machine precision".
+fn check_plain_sentences(res: &Path) {
+    let md = std::fs::read_to_string(res.join("report.md")).unwrap();
+    let found: Vec<String> = sentences(&md)
+        .iter()
+        .flat_map(|s| {
+            e_notation(s)
+                .into_iter()
+                .map(move |n| format!("{n} in: {}", s.chars().take(120).collect::<String>()))
+        })
+        .collect();
+    assert!(found.is_empty(), "e-notation in sentences: {found:#?}");
+}
+
 #[test]
 fn report_has_every_item_is_up_to_date_and_passes_the_browser_check() {
     let w = full_workspace();
@@ -241,6 +257,7 @@ fn report_has_every_item_is_up_to_date_and_passes_the_browser_check() {
     let res = w.path().join("results");
     check_page(&res);
     check_plain_numbers(&res);
+    check_plain_sentences(&res);
     check_titles(w.path());
     // No PNG unless asked for.
     assert!(!std::fs::read_dir(res.join("figures")).unwrap().any(|e| e
@@ -405,6 +422,7 @@ fn report_of_another_vehicle_is_true_for_that_vehicle() {
     let res = w.path().join("results");
     check_page(&res);
     check_plain_numbers(&res);
+    check_plain_sentences(&res);
     check_titles(w.path());
     let md = std::fs::read_to_string(res.join("report.md")).unwrap();
     let summary: Value =

@@ -369,8 +369,9 @@ impl fmt::Display for FrfWarning {
             ),
             FrfWarning::StructuredResiduals { relaxation, runs_p } => write!(
                 f,
-                "the residuals {} are structured over frequency (runs test p = {runs_p:.1e})",
-                model_name(*relaxation)
+                "the residuals {} are structured over frequency (runs test {})",
+                model_name(*relaxation),
+                p_is(*runs_p)
             ),
         }
     }
@@ -572,9 +573,32 @@ pub fn with_interval(value: f64, ci95: Option<[f64; 2]>, fallback_decimals: i32)
     }
 }
 
+/// A p value as an engineer reads it, "p < 0.001" or "p = 0.015" (three decimals, as the
+/// tables' p columns).
+pub fn p_is(p: f64) -> String {
+    if p < 0.001 {
+        "p < 0.001".into()
+    } else {
+        format!("p = {p:.3}")
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn p_values_read_as_an_engineer_reads_them() {
+        for (p, w) in [
+            (2.7e-103, "p < 0.001"),
+            (9.99e-4, "p < 0.001"),
+            (0.0013, "p = 0.001"),
+            (0.015, "p = 0.015"),
+            (0.5, "p = 0.500"),
+        ] {
+            assert_eq!(p_is(p), w);
+        }
+    }
 
     #[test]
     fn every_steer_has_its_words() {
@@ -650,7 +674,7 @@ mod tests {
                     relaxation: false,
                     runs_p: 1.5e-5,
                 },
-                "the residuals without relaxation are structured over frequency (runs test p = 1.5e-5)".to_string(),
+                "the residuals without relaxation are structured over frequency (runs test p < 0.001)".to_string(),
             ),
             (
                 FrfWarning::Remainder {

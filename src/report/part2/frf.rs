@@ -299,14 +299,14 @@ fn relaxation_answer(cases: &[CaseStudy]) -> String {
                 Relaxation::NoImprovement => "the data do not support a tyre lag",
             };
             format!(
-                "{}: {verdict} — the weighted residual goes from {} to {} ({:+.0}%), the a_y phase error from {}° to {}°, F-test p = {:.1e}",
+                "{}: {verdict} — the weighted residual goes from {} to {} ({:+.0}%), the a_y phase error from {}° to {}°, F-test {}",
                 c.frf.case,
                 f(r.yaw_metrics.weighted_ssr, 0),
                 f(r.relax_metrics.weighted_ssr, 0),
                 c.frf.relaxation_ssr_change_percent,
                 f(r.yaw_metrics.phase_err_deg_ay, 2),
                 f(r.relax_metrics.phase_err_deg_ay, 2),
-                r.f_test_p
+                crate::study::wording::p_is(r.f_test_p)
             )
         })
         .collect();
