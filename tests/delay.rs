@@ -135,6 +135,8 @@ fn assert_delay_found(name: &str, s: &FrfStudy, late: f64) {
         show(s)
     );
     assert!(ci95_s[0] < delay_s && delay_s < ci95_s[1]);
+    // The interval holds the shift and is at most ±3 ms (the tolerance) about d.
+    assert_interval_holds(name, s, ci95_s, late);
     assert_eq!(
         s.relaxation,
         Relaxation::NotRelaxation(Cause::Delay),
@@ -170,9 +172,33 @@ fn assert_delay_found(name: &str, s: &FrfStudy, late: f64) {
     );
 }
 
+/// The 95% interval `ci` of d holds the true delay `truth` [s], is not narrower than the
+/// noise-only one, and reaches at most 3 ms either side of d (module docs of
+/// `ident::frf_delay`: noise, frequency band, rigid against relaxation, model form). Measured
+/// with δ_s 30 ms late, d − 30 ms and the half-widths: bundled +0.14 / +0.31 ms, 1.6 / 1.4
+/// ms; other_car +0.07 / −0.05 / +0.52 ms, 1.4 / 1.5 / 1.7 ms; without relaxation −0.78 /
+/// −0.95 / +0.13 ms, 1.1-1.6 ms (the noise-only intervals miss three of these eight).
+fn assert_interval_holds(name: &str, s: &FrfStudy, ci: [f64; 2], truth: f64) {
+    let b = s.result.delay.best();
+    let d = b.delay_s.value;
+    assert!(
+        ci[0] <= truth && truth <= ci[1],
+        "{name} {}: truth {truth} outside {ci:?}: {}",
+        s.case,
+        show(s)
+    );
+    assert!(ci[0] <= b.noise_s.ci95[0] && b.noise_s.ci95[1] <= ci[1]);
+    assert!(
+        d - ci[0] <= 0.003 && ci[1] - d <= 0.003,
+        "{name} {}: {ci:?} about {d}",
+        s.case
+    );
+}
+
 fn assert_relaxation_selected(name: &str, s: &FrfStudy) {
     assert_eq!(s.delay, Delay::NotFound, "{name}: {}", show(s));
     assert_eq!(s.relaxation, Relaxation::Supported, "{name}: {}", show(s));
+    assert_interval_holds(name, s, s.result.delay.best().delay_s.ci95, 0.0);
 }
 
 #[test]
@@ -213,6 +239,10 @@ fn on_a_car_without_tyre_relaxation_a_30_ms_late_steering_angle_is_a_delay() {
     for (s, _) in studies(&folder, 0.0) {
         assert_eq!(s.delay, Delay::NotFound, "{}", show(&s));
         assert_ne!(s.relaxation, Relaxation::Supported, "{}", show(&s));
+        // The tyres' short relaxation, read as d = −0.8 to −0.95 ms, lies inside the
+        // interval's model-form term.
+        let ci = s.result.delay.best().delay_s.ci95;
+        assert_interval_holds("no relaxation", &s, ci, 0.0);
     }
     for (s, late) in studies(&folder, LATE_S) {
         assert_delay_found("no relaxation", &s, late);

@@ -22,9 +22,40 @@
 //! band, both outputs), so that they compare with the rigid, relaxation and roll fits on the
 //! same S: by AIC ([`crate::ident::frf_roll::aic`]) and by the nested F-tests
 //! ([`crate::ident::frf_roll::nested`]) of each delay model against the model without the
-//! delay. The interval of d is the Jacobian covariance scaled by the reduced χ², widened by
-//! √(ENBW) for the correlation of neighbouring bins of the Hann window, with Student's t at
-//! n_eff − n_p degrees of freedom, as the FRF fits' noise-only intervals.
+//! delay.
+//!
+//! The 95% interval of d has three stated terms:
+//!
+//! 1. *noise*: the Jacobian covariance scaled by the reduced χ², widened by √(ENBW) for the
+//!    correlation of neighbouring bins of the Hann window, with Student's t at n_eff − n_p
+//!    degrees of freedom (half-width h_n), as the FRF fits' noise-only intervals;
+//! 2. *frequency band*: the same model refitted on the lower and on the upper half of the
+//!    band gives d_lo and d_hi; a constant delay is the same in both, so half their
+//!    difference, h_b = |d_lo − d_hi|/2, is the part of d that a lag of another shape
+//!    (model form within the band, the anti-alias and sampling effects that grow faster than
+//!    linearly with f) moves. It is added in quadrature, h = √(h_n² + h_b²) (it holds
+//!    noise too, so this errs wide);
+//! 3. *model form, rigid against relaxation*: a tyre lag τ ≈ σ/u is, over a band far below
+//!    u/(2πσ), nearly a delay of the other sign, so the rigid + delay model reads
+//!    d − τ. The profile interval of d in the relaxation + delay model (Izz and k refitted
+//!    at every fixed d, k within its bounds) takes that trade in: the d where the weighted
+//!    residual rises by t²·s²·ENBW above its minimum (s² its reduced χ²; for a linear model
+//!    exactly the noise-only interval);
+//! 4. *model form beyond the fitted models*: a lag that none of the FRF models holds
+//!    (tyres whose relaxation is shorter than the relaxation + delay fit resolves, roll, the
+//!    proving ground's own tyre dynamics) is read as part of d. On records without a delay
+//!    the chosen model's d lies up to 0.95 ms from zero (other_car with a carcass stiff
+//!    enough for σ ≈ 0.025 m: −0.8 to −0.95 ms, about σ/u), outside its noise-only
+//!    interval. The term is [`MODEL_FORM_S`], half of [`DELAY_MIN_S`] (the delay below which
+//!    none is reported, for the same reason), added to the half-width as a bias bound:
+//!    h = √(h_n² + h_b²) + [`MODEL_FORM_S`].
+//!
+//! The interval is the union of the model's own d ± h and the profile interval (term 3),
+//! for both delay models.
+//!
+//! The quantisation of δ_s adds white noise (in the noise term) and the sampling interval
+//! does not limit d (the phase slope is continuous in d); a delay that is not an integer
+//! number of samples is as well determined as one that is.
 //! d is bounded to ±[`DELAY_BOUND_S`]. A delay below [`DELAY_MIN_S`] is not reported however
 //! significant: it adds less than 2.2° of phase at 3 Hz, the size of the model-form misfit
 //! the relaxation model leaves on the proving ground's tyres (other_car's cargo case, no
@@ -44,6 +75,10 @@ pub const DELAY_BOUND_S: f64 = 0.25;
 
 /// Smallest delay reported [s] (module docs).
 pub const DELAY_MIN_S: f64 = 0.002;
+
+/// The model-form term of d's interval [s] (module docs, term 4): a lag of about 1.1° at
+/// 3 Hz that no fitted model holds.
+pub const MODEL_FORM_S: f64 = 0.5 * DELAY_MIN_S;
 
 /// The FRF residuals of a model with a delay d on its output (module docs).
 pub struct DelayProblem<'a> {
@@ -99,8 +134,13 @@ pub struct DelayFit {
     pub relaxation: bool,
     /// The least-squares fit.
     pub fit: FitResult,
-    /// The delay d of δ_s against a_y, r [s] (> 0: δ_s late), with its 95% interval.
+    /// The delay d of δ_s against a_y, r [s] (> 0: δ_s late), with its 95% interval: the
+    /// three terms of the module docs.
     pub delay_s: Interval,
+    /// The noise-only interval of d [s] (term 1).
+    pub noise_s: Interval,
+    /// The frequency-band term h_b [s] (term 2).
+    pub band_term_s: f64,
     /// The comparison row (same S as the other FRF models').
     pub row: ModelRow,
 }
@@ -159,23 +199,133 @@ fn fit_one(
     let np = start.len();
     let e = &fit.estimates[np - 1];
     let se = e.std_err * crate::signal::HANN_ENBW_BINS.sqrt();
-    let dof = ((n_eff - np as f64).floor() as usize).max(1);
-    let t = crate::stats::t_quantile_975(dof);
+    let t = t_975(n_eff, np);
     let model = if relaxation {
         FrfModel::Relaxation
     } else {
         FrfModel::Rigid
     };
     let row = row_of(&fit, model, 4 * idx.len());
+    // Term 2: the same model on each half of the band, from this fit's estimate.
+    let band_term_s = if idx.len() >= 2 * (np + 1) {
+        let half = |ix: &[usize]| -> Result<f64> {
+            let p = DelayProblem {
+                inner: FrfProblem {
+                    data: d,
+                    idx: ix.to_vec(),
+                    base,
+                    u,
+                    relaxation,
+                },
+            };
+            Ok(*lsq::solve(&p, &fit.values(), &bounds, what)?
+                .values()
+                .last()
+                .unwrap_or(&e.value))
+        };
+        let h = idx.len() / 2;
+        0.5 * (half(&idx[..h])? - half(&idx[h..])?).abs()
+    } else {
+        0.0
+    };
+    let hw = (t * se).hypot(band_term_s) + MODEL_FORM_S;
     Ok(DelayFit {
         relaxation,
         delay_s: Interval {
             value: e.value,
+            ci95: [e.value - hw, e.value + hw],
+        },
+        noise_s: Interval {
+            value: e.value,
             ci95: [e.value - t * se, e.value + t * se],
         },
+        band_term_s,
         fit,
         row,
     })
+}
+
+/// Student's t (97.5%) at n_eff − n_p degrees of freedom.
+fn t_975(n_eff: f64, np: usize) -> f64 {
+    crate::stats::t_quantile_975(((n_eff - np as f64).floor() as usize).max(1))
+}
+
+/// The relaxation + delay model with d held: p = (Izz, k).
+struct HeldDelay<'a> {
+    model: &'a DelayProblem<'a>,
+    d: f64,
+}
+
+impl Problem for HeldDelay<'_> {
+    fn names(&self) -> Vec<String> {
+        self.model.inner.names()
+    }
+    fn residuals(&self, p: &[f64]) -> Vec<f64> {
+        self.model.residuals(&[p[0], p[1], self.d])
+    }
+}
+
+/// Term 3 (module docs): the profile interval of d in the relaxation + delay model around
+/// its fit `relax`: Izz and k refitted at each held d, the ends where the weighted residual
+/// exceeds its minimum by t²·s²·ENBW; stepped out from the estimate by its noise-only
+/// half-width, then bisected. An end is clipped to ±[`DELAY_BOUND_S`].
+fn profile_interval(
+    prob: &DelayProblem,
+    relax: &DelayFit,
+    n_eff: f64,
+    what: &str,
+) -> Result<[f64; 2]> {
+    let bounds = [IZZ_BOUNDS, K_BOUNDS];
+    let v = relax.fit.values();
+    let n = 4 * prob.inner.idx.len();
+    let s2 = relax.fit.ssr / (n - 3) as f64;
+    let crit = relax.fit.ssr + t_975(n_eff, 3).powi(2) * s2 * crate::signal::HANN_ENBW_BINS;
+    let step0 = (relax.noise_s.ci95[1] - relax.noise_s.value).max(1e-5);
+    let mut ends = [0.0; 2];
+    for (end, sign) in ends.iter_mut().zip([-1.0, 1.0]) {
+        let mut start = vec![v[0], v[1]];
+        let ssr_at = |d: f64, start: &mut Vec<f64>| -> Result<f64> {
+            let r = lsq::solve(&HeldDelay { model: prob, d }, start, &bounds, what)?;
+            if r.ssr < crit {
+                *start = r.values();
+            }
+            Ok(r.ssr)
+        };
+        // Step out until the residual passes the criterion.
+        let (mut inside, mut outside) = (v[2], None);
+        for m in 1..=64 {
+            let d = (v[2] + sign * step0 * m as f64).clamp(-DELAY_BOUND_S, DELAY_BOUND_S);
+            if ssr_at(d, &mut start)? > crit {
+                outside = Some(d);
+                break;
+            }
+            inside = d;
+            if d.abs() >= DELAY_BOUND_S {
+                break;
+            }
+        }
+        *end = match outside {
+            None => inside,
+            Some(mut out) => {
+                for _ in 0..12 {
+                    let mid = 0.5 * (inside + out);
+                    if ssr_at(mid, &mut start)? > crit {
+                        out = mid;
+                    } else {
+                        inside = mid;
+                    }
+                }
+                0.5 * (inside + out)
+            }
+        };
+    }
+    Ok(ends)
+}
+
+/// The union of `fit`'s own interval with the profile interval `[lo, hi]` (term 3).
+fn widen(fit: &mut DelayFit, [lo, hi]: [f64; 2]) {
+    let c = &mut fit.delay_s.ci95;
+    *c = [c[0].min(lo), c[1].max(hi)];
 }
 
 /// The comparison row of a fit (only what [`nested`] and the AIC use).
@@ -215,11 +365,24 @@ pub fn compare(
     let rd = rigid.fit.values();
     let first = fit_one(d, idx, base, u, &[r[0], r[1], 0.0], n_eff, what)?;
     let second = fit_one(d, idx, base, u, &[rd[0], base.c1 / 0.4, rd[1]], n_eff, what)?;
-    let relaxation = if second.fit.ssr < first.fit.ssr {
+    let mut relaxation = if second.fit.ssr < first.fit.ssr {
         second
     } else {
         first
     };
+    let mut rigid = rigid;
+    let model = DelayProblem {
+        inner: FrfProblem {
+            data: d,
+            idx: idx.to_vec(),
+            base,
+            u,
+            relaxation: true,
+        },
+    };
+    let profile = profile_interval(&model, &relaxation, n_eff, what)?;
+    widen(&mut rigid, profile);
+    widen(&mut relaxation, profile);
     let p_rigid_to_delay = nested(&row_of(no_delay[0], FrfModel::Rigid, n), &rigid.row, n).p;
     let p_relaxation_to_delay = nested(
         &row_of(no_delay[1], FrfModel::Relaxation, n),
