@@ -279,6 +279,9 @@ fn output_error_recovers_izz_and_k_from_the_models_own_time_histories() {
         roll: None,
         roll_chosen: false,
         spread: Default::default(),
+        joint_rigid: None,
+        joint_relaxed: None,
+        roll_joint: None,
     };
     let f = timedomain::fit(&start, &rec, false).unwrap();
     let (izz, kk) = (f.estimates[0].value, f.estimates[1].value);

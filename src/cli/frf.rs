@@ -353,31 +353,47 @@ fn speed_kmh(s: &str) -> std::result::Result<f64, String> {
     }
 }
 
+/// The f_n and ζ cells of mode `m`, with its 95% interval `band` when there is one.
+fn fn_zeta(
+    m: &crate::lti::Mode,
+    band: Option<&crate::study::dynamics::ModeInterval>,
+) -> (String, String) {
+    let iv = crate::study::derived::with_interval;
+    match band {
+        Some(b) => (
+            iv(m.natural_frequency_hz, b.natural_frequency_hz, 3),
+            if m.oscillatory {
+                iv(m.damping_ratio, b.damping_ratio, 3)
+            } else {
+                "real".to_string()
+            },
+        ),
+        None => (
+            format!("{:.3}", m.natural_frequency_hz),
+            format!("{:.3}", m.damping_ratio),
+        ),
+    }
+}
+
 /// Text of the eigenvalue table.
 pub fn eigen_text(e: &EigenStudy) -> String {
     let mut t = String::from("2i  case       model          speed [km/h]   eigenvalue [1/s]               f_n [Hz]   ζ [-]\n");
     let _ = writeln!(
         t,
-        "    (f_n and ζ with 95% intervals from {} draws of C1, C2, Izz, k)",
-        e.draws
+        "    (f_n and ζ with 95% intervals from {} joint draws of C1, C2 and the fitted parameters{})",
+        e.draws,
+        if e.drawn_independently.is_empty() {
+            String::new()
+        } else {
+            format!(
+                "; for {} Izz, k independent of C1, C2: the fit file keeps no joint distribution",
+                e.drawn_independently.join(", ")
+            )
+        }
     );
     for r in &e.rows {
         for (j, m) in r.modes.iter().enumerate() {
-            let iv = crate::study::derived::with_interval;
-            let (fname, zeta) = match r.intervals.get(j) {
-                Some(b) => (
-                    iv(m.natural_frequency_hz, b.natural_frequency_hz, 3),
-                    if m.oscillatory {
-                        iv(m.damping_ratio, b.damping_ratio, 3)
-                    } else {
-                        "real".to_string()
-                    },
-                ),
-                None => (
-                    format!("{:.3}", m.natural_frequency_hz),
-                    format!("{:.3}", m.damping_ratio),
-                ),
-            };
+            let (fname, zeta) = fn_zeta(m, r.intervals.get(j));
             let ev = if m.oscillatory {
                 format!("{:.3} ± {:.3}i", m.re, m.im)
             } else {
@@ -417,9 +433,10 @@ pub fn eigen_text(e: &EigenStudy) -> String {
                 format!("{:.3}", m.re)
             };
             let is_roll = r.roll_mode.as_ref() == Some(m);
+            let (fname, zeta) = fn_zeta(m, r.intervals.get(j));
             let _ = writeln!(
                 t,
-                "    {:<10} {:<14} {:>12}   {:<28} {:>9.3} {:>7.3}{}",
+                "    {:<10} {:<14} {:>12}   {:<28} {:>9} {:>7}{}",
                 if j == 0 { r.case.as_str() } else { "" },
                 if j == 0 { name } else { "" },
                 if j == 0 {
@@ -428,8 +445,8 @@ pub fn eigen_text(e: &EigenStudy) -> String {
                     String::new()
                 },
                 ev,
-                m.natural_frequency_hz,
-                m.damping_ratio,
+                fname,
+                zeta,
                 if is_roll { "   roll mode" } else { "" }
             );
         }

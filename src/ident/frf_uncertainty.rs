@@ -8,6 +8,18 @@
 //!
 //! The C1, C2 a dynamic fit holds travel with it as [`HeldStiffness`]: their values, their
 //! covariance (what the propagation takes) and where they came from ([`CSource`]).
+//!
+//! **Joint distribution** ([`Joint`]): what the numbers derived from a fit (eigenvalues,
+//! response times) draw from. The held C1, C2 and the fitted parameters θ share one
+//! covariance: with Σ_C the covariance of C1, C2 and g_i = ∂θ_i/∂(C1, C2) the sensitivity
+//! of the refits,
+//! - cov(θ_i, C) = g_i Σ_C (a fit that holds C moves θ with it to keep the measured response);
+//! - cov(θ_i, θ_j) = B_ij + g_i Σ_C g_jᵀ, with B the covariance of the parameters' own
+//!   interval (noise-only Jacobian covariance widened for the window's bin correlation, or
+//!   the jackknife's where that is wider, as [`Uncertain::new`] chooses);
+//! - the C1, C2 of the data behind θ are independent of the steady-state runs behind C.
+//!
+//! It is written as standard deviations and a correlation matrix, the form a fit file keeps.
 
 use crate::error::Result;
 use crate::ident::frf::{self, FrfData, FrfResult};
@@ -53,8 +65,211 @@ impl HeldStiffness {
     }
 }
 
+/// The key names of the held C1, C2 in a [`Joint`] (those of [`HeldStiffness`]).
+pub const JOINT_C: [&str; 2] = ["c1_n_per_rad", "c2_n_per_rad"];
+
+/// The joint distribution of the held C1, C2 and a fit's parameters (see the module doc),
+/// for the draws of what is derived from them. A parameter the joint does not list is held
+/// at its estimate by the draws.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Joint {
+    /// The parameters, named by their keys in the fit file: [`JOINT_C`], then the fitted
+    /// ones (e.g. "izz_kgm2", "k_n_per_m", "k_phi_nm_per_rad").
+    pub parameters: Vec<String>,
+    /// Standard deviation of each parameter, in the unit of its key: for a fitted parameter
+    /// the half-width of its 95% interval over 1.96 (so that normal draws reproduce the
+    /// interval, its Student-t quantile included); a positive fitted parameter is drawn
+    /// log-normal with log-scale standard deviation std_dev/value.
+    pub std_dev: Vec<f64>,
+    /// Correlation matrix in the order of `parameters` (symmetric, unit diagonal).
+    pub correlation: Vec<Vec<f64>>,
+}
+
+/// Two-sided 95% normal quantile.
+const Z_975: f64 = 1.959_963_984_540_054;
+
+impl Joint {
+    /// From the covariance `cov` of `parameters`, with each standard deviation multiplied by
+    /// `widen[i]` ≥ 1 (the Student-t quantile over 1.96 of the parameter's interval; 1 for C)
+    /// and the covariances kept: the correlation is cov_ij/(s_i s_j) of the widened s, so
+    /// that draws reproduce the covariances (the widening enlarges each parameter's own
+    /// variance only, which keeps the matrix positive semi-definite).
+    pub fn from_covariance(parameters: &[&str], cov: &[Vec<f64>], widen: &[f64]) -> Joint {
+        let sd: Vec<f64> = (0..cov.len())
+            .map(|i| cov[i][i].max(0.0).sqrt() * widen[i].max(1.0))
+            .collect();
+        let correlation = (0..cov.len())
+            .map(|i| {
+                (0..cov.len())
+                    .map(|j| {
+                        if i == j {
+                            1.0
+                        } else if sd[i] > 0.0 && sd[j] > 0.0 {
+                            (cov[i][j] / (sd[i] * sd[j])).clamp(-1.0, 1.0)
+                        } else {
+                            0.0
+                        }
+                    })
+                    .collect()
+            })
+            .collect();
+        Joint {
+            parameters: parameters.iter().map(|s| s.to_string()).collect(),
+            std_dev: sd,
+            correlation,
+        }
+    }
+
+    /// The covariance the draws reproduce: s_i s_j ρ_ij.
+    pub fn covariance(&self) -> Vec<Vec<f64>> {
+        let s = &self.std_dev;
+        (0..s.len())
+            .map(|i| {
+                (0..s.len())
+                    .map(|j| s[i] * s[j] * self.correlation[i][j])
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// The index of parameter `name`.
+    pub fn index(&self, name: &str) -> Option<usize> {
+        self.parameters.iter().position(|p| p == name)
+    }
+
+    /// The correlation of parameters `a` and `b` (0 when either is not listed).
+    pub fn rho(&self, a: &str, b: &str) -> f64 {
+        match (self.index(a), self.index(b)) {
+            (Some(i), Some(j)) => self.correlation[i][j],
+            _ => 0.0,
+        }
+    }
+
+    /// The lower Cholesky factor L (L Lᵀ = correlation) of a positive semi-definite
+    /// correlation matrix; a column whose pivot is ≤ 1e-12 (a parameter the others fix)
+    /// is zero below its diagonal. `None` when the matrix is not positive semi-definite
+    /// (a pivot below −1e-9).
+    pub fn cholesky(&self) -> Option<Vec<Vec<f64>>> {
+        let c = &self.correlation;
+        let n = c.len();
+        let mut l = vec![vec![0.0; n]; n];
+        for j in 0..n {
+            let d = c[j][j] - (0..j).map(|k| l[j][k] * l[j][k]).sum::<f64>();
+            if d < -1e-9 {
+                return None;
+            }
+            let ljj = d.max(0.0).sqrt();
+            l[j][j] = ljj;
+            for i in j + 1..n {
+                let s = c[i][j] - (0..j).map(|k| l[i][k] * l[j][k]).sum::<f64>();
+                l[i][j] = if ljj > 1e-6 { s / ljj } else { 0.0 };
+            }
+        }
+        Some(l)
+    }
+
+    /// A problem with the joint read from key `key` of `src`, for the error message: sizes,
+    /// names (each once, from `allowed`), finite non-negative standard deviations, a
+    /// symmetric correlation matrix with unit diagonal and entries in [−1, 1], positive
+    /// semi-definite. `None` when it is sound.
+    pub fn problem(&self, allowed: &[&str]) -> Option<String> {
+        let n = self.parameters.len();
+        if self.std_dev.len() != n || self.correlation.len() != n {
+            return Some(format!(
+                "{n} parameters but {} std_dev and {} correlation rows",
+                self.std_dev.len(),
+                self.correlation.len()
+            ));
+        }
+        for (i, p) in self.parameters.iter().enumerate() {
+            if !allowed.contains(&p.as_str()) {
+                return Some(format!("parameter \"{p}\" is none of {allowed:?}"));
+            }
+            if self.parameters[..i].contains(p) {
+                return Some(format!("parameter \"{p}\" is listed twice"));
+            }
+        }
+        if let Some(s) = self.std_dev.iter().find(|s| !(s.is_finite() && **s >= 0.0)) {
+            return Some(format!("std_dev {s} must be a finite number ≥ 0"));
+        }
+        for i in 0..n {
+            if self.correlation[i].len() != n {
+                return Some(format!(
+                    "correlation row {} has {} entries, not {n}",
+                    i + 1,
+                    self.correlation[i].len()
+                ));
+            }
+            for j in 0..n {
+                let (a, b) = (self.correlation[i][j], self.correlation[j][i]);
+                let diag = i == j && (a - 1.0).abs() > 1e-9;
+                if !(a.is_finite() && a.abs() <= 1.0 + 1e-12) || (a - b).abs() > 1e-9 || diag {
+                    return Some(format!(
+                        "correlation[{i}][{j}] = {a} (a correlation matrix is symmetric, 1 on the diagonal, within [-1, 1])"
+                    ));
+                }
+            }
+        }
+        self.cholesky()
+            .is_none()
+            .then(|| "the correlation matrix is not positive semi-definite".to_string())
+    }
+}
+
+/// The covariance of the held C1, C2 (covariance `c_cov`) and fitted parameters with
+/// sensitivities `g` to C1, C2 and own covariance `own` (see the module doc), C1, C2 first.
+pub fn joint_covariance(c_cov: [[f64; 2]; 2], g: &[[f64; 2]], own: &[Vec<f64>]) -> Vec<Vec<f64>> {
+    let n = 2 + g.len();
+    let mut cov = vec![vec![0.0; n]; n];
+    let gs = |gi: [f64; 2], b: usize| gi[0] * c_cov[0][b] + gi[1] * c_cov[1][b];
+    for a in 0..2 {
+        for b in 0..2 {
+            cov[a][b] = c_cov[a][b];
+        }
+    }
+    for (i, gi) in g.iter().enumerate() {
+        for b in 0..2 {
+            cov[2 + i][b] = gs(*gi, b);
+            cov[b][2 + i] = cov[2 + i][b];
+        }
+        for (j, gj) in g.iter().enumerate() {
+            cov[2 + i][2 + j] = own[i][j] + gs(*gi, 0) * gj[0] + gs(*gi, 1) * gj[1];
+        }
+    }
+    cov
+}
+
+/// The widening of a standard deviation so that ±1.96 of it spans the 95% interval `iv`
+/// (log scale, [`Uncertain::positive`]) of a parameter with raw total standard deviation
+/// `sd`: 1 when either is not positive.
+fn widen_to(iv: &Interval, sd: f64) -> f64 {
+    let h = iv.value * (iv.ci95[1] / iv.value).ln() / Z_975;
+    if h.is_finite() && h > 0.0 && sd > 0.0 {
+        h / sd
+    } else {
+        1.0
+    }
+}
+
+/// The intervals of the FRF fits' Izz and k ([`uncertainties`]) and their joint
+/// distributions with the held C1, C2.
+#[derive(Clone, Debug)]
+pub struct FrfUncertainties {
+    /// Izz of the 2-state fit.
+    pub izz: Uncertain,
+    /// Izz of the relaxation fit.
+    pub izz_relaxed: Uncertain,
+    /// k of the relaxation fit.
+    pub k: Uncertain,
+    /// C1, C2, Izz of the 2-state fit.
+    pub joint_rigid: Joint,
+    /// C1, C2, Izz, k of the relaxation fit.
+    pub joint_relaxed: Joint,
+}
+
 /// Izz (2-state), Izz and k (relaxation) with their noise-only, jackknife and propagated
-/// intervals.
+/// intervals, and their joint distributions with the held C1, C2.
 pub fn uncertainties(
     r: &FrfResult,
     seg: &crate::signal::SegmentSpectra,
@@ -62,7 +277,7 @@ pub fn uncertainties(
     c_cov: [[f64; 2]; 2],
     u: f64,
     what: &str,
-) -> Result<(Uncertain, Uncertain, Uncertain)> {
+) -> Result<FrfUncertainties> {
     let idx = &r.band_idx;
     let (y0, r0) = (r.yaw.values(), r.relax.values());
     // Leave one Welch segment out, re-estimate H1, refit.
@@ -91,41 +306,99 @@ pub fn uncertainties(
     // Noise-only: the Jacobian covariance, widened for the window's bin correlation.
     let enbw = crate::signal::HANN_ENBW_BINS.sqrt();
     let dof = |np: usize| ((r.n_eff - np as f64).floor() as usize).max(1);
-    Ok((
-        Uncertain::new(
-            "Izz",
-            y0[0],
-            r.yaw.estimates[0].std_err * enbw,
-            dof(1),
-            &jy,
-            prop(0),
-        )
-        .positive(),
-        Uncertain::new(
-            "Izz (relaxation)",
-            r0[0],
-            r.relax.estimates[0].std_err * enbw,
-            dof(2),
-            &jri,
-            prop(1),
-        )
-        .positive(),
-        Uncertain::new(
-            "k",
-            r0[1],
-            r.relax.estimates[1].std_err * enbw,
-            dof(2),
-            &jrk,
-            prop(2),
-        )
-        .positive(),
-    ))
+    let noise = |fit: &crate::ident::lsq::FitResult, q: usize| fit.estimates[q].std_err * enbw;
+    let izz = Uncertain::new("Izz", y0[0], noise(&r.yaw, 0), dof(1), &jy, prop(0)).positive();
+    let izz_relaxed = Uncertain::new(
+        "Izz (relaxation)",
+        r0[0],
+        noise(&r.relax, 0),
+        dof(2),
+        &jri,
+        prop(1),
+    )
+    .positive();
+    let k = Uncertain::new("k", r0[1], noise(&r.relax, 1), dof(2), &jrk, prop(2)).positive();
+    // The own (not propagated) standard deviations, as Uncertain::new takes them, and the
+    // correlation of Izz and k from the source that gives k's.
+    let own_sd = |n: f64, jack: &[f64]| n.max(crate::ident::jackknife_std(jack));
+    let (si, sk) = (
+        own_sd(noise(&r.relax, 0), &jri),
+        own_sd(noise(&r.relax, 1), &jrk),
+    );
+    let rho = if crate::ident::jackknife_std(&jrk) > noise(&r.relax, 1) {
+        jackknife_correlation(&jri, &jrk)
+    } else {
+        r.relax.correlation[0][1]
+    };
+    let sy = own_sd(noise(&r.yaw, 0), &jy);
+    let cov_r = joint_covariance(c_cov, &g[..1], &[vec![sy * sy]]);
+    let cov_x = joint_covariance(
+        c_cov,
+        &g[1..],
+        &[vec![si * si, rho * si * sk], vec![rho * si * sk, sk * sk]],
+    );
+    let w = |iv: &Uncertain, cov: &Vec<Vec<f64>>, i: usize| {
+        widen_to(&iv.default, cov[i][i].max(0.0).sqrt())
+    };
+    let joint_rigid = Joint::from_covariance(
+        &[JOINT_C[0], JOINT_C[1], "izz_kgm2"],
+        &cov_r,
+        &[1.0, 1.0, w(&izz, &cov_r, 2)],
+    );
+    let joint_relaxed = Joint::from_covariance(
+        &[JOINT_C[0], JOINT_C[1], "izz_kgm2", "k_n_per_m"],
+        &cov_x,
+        &[1.0, 1.0, w(&izz_relaxed, &cov_x, 2), w(&k, &cov_x, 3)],
+    );
+    Ok(FrfUncertainties {
+        izz,
+        izz_relaxed,
+        k,
+        joint_rigid,
+        joint_relaxed,
+    })
 }
+
+/// The correlation of two jackknife series (leave-one-out estimates of two parameters);
+/// 0 when either does not vary.
+fn jackknife_correlation(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().min(b.len());
+    if n < 2 {
+        return 0.0;
+    }
+    let (ma, mb) = (
+        a[..n].iter().sum::<f64>() / n as f64,
+        b[..n].iter().sum::<f64>() / n as f64,
+    );
+    let (mut sab, mut saa, mut sbb) = (0.0, 0.0, 0.0);
+    for i in 0..n {
+        sab += (a[i] - ma) * (b[i] - mb);
+        saa += (a[i] - ma).powi(2);
+        sbb += (b[i] - mb).powi(2);
+    }
+    let d = (saa * sbb).sqrt();
+    if d > 0.0 {
+        (sab / d).clamp(-1.0, 1.0)
+    } else {
+        0.0
+    }
+}
+
+/// The fit-file keys of the roll fits' parameters, by their names in the fit.
+pub const ROLL_KEYS: [(&str, &str); 5] = [
+    ("Izz", "izz_kgm2"),
+    ("k", "k_n_per_m"),
+    ("K_phi", "k_phi_nm_per_rad"),
+    ("D_phi", "d_phi_nms_per_rad"),
+    ("e1", "e1_n_per_rad"),
+];
 
 /// Izz (and, with relaxation, k) of the roll-model fit `fit` with the intervals of the other
 /// FRF models: the noise-only one (Jacobian covariance, widened for the Hann window's bin
 /// correlation) and the covariance `c_cov` of the held C1, C2 propagated by central-difference
-/// refits of the roll model at C ± h (step 1e-3 of each), started from its estimate.
+/// refits of the roll model at C ± h (step 1e-3 of each), started from its estimate; and the
+/// joint distribution of C1, C2 with every free parameter of the fit (Izz, k, K_φ, D_φ, e1),
+/// from the same refits.
 #[allow(clippy::too_many_arguments)]
 pub fn roll_uncertainties(
     d: &FrfData,
@@ -136,12 +409,12 @@ pub fn roll_uncertainties(
     c_cov: [[f64; 2]; 2],
     u: f64,
     what: &str,
-) -> Result<(Uncertain, Option<Uncertain>)> {
+) -> Result<(Uncertain, Option<Uncertain>, Joint)> {
     let relax = fit.relaxation;
     let est = &fit.fit.estimates;
     let (izz0, k0) = (est[0].value, if relax { est[1].value } else { 1.0 });
     let nested = [izz0, k0];
-    let g = c_sensitivity(base, |b| {
+    let g5 = c_sensitivity(base, |b| {
         let f = crate::ident::frf_roll::fit_roll(
             d,
             &r.band_idx,
@@ -155,18 +428,43 @@ pub fn roll_uncertainties(
             },
             what,
         )?;
-        let v = &f.fit.estimates;
-        Ok([v[0].value, if relax { v[1].value } else { 0.0 }])
+        // By name: a refit that fixes e1 where this fit frees it moves nothing.
+        let mut v = [0.0; 5];
+        for (q, e) in est.iter().enumerate().take(5) {
+            let refit = f.fit.estimates.iter().find(|x| x.name == e.name);
+            v[q] = refit.map_or(e.value, |x| x.value);
+        }
+        Ok(v)
     })?;
+    let np = est.len().min(5);
+    let g = &g5[..np];
     let prop = |q: usize| propagated_std(g[q], c_cov);
-    let enbw = crate::signal::HANN_ENBW_BINS.sqrt();
+    let enbw2 = crate::signal::HANN_ENBW_BINS;
+    let enbw = enbw2.sqrt();
     let dof = ((r.n_eff - est.len() as f64).floor() as usize).max(1);
     let one = |q: usize, name: &str| {
         Uncertain::new(name, est[q].value, est[q].std_err * enbw, dof, &[], prop(q)).positive()
     };
+    let own: Vec<Vec<f64>> = (0..np)
+        .map(|i| (0..np).map(|j| fit.fit.covariance[i][j] * enbw2).collect())
+        .collect();
+    let names: Vec<&str> = JOINT_C
+        .iter()
+        .copied()
+        .chain(est.iter().take(np).map(|e| {
+            ROLL_KEYS
+                .iter()
+                .find(|(n, _)| *n == e.name)
+                .map_or("unknown", |(_, k)| *k)
+        }))
+        .collect();
+    let t = crate::stats::t_quantile_975(dof) / Z_975;
+    let widen: Vec<f64> = (0..2 + np).map(|i| if i < 2 { 1.0 } else { t }).collect();
+    let joint = Joint::from_covariance(&names, &joint_covariance(c_cov, g, &own), &widen);
     Ok((
         one(0, "Izz (roll model)"),
         relax.then(|| one(1, "k (roll model)")),
+        joint,
     ))
 }
 

@@ -145,6 +145,7 @@ pub fn check(f: &FitFile, path: &Path) -> Result<()> {
         if let Some(h) = &y.stiffness {
             held(f, h, "yaw_inertia", &ck, &agree)?;
         }
+        joint(&src, "yaw_inertia", y.joint.as_ref(), &["izz_kgm2"])?;
     }
     if let Some(r) = &f.relaxation {
         ck(
@@ -160,6 +161,12 @@ pub fn check(f: &FitFile, path: &Path) -> Result<()> {
         if let Some(h) = &r.stiffness {
             held(f, h, "relaxation", &ck, &agree)?;
         }
+        joint(
+            &src,
+            "relaxation",
+            r.joint.as_ref(),
+            &["izz_kgm2", "k_n_per_m"],
+        )?;
     }
     if let Some(a) = &f.axle {
         axle(&src, "axle.front", &a.front)?;
@@ -178,6 +185,8 @@ pub fn check(f: &FitFile, path: &Path) -> Result<()> {
     }
     if let Some(r) = &f.roll {
         ck(&plausible::YAW_INERTIA, "roll.izz_kgm2.value", r.izz.value)?;
+        let keys = crate::ident::frf_uncertainty::ROLL_KEYS.map(|(_, k)| k);
+        joint(&src, "roll", r.joint.as_ref(), &keys)?;
         ck(
             &plausible::VEHICLE_MASS,
             "roll.sprung_mass_kg",
@@ -221,6 +230,32 @@ fn axle(src: &str, table: &str, a: &AxleCurveSection) -> Result<()> {
         plausible::WHEEL_LOAD.check_or(src, &format!("{table}.fz_tyre"), fz, TODO)?;
     }
     Ok(())
+}
+
+/// `[<table>.joint]`, when present: the held C1, C2 and the section's `fitted` keys, a sound
+/// correlation matrix ([`crate::ident::frf_uncertainty::Joint::problem`]).
+fn joint(
+    src: &str,
+    table: &str,
+    j: Option<&crate::ident::frf_uncertainty::Joint>,
+    fitted: &[&str],
+) -> Result<()> {
+    let Some(j) = j else {
+        return Ok(());
+    };
+    let allowed: Vec<&str> = crate::ident::frf_uncertainty::JOINT_C
+        .iter()
+        .chain(fitted)
+        .copied()
+        .collect();
+    match j.problem(&allowed) {
+        None => Ok(()),
+        Some(p) => Err(crate::error::Error::input(
+            src,
+            format!("[{table}.joint]: {p}"),
+            format!("correct [{table}.joint] (a symmetric correlation matrix, 1 on the diagonal, one row per parameter), or delete it to draw the parameters independent of C1, C2"),
+        )),
+    }
 }
 
 fn finite(src: &str, key: &str, v: &[f64]) -> Result<()> {

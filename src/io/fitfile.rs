@@ -13,6 +13,12 @@
 //!   [brush]        (fits/tyre.toml) c_p, μ, contact scale with intervals
 //! ```
 //!
+//! `[yaw_inertia.joint]`, `[relaxation.joint]` and `[roll.joint]` hold the joint distribution
+//! of the held C1, C2 and the section's fitted parameters
+//! ([`crate::ident::frf_uncertainty::Joint`]: parameter keys, standard deviations, correlation
+//! matrix), what the intervals of the models' eigenvalues are drawn from; files without them
+//! (older vdyn) stay readable, their parameters drawn independent of C1, C2.
+//!
 //! Every section is a serde struct with unknown keys refused, so a hand-edited or older
 //! file gets an error naming the key. Values that are not finite are written explicitly as
 //! TOML's `nan` / `inf` rather than dropped. An update takes an exclusive lock for the whole
@@ -213,6 +219,10 @@ pub struct YawInertiaSection {
     /// The C1, C2 the fit held (absent in files of older vdyn: the secant of `[cornering]`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub stiffness: Option<crate::ident::frf_uncertainty::HeldStiffness>,
+    /// The joint distribution of the held C1, C2 and the fitted parameters, what `eigen`
+    /// draws from (absent in files of older vdyn: the parameters drawn independent of C1, C2).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub joint: Option<crate::ident::frf_uncertainty::Joint>,
     /// Warnings.
     #[serde(default)]
     pub warnings: Vec<String>,
@@ -272,6 +282,10 @@ pub struct RelaxationSection {
     /// The C1, C2 the fit held (absent in files of older vdyn: the secant of `[cornering]`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub stiffness: Option<crate::ident::frf_uncertainty::HeldStiffness>,
+    /// The joint distribution of the held C1, C2 and the fitted parameters, what `eigen`
+    /// draws from (absent in files of older vdyn: the parameters drawn independent of C1, C2).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub joint: Option<crate::ident::frf_uncertainty::Joint>,
     /// Warnings.
     #[serde(default)]
     pub warnings: Vec<String>,
@@ -332,6 +346,11 @@ pub struct RollSection {
     pub aic_relaxation: f64,
     /// Largest change of Izz when the given h or I_xx change by ±25% [%].
     pub izz_change_percent: f64,
+    /// The joint distribution of the held C1, C2 and the fitted Izz, (k), K_φ, D_φ, (e1),
+    /// what `eigen` draws the roll model's modes from (absent in files of older vdyn: the
+    /// roll model's modes get no intervals).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub joint: Option<crate::ident::frf_uncertainty::Joint>,
 }
 
 /// One axle of `[axle]`.
@@ -620,6 +639,8 @@ fn header() -> String {
          # _rad, _n; keys without one are dimensionless (ratios, correlations, R², s², p, counts). Keys\n\
          # named by the model: [axle.<axle>.parameters] B [1/rad], C, E [-], D [N], c_p [N/m²], mu [-];\n\
          # [brush.params] r_f [m], c_z [N/m], c_p [N/m²], mu, contact_scale [-].\n\
+         # [<section>.joint]: std_dev[i] is in the unit of the key parameters[i] names; correlation is a\n\
+         # symmetric matrix with 1 on the diagonal (edit both halves); the draws of `eigen` use it.\n\
          # vdyn refuses to overwrite a file edited since it wrote it ([meta] content_sha256).\n"
     )
 }

@@ -4,9 +4,19 @@
 //! Each model holds the C1, C2 its fit held: `[yaw_inertia]` and `[relaxation]` record them
 //! ([`HeldStiffness`], the small-signal values unless the estimate could not be made); a
 //! section of an older vdyn without them held the secant C1, C2 of `[cornering]`.
+//!
+//! **Draws** ([`CaseModels::drawn`], [`CaseModels::drawn_roll`]), for the intervals of what
+//! is derived from the models: each model's held C1, C2 and fitted parameters are drawn
+//! jointly from the section's [`Joint`] (`[yaw_inertia.joint]`, `[relaxation.joint]`,
+//! `[roll.joint]`): x = x̂ + s ⊙ (L z) with L the Cholesky factor of the correlation matrix,
+//! s the standard deviations and z standard normal, C1, C2 (and the roll steer e1, which may
+//! be negative) normal, the positive fitted parameters log-normal, x̂·exp(s/x̂ ⊙ L z). A
+//! section without a joint (older vdyn) draws C1, C2 from their covariance and Izz, k
+//! log-normal with the spread of their intervals, independent of C1, C2 and of each other;
+//! a roll section without one gives no draws.
 
 use crate::error::{Error, Result};
-use crate::ident::frf_uncertainty::{CSource, HeldStiffness};
+use crate::ident::frf_uncertainty::{CSource, HeldStiffness, Joint};
 use crate::io::fitfile::FitFile;
 use crate::model::single_track::{Model, Params};
 use crate::model::single_track_roll::{RollModel, RollParams};
@@ -68,11 +78,18 @@ pub struct CaseModels {
     pub roll_chosen: bool,
     /// The spread of the fitted Izz and k, for the intervals of what is derived from them.
     pub spread: Spread,
+    /// The joint distribution of C1, C2 and the 2-state model's Izz (`[yaw_inertia.joint]`).
+    pub joint_rigid: Option<Joint>,
+    /// The joint distribution of C1, C2 and the relaxation model's Izz, k
+    /// (`[relaxation.joint]`).
+    pub joint_relaxed: Option<Joint>,
+    /// The joint distribution of C1, C2 and the roll model's fitted parameters (`[roll.joint]`).
+    pub roll_joint: Option<Joint>,
 }
 
 /// The standard deviations of the logs of the fitted positive parameters [-] (their 95%
 /// intervals are on the log scale: sd = ln(high/estimate)/1.96); 0 where no interval is
-/// known. Their correlation with the held C1, C2 is not recorded (see [`super::eigen`]).
+/// known: the draws of a section without a [`Joint`] (files of older vdyn).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct Spread {
     /// Izz of the 2-state model.
@@ -174,30 +191,78 @@ impl CaseModels {
             roll,
             roll_chosen: f.roll.as_ref().is_some_and(|s| s.chosen_by_data.roll()),
             spread: Spread::of(&y.izz, &r.izz, &r.k),
+            joint_rigid: y.joint.clone(),
+            joint_relaxed: r.joint.clone(),
+            roll_joint: f.roll.as_ref().and_then(|s| s.joint.clone()),
         })
     }
 
-    /// The models at one draw of their parameters, `z` standard normal deviates: C1, C2
-    /// normal with the covariance `c_cov` (z0, z1 through its Cholesky factor), each model's
-    /// Izz (z2) and k (z3) log-normal with the spread of their log-scale intervals,
-    /// independent of C1, C2 (a fit file does not record that correlation).
-    pub fn drawn(&self, z: &[f64; 4]) -> CaseModels {
+    /// The models at one draw of their parameters, `z` standard normal deviates (at least
+    /// four): each model's C1, C2, Izz and k from its [`Joint`] (see the module doc), or,
+    /// without one, C1, C2 normal with the covariance `c_cov` (z0, z1 through its Cholesky
+    /// factor) and Izz (z2) and k (z3) log-normal with the spread of their log-scale
+    /// intervals, independent of C1, C2.
+    pub fn drawn(&self, z: &[f64]) -> CaseModels {
         let c = self.c_cov;
         let l11 = c[0][0].max(0.0).sqrt();
         let l21 = if l11 > 0.0 { c[1][0] / l11 } else { 0.0 };
         let l22 = (c[1][1] - l21 * l21).max(0.0).sqrt();
         let (dc1, dc2) = (l11 * z[0], l21 * z[0] + l22 * z[1]);
         let mut d = self.clone();
-        for (p, sd) in [
-            (&mut d.rigid, self.spread.izz_rigid),
-            (&mut d.relaxed, self.spread.izz_relaxed),
+        for (p, sd, joint) in [
+            (&mut d.rigid, self.spread.izz_rigid, &self.joint_rigid),
+            (&mut d.relaxed, self.spread.izz_relaxed, &self.joint_relaxed),
         ] {
+            if let Some(j) = joint {
+                let mut x = [p.c1, p.c2, p.izz, self.k];
+                let names = ["c1_n_per_rad", "c2_n_per_rad", "izz_kgm2", "k_n_per_m"];
+                draw_into(j, &names, &mut x, &[false, false, true, true], z);
+                (p.c1, p.c2, p.izz) = (x[0], x[1], x[2]);
+                if j.index("k_n_per_m").is_some() {
+                    d.k = x[3];
+                }
+                continue;
+            }
             p.c1 += dc1;
             p.c2 += dc2;
             p.izz *= (sd * z[2]).exp();
         }
-        d.k *= (self.spread.k * z[3]).exp();
+        if self.joint_relaxed.is_none() {
+            d.k *= (self.spread.k * z[3]).exp();
+        }
         d
+    }
+
+    /// The roll model at one draw of its parameters from `[roll.joint]` (`z`: standard
+    /// normal deviates, one per parameter of the joint, at most seven); `None` without a roll
+    /// model or a joint.
+    pub fn drawn_roll(&self, z: &[f64]) -> Option<RollModel> {
+        let (m, j) = (self.roll.as_ref()?, self.roll_joint.as_ref()?);
+        let names = [
+            "c1_n_per_rad",
+            "c2_n_per_rad",
+            "izz_kgm2",
+            "k_n_per_m",
+            "k_phi_nm_per_rad",
+            "d_phi_nms_per_rad",
+            "e1_n_per_rad",
+        ];
+        let mut x = [
+            m.p.c1,
+            m.p.c2,
+            m.p.izz,
+            m.k.unwrap_or(0.0),
+            m.roll.k_phi,
+            m.roll.d_phi,
+            m.roll.e1,
+        ];
+        let log = [false, false, true, true, true, true, false];
+        draw_into(j, &names, &mut x, &log, z);
+        let mut d = m.clone();
+        (d.p.c1, d.p.c2, d.p.izz) = (x[0], x[1], x[2]);
+        d.k = m.k.map(|_| x[3]);
+        (d.roll.k_phi, d.roll.d_phi, d.roll.e1) = (x[4], x[5], x[6]);
+        Some(d)
     }
 
     /// The 2-state model.
@@ -207,5 +272,31 @@ impl CaseModels {
     /// The relaxation model.
     pub fn relaxed_model(&self) -> Model {
         Model::Relaxed(self.relaxed, self.k)
+    }
+}
+
+/// Draws the parameters `x` (named `names`, `log`: drawn log-normal) that the joint `j` lists,
+/// in place, from the standard normal deviates `z` in the joint's order (a missing deviate
+/// counts as 0); a parameter the joint does not list keeps its value.
+fn draw_into(j: &Joint, names: &[&str], x: &mut [f64], log: &[bool], z: &[f64]) {
+    let n = j.parameters.len();
+    let l = j.cholesky().unwrap_or_else(|| {
+        (0..n)
+            .map(|i| (0..n).map(|k| f64::from(u8::from(i == k))).collect())
+            .collect()
+    });
+    for i in 0..n {
+        let Some(q) = names.iter().position(|p| *p == j.parameters[i]) else {
+            continue;
+        };
+        let e: f64 = (0..=i)
+            .map(|k| l[i][k] * z.get(k).copied().unwrap_or(0.0))
+            .sum();
+        let s = j.std_dev[i] * e;
+        x[q] = if log[q] && x[q] > 0.0 {
+            x[q] * (s / x[q]).exp()
+        } else {
+            x[q] + s
+        };
     }
 }

@@ -12,12 +12,14 @@
 //! √((K_φ − m_s g h)/I_xx)/2π at the top of the sweep.
 //!
 //! Every mode of the table's 2-state and relaxation models carries a 95% interval of its
-//! natural frequency, damping ratio and real part, by sampling ([`mode_intervals`]): C1, C2
-//! drawn normal with the held covariance, Izz and k log-normal with the spread of their
-//! log-scale intervals, independent of C1, C2 (the fit file does not record the correlation
-//! of the fitted Izz, k with the held C1, C2; taking it as zero errs on the wide side, since
-//! the fit moves Izz with C so as to keep the measured response). The roll model's rows have
-//! no intervals: the covariance of K_φ, D_φ with Izz is not kept.
+//! natural frequency, damping ratio and real part, by sampling ([`mode_intervals`]): the
+//! held C1, C2 and the fitted Izz, k drawn jointly from the fit file's `[yaw_inertia.joint]`
+//! and `[relaxation.joint]` ([`CaseModels::drawn`]: C1, C2 normal, Izz, k log-normal; the
+//! covariance of Izz, k with C1, C2 is the propagation of C's interval through the fit,
+//! [`crate::ident::frf_uncertainty`]). A fit file of an older vdyn without them draws Izz, k
+//! independent of C1, C2 ([`EigenStudy::drawn_independently`] names those cases). The roll
+//! model's rows get intervals the same way ([`roll_mode_intervals`]), from `[roll.joint]`
+//! (C1, C2, Izz, k, K_φ, D_φ, e1 jointly, [`CaseModels::drawn_roll`]); without it, none.
 
 use super::case_models::CaseModels;
 use crate::error::{Error, Result};
@@ -132,7 +134,7 @@ fn mode_intervals_with(
     let sampled: Vec<Vec<Mode>> = draws
         .iter()
         .map(|z| {
-            let d = m.drawn(z);
+            let d = m.drawn(&z[..]);
             if relax {
                 d.relaxed.state_space_relaxed(u, d.k).modes()
             } else {
@@ -267,6 +269,9 @@ pub struct EigenStudy {
     pub roll_rows: Vec<RollEigenRow>,
     /// How the rows' intervals were obtained (sampling, [`mode_intervals`]).
     pub interval_method: super::derived::Method,
+    /// The cases whose fit file keeps no joint distribution of Izz, k with C1, C2 (older
+    /// vdyn): their draws take Izz, k independent of C1, C2.
+    pub drawn_independently: Vec<String>,
     /// Draws behind them.
     pub draws: usize,
 }
@@ -284,6 +289,39 @@ pub struct RollEigenRow {
     pub modes: Vec<Mode>,
     /// The roll mode: the mode nearest the roll frequency √((K_φ − m_s g h)/I_xx)/2π.
     pub roll_mode: Option<Mode>,
+    /// The 95% intervals of each mode of `modes`, in the same order ([`roll_mode_intervals`]);
+    /// empty when the fit file keeps no `[roll.joint]`.
+    pub intervals: Vec<ModeInterval>,
+}
+
+/// Standard normal deviates per draw of the roll model: C1, C2, Izz, k, K_φ, D_φ, e1.
+pub const ROLL_DEVIATES: usize = 7;
+
+/// The 95% intervals of the modes of case `m`'s roll model at `kmh`, from draws of its
+/// parameters ([`CaseModels::drawn_roll`]); empty without a roll model or a joint.
+pub fn roll_mode_intervals(m: &CaseModels, kmh: f64) -> Vec<ModeInterval> {
+    roll_intervals_with(
+        m,
+        kmh,
+        &super::derived::standard_normals::<ROLL_DEVIATES>(DRAWS, SEED),
+    )
+}
+
+fn roll_intervals_with(
+    m: &CaseModels,
+    kmh: f64,
+    draws: &[[f64; ROLL_DEVIATES]],
+) -> Vec<ModeInterval> {
+    let (Some(rm), Some(_)) = (m.roll.as_ref(), m.roll_joint.as_ref()) else {
+        return Vec::new();
+    };
+    let u = kmh_to_ms(kmh);
+    let sampled: Vec<Vec<Mode>> = draws
+        .iter()
+        .filter_map(|z| m.drawn_roll(z))
+        .map(|d| d.state_space(u).modes())
+        .collect();
+    intervals_of(&rm.state_space(u).modes(), &sampled)
 }
 
 /// The roll mode of `ms`: nearest in natural frequency to `f_roll_hz`.
@@ -343,6 +381,7 @@ pub fn eigen(models: &[CaseModels], speeds_kmh: &[f64]) -> Result<EigenStudy> {
         }
     }
     let mut roll_rows = Vec::new();
+    let roll_sample = super::derived::standard_normals::<ROLL_DEVIATES>(DRAWS, SEED);
     for m in models {
         let Some(rm) = m.roll.as_ref().filter(|_| m.roll_chosen) else {
             continue;
@@ -356,6 +395,7 @@ pub fn eigen(models: &[CaseModels], speeds_kmh: &[f64]) -> Result<EigenStudy> {
                 speed_kmh: s,
                 roll_mode: roll_mode(&modes, f_roll),
                 modes,
+                intervals: roll_intervals_with(m, s, &roll_sample),
             });
         }
         let model = if rm.k.is_some() {
@@ -376,6 +416,11 @@ pub fn eigen(models: &[CaseModels], speeds_kmh: &[f64]) -> Result<EigenStudy> {
         curves,
         roll_rows,
         interval_method: super::derived::Method::Sampling,
+        drawn_independently: models
+            .iter()
+            .filter(|m| m.joint_rigid.is_none() || m.joint_relaxed.is_none())
+            .map(|m| m.case.clone())
+            .collect(),
         draws: DRAWS,
     })
 }
@@ -483,6 +528,9 @@ mod tests {
             roll: None,
             roll_chosen: false,
             spread: Default::default(),
+            joint_rigid: None,
+            joint_relaxed: None,
+            roll_joint: None,
         };
         let e = eigen(&[m], &[50.0]).unwrap();
         let c = &e.curves[0];

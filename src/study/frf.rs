@@ -29,7 +29,7 @@ use super::{Folder, InputFile, Test, Warning};
 use crate::error::{Error, Result};
 use crate::ident::frf::{self, Band, FrfData, FrfProblem, FrfResult};
 use crate::ident::frf_roll::{self, Comparison, FrfModel, IzzSensitivity, ParamStatus, RollFit};
-use crate::ident::frf_uncertainty::{roll_uncertainties, uncertainties};
+use crate::ident::frf_uncertainty::{roll_uncertainties, uncertainties, Joint};
 pub use crate::ident::frf_uncertainty::{CSource, HeldStiffness};
 use crate::ident::warning::FrfWarning;
 use crate::ident::{Interval, Uncertain};
@@ -178,6 +178,13 @@ pub struct FrfStudy {
     pub roll_k_u: Option<Uncertain>,
     /// Covariance of (C1, C2) propagated into Izz and k [(N/rad)²].
     pub c_covariance: [[f64; 2]; 2],
+    /// The joint distribution of C1, C2 and the 2-state fit's Izz.
+    pub joint_rigid: Joint,
+    /// The joint distribution of C1, C2 and the relaxation fit's Izz, k.
+    pub joint_relaxed: Joint,
+    /// The joint distribution of C1, C2 and the free parameters of the roll model that goes
+    /// with the data's choice ([`FrfStudy::roll_model_for`]).
+    pub roll_joint: Joint,
     /// The C1, C2 every FRF model held, and their source.
     pub stiffness: HeldStiffness,
     /// How the default intervals were made.
@@ -267,6 +274,7 @@ impl FrfStudy {
             s2: r.yaw.s2,
             dof: r.yaw.dof,
             stiffness: Some(self.stiffness),
+            joint: Some(self.joint_rigid.clone()),
             warnings: super::wording::lines(&r.yaw.warnings),
         })];
         if relaxation {
@@ -298,6 +306,7 @@ impl FrfStudy {
                 s2: r.relax.s2,
                 dof: r.relax.dof,
                 stiffness: Some(self.stiffness),
+                joint: Some(self.joint_relaxed.clone()),
                 warnings: super::wording::lines(&self.warnings),
             }));
         }
@@ -377,6 +386,7 @@ impl FrfStudy {
             aic: row.aic,
             aic_relaxation: self.comparison.row(FrfModel::Relaxation).aic,
             izz_change_percent: self.izz_sensitivity.max_change_percent,
+            joint: (which == self.roll_model_for(self.chosen)).then(|| self.roll_joint.clone()),
         }))
     }
 
@@ -400,6 +410,9 @@ impl FrfStudy {
                 .map(|r| r.model),
             roll_chosen: self.chosen.roll(),
             spread: super::case_models::Spread::of(&self.izz(), &self.izz_relaxed(), &self.k()),
+            joint_rigid: Some(self.joint_rigid.clone()),
+            joint_relaxed: Some(self.joint_relaxed.clone()),
+            roll_joint: Some(self.roll_joint.clone()),
         }
     }
 }
@@ -446,7 +459,8 @@ pub fn frf_study(
         ));
     }
     let result = frf::fit(&data, base, u, o.band, &what)?;
-    let (izz_u, izz_relaxed_u, k_u) = uncertainties(&result, &seg, base, c_cov, u, &what)?;
+    let fu = uncertainties(&result, &seg, base, c_cov, u, &what)?;
+    let (izz_u, izz_relaxed_u, k_u) = (fu.izz, fu.izz_relaxed, fu.k);
     let comparison = frf_roll::compare(&data, &result, base, given, u, &what)?;
     let evidence = evidence(&result, &comparison);
     let delay = super::relaxation::decide_delay(&delay_evidence(&result, &comparison));
@@ -462,7 +476,7 @@ pub fn frf_study(
     } else {
         &comparison.roll
     };
-    let (roll_izz_u, roll_k_u) = roll_uncertainties(
+    let (roll_izz_u, roll_k_u, roll_joint) = roll_uncertainties(
         &data,
         &result,
         roll_for_choice,
@@ -551,6 +565,9 @@ pub fn frf_study(
         roll_izz_u,
         roll_k_u,
         c_covariance: c_cov,
+        joint_rigid: fu.joint_rigid,
+        joint_relaxed: fu.joint_relaxed,
+        roll_joint,
         stiffness: held,
         interval_method,
         data,

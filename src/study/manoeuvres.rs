@@ -329,7 +329,7 @@ fn model_intervals(
     let (mut ay, mut r) = (Vec::new(), Vec::new());
     let mut peaks: [Vec<(f64, f64)>; 2] = [Vec::new(), Vec::new()];
     for z in &draws {
-        let m = models.drawn(z);
+        let m = models.drawn(&z[..]);
         let model = if relax {
             m.relaxed_model()
         } else {

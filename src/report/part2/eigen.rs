@@ -6,7 +6,7 @@ use crate::error::Result;
 use crate::plot;
 use crate::report::document::{fig, Section};
 use crate::report::text::{and_list, f};
-use crate::study::dynamics::EigenStudy;
+use crate::study::dynamics::{EigenStudy, ModeInterval};
 
 /// Section 2i.
 pub fn eigen(s: &Part2) -> Result<Section> {
@@ -14,12 +14,10 @@ pub fn eigen(s: &Part2) -> Result<Section> {
     let e = &s.eigen;
     let mut s2i = Section::new("2i", "Eigenvalues against speed");
     let mut rows = Vec::new();
-    let iv = crate::study::derived::with_interval;
     for r in &e.rows {
         for (j, m) in r.modes.iter().enumerate() {
             let band = r.intervals.get(j);
-            let nan = [f64::NAN; 2];
-            rows.push(vec![
+            let mut row = vec![
                 if j == 0 {
                     r.case.clone()
                 } else {
@@ -37,35 +35,9 @@ pub fn eigen(s: &Part2) -> Result<Section> {
                 } else {
                     String::new()
                 },
-                if m.oscillatory {
-                    format!(
-                        "{} ± {}i",
-                        iv(m.re, band.map_or(nan, |b| b.re), 3),
-                        iv(m.im, band.map_or(nan, |b| b.im), 3)
-                    )
-                } else {
-                    iv(m.re, band.map_or(nan, |b| b.re), 3)
-                },
-                iv(
-                    m.natural_frequency_hz,
-                    band.map_or(nan, |b| b.natural_frequency_hz),
-                    3,
-                ),
-                match band {
-                    Some(b) if m.oscillatory && b.oscillatory_share < 1.0 => format!(
-                        "{} (real in {}% of the draws)",
-                        iv(m.damping_ratio, b.damping_ratio, 3),
-                        f(100.0 * (1.0 - b.oscillatory_share), 0)
-                    ),
-                    Some(b) if m.oscillatory => iv(m.damping_ratio, b.damping_ratio, 3),
-                    None if m.oscillatory => f(m.damping_ratio, 3),
-                    Some(b) if b.oscillatory_share > 0.0 => format!(
-                        "real (a pair in {}% of the draws)",
-                        f(100.0 * b.oscillatory_share, 0)
-                    ),
-                    _ => "real".into(),
-                },
-            ]);
+            ];
+            row.extend(mode_cells(m, band));
+            rows.push(row);
         }
     }
     let caption = format!(
@@ -84,20 +56,7 @@ pub fn eigen(s: &Part2) -> Result<Section> {
         ],
         rows,
     );
-    s2i.p(format!(
-        concat!(
-            "The intervals of Table 2i.1 are the 2.5% and 97.5% percentiles of each mode over {} ",
-            "draws of the parameters (sampling rather than the delta method, since near the speed ",
-            "where a pair splits into two real eigenvalues f_n and ζ are not smooth in the ",
-            "parameters; where both apply they agree): C1, C2 normal with the covariance of the C1, C2 ",
-            "the fits hold, Izz and k log-normal with the widths of their intervals, drawn ",
-            "independently of C1, C2. The fit moves Izz and k with the C1, C2 it holds so as to ",
-            "keep the measured response, a correlation the fit file does not keep, so the ",
-            "intervals err on the wide side. Each number is rounded to two significant digits of ",
-            "its interval's half-width."
-        ),
-        e.draws
-    ));
+    s2i.p(interval_text(e));
     roll_table(&mut s2i, e);
     fig(&mut s2i, plot::frf::eigen_figure(e))?;
     let (lo, hi) = (
@@ -117,7 +76,7 @@ pub fn eigen(s: &Part2) -> Result<Section> {
                     .and_then(|(i, _)| curve.yaw_mode.get(i))
             };
             // Rounded as the table's interval of the same mode allows (3 decimals for the
-            // roll models, whose rows have no intervals).
+            // roll models, whose trend is not looked up in Table 2i.2).
             let band = |m: &crate::lti::Mode, v: f64| {
                 let r = e.rows.iter().find(|r| {
                     r.case == curve.case
@@ -198,6 +157,71 @@ pub fn eigen(s: &Part2) -> Result<Section> {
     Ok(s2i)
 }
 
+/// How the intervals of Tables 2i.1 and 2i.2 were drawn: jointly, or, for the cases whose fit
+/// file keeps no joint distribution (older vdyn), with Izz, k independent of C1, C2.
+fn interval_text(e: &EigenStudy) -> String {
+    let joint = concat!(
+        "C1, C2 and the fitted Izz and k drawn jointly from the fit file's joint distribution ",
+        "(the fit moves Izz and k with the C1, C2 it holds so as to keep the measured response: ",
+        "their covariance with C1, C2 is the propagation of C's interval through the fit), ",
+        "C1, C2 normal, Izz and k log-normal with the widths of their intervals"
+    );
+    let how = if e.drawn_independently.is_empty() {
+        format!("{joint}.")
+    } else {
+        format!(
+            "{joint}; for {} the fit file keeps no joint distribution, so Izz and k are drawn independently of C1, C2, which errs on the wide side.",
+            and_list(&e.drawn_independently)
+        )
+    };
+    format!(
+        concat!(
+            "The intervals of Table 2i.1 are the 2.5% and 97.5% percentiles of each mode over {} ",
+            "draws of the parameters (sampling rather than the delta method, since near the speed ",
+            "where a pair splits into two real eigenvalues f_n and ζ are not smooth in the ",
+            "parameters; where both apply they agree): {} Each number is rounded to two ",
+            "significant digits of its interval's half-width."
+        ),
+        e.draws, how
+    )
+}
+
+/// The eigenvalue, f_n and ζ cells of mode `m` with its interval `band`, if any.
+fn mode_cells(m: &crate::lti::Mode, band: Option<&ModeInterval>) -> [String; 3] {
+    let iv = crate::study::derived::with_interval;
+    let nan = [f64::NAN; 2];
+    [
+        if m.oscillatory {
+            format!(
+                "{} ± {}i",
+                iv(m.re, band.map_or(nan, |b| b.re), 3),
+                iv(m.im, band.map_or(nan, |b| b.im), 3)
+            )
+        } else {
+            iv(m.re, band.map_or(nan, |b| b.re), 3)
+        },
+        iv(
+            m.natural_frequency_hz,
+            band.map_or(nan, |b| b.natural_frequency_hz),
+            3,
+        ),
+        match band {
+            Some(b) if m.oscillatory && b.oscillatory_share < 1.0 => format!(
+                "{} (real in {}% of the draws)",
+                iv(m.damping_ratio, b.damping_ratio, 3),
+                f(100.0 * (1.0 - b.oscillatory_share), 0)
+            ),
+            Some(b) if m.oscillatory => iv(m.damping_ratio, b.damping_ratio, 3),
+            None if m.oscillatory => f(m.damping_ratio, 3),
+            Some(b) if b.oscillatory_share > 0.0 => format!(
+                "real (a pair in {}% of the draws)",
+                f(100.0 * b.oscillatory_share, 0)
+            ),
+            _ => "real".into(),
+        },
+    ]
+}
+
 /// Table 2i.2: the modes of the roll models the FRF comparison selected, or the sentence
 /// that none was selected.
 fn roll_table(s2i: &mut Section, e: &EigenStudy) {
@@ -209,6 +233,7 @@ fn roll_table(s2i: &mut Section, e: &EigenStudy) {
     for r in &e.roll_rows {
         for (j, m) in r.modes.iter().enumerate() {
             let first = j == 0;
+            let [c1, c2, c3] = mode_cells(m, r.intervals.get(j));
             rows.push(vec![
                 if first { r.case.clone() } else { String::new() },
                 match (first, r.relaxation) {
@@ -221,17 +246,9 @@ fn roll_table(s2i: &mut Section, e: &EigenStudy) {
                 } else {
                     String::new()
                 },
-                if m.oscillatory {
-                    format!("{} ± {}i", f(m.re, 3), f(m.im, 3))
-                } else {
-                    f(m.re, 3)
-                },
-                f(m.natural_frequency_hz, 3),
-                if m.oscillatory {
-                    f(m.damping_ratio, 3)
-                } else {
-                    "real".into()
-                },
+                c1,
+                c2,
+                c3,
                 if r.roll_mode.as_ref() == Some(m) {
                     "roll".into()
                 } else {
@@ -241,7 +258,14 @@ fn roll_table(s2i: &mut Section, e: &EigenStudy) {
         }
     }
     s2i.table(
-        "Table 2i.2: eigenvalues of the roll model the FRF comparison selected (the roll mode is the one nearest √((K_φ − m_s g h)/I_xx)/2π)",
+        &format!(
+            "Table 2i.2: eigenvalues of the roll model the FRF comparison selected (the roll mode is the one nearest √((K_φ − m_s g h)/I_xx)/2π){}",
+            if e.roll_rows.iter().all(|r| r.intervals.is_empty()) {
+                ", without intervals: the fit file keeps no joint distribution of the roll fit's parameters"
+            } else {
+                ", with 95% intervals from joint draws of C1, C2 and the roll fit's parameters (Izz, k, K_φ, D_φ, e1 where fitted)"
+            }
+        ),
         &["case", "model", "speed [km/h]", "eigenvalue [1/s]", "f_n [Hz]", "ζ [-]", "mode"],
         rows,
     );
