@@ -6,6 +6,39 @@
 
 use statrs::distribution::{ContinuousCDF, FisherSnedecor, StudentsT};
 
+/// An upper-to-lower ratio of a positive parameter's interval from which the parameter is
+/// called not determined by the data (a decade).
+pub const UNDETERMINED_RATIO: f64 = 10.0;
+
+/// Whether a test determines a positive parameter: typed once here (the rule of
+/// every positive parameter's log-scale interval: least-squares estimates, the FRF fits' Izz and
+/// k, the time-domain fits), worded once where the study words its verdicts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Determination {
+    /// The log-scale interval spans less than a factor of [`UNDETERMINED_RATIO`].
+    Determined,
+    /// The interval spans a decade or more: the data barely constrain the parameter.
+    NotDetermined,
+}
+
+impl Determination {
+    /// Of a positive parameter's (log-scale) interval; an interval that is not finite or
+    /// not positive is not determined either.
+    pub fn of(iv: &Interval) -> Self {
+        let [lo, hi] = iv.ci95;
+        if lo > 0.0 && hi.is_finite() && hi / lo < UNDETERMINED_RATIO {
+            Determination::Determined
+        } else {
+            Determination::NotDetermined
+        }
+    }
+    /// True for [`Determination::Determined`].
+    pub fn determined(self) -> bool {
+        self == Determination::Determined
+    }
+}
+
 /// A value with its 95% interval.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -32,6 +65,11 @@ pub fn log_scale_ci(value: f64, half: f64) -> [f64; 2] {
 }
 
 impl Interval {
+    /// Whether the data determine the positive parameter of this (log-scale) interval.
+    pub fn determination(&self) -> Determination {
+        Determination::of(self)
+    }
+
     /// The same interval on the log scale ([`log_scale_ci`] of its half-width), for a
     /// positive parameter.
     pub fn log_scale(&self) -> Interval {

@@ -206,12 +206,15 @@ fn fmt_iv(v: &Interval, scale: f64, prec: usize) -> String {
 }
 
 fn formulation_lines(t: &mut String, f: &Formulation) {
+    let note = crate::study::wording::undetermined_note;
     let _ = writeln!(
         t,
-        "  {:<17} C1 {} N/rad   C2 {} N/rad   corr {:+.3}   (default 95%: {})",
+        "  {:<17} C1 {}{} N/rad   C2 {}{} N/rad   corr {:+.3}   (default 95%: {})",
         f.name,
         fmt_iv(&f.c1, 1.0, 0),
+        note(Some(f.determination_c1_c2[0])),
         fmt_iv(&f.c2, 1.0, 0),
+        note(Some(f.determination_c1_c2[1])),
         f.correlation_c1_c2,
         f.uncertainty[0].default_kind
     );

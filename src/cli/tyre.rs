@@ -264,11 +264,12 @@ pub fn fit_exec(g: &Globals, a: FitArgs) -> Result<Output> {
     for e in &f.fit.estimates {
         let _ = writeln!(
             text,
-            "  {:<14} {:>14.6e}  95% [{:.6e}, {:.6e}]{}",
+            "  {:<14} {:>14.6e}  95% [{:.6e}, {:.6e}]{}{}",
             e.name,
             e.value,
             e.ci95[0],
             e.ci95[1],
+            crate::study::wording::undetermined_note(e.determination),
             if e.at_bound { "  (at bound)" } else { "" }
         );
     }

@@ -339,6 +339,8 @@ pub struct Formulation {
     pub c2: Interval,
     /// Correlation of C1 and C2.
     pub correlation_c1_c2: f64,
+    /// Whether the data determine C1 and C2 (of their log-scale intervals).
+    pub determination_c1_c2: [crate::stats::Determination; 2],
     /// Understeer gradient η [rad/(m/s²)], front-wheel angle.
     pub understeer_gradient: Interval,
     /// η in deg/g (front wheel).
@@ -583,6 +585,7 @@ fn formulation(prob: &SteadyStateProblem, is: f64, what: &str) -> Result<Formula
         c1: u_c1.default.log_scale(),
         c2: u_c2.default.log_scale(),
         correlation_c1_c2: fit.correlation[0][1],
+        determination_c1_c2: [&u_c1, &u_c2].map(|u| u.default.log_scale().determination()),
         understeer_gradient: Interval {
             value: eta,
             ci95: [

@@ -74,6 +74,11 @@ pub struct Estimate {
     pub ci95: [f64; 2],
     /// True when the estimate lies at (within 0.1% of) a bound.
     pub at_bound: bool,
+    /// Of a magnitude (positive lower bound, log-scale interval): whether the data determine
+    /// it ([`crate::stats::Determination`]); absent for a parameter that may be zero or
+    /// negative.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub determination: Option<crate::stats::Determination>,
 }
 
 /// The result of a fit.
@@ -699,17 +704,21 @@ pub fn finish(
                 name: names[k].clone(),
             });
         }
+        // A magnitude (positive lower bound) gets its interval on the log scale.
+        let ci95 = if lo > 0.0 {
+            crate::stats::log_scale_ci(p[k], t * se)
+        } else {
+            [p[k] - t * se, p[k] + t * se]
+        };
         estimates.push(Estimate {
             name: names[k].clone(),
             value: p[k],
             std_err: se,
-            // A magnitude (positive lower bound) gets its interval on the log scale.
-            ci95: if lo > 0.0 {
-                crate::stats::log_scale_ci(p[k], t * se)
-            } else {
-                [p[k] - t * se, p[k] + t * se]
-            },
+            ci95,
             at_bound,
+            determination: (lo > 0.0).then(|| {
+                crate::stats::Determination::of(&crate::stats::Interval { value: p[k], ci95 })
+            }),
         });
     }
     let mut corr = vec![vec![0.0; np]; np];

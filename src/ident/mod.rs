@@ -45,6 +45,10 @@ pub struct Uncertain {
     pub default: Interval,
     /// What the default interval is made of.
     pub default_kind: String,
+    /// Of a positive parameter ([`Uncertain::positive`]): whether the data determine it, by
+    /// its default interval ([`crate::stats::Determination`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub determination: Option<crate::stats::Determination>,
 }
 
 /// Jackknife standard deviation of leave-one-out estimates `v`: √((n−1)/n Σ (v_i − v̄)²).
@@ -99,6 +103,7 @@ impl Uncertain {
             propagated_std,
             default: iv(total, crate::stats::t_quantile_975(dof.max(1))),
             default_kind: kind,
+            determination: None,
         }
     }
 
@@ -109,6 +114,7 @@ impl Uncertain {
         self.noise = self.noise.log_scale();
         self.resampled = self.resampled.map(|r| r.log_scale());
         self.default = self.default.log_scale();
+        self.determination = Some(self.default.determination());
         self
     }
 }

@@ -27,9 +27,7 @@ use serde::Serialize;
 /// Two-sided 95% normal quantile.
 const Z_975: f64 = 1.959_963_984_540_054;
 
-/// An upper-to-lower ratio of a positive parameter's interval from which the parameter is
-/// called not determined by the data (a decade).
-pub const UNDETERMINED_RATIO: f64 = 10.0;
+pub use crate::stats::{Determination, UNDETERMINED_RATIO};
 
 /// How a derived interval was obtained.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -106,34 +104,6 @@ pub fn delta(p: &[f64], cov: &[Vec<f64>], f: impl Fn(&[f64]) -> f64) -> Option<D
         ci95: [value - half, value + half],
         method: Method::Delta,
     })
-}
-
-/// Whether a test determines a positive parameter: typed once here, worded in
-/// [`super::wording`].
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Determination {
-    /// The log-scale interval spans less than a factor of [`UNDETERMINED_RATIO`].
-    Determined,
-    /// The interval spans a decade or more: the data barely constrain the parameter.
-    NotDetermined,
-}
-
-impl Determination {
-    /// Of a positive parameter's (log-scale) interval; an interval that is not finite or
-    /// not positive is not determined either.
-    pub fn of(iv: &Interval) -> Self {
-        let [lo, hi] = iv.ci95;
-        if lo > 0.0 && hi.is_finite() && hi / lo < UNDETERMINED_RATIO {
-            Determination::Determined
-        } else {
-            Determination::NotDetermined
-        }
-    }
-    /// True for [`Determination::Determined`].
-    pub fn determined(self) -> bool {
-        self == Determination::Determined
-    }
 }
 
 /// A positive parameter's interval on the log scale (see the module doc).

@@ -44,6 +44,16 @@ impl fmt::Display for super::derived::Determination {
     }
 }
 
+/// The note after a positive parameter's interval: ", not determined by this test" when
+/// its [`super::derived::Determination`] says so (none for a determined parameter or one
+/// without the flag).
+pub fn undetermined_note(d: Option<super::derived::Determination>) -> String {
+    match d {
+        Some(x @ super::derived::Determination::NotDetermined) => format!(", {x}"),
+        _ => String::new(),
+    }
+}
+
 impl SpecialSpeed {
     /// The speed with its interval, rounded to two significant digits of the interval's
     /// half-width: "168 [160, 177] km/h".

@@ -301,6 +301,7 @@ pub fn truth_fit_file(w: &std::path::Path, case: &str) {
         s2: 1.0,
         dof: 0,
         stiffness: None,
+        joint: None,
         warnings: vec![],
     });
     f.relaxation = Some(RelaxationSection {
@@ -323,6 +324,7 @@ pub fn truth_fit_file(w: &std::path::Path, case: &str) {
         s2: 1.0,
         dof: 0,
         stiffness: None,
+        joint: None,
         warnings: vec![],
     });
     std::fs::create_dir_all(w.join("fits")).unwrap();

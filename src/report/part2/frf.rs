@@ -11,6 +11,7 @@ use crate::report::document::{fig, Section};
 use crate::report::text::{ci, f, fill, interval_decimals, iv, ivr, p_value, plain, sig};
 use crate::study::all::CaseStudy;
 use crate::study::relaxation::{Cause, Relaxation};
+use crate::study::wording::undetermined_note;
 
 /// Magnitude and phase errors of a fitted model, a_y / r.
 fn metric(m: &crate::ident::frf::FrfMetrics) -> String {
@@ -106,7 +107,11 @@ fn transfer_functions(s: &Part2, head: &[&str]) -> Section {
                 f(c.frf.result.izz_rule_of_thumb, 0)
             }),
             row("Izz fitted, default 95% [kg m²]", cases, |c| {
-                iv(&c.frf.izz(), 0)
+                format!(
+                    "{}{}",
+                    iv(&c.frf.izz(), 0),
+                    undetermined_note(c.frf.izz_u.determination)
+                )
             }),
             row("Izz noise-only 95% / jackknife 95%", cases, |c| {
                 let u = &c.frf.izz_u;
@@ -190,7 +195,11 @@ fn relaxation_table(cases: &[CaseStudy], head: &[&str]) -> Section {
                 cases,
                 |c| match unconverged_or_delay(c) {
                     Some(w) => w.into(),
-                    None => ivr(&c.frf.k(), 1e-3),
+                    None => format!(
+                        "{}{}",
+                        ivr(&c.frf.k(), 1e-3),
+                        undetermined_note(c.frf.k_u.determination)
+                    ),
                 },
             ),
             row("k noise-only 95% [kN/m]", cases, |c| {
@@ -207,7 +216,11 @@ fn relaxation_table(cases: &[CaseStudy], head: &[&str]) -> Section {
             }),
             row("Izz with relaxation, default 95% [kg m²]", cases, |c| {
                 if c.frf.result.relax.converged {
-                    iv(&c.frf.izz_relaxed(), 0)
+                    format!(
+                        "{}{}",
+                        iv(&c.frf.izz_relaxed(), 0),
+                        undetermined_note(c.frf.izz_relaxed_u.determination)
+                    )
                 } else {
                     NOT_CONVERGED.into()
                 }
