@@ -109,6 +109,20 @@ fn no_interval_of_a_positive_parameter_reaches_zero_and_derived_intervals_hold_t
     assert_eq!(fits[1]["test"], "double lane change");
     assert_eq!(fits[1]["k"]["determination"], "not_determined");
     assert_eq!(fits[2]["k"]["determination"], "determined");
+    // The same typed flag on the FRF fits' Izz, k, and on the least-squares magnitudes by
+    // their own (noise-only) interval: the lane change's k is determined by that one
+    // (±4%), not by its default interval (serial correlation and model form, ±360%).
+    let frf = &json["cases"][0]["frf"];
+    for key in ["izz_u", "izz_relaxed_u", "k_u", "roll_izz_u"] {
+        assert_eq!(
+            frf[key]["determination"], "determined",
+            "{key}: {}",
+            frf[key]
+        );
+    }
+    let k_lsq = &fits[1]["estimates"][1];
+    assert_eq!(k_lsq["name"], "k", "{k_lsq}");
+    assert_eq!(k_lsq["determination"], "determined", "{k_lsq}");
     // 2i: every mode's interval contains its value.
     let e = &study.eigen;
     assert_eq!(e.interval_method, derived::Method::Sampling);
@@ -444,7 +458,7 @@ fn the_roll_models_modes_get_intervals_that_agree_with_the_delta_method() {
         .map(|(v, l)| if l { v.ln() } else { *v })
         .collect();
     let model = |p: &[f64]| {
-        let mut r = rm.clone();
+        let mut r = rm;
         (r.p.c1, r.p.c2, r.p.izz) = (p[0], p[1], p[2].exp());
         r.k = Some(p[3].exp());
         (r.roll.k_phi, r.roll.d_phi, r.roll.e1) = (p[4].exp(), p[5].exp(), p[6]);

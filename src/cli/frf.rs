@@ -242,7 +242,9 @@ pub fn frf_text(run: &FrfStudy, model: FrfModel, show_matrices: bool, fits: &Pat
     if relaxation {
         let (k, iz) = (run.k(), run.izz_relaxed());
         let _ = writeln!(t, "  2h  with relaxation: k = {:.4e} N/m, default 95% [{:.4e}, {:.4e}]{} (noise-only [{:.4e}, {:.4e}]); Izz = {:.0} kg m², default 95% [{:.0}, {:.0}]{} (noise-only [{:.0}, {:.0}]); defaults from {}; corr(Izz, k) {:+.3}",
-            k.value, k.ci95[0], k.ci95[1], note(run.k_u.determination), run.k_u.noise.ci95[0], run.k_u.noise.ci95[1], iz.value, iz.ci95[0], iz.ci95[1], note(run.izz_relaxed_u.determination), run.izz_relaxed_u.noise.ci95[0], run.izz_relaxed_u.noise.ci95[1], run.k_u.default_kind, r.relax.correlation[0][1]);
+            k.value, k.ci95[0], k.ci95[1], note(run.k_u.determination), run.k_u.noise.ci95[0], run.k_u.noise.ci95[1],
+            iz.value, iz.ci95[0], iz.ci95[1], note(run.izz_relaxed_u.determination), run.izz_relaxed_u.noise.ci95[0],
+            run.izz_relaxed_u.noise.ci95[1], run.k_u.default_kind, r.relax.correlation[0][1]);
         let _ = writeln!(
             t,
             "      σ1 = C1/k = {:.3} m, σ2 = C2/k = {:.3} m: {}",

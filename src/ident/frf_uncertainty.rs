@@ -223,15 +223,14 @@ pub fn joint_covariance(c_cov: [[f64; 2]; 2], g: &[[f64; 2]], own: &[Vec<f64>]) 
     let n = 2 + g.len();
     let mut cov = vec![vec![0.0; n]; n];
     let gs = |gi: [f64; 2], b: usize| gi[0] * c_cov[0][b] + gi[1] * c_cov[1][b];
-    for a in 0..2 {
-        for b in 0..2 {
-            cov[a][b] = c_cov[a][b];
-        }
+    for (row, c) in cov.iter_mut().zip(c_cov) {
+        row[..2].copy_from_slice(&c);
     }
     for (i, gi) in g.iter().enumerate() {
-        for b in 0..2 {
-            cov[2 + i][b] = gs(*gi, b);
-            cov[b][2 + i] = cov[2 + i][b];
+        let with_c = [gs(*gi, 0), gs(*gi, 1)];
+        cov[2 + i][..2].copy_from_slice(&with_c);
+        for (b, w) in with_c.iter().enumerate() {
+            cov[b][2 + i] = *w;
         }
         for (j, gj) in g.iter().enumerate() {
             cov[2 + i][2 + j] = own[i][j] + gs(*gi, 0) * gj[0] + gs(*gi, 1) * gj[1];
@@ -504,4 +503,46 @@ fn propagated_std(g: [f64; 2], c_cov: [[f64; 2]; 2]) -> f64 {
         }
     }
     v.max(0.0).sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_joint_keeps_the_propagated_covariance_and_refuses_a_broken_matrix() {
+        // One fitted parameter θ with dθ/dC = (2, −1), own variance 9, Σ_C = [[4, 1], [1, 9]]:
+        // cov(θ, C) = gΣ = (7, −7), var θ = 9 + gΣgᵀ = 9 + 21 = 30 (closed form).
+        let cov = joint_covariance([[4.0, 1.0], [1.0, 9.0]], &[[2.0, -1.0]], &[vec![9.0]]);
+        assert_eq!(cov[2][0], 7.0);
+        assert_eq!(cov[0][2], 7.0);
+        assert_eq!(cov[2][1], -7.0);
+        assert_eq!(cov[2][2], 30.0);
+        // Widening θ's standard deviation by 1.1 keeps its covariances with C.
+        let j = Joint::from_covariance(
+            &["c1_n_per_rad", "c2_n_per_rad", "izz_kgm2"],
+            &cov,
+            &[1.0, 1.0, 1.1],
+        );
+        let back = j.covariance();
+        assert!((back[2][0] - 7.0).abs() < 1e-12 && (back[2][1] + 7.0).abs() < 1e-12);
+        assert!((back[2][2] - 1.21 * 30.0).abs() < 1e-9);
+        let allowed = ["c1_n_per_rad", "c2_n_per_rad", "izz_kgm2"];
+        assert_eq!(j.problem(&allowed), None);
+        let mut asym = j.clone();
+        asym.correlation[0][2] += 0.1;
+        assert!(asym.problem(&allowed).unwrap().contains("symmetric"));
+        // |ρ| ≤ 1 everywhere, but not positive semi-definite: C1 ≈ C2 ≈ θ yet C1 ≈ −θ.
+        let mut indefinite = j.clone();
+        indefinite.correlation = vec![
+            vec![1.0, 0.9, -0.9],
+            vec![0.9, 1.0, 0.9],
+            vec![-0.9, 0.9, 1.0],
+        ];
+        assert!(indefinite
+            .problem(&allowed)
+            .unwrap()
+            .contains("semi-definite"));
+        assert!(j.problem(&allowed[..2]).unwrap().contains("izz_kgm2"));
+    }
 }

@@ -258,7 +258,7 @@ impl CaseModels {
         ];
         let log = [false, false, true, true, true, true, false];
         draw_into(j, &names, &mut x, &log, z);
-        let mut d = m.clone();
+        let mut d = *m;
         (d.p.c1, d.p.c2, d.p.izz) = (x[0], x[1], x[2]);
         d.k = m.k.map(|_| x[3]);
         (d.roll.k_phi, d.roll.d_phi, d.roll.e1) = (x[4], x[5], x[6]);
@@ -285,12 +285,12 @@ fn draw_into(j: &Joint, names: &[&str], x: &mut [f64], log: &[bool], z: &[f64]) 
             .map(|i| (0..n).map(|k| f64::from(u8::from(i == k))).collect())
             .collect()
     });
-    for i in 0..n {
-        let Some(q) = names.iter().position(|p| *p == j.parameters[i]) else {
+    for (i, (name, li)) in j.parameters.iter().zip(&l).enumerate() {
+        let Some(q) = names.iter().position(|p| p == name) else {
             continue;
         };
         let e: f64 = (0..=i)
-            .map(|k| l[i][k] * z.get(k).copied().unwrap_or(0.0))
+            .map(|k| li[k] * z.get(k).copied().unwrap_or(0.0))
             .sum();
         let s = j.std_dev[i] * e;
         x[q] = if log[q] && x[q] > 0.0 {

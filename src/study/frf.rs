@@ -505,27 +505,7 @@ pub fn frf_study(
     p4.izz = result.relax.estimates[0].value;
     let ss = p4.state_space_relaxed(u, k.value);
     let interval_method = interval_method(seg.segments());
-    let band_idx: Vec<usize> = (0..data.f.len())
-        .filter(|&i| result.band_f.contains(&data.f[i]))
-        .collect();
-    let mk = |relax: bool| FrfProblem {
-        data: &data,
-        idx: band_idx.clone(),
-        base,
-        u,
-        relaxation: relax,
-    };
-    let roll_curves = |m: &crate::model::single_track_roll::RollModel| {
-        data.f.iter().map(|&f| m.frequency_response(u, f)).collect()
-    };
-    let curves = FrfCurves {
-        rule: mk(false).curves(&[result.izz_rule_of_thumb]),
-        fitted: mk(false).curves(&result.yaw.values()),
-        relaxed: mk(true).curves(&result.relax.values()),
-        roll: roll_curves(&comparison.roll.model),
-        roll_relaxed: roll_curves(&comparison.roll_relaxation.model),
-        band_idx,
-    };
+    let curves = model_curves(&data, &result, &comparison, base, u);
     let s1 = result.yaw_metrics.weighted_ssr;
     let s2 = result.relax_metrics.weighted_ssr;
     Ok(FrfStudy {
@@ -606,6 +586,38 @@ pub fn chain_stiffness(cs: &super::cornering::CorneringStudy) -> (HeldStiffness,
                 reason: e.to_string(),
             }),
         ),
+    }
+}
+
+/// The model curves of the figures: the rule of thumb, both fits and both roll models at
+/// every frequency of the data.
+fn model_curves(
+    data: &FrfData,
+    result: &FrfResult,
+    comparison: &Comparison,
+    base: Params,
+    u: f64,
+) -> FrfCurves {
+    let band_idx: Vec<usize> = (0..data.f.len())
+        .filter(|&i| result.band_f.contains(&data.f[i]))
+        .collect();
+    let mk = |relax: bool| FrfProblem {
+        data,
+        idx: band_idx.clone(),
+        base,
+        u,
+        relaxation: relax,
+    };
+    let roll_curves = |m: &crate::model::single_track_roll::RollModel| {
+        data.f.iter().map(|&f| m.frequency_response(u, f)).collect()
+    };
+    FrfCurves {
+        rule: mk(false).curves(&[result.izz_rule_of_thumb]),
+        fitted: mk(false).curves(&result.yaw.values()),
+        relaxed: mk(true).curves(&result.relax.values()),
+        roll: roll_curves(&comparison.roll.model),
+        roll_relaxed: roll_curves(&comparison.roll_relaxation.model),
+        band_idx,
     }
 }
 

@@ -161,9 +161,10 @@ pub fn eigen(s: &Part2) -> Result<Section> {
 /// file keeps no joint distribution (older vdyn), with Izz, k independent of C1, C2.
 fn interval_text(e: &EigenStudy) -> String {
     let joint = concat!(
-        "C1, C2 and the fitted Izz and k drawn jointly from the fit file's joint distribution ",
-        "(the fit moves Izz and k with the C1, C2 it holds so as to keep the measured response: ",
-        "their covariance with C1, C2 is the propagation of C's interval through the fit), ",
+        "C1, C2 and the fitted Izz and k drawn jointly (the fit moves Izz and k with the C1, C2 ",
+        "it holds so as to keep the measured response: their covariance with C1, C2 is the ",
+        "propagation of C's interval through the fit; the fit files keep it as ",
+        "[yaw_inertia.joint] and [relaxation.joint]), ",
         "C1, C2 normal, Izz and k log-normal with the widths of their intervals"
     );
     let how = if e.drawn_independently.is_empty() {
