@@ -220,12 +220,14 @@ pub fn frf_text(run: &FrfStudy, model: FrfModel, show_matrices: bool, fits: &Pat
         m(&r.rule_metrics)
     );
     let e = run.izz();
+    let note = crate::study::wording::undetermined_note;
     let _ = writeln!(
         t,
-        "      fitted Izz = {:.0} kg m², default 95% [{:.0}, {:.0}] ({}; noise-only [{:.0}, {:.0}]) (dynamic index {:.3}): {}",
+        "      fitted Izz = {:.0} kg m², default 95% [{:.0}, {:.0}]{} ({}; noise-only [{:.0}, {:.0}]) (dynamic index {:.3}): {}",
         e.value,
         e.ci95[0],
         e.ci95[1],
+        note(run.izz_u.determination),
         run.izz_u.default_kind,
         run.izz_u.noise.ci95[0],
         run.izz_u.noise.ci95[1],
@@ -239,8 +241,10 @@ pub fn frf_text(run: &FrfStudy, model: FrfModel, show_matrices: bool, fits: &Pat
     );
     if relaxation {
         let (k, iz) = (run.k(), run.izz_relaxed());
-        let _ = writeln!(t, "  2h  with relaxation: k = {:.4e} N/m, default 95% [{:.4e}, {:.4e}] (noise-only [{:.4e}, {:.4e}]); Izz = {:.0} kg m², default 95% [{:.0}, {:.0}] (noise-only [{:.0}, {:.0}]); defaults from {}; corr(Izz, k) {:+.3}",
-            k.value, k.ci95[0], k.ci95[1], run.k_u.noise.ci95[0], run.k_u.noise.ci95[1], iz.value, iz.ci95[0], iz.ci95[1], run.izz_relaxed_u.noise.ci95[0], run.izz_relaxed_u.noise.ci95[1], run.k_u.default_kind, r.relax.correlation[0][1]);
+        let _ = writeln!(t, "  2h  with relaxation: k = {:.4e} N/m, default 95% [{:.4e}, {:.4e}]{} (noise-only [{:.4e}, {:.4e}]); Izz = {:.0} kg m², default 95% [{:.0}, {:.0}]{} (noise-only [{:.0}, {:.0}]); defaults from {}; corr(Izz, k) {:+.3}",
+            k.value, k.ci95[0], k.ci95[1], note(run.k_u.determination), run.k_u.noise.ci95[0], run.k_u.noise.ci95[1],
+            iz.value, iz.ci95[0], iz.ci95[1], note(run.izz_relaxed_u.determination), run.izz_relaxed_u.noise.ci95[0],
+            run.izz_relaxed_u.noise.ci95[1], run.k_u.default_kind, r.relax.correlation[0][1]);
         let _ = writeln!(
             t,
             "      σ1 = C1/k = {:.3} m, σ2 = C2/k = {:.3} m: {}",
@@ -353,31 +357,47 @@ fn speed_kmh(s: &str) -> std::result::Result<f64, String> {
     }
 }
 
+/// The f_n and ζ cells of mode `m`, with its 95% interval `band` when there is one.
+fn fn_zeta(
+    m: &crate::lti::Mode,
+    band: Option<&crate::study::dynamics::ModeInterval>,
+) -> (String, String) {
+    let iv = crate::study::derived::with_interval;
+    match band {
+        Some(b) => (
+            iv(m.natural_frequency_hz, b.natural_frequency_hz, 3),
+            if m.oscillatory {
+                iv(m.damping_ratio, b.damping_ratio, 3)
+            } else {
+                "real".to_string()
+            },
+        ),
+        None => (
+            format!("{:.3}", m.natural_frequency_hz),
+            format!("{:.3}", m.damping_ratio),
+        ),
+    }
+}
+
 /// Text of the eigenvalue table.
 pub fn eigen_text(e: &EigenStudy) -> String {
     let mut t = String::from("2i  case       model          speed [km/h]   eigenvalue [1/s]               f_n [Hz]   ζ [-]\n");
     let _ = writeln!(
         t,
-        "    (f_n and ζ with 95% intervals from {} draws of C1, C2, Izz, k)",
-        e.draws
+        "    (f_n and ζ with 95% intervals from {} joint draws of C1, C2 and the fitted parameters{})",
+        e.draws,
+        if e.drawn_independently.is_empty() {
+            String::new()
+        } else {
+            format!(
+                "; for {} Izz, k independent of C1, C2: the fit file keeps no joint distribution",
+                e.drawn_independently.join(", ")
+            )
+        }
     );
     for r in &e.rows {
         for (j, m) in r.modes.iter().enumerate() {
-            let iv = crate::study::derived::with_interval;
-            let (fname, zeta) = match r.intervals.get(j) {
-                Some(b) => (
-                    iv(m.natural_frequency_hz, b.natural_frequency_hz, 3),
-                    if m.oscillatory {
-                        iv(m.damping_ratio, b.damping_ratio, 3)
-                    } else {
-                        "real".to_string()
-                    },
-                ),
-                None => (
-                    format!("{:.3}", m.natural_frequency_hz),
-                    format!("{:.3}", m.damping_ratio),
-                ),
-            };
+            let (fname, zeta) = fn_zeta(m, r.intervals.get(j));
             let ev = if m.oscillatory {
                 format!("{:.3} ± {:.3}i", m.re, m.im)
             } else {
@@ -417,9 +437,10 @@ pub fn eigen_text(e: &EigenStudy) -> String {
                 format!("{:.3}", m.re)
             };
             let is_roll = r.roll_mode.as_ref() == Some(m);
+            let (fname, zeta) = fn_zeta(m, r.intervals.get(j));
             let _ = writeln!(
                 t,
-                "    {:<10} {:<14} {:>12}   {:<28} {:>9.3} {:>7.3}{}",
+                "    {:<10} {:<14} {:>12}   {:<28} {:>9} {:>7}{}",
                 if j == 0 { r.case.as_str() } else { "" },
                 if j == 0 { name } else { "" },
                 if j == 0 {
@@ -428,8 +449,8 @@ pub fn eigen_text(e: &EigenStudy) -> String {
                     String::new()
                 },
                 ev,
-                m.natural_frequency_hz,
-                m.damping_ratio,
+                fname,
+                zeta,
                 if is_roll { "   roll mode" } else { "" }
             );
         }
