@@ -8,7 +8,7 @@
 //! The property test at the end puts random absurd values (±1e308, 0, −1, 1e-300, NaN,
 //! ±inf, a "NaN" string) into random keys of each input file and asks the same.
 
-mod common;
+use crate::common;
 
 use common::*;
 use proptest::prelude::*;

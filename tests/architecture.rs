@@ -343,3 +343,110 @@ fn k() { crate::synth::x(); }
     )
     .is_empty());
 }
+
+/// Every `mod NAME;` that a Rust source declares on a line of its own (a commented-out
+/// declaration, or a module with a body, declares no file).
+fn declared_modules(src: &str) -> Vec<String> {
+    src.lines()
+        .filter_map(|l| {
+            let l = l.trim();
+            let l = l.strip_prefix("pub ").unwrap_or(l);
+            let name = l.strip_prefix("mod ")?.strip_suffix(';')?.trim();
+            let ident = !name.is_empty() && name.chars().all(|c| c.is_alphanumeric() || c == '_');
+            ident.then(|| name.to_string())
+        })
+        .collect()
+}
+
+/// The files of `tests/` (given as `tests/NAME.rs`) that no test target compiles. With
+/// `autotests = false` in `[package]`, cargo tests only the roots of `[[test]]` targets
+/// (`path`, default `tests/NAME.rs`) and the modules they declare (`mod x;` in a root at
+/// `tests/R.rs` is `tests/x.rs`). `read` gives a file's text by its manifest-relative path.
+fn uncollected(
+    manifest: &str,
+    files: &[String],
+    read: &dyn Fn(&str) -> Option<String>,
+) -> Result<Vec<String>, String> {
+    let m: toml::Table = toml::from_str(manifest).map_err(|e| format!("Cargo.toml: {e}"))?;
+    let auto = m
+        .get("package")
+        .and_then(|p| p.get("autotests"))
+        .and_then(|v| v.as_bool());
+    if auto != Some(false) {
+        return Ok(Vec::new()); // cargo makes every tests/*.rs a target of its own
+    }
+    let mut collected = std::collections::BTreeSet::new();
+    for t in m
+        .get("test")
+        .and_then(|t| t.as_array())
+        .into_iter()
+        .flatten()
+    {
+        let name = t.get("name").and_then(|v| v.as_str()).unwrap_or("?");
+        let root = match t.get("path").and_then(|v| v.as_str()) {
+            Some(p) => p.to_string(),
+            None => format!("tests/{name}.rs"),
+        };
+        let text = read(&root).ok_or_else(|| {
+            format!("Cargo.toml: [[test]] `{name}` has path `{root}`, which does not exist")
+        })?;
+        let dir = root.rsplit_once('/').map_or("", |(d, _)| d);
+        for module in declared_modules(&text) {
+            collected.insert(format!("{dir}/{module}.rs"));
+        }
+        collected.insert(root);
+    }
+    Ok(files
+        .iter()
+        .filter(|f| !collected.contains(*f))
+        .cloned()
+        .collect())
+}
+
+#[test]
+fn every_file_of_tests_is_compiled_by_a_test_target() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let manifest = std::fs::read_to_string(root.join("Cargo.toml")).unwrap();
+    let mut files: Vec<String> = std::fs::read_dir(root.join("tests"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.is_file() && p.extension().is_some_and(|x| x == "rs"))
+        .map(|p| format!("tests/{}", p.file_name().unwrap().to_string_lossy()))
+        .collect();
+    files.sort();
+    assert!(
+        files.len() > 10,
+        "the scan found too few test files: {files:?}"
+    );
+    let read = |p: &str| std::fs::read_to_string(root.join(p)).ok();
+    let missing = uncollected(&manifest, &files, &read).unwrap();
+    assert!(
+        missing.is_empty(),
+        "compiled by no test target (declare each as `mod NAME;` in tests/main.rs): {missing:?}"
+    );
+}
+
+#[test]
+fn the_collection_check_finds_a_file_no_target_declares() {
+    let files: Vec<String> = ["tests/main.rs", "tests/a.rs", "tests/b.rs", "tests/c.rs"]
+        .map(String::from)
+        .to_vec();
+    let root = "//! root\nmod common;\npub mod a;\n// mod b;\nmod inline {\n}\n";
+    let read = |p: &str| (p == "tests/main.rs").then(|| root.to_string());
+    let off = "[package]\nname = \"x\"\nautotests = false\n";
+    let manifest = format!("{off}[[test]]\nname = \"all\"\npath = \"tests/main.rs\"\n");
+    assert_eq!(
+        uncollected(&manifest, &files, &read).unwrap(),
+        ["tests/b.rs", "tests/c.rs"]
+    );
+    // A target without a path is tests/NAME.rs; cargo's automatic targets collect everything.
+    let by_name = format!("{off}[[test]]\nname = \"main\"\n");
+    assert_eq!(uncollected(&by_name, &files, &read).unwrap().len(), 3);
+    assert!(uncollected("[package]\nname = \"x\"\n", &files, &read)
+        .unwrap()
+        .is_empty());
+    let gone = format!("{off}[[test]]\nname = \"gone\"\n");
+    assert!(uncollected(&gone, &files, &read)
+        .unwrap_err()
+        .contains("tests/gone.rs"));
+}

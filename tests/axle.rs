@@ -2,7 +2,7 @@
 //! stiffness against the proving ground's truth, the nonlinear model on the manoeuvres, the
 //! linear limit, and bad input.
 
-mod common;
+use crate::common;
 
 use common::*;
 use std::path::PathBuf;

@@ -3,7 +3,7 @@
 //! The identified stiffnesses are checked against the campaign's own truth; the variants
 //! the campaign declares (payloads, a softer front tyre set) must show in the numbers.
 
-mod common;
+use crate::common;
 
 use common::*;
 

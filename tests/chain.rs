@@ -3,7 +3,7 @@
 //! proving ground records (truth.toml), and `vdyn fit frf` takes the same C1, C2 after only
 //! `vdyn fit cornering` as the whole study does.
 
-mod common;
+use crate::common;
 
 use common::*;
 use vdyn::ident::Interval;

@@ -2,7 +2,7 @@
 //! clap before any file is read, its whole message (with tips) is kept, and completions are
 //! generated.
 
-mod common;
+use crate::common;
 
 use common::*;
 

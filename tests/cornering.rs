@@ -1,7 +1,7 @@
 //! `vdyn fit cornering`: recovery of known stiffnesses, honest intervals, the bundled data
 //! against their truth, and bad input.
 
-mod common;
+use crate::common;
 
 use common::*;
 use vdyn::ident::cornering::{fit, Options};

@@ -4,7 +4,7 @@
 //! vehicle. This can fail: intervals that ignored the jackknife or the propagated C1, C2
 //! uncertainty are too narrow for it.
 
-mod common;
+use crate::common;
 
 use common::*;
 use vdyn::study::{coverage, Folder};

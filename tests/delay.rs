@@ -6,7 +6,7 @@
 //! late against a_y, r (the first samples of a_y, r, vx dropped, the last of δ_s: the record
 //! is shortened, no sample invented).
 
-mod common;
+use crate::common;
 
 use common::*;
 use vdyn::measurement::HandlingData;

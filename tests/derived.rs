@@ -4,7 +4,7 @@
 //! agree with the delta method and with a finite perturbation of the parameters where those
 //! apply, and the response-time intervals of 2j contain their point values.
 
-mod common;
+use crate::common;
 
 use common::*;
 use serde_json::Value;

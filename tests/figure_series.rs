@@ -3,7 +3,7 @@
 //! the residuals recomputed from the plotted model line, and the yaw-velocity gain from its
 //! closed form u / (i_s (l + η u²)) with η = m/l (b/C1 − a/C2).
 
-mod common;
+use crate::common;
 
 use vdyn::model::brush;
 use vdyn::study::tyre;

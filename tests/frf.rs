@@ -1,7 +1,7 @@
 //! `vdyn fit frf` and `vdyn eigen`: recovery from exact FRFs, the bundled data against their
 //! truth, eigenvalues against closed forms, and bad input.
 
-mod common;
+use crate::common;
 
 use common::*;
 use vdyn::ident::frf::{fit, Band, FrfData};

@@ -5,7 +5,7 @@
 //! fuzz target is crates/vdyn-mat/tests/fuzz.rs.) `cargo test` runs a short round;
 //! `tests/fuzz.sh SECONDS` runs both for a set time with ever new seeds.
 
-mod common;
+use crate::common;
 
 use common::*;
 use proptest::prelude::*;

@@ -1,7 +1,7 @@
 //! The half-car ride model and road analysis (exercise part 1) against hand calculations,
 //! finer steps and the wheelbase-filtering prediction.
 
-mod common;
+use crate::common;
 
 use common::*;
 use vdyn::io::road;

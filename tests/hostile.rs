@@ -2,7 +2,7 @@
 //! `error: <file>: <what> — <what to do>`, no panic, and nothing written to fits/ or
 //! results/. Also: a 5-million-sample file, hand-edited TOML, and eight fits at once.
 
-mod common;
+use crate::common;
 
 use common::*;
 use std::path::Path;

@@ -2,7 +2,7 @@
 //! checks tell a lag that is not tyre relaxation from one that is, and a solver failure is
 //! never a silently returned start.
 
-mod common;
+use crate::common;
 
 use common::*;
 use num_complex::Complex64;

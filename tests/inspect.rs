@@ -1,7 +1,7 @@
 //! `vdyn inspect` and MAT reading: a file the tests write, and every bad input of the data
 //! contract, each a one-line error with exit code 2.
 
-mod common;
+use crate::common;
 
 use common::*;
 use vdyn::io::mat::{self, MatArray};

@@ -10,7 +10,7 @@
 //! and key, within 10 s, and nothing written (the fit file byte for byte as it was, no
 //! figure or document in the results folder).
 
-mod common;
+use crate::common;
 use common::*;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};

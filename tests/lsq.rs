@@ -4,7 +4,7 @@
 //! and on tests/fixtures/other_car's records made by `vdyn synth`. One test in this binary:
 //! the solver is chosen process-wide.
 
-mod common;
+use crate::common;
 
 use common::*;
 use vdyn::ident::lsq::{self, Method};

@@ -4,7 +4,7 @@
 //! bit, and a J-turn fits to the same parameters; ambiguous structs and corrupt HDF5 get one-line
 //! errors.
 
-mod common;
+use crate::common;
 
 use common::*;
 use std::collections::BTreeMap;

@@ -4,7 +4,7 @@
 //! truth.toml of the same `vdyn synth` run; and the same records without the table, where
 //! the output must name what it did not correct.
 
-mod common;
+use crate::common;
 
 use common::{data_dir, vdyn};
 use std::path::Path;

@@ -17,7 +17,7 @@
 // The forward model indexes several channels by sample.
 #![allow(clippy::needless_range_loop)]
 
-mod common;
+use crate::common;
 
 use common::*;
 use std::f64::consts::PI;

@@ -5,7 +5,7 @@
 //! the same arithmetic on the same doubles, so in fact equal); the classes and formats vdyn
 //! does not read are refused in one line that names them.
 
-mod common;
+use crate::common;
 
 use common::*;
 use std::collections::BTreeMap;

@@ -3,7 +3,7 @@
 //! made by `vdyn synth` (tests/fixtures/other_car), a report whose every statement is true
 //! for that vehicle.
 
-mod common;
+use crate::common;
 
 use common::*;
 use serde_json::Value;

@@ -2,7 +2,7 @@
 //! called tyre relaxation, tyre relaxation without roll still selects relaxation, the roll
 //! parameters come back from FRFs of known truth, and bad roll input is exit 2.
 
-mod common;
+use crate::common;
 
 use common::{assert_input_error, handling_arrays, vdyn, workspace, write_mat};
 use num_complex::Complex64;

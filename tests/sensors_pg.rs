@@ -2,7 +2,7 @@
 //! against the bilinear Butterworth magnitude, delays and quantisation on the records, the
 //! ideal variant bit-identical to the committed files, and bad `[sensors]` keys exit 2.
 
-mod common;
+use crate::common;
 
 use common::{assert_input_error, data_dir, vdyn, workspace};
 use vdyn::synth::sensors::{self, Butterworth, Motion};

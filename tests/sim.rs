@@ -1,7 +1,7 @@
 //! `vdyn sim`: the discretised simulation against closed forms and a fine-step integration,
 //! the bundled manoeuvres with the truth parameters, and bad input.
 
-mod common;
+use crate::common;
 
 use common::*;
 use nalgebra::DMatrix;

@@ -3,7 +3,7 @@
 //! by `vdyn synth`, and a smooth-tyre characteristic with known tangent on which the brush
 //! axle's tangent is biased.
 
-mod common;
+use crate::common;
 
 use common::*;
 use vdyn::ident::axle::{self as axle_fit, AxlePoint, CurveKind};

@@ -2,7 +2,7 @@
 //! (tests/fixtures/van, other_car's chassis) whose middle case is near neutral, beside a
 //! clearly understeering and a clearly oversteering case, on the proving ground.
 
-mod common;
+use crate::common;
 
 use common::*;
 use vdyn::study::cornering::{self, SpecialSpeed};

@@ -1,7 +1,7 @@
 //! The virtual proving ground: its integrator, its agreement with the linear model where the
 //! linear model holds, and that the bundled data behave as real data should.
 
-mod common;
+use crate::common;
 
 use common::*;
 use vdyn::io::handling::{self, FileKind};

@@ -4,7 +4,7 @@
 //! finite records; the identification credits its lag to the tyres (relaxation in the model
 //! the data select).
 
-mod common;
+use crate::common;
 
 use common::*;
 use vdyn::io::handling::{self, FileKind};

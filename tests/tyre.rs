@@ -1,7 +1,7 @@
 //! `vdyn tyre` and `vdyn fit tyre`: the commands, and the brush fit recovering known
 //! parameters and giving sensible ones on a Magic-Formula curve.
 
-mod common;
+use crate::common;
 
 use common::*;
 use vdyn::ident::tyre::{fit, Sweep, TyrePoint};

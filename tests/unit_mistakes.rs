@@ -8,7 +8,7 @@
 //! record reads back to the original numbers (to rounding: 1e-12 relative, or the int16
 //! quantisation of 1 mm/s² for the counts).
 
-mod common;
+use crate::common;
 
 use common::*;
 use std::collections::BTreeMap;

@@ -3,7 +3,7 @@
 //! variables. Each gets a one-line error (exit 2) or a bounded, correct result, with nothing
 //! written outside the output folders.
 
-mod common;
+use crate::common;
 
 use common::*;
 use std::io::Write;
