@@ -98,7 +98,7 @@ proptest! {
     }
 }
 
-/// Writes the seed corpus (run once with `cargo test --test fuzz -- --ignored`).
+/// Writes the seed corpus (run once with `cargo test --test all fuzz:: -- --ignored`).
 #[test]
 #[ignore]
 fn write_seed_corpus() {

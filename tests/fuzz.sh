@@ -9,18 +9,19 @@ cd "$(dirname "$0")/.."
 budget="${1:-600}"
 per_round="${VDYN_FUZZ_CASES:-20000}"
 exe() {
-  cargo test --release "$@" --test fuzz --no-run --message-format=json 2>/dev/null \
+  cargo test --release "$@" --no-run --message-format=json 2>/dev/null \
     | grep -o '"executable":"[^"]*"' | tail -1 | cut -d'"' -f4
 }
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-cp "$(exe -p vdyn-mat)" "$tmp/fuzz_mat"
-cp "$(exe -p vdyn)" "$tmp/fuzz_vdyn"
+cp "$(exe -p vdyn-mat --test fuzz)" "$tmp/fuzz_mat"
+# vdyn's integration tests are one binary (`all`); its `fuzz::` tests are tests/fuzz.rs.
+cp "$(exe -p vdyn --test all)" "$tmp/fuzz_vdyn"
 start=$(date +%s)
 rounds=0
 while (( $(date +%s) - start < budget )); do
   VDYN_FUZZ_CASES="$per_round" CARGO_MANIFEST_DIR="$PWD/crates/vdyn-mat" "$tmp/fuzz_mat" --quiet >/dev/null
-  VDYN_FUZZ_CASES="$per_round" CARGO_MANIFEST_DIR="$PWD" "$tmp/fuzz_vdyn" --quiet >/dev/null
+  VDYN_FUZZ_CASES="$per_round" CARGO_MANIFEST_DIR="$PWD" "$tmp/fuzz_vdyn" --quiet fuzz:: >/dev/null
   rounds=$((rounds + 1))
 done
 echo "fuzz: $rounds rounds of 2×2×$per_round cases ($((rounds * 4 * per_round)) inputs) in $(( $(date +%s) - start )) s without a failure"
