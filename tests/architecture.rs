@@ -441,7 +441,10 @@ fn the_collection_check_finds_a_file_no_target_declares() {
     );
     // A target without a path is tests/NAME.rs; cargo's automatic targets collect everything.
     let by_name = format!("{off}[[test]]\nname = \"main\"\n");
-    assert_eq!(uncollected(&by_name, &files, &read).unwrap().len(), 3);
+    assert_eq!(
+        uncollected(&by_name, &files, &read).unwrap(),
+        ["tests/b.rs", "tests/c.rs"]
+    );
     assert!(uncollected("[package]\nname = \"x\"\n", &files, &read)
         .unwrap()
         .is_empty());
