@@ -8,15 +8,16 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 budget="${1:-600}"
 per_round="${VDYN_FUZZ_CASES:-20000}"
+# The test binary of target $2 of package $1 (not the vdyn binary cargo builds alongside).
 exe() {
-  cargo test --release "$@" --no-run --message-format=json 2>/dev/null \
-    | grep -o '"executable":"[^"]*"' | tail -1 | cut -d'"' -f4
+  cargo test --release -p "$1" --test "$2" --no-run --message-format=json 2>/dev/null \
+    | grep -o "\"executable\":\"[^\"]*/deps/$2-[^\"]*\"" | tail -1 | cut -d'"' -f4
 }
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-cp "$(exe -p vdyn-mat --test fuzz)" "$tmp/fuzz_mat"
+cp "$(exe vdyn-mat fuzz)" "$tmp/fuzz_mat"
 # vdyn's integration tests are one binary (`all`); its `fuzz::` tests are tests/fuzz.rs.
-cp "$(exe -p vdyn --test all)" "$tmp/fuzz_vdyn"
+cp "$(exe vdyn all)" "$tmp/fuzz_vdyn"
 start=$(date +%s)
 rounds=0
 while (( $(date +%s) - start < budget )); do
