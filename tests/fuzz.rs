@@ -5,7 +5,7 @@
 //! fuzz target is crates/vdyn-mat/tests/fuzz.rs.) `cargo test` runs a short round;
 //! `tests/fuzz.sh SECONDS` runs both for a set time with ever new seeds.
 
-mod common;
+use crate::common;
 
 use common::*;
 use proptest::prelude::*;
@@ -98,7 +98,7 @@ proptest! {
     }
 }
 
-/// Writes the seed corpus (run once with `cargo test --test fuzz -- --ignored`).
+/// Writes the seed corpus (run once with `cargo test --test all fuzz:: -- --ignored`).
 #[test]
 #[ignore]
 fn write_seed_corpus() {

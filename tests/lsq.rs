@@ -17,7 +17,7 @@
 //! The damper optimisation (`ident::damper`) is not least squares: Nelder-Mead on a comfort
 //! cost, outside this comparison.
 
-mod common;
+use crate::common;
 
 use common::*;
 use vdyn::ident::lsq::{self, Method};
