@@ -136,8 +136,8 @@ pub fn flat_text(f: &FlatStudy) -> String {
     if f.preload {
         let _ = writeln!(
             t,
-            "1d  flat road with preload: largest acceleration {:.3e} (nothing moves)",
-            f.max_acceleration
+            "1d  flat road with preload: largest acceleration {}",
+            crate::study::wording::largest_acceleration(f.max_acceleration)
         );
         return t;
     }

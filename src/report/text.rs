@@ -107,25 +107,8 @@ pub fn matrix(m: &[Vec<f64>]) -> String {
         .collect()
 }
 
-/// `x` in scientific notation with `n` significant digits and a superscript power of ten,
-/// "3.2 × 10⁻¹³", for a number too small or too large for plain notation (a solver's
-/// round-off); zero prints as "0".
-pub fn sci(x: f64, n: usize) -> String {
-    if x == 0.0 || !x.is_finite() {
-        return if x == 0.0 { "0".into() } else { x.to_string() };
-    }
-    let e = format!("{:.*e}", n.saturating_sub(1), x);
-    let (mantissa, exp) = e.split_once('e').unwrap_or((&e, "0"));
-    let sup: String = exp
-        .chars()
-        .map(|c| match c {
-            '-' => '⁻',
-            d => ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹']
-                [d.to_digit(10).unwrap_or(0) as usize],
-        })
-        .collect();
-    format!("{mantissa} × 10{sup}")
-}
+/// Scientific notation without "e", shared with the CLI's sentences.
+pub use crate::study::wording::sci;
 
 /// A p value: three decimals, or "< 0.001" below that.
 pub fn p_value(p: f64) -> String {

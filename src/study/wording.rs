@@ -593,9 +593,62 @@ pub fn p_is(p: f64) -> String {
     }
 }
 
+/// Below this largest |acceleration| [m/s²] the preloaded half car is at rest to machine
+/// precision: its forces (10³-10⁴ N) balance to f64 round-off, about 2·10⁻¹⁶ of them, which
+/// on the lightest mass (a wheel, tens of kg) is of order 10⁻¹⁴ m/s²; 10⁻¹² leaves a factor
+/// of about 100.
+pub const MACHINE_ZERO_ACCELERATION: f64 = 1e-12;
+
+/// The largest acceleration of the preloaded drop, with its unit, as an engineer reads it:
+/// zero to machine precision below [`MACHINE_ZERO_ACCELERATION`], else its value.
+pub fn largest_acceleration(a: f64) -> String {
+    if a < MACHINE_ZERO_ACCELERATION {
+        "zero to machine precision (below 10⁻¹² m/s²)".into()
+    } else if a < 1e-3 {
+        format!("{} m/s², not zero to machine precision", sci(a, 2))
+    } else {
+        format!("{a:.3} m/s², not zero to machine precision")
+    }
+}
+
+/// A number in scientific notation as printed text writes it: "5.3 × 10⁻¹⁵" with `n`
+/// significant digits (no "e" notation in sentences).
+pub fn sci(x: f64, n: usize) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return if x == 0.0 { "0".into() } else { x.to_string() };
+    }
+    let e = format!("{:.*e}", n.saturating_sub(1), x);
+    let (mantissa, exp) = e.split_once('e').unwrap_or((&e, "0"));
+    let sup: String = exp
+        .chars()
+        .map(|c| match c {
+            '-' => '⁻',
+            d => ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹']
+                [d.to_digit(10).unwrap_or(0) as usize],
+        })
+        .collect();
+    format!("{mantissa} × 10{sup}")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_largest_acceleration_reads_without_e_notation() {
+        assert_eq!(
+            largest_acceleration(5.3e-15),
+            "zero to machine precision (below 10⁻¹² m/s²)"
+        );
+        assert_eq!(
+            largest_acceleration(3.2e-6),
+            "3.2 × 10⁻⁶ m/s², not zero to machine precision"
+        );
+        assert_eq!(
+            largest_acceleration(0.25),
+            "0.250 m/s², not zero to machine precision"
+        );
+    }
 
     #[test]
     fn p_values_read_as_an_engineer_reads_them() {

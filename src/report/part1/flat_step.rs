@@ -4,26 +4,9 @@
 use crate::error::Result;
 use crate::plot;
 use crate::report::document::{fig, Section};
-use crate::report::text::{and_list, f, fill, sci};
+use crate::report::text::{and_list, f, fill};
 use crate::study::all::Part1;
-
-/// Below this largest |acceleration| [m/s²] the preloaded half car is at rest to machine
-/// precision: its forces (10³-10⁴ N) balance to f64 round-off, about 2·10⁻¹⁶ of them, which
-/// on the lightest mass (a wheel, tens of kg) is of order 10⁻¹⁴ m/s²; 10⁻¹² leaves a factor
-/// of about 100.
-pub const MACHINE_ZERO_ACCELERATION: f64 = 1e-12;
-
-/// The largest acceleration of the preloaded drop, with its unit, as an engineer reads it:
-/// zero to machine precision below [`MACHINE_ZERO_ACCELERATION`], else its value.
-pub fn largest_acceleration(a: f64) -> String {
-    if a < MACHINE_ZERO_ACCELERATION {
-        "zero to machine precision (below 10⁻¹² m/s²)".into()
-    } else if a < 1e-3 {
-        format!("{} m/s², not zero to machine precision", sci(a, 2))
-    } else {
-        format!("{} m/s², not zero to machine precision", f(a, 3))
-    }
-}
+use crate::study::wording::largest_acceleration;
 
 /// Section 1d.
 pub fn flat_road(p1: &Part1) -> Result<Section> {
@@ -104,25 +87,4 @@ pub fn road_step(p1: &Part1) -> Result<Section> {
         ),
     )?;
     Ok(s1e)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_largest_acceleration_reads_without_e_notation() {
-        assert_eq!(
-            largest_acceleration(5.3e-15),
-            "zero to machine precision (below 10⁻¹² m/s²)"
-        );
-        assert_eq!(
-            largest_acceleration(3.2e-6),
-            "3.2 × 10⁻⁶ m/s², not zero to machine precision"
-        );
-        assert_eq!(
-            largest_acceleration(0.25),
-            "0.250 m/s², not zero to machine precision"
-        );
-    }
 }
