@@ -49,6 +49,20 @@ pub struct ChannelSummary {
     pub unit: String,
 }
 
+impl ChannelSummary {
+    /// The summary of channel `name` from its minimum, maximum, and the sum of its `n`
+    /// samples (mean = sum / n), with the channel's unit.
+    pub fn new(name: &str, min: f64, max: f64, sum: f64, n: usize) -> ChannelSummary {
+        ChannelSummary {
+            name: name.into(),
+            min,
+            max,
+            mean: sum / n as f64,
+            unit: unit(name).into(),
+        }
+    }
+}
+
 fn unit(name: &str) -> &'static str {
     match name {
         "t" => "s",
@@ -78,35 +92,39 @@ impl HandlingData {
         1.0 / self.fs
     }
 
-    /// Summary of every channel present.
+    /// Summary of every channel present, by a pass over each channel. A record read from a
+    /// file gets the same summaries from its validation pass, without this one (the handling
+    /// reader's `validate`); this is for a record made otherwise.
     pub fn summaries(&self) -> Vec<ChannelSummary> {
-        let mut out = Vec::new();
-        let mut add = |name: &str, x: &[f64]| {
-            let min = x.iter().cloned().fold(f64::INFINITY, f64::min);
-            let max = x.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
-            let mean = x.iter().sum::<f64>() / x.len() as f64;
-            out.push(ChannelSummary {
-                name: name.into(),
-                min,
-                max,
-                mean,
-                unit: unit(name).into(),
-            });
-        };
-        add("t", &self.t);
-        add("vx", &self.vx);
-        add("ay", &self.ay);
-        add("r", &self.r);
-        add("delta_s", &self.delta_s);
-        if let Some(b) = &self.beta {
-            add("beta", b);
+        self.channels()
+            .into_iter()
+            .map(|(name, x)| {
+                let min = x.iter().cloned().fold(f64::INFINITY, f64::min);
+                let max = x.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+                ChannelSummary::new(name, min, max, x.iter().sum::<f64>(), x.len())
+            })
+            .collect()
+    }
+
+    /// Every channel present with its name, in the order t, vx, ay, r, delta_s, beta, run,
+    /// roll.
+    pub fn channels(&self) -> Vec<(&'static str, &[f64])> {
+        let mut all: Vec<(&'static str, &[f64])> = vec![
+            ("t", &self.t),
+            ("vx", &self.vx),
+            ("ay", &self.ay),
+            ("r", &self.r),
+            ("delta_s", &self.delta_s),
+        ];
+        for (name, x) in [
+            ("beta", &self.beta),
+            ("run", &self.run),
+            ("roll", &self.roll),
+        ] {
+            if let Some(x) = x {
+                all.push((name, x));
+            }
         }
-        if let Some(r) = &self.run {
-            add("run", r);
-        }
-        if let Some(r) = &self.roll {
-            add("roll", r);
-        }
-        out
+        all
     }
 }

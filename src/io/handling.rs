@@ -268,10 +268,34 @@ pub fn from_contents(
 
 /// Validates the contents of a handling file, taking its channels over without a copy.
 pub fn from_owned(
-    mut c: MatContents,
+    c: MatContents,
     kind: FileKind,
     map: &BTreeMap<String, ChannelSpec>,
 ) -> Result<HandlingData> {
+    validate(c, kind, map).map(|v| v.data)
+}
+
+/// A validated record with what its validation pass found on the way.
+#[derive(Clone, Debug)]
+pub struct Validated {
+    /// The record.
+    pub data: HandlingData,
+    /// Range and mean of every channel present, in the order of
+    /// [`HandlingData::channels`], from the same pass that checks the values are finite.
+    pub channels: Vec<ChannelSummary>,
+    /// The number of distinct runs (values ≥ 1) of a steady-state record, from the pass
+    /// that checks the run index.
+    pub runs: Option<usize>,
+}
+
+/// Validates the contents of a handling file as [`from_owned`] does, taking its channels
+/// over without a copy, and keeps the channel summaries and run count its passes find (no
+/// further pass over the data is needed for them).
+pub fn validate(
+    mut c: MatContents,
+    kind: FileKind,
+    map: &BTreeMap<String, ChannelSpec>,
+) -> Result<Validated> {
     let c = &mut c;
     let path = c.path.clone();
     let path = &path;
@@ -349,9 +373,10 @@ pub fn from_owned(
     };
     let fs = check_time(path, &t)?;
     check_rate(path, fs)?;
-    if let Some(x) = &run {
-        check_run(path, x)?;
-    }
+    let runs = match &run {
+        Some(x) => Some(check_run(path, x)?),
+        None => None,
+    };
     let peaks = Peaks {
         delta_s: peak("delta_s").unwrap_or(0.0),
         beta: peak("beta"),
@@ -361,17 +386,26 @@ pub fn from_owned(
     };
     check_ranges(path, &peaks)?;
     check_kinematics(path, &vx, &ay, &r, scans[2].sum / n as f64, peaks.ay)?;
-    Ok(HandlingData {
-        path: path.clone(),
-        t,
-        vx,
-        ay,
-        r,
-        delta_s,
-        beta,
-        run,
-        roll,
-        fs,
+    let channels = all
+        .iter()
+        .zip(&scans)
+        .map(|((name, _), s)| ChannelSummary::new(name, s.min, s.max, s.sum, n))
+        .collect();
+    Ok(Validated {
+        data: HandlingData {
+            path: path.clone(),
+            t,
+            vx,
+            ay,
+            r,
+            delta_s,
+            beta,
+            run,
+            roll,
+            fs,
+        },
+        channels,
+        runs,
     })
 }
 
@@ -396,11 +430,18 @@ fn check_rate(path: &Path, fs: f64) -> Result<()> {
     ))
 }
 
-/// The steady-state run index: whole numbers, none negative, at least one run marked.
-fn check_run(path: &Path, run: &[f64]) -> Result<()> {
+/// The steady-state run index: whole numbers, none negative, at least one run marked;
+/// returns the number of distinct runs (values ≥ 1, to the nearest whole number). The pass
+/// keeps the value of each stretch of equal marked values (a few dozen in a test
+/// programme), and the distinct ones are counted among those.
+fn check_run(path: &Path, run: &[f64]) -> Result<usize> {
     let todo = "number the steady-state runs 1..K and the transients between them 0";
     let (mut fraction, mut negative, mut marked) = (None, None, false);
+    let mut stretches: Vec<f64> = Vec::new();
     for (i, v) in run.iter().enumerate() {
+        if *v >= 1.0 && stretches.last() != Some(&v.round()) {
+            stretches.push(v.round());
+        }
         if (v - v.round()).abs() > 1e-9 {
             fraction.get_or_insert(i);
         }
@@ -438,7 +479,9 @@ fn check_run(path: &Path, run: &[f64]) -> Result<()> {
             todo,
         ));
     }
-    Ok(())
+    stretches.sort_unstable_by(f64::total_cmp);
+    stretches.dedup();
+    Ok(stretches.len())
 }
 
 /// The largest magnitudes of the channels the range checks need.
@@ -662,6 +705,73 @@ mod tests {
         t[60..].iter_mut().for_each(|x| *x += 0.005);
         let e = check_time(Path::new("t"), &t).unwrap_err().to_string();
         assert!(e.contains("at sample 61"), "{e}");
+    }
+
+    /// The number of distinct runs the straightforward way: every marked sample's rounded
+    /// value stored, sorted and deduplicated.
+    fn distinct_runs_by_sorting(run: &[f64]) -> usize {
+        let mut ids: Vec<i64> = run
+            .iter()
+            .filter(|v| **v >= 1.0)
+            .map(|v| v.round() as i64)
+            .collect();
+        ids.sort_unstable();
+        ids.dedup();
+        ids.len()
+    }
+
+    #[test]
+    fn validation_summarises_the_channels_and_counts_the_runs_as_separate_passes_do() {
+        // A steady-state record at 100 Hz with roll, its runs out of order, one run number
+        // used twice and one a rounding error off a whole number (both counted once).
+        let n = 3000;
+        let mut u = uniform(3);
+        let t: Vec<f64> = (0..n).map(|i| i as f64 * 0.01).collect();
+        let r: Vec<f64> = t
+            .iter()
+            .map(|t| 0.3 * (0.2 * t).sin() + 0.001 * u())
+            .collect();
+        let vx: Vec<f64> = t.iter().map(|t| 15.0 + 0.1 * (0.05 * t).cos()).collect();
+        let ay: Vec<f64> = r.iter().zip(&vx).map(|(r, v)| r * v).collect();
+        let pattern = [0.0, 3.0, 0.0, 1.0, 1.0 + 1e-12, 0.0, 2.0, 3.0];
+        let run: Vec<f64> = (0..n).map(|i| pattern[i * pattern.len() / n]).collect();
+        let col = |name: &str, v: &[f64]| vdyn_mat::MatArray::column(name, v.to_vec());
+        let arrays = [
+            col("t", &t),
+            col("vx", &vx),
+            col("ay", &ay),
+            col("r", &r),
+            col("delta_s", &r.iter().map(|r| 2.0 * r).collect::<Vec<_>>()),
+            col("beta", &r.iter().map(|r| -0.02 * r).collect::<Vec<_>>()),
+            col("run", &run),
+            col("roll", &ay.iter().map(|a| 0.004 * a).collect::<Vec<_>>()),
+        ];
+        let path = Path::new("steady_state_circular_x.mat");
+        let bytes = mat::encode(&arrays, "summary test");
+        let c = mat::read_from_bytes(path, &bytes).unwrap();
+        let v = validate(c, FileKind::SteadyState, &BTreeMap::new()).unwrap();
+        let by_pass = v.data.summaries();
+        assert_eq!(v.channels.len(), 8);
+        for (a, b) in v.channels.iter().zip(&by_pass) {
+            assert_eq!((&a.name, &a.unit), (&b.name, &b.unit));
+            // Bit for bit: the same sums in the same order.
+            assert_eq!(
+                (a.min.to_bits(), a.max.to_bits(), a.mean.to_bits()),
+                (b.min.to_bits(), b.max.to_bits(), b.mean.to_bits()),
+                "{}",
+                a.name
+            );
+        }
+        assert_eq!(v.runs, Some(distinct_runs_by_sorting(&run)));
+        assert_eq!(v.runs, Some(3));
+        // A dynamic record has no run count.
+        let c = mat::read_from_bytes(path, &mat::encode(&arrays[..5], "dynamic")).unwrap();
+        assert_eq!(
+            validate(c, FileKind::Dynamic, &BTreeMap::new())
+                .unwrap()
+                .runs,
+            None
+        );
     }
 
     /// r·vx against a_y the straightforward way: r·vx stored, means first, then centred

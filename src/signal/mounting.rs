@@ -132,26 +132,28 @@ pub fn shift(x: &[f64], d: f64, dt: f64, first: usize, end: usize) -> Vec<f64> {
 
 /// dx/dt of `x` sampled at `fs` [Hz] by the least-squares slope of the module doc.
 pub fn derivative(x: &[f64], fs: f64) -> Vec<f64> {
+    (0..x.len()).map(|k| derivative_at(x, fs, k)).collect()
+}
+
+/// Sample `k` of [`derivative`], computed alone (for a pass that does not store the
+/// derivative).
+pub fn derivative_at(x: &[f64], fs: f64, k: usize) -> f64 {
     let n = x.len();
     let m = ((SLOPE_HALF_WINDOW_S * fs).round() as usize).max(1);
-    (0..n)
-        .map(|k| {
-            let w = m.min(k).min(n - 1 - k);
-            if w == 0 {
-                return match (k, n) {
-                    (_, 0 | 1) => 0.0,
-                    (0, _) => (x[1] - x[0]) * fs,
-                    _ => (x[k] - x[k - 1]) * fs,
-                };
-            }
-            let (mut num, mut den) = (0.0, 0.0);
-            for j in 1..=w {
-                num += j as f64 * (x[k + j] - x[k - j]);
-                den += 2.0 * (j * j) as f64;
-            }
-            num / den * fs
-        })
-        .collect()
+    let w = m.min(k).min(n - 1 - k);
+    if w == 0 {
+        return match (k, n) {
+            (_, 0 | 1) => 0.0,
+            (0, _) => (x[1] - x[0]) * fs,
+            _ => (x[k] - x[k - 1]) * fs,
+        };
+    }
+    let (mut num, mut den) = (0.0, 0.0);
+    for j in 1..=w {
+        num += j as f64 * (x[k + j] - x[k - j]);
+        den += 2.0 * (j * j) as f64;
+    }
+    num / den * fs
 }
 
 /// Corrects `d` in place (module doc, steps 1-5) and says by how much.

@@ -182,7 +182,13 @@ pub fn inspect(
         } else {
             FileKind::Dynamic
         };
-        let d = handling::from_owned(contents, kind, map)?;
+        // The summaries and run count come from the validation's own passes; the record
+        // is moved, not copied, into the mounting check.
+        let handling::Validated {
+            data: d,
+            channels,
+            runs,
+        } = handling::validate(contents, kind, map)?;
         let dt = d.dt();
         let rate = d
             .delta_s
@@ -197,10 +203,13 @@ pub fn inspect(
                 plausible_deg_s: PLAUSIBLE_STEERING_RATE_DEG_S,
             });
         }
+        let ay = &channels[2];
+        let (samples, duration_s, sample_rate_hz) = (d.len(), d.duration(), d.fs);
+        let peak_ay = 0.0f64.max(-ay.min).max(ay.max);
         let case = vehicle.and_then(|(vf, _)| case_of(path, vf));
         let mounting = match (vehicle, &case) {
             (Some((vf, vpath)), Some((case, test))) => {
-                Some(super::mounting::record(vf, vpath, case, *test, d.clone())?)
+                Some(super::mounting::record(vf, vpath, case, *test, d)?)
             }
             (Some((vf, _)), None) if vf.sensors.is_some() => None,
             _ => Some(super::mounting::record_uncorrected(&d)),
@@ -210,15 +219,15 @@ pub fn inspect(
             case: case.map(|c| c.0),
             mounting,
             peak_steering_rate_deg_s: rate,
-            peak_ay: d.ay.iter().fold(0.0f64, |m, v| m.max(v.abs())),
+            peak_ay,
             warnings,
             kind,
             valid: true,
-            samples: d.len(),
-            duration_s: d.duration(),
-            sample_rate_hz: d.fs,
-            channels: d.summaries(),
-            runs: d.run.as_ref().map(|r| distinct_runs(r)),
+            samples,
+            duration_s,
+            sample_rate_hz,
+            channels,
+            runs,
         })
     });
     let (handling, contract_error) = match validated {
@@ -233,16 +242,4 @@ pub fn inspect(
         notes,
         contract_error,
     })
-}
-
-/// The number of distinct runs (values ≥ 1) of a validated run channel (whole numbers).
-pub fn distinct_runs(run: &[f64]) -> usize {
-    let mut ids: Vec<i64> = run
-        .iter()
-        .filter(|v| **v >= 1.0)
-        .map(|v| v.round() as i64)
-        .collect();
-    ids.sort_unstable();
-    ids.dedup();
-    ids.len()
 }

@@ -331,39 +331,39 @@ pub fn apply(
 /// The kinematic check of the module doc on `d`, with `explained` = g K [-] (None when the
 /// record is corrected); None with fewer than half a second of steady samples.
 pub fn kinematics(d: &HandlingData, explained: Option<f64>) -> Option<Kinematics> {
-    let r_dot = mounting::derivative(&d.r, d.fs);
     let peak = d.ay.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    let steady: Vec<usize> = (0..d.ay.len())
-        .filter(|&k| match &d.run {
-            Some(run) => run[k] >= 1.0,
-            None => r_dot[k].abs() < STEADY_YAW_ACCELERATION && d.ay[k].abs() > peak / 3.0,
-        })
-        .collect();
-    if (steady.len() as f64) < 0.5 * d.fs || steady.len() < 10 {
-        return None;
-    }
-    let (mut num, mut den) = (0.0, 0.0);
-    for &k in &steady {
+    // Each pass tests the samples again rather than storing which are steady or ṙ, so that
+    // a long record is not copied.
+    let steady = |k: &usize| match &d.run {
+        Some(run) => run[*k] >= 1.0,
+        None => {
+            mounting::derivative_at(&d.r, d.fs, *k).abs() < STEADY_YAW_ACCELERATION
+                && d.ay[*k].abs() > peak / 3.0
+        }
+    };
+    let (mut num, mut den, mut count) = (0.0, 0.0, 0usize);
+    for k in (0..d.ay.len()).filter(steady) {
         let ur = d.vx[k] * d.r[k];
         num += d.ay[k] * ur;
         den += ur * ur;
+        count += 1;
     }
-    if den <= 0.0 {
+    if (count as f64) < 0.5 * d.fs || count < 10 || den <= 0.0 {
         return None;
     }
     let q = num / den;
-    let ss: f64 = steady
-        .iter()
-        .map(|&k| (d.ay[k] - q * d.vx[k] * d.r[k]).powi(2))
-        .sum();
-    let se = (ss / (steady.len() as f64 - 1.0) / den).sqrt();
-    let ay = steady.iter().fold(0.0f64, |m, &k| m.max(d.ay[k].abs()));
+    let (mut ss, mut ay) = (0.0, 0.0f64);
+    for k in (0..d.ay.len()).filter(steady) {
+        ss += (d.ay[k] - q * d.vx[k] * d.r[k]).powi(2);
+        ay = ay.max(d.ay[k].abs());
+    }
+    let se = (ss / (count as f64 - 1.0) / den).sqrt();
     Some(Kinematics {
         percent: 100.0 * (q - 1.0),
         se_percent: 100.0 * se,
         explained_percent: explained.map(|e| 100.0 * e),
         ay,
-        samples: steady.len(),
+        samples: count,
     })
 }
 
