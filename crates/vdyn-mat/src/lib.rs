@@ -26,7 +26,9 @@
 //! in-memory [`read`] and [`scan`] walk the same way over bytes already held. The crate keeps no global state and does not panic
 //! on any input (fuzzed: `tests/fuzz.rs` over the seed corpus in `tests/fuzz_corpus/`).
 //!
-//! Writing ([`encode`]) produces uncompressed Level 5 files holding real double matrices.
+//! Writing ([`encode`]) produces uncompressed Level 5 files holding real double matrices;
+//! [`synthetic`] writes a large test record as MATLAB's compressed `-v7` and `-v7.3`, for
+//! measuring the reader.
 //!
 //! ```
 //! use vdyn_mat::{encode, read, Limits, MatArray};
@@ -41,6 +43,7 @@ mod error;
 mod hdf5;
 mod level5;
 mod limits;
+pub mod synthetic;
 mod write;
 
 #[cfg(test)]

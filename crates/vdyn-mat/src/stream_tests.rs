@@ -257,3 +257,38 @@ fn hdf5_files_stream_into_the_same_channels_and_list_without_their_data() {
         &m
     );
 }
+
+#[test]
+fn a_matlab_v73_sparse_run_is_listed_and_refused_as_sparse() {
+    // MATLAB's -v7.3 sparse: a group with MATLAB_class and MATLAB_sparse (its rows) holding
+    // the nonzeros (`data`), their rows (`ir`) and the column pointers (`jc`).
+    let n = 100u64;
+    let mut b = hdf5_pure::FileBuilder::new();
+    b.create_dataset("t")
+        .with_f64_data(&vec![0.5; n as usize])
+        .with_shape(&[1, n])
+        .set_attr(
+            "MATLAB_class",
+            hdf5_pure::AttrValue::AsciiString("double".into()),
+        );
+    let mut g = b.create_group("run");
+    g.create_dataset("data").with_f64_data(&[1.0, 2.0]);
+    g.create_dataset("ir").with_i64_data(&[10, 20]);
+    g.create_dataset("jc").with_i64_data(&[0, 2]);
+    g.set_attr(
+        "MATLAB_class",
+        hdf5_pure::AttrValue::AsciiString("double".into()),
+    );
+    g.set_attr("MATLAB_sparse", hdf5_pure::AttrValue::I64(n as i64));
+    b.add_group(g.finish());
+    let bytes = b.finish().unwrap();
+    let (_d, f) = on_disk(&bytes);
+    let vars = scan_open(f, &Limits::default()).unwrap();
+    let run = vars.iter().find(|v| v.name == "run").unwrap();
+    assert_eq!(run.class.name(), "sparse");
+    assert_eq!(run.dims, [n as usize, 1]);
+    let (_d, f) = on_disk(&bytes);
+    let file = read_open(f, &Limits::default()).unwrap();
+    let e = file.get("run").unwrap_err().to_string();
+    assert!(e.contains("sparse") && !e.contains("struct"), "{e}");
+}
