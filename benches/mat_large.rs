@@ -66,9 +66,8 @@ fn verdict(ok: bool) -> &'static str {
     }
 }
 
-/// The rows of one file: `vdyn inspect` and `--headers-only` as processes, and the reader
-/// on this thread.
-fn rows(bin: &Path, path: &Path, format: &str, channels_mb: f64) {
+/// The process rows of one file: `vdyn inspect` and `--headers-only`.
+fn process_rows(bin: &Path, path: &Path, format: &str, channels_mb: f64) {
     let file_mb = std::fs::metadata(path).unwrap().len() as f64 / 1e6;
     let p = path.to_str().unwrap();
     let (s, c, code, rss) = process_rss(bin, &["inspect", p]);
@@ -82,7 +81,11 @@ fn rows(bin: &Path, path: &Path, format: &str, channels_mb: f64) {
         "| `vdyn inspect --headers-only` the same file | {c:.3} s CPU ({s:.3} s wall), peak {rss:.0} MB | 50 MB | process, once (exit {code:?}); wait4's rusage | {} |",
         verdict(rss <= 50.0 && code == Some(0))
     );
-    // In this process, on this thread: inflate and decode only.
+}
+
+/// The reader on this thread, inflate and decode only: run after every process row, as it
+/// makes this process large (see `process_rss`).
+fn read_row(path: &Path, format: &str, channels_mb: f64) {
     let limits = vdyn_mat::Limits::default();
     let mut times: Vec<(f64, f64)> = (0..3)
         .map(|_| {
@@ -97,7 +100,7 @@ fn rows(bin: &Path, path: &Path, format: &str, channels_mb: f64) {
     let (c, s) = times[1];
     let rate = channels_mb / c;
     println!(
-        "| inflate + decode of the same file on one thread (`vdyn_mat::read_path`) | {rate:.0} MB/s ({c:.2} s CPU, {s:.2} s wall) | 200 MB/s | median of 3 by the thread's CPU time (getrusage), MB of channel data per CPU second | {} |",
+        "| inflate + decode of the `{format}` file on one thread (`vdyn_mat::read_path`) | {rate:.0} MB/s ({c:.2} s CPU, {s:.2} s wall) | 200 MB/s | median of 3 by the thread's CPU time (getrusage), MB of channel data per CPU second | {} |",
         verdict(rate >= 200.0)
     );
 }
@@ -123,17 +126,15 @@ fn main() {
     let channels_mb = (CHANNELS.len() * 8 * N) as f64 / 1e6;
     println!("| stage | measured | budget | how | verdict |");
     println!("|---|---|---|---|---|");
-    rows(
-        &bin,
-        &tmp.join("steady_state_large_v7.mat"),
-        "-v7",
-        channels_mb,
-    );
-    rows(
-        &bin,
-        &tmp.join("steady_state_large_v73.mat"),
-        "-v7.3",
-        channels_mb,
-    );
+    let files = [
+        (tmp.join("steady_state_large_v7.mat"), "-v7"),
+        (tmp.join("steady_state_large_v73.mat"), "-v7.3"),
+    ];
+    for (path, format) in &files {
+        process_rows(&bin, path, format, channels_mb);
+    }
+    for (path, format) in &files {
+        read_row(path, format, channels_mb);
+    }
     std::fs::remove_dir_all(&tmp).unwrap();
 }
