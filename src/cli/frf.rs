@@ -248,6 +248,7 @@ pub fn frf_text(run: &FrfStudy, model: FrfModel, show_matrices: bool, fits: &Pat
             run.sigma2.value,
             m(&r.relax_metrics)
         );
+        let _ = writeln!(t, "      amplitude model form: {}", run.amplitude);
         let _ = writeln!(
             t,
             "      F-test relaxation vs none: F = {:.1}, p = {:.3e} → {}",

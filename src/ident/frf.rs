@@ -182,6 +182,66 @@ impl Problem for FrfProblem<'_> {
     }
 }
 
+/// The relaxation model's FRF residuals with C1, C2 fitted beside Izz and k:
+/// p = (Izz, k, C1, C2). The C1, C2 it finds are the equivalent-linear (describing-function)
+/// stiffnesses at the test's steering amplitude, which lie below the small-signal tangent
+/// where the tyre characteristic bends from α = 0 (smooth Magic-Formula tyres, lateral load
+/// transfer): the model-form check of [`crate::ident::frf_uncertainty`].
+pub struct JointProblem<'a> {
+    /// The relaxation problem whose `base` C1, C2 are replaced by p[2], p[3].
+    pub inner: FrfProblem<'a>,
+}
+
+impl Problem for JointProblem<'_> {
+    fn names(&self) -> Vec<String> {
+        ["Izz", "k", "C1", "C2"].map(String::from).to_vec()
+    }
+    fn residuals(&self, p: &[f64]) -> Vec<f64> {
+        let q = FrfProblem {
+            data: self.inner.data,
+            idx: self.inner.idx.clone(),
+            base: Params {
+                c1: p[2],
+                c2: p[3],
+                ..self.inner.base
+            },
+            u: self.inner.u,
+            relaxation: true,
+        };
+        q.residuals(&p[..2])
+    }
+}
+
+/// (Izz, k, C1, C2) of the relaxation model with C1, C2 free ([`JointProblem`]), started from
+/// `start` = (Izz, k) and the C1, C2 of `base`.
+pub fn joint_fit(
+    d: &FrfData,
+    base: Params,
+    u: f64,
+    idx: &[usize],
+    start: [f64; 2],
+    what: &str,
+) -> Result<[f64; 4]> {
+    let prob = JointProblem {
+        inner: FrfProblem {
+            data: d,
+            idx: idx.to_vec(),
+            base,
+            u,
+            relaxation: true,
+        },
+    };
+    // C1, C2 within a factor of two of the held values.
+    let bounds = [
+        IZZ_BOUNDS,
+        K_BOUNDS,
+        (0.5 * base.c1, 2.0 * base.c1),
+        (0.5 * base.c2, 2.0 * base.c2),
+    ];
+    let v = lsq::solve(&prob, &[start[0], start[1], base.c1, base.c2], &bounds, what)?.values();
+    Ok([v[0], v[1], v[2], v[3]])
+}
+
 /// Agreement of a model with the measured FRFs over the band.
 #[derive(Clone, Copy, Debug, Serialize)]
 pub struct FrfMetrics {

@@ -3,6 +3,18 @@
 //! covariance of the held C1, C2 by central-difference refits (step 1e-3 of each), combined
 //! by [`Uncertain::new`].
 //!
+//! **Model form: the steering amplitude.** The relaxation fit holds the small-signal C1, C2,
+//! the tangent at α = 0. A random-steer test drives the tyres over a range of α where a
+//! characteristic that bends from the start (smooth Magic-Formula tyres, lateral load
+//! transfer) has an equivalent-linear stiffness below the tangent, and the held tangent then
+//! pushes Izz up and k down (on the proving ground's smooth_car, noise-free: Izz +1.4% /
+//! +1.8%, k −2.0% / −0.7%; docs/frf_bias.md). The same fit with C1, C2 free
+//! ([`frf::joint_fit`]) finds that equivalent-linear C_i,eq, an Izz without the shift, and
+//! relaxation lengths σ_i = C_i,eq/k_eq; the tangent's k follows as
+//! k_t = k_eq (C1 + C2)/(C1,eq + C2,eq). The shifts Δ = Izz_eq − Izz and k_t − k
+//! ([`AmplitudeShift`], as ratios) enter the default intervals as one more standard deviation,
+//! √(s² + s_C² + Δ²), named "amplitude model form".
+//!
 //! The roll models' Izz and k get the same noise-only and propagated intervals
 //! ([`roll_uncertainties`]; no jackknife: each roll refit takes several starts).
 //!
@@ -53,8 +65,47 @@ impl HeldStiffness {
     }
 }
 
+/// The model-form check of the steering amplitude (module docs): the relaxation fit with
+/// C1, C2 free beside the one holding them.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct AmplitudeShift {
+    /// Equivalent-linear C1, C2 at the test's amplitude over the held ones [-].
+    pub c_ratio: [f64; 2],
+    /// Izz of the fit with C1, C2 free over the held fit's [-].
+    pub izz_ratio: f64,
+    /// The tangent's k from that fit, k_eq (C1 + C2)/(C1,eq + C2,eq), over the held fit's
+    /// [-].
+    pub k_ratio: f64,
+}
+
+impl std::fmt::Display for AmplitudeShift {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "with C1, C2 fitted too, they come out {:.3} and {:.3} of the held values (the equivalent-linear stiffness at this test's steering amplitude), Izz {:+.1}% and k {:+.1}%; this model-form shift is part of the default intervals of Izz and k",
+            self.c_ratio[0],
+            self.c_ratio[1],
+            100.0 * (self.izz_ratio - 1.0),
+            100.0 * (self.k_ratio - 1.0)
+        )
+    }
+}
+
+impl AmplitudeShift {
+    /// Fits C1, C2 free from the held fit's (Izz, k) `r0` and compares.
+    fn of(d: &FrfData, base: Params, u: f64, idx: &[usize], r0: &[f64], what: &str) -> Result<Self> {
+        let j = frf::joint_fit(d, base, u, idx, [r0[0], r0[1]], what)?;
+        let k_t = j[1] * (base.c1 + base.c2) / (j[2] + j[3]);
+        Ok(AmplitudeShift {
+            c_ratio: [j[2] / base.c1, j[3] / base.c2],
+            izz_ratio: j[0] / r0[0],
+            k_ratio: k_t / r0[1],
+        })
+    }
+}
+
 /// Izz (2-state), Izz and k (relaxation) with their noise-only, jackknife and propagated
-/// intervals.
+/// intervals, and the amplitude model-form shift that widens the relaxation fit's.
 pub fn uncertainties(
     r: &FrfResult,
     seg: &crate::signal::SegmentSpectra,
@@ -62,7 +113,7 @@ pub fn uncertainties(
     c_cov: [[f64; 2]; 2],
     u: f64,
     what: &str,
-) -> Result<(Uncertain, Uncertain, Uncertain)> {
+) -> Result<(Uncertain, Uncertain, Uncertain, AmplitudeShift)> {
     let idx = &r.band_idx;
     let (y0, r0) = (r.yaw.values(), r.relax.values());
     // Leave one Welch segment out, re-estimate H1, refit.
@@ -88,9 +139,15 @@ pub fn uncertainties(
         Ok([y[0], v[0], v[1]])
     })?;
     let prop = |q: usize| propagated_std(g[q], c_cov);
+    let shift = AmplitudeShift::of(&data, base, u, idx, &r0, what)?;
+    let with_shift = |q: usize, d: f64| prop(q).hypot(d);
     // Noise-only: the Jacobian covariance, widened for the window's bin correlation.
     let enbw = crate::signal::HANN_ENBW_BINS.sqrt();
     let dof = |np: usize| ((r.n_eff - np as f64).floor() as usize).max(1);
+    let named = |mut u: Uncertain| {
+        u.default_kind.push_str(" + amplitude model form");
+        u
+    };
     Ok((
         Uncertain::new(
             "Izz",
@@ -101,24 +158,29 @@ pub fn uncertainties(
             prop(0),
         )
         .positive(),
-        Uncertain::new(
-            "Izz (relaxation)",
-            r0[0],
-            r.relax.estimates[0].std_err * enbw,
-            dof(2),
-            &jri,
-            prop(1),
-        )
-        .positive(),
-        Uncertain::new(
-            "k",
-            r0[1],
-            r.relax.estimates[1].std_err * enbw,
-            dof(2),
-            &jrk,
-            prop(2),
-        )
-        .positive(),
+        named(
+            Uncertain::new(
+                "Izz (relaxation)",
+                r0[0],
+                r.relax.estimates[0].std_err * enbw,
+                dof(2),
+                &jri,
+                with_shift(1, (shift.izz_ratio - 1.0) * r0[0]),
+            )
+            .positive(),
+        ),
+        named(
+            Uncertain::new(
+                "k",
+                r0[1],
+                r.relax.estimates[1].std_err * enbw,
+                dof(2),
+                &jrk,
+                with_shift(2, (shift.k_ratio - 1.0) * r0[1]),
+            )
+            .positive(),
+        ),
+        shift,
     ))
 }
 

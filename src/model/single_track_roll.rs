@@ -271,6 +271,36 @@ impl RollModel {
     /// FRF fits evaluate thousands of times. The same as [`RollModel::state_space`]'s
     /// (tested to 1e-10).
     pub fn frequency_response(&self, u: f64, f_hz: f64) -> [Complex64; 3] {
+        let Params { m, a, b, is, .. } = self.p;
+        let Closed {
+            g: [g1, g2],
+            e: [e1, e2],
+            mm,
+            ..
+        } = self.closed(u, f_hz);
+        let delta = 1.0 / is;
+        let rhs = [g1 * delta, g1 * (a * delta), Complex64::from(0.0)];
+        let [v, r, phi] = solve3(&mm, &rhs);
+        let f1 = g1 * (delta - (v + r * a) / u) + e1 * phi;
+        let f2 = -g2 * ((v - r * b) / u) + e2 * phi;
+        [(f1 + f2) / m, r, phi]
+    }
+}
+
+/// The closed form's intermediate quantities at one frequency: s = j2πf, the lag factors
+/// L_i = 1/(1 + s C_i/(k u)) (1 without relaxation), g_i = L_i C_i, ε_i = L_i e_i and the
+/// 3 × 3 matrix M of the module docs.
+struct Closed {
+    s: Complex64,
+    l: [Complex64; 2],
+    g: [Complex64; 2],
+    e: [Complex64; 2],
+    mm: [[Complex64; 3]; 3],
+}
+
+impl RollModel {
+    /// [`Closed`] at speed `u` [m/s] and `f_hz` [Hz].
+    fn closed(&self, u: f64, f_hz: f64) -> Closed {
         let Params {
             m,
             a,
@@ -278,7 +308,7 @@ impl RollModel {
             c1,
             c2,
             izz,
-            is,
+            ..
         } = self.p;
         let q = self.roll;
         let s = Complex64::new(0.0, 2.0 * std::f64::consts::PI * f_hz);
@@ -309,12 +339,13 @@ impl RollModel {
                 s * s * q.ixx + s * q.d_phi + q.net_stiffness(),
             ],
         ];
-        let delta = 1.0 / is;
-        let rhs = [g1 * delta, g1 * (a * delta), Complex64::from(0.0)];
-        let [v, r, phi] = solve3(&mm, &rhs);
-        let f1 = g1 * (delta - (v + r * a) / u) + e1 * phi;
-        let f2 = -g2 * ((v - r * b) / u) + e2 * phi;
-        [(f1 + f2) / m, r, phi]
+        Closed {
+            s,
+            l: [l1, l2],
+            g: [g1, g2],
+            e: [e1, e2],
+            mm,
+        }
     }
 }
 
@@ -408,34 +439,13 @@ impl RollModel {
             ..
         } = self.p;
         let q = self.roll;
-        let s = Complex64::new(0.0, 2.0 * std::f64::consts::PI * f_hz);
-        let (l1, l2) = match self.k {
-            Some(k) => (
-                1.0 / (1.0 + s * (c1 / (k * u))),
-                1.0 / (1.0 + s * (c2 / (k * u))),
-            ),
-            None => (Complex64::from(1.0), Complex64::from(1.0)),
-        };
-        let (g1, g2) = (l1 * c1, l2 * c2);
-        let (e1, e2) = (l1 * q.e1, l2 * q.e2);
-        let mh = q.ms * q.h;
-        let mm = [
-            [
-                s * m + (g1 + g2) / u,
-                (g1 * a - g2 * b) / u + m * u,
-                -(s * s) * mh - e1 - e2,
-            ],
-            [
-                (g1 * a - g2 * b) / u,
-                s * self.p.izz + (g1 * (a * a) + g2 * (b * b)) / u,
-                -e1 * a + e2 * b,
-            ],
-            [
-                -s * mh,
-                Complex64::from(-mh * u),
-                s * s * q.ixx + s * q.d_phi + q.net_stiffness(),
-            ],
-        ];
+        let Closed {
+            s,
+            l: [l1, l2],
+            g: [g1, g2],
+            e: [e1, e2],
+            mm,
+        } = self.closed(u, f_hz);
         let delta = 1.0 / is;
         let inv = inverse3(&mm);
         let mul = |v: &[Complex64; 3]| -> [Complex64; 3] {

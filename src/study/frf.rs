@@ -30,7 +30,7 @@ use crate::error::{Error, Result};
 use crate::ident::frf::{self, Band, FrfData, FrfProblem, FrfResult};
 use crate::ident::frf_roll::{self, Comparison, FrfModel, IzzSensitivity, ParamStatus, RollFit};
 use crate::ident::frf_uncertainty::{roll_uncertainties, uncertainties};
-pub use crate::ident::frf_uncertainty::{CSource, HeldStiffness};
+pub use crate::ident::frf_uncertainty::{AmplitudeShift, CSource, HeldStiffness};
 use crate::ident::warning::FrfWarning;
 use crate::ident::{Interval, Uncertain};
 use crate::io::config::VehicleFile;
@@ -171,6 +171,9 @@ pub struct FrfStudy {
     pub izz_relaxed_u: Uncertain,
     /// k of the relaxation fit, with every interval.
     pub k_u: Uncertain,
+    /// The relaxation fit with C1, C2 free beside it: the equivalent-linear C1, C2 at the
+    /// test's steering amplitude and the shifts of Izz, k that widen their default intervals.
+    pub amplitude: AmplitudeShift,
     /// Izz of the roll model that goes with the data's choice ([`FrfStudy::roll_model_for`]),
     /// with the noise-only and propagated intervals.
     pub roll_izz_u: Uncertain,
@@ -446,7 +449,7 @@ pub fn frf_study(
         ));
     }
     let result = frf::fit(&data, base, u, o.band, &what)?;
-    let (izz_u, izz_relaxed_u, k_u) = uncertainties(&result, &seg, base, c_cov, u, &what)?;
+    let (izz_u, izz_relaxed_u, k_u, amplitude) = uncertainties(&result, &seg, base, c_cov, u, &what)?;
     let comparison = frf_roll::compare(&data, &result, base, given, u, &what)?;
     let evidence = evidence(&result, &comparison);
     let delay = super::relaxation::decide_delay(&delay_evidence(&result, &comparison));
@@ -548,6 +551,7 @@ pub fn frf_study(
         izz_u,
         izz_relaxed_u,
         k_u,
+        amplitude,
         roll_izz_u,
         roll_k_u,
         c_covariance: c_cov,

@@ -218,6 +218,20 @@ fn relaxation_table(cases: &[CaseStudy], head: &[&str]) -> Section {
             row("default intervals from", cases, |c| {
                 c.frf.k_u.default_kind.clone()
             }),
+            row(
+                "C1, C2 fitted too: equivalent-linear / held; Izz, k shift (model form, in the default intervals)",
+                cases,
+                |c| {
+                    let a = c.frf.amplitude;
+                    format!(
+                        "{}, {}; {:+.1}%, {:+.1}%",
+                        f(a.c_ratio[0], 3),
+                        f(a.c_ratio[1], 3),
+                        100.0 * (a.izz_ratio - 1.0),
+                        100.0 * (a.k_ratio - 1.0)
+                    )
+                },
+            ),
             row("reduced χ², runs test p (relaxation)", cases, |c| {
                 format!(
                     "{}, {}",
