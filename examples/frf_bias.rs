@@ -22,7 +22,11 @@
 //!   steering at the same speed: what the H1 estimate and the fit alone do;
 //! - window rows: that linear model with another Welch window (the default is 1024).
 //!
-//! The columns are the bias of Izz and k against the truth [%].
+//! The columns are the bias of Izz and k against the truth [%]. Before them: the coverage
+//! study's noise-free target of every case (the default pipeline on the noise-free twin) with
+//! the amplitude model-form shift, and the relaxation and roll + relaxation fits of a
+//! proving-ground record and of vdyn's roll + relaxation model simulated with the truth (the
+//! proving ground's slip angles leave out the h φ̇/u that model's tyres see).
 
 use std::path::PathBuf;
 use vdyn::ident::frf::{self, Band, FrfData};
@@ -87,7 +91,8 @@ fn joint(delta_s: &[f64], ay: &[f64], r: &[f64], u: f64, truth: Params, k: f64) 
         },
     };
     let b = [frf::IZZ_BOUNDS, frf::K_BOUNDS, (1e3, 1e7), (1e3, 1e7)];
-    let res = vdyn::ident::lsq::solve(&prob, &[truth.izz, k, truth.c1, truth.c2], &b, "joint").unwrap();
+    let res =
+        vdyn::ident::lsq::solve(&prob, &[truth.izz, k, truth.c1, truth.c2], &b, "joint").unwrap();
     let v = res.values();
     [v[0], v[1], v[2], v[3]]
 }
@@ -231,7 +236,12 @@ fn coverage(dir: &std::path::Path, seeds: usize) {
     for r in &t.rows {
         println!(
             "| {} | {} | ±{:.2}% | {}/{seeds} | {}/{seeds} | {:+.2}% |",
-            r.case, r.parameter, r.mean_half_width_percent, r.covers_truth, r.covers_target, r.bias_percent
+            r.case,
+            r.parameter,
+            r.mean_half_width_percent,
+            r.covers_truth,
+            r.covers_target,
+            r.bias_percent
         );
     }
     let _ = std::fs::remove_dir_all(&work);
@@ -321,7 +331,10 @@ fn roll_experiment(v: &Vehicle, seed: u64) {
 fn main() {
     if std::env::args().nth(1).as_deref() == Some("coverage") {
         let dir = PathBuf::from(std::env::args().nth(2).unwrap());
-        let seeds = std::env::args().nth(3).and_then(|s| s.parse().ok()).unwrap_or(20);
+        let seeds = std::env::args()
+            .nth(3)
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(20);
         coverage(&dir, seeds);
         return;
     }

@@ -238,7 +238,13 @@ pub fn joint_fit(
         (0.5 * base.c1, 2.0 * base.c1),
         (0.5 * base.c2, 2.0 * base.c2),
     ];
-    let v = lsq::solve(&prob, &[start[0], start[1], base.c1, base.c2], &bounds, what)?.values();
+    let v = lsq::solve(
+        &prob,
+        &[start[0], start[1], base.c1, base.c2],
+        &bounds,
+        what,
+    )?
+    .values();
     Ok([v[0], v[1], v[2], v[3]])
 }
 

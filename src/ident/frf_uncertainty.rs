@@ -93,7 +93,14 @@ impl std::fmt::Display for AmplitudeShift {
 
 impl AmplitudeShift {
     /// Fits C1, C2 free from the held fit's (Izz, k) `r0` and compares.
-    fn of(d: &FrfData, base: Params, u: f64, idx: &[usize], r0: &[f64], what: &str) -> Result<Self> {
+    fn of(
+        d: &FrfData,
+        base: Params,
+        u: f64,
+        idx: &[usize],
+        r0: &[f64],
+        what: &str,
+    ) -> Result<Self> {
         let j = frf::joint_fit(d, base, u, idx, [r0[0], r0[1]], what)?;
         let k_t = j[1] * (base.c1 + base.c2) / (j[2] + j[3]);
         Ok(AmplitudeShift {

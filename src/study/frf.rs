@@ -436,11 +436,8 @@ pub fn frf_study(
     let data = FrfData::from_all(&est);
     let u = signal::mean(&d.vx);
     let sd = signal::std_dev(&d.vx);
-    let (vmin, vmax) =
-        d.vx.iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-                (a.min(*v), b.max(*v))
-            });
+    let vmin = d.vx.iter().copied().fold(f64::INFINITY, f64::min);
+    let vmax = d.vx.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     if u.is_nan() || u <= 1.0 {
         return Err(Error::file(
             &d.path,
@@ -449,7 +446,8 @@ pub fn frf_study(
         ));
     }
     let result = frf::fit(&data, base, u, o.band, &what)?;
-    let (izz_u, izz_relaxed_u, k_u, amplitude) = uncertainties(&result, &seg, base, c_cov, u, &what)?;
+    let (izz_u, izz_relaxed_u, k_u, amplitude) =
+        uncertainties(&result, &seg, base, c_cov, u, &what)?;
     let comparison = frf_roll::compare(&data, &result, base, given, u, &what)?;
     let evidence = evidence(&result, &comparison);
     let delay = super::relaxation::decide_delay(&delay_evidence(&result, &comparison));
@@ -784,7 +782,8 @@ fn lag_warnings(
 /// How the default intervals of Izz and k are made, with `segments` Welch segments.
 fn interval_method(segments: usize) -> String {
     format!(
-        "default intervals: the wider of the noise-only interval (Jacobian covariance scaled by the reduced χ², bins correlated over the Hann window's {} bins) and a jackknife over the {segments} Welch segments, with the covariance of C1, C2 propagated by refits",
+        "default intervals: the wider of the noise-only interval (Jacobian covariance scaled by the reduced χ², bins correlated over the Hann window's {} bins) and a jackknife over the {segments} Welch segments, with the covariance of C1, C2 propagated by refits; {}",
         crate::signal::HANN_ENBW_BINS,
+        "for the relaxation fit also the shift of Izz and k when C1, C2 are fitted too (amplitude model form)",
     )
 }
