@@ -39,13 +39,29 @@ fn intervals_of_izz_and_k_widen_when_c1_c2_are_uncertain() {
     };
     let (exact, uncertain) = (run([[0.0; 2]; 2]), run(cov));
     let w = |i: vdyn::ident::Interval| i.ci95[1] - i.ci95[0];
-    for (a, b) in [
-        (&exact.izz_relaxed_u, &uncertain.izz_relaxed_u),
-        (&exact.k_u, &uncertain.k_u),
-        (&exact.izz_u, &uncertain.izz_u),
+    // With exact C1, C2 only the relaxation fit's amplitude model form is propagated: the
+    // shift of Izz, k when C1, C2 are fitted too.
+    let shift = exact.amplitude;
+    for (a, b, model_form) in [
+        (
+            &exact.izz_relaxed_u,
+            &uncertain.izz_relaxed_u,
+            (shift.izz_ratio - 1.0).abs() * exact.izz_relaxed_u.value,
+        ),
+        (
+            &exact.k_u,
+            &uncertain.k_u,
+            (shift.k_ratio - 1.0).abs() * exact.k_u.value,
+        ),
+        (&exact.izz_u, &uncertain.izz_u, 0.0),
     ] {
-        assert_eq!(a.propagated_std, 0.0);
-        assert!(b.propagated_std > 0.0, "{}", b.name);
+        assert!(
+            (a.propagated_std - model_form).abs() <= 1e-9 * a.value,
+            "{}: {} vs {model_form}",
+            a.name,
+            a.propagated_std
+        );
+        assert!(b.propagated_std > a.propagated_std, "{}", b.name);
         assert!(
             w(b.default) > w(a.default),
             "{}: {:?} vs {:?}",

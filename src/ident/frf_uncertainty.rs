@@ -13,7 +13,8 @@
 //! relaxation lengths σ_i = C_i,eq/k_eq; the tangent's k follows as
 //! k_t = k_eq (C1 + C2)/(C1,eq + C2,eq). The shifts Δ = Izz_eq − Izz and k_t − k
 //! ([`AmplitudeShift`], as ratios) enter the default intervals as one more standard deviation,
-//! √(s² + s_C² + Δ²), named "amplitude model form".
+//! √(s² + s_C² + Δ²), named "amplitude model form": it is an uncertainty of which C1, C2
+//! the fit should hold, so [`Uncertain::propagated_std`] carries it beside s_C.
 //!
 //! The roll models' Izz and k get the same noise-only and propagated intervals
 //! ([`roll_uncertainties`]; no jackknife: each roll refit takes several starts).
