@@ -83,7 +83,7 @@ impl std::fmt::Display for AmplitudeShift {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(
             f,
-            "with C1, C2 fitted too, they come out {:.3} and {:.3} of the held values (the equivalent-linear stiffness at this test's steering amplitude), Izz {:+.1}% and k {:+.1}%; this model-form shift is part of the default intervals of Izz and k",
+            "with C1, C2 fitted too, they come out {:.3} and {:.3} of the held values (the equivalent-linear stiffness at this test's steering amplitude), Izz {:+.2}% and k {:+.2}%; this model-form shift is part of the default intervals of Izz and k",
             self.c_ratio[0],
             self.c_ratio[1],
             100.0 * (self.izz_ratio - 1.0),

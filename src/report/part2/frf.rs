@@ -224,7 +224,7 @@ fn relaxation_table(cases: &[CaseStudy], head: &[&str]) -> Section {
                 |c| {
                     let a = c.frf.amplitude;
                     format!(
-                        "{}, {}; {:+.1}%, {:+.1}%",
+                        "{}, {}; {:+.2}%, {:+.2}%",
                         f(a.c_ratio[0], 3),
                         f(a.c_ratio[1], 3),
                         100.0 * (a.izz_ratio - 1.0),
