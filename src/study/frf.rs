@@ -30,7 +30,7 @@ use crate::error::{Error, Result};
 use crate::ident::frf::{self, Band, FrfData, FrfProblem, FrfResult};
 use crate::ident::frf_roll::{self, Comparison, FrfModel, IzzSensitivity, ParamStatus, RollFit};
 use crate::ident::frf_uncertainty::{roll_uncertainties, uncertainties, Joint};
-pub use crate::ident::frf_uncertainty::{CSource, HeldStiffness};
+pub use crate::ident::frf_uncertainty::{AmplitudeShift, CSource, HeldStiffness};
 use crate::ident::warning::FrfWarning;
 use crate::ident::{Interval, Uncertain};
 use crate::io::config::VehicleFile;
@@ -171,6 +171,9 @@ pub struct FrfStudy {
     pub izz_relaxed_u: Uncertain,
     /// k of the relaxation fit, with every interval.
     pub k_u: Uncertain,
+    /// The relaxation fit with C1, C2 free beside it: the equivalent-linear C1, C2 at the
+    /// test's steering amplitude and the shifts of Izz, k that widen their default intervals.
+    pub amplitude: AmplitudeShift,
     /// Izz of the roll model that goes with the data's choice ([`FrfStudy::roll_model_for`]),
     /// with the noise-only and propagated intervals.
     pub roll_izz_u: Uncertain,
@@ -446,11 +449,8 @@ pub fn frf_study(
     let data = FrfData::from_all(&est);
     let u = signal::mean(&d.vx);
     let sd = signal::std_dev(&d.vx);
-    let (vmin, vmax) =
-        d.vx.iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-                (a.min(*v), b.max(*v))
-            });
+    let vmin = d.vx.iter().copied().fold(f64::INFINITY, f64::min);
+    let vmax = d.vx.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     if u.is_nan() || u <= 1.0 {
         return Err(Error::file(
             &d.path,
@@ -460,7 +460,7 @@ pub fn frf_study(
     }
     let result = frf::fit(&data, base, u, o.band, &what)?;
     let fu = uncertainties(&result, &seg, base, c_cov, u, &what)?;
-    let (izz_u, izz_relaxed_u, k_u) = (fu.izz, fu.izz_relaxed, fu.k);
+    let (izz_u, izz_relaxed_u, k_u, amplitude) = (fu.izz, fu.izz_relaxed, fu.k, fu.amplitude);
     let comparison = frf_roll::compare(&data, &result, base, given, u, &what)?;
     let evidence = evidence(&result, &comparison);
     let delay = super::relaxation::decide_delay(&delay_evidence(&result, &comparison));
@@ -542,6 +542,7 @@ pub fn frf_study(
         izz_u,
         izz_relaxed_u,
         k_u,
+        amplitude,
         roll_izz_u,
         roll_k_u,
         c_covariance: c_cov,
@@ -809,7 +810,8 @@ fn lag_warnings(
 /// How the default intervals of Izz and k are made, with `segments` Welch segments.
 fn interval_method(segments: usize) -> String {
     format!(
-        "default intervals: the wider of the noise-only interval (Jacobian covariance scaled by the reduced χ², bins correlated over the Hann window's {} bins) and a jackknife over the {segments} Welch segments, with the covariance of C1, C2 propagated by refits",
+        "default intervals: the wider of the noise-only interval (Jacobian covariance scaled by the reduced χ², bins correlated over the Hann window's {} bins) and a jackknife over the {segments} Welch segments, with the covariance of C1, C2 propagated by refits; {}",
         crate::signal::HANN_ENBW_BINS,
+        "for the relaxation fit also the shift of Izz and k when C1, C2 are fitted too (amplitude model form)",
     )
 }
