@@ -1,73 +1,56 @@
-//! Realistic records of the proving ground (a body-fixed IMU off the CG, a slip sensor at
-//! the front bumper, anti-alias filters, δ_s late on the bus and quantised) fitted by vdyn
-//! with the `[sensors]` table a test engineer writes for that installation, against the
-//! truth.toml of the same `vdyn synth` run; and the same records without the table, where
-//! the output must name what it did not correct.
+//! The bundled records, taken through realistic sensors at the proving ground (a body-fixed
+//! IMU off the CG, a slip sensor at the front bumper, anti-alias filters, δ_s late on the
+//! bus and quantised), fitted by vdyn with the `[sensors]` table of data/vehicle.toml (what
+//! a test engineer writes for that installation) against their truth.toml; and the same
+//! records without the table, where the output must name what it did not correct.
 
 mod common;
 
 use common::{data_dir, vdyn};
 use std::path::Path;
 
-/// The `[sensors]` table of the installation described in reference_vehicle.toml's
-/// `[sensors]`, as vehicle.toml states it (positions from the front axle's centre at ground
-/// level; the filters are the loggers' anti-alias filters, removed as their group delay).
-const SENSORS: &str = r#"
-[sensors]
-imu_position_m = [-0.75, 0.0, 0.35]
-imu_body_fixed = true
-slip_sensor_position_m = [0.85, 0.0, 0.35]
+/// vehicle.toml's text split into the file without its `[sensors]` tables and those tables
+/// (every table whose header starts with `[sensors`, up to the next other header).
+fn split_sensors(text: &str) -> (String, String) {
+    let (mut rest, mut sensors) = (String::new(), String::new());
+    let mut inside = false;
+    for l in text.lines() {
+        let t = l.trim_start();
+        if t.starts_with('[') {
+            inside = t.starts_with("[sensors");
+        }
+        let to = if inside { &mut sensors } else { &mut rest };
+        to.push_str(l);
+        to.push('\n');
+    }
+    (rest, sensors)
+}
 
-[sensors.delay_s]
-delta_s = 0.02
-
-[sensors.filter.ay]
-order = 2
-cutoff_hz = 25.0
-
-[sensors.filter.r]
-order = 2
-cutoff_hz = 25.0
-
-[sensors.filter.roll]
-order = 2
-cutoff_hz = 25.0
-
-[sensors.filter.beta]
-order = 2
-cutoff_hz = 20.0
-
-[sensors.filter.vx]
-order = 2
-cutoff_hz = 20.0
-"#;
-
-/// A data folder with data/'s configuration, its proving ground recording through the
-/// mounted sensors (the `recording = "ideal"` line removed), and the records `vdyn synth`
-/// writes from it.
-fn realistic_records() -> tempfile::TempDir {
+/// A data folder with the bundled records (recorded through the mounted sensors of
+/// reference_vehicle.toml), their truth.toml, and data/vehicle.toml without its `[sensors]`
+/// tables; returns the folder and those tables.
+fn realistic_records() -> (tempfile::TempDir, String) {
     let d = tempfile::tempdir().unwrap();
-    for f in ["vehicle.toml", "halfcar.toml", "brush.toml"] {
-        std::fs::copy(data_dir().join(f), d.path().join(f)).unwrap();
+    for e in std::fs::read_dir(data_dir()).unwrap() {
+        let e = e.unwrap();
+        let name = e.file_name().to_string_lossy().to_string();
+        if name.ends_with(".mat") || name.ends_with(".toml") {
+            std::fs::copy(e.path(), d.path().join(&name)).unwrap();
+        }
     }
     let reference = std::fs::read_to_string(data_dir().join("reference_vehicle.toml")).unwrap();
-    let mounted: String = reference
-        .lines()
-        .filter(|l| !l.trim_start().starts_with("recording ="))
-        .map(|l| format!("{l}\n"))
-        .collect();
-    assert_ne!(
-        mounted.len(),
-        reference.len(),
-        "reference_vehicle.toml names no recording"
+    assert!(
+        !reference.contains("\nrecording ="),
+        "the bundled records are not recorded through the mounted sensors"
     );
-    std::fs::write(d.path().join("reference_vehicle.toml"), mounted).unwrap();
-    let r = vdyn(
-        d.path(),
-        &["synth", "--data-dir", ".", "--fits-dir", "fits"],
+    let text = std::fs::read_to_string(data_dir().join("vehicle.toml")).unwrap();
+    let (rest, sensors) = split_sensors(&text);
+    assert!(
+        sensors.contains("imu_position_m"),
+        "data/vehicle.toml has no [sensors] table"
     );
-    assert_eq!(r.code, 0, "synth: {}", r.stderr);
-    d
+    std::fs::write(d.path().join("vehicle.toml"), rest).unwrap();
+    (d, sensors)
 }
 
 fn toml_at(path: &Path) -> toml::Value {
@@ -102,15 +85,16 @@ fn fit(dir: &Path, args: &[&str]) -> common::Run {
 /// With `[sensors]`: the small-signal C1, C2 and the FRF's Izz and k with relaxation come
 /// back near the truth. The ideal records give C1, C2 within ~1% and Izz, k within ~1-2%
 /// (tests/chain.rs, tests/small_signal.rs); these realistic records, corrected, were
-/// measured at C1 +0.13%, C2 −0.52%, Izz +0.33%, k +2.0% (unloaded; the same seed, so the
-/// same numbers on every run). Held to 1.5% (C1, C2, Izz: the ideal data's tolerance with
-/// the margin of the records' own noise draw) and 3% (k: its 95% interval is ±1.9%), and C1,
-/// C2 to their own 95% interval. The small-angle slip-sensor correction this replaced gave
+/// measured at C1 +0.13%, C2 −0.52%, Izz −0.19%, k −0.07% (unloaded; the committed records,
+/// so the same numbers on every run). Held to 1.5% (the ideal data's tolerance with the
+/// margin of the records' own noise draw; k was held to 3% while the lever arm's derivative
+/// lost 7% at 4 Hz and k came out +2.0%, see src/signal/mounting.rs), and C1, C2 to their
+/// own 95% interval. The small-angle slip-sensor correction this replaced gave
 /// C1 −2.0%, C2 −2.5%, Izz −1.4%. Uncorrected, the same records give no small-signal
 /// stiffness at all (the slip sensor 1.85 m ahead bends β(a_y)).
 #[test]
 fn corrected_realistic_records_recover_the_truth_and_uncorrected_ones_name_their_effects() {
-    let d = realistic_records();
+    let (d, sensors) = realistic_records();
     let dir = d.path();
     let truth = toml_at(&dir.join("truth.toml"));
     let t = |k: &str| number(&truth, &["cases", "unloaded", k]);
@@ -145,7 +129,7 @@ fn corrected_realistic_records_recover_the_truth_and_uncorrected_ones_name_their
 
     // With [sensors].
     let mut vehicle = std::fs::read_to_string(dir.join("vehicle.toml")).unwrap();
-    vehicle.push_str(SENSORS);
+    vehicle.push_str(&sensors);
     std::fs::write(dir.join("vehicle.toml"), vehicle).unwrap();
     let r = vdyn(
         dir,
@@ -171,7 +155,7 @@ fn corrected_realistic_records_recover_the_truth_and_uncorrected_ones_name_their
         ("C1", ["axle", "small_signal_c1_n_per_rad"], t("c1"), 0.015),
         ("C2", ["axle", "small_signal_c2_n_per_rad"], t("c2"), 0.015),
         ("Izz", ["relaxation", "izz_kgm2"], t("izz"), 0.015),
-        ("k", ["relaxation", "k_n_per_m"], t("k"), 0.03),
+        ("k", ["relaxation", "k_n_per_m"], t("k"), 0.015),
     ] {
         let v = number(&f, &[keys[0], keys[1], "value"]);
         let err = v / truth - 1.0;

@@ -7,8 +7,8 @@
 //!   the neglected r² ρz sin φ of the lever arm turned with the body);
 //! - a sinusoidal manoeuvre at 1 Hz (r, φ, a_y sinusoids): the forward model turns the
 //!   lever arm with the body (ρ rotated by φ) and differentiates in closed form; the
-//!   correction's neglected φ ρ ṙ terms and its derivative's 1.8% gain loss at 2 Hz bound
-//!   the error to 1% of the a_y amplitude;
+//!   correction's neglected φ ρ ṙ terms and its derivative's gain loss bound the error to 1%
+//!   of the a_y amplitude;
 //! - known delays: an integer-sample delay is removed exactly and the record shortened;
 //! - the command line: a roll channel in degrees and an IMU beyond the car are refused
 //!   (exit 2, key and range); without [sensors] inspect names the uncorrected effects with
@@ -207,6 +207,7 @@ fn a_known_delay_is_removed_exactly_and_shortens_the_record() {
 fn vehicle_with(sensors: &str) -> tempfile::TempDir {
     let w = workspace();
     let p = w.path().join("data/vehicle.toml");
+    strip_sensors(&p);
     let mut text = std::fs::read_to_string(&p).unwrap();
     text.push_str(sensors);
     std::fs::write(&p, text).unwrap();
@@ -237,39 +238,245 @@ fn an_imu_beyond_the_car_and_a_roll_channel_in_degrees_are_refused_with_key_and_
     assert!(r.stderr.contains("[0, 0.025] rad/(m/s²)"), "{}", r.stderr);
 }
 
+/// The number just before `unit` in `line`, searched after `after`.
+fn number_before(line: &str, after: &str, unit: &str) -> f64 {
+    let rest = &line[line
+        .find(after)
+        .unwrap_or_else(|| panic!("no '{after}' in {line}"))
+        + after.len()..];
+    let end = rest
+        .find(unit)
+        .unwrap_or_else(|| panic!("no '{unit}' in {rest}"));
+    let head = rest[..end].trim_end();
+    let start = head
+        .rfind(|c: char| !(c.is_ascii_digit() || c == '.' || c == '-' || c == '+'))
+        .map_or(0, |i| i + 1);
+    head[start..]
+        .parse()
+        .unwrap_or_else(|_| panic!("no number before '{unit}' in {line}"))
+}
+
+/// Removes every `[sensors…]` table from the vehicle.toml at `path`.
+fn strip_sensors(path: &std::path::Path) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut stripped = String::new();
+    let mut inside = false;
+    for l in text.lines() {
+        if l.trim_start().starts_with('[') {
+            inside = l.trim_start().starts_with("[sensors");
+        }
+        if !inside {
+            stripped.push_str(l);
+            stripped.push('\n');
+        }
+    }
+    assert_ne!(stripped.len(), text.len(), "{path:?} has no [sensors]");
+    std::fs::write(path, stripped).unwrap();
+}
+
+/// Section 2s of the markdown report `vdyn report` writes for the data folder of `w`: the
+/// bundled records, or (`ideal`) the same programme recorded through ideal sensors.
+fn section_2s(w: &std::path::Path, ideal: bool) -> String {
+    for e in std::fs::read_dir(data_dir()).unwrap() {
+        let e = e.unwrap();
+        let n = e.file_name().to_string_lossy().to_string();
+        if n.ends_with(".mat") || n == "truth.toml" || n == "reference_vehicle.toml" {
+            std::fs::copy(e.path(), w.join("data").join(&n)).unwrap();
+        }
+    }
+    if ideal {
+        let r = vdyn(w, &["synth", "--ideal-sensors"]);
+        assert_eq!(r.code, 0, "{}", r.stderr);
+    }
+    let r = vdyn(w, &["report", "--quiet"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let md = std::fs::read_to_string(w.join("results/report.md")).unwrap();
+    let start = md.find("## 2s ").expect("no section 2s");
+    let end = md[start..].find("\n## 2a ").expect("2a after 2s") + start;
+    md[start..end].to_string()
+}
+
+/// The report's section 2s states, per handling record, what `[sensors]` corrected and by
+/// how much (the bundled data and their table), or what was left uncorrected with its size
+/// (ideal-sensor records of the same programme without the table): every row checked
+/// against what the table and the axle masses give independently.
+#[test]
+fn the_report_shows_the_corrections_and_without_the_table_the_uncorrected_effects() {
+    let records = [
+        "steady_state_circular",
+        "pseudo_random",
+        "Jturn",
+        "lane_change",
+    ];
+    let w = workspace();
+    let s = section_2s(w.path(), false);
+    assert!(
+        s.contains("Table 2s.1: corrections applied to each handling record"),
+        "{s}"
+    );
+    // The filters' group delay √2/(2π f_c) of a 2nd-order Butterworth at 25 and 20 Hz.
+    let tau = |fc: f64| 1e3 * 2f64.sqrt() / (2.0 * PI * fc);
+    let vt: toml::Value =
+        toml::from_str(&std::fs::read_to_string(data_dir().join("vehicle.toml")).unwrap()).unwrap();
+    let l = vt["vehicle"]["wheelbase"].as_float().unwrap();
+    for case in ["unloaded", "loaded"] {
+        let c = &vt["cases"][case];
+        let (mf, mr) = (
+            c["front_axle_mass"].as_float().unwrap(),
+            c["rear_axle_mass"].as_float().unwrap(),
+        );
+        let a = l * mr / (mf + mr);
+        let h = c
+            .get("geometry")
+            .and_then(|g| g.get("cg_height"))
+            .or_else(|| vt["geometry"].get("cg_height"))
+            .and_then(|v| v.as_float())
+            .unwrap();
+        let imu = vt["sensors"]["imu_position_m"].as_array().unwrap();
+        let x = imu[0].as_float().unwrap();
+        let z = imu[2].as_float().unwrap();
+        let lever = format!("IMU {:+.2} m, +0.00 m, {:+.2} m from the CG", x + a, z - h);
+        let slip = vt["sensors"]["slip_sensor_position_m"].as_array().unwrap()[0]
+            .as_float()
+            .unwrap()
+            + a;
+        for rec in records {
+            let rows: Vec<&str> = s
+                .lines()
+                .filter(|l| l.starts_with(&format!("| {case} | {}", rec.replace('_', "\\_"))))
+                .collect();
+            let has = |needle: &str| {
+                assert!(
+                    rows.iter().any(|r| r.contains(needle)),
+                    "{case} {rec}: no '{needle}' in {rows:#?}"
+                )
+            };
+            has("delta\\_s: 20.0 ms delay removed, 2 samples dropped");
+            has(&format!(
+                "ay: {:.1} ms delay removed (the filter's group delay)",
+                tau(25.0)
+            ));
+            has(&format!(
+                "beta: {:.1} ms delay removed (the filter's group delay)",
+                tau(20.0)
+            ));
+            has(&lever);
+            has("roll channel)");
+            has(&format!("β: slip sensor {slip:.2} m ahead of the CG"));
+            // The steady runs: corrected a_y agrees with u r (the other records have no
+            // steady stretch of 0.5 s, or one that agrees).
+            if rec == "steady_state_circular" {
+                has(": they agree");
+            }
+            assert!(!rows.iter().any(|r| r.contains("disagree")), "{rows:#?}");
+            assert!(
+                !rows.iter().any(|r| r.contains("not corrected")),
+                "{rows:#?}"
+            );
+        }
+    }
+
+    // Without the table: the bundled records are refused by the small-signal fit (the slip
+    // sensor ahead bends β(a_y); tests/mounted_records.rs), so the report is made of the
+    // same programme recorded through ideal sensors, where every effect is sized from its
+    // record.
+    let w = workspace();
+    strip_sensors(&w.path().join("data/vehicle.toml"));
+    let s = section_2s(w.path(), true);
+    assert!(
+        s.contains("Table 2s.1: effects left uncorrected in each handling record"),
+        "{s}"
+    );
+    assert!(s.contains("vehicle.toml has no \\[sensors\\] table"), "{s}");
+    for case in ["unloaded", "loaded"] {
+        for rec in records {
+            let rows: Vec<&str> = s
+                .lines()
+                .filter(|l| l.starts_with(&format!("| {case} | {}", rec.replace('_', "\\_"))))
+                .collect();
+            for needle in [
+                "| not corrected | a\\_y not corrected for roll: if the IMU is body-fixed it reads",
+                "| not corrected | β taken as at the CG: a slip sensor 1 m ahead of it reads",
+                "| not corrected | no channel delay removed: 10 ms",
+            ] {
+                let row = rows.iter().find(|r| r.contains(needle));
+                let row = row.unwrap_or_else(|| panic!("{case} {rec}: no '{needle}' in {rows:#?}"));
+                assert!(row.chars().any(|c| c.is_ascii_digit()), "{row}");
+            }
+            assert!(
+                !rows.iter().any(|r| r.contains("| corrected |")),
+                "{rows:#?}"
+            );
+        }
+    }
+}
+
 #[test]
 fn without_sensors_inspect_names_the_uncorrected_effects_with_their_sizes() {
+    // The bundled records are taken through a body-fixed IMU, a slip sensor ahead of the CG
+    // and a late steering angle; read with data/vehicle.toml stripped of its [sensors]
+    // tables, inspect must name each effect with its size, checked against the truth.
     let w = workspace();
+    strip_sensors(&w.path().join("data/vehicle.toml"));
     let src = data_dir().join("steady_state_circular_loaded.mat");
     let r = vdyn(
         w.path(),
         &["--data-dir", "data", "inspect", src.to_str().unwrap()],
     );
     assert_eq!(r.code, 0, "{}", r.stderr);
+    let out = &r.stdout;
     assert!(
-        r.stdout
-            .contains("mounting: none: channels taken as at the CG, road frame, simultaneous"),
-        "{}",
-        r.stdout
+        out.contains("mounting: none: channels taken as at the CG, road frame, simultaneous"),
+        "{out}"
     );
-    // The bundled records carry a roll channel: its gradient sizes the contamination of a
-    // body-fixed IMU.
+    let line = |needle: &str| {
+        out.lines()
+            .find(|l| l.contains(needle))
+            .unwrap_or_else(|| panic!("no '{needle}' in {out}"))
+            .to_string()
+    };
+    // Roll: the contamination g sin φ at the largest measured |a_y| = a_s, sized from the
+    // record's roll channel; the truth's roll gradient K (over the true a_y) gives
+    // g K a_s/(1 + g K). 3%: the roll channel's noise and offset and the nonlinear roll at
+    // 0.9 g move the record's own gradient by about 1%.
+    let truth: toml::Value =
+        toml::from_str(&std::fs::read_to_string(data_dir().join("truth.toml")).unwrap()).unwrap();
+    let k = truth["cases"]["loaded"]["roll"]["roll_gradient"]
+        .as_float()
+        .unwrap();
+    let roll = line("uncorrected: a_y not corrected for roll: if the IMU is body-fixed it reads");
+    assert!(roll.contains("(the record's roll gradient)"), "{roll}");
+    let size = number_before(&roll, "reads", "m/s²");
+    let a_s = number_before(&roll, "high at", "m/s²");
+    let want = G * k * a_s / (1.0 + G * k);
+    assert!((size / want - 1.0).abs() < 0.03, "{size} vs {want}: {roll}");
+    // The steady runs' a_y reads g K above u r, as the body-fixed IMU's roll explains
+    // (the lever arm adds nothing on a steady circle).
+    let kin = line("steady a_y reads");
     assert!(
-        r.stdout
-            .contains("uncorrected: a_y not corrected for roll: if the IMU is body-fixed it reads"),
-        "{}",
-        r.stdout
+        kin.contains("as a body-fixed IMU's roll contamination would"),
+        "{kin}"
     );
+    let q = number_before(&kin, "reads", "±");
     assert!(
-        r.stdout.contains("(the record's roll gradient)"),
-        "{}",
-        r.stdout
+        (q / (100.0 * G * k) - 1.0).abs() < 0.03,
+        "{q}% vs g K {}%",
+        100.0 * G * k
     );
+    // The slip sensor: r/u at the record's largest |r/u|, computed here from its channels.
+    let f = vdyn::io::mat::read(&src).unwrap();
+    let (rr, u) = (&f.get("r").unwrap().data, &f.get("vx").unwrap().data);
+    let per_metre = rr
+        .iter()
+        .zip(u)
+        .filter(|(_, u)| **u >= 1.0)
+        .fold(0.0f64, |m, (r, u)| m.max((r / u).abs()));
+    let slip = line("uncorrected: β taken as at the CG: a slip sensor 1 m ahead of it reads");
+    let printed = number_before(&slip, "reads", "rad more");
     assert!(
-        r.stdout
-            .contains("uncorrected: β taken as at the CG: a slip sensor 1 m ahead of it reads"),
-        "{}",
-        r.stdout
+        (printed - per_metre).abs() <= 5e-5,
+        "{printed} vs {per_metre}"
     );
-    assert!(r.stdout.contains("uncorrected: no channel delay removed: 10 ms between δ_s and the responses lags them 7.2° at 2 Hz"), "{}", r.stdout);
+    // The delay: 10 ms lags by 360° · 2 Hz · 0.01 s = 7.2°.
+    assert!(out.contains("uncorrected: no channel delay removed: 10 ms between δ_s and the responses lags them 7.2° at 2 Hz"), "{out}");
 }

@@ -1,6 +1,6 @@
 //! The proving ground's mounted sensors: the transforms against closed forms, the filters
 //! against the bilinear Butterworth magnitude, delays and quantisation on the records, the
-//! ideal variant bit-identical to the committed files, and bad `[sensors]` keys exit 2.
+//! ideal variant bit-identical to the former ideal records, and bad `[sensors]` keys exit 2.
 
 mod common;
 
@@ -216,28 +216,80 @@ fn a_delayed_channel_is_the_ideal_one_shifted_and_the_ideal_variant_is_todays() 
     assert!(truth.contains("recording = \"ideal\""), "{truth}");
 }
 
+/// SHA-256 of the handling records the bundled proving ground wrote through ideal sensors
+/// before its records were taken through the mounted ones: the ideal variant must stay
+/// that recording, bit for bit.
+const IDEAL_RECORDS: [(&str, &str); 8] = [
+    (
+        "Jturn_loaded.mat",
+        "e11c4e84638bf91cc3fc0e23ec1154bbf40bff7901163872d31777649546ca9c",
+    ),
+    (
+        "Jturn_unloaded.mat",
+        "404e502d7a0e8fe2dd620a4eee8c7bc3e7167291e6bdcef45feb4feb7305bf43",
+    ),
+    (
+        "lane_change_loaded.mat",
+        "047d75d382db0c495ef09f42286faed97d84943d5b76dd842d211fafc0f70971",
+    ),
+    (
+        "lane_change_unloaded.mat",
+        "d2ae83cbf9ea1b62ffff07d0629f469c4ac20c8476004780e81259d67352f963",
+    ),
+    (
+        "pseudo_random_loaded.mat",
+        "36cef45955fec3f5ab22975f2dec66ec5c155e3dbe00b62b5a0f78adc7260e3c",
+    ),
+    (
+        "pseudo_random_unloaded.mat",
+        "6a7b3cc1b2334f325ed1d8f939e6df6eb2d60d19a8c6238ecd5267ce85df8e04",
+    ),
+    (
+        "steady_state_circular_loaded.mat",
+        "98bca53bb7ccec60a1fee00226d2c58f273f999ffd7e464f7abe99058ef5ed2d",
+    ),
+    (
+        "steady_state_circular_unloaded.mat",
+        "883f79dea428e0a2a51009e96454fa6a96a2eed6d6225920bf0eced0b02ede0e",
+    ),
+];
+
 #[test]
-fn ideal_sensors_give_the_committed_files_whatever_the_mounting() {
-    // The bundled reference vehicle with its mounting switched on (recording line removed),
-    // recorded with --ideal-sensors: byte for byte the committed data/*.mat.
+fn ideal_sensors_give_the_former_ideal_records_and_the_bundled_ones_are_mounted() {
+    // The bundled reference vehicle records through its mounted sensors; `--ideal-sensors`
+    // and `recording = "ideal"` both give the ideal recording, byte for byte the records
+    // committed before the mounting was switched on (their SHA-256 above). The road file
+    // does not depend on the sensors and is the committed one.
     let w = workspace();
     let text = std::fs::read_to_string(data_dir().join("reference_vehicle.toml")).unwrap();
-    assert!(text.contains("recording = \"ideal\""));
-    std::fs::write(
+    assert!(
+        !text.contains("\nrecording ="),
+        "the bundled data are recorded ideally"
+    );
+    std::fs::copy(
+        data_dir().join("reference_vehicle.toml"),
         w.path().join("data/reference_vehicle.toml"),
-        text.replace("recording = \"ideal\"", ""),
     )
     .unwrap();
-    let r = vdyn(w.path(), &["synth", "--out", "gen", "--ideal-sensors"]);
+    let r = vdyn(w.path(), &["synth", "--out", "flag", "--ideal-sensors"]);
     assert_eq!(r.code, 0, "{}", r.stderr);
-    for e in std::fs::read_dir(w.path().join("gen")).unwrap() {
-        let e = e.unwrap();
-        let name = e.file_name();
-        if name.to_string_lossy().ends_with(".mat") {
-            let committed = std::fs::read(data_dir().join(&name)).unwrap();
-            assert!(committed == std::fs::read(e.path()).unwrap(), "{name:?}");
+    let keyed = text.replace("[sensors]\n", "[sensors]\nrecording = \"ideal\"\n");
+    std::fs::write(w.path().join("data/reference_vehicle.toml"), keyed).unwrap();
+    let r = vdyn(w.path(), &["synth", "--out", "key"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    for (name, sha) in IDEAL_RECORDS {
+        for dir in ["flag", "key"] {
+            let p = w.path().join(dir).join(name);
+            assert_eq!(vdyn::io::fitfile::sha256(&p).unwrap(), sha, "{dir}/{name}");
         }
+        let committed = std::fs::read(data_dir().join(name)).unwrap();
+        assert!(
+            committed != std::fs::read(w.path().join("flag").join(name)).unwrap(),
+            "{name}: the committed record is the ideal one"
+        );
     }
+    let road = std::fs::read(data_dir().join("mroad.mat")).unwrap();
+    assert!(road == std::fs::read(w.path().join("flag/mroad.mat")).unwrap());
 }
 
 #[test]

@@ -39,17 +39,30 @@
 //!    which moved the steady-state C1, C2 by −2%. Left uncorrected where u < [`MIN_SPEED`].
 //!    vx is taken as measured at the CG.
 //!
-//! **Derivatives** ṙ, p, ṗ are slopes of a least-squares line through the 2M + 1 samples
-//! centred on each one, M = round([`SLOPE_HALF_WINDOW_S`] f_s) (zero phase; the window
-//! shrinks symmetrically at the record's ends, and the two end samples take one-sided
-//! differences). Its gain relative to jω is 1 − (ωT)² Σj⁴/(6 Σj²) + …: 1.8% low at 2 Hz for
-//! M = 3 at 100 Hz. White noise σ on the channel gives σ/(T √(Σj²)) = σ/(T √(M(M+1)(2M+1)/3))
-//! on its derivative, 19 σ f_s/100 for M = 3 (central differences would give 71 σ).
+//! **Derivatives** ṙ, p, ṗ of the corrections are slopes at the centre of a least-squares
+//! cubic through the 2M + 1 samples centred on each one, M = round([`CUBIC_HALF_WINDOW_S`]
+//! f_s) ([`derivative_cubic`], zero phase). With d_j = x_{k+j} − x_{k−j} and
+//! S_n = 2 Σ_{j=1..M} j^n: ẋ_k = f_s Σ_j c_j d_j, c_j = (S6 j − S4 j³)/(S2 S6 − S4²). Its gain
+//! relative to jω is Σ_j 2 c_j sin(jωT)/ω: for M = 5 at 100 Hz 0.04% low at 2 Hz and 0.6% low
+//! at 4 Hz, where the least-squares line used before (M = 3, [`derivative`]) is 1.8% and 7.2%
+//! low. White noise σ on the channel gives σ f_s √(2 Σ c_j²) = 0.246 σ f_s on its derivative
+//! (the line: 0.19 σ f_s). ṗ is the derivative of p. The first and last M samples hold the
+//! value of the nearest full window: a shortened window's noise, which ṗ takes twice, would
+//! otherwise put metres per second squared into a_y at the record's ends. The line's in-band
+//! loss left 7% of the IMU's lever-arm terms in a_y at 4 Hz, a phase lead that the
+//! frequency-response fit read as less tyre relaxation: the bundled unloaded car's k came
+//! out +2.0% against its truth, −0.07% with the cubic (the loaded one +0.57%, −0.27%).
+//!
+//! [`derivative`] (the least-squares line, M = round([`SLOPE_HALF_WINDOW_S`] f_s)) has gain
+//! 1 − (ωT)² Σj⁴/(6 Σj²) + … and noise σ/(T √(M(M+1)(2M+1)/3)) (19 σ f_s/100 for M = 3):
+//! it smooths more and serves the steadiness test of [`crate::study::mounting`].
 
 use crate::measurement::HandlingData;
 
-/// Half-width of the derivative's least-squares window [s].
+/// Half-width of the least-squares line's window of [`derivative`] [s].
 pub const SLOPE_HALF_WINDOW_S: f64 = 0.03;
+/// Half-width of the least-squares cubic's window of [`derivative_cubic`] [s].
+pub const CUBIC_HALF_WINDOW_S: f64 = 0.05;
 /// Below this forward speed [m/s] β is not corrected (r/u is undefined at rest).
 pub const MIN_SPEED: f64 = 1.0;
 
@@ -154,6 +167,37 @@ pub fn derivative(x: &[f64], fs: f64) -> Vec<f64> {
         .collect()
 }
 
+/// dx/dt of `x` sampled at `fs` [Hz] by the least-squares cubic of the module doc: the
+/// first and last M samples take the value of the nearest full window; a record shorter
+/// than 2M + 1 samples takes [`derivative`].
+pub fn derivative_cubic(x: &[f64], fs: f64) -> Vec<f64> {
+    let n = x.len();
+    let m = ((CUBIC_HALF_WINDOW_S * fs).round() as usize).max(2);
+    if n < 2 * m + 1 {
+        return derivative(x, fs);
+    }
+    let (mut s2, mut s4, mut s6) = (0.0, 0.0, 0.0);
+    for j in 1..=m {
+        let j = j as f64;
+        s2 += 2.0 * j * j;
+        s4 += 2.0 * j.powi(4);
+        s6 += 2.0 * j.powi(6);
+    }
+    let det = s2 * s6 - s4 * s4;
+    let c: Vec<f64> = (1..=m)
+        .map(|j| (s6 * j as f64 - s4 * (j as f64).powi(3)) / det * fs)
+        .collect();
+    (0..n)
+        .map(|k| {
+            let k = k.clamp(m, n - 1 - m);
+            c.iter()
+                .enumerate()
+                .map(|(i, cj)| cj * (x[k + i + 1] - x[k - i - 1]))
+                .sum()
+        })
+        .collect()
+}
+
 /// Corrects `d` in place (module doc, steps 1-5) and says by how much.
 pub fn correct(d: &mut HandlingData, m: &Mounting) -> Effects {
     let (first, end) = remove_delays(d, &m.delays);
@@ -171,12 +215,14 @@ pub fn correct(d: &mut HandlingData, m: &Mounting) -> Effects {
         _ => (None, RollSource::NotNeeded),
     };
     let n = d.ay.len();
-    let p = phi.as_ref().map_or(vec![0.0; n], |x| derivative(x, d.fs));
-    let p_dot = derivative(&p, d.fs);
+    let p = phi
+        .as_ref()
+        .map_or(vec![0.0; n], |x| derivative_cubic(x, d.fs));
+    let p_dot = derivative_cubic(&p, d.fs);
     let mut lever = vec![0.0; n];
     let mut frame = vec![0.0; n];
     if let Some((rho, _)) = m.imu {
-        let r_dot = derivative(&d.r, d.fs);
+        let r_dot = derivative_cubic(&d.r, d.fs);
         for k in 0..n {
             let r = d.r[k];
             lever[k] = -r_dot[k] * rho[0] + p_dot[k] * rho[2] + (r * r + p[k] * p[k]) * rho[1];
@@ -287,5 +333,41 @@ mod tests {
         let gain = ds[100] / (w * (w * 100.0 / fs).cos());
         let predicted = 1.0 - (w / fs).powi(2) * 98.0 / (6.0 * 14.0);
         assert!((gain - predicted).abs() < 2e-4, "{gain} {predicted}");
+    }
+
+    #[test]
+    fn the_cubic_derivative_is_exact_on_a_cubic_and_has_its_stated_gain_on_sines() {
+        let fs = 100.0;
+        let c: Vec<f64> = (0..200)
+            .map(|k| {
+                let t = k as f64 / fs;
+                t * t * t - 0.5 * t * t + 2.0 * t
+            })
+            .collect();
+        let dc = derivative_cubic(&c, fs);
+        for (k, v) in dc.iter().enumerate().take(195).skip(5) {
+            let t = k as f64 / fs;
+            assert!((v - (3.0 * t * t - t + 2.0)).abs() < 1e-9, "{k}");
+        }
+        // The gain Σ 2 c_j sin(jωT)/ω of the module doc, computed here from the cubic's
+        // normal equations for M = 5 (S2 = 110, S4 = 1958, S6 = 41030): 0.9996 at 2 Hz and
+        // 0.9940 at 4 Hz, stated in the module doc to 0.01%.
+        let (s2, s4, s6) = (110.0, 1958.0, 41030.0);
+        for (f, stated) in [(2.0, 0.9996), (4.0, 0.9940)] {
+            let w = 2.0 * std::f64::consts::PI * f;
+            let s: Vec<f64> = (0..400).map(|k| (w * k as f64 / fs).sin()).collect();
+            let ds = derivative_cubic(&s, fs);
+            let gain = ds[100] / (w * (w * 100.0 / fs).cos());
+            let closed: f64 = (1..=5)
+                .map(|j| {
+                    let j = j as f64;
+                    2.0 * (s6 * j - s4 * j.powi(3)) / (s2 * s6 - s4 * s4) * (j * w / fs).sin()
+                })
+                .sum::<f64>()
+                * fs
+                / w;
+            assert!((gain - closed).abs() < 1e-9, "{f} Hz: {gain} {closed}");
+            assert!((gain - stated).abs() < 1e-4, "{f} Hz: {gain} {stated}");
+        }
     }
 }

@@ -87,6 +87,9 @@ pub struct Part1 {
 /// Part 2 of one case.
 #[derive(Clone, Debug, Serialize)]
 pub struct CaseStudy {
+    /// 2s: how each handling record was corrected from `[sensors]`, or what was left
+    /// uncorrected.
+    pub mounting: super::mounting::CaseMounting,
     /// 2a-2e.
     pub cornering: CorneringStudy,
     /// 2f-2h.
@@ -316,6 +319,7 @@ fn case_chain(
     stage: Stage,
 ) -> Result<CaseStudy> {
     let mut lap = Lap::new();
+    let mounting = super::mounting::case(folder, vf, &case.case)?;
     let cs = corner::run(folder, vf, case, o.cornering)?;
     stage(&format!("{}: steady-state cornering", case.case), lap.lap());
     let fr = dynamics::after_cornering(folder, vf, &cs, o.frf)?;
@@ -351,6 +355,7 @@ fn case_chain(
     );
     let lane_gap = axle_study::gap(&jn, &ln);
     Ok(CaseStudy {
+        mounting,
         timedomain: td,
         lane_gap_sides: super::verdict::LaneGapSides::of(
             lane_gap.linear_gap,

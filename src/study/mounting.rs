@@ -6,11 +6,13 @@
 //! Every record a fit or a simulation reads goes through [`apply`] (from
 //! [`super::Folder::load`]). Without `[sensors]` it leaves the record untouched.
 //!
-//! The kinematic check: on steady samples (the runs of a steady-state file, else the samples
-//! with |ṙ| below [`STEADY_YAW_ACCELERATION`] and |a_y| above a third of its peak) a_y = u r
+//! The kinematic check: on steady samples (the runs of a steady-state file, else the
+//! stretches of at least [`STEADY_MIN_S`] with |ṙ| below [`STEADY_YAW_ACCELERATION`] and
+//! |a_y| above a third of its peak) a_y = u r
 //! at the CG in the road frame (β̇ = 0). The least-squares ratio q = Σ a_y u r / Σ (u r)² is
 //! compared with what the roll correction explains: a body-fixed accelerometer reads
-//! a_y (1 + g K) (K the roll gradient φ/a_y), so q − 1 = g K. A departure from that beyond
+//! a_y (1 + g K) (K the roll gradient φ/a_y), so q − 1 = g K; a record's own gradient
+//! K_s = φ/a_s is taken over that reading, K_s = K/(1 + g K), so q − 1 = g K_s/(1 − g K_s). A departure from that beyond
 //! [`KINEMATIC_TOLERANCE`] or three standard errors of q is warned about, with its size.
 
 use super::Test;
@@ -27,6 +29,8 @@ use std::path::Path;
 
 /// Steady samples have |ṙ| below this [rad/s²] (a J-turn's held part, a circle's runs).
 pub const STEADY_YAW_ACCELERATION: f64 = 0.02;
+/// Shortest stretch of calm samples counted as steady in a record without runs [s].
+pub const STEADY_MIN_S: f64 = 0.5;
 /// Smallest departure of a_y/(u r) from what the roll correction explains that is warned
 /// about [-] (1%: speed-sensor scale errors and tyre-radius changes are a few tenths).
 pub const KINEMATIC_TOLERANCE: f64 = 0.01;
@@ -48,6 +52,8 @@ pub enum Correction {
         channel: &'static str,
         /// Delay removed [s] (its `delay_s` plus its filter's group delay).
         delay_s: f64,
+        /// Of it, the group delay of the channel's known filter [s] (0 without one).
+        filter_s: f64,
         /// Samples dropped from the record's start and end, all channels.
         dropped: usize,
     },
@@ -97,7 +103,8 @@ pub enum Uncorrected {
     RollContamination {
         /// Largest |a_y| [m/s²].
         ay: f64,
-        /// g K a_y there [m/s²] (low, high: one value when K is known).
+        /// g sin φ there [m/s²], φ from the roll gradient (low, high: one value when K is
+        /// known).
         size: (f64, f64),
         /// Where K came from.
         source: GradientSource,
@@ -282,9 +289,15 @@ pub fn apply(
             _ => true,
         };
         if delay_s != 0.0 && present {
+            let filter_s = vf
+                .sensors
+                .as_ref()
+                .and_then(|s| s.filter.get(*channel))
+                .map_or(0.0, sensors::filter_delay);
             out.push(Correction::Delay {
                 channel,
                 delay_s,
+                filter_s,
                 dropped,
             });
         }
@@ -333,12 +346,29 @@ pub fn apply(
 pub fn kinematics(d: &HandlingData, explained: Option<f64>) -> Option<Kinematics> {
     let r_dot = mounting::derivative(&d.r, d.fs);
     let peak = d.ay.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    let steady: Vec<usize> = (0..d.ay.len())
-        .filter(|&k| match &d.run {
+    let calm: Vec<bool> = (0..d.ay.len())
+        .map(|k| match &d.run {
             Some(run) => run[k] >= 1.0,
             None => r_dot[k].abs() < STEADY_YAW_ACCELERATION && d.ay[k].abs() > peak / 3.0,
         })
         .collect();
+    // Without runs, only stretches calm for STEADY_MIN_S are steady: a multisine passes
+    // the thresholds for a few samples at a time while β still changes.
+    let min_len = if d.run.is_some() {
+        1
+    } else {
+        ((STEADY_MIN_S * d.fs).round() as usize).max(1)
+    };
+    let mut steady = Vec::new();
+    let mut start = 0;
+    for k in 0..=calm.len() {
+        if k == calm.len() || !calm[k] {
+            if k - start >= min_len {
+                steady.extend(start..k);
+            }
+            start = k + 1;
+        }
+    }
     if (steady.len() as f64) < 0.5 * d.fs || steady.len() < 10 {
         return None;
     }
@@ -387,20 +417,28 @@ pub fn uncorrected(
 ) -> (Vec<Uncorrected>, Option<Kinematics>) {
     let ay = d.ay.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let k = uncorrected_gradient(d, geometry_gradient);
+    // g sin φ at the largest measured |a_y| = a_s, as a fraction of a_s: the record's own
+    // gradient is φ over a_s itself; a gradient K over the true a_y (geometry, typical
+    // cars) gives φ = K a_s/(1 + g K). Against u r (the true a_y) the body-fixed reading is
+    // 1 + g K high, i.e. g K_s/(1 − g K_s) for the record's own K_s.
+    let share = |k: f64, s: GradientSource| match s {
+        GradientSource::RollChannel => G * k,
+        _ => G * k / (1.0 + G * k),
+    };
     let (lo, hi, source) = match k {
-        Some((k, s)) => (k, k, s),
+        Some((k, s)) => (share(k, s), share(k, s), s),
         None => (
-            TYPICAL_ROLL_GRADIENT.0,
-            TYPICAL_ROLL_GRADIENT.1,
+            share(TYPICAL_ROLL_GRADIENT.0, GradientSource::Typical),
+            share(TYPICAL_ROLL_GRADIENT.1, GradientSource::Typical),
             GradientSource::Typical,
         ),
     };
     let mut out = vec![Uncorrected::RollContamination {
         ay,
-        size: (G * lo * ay, G * hi * ay),
+        size: (lo * ay, hi * ay),
         source,
     }];
-    let kin = kinematics(d, k.map(|(k, _)| G * k));
+    let kin = kinematics(d, k.map(|(k, s)| share(k, s) / (1.0 - share(k, s))));
     if let Some(kin) = kin.filter(|k| k.disagrees() || k.roll_explains()) {
         out.push(Uncorrected::Kinematics(kin));
     }
@@ -457,6 +495,44 @@ pub fn record_uncorrected(d: &HandlingData) -> RecordMounting {
     }
 }
 
+/// The handling tests of a case, in the order the report lists their records.
+pub const TESTS: [Test; 4] = [
+    Test::SteadyState,
+    Test::PseudoRandom,
+    Test::Jturn,
+    Test::LaneChange,
+];
+
+/// The mounting of every handling record of one case, as the report shows it.
+#[derive(Clone, Debug, Serialize)]
+pub struct CaseMounting {
+    /// The `[sensors]` table in use (none: the records are read as they are).
+    pub in_use: InUse,
+    /// One per test of [`TESTS`], in that order.
+    pub records: Vec<RecordMounting>,
+}
+
+impl CaseMounting {
+    /// Whether the records were corrected from `[sensors]`.
+    pub fn corrected(&self) -> bool {
+        self.in_use.0.is_some()
+    }
+}
+
+/// The mounting of case `case`'s records in `folder`: each read as recorded and passed
+/// through [`record`] (the same correction [`super::Folder::load`] applies).
+pub fn case(folder: &super::Folder, vf: &VehicleFile, case: &str) -> Result<CaseMounting> {
+    let vpath = folder.vehicle_path();
+    let records = TESTS
+        .iter()
+        .map(|&t| record(vf, &vpath, case, Some(t), folder.load_raw(vf, t, case)?))
+        .collect::<Result<Vec<_>>>()?;
+    Ok(CaseMounting {
+        in_use: InUse(vf.sensors.clone()),
+        records,
+    })
+}
+
 /// The `[sensors]` mounting in use, as `vdyn inspect` and the report state it.
 #[derive(Clone, Debug, Serialize)]
 pub struct InUse(pub Option<SensorsTable>);
@@ -511,7 +587,14 @@ impl std::fmt::Display for Correction {
             }
         };
         match self {
-            Correction::Delay { channel, delay_s, dropped } => write!(f, "{channel}: {:.1} ms delay removed ({dropped} samples dropped)", 1e3 * delay_s),
+            Correction::Delay { channel, delay_s, filter_s, dropped } => {
+                let of = match (*filter_s > 0.0, (delay_s - filter_s).abs() > 1e-12) {
+                    (true, true) => format!(" ({:.1} ms of it the filter's group delay)", 1e3 * filter_s),
+                    (true, false) => " (the filter's group delay)".to_string(),
+                    _ => String::new(),
+                };
+                write!(f, "{channel}: {:.1} ms delay removed{of}, {dropped} samples dropped", 1e3 * delay_s)
+            }
             Correction::LeverArm { rho_m, change, ay } => write!(
                 f,
                 "a_y: lever arm (IMU {:+.2} m, {:+.2} m, {:+.2} m from the CG) {change:+.3} m/s² ({:+.1}%) at {:.2} m/s²",

@@ -1,4 +1,5 @@
-//! Part 2 of the exercise, the single-track handling model, for every case: 2a-2b centre of
+//! Part 2 of the exercise, the single-track handling model, for every case: 2s the sensor
+//! mounting and the corrections of the handling records, 2a-2b centre of
 //! gravity and corner radius, 2c-2e steady-state cornering, 2f-2h frequency responses and
 //! tyre relaxation, 2i eigenvalues, 2j-2k manoeuvres, and beyond the exercise 2l axle
 //! characteristics, 2m time-domain fits, 2+ the synthetic data's truth; `2all` every case
@@ -10,6 +11,7 @@ mod cornering;
 mod eigen;
 mod frf;
 mod manoeuvres;
+mod mounting;
 mod nonlinear;
 mod timedomain;
 mod truth;
@@ -70,6 +72,7 @@ pub fn part2(s: &Part2, doc: &mut Document) -> Result<()> {
     let names = s.case_names();
     let mut head = vec!["quantity"];
     head.extend(names.iter().map(|n| n.as_str()));
+    doc.sections.push(mounting::mounting(s));
     doc.sections.push(cg_radius::cg(s, &head));
     doc.sections.push(cg_radius::radius(s, &head)?);
     doc.sections.push(cornering::stiffness(s, &head)?);
