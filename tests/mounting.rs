@@ -162,7 +162,11 @@ fn a_sinusoidal_manoeuvre_is_recovered_to_one_percent_of_its_lateral_acceleratio
     correct(&mut d, &m);
     let amp = u * r0;
     let (mut worst, mut raw) = (0.0f64, 0.0f64);
-    for k in 10..n - 10 {
+    // ṗ is the derivative of p, each over ±ROLL_HALF_WINDOW_S; the first and last M samples
+    // of each hold the nearest full window's value, so 2M samples at each end are not the
+    // interior's.
+    let ends = 2 * (vdyn::signal::mounting::ROLL_HALF_WINDOW_S * 100.0).round() as usize;
+    for k in ends..n - ends {
         worst = worst.max((d.ay[k] - a[k]).abs());
         raw = raw.max((ay_s[k] - a[k]).abs());
     }

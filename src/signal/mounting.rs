@@ -46,7 +46,12 @@
 //! relative to jω is Σ_j 2 c_j sin(jωT)/ω: for M = 5 at 100 Hz 0.04% low at 2 Hz and 0.6% low
 //! at 4 Hz, where the least-squares line used before (M = 3, [`derivative`]) is 1.8% and 7.2%
 //! low. White noise σ on the channel gives σ f_s √(2 Σ c_j²) = 0.246 σ f_s on its derivative
-//! (the line: 0.19 σ f_s). ṗ is the derivative of p. The first and last M samples hold the
+//! (the line: 0.19 σ f_s). ṗ is the derivative of p. p and ṗ come from the roll angle, a
+//! slow signal (the roll mode lies near 1-2 Hz), and take the wider window
+//! M = round([`ROLL_HALF_WINDOW_S`] f_s): ṗ is a second derivative, whose noise falls as
+//! about M^-3, and with M = 5 the roll channel's 0.05° of noise became some 0.2 m/s² of
+//! noise in a_y through ρz ṗ (0.35 m above the CG), which lowered the J-turn's fit by
+//! several points; with M = 10 that is about 0.02 m/s², at a gain 0.6% low at 2 Hz. The first and last M samples hold the
 //! value of the nearest full window: a shortened window's noise, which ṗ takes twice, would
 //! otherwise put metres per second squared into a_y at the record's ends. The line's in-band
 //! loss left 7% of the IMU's lever-arm terms in a_y at 4 Hz, a phase lead that the
@@ -63,6 +68,8 @@ use crate::measurement::HandlingData;
 pub const SLOPE_HALF_WINDOW_S: f64 = 0.03;
 /// Half-width of the least-squares cubic's window of [`derivative_cubic`] [s].
 pub const CUBIC_HALF_WINDOW_S: f64 = 0.05;
+/// Half-width of the cubic's window for the roll channel's p and ṗ [s] (module doc).
+pub const ROLL_HALF_WINDOW_S: f64 = 0.10;
 /// Below this forward speed [m/s] β is not corrected (r/u is undefined at rest).
 pub const MIN_SPEED: f64 = 1.0;
 
@@ -173,8 +180,13 @@ pub fn derivative_at(x: &[f64], fs: f64, k: usize) -> f64 {
 /// first and last M samples take the value of the nearest full window; a record shorter
 /// than 2M + 1 samples takes [`derivative`].
 pub fn derivative_cubic(x: &[f64], fs: f64) -> Vec<f64> {
+    derivative_cubic_over(x, fs, CUBIC_HALF_WINDOW_S)
+}
+
+/// [`derivative_cubic`] over a window of half-width `half_window_s` [s].
+pub fn derivative_cubic_over(x: &[f64], fs: f64, half_window_s: f64) -> Vec<f64> {
     let n = x.len();
-    let m = ((CUBIC_HALF_WINDOW_S * fs).round() as usize).max(2);
+    let m = ((half_window_s * fs).round() as usize).max(2);
     if n < 2 * m + 1 {
         return derivative(x, fs);
     }
@@ -217,10 +229,10 @@ pub fn correct(d: &mut HandlingData, m: &Mounting) -> Effects {
         _ => (None, RollSource::NotNeeded),
     };
     let n = d.ay.len();
-    let p = phi
-        .as_ref()
-        .map_or(vec![0.0; n], |x| derivative_cubic(x, d.fs));
-    let p_dot = derivative_cubic(&p, d.fs);
+    let p = phi.as_ref().map_or(vec![0.0; n], |x| {
+        derivative_cubic_over(x, d.fs, ROLL_HALF_WINDOW_S)
+    });
+    let p_dot = derivative_cubic_over(&p, d.fs, ROLL_HALF_WINDOW_S);
     let mut lever = vec![0.0; n];
     let mut frame = vec![0.0; n];
     if let Some((rho, _)) = m.imu {
