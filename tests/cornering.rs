@@ -212,7 +212,7 @@ fn nothing_written(w: &std::path::Path) {
 fn bad_input_is_a_clear_error_and_writes_nothing() {
     let v = case();
     let p = params(&v);
-    let w = workspace();
+    let w = ideal_workspace();
     let d = linear_record(&p, &AYS, 40, 0.01, [0.0, 0.0], 3);
     steady_file(w.path(), &d, "");
     let r = vdyn(
@@ -253,7 +253,7 @@ fn bad_input_is_a_clear_error_and_writes_nothing() {
 fn a_radius_that_varies_between_runs_is_warned_about() {
     let v = case();
     let p = params(&v);
-    let w = workspace();
+    let w = ideal_workspace();
     let mut d = linear_record(&p, &AYS, 40, 0.0, [0.0, 0.0], 3);
     // Run 3 driven on a 46 m circle: its yaw velocity is 40/46 of the nominal one.
     let run = d.run.clone().unwrap();

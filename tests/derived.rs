@@ -180,8 +180,12 @@ fn rigid_mode(m: &CaseModels, p: &[f64]) -> vdyn::lti::Mode {
 #[test]
 fn sampled_mode_intervals_agree_with_the_delta_method_where_both_apply() {
     // At 100 km/h the 2-state yaw mode is a well-separated complex pair and C1, C2, Izz are
-    // known to about ±1-5%: the map is close to linear and the delta method applies.
-    let m = unloaded();
+    // known to about ±1-5%: the map is close to linear and the delta method applies. This
+    // checks the independent draws of a fit file without joints (the joint draws are
+    // checked against the delta method of their covariance below).
+    let mut m = unloaded();
+    m.joint_rigid = None;
+    m.joint_relaxed = None;
     let p = [m.rigid.c1, m.rigid.c2, m.rigid.izz.ln()];
     let s = m.spread.izz_rigid;
     assert!(s > 0.005, "the fit file gives Izz a spread: {s}");
@@ -223,9 +227,30 @@ fn sampled_mode_intervals_agree_with_the_delta_method_where_both_apply() {
             (half_sampled / half_delta - 1.0).abs() < 0.12,
             "{what}: sampled ±{half_sampled}, delta ±{half_delta}"
         );
+        // The centre also moves by the map's curvature, which the delta method leaves out:
+        // for y = f + g·σz + ½f''σ²z² the ends at z = ±1.96 have their midpoint 1.96²·½f''σ²
+        // above f; in three dimensions ½ Σ_ij H_ij Σ_ij (H by central differences) stands
+        // for ½f''σ².
+        let hs: Vec<f64> = (0..3).map(|i| 0.5 * cov[i][i].sqrt()).collect();
+        let at = |di: usize, si: f64, dj: usize, sj: f64| {
+            let mut q = p;
+            q[di] += si * hs[di];
+            q[dj] += sj * hs[dj];
+            f(&q, &m)
+        };
+        let mut curvature = 0.0;
+        for i in 0..3 {
+            for j in 0..3 {
+                let h = (at(i, 1.0, j, 1.0) - at(i, 1.0, j, -1.0) - at(i, -1.0, j, 1.0)
+                    + at(i, -1.0, j, -1.0))
+                    / (4.0 * hs[i] * hs[j]);
+                curvature += 0.5 * h * cov[i][j];
+            }
+        }
+        let bend = 1.959_963_984_540_054_f64.powi(2) * curvature.abs();
         assert!(
-            (centre - d.value).abs() < 0.12 * half_delta,
-            "{what}: sampled centre {centre}, value {}",
+            (centre - d.value).abs() < 0.12 * half_delta + bend,
+            "{what}: sampled centre {centre}, value {}, curvature allowance {bend}",
             d.value
         );
     }
@@ -239,6 +264,9 @@ fn a_sampled_interval_of_one_parameter_is_its_monotone_map_at_the_ends() {
     let mut m = unloaded();
     m.c_cov = [[0.0; 2]; 2];
     m.spread.izz_rigid = 0.05;
+    // The independent draws (a joint would bring its own C1, C2 spread back).
+    m.joint_rigid = None;
+    m.joint_relaxed = None;
     let sampled = dynamics::mode_intervals(&m, false, 100.0);
     let at = m.rigid.state_space(vdyn::units::kmh_to_ms(100.0)).modes();
     let j = (0..at.len())

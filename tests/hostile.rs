@@ -176,7 +176,7 @@ fn road_commands_refuse_hostile_road_files() {
 
 #[test]
 fn a_five_million_sample_file_is_read() {
-    let w = workspace();
+    let w = ideal_workspace();
     let n = 5_000_000;
     let t: Vec<f64> = (0..n).map(|i| i as f64 * 0.01).collect();
     let z = vec![0.1; n];

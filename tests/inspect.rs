@@ -38,7 +38,7 @@ fn compressed_variables_are_read() {
 
 #[test]
 fn inspect_lists_and_validates_a_handling_file() {
-    let w = workspace();
+    let w = ideal_workspace();
     write_mat(&w.path().join("run.mat"), &handling_arrays(500));
     let r = vdyn(w.path(), &["inspect", "run.mat"]);
     assert_eq!(r.code, 0, "{}", r.stderr);
@@ -61,7 +61,7 @@ fn inspect_lists_and_validates_a_handling_file() {
 
 #[test]
 fn inspect_applies_the_channel_mapping() {
-    let w = workspace();
+    let w = ideal_workspace();
     let mut arrays = handling_arrays(300);
     // Steering stored in degrees under another name.
     arrays[4] = MatArray::column(
@@ -93,7 +93,7 @@ fn inspect_applies_the_channel_mapping() {
 }
 
 fn bad_file(name: &str, bytes: &[u8], needle: &str) {
-    let w = workspace();
+    let w = ideal_workspace();
     std::fs::write(w.path().join(name), bytes).unwrap();
     let r = vdyn(w.path(), &["inspect", name]);
     assert_input_error(&r, needle);
@@ -157,7 +157,7 @@ fn struct_of_channels_is_read_and_its_fields_listed() {
         .iter()
         .map(|x| (x.name.as_str(), x.data.clone()))
         .collect();
-    let w = workspace();
+    let w = ideal_workspace();
     std::fs::write(
         w.path().join("struct.mat"),
         file(&[struct_var("meas", &fields)]),
@@ -345,7 +345,7 @@ fn usage_errors_are_clap_s_whole_message_exit_2() {
 #[test]
 fn inspect_prints_the_peak_steering_rate_and_warns_when_no_driver_could_steer_so() {
     // Every bundled handling file is within what a driver or robot can do.
-    let w = workspace();
+    let w = ideal_workspace();
     for e in std::fs::read_dir(data_dir()).unwrap() {
         let p = e.unwrap().path();
         let name = p.file_name().unwrap().to_string_lossy().to_string();
@@ -385,7 +385,7 @@ fn inspect_prints_the_peak_steering_rate_and_warns_when_no_driver_could_steer_so
 fn a_channel_in_a_wrong_unit_is_named_with_the_scale_that_fixes_it() {
     // The kinematics a_y ≈ vx·r of handling_arrays hold in SI; each wrong unit shows as its
     // factor, and the message names the unit and the [channels] scale.
-    let w = workspace();
+    let w = ideal_workspace();
     let ok = handling_arrays(500);
     write_mat(&w.path().join("si.mat"), &ok);
     let r = vdyn(w.path(), &["inspect", "si.mat"]);
@@ -458,7 +458,7 @@ fn a_channel_in_a_wrong_unit_is_named_with_the_scale_that_fixes_it() {
 fn a_file_that_fails_the_contract_is_listed_before_its_error() {
     // A NaN in vx: the one-line error and exit 2 as for every command, and the variables
     // listed on stdout first, so that the user sees what the file holds.
-    let w = workspace();
+    let w = ideal_workspace();
     let mut arrays = handling_arrays(300);
     let vx = arrays.iter_mut().find(|a| a.name == "vx").unwrap();
     vx.data[17] = f64::NAN;

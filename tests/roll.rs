@@ -4,7 +4,7 @@
 
 use crate::common;
 
-use common::{assert_input_error, handling_arrays, vdyn, workspace, write_mat};
+use common::{assert_input_error, handling_arrays, ideal_workspace, vdyn, workspace, write_mat};
 use num_complex::Complex64;
 use vdyn::ident::frf::{self, Band, FrfData, RollFrf};
 use vdyn::ident::frf_roll::{self, FrfModel};
@@ -254,7 +254,7 @@ fn a_roll_table_with_non_physical_values_is_exit_2_with_the_key() {
 
 #[test]
 fn a_roll_channel_in_degrees_is_exit_2() {
-    let w = workspace();
+    let w = ideal_workspace();
     let n = 2000;
     let mut a = handling_arrays(n);
     let t: Vec<f64> = (0..n).map(|i| i as f64 * 0.01).collect();

@@ -327,7 +327,13 @@ fn fit_axle_says_which_kinematics_it_used() {
         "",
     );
     std::fs::write(&p, cut).unwrap();
-    std::fs::copy(data_dir().join(f), w.path().join("data").join(f)).unwrap();
+    // The bundled records' mounted sensors need [geometry]'s CG height to be corrected, so
+    // this half reads the same programme recorded through ideal sensors.
+    for g in ["reference_vehicle.toml", "truth.toml"] {
+        std::fs::copy(data_dir().join(g), w.path().join("data").join(g)).unwrap();
+    }
+    let r = vdyn(w.path(), &["synth", "--ideal-sensors"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
     let r = vdyn(
         w.path(),
         &["fit", "axle", "--case", "unloaded", "--no-figures"],

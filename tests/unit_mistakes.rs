@@ -71,7 +71,7 @@ fn scaled(channel: &str, scale: f64) -> BTreeMap<String, ChannelSpec> {
 
 #[test]
 fn t_in_ms_a_y_in_mm_or_ft_and_a_low_rate_are_refused_naming_unit_and_scale() {
-    let w = workspace();
+    let w = ideal_workspace();
     let d = bundled("Jturn_unloaded.mat");
     let cases: Vec<(&str, Vec<MatArray>, &str, &str, f64)> = vec![
         (
@@ -122,9 +122,21 @@ fn t_in_ms_a_y_in_mm_or_ft_and_a_low_rate_are_refused_naming_unit_and_scale() {
     );
     // A factor between r·vx and a_y that no unit explains (2.3) is refused too, with the
     // scale that would make them agree.
+    // The bundled record's IMU is body-fixed: its raw a_y reads g sin φ more than r·vx in the
+    // corners, so the factor is 2.3 over that (about 9%), and the suggested scale is the
+    // one that makes the file pass.
     let r = inspect(w.path(), "odd.mat", &with(&d, "ay", |a| a / 2.3));
     assert_input_error(&r, "a factor no common unit mistake explains");
-    assert!(r.stderr.contains("scale = 2.3"), "{}", r.stderr);
+    let scale: f64 = r
+        .stderr
+        .split("scale = ")
+        .nth(1)
+        .and_then(|s| s.split([' ', '}']).next())
+        .and_then(|s| s.parse().ok())
+        .unwrap_or_else(|| panic!("no scale in: {}", r.stderr));
+    assert!((1.9..2.3).contains(&scale), "{}", r.stderr);
+    let odd = w.path().join("odd.mat");
+    assert!(handling::load(&odd, FileKind::Dynamic, &scaled("ay", scale)).is_ok());
     // A peak |a_y| above 3 g where the kinematics say nothing (r zero: no cornering seen).
     let flat = edit(with(&d, "ay", |a| a * 1000.0), "r", |_| 0.0);
     let r = inspect(w.path(), "flat.mat", &flat);
@@ -173,7 +185,7 @@ fn run_indices_must_be_whole_non_negative_and_mark_a_run() {
 
 #[test]
 fn names_in_another_case_and_unmapped_files_are_pointed_out() {
-    let w = workspace();
+    let w = ideal_workspace();
     let d = bundled("Jturn_unloaded.mat");
     let upper: Vec<MatArray> = arrays(&d)
         .into_iter()

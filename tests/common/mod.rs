@@ -86,6 +86,41 @@ pub fn workspace() -> tempfile::TempDir {
     d
 }
 
+/// A [`workspace`] for records a test writes itself, which are ideal (every channel at the
+/// CG, in the road frame, on time): its vehicle.toml is the bundled one without the
+/// `[sensors]` table (and its sub-tables), which describes how the bundled records were
+/// measured and would "correct" an ideal record into a wrong one.
+pub fn ideal_workspace() -> tempfile::TempDir {
+    let d = workspace();
+    let p = d.path().join("data/vehicle.toml");
+    let text = std::fs::read_to_string(&p).unwrap();
+    std::fs::write(&p, without_sensors(&text)).unwrap();
+    d
+}
+
+/// `vehicle_toml` without its `[sensors]` table and sub-tables (`[sensors.…]`): every line
+/// from such a header to the next other header goes.
+pub fn without_sensors(vehicle_toml: &str) -> String {
+    let mut keep = true;
+    let mut out = String::new();
+    for line in vehicle_toml.lines() {
+        let t = line.trim_start();
+        if t.starts_with('[') {
+            let name = t
+                .trim_start_matches('[')
+                .split([']', '.'])
+                .next()
+                .unwrap_or("");
+            keep = name.trim() != "sensors";
+        }
+        if keep {
+            out.push_str(line);
+            out.push('\n');
+        }
+    }
+    out
+}
+
 /// A valid dynamic handling record of `n` samples at 100 Hz.
 pub fn handling_arrays(n: usize) -> Vec<MatArray> {
     let t: Vec<f64> = (0..n).map(|i| i as f64 * 0.01).collect();
