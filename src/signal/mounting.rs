@@ -46,12 +46,16 @@
 //! relative to jω is Σ_j 2 c_j sin(jωT)/ω: for M = 5 at 100 Hz 0.04% low at 2 Hz and 0.6% low
 //! at 4 Hz, where the least-squares line used before (M = 3, [`derivative`]) is 1.8% and 7.2%
 //! low. White noise σ on the channel gives σ f_s √(2 Σ c_j²) = 0.246 σ f_s on its derivative
-//! (the line: 0.19 σ f_s). ṗ is the derivative of p. p and ṗ come from the roll angle, a
-//! slow signal (the roll mode lies near 1-2 Hz), and take the wider window
-//! M = round([`ROLL_HALF_WINDOW_S`] f_s): ṗ is a second derivative, whose noise falls as
-//! about M^-3, and with M = 5 the roll channel's 0.05° of noise became some 0.2 m/s² of
-//! noise in a_y through ρz ṗ (0.35 m above the CG), which lowered the J-turn's fit by
-//! several points; with M = 10 that is about 0.02 m/s², at a gain 0.6% low at 2 Hz. The first and last M samples hold the
+//! (the line: 0.19 σ f_s). ṗ is the derivative of p. p and ṗ come from the roll angle
+//! and take the wider window M = round([`ROLL_HALF_WINDOW_S`] f_s): ṗ is a second
+//! derivative, whose white-noise gain falls as about M^-2.5 (1030 σ at M = 5, 460 σ at
+//! M = 7, 190 σ at M = 10 for f_s = 100 Hz), while the gain of the two passes at 4 Hz,
+//! where a random steer still drives roll, falls with it (0.988, 0.958, 0.855). Measured on
+//! the bundled records (body-fixed IMU 0.35 m above the CG, 0.05° of roll noise): with
+//! M = 5 the noise in a_y, ρz ṗ, lowered the J-turn's model fits by 6-8 points; with M = 10
+//! the in-band loss biased the unloaded car's noise-free k by +1.2%; M = 7 keeps k within
+//! +0.33% / −0.12% (unloaded / loaded) and costs the J-turn fit about 2 points.
+//! The first and last M samples hold the
 //! value of the nearest full window: a shortened window's noise, which ṗ takes twice, would
 //! otherwise put metres per second squared into a_y at the record's ends. The line's in-band
 //! loss left 7% of the IMU's lever-arm terms in a_y at 4 Hz, a phase lead that the
@@ -69,7 +73,7 @@ pub const SLOPE_HALF_WINDOW_S: f64 = 0.03;
 /// Half-width of the least-squares cubic's window of [`derivative_cubic`] [s].
 pub const CUBIC_HALF_WINDOW_S: f64 = 0.05;
 /// Half-width of the cubic's window for the roll channel's p and ṗ [s] (module doc).
-pub const ROLL_HALF_WINDOW_S: f64 = 0.10;
+pub const ROLL_HALF_WINDOW_S: f64 = 0.07;
 /// Below this forward speed [m/s] β is not corrected (r/u is undefined at rest).
 pub const MIN_SPEED: f64 = 1.0;
 
