@@ -133,7 +133,7 @@ pub fn exec(g: &Globals, a: Args) -> Result<Output> {
         None
     };
     let vehicle = vf.as_ref().map(|v| (v, vehicle_toml.as_path()));
-    let mut r = inspect::inspect(&a.file, vehicle, a.headers_only)?;
+    let mut r = inspect::inspect(&a.file, vehicle, &g.fits_dir, a.headers_only)?;
     let contract_error = r.contract_error.take();
     let out = Output {
         text: text(&r),

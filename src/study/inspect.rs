@@ -128,12 +128,33 @@ pub struct Inspection {
     pub contract_error: Option<crate::error::Error>,
 }
 
+/// The delay of δ_s the FRF fit of `case` found (`[relaxation] delay_s` of its fit file in
+/// `fits_dir`). A fit file that does not read is an error naming it.
+pub fn fitted_delay(fits_dir: &Path, case: &str) -> Result<super::mounting::FittedDelay> {
+    use super::mounting::FittedDelay;
+    use crate::io::fitfile::{self, FitFile};
+    let path = fitfile::path(fits_dir, case);
+    let file = path.display().to_string();
+    if !path.exists() {
+        return Ok(FittedDelay::NotFitted { file });
+    }
+    Ok(match FitFile::load(&path)?.relaxation {
+        None => FittedDelay::NotFitted { file },
+        Some(r) => match r.delay_s {
+            None => FittedDelay::NoneFound { file },
+            Some(delay_s) => FittedDelay::Found { file, delay_s },
+        },
+    })
+}
+
 /// Lists `path` from its headers and, for a handling file unless `headers_only`, reads
 /// and validates its channels with the mapping of `vehicle` (vehicle.toml and its path, when
-/// it exists), and checks its mounting ([`super::mounting`]).
+/// it exists), and checks its mounting ([`super::mounting`]; a delay the FRF fit found is
+/// read from the case's fit file in `fits_dir`).
 pub fn inspect(
     path: &Path,
     vehicle: Option<(&VehicleFile, &Path)>,
+    fits_dir: &Path,
     headers_only: bool,
 ) -> Result<Inspection> {
     let empty = Default::default();
@@ -209,7 +230,8 @@ pub fn inspect(
         let case = vehicle.and_then(|(vf, _)| case_of(path, vf));
         let mounting = match (vehicle, &case) {
             (Some((vf, vpath)), Some((case, test))) => {
-                Some(super::mounting::record(vf, vpath, case, *test, d)?)
+                let fitted = fitted_delay(fits_dir, case)?;
+                Some(super::mounting::record(vf, vpath, case, *test, d, Some(fitted))?)
             }
             (Some((vf, _)), None) if vf.sensors.is_some() => None,
             _ => Some(super::mounting::record_uncorrected(&d)),

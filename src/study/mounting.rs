@@ -14,6 +14,23 @@
 //! a_y (1 + g K) (K the roll gradient φ/a_y), so q − 1 = g K; a record's own gradient
 //! K_s = φ/a_s is taken over that reading, K_s = K/(1 + g K), so q − 1 = g K_s/(1 − g K_s). A departure from that beyond
 //! [`KINEMATIC_TOLERANCE`] or three standard errors of q is warned about, with its size.
+//!
+//! The slip sensor's position from a steady circle read without `[sensors]` ([`slip_position`]):
+//! on a steady circle of radius R = u/r (small angles) the CG's side slip is
+//! β_CG = l2/R − α2, l2 the CG's distance ahead of the rear axle, and in the linear range the
+//! rear axle carries m a_y l1/l, so α2 = m l1 a_y/(C2 l). A slip sensor x_s ahead of the CG
+//! moves with the body's v + x_s r, so it reads β_s = β_CG + x_s r/u:
+//!
+//! ```text
+//!   β_s = (l2 + x_s) · r/u − (m l1/(C2 l)) · a_y  [+ c_β]
+//! ```
+//!
+//! fitted by least squares over the runs' means with |a_y| ≤ the cornering fit's linear range
+//! ([`crate::ident::cornering::Options`]'s `ay_max`), with the sensor offset c_β when the runs
+//! turn both ways (one way, r/u of a constant radius cannot be told from an offset). The
+//! coefficient of r/u minus l2 (from vehicle.toml's axle loads) is x_s [m, + ahead], its 95%
+//! interval the Student-t one of the fit. A body-fixed accelerometer's roll contamination
+//! scales a_y and so only the second coefficient: x_s is unaffected.
 
 use super::Test;
 use crate::error::{Error, Result};
@@ -116,11 +133,105 @@ pub enum Uncorrected {
         /// Largest |r/u| of the record [rad/m].
         per_metre: f64,
     },
-    /// No delay is removed: [`DELAY_UNIT_S`] would lag by this at [`DELAY_PHASE_AT_HZ`].
+    /// β is taken at the CG; the steady runs estimate where the slip sensor is.
+    SlipEstimate(SlipEstimate),
+    /// No delay is removed: `vdyn fit frf` estimates it; [`DELAY_UNIT_S`] would lag by
+    /// `phase_deg` at [`DELAY_PHASE_AT_HZ`].
     Delay {
         /// 360° f d [deg].
         phase_deg: f64,
+        /// What the case's fit file says (None: not looked up).
+        fitted: Option<FittedDelay>,
     },
+}
+
+/// The delay of δ_s against a_y, r in the case's fit file (`[relaxation] delay_s`).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "status", rename_all = "snake_case")]
+pub enum FittedDelay {
+    /// No fit file of the case, or one without `[relaxation]`.
+    NotFitted {
+        /// The fit file looked for.
+        file: String,
+    },
+    /// The FRF fit found no delay.
+    NoneFound {
+        /// The fit file.
+        file: String,
+    },
+    /// The FRF fit found one [s] (> 0: δ_s late), with its 95% interval.
+    Found {
+        /// The fit file.
+        file: String,
+        /// The delay.
+        delay_s: crate::stats::Interval,
+    },
+}
+
+/// The slip sensor's position estimated from a steady circle's runs (module doc).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct SlipEstimate {
+    /// x_s: distance of the slip sensor ahead of the CG [m].
+    pub ahead_m: f64,
+    /// Its 95% interval [m].
+    pub ci95: [f64; 2],
+    /// Runs used.
+    pub runs: usize,
+    /// The largest |a_y| of a run used [m/s²].
+    pub ay_max: f64,
+    /// Whether a β offset was fitted (runs in both directions).
+    pub offset: bool,
+}
+
+impl SlipEstimate {
+    /// The interval excludes the CG.
+    pub fn off_cg(&self) -> bool {
+        self.ci95[0] > 0.0 || self.ci95[1] < 0.0
+    }
+}
+
+/// Fewest runs in the linear range for [`slip_position`] beyond its parameters.
+pub const SLIP_MIN_DOF: usize = 2;
+
+/// The slip sensor's position x_s from the runs of steady circle `d` (module doc), `l2` the
+/// CG's distance ahead of the rear axle [m]. None without runs or β, or with too few runs
+/// in the linear range.
+pub fn slip_position(d: &HandlingData, l2: f64) -> Option<SlipEstimate> {
+    d.run.as_ref()?;
+    let ay_max = crate::ident::cornering::Options::default().ay_max;
+    let runs: Vec<_> = crate::ident::cornering::run_means(d)
+        .ok()?
+        .into_iter()
+        .filter(|m| m.ay.abs() <= ay_max && m.vx >= mounting::MIN_SPEED && m.r != 0.0)
+        .collect();
+    let left = runs.iter().filter(|m| m.r > 0.0).count();
+    let offset = left >= 2 && runs.len() - left >= 2;
+    let p = if offset { 3 } else { 2 };
+    let n = runs.len();
+    if n < p + SLIP_MIN_DOF {
+        return None;
+    }
+    let x = nalgebra::DMatrix::from_fn(n, p, |i, j| match j {
+        0 => runs[i].r / runs[i].vx,
+        1 => -runs[i].ay,
+        _ => 1.0,
+    });
+    let y = nalgebra::DVector::from_iterator(n, runs.iter().map(|m| m.beta));
+    let xtx = x.transpose() * &x;
+    let inv = xtx.try_inverse()?;
+    let coef = &inv * x.transpose() * &y;
+    let resid = &y - &x * &coef;
+    let dof = n - p;
+    let s2 = resid.norm_squared() / dof as f64;
+    let half = crate::stats::t_quantile_975(dof) * (s2 * inv[(0, 0)]).sqrt();
+    let ahead_m = coef[0] - l2;
+    Some(SlipEstimate {
+        ahead_m,
+        ci95: [ahead_m - half, ahead_m + half],
+        runs: n,
+        ay_max: runs.iter().fold(0.0f64, |m, r| m.max(r.ay.abs())),
+        offset,
+    })
 }
 
 /// Where a roll gradient came from.
@@ -408,13 +519,22 @@ fn uncorrected_gradient(d: &HandlingData, geometry: Option<f64>) -> Option<(f64,
         .or(geometry.map(|k| (k, GradientSource::Geometry)))
 }
 
+/// What is known of the car beyond a record, for [`uncorrected`].
+#[derive(Clone, Debug, Default)]
+pub struct Known {
+    /// The roll gradient of `[geometry]` [rad/(m/s²)].
+    pub geometry_gradient: Option<f64>,
+    /// The CG's distance ahead of the rear axle l2 [m] (from the case's axle loads).
+    pub l2: Option<f64>,
+    /// The case's fit file's delay (None: not looked up).
+    pub fitted_delay: Option<FittedDelay>,
+}
+
 /// The effects left uncorrected in a record read without `[sensors]`, sized from the data,
 /// and its kinematic check (explained by roll when a gradient is known: the IMU may be
 /// body-fixed).
-pub fn uncorrected(
-    d: &HandlingData,
-    geometry_gradient: Option<f64>,
-) -> (Vec<Uncorrected>, Option<Kinematics>) {
+pub fn uncorrected(d: &HandlingData, known: Known) -> (Vec<Uncorrected>, Option<Kinematics>) {
+    let geometry_gradient = known.geometry_gradient;
     let ay = d.ay.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let k = uncorrected_gradient(d, geometry_gradient);
     // g sin φ at the largest measured |a_y| = a_s, as a fraction of a_s: the record's own
@@ -442,7 +562,10 @@ pub fn uncorrected(
     if let Some(kin) = kin.filter(|k| k.disagrees() || k.roll_explains()) {
         out.push(Uncorrected::Kinematics(kin));
     }
-    if d.beta.is_some() {
+    let estimate = known.l2.and_then(|l2| slip_position(d, l2));
+    if let Some(e) = estimate {
+        out.push(Uncorrected::SlipEstimate(e));
+    } else if d.beta.is_some() {
         let per_metre =
             d.r.iter()
                 .zip(&d.vx)
@@ -452,6 +575,7 @@ pub fn uncorrected(
     }
     out.push(Uncorrected::Delay {
         phase_deg: 360.0 * DELAY_PHASE_AT_HZ * DELAY_UNIT_S,
+        fitted: known.fitted_delay,
     });
     (out, kin)
 }
@@ -464,6 +588,7 @@ pub fn record(
     case: &str,
     test: Option<Test>,
     mut d: HandlingData,
+    fitted_delay: Option<FittedDelay>,
 ) -> Result<RecordMounting> {
     if vf.sensors.is_some() {
         let corrections = apply(vf, vpath, case, &mut d)?;
@@ -474,7 +599,12 @@ pub fn record(
             kinematics: kinematics(&d, None),
         })
     } else {
-        let (uncorrected, kinematics) = uncorrected(&d, geometry_roll_gradient(vf, vpath, case));
+        let known = Known {
+            geometry_gradient: geometry_roll_gradient(vf, vpath, case),
+            l2: Some(vf.case(vpath, case)?.b()),
+            fitted_delay,
+        };
+        let (uncorrected, kinematics) = uncorrected(&d, known);
         Ok(RecordMounting {
             test,
             corrections: Vec::new(),
@@ -486,7 +616,7 @@ pub fn record(
 
 /// The uncorrected effects of a record of no known case (no `[geometry]` gradient).
 pub fn record_uncorrected(d: &HandlingData) -> RecordMounting {
-    let (uncorrected, kinematics) = uncorrected(d, None);
+    let (uncorrected, kinematics) = uncorrected(d, Known::default());
     RecordMounting {
         test: None,
         corrections: Vec::new(),
@@ -525,7 +655,7 @@ pub fn case(folder: &super::Folder, vf: &VehicleFile, case: &str) -> Result<Case
     let vpath = folder.vehicle_path();
     let records = TESTS
         .iter()
-        .map(|&t| record(vf, &vpath, case, Some(t), folder.load_raw(vf, t, case)?))
+        .map(|&t| record(vf, &vpath, case, Some(t), folder.load_raw(vf, t, case)?, None))
         .collect::<Result<Vec<_>>>()?;
     Ok(CaseMounting {
         in_use: InUse(vf.sensors.clone()),
@@ -643,11 +773,35 @@ impl std::fmt::Display for Uncorrected {
                 f,
                 "β taken as at the CG: a slip sensor 1 m ahead of it reads {per_metre:.4} rad more at this record's largest r/u"
             ),
-            Uncorrected::Delay { phase_deg } => write!(
-                f,
-                "no channel delay removed: {:.0} ms between δ_s and the responses lags them {phase_deg:.1}° at {DELAY_PHASE_AT_HZ} Hz",
-                1e3 * DELAY_UNIT_S
-            ),
+            Uncorrected::SlipEstimate(e) => {
+                let how = format!(
+                    "{:+.2} [{:+.2}, {:+.2}] m",
+                    e.ahead_m, e.ci95[0], e.ci95[1]
+                );
+                if e.off_cg() {
+                    write!(f, "β reads as a slip sensor {how} ahead of the CG (from the runs' kinematic slip angle at low a_y: {} runs up to {:.1} m/s²); give [sensors] slip_sensor_position_m", e.runs, e.ay_max)
+                } else {
+                    write!(f, "β consistent with a slip sensor at the CG ({how} ahead of it, from {} runs up to {:.1} m/s²)", e.runs, e.ay_max)
+                }
+            }
+            Uncorrected::Delay { phase_deg, fitted } => {
+                write!(f, "no channel delay removed: a delay of δ_s against the responses is estimated by `vdyn fit frf` (its delay test)")?;
+                match fitted {
+                    Some(FittedDelay::NotFitted { file }) => write!(f, "; {file} holds no FRF fit of the case yet")?,
+                    Some(FittedDelay::NoneFound { file }) => write!(f, "; the FRF fit in {file} found none")?,
+                    Some(FittedDelay::Found { file, delay_s }) => write!(
+                        f,
+                        "; the FRF fit in {file} found δ_s {:.1} ms late [{:.1}, {:.1}]",
+                        1e3 * delay_s.value, 1e3 * delay_s.ci95[0], 1e3 * delay_s.ci95[1]
+                    )?,
+                    None => {}
+                }
+                write!(
+                    f,
+                    "; for scale, each {:.0} ms of delay lags the responses {phase_deg:.1}° at {DELAY_PHASE_AT_HZ} Hz",
+                    1e3 * DELAY_UNIT_S
+                )
+            }
         }
     }
 }
