@@ -398,10 +398,24 @@ fn the_report_shows_the_corrections_and_without_the_table_the_uncorrected_effect
                 .lines()
                 .filter(|l| l.starts_with(&format!("| {case} | {}", rec.replace('_', "\\_"))))
                 .collect();
+            // The steady circle places its slip sensor (ideal: at the CG, the interval
+            // holds 0); the dynamic records size it per metre.
+            let slip = if rec == "steady_state_circular" {
+                let row = rows
+                    .iter()
+                    .find(|r| r.contains("β consistent with a slip sensor at the CG ("));
+                let row =
+                    row.unwrap_or_else(|| panic!("{case} {rec}: no slip estimate in {rows:#?}"));
+                let (_, lo, hi) = estimate(row, "ahead of it");
+                assert!(lo <= 0.0 && 0.0 <= hi, "{row}");
+                "| not corrected | β consistent with a slip sensor at the CG ("
+            } else {
+                "| not corrected | β taken as at the CG: a slip sensor 1 m ahead of it reads"
+            };
             for needle in [
                 "| not corrected | a\\_y not corrected for roll: if the IMU is body-fixed it reads",
-                "| not corrected | β taken as at the CG: a slip sensor 1 m ahead of it reads",
-                "| not corrected | no channel delay removed: 10 ms",
+                slip,
+                "| not corrected | no channel delay removed: ",
             ] {
                 let row = rows.iter().find(|r| r.contains(needle));
                 let row = row.unwrap_or_else(|| panic!("{case} {rec}: no '{needle}' in {rows:#?}"));
@@ -467,7 +481,47 @@ fn without_sensors_inspect_names_the_uncorrected_effects_with_their_sizes() {
         "{q}% vs g K {}%",
         100.0 * G * k
     );
-    // The slip sensor: r/u at the record's largest |r/u|, computed here from its channels.
+    // The slip sensor's position from the runs below the linear range's 4 m/s²: its 95%
+    // interval must hold the truth's lever arm (ahead of this case's CG) and exclude 0.
+    let truth_x = truth["cases"]["loaded"]["sensors"]["slip_sensor_lever_arm_m"][0]
+        .as_float()
+        .unwrap();
+    let slip = line("uncorrected: β reads as a slip sensor");
+    let (x, lo, hi) = estimate(&slip, "ahead of the CG");
+    assert!(
+        lo <= truth_x && truth_x <= hi && lo > 0.0,
+        "{truth_x}: {slip}"
+    );
+    assert!((x - truth_x).abs() < 0.1, "{x} vs {truth_x}: {slip}");
+    assert!(
+        slip.contains("give [sensors] slip_sensor_position_m"),
+        "{slip}"
+    );
+    // The delay: sized by the FRF fit, whose fit file (none in this workspace) is named; the
+    // scale 10 ms lags by 360° · 2 Hz · 0.01 s = 7.2°.
+    let delay = line("uncorrected: no channel delay removed:");
+    assert!(
+        delay.contains("estimated by `vdyn fit frf` (its delay test)"),
+        "{delay}"
+    );
+    assert!(
+        delay.contains("holds no FRF fit of the case yet"),
+        "{delay}"
+    );
+    assert!(
+        delay.contains("each 10 ms of delay lags the responses 7.2° at 2 Hz"),
+        "{delay}"
+    );
+
+    // A dynamic record: no runs to place the slip sensor; r/u at the record's largest |r/u|,
+    // computed here from its channels, sizes it per metre.
+    let src = data_dir().join("pseudo_random_loaded.mat");
+    let r = vdyn(
+        w.path(),
+        &["--data-dir", "data", "inspect", src.to_str().unwrap()],
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let out = &r.stdout;
     let f = vdyn::io::mat::read(&src).unwrap();
     let (rr, u) = (&f.get("r").unwrap().data, &f.get("vx").unwrap().data);
     let per_metre = rr
@@ -475,12 +529,28 @@ fn without_sensors_inspect_names_the_uncorrected_effects_with_their_sizes() {
         .zip(u)
         .filter(|(_, u)| **u >= 1.0)
         .fold(0.0f64, |m, (r, u)| m.max((r / u).abs()));
-    let slip = line("uncorrected: β taken as at the CG: a slip sensor 1 m ahead of it reads");
-    let printed = number_before(&slip, "reads", "rad more");
+    let slip = out
+        .lines()
+        .find(|l| {
+            l.contains("uncorrected: β taken as at the CG: a slip sensor 1 m ahead of it reads")
+        })
+        .unwrap_or_else(|| panic!("no per-metre slip line in {out}"));
+    let printed = number_before(slip, "reads", "rad more");
     assert!(
         (printed - per_metre).abs() <= 5e-5,
         "{printed} vs {per_metre}"
     );
-    // The delay: 10 ms lags by 360° · 2 Hz · 0.01 s = 7.2°.
-    assert!(out.contains("uncorrected: no channel delay removed: 10 ms between δ_s and the responses lags them 7.2° at 2 Hz"), "{out}");
+}
+
+/// The slip-sensor estimate "X [lo, hi] m" of a line, before `after`'s text.
+/// (Markdown's escapes removed.)
+fn estimate(line: &str, after: &str) -> (f64, f64, f64) {
+    let line = line.replace('\\', "");
+    let head = &line[..line
+        .find(after)
+        .unwrap_or_else(|| panic!("no '{after}' in {line}"))];
+    let x = number_before(head, "slip sensor", "[");
+    let inside = &head[head.find('[').unwrap() + 1..head.find(']').unwrap()];
+    let mut it = inside.split(',').map(|v| v.trim().parse::<f64>().unwrap());
+    (x, it.next().unwrap(), it.next().unwrap())
 }

@@ -231,7 +231,14 @@ pub fn inspect(
         let mounting = match (vehicle, &case) {
             (Some((vf, vpath)), Some((case, test))) => {
                 let fitted = fitted_delay(fits_dir, case)?;
-                Some(super::mounting::record(vf, vpath, case, *test, d, Some(fitted))?)
+                Some(super::mounting::record(
+                    vf,
+                    vpath,
+                    case,
+                    *test,
+                    d,
+                    Some(fitted),
+                )?)
             }
             (Some((vf, _)), None) if vf.sensors.is_some() => None,
             _ => Some(super::mounting::record_uncorrected(&d)),

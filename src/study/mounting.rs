@@ -655,7 +655,16 @@ pub fn case(folder: &super::Folder, vf: &VehicleFile, case: &str) -> Result<Case
     let vpath = folder.vehicle_path();
     let records = TESTS
         .iter()
-        .map(|&t| record(vf, &vpath, case, Some(t), folder.load_raw(vf, t, case)?, None))
+        .map(|&t| {
+            record(
+                vf,
+                &vpath,
+                case,
+                Some(t),
+                folder.load_raw(vf, t, case)?,
+                None,
+            )
+        })
         .collect::<Result<Vec<_>>>()?;
     Ok(CaseMounting {
         in_use: InUse(vf.sensors.clone()),
