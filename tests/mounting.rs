@@ -501,11 +501,11 @@ fn without_sensors_inspect_names_the_uncorrected_effects_with_their_sizes() {
     // scale 10 ms lags by 360° · 2 Hz · 0.01 s = 7.2°.
     let delay = line("uncorrected: no channel delay removed:");
     assert!(
-        delay.contains("estimated by `vdyn fit frf` (its delay test)"),
+        delay.contains("estimated by `vdyn fit frf --relaxation` (its delay test)"),
         "{delay}"
     );
     assert!(
-        delay.contains("holds no FRF fit of the case yet"),
+        delay.contains("there is no fit file fits/loaded.toml yet"),
         "{delay}"
     );
     assert!(
@@ -540,6 +540,40 @@ fn without_sensors_inspect_names_the_uncorrected_effects_with_their_sizes() {
         (printed - per_metre).abs() <= 5e-5,
         "{printed} vs {per_metre}"
     );
+
+    // After the relaxation fit, the delay its delay test found is the fit file's.
+    for f in [
+        "steady_state_circular_loaded.mat",
+        "pseudo_random_loaded.mat",
+    ] {
+        std::fs::copy(data_dir().join(f), w.path().join("data").join(f)).unwrap();
+    }
+    for args in [
+        ["fit", "cornering", "--case", "loaded"].as_slice(),
+        ["fit", "frf", "--relaxation", "--case", "loaded"].as_slice(),
+    ] {
+        let mut a = vec!["--data-dir", "data"];
+        a.extend_from_slice(args);
+        let r = vdyn(w.path(), &a);
+        assert_eq!(r.code, 0, "{args:?}: {}", r.stderr);
+    }
+    let fit: toml::Value =
+        toml::from_str(&std::fs::read_to_string(w.path().join("fits/loaded.toml")).unwrap())
+            .unwrap();
+    let d = &fit["relaxation"]["delay_s"];
+    let ci = d["ci95"].as_array().unwrap();
+    let want = format!(
+        "the relaxation fit in fits/loaded.toml found δ_s {:.1} ms late [{:.1}, {:.1}] (95%)",
+        1e3 * d["value"].as_float().unwrap(),
+        1e3 * ci[0].as_float().unwrap(),
+        1e3 * ci[1].as_float().unwrap()
+    );
+    let r = vdyn(
+        w.path(),
+        &["--data-dir", "data", "inspect", src.to_str().unwrap()],
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(r.stdout.contains(&want), "no '{want}' in {}", r.stdout);
 }
 
 /// The slip-sensor estimate "X [lo, hi] m" of a line, before `after`'s text.

@@ -129,22 +129,39 @@ pub struct Inspection {
 }
 
 /// The delay of δ_s the FRF fit of `case` found (`[relaxation] delay_s` of its fit file in
-/// `fits_dir`). A fit file that does not read is an error naming it.
-pub fn fitted_delay(fits_dir: &Path, case: &str) -> Result<super::mounting::FittedDelay> {
+/// `fits_dir`). Only that key is read: a fit file whose other sections a fit command would
+/// refuse still says what its delay test found; one that is not TOML, or whose
+/// `[relaxation]` has no readable `delay_s`, is named as unreadable.
+pub fn fitted_delay(fits_dir: &Path, case: &str) -> super::mounting::FittedDelay {
     use super::mounting::FittedDelay;
-    use crate::io::fitfile::{self, FitFile};
-    let path = fitfile::path(fits_dir, case);
-    let file = path.display().to_string();
-    if !path.exists() {
-        return Ok(FittedDelay::NotFitted { file });
+    #[derive(serde::Deserialize)]
+    struct Only {
+        relaxation: Option<Relaxation>,
     }
-    Ok(match FitFile::load(&path)?.relaxation {
-        None => FittedDelay::NotFitted { file },
-        Some(r) => match r.delay_s {
-            None => FittedDelay::NoneFound { file },
-            Some(delay_s) => FittedDelay::Found { file, delay_s },
+    #[derive(serde::Deserialize)]
+    struct Relaxation {
+        delay_s: Option<crate::stats::Interval>,
+    }
+    let path = crate::io::fitfile::path(fits_dir, case);
+    let file = path.display().to_string();
+    let Ok(text) = std::fs::read_to_string(&path) else {
+        return FittedDelay::NoFile { file };
+    };
+    match toml::from_str::<Only>(&text) {
+        Err(e) => FittedDelay::Unreadable {
+            file,
+            reason: e.message().to_string(),
         },
-    })
+        Ok(Only { relaxation: None }) => FittedDelay::NotFitted { file },
+        Ok(Only {
+            relaxation: Some(Relaxation { delay_s: None }),
+        }) => FittedDelay::NoneFound { file },
+        Ok(Only {
+            relaxation: Some(Relaxation {
+                delay_s: Some(delay_s),
+            }),
+        }) => FittedDelay::Found { file, delay_s },
+    }
 }
 
 /// Lists `path` from its headers and, for a handling file unless `headers_only`, reads
@@ -230,7 +247,7 @@ pub fn inspect(
         let case = vehicle.and_then(|(vf, _)| case_of(path, vf));
         let mounting = match (vehicle, &case) {
             (Some((vf, vpath)), Some((case, test))) => {
-                let fitted = fitted_delay(fits_dir, case)?;
+                let fitted = fitted_delay(fits_dir, case);
                 Some(super::mounting::record(
                     vf,
                     vpath,

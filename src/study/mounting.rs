@@ -149,7 +149,19 @@ pub enum Uncorrected {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 #[serde(tag = "status", rename_all = "snake_case")]
 pub enum FittedDelay {
-    /// No fit file of the case, or one without `[relaxation]`.
+    /// No fit file of the case.
+    NoFile {
+        /// The fit file looked for.
+        file: String,
+    },
+    /// The fit file does not read as TOML with a `[relaxation] delay_s` interval.
+    Unreadable {
+        /// The fit file.
+        file: String,
+        /// The parser's message.
+        reason: String,
+    },
+    /// A fit file without `[relaxation]`.
     NotFitted {
         /// The fit file looked for.
         file: String,
@@ -794,13 +806,15 @@ impl std::fmt::Display for Uncorrected {
                 }
             }
             Uncorrected::Delay { phase_deg, fitted } => {
-                write!(f, "no channel delay removed: a delay of δ_s against the responses is estimated by `vdyn fit frf` (its delay test)")?;
+                write!(f, "no channel delay removed: a delay of δ_s against the responses is estimated by `vdyn fit frf --relaxation` (its delay test)")?;
                 match fitted {
-                    Some(FittedDelay::NotFitted { file }) => write!(f, "; {file} holds no FRF fit of the case yet")?,
-                    Some(FittedDelay::NoneFound { file }) => write!(f, "; the FRF fit in {file} found none")?,
+                    Some(FittedDelay::NoFile { file }) => write!(f, "; there is no fit file {file} yet")?,
+                    Some(FittedDelay::Unreadable { file, reason }) => write!(f, "; {file} does not read ({reason})")?,
+                    Some(FittedDelay::NotFitted { file }) => write!(f, "; {file} holds no relaxation fit yet")?,
+                    Some(FittedDelay::NoneFound { file }) => write!(f, "; the relaxation fit in {file} found none")?,
                     Some(FittedDelay::Found { file, delay_s }) => write!(
                         f,
-                        "; the FRF fit in {file} found δ_s {:.1} ms late [{:.1}, {:.1}]",
+                        "; the relaxation fit in {file} found δ_s {:.1} ms late [{:.1}, {:.1}] (95%)",
                         1e3 * delay_s.value, 1e3 * delay_s.ci95[0], 1e3 * delay_s.ci95[1]
                     )?,
                     None => {}
