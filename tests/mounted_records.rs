@@ -109,7 +109,12 @@ fn corrected_realistic_records_recover_the_truth_and_uncorrected_ones_name_their
         let out = format!("{}{}", r.stdout, r.stderr);
         for needle in [
             "uncorrected: a_y not corrected for roll",
-            "uncorrected: β taken as at the CG",
+            // The steady circle places the slip sensor, the dynamic record sizes it per metre.
+            if file.starts_with("steady") {
+                "uncorrected: β reads as a slip sensor"
+            } else {
+                "uncorrected: β taken as at the CG"
+            },
             "uncorrected: no channel delay removed",
         ] {
             let line = out.lines().find(|l| l.contains(needle));
