@@ -795,9 +795,13 @@ impl std::fmt::Display for Uncorrected {
                 "β taken as at the CG: a slip sensor 1 m ahead of it reads {per_metre:.4} rad more at this record's largest r/u"
             ),
             Uncorrected::SlipEstimate(e) => {
+                // No "-0.00": a value that rounds to zero is printed as +0.00.
+                let z = |v: f64| if v.abs() < 0.005 { 0.0 } else { v };
                 let how = format!(
                     "{:+.2} [{:+.2}, {:+.2}] m",
-                    e.ahead_m, e.ci95[0], e.ci95[1]
+                    z(e.ahead_m),
+                    z(e.ci95[0]),
+                    z(e.ci95[1])
                 );
                 if e.off_cg() {
                     write!(f, "β reads as a slip sensor {how} ahead of the CG (from the runs' kinematic slip angle at low a_y: {} runs up to {:.1} m/s²); give [sensors] slip_sensor_position_m", e.runs, e.ay_max)
