@@ -128,12 +128,50 @@ pub struct Inspection {
     pub contract_error: Option<crate::error::Error>,
 }
 
+/// The delay of δ_s the FRF fit of `case` found (`[relaxation] delay_s` of its fit file in
+/// `fits_dir`). Only that key is read: a fit file whose other sections a fit command would
+/// refuse still says what its delay test found; one that is not TOML, or whose
+/// `[relaxation]` has no readable `delay_s`, is named as unreadable.
+pub fn fitted_delay(fits_dir: &Path, case: &str) -> super::mounting::FittedDelay {
+    use super::mounting::FittedDelay;
+    #[derive(serde::Deserialize)]
+    struct Only {
+        relaxation: Option<Relaxation>,
+    }
+    #[derive(serde::Deserialize)]
+    struct Relaxation {
+        delay_s: Option<crate::stats::Interval>,
+    }
+    let path = crate::io::fitfile::path(fits_dir, case);
+    let file = path.display().to_string();
+    let Ok(text) = std::fs::read_to_string(&path) else {
+        return FittedDelay::NoFile { file };
+    };
+    match toml::from_str::<Only>(&text) {
+        Err(e) => FittedDelay::Unreadable {
+            file,
+            reason: e.message().to_string(),
+        },
+        Ok(Only { relaxation: None }) => FittedDelay::NotFitted { file },
+        Ok(Only {
+            relaxation: Some(Relaxation { delay_s: None }),
+        }) => FittedDelay::NoneFound { file },
+        Ok(Only {
+            relaxation: Some(Relaxation {
+                delay_s: Some(delay_s),
+            }),
+        }) => FittedDelay::Found { file, delay_s },
+    }
+}
+
 /// Lists `path` from its headers and, for a handling file unless `headers_only`, reads
 /// and validates its channels with the mapping of `vehicle` (vehicle.toml and its path, when
-/// it exists), and checks its mounting ([`super::mounting`]).
+/// it exists), and checks its mounting ([`super::mounting`]; a delay the FRF fit found is
+/// read from the case's fit file in `fits_dir`).
 pub fn inspect(
     path: &Path,
     vehicle: Option<(&VehicleFile, &Path)>,
+    fits_dir: &Path,
     headers_only: bool,
 ) -> Result<Inspection> {
     let empty = Default::default();
@@ -209,7 +247,15 @@ pub fn inspect(
         let case = vehicle.and_then(|(vf, _)| case_of(path, vf));
         let mounting = match (vehicle, &case) {
             (Some((vf, vpath)), Some((case, test))) => {
-                Some(super::mounting::record(vf, vpath, case, *test, d)?)
+                let fitted = fitted_delay(fits_dir, case);
+                Some(super::mounting::record(
+                    vf,
+                    vpath,
+                    case,
+                    *test,
+                    d,
+                    Some(fitted),
+                )?)
             }
             (Some((vf, _)), None) if vf.sensors.is_some() => None,
             _ => Some(super::mounting::record_uncorrected(&d)),
