@@ -178,11 +178,10 @@ impl Bounded<'_> {
             .map(|(i, t)| {
                 let (l, h, log) = self.map(i);
                 let q = l + (h - l) / (1.0 + (-t).exp());
-                if log {
-                    q.exp()
-                } else {
-                    q
-                }
+                // exp(ln hi) can round one ulp above hi: clamp, so that an estimate at its
+                // bound stays inside the range the fit file's check applies to it.
+                let v = if log { q.exp() } else { q };
+                v.clamp(self.lo[i], self.hi[i])
             })
             .collect()
     }
@@ -856,6 +855,28 @@ mod tests {
                 .zip(&self.y)
                 .map(|(x, y)| (y - p[0] * (-p[1] * x).exp()) / self.sigma)
                 .collect()
+        }
+    }
+
+    #[test]
+    fn an_estimate_at_its_bound_never_rounds_beyond_it() {
+        let d = Decay {
+            x: vec![0.0],
+            y: vec![1.0],
+            sigma: 1.0,
+        };
+        let b = Bounded {
+            prob: &d,
+            lo: vec![1e4, -1.0],
+            hi: vec![1e8, 1.0],
+            deadline: std::time::Instant::now(),
+        };
+        // Far out on the logistic map q rounds to about ln hi, and its exp to an ulp or two
+        // either side of hi (a relaxation fit at its k bound wrote 1.0000000000000018e8).
+        for t in [40.0, 1e3, -40.0, -1e3] {
+            let p = b.to_p(&[t, t]);
+            assert!((1e4..=1e8).contains(&p[0]), "{t}: {}", p[0]);
+            assert!((-1.0..=1.0).contains(&p[1]), "{t}: {}", p[1]);
         }
     }
 
