@@ -126,7 +126,7 @@ pub fn axle_text(s: &crate::study::axle::AxleStudy) -> String {
     for a in &s.axles {
         let _ = writeln!(
             t,
-            "  {:<5}  Magic Formula AIC {:.1} (R² {:.5}), brush axle AIC {:.1} (R² {:.5}) → {}; tangent {} N/rad; secant at the largest α {:.0} N/rad; saturation {}",
+            "  {:<5}  Magic Formula AIC {:.1} (R² {:.5}), brush axle AIC {:.1} (R² {:.5}) → {}; tangent {} N/rad{}; secant at the largest α {:.0} N/rad; saturation {}",
             a.axle,
             a.aic(crate::ident::axle::CurveKind::MagicFormula),
             a.magic_formula.as_ref().map_or(f64::NAN, |c| c.r2),
@@ -134,6 +134,7 @@ pub fn axle_text(s: &crate::study::axle::AxleStudy) -> String {
             a.brush.as_ref().map_or(f64::NAN, |c| c.r2),
             a.chosen.label(),
             fmt_iv(&a.best().tangent.default, 1.0, 0),
+            crate::study::wording::undetermined_note(a.best().tangent.determination),
             a.secant_at_max,
             if a.saturation_visible { "visible" } else { "not visible" }
         );
@@ -145,8 +146,9 @@ pub fn axle_text(s: &crate::study::axle::AxleStudy) -> String {
         let w = &e.chosen;
         let _ = writeln!(
             t,
-            "  small-signal {name} {} N/rad (α = α0 + F/C + p3·F³ on the lowest {} runs, |a_y| ≤ {:.2} m/s², χ² {}{}; ±{:.0} nominal, ±{:.0} model form = {:.0}% of the variance); the {} tangent {:+.1}%; against the secant {:.0} of 2c {:+.1}%",
+            "  small-signal {name} {} N/rad{} (α = α0 + F/C + p3·F³ on the lowest {} runs, |a_y| ≤ {:.2} m/s², χ² {}{}; ±{:.0} nominal, ±{:.0} model form = {:.0}% of the variance); the {} tangent {:+.1}%; against the secant {:.0} of 2c {:+.1}%",
             fmt_iv(&e.stiffness, 1.0, 0),
+            crate::study::wording::undetermined_note(Some(e.determination)),
             w.runs,
             w.max_abs_ay,
             crate::study::wording::p_is(w.p_value),

@@ -439,6 +439,8 @@ pub struct Alternative {
 pub struct SmallSignalFit {
     /// C [N/rad] with the default 95% interval (nominal and model form).
     pub stiffness: Interval,
+    /// Whether that interval determines C ([`crate::stats::Determination`]'s one rule).
+    pub determination: crate::stats::Determination,
     /// The chosen window's cubic fit.
     pub chosen: WindowFit,
     /// Every cubic window tried, from [`MIN_RUNS`] runs up to the first that fails (or all).
@@ -558,11 +560,13 @@ pub fn estimate(pts: &[Point], what: &str) -> Result<SmallSignalFit> {
             .sqrt()
     };
     let total = best.std_err.hypot(mf);
+    let stiffness = Interval {
+        value: c,
+        ci95: crate::stats::log_scale_ci(c, Z_975 * total),
+    };
     Ok(SmallSignalFit {
-        stiffness: Interval {
-            value: c,
-            ci95: crate::stats::log_scale_ci(c, Z_975 * total),
-        },
+        determination: crate::stats::Determination::of(&stiffness),
+        stiffness,
         nominal_std: best.std_err,
         model_form_std: mf,
         model_form_share: if total > 0.0 {
