@@ -73,7 +73,8 @@ fn process_rows(bin: &Path, path: &Path, format: &str, channels_mb: f64) {
     let (s, c, code, rss) = process_rss(bin, &["inspect", p]);
     let ratio = rss / channels_mb;
     println!(
-        "| `vdyn inspect` a 5e6-sample `{format}` file (7 channels, {channels_mb:.0} MB of doubles, {file_mb:.0} MB compressed) | {c:.2} s CPU ({s:.2} s wall), peak {rss:.0} MB = {ratio:.2}× the channels | 3 s, 1.2× | process, once (exit {code:?}); CPU = user + system time, peak = maximum RSS, both from wait4's rusage of the child | {} |",
+        "| `vdyn inspect` a 5e6-sample `{format}` file (7 channels, {channels_mb:.0} MB of doubles, {file_mb:.0} MB compressed) \
+         | {c:.2} s CPU ({s:.2} s wall), peak {rss:.0} MB = {ratio:.2}× the channels | 3 s, 1.2× | process, once (exit {code:?}); CPU = user + system time, peak = maximum RSS, both from wait4's rusage of the child | {} |",
         verdict(c <= 3.0 && ratio <= 1.2 && code == Some(0))
     );
     let (s, c, code, rss) = process_rss(bin, &["inspect", "--headers-only", p]);
