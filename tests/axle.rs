@@ -54,9 +54,10 @@ fn small_signal_stiffness_and_the_nonlinear_model_on_the_bundled_data() {
         .unwrap();
         let (jn, ln) = (axle::nonlinear_run(&nl, &j), axle::nonlinear_run(&nl, &l));
         // At the measured speed: J-turn a_y ≥ 92%, lane change ≥ 90%, both better than the
-        // linear relaxation model. (The corrected a_y of the bundled body-fixed IMU, 0.35 m
-        // above the CG, carries the roll channel's noise twice differentiated, ρz ṗ, about
-        // 0.1 m/s², which no model predicts: on ideal-sensor records the J-turn reached 95%.)
+        // linear relaxation model. (The corrected a_y of the bundled body-fixed IMU, about
+        // 0.2 m below the CG, carries the roll channel's noise twice differentiated, ρz ṗ,
+        // about 0.1 m/s², which no model predicts: on ideal-sensor records the J-turn reached
+        // 95%.)
         assert!(jn.ay_fit[2] >= 92.0, "{}: J-turn {:?}", c.case, jn.ay_fit);
         assert!(
             ln.ay_fit[2] >= 90.0,

@@ -51,7 +51,7 @@
 //! derivative, whose white-noise gain falls as about M^-2.5 (1030 σ at M = 5, 460 σ at
 //! M = 7, 190 σ at M = 10 for f_s = 100 Hz), while the gain of the two passes at 4 Hz,
 //! where a random steer still drives roll, falls with it (0.988, 0.958, 0.855). Measured on
-//! the bundled records (body-fixed IMU 0.35 m above the CG, 0.05° of roll noise): with
+//! the bundled records (body-fixed IMU about 0.2 m below the CG, 0.05° of roll noise): with
 //! M = 5 the noise in a_y, ρz ṗ, lowered the J-turn's model fits by 6-8 points; with M = 10
 //! the in-band loss biased the unloaded car's noise-free k by +1.2%; M = 7 keeps k within
 //! +0.33% / −0.12% (unloaded / loaded) and costs the J-turn fit about 2 points.
