@@ -16,7 +16,7 @@
 //! a roll section without one gives no draws.
 
 use crate::error::{Error, Result};
-use crate::ident::frf_uncertainty::{CSource, HeldStiffness, Joint};
+use crate::ident::frf_uncertainty::{CSource, HeldStiffness, Joint, JOINT_C, ROLL_KEYS};
 use crate::io::fitfile::FitFile;
 use crate::model::single_track::{Model, Params};
 use crate::model::single_track_roll::{RollModel, RollParams};
@@ -238,15 +238,12 @@ impl CaseModels {
     /// model or a joint.
     pub fn drawn_roll(&self, z: &[f64]) -> Option<RollModel> {
         let (m, j) = (self.roll.as_ref()?, self.roll_joint.as_ref()?);
-        let names = [
-            "c1_n_per_rad",
-            "c2_n_per_rad",
-            "izz_kgm2",
-            "k_n_per_m",
-            "k_phi_nm_per_rad",
-            "d_phi_nms_per_rad",
-            "e1_n_per_rad",
-        ];
+        // The fit file's keys, as the roll fit names them: C1, C2, then Izz, k, K_φ, D_φ, e1.
+        let names: Vec<&str> = JOINT_C
+            .iter()
+            .copied()
+            .chain(ROLL_KEYS.iter().map(|(_, key)| *key))
+            .collect();
         let mut x = [
             m.p.c1,
             m.p.c2,
