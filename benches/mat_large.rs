@@ -9,6 +9,10 @@
 //!   resident memory, the latter from `wait4`'s rusage of that child alone (its maximum RSS,
 //!   what `/usr/bin/time -v` reports), against 3 s and 1.2× the channels' bytes;
 //! - `vdyn inspect --headers-only` the same way, against 50 MB;
+//! - `vdyn inspect` of the file named for the bundled `unloaded` case, in a data folder with
+//!   the bundled vehicle.toml, whose `[sensors]` table has the record corrected to the CG
+//!   (delays, lever arm, roll from the gradient, road frame, slip sensor) before it is
+//!   summarised, against 3 s and 1.3× (the issue's budget for a corrected record);
 //! - the reader in this process on one thread (`vdyn_mat::read_path`): inflate and decode
 //!   throughput in MB of channel data per second, against 200 MB/s.
 //!
@@ -84,6 +88,19 @@ fn process_rows(bin: &Path, path: &Path, format: &str, channels_mb: f64) {
     );
 }
 
+/// `vdyn inspect` of a file whose name names a case of the data folder's vehicle.toml, which
+/// has `[sensors]`: the record is corrected to the CG before it is summarised.
+fn corrected_row(bin: &Path, data: &Path, path: &Path, format: &str, channels_mb: f64) {
+    let (d, p) = (data.to_str().unwrap(), path.to_str().unwrap());
+    let (s, c, code, rss) = process_rss(bin, &["inspect", "--data-dir", d, p]);
+    let ratio = rss / channels_mb;
+    println!(
+        "| `vdyn inspect` of the `{format}` file with the bundled `[sensors]` (named for case `unloaded`: corrected to the CG) \
+         | {c:.2} s CPU ({s:.2} s wall), peak {rss:.0} MB = {ratio:.2}× the channels | 3 s, 1.3× | process, once (exit {code:?}); as above | {} |",
+        verdict(c <= 3.0 && ratio <= 1.3 && code == Some(0))
+    );
+}
+
 /// The reader on this thread, inflate and decode only: run after every process row, as it
 /// makes this process large (see `process_rss`).
 fn read_row(path: &Path, format: &str, channels_mb: f64) {
@@ -134,7 +151,23 @@ fn main() {
     for (path, format) in &files {
         process_rows(&bin, path, format, channels_mb);
     }
+    // The same files with the bundled [sensors]: moved (not copied) into a data folder.
+    let data = tmp.join("with_sensors");
+    std::fs::create_dir_all(&data).unwrap();
+    for f in ["vehicle.toml", "halfcar.toml", "brush.toml"] {
+        std::fs::copy(root.join("data").join(f), data.join(f)).unwrap();
+    }
+    let mut moved = Vec::new();
     for (path, format) in &files {
+        let to = data.join(format!(
+            "steady_state_large{}_unloaded.mat",
+            format.replace(['-', '.'], "_")
+        ));
+        std::fs::rename(path, &to).unwrap();
+        corrected_row(&bin, &data, &to, format, channels_mb);
+        moved.push((to, *format));
+    }
+    for (path, format) in &moved {
         read_row(path, format, channels_mb);
     }
     std::fs::remove_dir_all(&tmp).unwrap();

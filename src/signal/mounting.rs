@@ -139,19 +139,38 @@ pub fn kept(n: usize, dt: f64, delays: &[f64]) -> (usize, usize) {
 
 /// x read at t_k + d for k in `first..end` (linear interpolation; see the module doc).
 pub fn shift(x: &[f64], d: f64, dt: f64, first: usize, end: usize) -> Vec<f64> {
+    let mut y = x.to_vec();
+    shift_in_place(&mut y, d, dt, first, end);
+    y
+}
+
+/// [`shift`] written over `x` itself, which keeps `end - first` samples: sample k − first
+/// is written from samples i ≥ k − first, not yet overwritten, whenever the kept range
+/// holds (i − (k − first) = ⌊first + d/dt⌋ for every k); otherwise through a copy.
+fn shift_in_place(x: &mut Vec<f64>, d: f64, dt: f64, first: usize, end: usize) {
     let s = d / dt;
-    (first..end)
-        .map(|k| {
-            let pos = k as f64 + s;
-            let i = (pos + 1e-9).floor().max(0.0) as usize;
-            let f = pos - i as f64;
-            if f.abs() < 1e-9 || i + 1 >= x.len() {
-                x[i.min(x.len() - 1)]
-            } else {
-                x[i] + (x[i + 1] - x[i]) * f
-            }
-        })
-        .collect()
+    let index = |k: usize| {
+        let pos = k as f64 + s;
+        let i = (pos + 1e-9).floor().max(0.0) as usize;
+        (i, pos - i as f64)
+    };
+    let read = |x: &[f64], k: usize| {
+        let (i, f) = index(k);
+        if f.abs() < 1e-9 || i + 1 >= x.len() {
+            x[i.min(x.len() - 1)]
+        } else {
+            x[i] + (x[i + 1] - x[i]) * f
+        }
+    };
+    if (first as f64 + s + 1e-9).floor() < 0.0 {
+        let y: Vec<f64> = (first..end).map(|k| read(x, k)).collect();
+        *x = y;
+        return;
+    }
+    for k in first..end {
+        x[k - first] = read(x, k);
+    }
+    x.truncate(end - first);
 }
 
 /// dx/dt of `x` sampled at `fs` [Hz] by the least-squares slope of the module doc.
@@ -162,22 +181,31 @@ pub fn derivative(x: &[f64], fs: f64) -> Vec<f64> {
 /// Sample `k` of [`derivative`], computed alone (for a pass that does not store the
 /// derivative).
 pub fn derivative_at(x: &[f64], fs: f64, k: usize) -> f64 {
-    let n = x.len();
-    let m = ((SLOPE_HALF_WINDOW_S * fs).round() as usize).max(1);
+    line_at(x.len(), |j| x[j], fs, k)
+}
+
+/// [`derivative_at`] of the record x_j = `x(j)`, j < `n`.
+fn line_at(n: usize, x: impl Fn(usize) -> f64, fs: f64, k: usize) -> f64 {
+    let m = line_half_width(fs);
     let w = m.min(k).min(n - 1 - k);
     if w == 0 {
         return match (k, n) {
             (_, 0 | 1) => 0.0,
-            (0, _) => (x[1] - x[0]) * fs,
-            _ => (x[k] - x[k - 1]) * fs,
+            (0, _) => (x(1) - x(0)) * fs,
+            _ => (x(k) - x(k - 1)) * fs,
         };
     }
     let (mut num, mut den) = (0.0, 0.0);
     for j in 1..=w {
-        num += j as f64 * (x[k + j] - x[k - j]);
+        num += j as f64 * (x(k + j) - x(k - j));
         den += 2.0 * (j * j) as f64;
     }
     num / den * fs
+}
+
+/// M of [`derivative`] at `fs` [Hz].
+fn line_half_width(fs: f64) -> usize {
+    ((SLOPE_HALF_WINDOW_S * fs).round() as usize).max(1)
 }
 
 /// dx/dt of `x` sampled at `fs` [Hz] by the least-squares cubic of the module doc: the
@@ -189,107 +217,175 @@ pub fn derivative_cubic(x: &[f64], fs: f64) -> Vec<f64> {
 
 /// [`derivative_cubic`] over a window of half-width `half_window_s` [s].
 pub fn derivative_cubic_over(x: &[f64], fs: f64, half_window_s: f64) -> Vec<f64> {
-    let n = x.len();
-    let m = ((half_window_s * fs).round() as usize).max(2);
-    if n < 2 * m + 1 {
-        return derivative(x, fs);
+    let s = Slope::new(x.len(), fs, half_window_s);
+    (0..x.len()).map(|k| s.at(x, k)).collect()
+}
+
+/// The derivative of [`derivative_cubic_over`] for a record of a given length, one sample at
+/// a time (so that a pass over a long record need not store it).
+struct Slope {
+    fs: f64,
+    /// The cubic's c_j f_s, j = 1..M; `None` for a record shorter than 2M + 1 samples, which
+    /// takes [`derivative`].
+    c: Option<Vec<f64>>,
+}
+
+impl Slope {
+    fn new(n: usize, fs: f64, half_window_s: f64) -> Self {
+        let m = ((half_window_s * fs).round() as usize).max(2);
+        if n < 2 * m + 1 {
+            return Slope { fs, c: None };
+        }
+        let (mut s2, mut s4, mut s6) = (0.0, 0.0, 0.0);
+        for j in 1..=m {
+            let j = j as f64;
+            s2 += 2.0 * j * j;
+            s4 += 2.0 * j.powi(4);
+            s6 += 2.0 * j.powi(6);
+        }
+        let det = s2 * s6 - s4 * s4;
+        let c = (1..=m)
+            .map(|j| (s6 * j as f64 - s4 * (j as f64).powi(3)) / det * fs)
+            .collect();
+        Slope { fs, c: Some(c) }
     }
-    let (mut s2, mut s4, mut s6) = (0.0, 0.0, 0.0);
-    for j in 1..=m {
-        let j = j as f64;
-        s2 += 2.0 * j * j;
-        s4 += 2.0 * j.powi(4);
-        s6 += 2.0 * j.powi(6);
+
+    /// The derivative at sample `k` of `x`.
+    fn at(&self, x: &[f64], k: usize) -> f64 {
+        self.at_fn(x.len(), |j| x[j], k)
     }
-    let det = s2 * s6 - s4 * s4;
-    let c: Vec<f64> = (1..=m)
-        .map(|j| (s6 * j as f64 - s4 * (j as f64).powi(3)) / det * fs)
-        .collect();
-    (0..n)
-        .map(|k| {
-            let k = k.clamp(m, n - 1 - m);
-            c.iter()
-                .enumerate()
-                .map(|(i, cj)| cj * (x[k + i + 1] - x[k - i - 1]))
-                .sum()
-        })
-        .collect()
+
+    /// The derivative at sample `k` of the record x_j = `x(j)`, j < `n`.
+    fn at_fn(&self, n: usize, x: impl Fn(usize) -> f64, k: usize) -> f64 {
+        let Some(c) = &self.c else {
+            return line_at(n, x, self.fs, k);
+        };
+        let m = c.len();
+        let k = k.clamp(m, n - 1 - m);
+        c.iter()
+            .enumerate()
+            .map(|(i, cj)| cj * (x(k + i + 1) - x(k - i - 1)))
+            .sum()
+    }
+
+    /// How many samples behind k the derivative at k or after still reads, at most.
+    fn reach(&self) -> usize {
+        match &self.c {
+            Some(c) => 2 * c.len(),
+            None => line_half_width(self.fs),
+        }
+    }
 }
 
 /// Corrects `d` in place (module doc, steps 1-5) and says by how much.
+///
+/// One pass over the record, which stores no channel-long vector but p: a_y, r and β are
+/// overwritten sample by sample, r some [`Slope::reach`] samples late, as ṙ at the samples
+/// still to come reads the measured r; ṗ and ṙ are evaluated where they are used.
 pub fn correct(d: &mut HandlingData, m: &Mounting) -> Effects {
     let (first, end) = remove_delays(d, &m.delays);
     let body_fixed = m.imu.is_some_and(|(_, b)| b);
-    let (phi, roll) = match (&d.roll, m.roll_gradient) {
-        (Some(x), _) => (Some(x.clone()), RollSource::Channel),
-        (None, Some(k)) if body_fixed => {
-            let s = 1.0 + m.g * k;
-            (
-                Some(d.ay.iter().map(|a| k * a / s).collect()),
-                RollSource::Gradient(k),
-            )
-        }
+    // The quasi-static φ/a_s = K/(1 + g K) when the roll angle comes from a gradient.
+    let (gradient, roll) = match (&d.roll, m.roll_gradient) {
+        (Some(_), _) => (None, RollSource::Channel),
+        (None, Some(k)) if body_fixed => (Some((k, 1.0 + m.g * k)), RollSource::Gradient(k)),
         (None, _) if body_fixed => (None, RollSource::Unknown),
         _ => (None, RollSource::NotNeeded),
     };
     let n = d.ay.len();
-    let p = phi.as_ref().map_or(vec![0.0; n], |x| {
-        derivative_cubic_over(x, d.fs, ROLL_HALF_WINDOW_S)
+    let fs = d.fs;
+    let HandlingData {
+        ay,
+        r,
+        beta,
+        roll: roll_channel,
+        vx,
+        ..
+    } = d;
+    // φ at sample j, read from a_y before a_y is corrected at j.
+    let phi_at = |ay: &[f64], j: usize| -> Option<f64> {
+        match (roll_channel.as_deref(), gradient) {
+            (Some(x), _) => Some(x[j]),
+            (None, Some((k, s))) => Some(k * ay[j] / s),
+            _ => None,
+        }
+    };
+    let roll_slope = Slope::new(n, fs, ROLL_HALF_WINDOW_S);
+    let has_phi = roll_channel.is_some() || gradient.is_some();
+    let p: Option<Vec<f64>> = has_phi.then(|| {
+        (0..n)
+            .map(|k| roll_slope.at_fn(n, |j| phi_at(ay, j).unwrap_or(0.0), k))
+            .collect()
     });
-    let p_dot = derivative_cubic_over(&p, d.fs, ROLL_HALF_WINDOW_S);
-    let mut lever = vec![0.0; n];
-    let mut frame = vec![0.0; n];
-    if let Some((rho, _)) = m.imu {
-        let r_dot = derivative_cubic(&d.r, d.fs);
-        for k in 0..n {
-            let r = d.r[k];
-            lever[k] = -r_dot[k] * rho[0] + p_dot[k] * rho[2] + (r * r + p[k] * p[k]) * rho[1];
-            d.ay[k] += lever[k];
+    let r_slope = Slope::new(n, fs, CUBIC_HALF_WINDOW_S);
+    let lag = r_slope.reach() + 1;
+    let mut late_r: std::collections::VecDeque<(usize, f64)> = Default::default();
+    // At the largest corrected |a_y| (the last of equals): k, φ, lever, frame.
+    let mut at_peak: Option<(usize, f64, f64, f64)> = None;
+    let mut beta_peak: Option<(f64, f64, f64)> = None;
+    for k in 0..n {
+        while let Some(&(j, v)) = late_r.front() {
+            if j + lag > k {
+                break;
+            }
+            r[j] = v;
+            late_r.pop_front();
         }
-    }
-    if let (true, Some(phi)) = (body_fixed, &phi) {
-        for k in 0..n {
-            let (s, c) = phi[k].sin_cos();
-            let a = (d.ay[k] - m.g * s) / c;
-            frame[k] = a - d.ay[k];
-            d.ay[k] = a;
-            d.r[k] /= c;
+        let (pk, p_dot) = p
+            .as_ref()
+            .map_or((0.0, 0.0), |p| (p[k], roll_slope.at(p, k)));
+        let phi = phi_at(ay, k);
+        let mut lever = 0.0;
+        if let Some((rho, _)) = m.imu {
+            let rk = r[k];
+            let r_dot = r_slope.at(r, k);
+            lever = -r_dot * rho[0] + p_dot * rho[2] + (rk * rk + pk * pk) * rho[1];
+            ay[k] += lever;
         }
-    }
-    let mut beta = None;
-    if let (Some(rho), Some(b)) = (m.slip, d.beta.as_mut()) {
-        let mut best: Option<(f64, f64, f64)> = None;
-        for k in 0..n {
-            let (u, r) = (d.vx[k], d.r[k]);
+        let mut frame = 0.0;
+        let mut rk = r[k];
+        if let (true, Some(phi)) = (body_fixed, phi) {
+            let (s, c) = phi.sin_cos();
+            let a = (ay[k] - m.g * s) / c;
+            frame = a - ay[k];
+            ay[k] = a;
+            rk /= c;
+            late_r.push_back((k, rk));
+        }
+        if at_peak.is_none_or(|(j, ..)| ay[k].abs().total_cmp(&ay[j].abs()).is_ge()) {
+            at_peak = Some((k, phi.unwrap_or(0.0), lever, frame));
+        }
+        if let (Some(rho), Some(b)) = (m.slip, beta.as_mut()) {
+            let u = vx[k];
             if u < MIN_SPEED {
                 continue;
             }
-            let cos_phi = phi.as_ref().map_or(1.0, |x| x[k].cos());
-            let v = b[k].tan() * (u - r * rho[1]) / cos_phi - r * rho[0] + p[k] * rho[2];
+            let cos_phi = phi.map_or(1.0, f64::cos);
+            let v = b[k].tan() * (u - rk * rho[1]) / cos_phi - rk * rho[0] + pk * rho[2];
             let new = (v / u).atan();
-            if best.is_none_or(|(rb, _, _)| r.abs() > rb.abs()) {
-                best = Some((r, u, new - b[k]));
+            if beta_peak.is_none_or(|(rb, _, _)| rk.abs() > rb.abs()) {
+                beta_peak = Some((rk, u, new - b[k]));
             }
             b[k] = new;
         }
-        beta = best;
     }
-    let k = (0..n)
-        .max_by(|&i, &j| d.ay[i].abs().total_cmp(&d.ay[j].abs()))
-        .unwrap_or(0);
-    let at = |v: &[f64]| v.get(k).copied().unwrap_or(0.0);
+    for (j, v) in late_r {
+        r[j] = v;
+    }
+    let (k, phi, lever, frame) = at_peak.unwrap_or((0, 0.0, 0.0, 0.0));
     Effects {
         trimmed: (first, end),
         roll,
-        ay: at(&d.ay),
-        phi: phi.as_deref().map_or(0.0, at),
-        lever: at(&lever),
-        frame: at(&frame),
-        beta,
+        ay: ay.get(k).copied().unwrap_or(0.0),
+        phi,
+        lever,
+        frame,
+        beta: beta_peak,
     }
 }
 
-/// Step 1 on every channel of `d`; returns the samples dropped at the start and the end.
+/// Step 1 on every channel of `d`, in place; returns the samples dropped at the start and
+/// the end.
 fn remove_delays(d: &mut HandlingData, delays: &[f64; 6]) -> (usize, usize) {
     let n = d.t.len();
     if delays.iter().all(|x| *x == 0.0) || n == 0 {
@@ -297,7 +393,7 @@ fn remove_delays(d: &mut HandlingData, delays: &[f64; 6]) -> (usize, usize) {
     }
     let dt = 1.0 / d.fs;
     let (first, end) = kept(n, dt, delays);
-    let sh = |x: &mut Vec<f64>, delay: f64| *x = shift(x, delay, dt, first, end);
+    let sh = |x: &mut Vec<f64>, delay: f64| shift_in_place(x, delay, dt, first, end);
     sh(&mut d.delta_s, delays[0]);
     sh(&mut d.ay, delays[1]);
     sh(&mut d.r, delays[2]);
@@ -308,9 +404,11 @@ fn remove_delays(d: &mut HandlingData, delays: &[f64; 6]) -> (usize, usize) {
         sh(x, delays[4]);
     }
     sh(&mut d.vx, delays[5]);
-    d.t = d.t[first..end].to_vec();
+    d.t.truncate(end);
+    d.t.drain(..first);
     if let Some(x) = d.run.as_mut() {
-        *x = x[first..end].to_vec();
+        x.truncate(end);
+        x.drain(..first);
     }
     (first, n - end)
 }
@@ -318,6 +416,156 @@ fn remove_delays(d: &mut HandlingData, delays: &[f64; 6]) -> (usize, usize) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The corrections written as whole-record vectors, one step after another, as the
+    /// module doc states them: the reference the one-pass [`correct`] must reproduce.
+    fn correct_by_vectors(d: &mut HandlingData, m: &Mounting) -> Effects {
+        let n0 = d.t.len();
+        let (first, end) = if m.delays.iter().all(|x| *x == 0.0) {
+            (0, n0)
+        } else {
+            kept(n0, 1.0 / d.fs, &m.delays)
+        };
+        let dt = 1.0 / d.fs;
+        if (first, end) != (0, n0) {
+            let sh = |x: &Vec<f64>, delay: f64| shift(x, delay, dt, first, end);
+            d.delta_s = sh(&d.delta_s, m.delays[0]);
+            d.ay = sh(&d.ay, m.delays[1]);
+            d.r = sh(&d.r, m.delays[2]);
+            d.beta = d.beta.as_ref().map(|b| sh(b, m.delays[3]));
+            d.roll = d.roll.as_ref().map(|x| sh(x, m.delays[4]));
+            d.vx = sh(&d.vx, m.delays[5]);
+            d.t = d.t[first..end].to_vec();
+        }
+        let body_fixed = m.imu.is_some_and(|(_, b)| b);
+        let (phi, roll) = match (&d.roll, m.roll_gradient) {
+            (Some(x), _) => (Some(x.clone()), RollSource::Channel),
+            (None, Some(k)) if body_fixed => {
+                let s = 1.0 + m.g * k;
+                let phi = d.ay.iter().map(|a| k * a / s).collect();
+                (Some(phi), RollSource::Gradient(k))
+            }
+            (None, _) if body_fixed => (None, RollSource::Unknown),
+            _ => (None, RollSource::NotNeeded),
+        };
+        let n = d.ay.len();
+        let p = phi.as_ref().map_or(vec![0.0; n], |x| {
+            derivative_cubic_over(x, d.fs, ROLL_HALF_WINDOW_S)
+        });
+        let p_dot = derivative_cubic_over(&p, d.fs, ROLL_HALF_WINDOW_S);
+        let (mut lever, mut frame) = (vec![0.0; n], vec![0.0; n]);
+        if let Some((rho, _)) = m.imu {
+            let r_dot = derivative_cubic(&d.r, d.fs);
+            for k in 0..n {
+                let r = d.r[k];
+                lever[k] = -r_dot[k] * rho[0] + p_dot[k] * rho[2] + (r * r + p[k] * p[k]) * rho[1];
+                d.ay[k] += lever[k];
+            }
+        }
+        if let (true, Some(phi)) = (body_fixed, &phi) {
+            for k in 0..n {
+                let (s, c) = phi[k].sin_cos();
+                let a = (d.ay[k] - m.g * s) / c;
+                frame[k] = a - d.ay[k];
+                d.ay[k] = a;
+                d.r[k] /= c;
+            }
+        }
+        let mut beta = None;
+        if let (Some(rho), Some(b)) = (m.slip, d.beta.as_mut()) {
+            for k in 0..n {
+                let (u, r) = (d.vx[k], d.r[k]);
+                if u < MIN_SPEED {
+                    continue;
+                }
+                let cos_phi = phi.as_ref().map_or(1.0, |x| x[k].cos());
+                let v = b[k].tan() * (u - r * rho[1]) / cos_phi - r * rho[0] + p[k] * rho[2];
+                let new = (v / u).atan();
+                if beta.is_none_or(|(rb, _, _): (f64, f64, f64)| r.abs() > rb.abs()) {
+                    beta = Some((r, u, new - b[k]));
+                }
+                b[k] = new;
+            }
+        }
+        let k = (0..n)
+            .max_by(|&i, &j| d.ay[i].abs().total_cmp(&d.ay[j].abs()))
+            .unwrap_or(0);
+        let at = |v: &[f64]| v.get(k).copied().unwrap_or(0.0);
+        Effects {
+            trimmed: (first, n0 - end),
+            roll,
+            ay: at(&d.ay),
+            phi: phi.as_deref().map_or(0.0, at),
+            lever: at(&lever),
+            frame: at(&frame),
+            beta,
+        }
+    }
+
+    /// A random-steer-like record of `n` samples at 100 Hz with every channel.
+    fn record(n: usize) -> HandlingData {
+        let t: Vec<f64> = (0..n).map(|k| k as f64 / 100.0).collect();
+        let wave = |a: f64, f: f64, ph: f64| -> Vec<f64> {
+            t.iter()
+                .map(|t| a * ((f * t + ph).sin() + 0.3 * (2.7 * f * t).cos()))
+                .collect()
+        };
+        HandlingData {
+            path: "x.mat".into(),
+            vx: t.iter().map(|t| 20.0 + 0.3 * t.sin()).collect(),
+            ay: wave(4.0, 3.1, 0.2),
+            r: wave(0.2, 3.0, 0.5),
+            delta_s: wave(0.5, 2.9, 0.0),
+            beta: Some(wave(0.01, 3.3, 0.9)),
+            run: Some(t.iter().map(|t| (t * 0.5).floor()).collect()),
+            roll: Some(wave(0.02, 3.05, 0.4)),
+            fs: 100.0,
+            t,
+        }
+    }
+
+    #[test]
+    fn the_one_pass_correction_equals_the_step_by_step_vectors_bit_for_bit() {
+        let imu = ([0.25, -0.05, -0.2], true);
+        let cases = [
+            (Some(imu), true, [0.02, 0.0, 0.0, -0.015, 0.01, 0.0]),
+            (Some(imu), false, [0.0; 6]),
+            (
+                Some(([0.25, 0.0, -0.2], false)),
+                true,
+                [0.0, 0.005, 0.0, 0.0, 0.0, 0.0],
+            ),
+            (None, true, [0.0; 6]),
+        ];
+        for n in [0, 1, 9, 14, 15, 16, 40, 700] {
+            for (imu, channel, delays) in cases {
+                for gradient in [None, Some(0.004)] {
+                    let m = Mounting {
+                        imu,
+                        slip: Some([1.8, 0.0, -0.3]),
+                        delays,
+                        roll_gradient: gradient,
+                        g: 9.81,
+                    };
+                    let mut a = record(n);
+                    if !channel {
+                        a.roll = None;
+                    }
+                    let mut b = a.clone();
+                    let ea = correct(&mut a, &m);
+                    let eb = correct_by_vectors(&mut b, &m);
+                    let what = format!("n {n}, imu {imu:?}, roll {channel}, K {gradient:?}");
+                    assert_eq!(ea, eb, "{what}");
+                    for (x, y) in [(&a.ay, &b.ay), (&a.r, &b.r), (&a.t, &b.t), (&a.vx, &b.vx)] {
+                        assert_eq!(x, y, "{what}");
+                    }
+                    assert_eq!(a.beta, b.beta, "{what}");
+                    assert_eq!(a.delta_s, b.delta_s, "{what}");
+                    assert_eq!(a.roll, b.roll, "{what}");
+                }
+            }
+        }
+    }
 
     #[test]
     fn kept_samples_and_shift_read_each_channel_at_t_plus_its_delay() {
