@@ -328,3 +328,27 @@ fn a_case_is_closer_to_neutral_only_beyond_the_changes_interval() {
     assert!(ch.eta_change_half_width_deg_per_g > 0.0);
     assert_eq!(ch.closer_to_neutral, None);
 }
+
+#[test]
+fn a_long_record_draws_at_most_the_stated_number_of_raw_samples_and_a_short_one_every_tenth() {
+    use vdyn::study::cornering_series::{steady_state, MAX_SAMPLE_POINTS};
+    let v = case();
+    let p = params(&v);
+    for (per_run, thinned) in [(50, false), (20_000, true)] {
+        let d = linear_record(&p, &AYS, per_run, 0.0, [0.0, 0.0], 1);
+        let r = fit(&d, &v, Options::default()).unwrap();
+        let in_runs = d.run.as_ref().unwrap().iter().filter(|x| **x > 0.5).count();
+        for beta in [false, true] {
+            let s = steady_state(&r, &d, v.steering_ratio, beta);
+            let n = s.samples.x.len();
+            assert_eq!(n, in_runs.div_ceil(s.stride), "{per_run} per run");
+            assert!(n <= MAX_SAMPLE_POINTS, "{n} points drawn");
+            assert_eq!(
+                s.stride == 10,
+                !thinned,
+                "stride {} for {in_runs}",
+                s.stride
+            );
+        }
+    }
+}

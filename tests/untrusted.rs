@@ -224,3 +224,25 @@ fn ten_thousand_variables_are_listed_and_a_handling_file_among_them_validates() 
     assert!(j["handling"].is_null());
     assert_eq!(j["variables"][9999]["size_text"], "1x1");
 }
+
+#[test]
+fn the_input_hash_of_a_fit_file_is_read_in_blocks_and_equals_the_hash_of_the_whole_file() {
+    use sha2::{Digest, Sha256};
+    let d = tempfile::tempdir().unwrap();
+    // Not a whole number of the 64 KiB blocks, and more than one of them.
+    let bytes: Vec<u8> = (0..200_003u32).map(|i| (i * 7919 % 251) as u8).collect();
+    let p = d.path().join("steady_state_circular_x.mat");
+    std::fs::write(&p, &bytes).unwrap();
+    let whole = format!("{:x}", Sha256::digest(&bytes));
+    assert_eq!(vdyn::io::fitfile::sha256(&p).unwrap(), whole);
+    for f in [
+        "steady_state_circular_unloaded.mat",
+        "pseudo_random_loaded.mat",
+    ] {
+        let q = data_dir().join(f);
+        let whole = format!("{:x}", Sha256::digest(std::fs::read(&q).unwrap()));
+        assert_eq!(vdyn::io::fitfile::sha256(&q).unwrap(), whole, "{f}");
+    }
+    let e = vdyn::io::fitfile::sha256(d.path()).unwrap_err().to_string();
+    assert!(e.contains("not a regular file"), "{e}");
+}

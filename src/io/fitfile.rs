@@ -843,10 +843,9 @@ impl FitFile {
     }
 }
 
-/// SHA-256 of a file, hex.
+/// SHA-256 of a file, hex, read in blocks ([`crate::io::mat::sha256_hex`]).
 pub fn sha256(path: &Path) -> Result<String> {
-    let bytes = crate::io::mat::read_bytes(path)?;
-    Ok(format!("{:x}", Sha256::digest(&bytes)))
+    crate::io::mat::sha256_hex(path)
 }
 
 /// The lock of a fit file's read-modify-write ([`crate::io::lock`]): `<case>.toml.lock`

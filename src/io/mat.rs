@@ -132,6 +132,37 @@ pub fn read_bytes(path: &Path) -> Result<Vec<u8>> {
     })
 }
 
+/// The SHA-256 of a file's bytes as lowercase hex, read in blocks of 64 KiB (the file is never
+/// held whole: the hash of a 190 MB record used to add its 190 MB to `vdyn fit`'s peak), with
+/// the checks of [`read_bytes`]: a regular file, no larger than the input limit.
+pub fn sha256_hex(path: &Path) -> Result<String> {
+    use sha2::{Digest, Sha256};
+    use std::io::Read;
+    let limit = limits().max_input_bytes;
+    let mut f = open(path)?.take(limit.saturating_add(1));
+    let mut hash = Sha256::new();
+    let mut buf = vec![0u8; 1 << 16];
+    let mut total = 0u64;
+    loop {
+        let n = match f.read(&mut buf) {
+            Ok(0) => break,
+            Ok(n) => n,
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+            Err(source) => return Err(error(path, vdyn_mat::Error::Io { source })),
+        };
+        total += n as u64;
+        hash.update(&buf[..n]);
+    }
+    if total > limit {
+        let e = vdyn_mat::Error::FileTooLarge {
+            bytes: total,
+            limit,
+        };
+        return Err(error(path, e));
+    }
+    Ok(format!("{:x}", hash.finalize()))
+}
+
 /// Lists the variables of a MAT file from their headers (`path` only names them in
 /// errors).
 pub fn scan(path: &Path, bytes: &[u8]) -> Result<Vec<VarInfo>> {

@@ -52,7 +52,7 @@ pub fn steady_state(st: &CorneringStudy, beta: bool, num: &str) -> Figure {
     let mut p = Panel::new("lateral acceleration |a_y| [m/s²]", unit);
     p.legend_left = !beta;
     p.add(Series::new(
-        "samples (every 10th)",
+        &format!("samples (1 in {})", s.stride),
         s.samples.x.clone(),
         s.samples.y.clone(),
         Style::Faint,

@@ -50,8 +50,12 @@ pub struct RunMeans {
 /// Figure 2c.1 (δ_s) or 2c.2 (β) against |a_y|.
 #[derive(Clone, Debug, Default)]
 pub struct SteadyStateSeries {
-    /// Every 10th sample inside a run: |a_y| [m/s²], value × sign of r [deg].
+    /// Every [`SteadyStateSeries::stride`]-th sample inside a run: |a_y| [m/s²], value × sign
+    /// of r [deg].
     pub samples: Xy,
+    /// One sample in this many is drawn: 10, or more where a long record would put more than
+    /// [`MAX_SAMPLE_POINTS`] points into the figure.
+    pub stride: usize,
     /// Left-turn run means.
     pub left: RunMeans,
     /// Right-turn run means.
@@ -156,6 +160,10 @@ fn model_line(res: &CorneringResult, f: &Formulation, is: f64, beta: bool, dir: 
     Xy { x, y }
 }
 
+/// At most this many raw samples are drawn in a steady-state figure: a 5-million-sample
+/// record thinned to every 10th would put 467 000 points, 44 MB of SVG, into each figure.
+pub const MAX_SAMPLE_POINTS: usize = 5000;
+
 /// Figure 2c.1's (`beta` false) or 2c.2's series.
 pub fn steady_state(
     res: &CorneringResult,
@@ -169,10 +177,10 @@ pub fn steady_state(
     } else {
         &d.delta_s
     };
-    let idx: Vec<usize> = (0..d.len())
-        .filter(|&i| run.get(i).is_some_and(|r| *r > 0.5))
-        .step_by(10)
-        .collect();
+    let in_run = |i: &usize| run.get(*i).is_some_and(|r| *r > 0.5);
+    let m = (0..d.len()).filter(in_run).count();
+    let stride = m.div_ceil(MAX_SAMPLE_POINTS).max(10);
+    let idx: Vec<usize> = (0..d.len()).filter(in_run).step_by(stride).collect();
     let sgn = |i: usize| if d.r[i] >= 0.0 { 1.0 } else { -1.0 };
     let means = |dir: f64| {
         let rs: Vec<_> = res.runs.iter().filter(|r| r.direction() == dir).collect();
@@ -193,6 +201,7 @@ pub fn steady_state(
             x: idx.iter().map(|&i| d.ay[i].abs()).collect(),
             y: idx.iter().map(|&i| deg(raw[i]) * sgn(i)).collect(),
         },
+        stride,
         left: means(1.0),
         right: means(-1.0),
         free: model_line(res, &res.free, is, beta, 1.0),

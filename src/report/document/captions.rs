@@ -64,8 +64,8 @@ const READINGS: [(&str, &str); 27] = [
     ),
     (
         "fig_2c_steer_",
-        "Steering-wheel angle against |a_y|, right turns mirrored onto left ones: every 10th sample \
-        (faint), the run means with ±1σ bars and the two fitted linear models; the marked band is \
+        "Steering-wheel angle against |a_y|, right turns mirrored onto left ones: the samples \
+        inside the runs (faint; one in ten, or fewer for a long record, as the legend says), the run means with ±1σ bars and the two fitted linear models; the marked band is \
         the fit range. Within the band the slope is the understeer gradient times the steering \
         ratio; where the means leave the lines beyond it, the tyres have left their linear range.",
     ),
