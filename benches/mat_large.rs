@@ -12,7 +12,9 @@
 //! - `vdyn inspect` of the file named for the bundled `unloaded` case, in a data folder with
 //!   the bundled vehicle.toml, whose `[sensors]` table has the record corrected to the CG
 //!   (delays, lever arm, roll from the gradient, road frame, slip sensor) before it is
-//!   summarised, against 3 s and 1.3× (the issue's budget for a corrected record);
+//!   summarised, against 3 s and 1.3× the channels' bytes;
+//! - `vdyn fit cornering` of the `-v7` file there (named as the steady-state test), figures
+//!   and fit file written, against 5 s and 1.3×;
 //! - the reader in this process on one thread (`vdyn_mat::read_path`): inflate and decode
 //!   throughput in MB of channel data per second, against 200 MB/s.
 //!
@@ -101,6 +103,31 @@ fn corrected_row(bin: &Path, data: &Path, path: &Path, format: &str, channels_mb
     );
 }
 
+/// `vdyn fit cornering --case unloaded` on the `-v7` file with the bundled `[sensors]`: read,
+/// corrected, fitted, the figures drawn and the fit file written.
+fn fit_row(bin: &Path, data: &Path, tmp: &Path, channels_mb: f64) {
+    let (fits, res) = (tmp.join("fits"), tmp.join("results"));
+    let args = [
+        "--data-dir",
+        data.to_str().unwrap(),
+        "--fits-dir",
+        fits.to_str().unwrap(),
+        "--results-dir",
+        res.to_str().unwrap(),
+        "fit",
+        "cornering",
+        "--case",
+        "unloaded",
+    ];
+    let (s, c, code, rss) = process_rss(bin, &args);
+    let ratio = rss / channels_mb;
+    println!(
+        "| `vdyn fit cornering --case unloaded` on the `-v7` file with the bundled `[sensors]` (figures and fit file written) \
+         | {c:.2} s CPU ({s:.2} s wall), peak {rss:.0} MB = {ratio:.2}× the channels | 5 s, 1.3× | process, once (exit {code:?}); as above | {} |",
+        verdict(c <= 5.0 && ratio <= 1.3 && code == Some(0))
+    );
+}
+
 /// The reader on this thread, inflate and decode only: run after every process row, as it
 /// makes this process large (see `process_rss`).
 fn read_row(path: &Path, format: &str, channels_mb: f64) {
@@ -159,14 +186,17 @@ fn main() {
     }
     let mut moved = Vec::new();
     for (path, format) in &files {
-        let to = data.join(format!(
-            "steady_state_large{}_unloaded.mat",
-            format.replace(['-', '.'], "_")
-        ));
+        // The -v7 file under the steady-state test's own name, so that `fit cornering` reads it.
+        let to = if *format == "-v7" {
+            data.join("steady_state_circular_unloaded.mat")
+        } else {
+            data.join("steady_state_large_v7_3_unloaded.mat")
+        };
         std::fs::rename(path, &to).unwrap();
         corrected_row(&bin, &data, &to, format, channels_mb);
         moved.push((to, *format));
     }
+    fit_row(&bin, &data, &tmp, channels_mb);
     for (path, format) in &moved {
         read_row(path, format, channels_mb);
     }
