@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Opens results/index.html in headless Chromium and fails if a figure renders with zero
-# size, the page requests any other file, or a script error occurred; saves a screenshot.
+# size, a table is wider than the page's column (the page's check writes wide=...), the page
+# requests any other file, or a script error occurred; saves a screenshot. The window is
+# 1280 px wide, so the page's column has its full 1000 px.
 # The page's sort check runs only when asked (#vdyn-check); a plain load, as a reader opens
 # the page, must leave the sortable table's rows in the order the file wrote them.
 # Usage: tests/browser_check.sh [DIR]
@@ -14,7 +16,7 @@ profile="$(mktemp -d)"
 trap 'rm -rf "$profile"' EXIT
 flags=(--headless --no-sandbox --disable-gpu --no-first-run --disable-background-networking
   --disable-component-update --disable-sync --disable-quic --user-data-dir="$profile"
-  --virtual-time-budget=10000)
+  --virtual-time-budget=10000 --window-size=1280,2400)
 dom="$("$browser" "${flags[@]}" --dump-dom "file://$page#vdyn-check" 2>"$profile/stderr.log" || true)"
 check="$(printf '%s' "$dom" | grep -o 'VDYN-CHECK-[A-Z]* figures=[0-9]* [^<]*' || true)"
 echo "browser check: ${check:-no verdict}"
@@ -22,15 +24,20 @@ echo "browser check: ${check:-no verdict}"
 if grep -q 'CONSOLE.*\(Uncaught\|Error\)' "$profile/stderr.log"; then
   echo "console errors:"; grep 'CONSOLE' "$profile/stderr.log"; exit 1
 fi
-# First cell of each row of the sortable table, one a line.
-rows() { perl -0777 -ne 'if (/<table class="sortable">(.*?)<\/table>/s) { my $t = $1; while ($t =~ /<tr><td>(.*?)<\/td>/gs) { (my $c = $1) =~ s/<[^>]*>//g; print "$c\n" } }'; }
+# First cell of each row of each sortable table, one a line; a line "|" ends a table.
+rows() { perl -0777 -ne 'while (/<table class="sortable">(.*?)<\/table>/gs) { my $t = $1; while ($t =~ /<tr><td[^>]*>(.*?)<\/td>/gs) { (my $c = $1) =~ s/<[^>]*>//g; print "$c\n" } print "|\n" }'; }
 plain="$("$browser" "${flags[@]}" --dump-dom "file://$page" 2>/dev/null || true)"
 written="$(rows <"$page")"
 shown="$(printf '%s' "$plain" | rows)"
 if [[ "$written" != "$shown" ]]; then
   echo "browser check: a plain load reorders the sortable table: written [${written//$'\n'/ }], shown [${shown//$'\n'/ }]"; exit 1
 fi
-echo "browser check: sortable table as written after load: ${shown//$'\n'/ }"
-"$browser" "${flags[@]}" --window-size=1280,2400 --screenshot="$dir/screenshot.png" "file://$page" >/dev/null 2>&1 || true
+# Every sortable table lists the cases in one order, the file's (vehicle.toml's).
+same_order() { perl -ne 'chomp; if ($_ eq "|") { push @t, join(" ", @r); @r = () } else { push @r, $_ } END { my %u = map { $_ => 1 } @t; exit(keys(%u) <= 1 ? 0 : 1) }'; }
+if ! printf '%s\n' "$written" | same_order; then
+  echo "browser check: the sortable tables list the cases in different orders: ${written//$'\n'/ }"; exit 1
+fi
+echo "browser check: sortable tables as written after load: ${shown//$'\n'/ }"
+"$browser" "${flags[@]}" --screenshot="$dir/screenshot.png" "file://$page" >/dev/null 2>&1 || true
 [[ "$check" == VDYN-CHECK-OK* ]] || exit 1
 echo "browser check passed; screenshot $dir/screenshot.png"

@@ -283,7 +283,33 @@ fn report_has_every_item_is_up_to_date_and_passes_the_browser_check() {
         md.contains("are synthetic"),
         "bundled data declare themselves synthetic"
     );
-    // Browser check: required in CI (which installs Chromium), skipped with a note elsewhere.
+    let Some(text) = browser_check(&res) else {
+        return;
+    };
+    // The screenshot (with the rendered equations) stays as the test's artefact.
+    assert!(res.join("screenshot.png").exists());
+    assert!(text.contains("zero-size= "), "{text}");
+    // Every table fits the page's column, and both side-by-side tables list the cases in
+    // the order of vehicle.toml.
+    assert!(text.contains(" wide= "), "{text}");
+    let vt: toml::Table =
+        toml::from_str(&std::fs::read_to_string(data_dir().join("vehicle.toml")).unwrap()).unwrap();
+    let order: Vec<&str> = vt["cases"]
+        .as_table()
+        .unwrap()
+        .keys()
+        .map(|k| k.as_str())
+        .collect();
+    let order = format!("{} |", order.join(" "));
+    assert!(
+        text.contains(&format!("as written after load: {order} {order}\n")),
+        "{text}"
+    );
+}
+
+/// Runs tests/browser_check.sh on a results folder and returns what it printed; None (with
+/// a note) where Chromium is not installed, outside CI (which installs it).
+fn browser_check(res: &Path) -> Option<String> {
     let chromium = ["chromium", "chromium-browser"].iter().any(|b| {
         std::process::Command::new("sh")
             .arg("-c")
@@ -294,12 +320,12 @@ fn report_has_every_item_is_up_to_date_and_passes_the_browser_check() {
     });
     if !chromium && std::env::var("CI").is_err() {
         eprintln!("browser check skipped: chromium not installed (CI installs it)");
-        return;
+        return None;
     }
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/browser_check.sh");
     let out = std::process::Command::new("bash")
         .arg(script)
-        .arg(&res)
+        .arg(res)
         .output()
         .unwrap();
     assert!(
@@ -308,10 +334,57 @@ fn report_has_every_item_is_up_to_date_and_passes_the_browser_check() {
         String::from_utf8_lossy(&out.stdout),
         String::from_utf8_lossy(&out.stderr)
     );
-    // The screenshot (with the rendered equations) stays as the test's artefact.
-    assert!(res.join("screenshot.png").exists());
-    let text = String::from_utf8_lossy(&out.stdout);
-    assert!(text.contains("zero-size= "), "{text}");
+    Some(String::from_utf8_lossy(&out.stdout).into_owned())
+}
+
+#[test]
+fn a_campaign_report_s_tables_fit_the_page_in_the_order_of_vehicle_toml() {
+    // Five cases of another car (vdyn synth --campaign 5): the side-by-side tables grow in
+    // rows, not in width, and keep the campaign's order c01 … c05 after the page's sort check.
+    let w = tempfile::tempdir().unwrap();
+    let camp = w.path().join("camp");
+    let (src, res) = (vehicle_fixture("other_car"), w.path().join("results"));
+    let (camp_s, res_s) = (camp.to_str().unwrap(), res.to_str().unwrap());
+    let r = vdyn(
+        w.path(),
+        &[
+            "--data-dir",
+            src.to_str().unwrap(),
+            "synth",
+            "--campaign",
+            "5",
+            "--out",
+            camp_s,
+        ],
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let fits = w.path().join("fits");
+    let r = vdyn(
+        w.path(),
+        &[
+            "--data-dir",
+            camp_s,
+            "--fits-dir",
+            fits.to_str().unwrap(),
+            "--results-dir",
+            res_s,
+            "report",
+            "--quiet",
+        ],
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let Some(text) = browser_check(&res) else {
+        return;
+    };
+    assert!(
+        text.contains(" wide= ") && text.contains(" sorted=ok "),
+        "{text}"
+    );
+    let order = "c01 c02 c03 c04 c05 |";
+    assert!(
+        text.contains(&format!("as written after load: {order} {order}\n")),
+        "{text}"
+    );
 }
 
 fn numbers(v: &Value, out: &mut Vec<f64>) {

@@ -34,6 +34,48 @@ fn esc(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
+/// A sortable table's header cell: the name, and its unit ("C1 [kN/rad]": "[kN/rad]") on a
+/// line of its own, so a column is as narrow as its numbers allow.
+fn head_cell(x: &str) -> String {
+    match x.rfind(" [") {
+        Some(i) if x.ends_with(']') => format!(
+            "{}<br><span class=\"unit\">{}</span>",
+            esc(&x[..i]),
+            esc(&x[i + 1..])
+        ),
+        _ => esc(x),
+    }
+}
+
+/// Whether a sortable table's cell is a phrase ("characteristic 169 [166, 173]"), which may
+/// wrap; a number with its interval, or one word, stays on one line (page.css).
+fn words(x: &str) -> bool {
+    x.contains(' ')
+        && x.split(' ')
+            .next()
+            .is_some_and(|w| w.chars().any(char::is_alphabetic))
+}
+
+/// An escaped phrase with the spaces inside its intervals ("[166.0, 172.8]") non-breaking,
+/// so a phrase wraps between its words, never inside an interval.
+fn whole_intervals(x: &str) -> String {
+    let mut depth = 0usize;
+    let mut out = String::with_capacity(x.len());
+    for c in x.chars() {
+        match c {
+            '[' => depth += 1,
+            ']' => depth = depth.saturating_sub(1),
+            _ => {}
+        }
+        if c == ' ' && depth > 0 {
+            out.push_str("&nbsp;");
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
 /// The page's style sheet, one group of rules per line in the file; the page inlines it as
 /// one line ([`style`]).
 const STYLE: &str = include_str!("../page.css");
@@ -130,7 +172,7 @@ impl Document {
                         for x in &t.head {
                             h.push_str(&format!(
                                 "<th onclick=\"vdynSort(this)\" title=\"sort\">{}</th>",
-                                esc(x)
+                                head_cell(x)
                             ));
                         }
                         h.push_str("</tr></thead><tbody>\n");
@@ -149,6 +191,10 @@ impl Document {
                                         "<td{key}><a href=\"{}\">{}</a></td>",
                                         esc(l),
                                         esc(x)
+                                    )),
+                                    _ if words(x) => h.push_str(&format!(
+                                        "<td class=\"words\"{key}>{}</td>",
+                                        whole_intervals(&esc(x))
                                     )),
                                     _ => h.push_str(&format!("<td{key}>{}</td>", esc(x))),
                                 }
