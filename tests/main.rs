@@ -35,6 +35,7 @@ mod mounted_records;
 mod mounting;
 mod octave_files;
 mod properties;
+mod readme;
 mod report;
 mod roll;
 mod sensors_pg;
