@@ -373,6 +373,15 @@ fn a_campaign_report_s_tables_fit_the_page_in_the_order_of_vehicle_toml() {
         ],
     );
     assert_eq!(r.code, 0, "{}", r.stderr);
+    // Without a browser too: two sortable tables of five rows, each unit under its name.
+    let index = std::fs::read_to_string(res.join("index.html")).unwrap();
+    let tables: Vec<&str> = index.split("<table class=\"sortable\">").skip(1).collect();
+    assert_eq!(tables.len(), 2);
+    for t in &tables {
+        let t = &t[..t.find("</table>").unwrap()];
+        assert_eq!(t.matches("<tr><td").count(), 5);
+        assert!(t.contains("<br><span class=\"unit\">[kN/"), "{t}");
+    }
     let Some(text) = browser_check(&res) else {
         return;
     };
