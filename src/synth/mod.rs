@@ -589,7 +589,7 @@ pub fn campaign(
     let base = vf.case(&vpath, &names[0])?;
     let rpath = data_dir.join("reference_vehicle.toml");
     let reference = crate::io::config::read_text(&rpath)?;
-    ReferenceFile::load(&rpath)?;
+    let rf = ReferenceFile::load(&rpath)?;
     std::fs::create_dir_all(out)
         .map_err(|e| Error::file(out, e.to_string(), "check the --out folder"))?;
     let l = base.wheelbase;
@@ -618,17 +618,25 @@ pub fn campaign(
         } else {
             (i / 3) % CAMPAIGN_TYRE_SETS.len()
         }];
+        let case = crate::model::single_track::VehicleCase {
+            case: name.clone(),
+            front_axle_mass: round_to(base.front_axle_mass + (payload - rear), 0.1),
+            rear_axle_mass: round_to(base.rear_axle_mass + rear, 0.1),
+            ..base.clone()
+        };
         vt.push_str(&format!(
-            "\n[cases.{name}]          # payload {payload:.0} kg at {x:.2} m behind the front axle, {} tyres\nfront_axle_mass = {:.1}\nrear_axle_mass = {:.1}\n",
+            "\n[cases.{name}]          # payload {payload:.0} kg at {x:.2} m behind the front axle, {} tyres\nfront_axle_mass = {:.1}\nrear_axle_mass = {:.1}\n{}",
             set.0,
-            base.front_axle_mass + (payload - rear),
-            base.rear_axle_mass + rear
+            case.front_axle_mass,
+            case.rear_axle_mass,
+            measured_on_scales(&vf, &Vehicle::new(&rf, &case, &base))
         ));
         variants.push_str(&format!(
             "\n[variants.{name}]   # {}\nfront = {}\nrear = {}\n",
             set.0, set.1, set.2
         ));
     }
+    vt.push_str(&instrument_tables(&vf)?);
     let mut written = Vec::new();
     let w = |name: &str, text: &str, written: &mut Vec<PathBuf>| -> Result<()> {
         let p = out.join(name);
@@ -650,4 +658,63 @@ pub fn campaign(
     written.append(&mut g.files);
     g.files = written;
     Ok(g)
+}
+
+/// `x` rounded to a multiple of `step`.
+fn round_to(x: f64, step: f64) -> f64 {
+    (x / step).round() * step
+}
+
+/// A campaign case's lines that the test engineer measures per load, when the data folder's
+/// vehicle.toml asks for them: the CG height from tilting the car on the scales (with a
+/// `[geometry]` table, to the millimetre) and the roll arm and roll inertia of the roll model
+/// (with a `[roll]` table; to the millimetre and 1 kg m²), from the proving ground's car
+/// with that payload, as the data folder's own loaded case gives them.
+fn measured_on_scales(vf: &VehicleFile, v: &Vehicle) -> String {
+    let mut s = String::new();
+    if vf.geometry.is_some() {
+        s.push_str(&format!(
+            "geometry = {{ cg_height = {:.3} }}   # CG height [m], from tilting the car on the scales\n",
+            v.h_cg
+        ));
+    }
+    if vf.roll.is_some() {
+        let r = v.roll_truth();
+        s.push_str(&format!(
+            "roll = {{ h = {:.3}, ixx = {:.0}.0 }}  # roll arm [m] and roll inertia [kg m^2] with the payload\n",
+            r.h, r.ixx
+        ));
+    }
+    s
+}
+
+/// The data folder's `[geometry]`, `[roll]` and `[sensors]` tables for the campaign's
+/// vehicle.toml: the campaign drives the same car with the same instruments, so its records
+/// (taken through the mounted sensors of reference_vehicle.toml) need the same corrections,
+/// two-track geometry and roll quantities. `[channels]` is not copied: vdyn synth writes the
+/// data contract's own names.
+fn instrument_tables(vf: &VehicleFile) -> Result<String> {
+    #[derive(Serialize)]
+    struct Tables<'a> {
+        #[serde(skip_serializing_if = "Option::is_none")]
+        geometry: Option<&'a crate::io::geometry::GeometryTable>,
+        #[serde(skip_serializing_if = "Option::is_none")]
+        roll: Option<&'a crate::io::config::RollTable>,
+        #[serde(skip_serializing_if = "Option::is_none")]
+        sensors: Option<&'a crate::io::sensors::SensorsTable>,
+    }
+    let t = Tables {
+        geometry: vf.geometry.as_ref(),
+        roll: vf.roll.as_ref(),
+        sensors: vf.sensors.as_ref(),
+    };
+    let text =
+        toml::to_string(&t).map_err(|e| Error::Internal(format!("campaign vehicle.toml: {e}")))?;
+    Ok(if text.trim().is_empty() {
+        String::new()
+    } else {
+        format!(
+            "\n# The data folder's two-track geometry, roll quantities and sensor mounting (the same car\n# and instruments).\n{text}"
+        )
+    })
 }
