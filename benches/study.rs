@@ -395,7 +395,7 @@ fn processes(bin: &Path, data: &Path, tmp: &Path) {
         "`vdyn synth --campaign 50`: 50 load and tyre variants (4 tests each)",
         ms,
         30000.0,
-        "process, once",
+        "process, once; about 2/3 of it is the pseudo-random test's 391-sine steering, which the mounted sensors' internal-step record evaluates 10 times per sample (6 before): a faster sum would change the bundled records' bits",
     );
     let mut a = dirs(&camp);
     a.extend(["report", "--quiet"].map(String::from));

@@ -195,3 +195,61 @@ fn campaign_arguments_are_checked() {
     );
     assert!(!w.path().join("x").exists());
 }
+
+#[test]
+fn a_campaign_of_the_bundled_car_carries_its_instruments_and_is_identified() {
+    // The bundled proving ground records through mounted sensors; the campaign's
+    // vehicle.toml must carry the data folder's [sensors] (and [geometry], [roll]) so that
+    // the report corrects the records, and each case's CG height (the lever arms follow
+    // from it). Without them every case's cornering fit was undetermined and the
+    // small-signal fit refused c01. C1, C2 of each row within 3% of the truth (as above).
+    let w = tempfile::tempdir().unwrap();
+    let camp = w.path().join("camp");
+    let r = vdyn(
+        w.path(),
+        &[
+            "--data-dir",
+            data_dir().to_str().unwrap(),
+            "synth",
+            "--campaign",
+            "2",
+            "--out",
+            camp.to_str().unwrap(),
+        ],
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let load = |p: &std::path::Path| vdyn::io::config::VehicleFile::load(p).unwrap();
+    let (src, vf) = (
+        load(&data_dir().join("vehicle.toml")),
+        load(&camp.join("vehicle.toml")),
+    );
+    assert!(src.sensors.is_some());
+    assert_eq!(vf.sensors, src.sensors);
+    assert_eq!(vf.geometry, src.geometry);
+    assert_eq!(vf.roll, src.roll);
+    let truth: toml::Table =
+        toml::from_str(&std::fs::read_to_string(camp.join("truth.toml")).unwrap()).unwrap();
+    for (name, case) in &vf.cases {
+        let h = case.geometry.as_ref().and_then(|g| g.cg_height).unwrap();
+        let want = truth["cases"][name]["h_cg"].as_float().unwrap();
+        assert!((h - want).abs() <= 5e-4 + 1e-12, "{name}: {h} vs {want}");
+    }
+    let folder = vdyn::study::Folder {
+        data_dir: camp.clone(),
+        fits_dir: w.path().join("fits"),
+    };
+    let study = vdyn::study::all::run_streaming(&folder, &Default::default(), &mut |_, _| {}, None)
+        .unwrap();
+    assert_eq!(study.rows.len(), 2);
+    for row in &study.rows {
+        for (got, key) in [(&row.c1, "c1"), (&row.c2, "c2")] {
+            let want = truth["cases"][&row.case][key].as_float().unwrap();
+            assert!(
+                (got.value / want - 1.0).abs() < 0.03,
+                "{} {key}: {} vs {want}",
+                row.case,
+                got.value
+            );
+        }
+    }
+}

@@ -636,3 +636,76 @@ fn the_roll_model_of_the_fit_file_runs_with_model_roll() {
         r.stderr
     );
 }
+
+/// A 6 s record at 100 Hz: a steering sweep of 0.2 to 2 Hz at a speed that rises from 15 to
+/// 25 m/s with a deterministic ripple of ±0.05 m/s per sample (as a measured vx's noise).
+fn sweep_at_varying_speed() -> (Vec<f64>, Vec<f64>) {
+    let n = 600;
+    let t: Vec<f64> = (0..n).map(|k| k as f64 * 0.01).collect();
+    let ds = t
+        .iter()
+        .map(|t| 0.05 * (2.0 * std::f64::consts::PI * (0.2 + 0.15 * t) * t).sin())
+        .collect();
+    let us = t
+        .iter()
+        .enumerate()
+        .map(|(k, t)| 15.0 + 10.0 * t / 6.0 + 0.05 * ((k * 7919 % 13) as f64 / 6.0 - 1.0))
+        .collect();
+    (ds, us)
+}
+
+#[test]
+fn the_speed_grid_matches_the_per_sample_discretisation() {
+    // The scheduled simulation discretises at speeds rounded to a grid of ratio 1 + 1e-4
+    // (|Δu/u| ≤ 5e-5); the exact reference re-discretises at every sample's speed. Held
+    // within 2e-4 of each output's peak (lti::drive states the bound), while the
+    // mean-speed simulation is more than 1% off (the test would see a wrong schedule).
+    use vdyn::lti::drive::{simulate_per_sample, simulate_scheduled};
+    let (ds, us) = sweep_at_varying_speed();
+    let mean = us.iter().sum::<f64>() / us.len() as f64;
+    for model in [Model::Rigid(params()), Model::Relaxed(params(), 240e3)] {
+        let sys = |u: f64| model.system(u);
+        let grid = simulate_scheduled(sys, &ds, 0.01, &Speed::Varying(us.clone()));
+        let exact = simulate_per_sample(sys, &ds, 0.01, &us);
+        let held = simulate_scheduled(sys, &ds, 0.01, &Speed::Constant(mean));
+        assert_eq!(grid.len(), exact.len());
+        for ((g, e), h) in grid.iter().zip(&exact).zip(&held) {
+            let peak = e.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let dev = |a: &[f64]| {
+                a.iter()
+                    .zip(e)
+                    .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
+            };
+            assert!(peak > 0.0);
+            assert!(dev(g) <= 2e-4 * peak, "grid {:.2e} of peak", dev(g) / peak);
+            assert!(
+                dev(h) > 1e-2 * peak,
+                "mean speed {:.2e} of peak",
+                dev(h) / peak
+            );
+        }
+    }
+}
+
+#[test]
+fn absurd_parameters_discretise_to_nan_instead_of_hanging() {
+    // A stiffness of 1e45 N/rad (drawn from an undetermined fit) puts the augmented matrix's
+    // norm far beyond what the Padé scaling's norm estimates can hold; the discretisation
+    // gives NaN (nalgebra's exp would square the matrix 2^64 − 1 times).
+    let mut p = params();
+    p.c1 = 1e45;
+    let d = p.state_space(20.0).discretise(0.01, vdyn::lti::Hold::First);
+    assert!(d.phi.iter().all(|v| v.is_nan()));
+    let (ay, _) = simulate(
+        &Model::Rigid(p),
+        &[0.0, 0.01, 0.02],
+        0.01,
+        &Speed::Constant(20.0),
+    );
+    assert!(ay.iter().skip(1).all(|v| !v.is_finite()));
+    // An ordinary car is untouched: a finite transition matrix.
+    let d = params()
+        .state_space(20.0)
+        .discretise(0.01, vdyn::lti::Hold::First);
+    assert!(d.phi.iter().all(|v| v.is_finite()));
+}

@@ -198,7 +198,19 @@ impl StateSpace {
 /// the half car 8 states with 3 inputs), else on the heap. Same algorithm (nalgebra's Padé
 /// approximant with scaling and squaring) either way; the fixed sizes only avoid its
 /// temporaries' allocations, which dominate at these sizes.
+///
+/// A matrix with a non-finite entry or a 1-norm above [`EXPM_NORM_MAX`] gives a matrix of
+/// NaN: nalgebra estimates the number of squarings from the norms of powers up to the 10th,
+/// and when one overflows to infinity it asks for 2⁶⁴ − 1 of them (it never returns). Such
+/// a matrix comes only from absurd parameters (a stiffness of 1e40 N/rad drawn from an
+/// undetermined fit), whose discretisation means nothing.
 fn expm(m: &DMatrix<f64>) -> DMatrix<f64> {
+    let norm1 = (0..m.ncols())
+        .map(|j| m.column(j).iter().map(|v| v.abs()).sum::<f64>())
+        .fold(0.0, f64::max);
+    if !m.iter().all(|v| v.is_finite()) || norm1 > EXPM_NORM_MAX {
+        return DMatrix::from_element(m.nrows(), m.ncols(), f64::NAN);
+    }
     macro_rules! fixed {
         ($k:literal) => {{
             let e = nalgebra::SMatrix::<f64, $k, $k>::from_fn(|i, j| m[(i, j)]).exp();
@@ -217,6 +229,10 @@ fn expm(m: &DMatrix<f64>) -> DMatrix<f64> {
         _ => m.clone().exp(),
     }
 }
+
+/// Largest 1-norm of a matrix [`StateSpace::discretise`] exponentiates: its 10th power stays
+/// below 1e300, inside f64 (a single-track model stepped at 10 ms has a norm of order 10).
+pub const EXPM_NORM_MAX: f64 = 1e30;
 
 /// Most QR iterations of one eigenvalue decomposition. nalgebra's own default is no limit,
 /// and on a matrix of absurd magnitudes (a mass of 1e308 kg) the Schur decomposition can
