@@ -5,9 +5,12 @@
 //!         → stats | units | plausible → lti;  error and parallel are leaves anyone may use.
 //!
 //! Modules on one layer (model, signal; stats, units) do not use each other. The measurement
-//! records sit below signal, whose mounting corrections transform them.
-//! Code under `#[cfg(test)] mod … { }` may reach anywhere (tests build fixtures with synth)
-//! and is skipped, as are comments and string literals (doc links name higher modules).
+//! records sit below signal, whose mounting corrections transform them. Comments and string
+//! literals are skipped (doc links name higher modules).
+//!
+//! `src/` holds no tests: the library is built without a test harness (`[lib] test = false`
+//! in Cargo.toml), so a `#[test]` or `#[cfg(test)]` there would never be compiled or run;
+//! its unit tests are in `tests/unit/`. Every file of `tests/` is compiled by a test target.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -134,52 +137,6 @@ fn strip(src: &str) -> String {
     String::from_utf8_lossy(&out).into_owned()
 }
 
-/// The stripped source with its `#[cfg(test)] mod name { … }` blocks blanked (lines kept).
-fn without_test_modules(code: &str) -> String {
-    let mut out = String::new();
-    let mut rest = code;
-    while let Some(p) = rest.find("#[cfg(test)]") {
-        out.push_str(&rest[..p]);
-        let tag = &rest[p..p + "#[cfg(test)]".len()];
-        let after = &rest[p + "#[cfg(test)]".len()..];
-        let item = after.trim_start();
-        let is_mod = item.starts_with("mod ") || item.starts_with("pub mod ");
-        match (is_mod, item.find(['{', ';'])) {
-            (true, Some(q)) if item.as_bytes()[q] == b'{' => {
-                let start = after.len() - item.len() + q;
-                let mut depth = 0usize;
-                let mut end = after.len();
-                for (k, c) in after[start..].char_indices() {
-                    match c {
-                        '{' => depth += 1,
-                        '}' => {
-                            depth -= 1;
-                            if depth == 0 {
-                                end = start + k + 1;
-                                break;
-                            }
-                        }
-                        _ => {}
-                    }
-                }
-                out.push_str(&" ".repeat(tag.len()));
-                out.extend(
-                    after[..end]
-                        .chars()
-                        .map(|c| if c == '\n' { '\n' } else { ' ' }),
-                );
-                rest = &after[end..];
-            }
-            _ => {
-                out.push_str(tag);
-                rest = after;
-            }
-        }
-    }
-    out.push_str(rest);
-    out
-}
-
 /// The top-level modules named by `crate::X` and `crate::{X, Y::…}` in stripped code, with
 /// the line of each reference.
 fn references(code: &str) -> Vec<(String, usize)> {
@@ -232,7 +189,7 @@ fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
 
 /// The violations in one file of top-level module `from`.
 fn violations(from: &str, file: &str, src: &str) -> Vec<String> {
-    let code = without_test_modules(&strip(src));
+    let code = strip(src);
     let mut bad = Vec::new();
     let here = match layer(from) {
         Ok(l) => l,
@@ -304,7 +261,7 @@ fn no_module_uses_a_module_above_it() {
 }
 
 #[test]
-fn the_scan_finds_upward_references_and_skips_tests_comments_and_strings() {
+fn the_scan_finds_upward_references_and_skips_comments_and_strings() {
     let src = r#"
 //! See [`crate::cli`] for the command.
 use crate::{lti::StateSpace, study::Folder};
@@ -312,11 +269,6 @@ use crate::error::Result;
 fn f() -> &'static str { let c = '"'; "crate::report" }
 /* crate::plot */
 pub fn g() { crate::units::kmh_to_ms(1.0); }
-#[cfg(test)]
-mod tests {
-    use crate::synth::rng::Rng;
-    fn h() { let _ = crate::study::x; }
-}
 fn k() { crate::synth::x(); }
 "#;
     let v = violations("signal", "x.rs", src);
@@ -326,7 +278,7 @@ fn k() { crate::synth::x(); }
         "{v:?}"
     );
     assert!(
-        v[1].contains("x.rs:13:") && v[1].contains("crate::synth"),
+        v[1].contains("x.rs:8:") && v[1].contains("crate::synth"),
         "{v:?}"
     );
     // Same layer is sideways, leaves use nothing, unknown modules must be placed.
@@ -344,6 +296,91 @@ fn k() { crate::synth::x(); }
     .is_empty());
 }
 
+/// The lines (1-based) of stripped code that hold a test: a `#[test]` attribute, or a `cfg`
+/// or `cfg_attr` predicate (`cfg(test)`, `cfg(all(test, unix))`, `cfg!(test)`, …) that names
+/// `test`. Whitespace inside an attribute does not hide it; an attribute split over lines
+/// is not looked for (rustfmt keeps these on one line).
+fn test_lines(code: &str) -> Vec<usize> {
+    let is_ident = |c: char| c.is_alphanumeric() || c == '_';
+    let mut out = Vec::new();
+    for (n, line) in code.lines().enumerate() {
+        let l: String = line.chars().filter(|c| !c.is_whitespace()).collect();
+        let mut hit = l.contains("#[test]");
+        for key in ["cfg(", "cfg!(", "cfg_attr("] {
+            for (p, _) in l.match_indices(key) {
+                if p > 0 && l[..p].ends_with(is_ident) {
+                    continue; // e.g. `mycfg(`
+                }
+                let args = &l[p + key.len()..];
+                let mut depth = 1usize;
+                let end = args
+                    .char_indices()
+                    .find(|&(_, c)| {
+                        match c {
+                            '(' => depth += 1,
+                            ')' => depth -= 1,
+                            _ => {}
+                        }
+                        depth == 0
+                    })
+                    .map_or(args.len(), |(k, _)| k);
+                hit |= args[..end]
+                    .split(|c: char| !is_ident(c))
+                    .any(|w| w == "test");
+            }
+        }
+        if hit {
+            out.push(n + 1);
+        }
+    }
+    out
+}
+
+#[test]
+fn no_source_file_holds_a_test() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut files = Vec::new();
+    rust_files(&src, &mut files);
+    files.sort();
+    assert!(
+        files.len() > 50,
+        "the scan found too few sources: {files:?}"
+    );
+    let mut bad = Vec::new();
+    for f in &files {
+        let code = strip(&std::fs::read_to_string(f).unwrap());
+        let rel = f.strip_prefix(&src).unwrap().display().to_string();
+        bad.extend(test_lines(&code).iter().map(|n| format!("src/{rel}:{n}")));
+    }
+    assert!(
+        bad.is_empty(),
+        "tests in src/, which `cargo test` never builds ([lib] test = false in Cargo.toml): \
+         move each to tests/unit/<module>.rs (a `mod` of tests/unit/mod.rs) and call the \
+         library through `vdyn::…`, or to a file of tests/:\n{}",
+        bad.join("\n")
+    );
+}
+
+#[test]
+fn the_test_scan_finds_tests_and_skips_comments_strings_and_names() {
+    let src = r##"
+//! #[test] and #[cfg(test)] in a doc comment.
+fn a() -> &'static str { "#[cfg(test)]" }
+#[ test ]
+fn b() {}
+#[cfg(all(unix, test))]
+mod c {}
+fn d() -> bool { cfg!(test) }
+#[cfg_attr(test, derive(Debug))]
+struct E;
+#[cfg(feature = "test-data")]
+#[cfg(not(testing))]
+fn f() { let _ = mycfg(test); }
+#[cfg(test)]
+"##;
+    assert_eq!(test_lines(&strip(src)), [4, 6, 8, 9, 14]);
+}
+
 /// Every `mod NAME;` that a Rust source declares on a line of its own (a commented-out
 /// declaration, or a module with a body, declares no file).
 fn declared_modules(src: &str) -> Vec<String> {
@@ -358,10 +395,13 @@ fn declared_modules(src: &str) -> Vec<String> {
         .collect()
 }
 
-/// The files of `tests/` (given as `tests/NAME.rs`) that no test target compiles. With
-/// `autotests = false` in `[package]`, cargo tests only the roots of `[[test]]` targets
-/// (`path`, default `tests/NAME.rs`) and the modules they declare (`mod x;` in a root at
-/// `tests/R.rs` is `tests/x.rs`). `read` gives a file's text by its manifest-relative path.
+/// The files of `tests/` (given by manifest-relative path, `tests/NAME.rs`,
+/// `tests/unit/NAME.rs`) that no test target compiles. With `autotests = false` in
+/// `[package]`, cargo tests only the roots of `[[test]]` targets (`path`, default
+/// `tests/NAME.rs`) and the modules they declare, recursively, found as rustc finds them:
+/// `mod x;` in a root or a `mod.rs` in directory D is `D/x.rs` or `D/x/mod.rs`, in any other
+/// file `D/f.rs` it is `D/f/x.rs` or `D/f/x/mod.rs`. `read` gives a file's text by its
+/// manifest-relative path.
 fn uncollected(
     manifest: &str,
     files: &[String],
@@ -390,11 +430,30 @@ fn uncollected(
         let text = read(&root).ok_or_else(|| {
             format!("Cargo.toml: [[test]] `{name}` has path `{root}`, which does not exist")
         })?;
-        let dir = root.rsplit_once('/').map_or("", |(d, _)| d);
-        for module in declared_modules(&text) {
-            collected.insert(format!("{dir}/{module}.rs"));
+        let mut todo = vec![(root, text, true)];
+        while let Some((file, text, mod_rs)) = todo.pop() {
+            let stem = file.strip_suffix(".rs").unwrap_or(&file);
+            let dir = match (mod_rs, file.rsplit_once('/')) {
+                (false, _) => stem.to_string(),
+                (true, Some((d, _))) => d.to_string(),
+                (true, None) => String::new(),
+            };
+            for module in declared_modules(&text) {
+                for (path, is_mod_rs) in [
+                    (format!("{dir}/{module}.rs"), false),
+                    (format!("{dir}/{module}/mod.rs"), true),
+                ] {
+                    if collected.contains(&path) {
+                        continue;
+                    }
+                    if let Some(t) = read(&path) {
+                        todo.push((path, t, is_mod_rs));
+                        break;
+                    }
+                }
+            }
+            collected.insert(file);
         }
-        collected.insert(root);
     }
     Ok(files
         .iter()
@@ -407,44 +466,62 @@ fn uncollected(
 fn every_file_of_tests_is_compiled_by_a_test_target() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let manifest = std::fs::read_to_string(root.join("Cargo.toml")).unwrap();
-    let mut files: Vec<String> = std::fs::read_dir(root.join("tests"))
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.is_file() && p.extension().is_some_and(|x| x == "rs"))
-        .map(|p| format!("tests/{}", p.file_name().unwrap().to_string_lossy()))
+    let mut paths = Vec::new();
+    rust_files(&root.join("tests"), &mut paths);
+    let mut files: Vec<String> = paths
+        .iter()
+        .map(|p| {
+            let rel = p.strip_prefix(root).unwrap().to_string_lossy();
+            rel.replace(std::path::MAIN_SEPARATOR, "/")
+        })
         .collect();
     files.sort();
     assert!(
-        files.len() > 10,
+        files.len() > 10 && files.iter().any(|f| f.starts_with("tests/unit/")),
         "the scan found too few test files: {files:?}"
     );
     let read = |p: &str| std::fs::read_to_string(root.join(p)).ok();
     let missing = uncollected(&manifest, &files, &read).unwrap();
     assert!(
         missing.is_empty(),
-        "compiled by no test target (declare each as `mod NAME;` in tests/main.rs): {missing:?}"
+        "compiled by no test target (declare each as `mod NAME;` in tests/main.rs, or in tests/unit/mod.rs for tests/unit/NAME.rs): {missing:?}"
     );
 }
 
 #[test]
 fn the_collection_check_finds_a_file_no_target_declares() {
-    let files: Vec<String> = ["tests/main.rs", "tests/a.rs", "tests/b.rs", "tests/c.rs"]
-        .map(String::from)
-        .to_vec();
-    let root = "//! root\nmod common;\npub mod a;\n// mod b;\nmod inline {\n}\n";
-    let read = |p: &str| (p == "tests/main.rs").then(|| root.to_string());
+    let files: Vec<String> = [
+        "tests/main.rs",
+        "tests/a.rs",
+        "tests/b.rs",
+        "tests/c.rs",
+        "tests/u/mod.rs",
+        "tests/u/x.rs",
+        "tests/u/y.rs",
+        "tests/u/x/z.rs",
+        "tests/u/x/w.rs",
+    ]
+    .map(String::from)
+    .to_vec();
+    let root = "//! root\nmod common;\npub mod a;\n// mod b;\nmod inline {\n}\nmod u;\n";
+    let read = |p: &str| {
+        let text = match p {
+            "tests/main.rs" => root,
+            "tests/a.rs" | "tests/u/y.rs" | "tests/u/x/z.rs" | "tests/u/x/w.rs" => "",
+            "tests/u/mod.rs" => "mod x;\n",
+            "tests/u/x.rs" => "mod z;\n",
+            _ => return None,
+        };
+        Some(text.to_string())
+    };
     let off = "[package]\nname = \"x\"\nautotests = false\n";
     let manifest = format!("{off}[[test]]\nname = \"all\"\npath = \"tests/main.rs\"\n");
-    assert_eq!(
-        uncollected(&manifest, &files, &read).unwrap(),
-        ["tests/b.rs", "tests/c.rs"]
-    );
+    // u/y.rs is declared nowhere, u/x/w.rs not in u/x.rs.
+    let expected = ["tests/b.rs", "tests/c.rs", "tests/u/y.rs", "tests/u/x/w.rs"];
+    assert_eq!(uncollected(&manifest, &files, &read).unwrap(), expected);
     // A target without a path is tests/NAME.rs; cargo's automatic targets collect everything.
     let by_name = format!("{off}[[test]]\nname = \"main\"\n");
-    assert_eq!(
-        uncollected(&by_name, &files, &read).unwrap(),
-        ["tests/b.rs", "tests/c.rs"]
-    );
+    assert_eq!(uncollected(&by_name, &files, &read).unwrap(), expected);
     assert!(uncollected("[package]\nname = \"x\"\n", &files, &read)
         .unwrap()
         .is_empty());

@@ -44,5 +44,6 @@ mod special_speed;
 mod synth;
 mod tall_car;
 mod tyre;
+mod unit;
 mod unit_mistakes;
 mod untrusted;

@@ -691,7 +691,7 @@ pub fn content_hash(text: &str) -> Option<String> {
 }
 
 /// The hash a fit file's text declares in `content_sha256`.
-fn declared_hash(table: &toml::Table) -> Option<&str> {
+pub fn declared_hash(table: &toml::Table) -> Option<&str> {
     table.get("meta")?.get("content_sha256")?.as_str()
 }
 
@@ -713,7 +713,10 @@ fn parse(path: &Path, text: &str) -> Result<FitFile> {
     parse_with_origin(path, text).map(|(f, _)| f)
 }
 
-fn parse_with_origin(path: &Path, text: &str) -> Result<(FitFile, TextOrigin)> {
+/// A fit file's text parsed and checked, with where that text comes from ([`TextOrigin`]: as vdyn
+/// wrote it, edited since, or from a schema without a hash), read from its
+/// `[meta] content_sha256`.
+pub fn parse_with_origin(path: &Path, text: &str) -> Result<(FitFile, TextOrigin)> {
     let keep =
         "move it away to keep it (e.g. to <case>.toml.kept), then re-run the `vdyn fit` commands";
     if text.trim().is_empty() {
@@ -1015,27 +1018,4 @@ fn p_value<S: serde::Serializer>(p: &f64, s: S) -> std::result::Result<S::Ok, S:
         format!("{p:.2e}").parse().unwrap_or(*p)
     };
     s.serialize_f64(r)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_content_hash_covers_every_byte_but_its_own_value() {
-        let text = FitFile::new("loaded").to_toml().unwrap();
-        let t: toml::Table = toml::from_str(&text).unwrap();
-        let h = declared_hash(&t).unwrap();
-        assert_eq!(content_hash(&text).as_deref(), Some(h));
-        assert_eq!(h.len(), 64);
-        // A changed byte anywhere else changes it.
-        let edited = text.replace("case = \"loaded\"", "case = \"loaded \"");
-        assert_ne!(content_hash(&edited).as_deref(), Some(h));
-        let (_, p) = parse_with_origin(Path::new("f.toml"), &text).unwrap();
-        assert_eq!(p, TextOrigin::AsWritten);
-        let comment = format!("{text}# a note\n");
-        let (_, p) = parse_with_origin(Path::new("f.toml"), &comment).unwrap();
-        assert_eq!(p, TextOrigin::Edited);
-        assert_eq!(content_hash("no hash here"), None);
-    }
 }

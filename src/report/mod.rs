@@ -15,10 +15,10 @@
 
 pub mod document;
 mod pages;
-mod part1;
-mod part2;
-mod part3;
-mod text;
+pub mod part1;
+pub mod part2;
+pub mod part3;
+pub mod text;
 
 pub use document::{mathml, md_escape, Block, Document, Equation, FigureBlock, Section, SortTable};
 pub use pages::{case_document, document};

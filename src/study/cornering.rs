@@ -335,7 +335,7 @@ pub fn changes(cases: &[CorneringStudy]) -> Vec<CaseChange> {
 
 /// What the default intervals of a formulation are made of, for the fit file: one kind when
 /// all agree ("jackknife"), else each named ("C1: jackknife; C2: noise; …").
-fn interval_kind(u: &[crate::ident::Uncertain]) -> String {
+pub fn interval_kind(u: &[crate::ident::Uncertain]) -> String {
     match u.first() {
         Some(first) if u.iter().all(|x| x.default_kind == first.default_kind) => {
             first.default_kind.clone()
@@ -345,27 +345,5 @@ fn interval_kind(u: &[crate::ident::Uncertain]) -> String {
             .map(|x| format!("{}: {}", x.name, x.default_kind))
             .collect::<Vec<_>>()
             .join("; "),
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn interval_kind_names_one_kind_once() {
-        let u = |name: &str, kind: &str| {
-            let mut x = crate::ident::Uncertain::new(name, 1.0, 0.1, 10, &[], 0.0);
-            x.default_kind = kind.into();
-            x
-        };
-        let same = [
-            u("C1", "jackknife"),
-            u("C2", "jackknife"),
-            u("η", "jackknife"),
-        ];
-        assert_eq!(interval_kind(&same), "jackknife");
-        let mixed = [u("C1", "jackknife"), u("C2", "noise")];
-        assert_eq!(interval_kind(&mixed), "C1: jackknife; C2: noise");
     }
 }

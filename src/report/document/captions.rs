@@ -9,7 +9,7 @@ use crate::error::{Error, Result};
 use crate::plot::Figure;
 
 /// Stem prefix → how to read the figure.
-const READINGS: [(&str, &str); 27] = [
+pub const READINGS: [(&str, &str); 27] = [
     (
         "fig_1d_flat_no_preload",
         "The half car released on a flat road with its springs at their free length. Top to bottom: \
@@ -184,27 +184,4 @@ pub fn caption(figure: &Figure) -> Result<String> {
         ))
     })?;
     Ok(format!("{}: {r}", figure.number))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn every_stem_has_one_reading_and_a_per_case_stem_finds_its_prefix() {
-        let jturn = reading("fig_2j_jturn_any case name").unwrap();
-        assert!(jturn.contains("Table 2j.2"), "{jturn}");
-        assert_eq!(reading("fig_2j_jturn_loaded"), Some(jturn));
-        assert_ne!(
-            reading("fig_1d_flat_preload"),
-            reading("fig_1d_flat_no_preload")
-        );
-        assert!(reading("fig_9z_unknown").is_none());
-        // No key is a prefix of another, so a stem never depends on which of two keys wins.
-        for (a, _) in READINGS {
-            for (b, _) in READINGS {
-                assert!(a == b || !b.starts_with(a), "{a} is a prefix of {b}");
-            }
-        }
-    }
 }

@@ -5,7 +5,7 @@ use super::{mathml, Block, Document};
 
 /// `text` between backticks as `<code>` (after escaping), as Markdown shows it; an unpaired
 /// backtick stays as it is.
-fn code_spans(s: &str) -> String {
+pub fn code_spans(s: &str) -> String {
     let parts: Vec<&str> = s.split('`').collect();
     if parts.len() < 3 {
         return s.to_string();
@@ -41,10 +41,10 @@ const STYLE: &str = include_str!("../page.css");
 /// The page's script, inlined in `<script>`: the sortable tables (`vdynSort`) and the check
 /// on load that writes `VDYN-CHECK-OK` or `VDYN-CHECK-FAIL` with its counts into
 /// `#vdyn-check`.
-const SCRIPT: &str = include_str!("../page.js");
+pub const SCRIPT: &str = include_str!("../page.js");
 
 /// The style sheet as the page inlines it: its lines joined into one.
-fn style() -> String {
+pub fn style() -> String {
     STYLE.lines().collect()
 }
 
@@ -163,45 +163,5 @@ impl Document {
         }
         h.push_str("<div id=\"vdyn-check\">pending</div>\n</body></html>\n");
         h
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn assets_inline_without_closing_their_element() {
-        let css = style();
-        assert!(!css.contains('\n') && css.starts_with("body{") && css.ends_with('}'));
-        assert!(!css.contains("</style") && !SCRIPT.contains("</script"));
-        assert!(SCRIPT.ends_with(";\n") && SCRIPT.contains("function vdynSort(th)"));
-    }
-
-    #[test]
-    fn page_holds_style_script_and_check_element() {
-        let doc = Document {
-            title: "t <&>".into(),
-            intro: vec!["run `vdyn report`".into()],
-            sections: vec![],
-        };
-        let h = doc.to_html();
-        assert!(
-            h.contains("<title>t &lt;&amp;&gt;</title><style>body{"),
-            "{h}"
-        );
-        assert!(h.contains("</style><script>\nfunction vdynKey(c)"));
-        assert!(h.contains("<p>run <code>vdyn report</code></p>"));
-        assert!(h.ends_with("<div id=\"vdyn-check\">pending</div>\n</body></html>\n"));
-    }
-
-    #[test]
-    fn code_spans_pair_backticks_and_leave_an_odd_one() {
-        assert_eq!(
-            code_spans("run `vdyn report` now"),
-            "run <code>vdyn report</code> now"
-        );
-        assert_eq!(code_spans("a `b` c `d"), "a <code>b</code> c `d");
-        assert_eq!(code_spans("no ticks"), "no ticks");
     }
 }

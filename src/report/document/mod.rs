@@ -2,8 +2,8 @@
 //! figures and listings, written as one self-contained HTML page ([`html`]) and as
 //! Markdown ([`markdown`]).
 
-mod captions;
-mod html;
+pub mod captions;
+pub mod html;
 mod markdown;
 
 pub use markdown::md_escape;
@@ -210,27 +210,4 @@ pub fn render_figures(doc: &mut Document, jobs: usize) -> Result<()> {
         })?;
     }
     Ok(())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn equations_become_mathml() {
-        let m = mathml(r"\frac{r}{\delta_s} = \frac{u}{i_s\,(l + \eta u^2)}").unwrap();
-        assert!(
-            m.starts_with("<math") && m.contains("<mfrac>") && m.contains("δ"),
-            "{m}"
-        );
-    }
-
-    #[test]
-    fn bare_parentheses_keep_their_size_and_matrix_brackets_stretch() {
-        let m =
-            mathml(r"x = (v, r), \quad A = \begin{bmatrix} 1 & 0 \\ 0 & 1 \end{bmatrix}").unwrap();
-        assert!(m.contains(r#"<mo stretchy="false">(</mo>"#), "{m}");
-        assert!(!m.contains("<mo>(</mo>"), "{m}");
-        assert!(m.contains(r#"stretchy="true""#), "{m}");
-    }
 }

@@ -2,7 +2,7 @@
 //! diagram, 1d-1e flat road and step, 1f road spectrum, 1g ride, 1h spectra, 1+ dampers.
 
 mod damper;
-mod equations;
+pub mod equations;
 mod flat_step;
 mod ride;
 mod road;
@@ -26,35 +26,4 @@ pub fn part1(s: &Study, doc: &mut Document) -> Result<()> {
     doc.sections.push(spectra::spectra(p1)?);
     doc.sections.push(damper::dampers(p1)?);
     Ok(())
-}
-
-#[cfg(test)]
-mod tests {
-    use crate::report::text::fill;
-
-    #[test]
-    fn flat_road_template_has_exactly_its_placeholders() {
-        let t = include_str!("flat_road.md");
-        let names = [
-            "hand_mm",
-            "spring_front_mm",
-            "preload_front",
-            "spring_front",
-            "spring_rear_mm",
-            "preload_rear",
-            "spring_rear",
-            "tyre_front_mm",
-            "tyre_rear_mm",
-            "cg_moves",
-            "cg_mm",
-            "max_acc",
-        ];
-        for n in names {
-            assert_eq!(t.matches(&format!("{{{n}}}")).count(), 1, "{n}");
-        }
-        let values: Vec<(&str, &str)> = names.iter().map(|n| (*n, "7")).collect();
-        let p = fill(t, &values);
-        assert!(!p.contains('{') && !p.contains('}'), "{p}");
-        assert!(p.contains("the CG 7 7 mm"), "{p}");
-    }
 }

@@ -5,7 +5,7 @@
 //! characteristics, 2m time-domain fits, 2+ the synthetic data's truth; `2all` every case
 //! side by side.
 
-mod cases;
+pub mod cases;
 mod cg_radius;
 mod cornering;
 mod eigen;
@@ -87,40 +87,4 @@ pub fn part2(s: &Part2, doc: &mut Document) -> Result<()> {
         doc.sections.push(truth::truth(s));
     }
     Ok(())
-}
-
-#[cfg(test)]
-mod tests {
-    use crate::report::text::fill;
-
-    #[test]
-    fn method_templates_have_exactly_their_placeholders() {
-        let templates: [(&str, &[&str]); 5] = [
-            (include_str!("radius_method.md"), &[]),
-            (include_str!("cornering_method.md"), &["ay_min", "ay_max"]),
-            (
-                include_str!("frf_method.md"),
-                &["window", "overlap", "coherence", "f_min", "f_max"],
-            ),
-            (
-                include_str!("nonlinear_method.md"),
-                &["window_ay_max", "held_c"],
-            ),
-            (
-                include_str!("timedomain_method.md"),
-                &["max_samples", "held_c", "prefilter_hz"],
-            ),
-        ];
-        for (t, names) in templates {
-            for n in names {
-                assert_eq!(t.matches(&format!("{{{n}}}")).count(), 1, "{n} in {t}");
-            }
-            let values: Vec<(&str, &str)> = names.iter().map(|n| (*n, "7")).collect();
-            let p = fill(t, &values);
-            assert!(
-                !p.contains('{') && !p.contains('}') && !p.ends_with('\n'),
-                "{p}"
-            );
-        }
-    }
 }

@@ -1,5 +1,5 @@
 //! Part 3 of the exercise, the brush tyre model.
 
-mod tyre;
+pub mod tyre;
 
 pub use tyre::{brush_listing, part3};
