@@ -2,7 +2,9 @@
 //! Cargo.toml, with `autotests = false`) instead of one binary per file: each file of `tests/`
 //! is a module here, so a test's name starts with its file's name (`frf::…` is in
 //! `tests/frf.rs`), and `cargo test --release --test all frf::` runs one file's tests.
-//! `common` holds the helpers the files share (`use crate::common`). No test changes the
+//! `common` holds the helpers the files share (`use crate::common`); `unit` (tests/unit/)
+//! holds the library's unit tests, one module per source module, so `cargo test --release
+//! --test all unit::ident_lsq::` runs those of `src/ident/lsq.rs`. No test changes the
 //! process's working directory, environment or signal handlers, so all of them can share one
 //! process; tests/architecture.rs checks that every file of `tests/` is declared here.
 
