@@ -486,7 +486,7 @@ fn a_consistent_fit_file_of_an_unstable_car_is_simulated_with_a_warning() {
     }
     let r = vdyn(w.path(), &SIM);
     assert_eq!(r.code, 0, "{}", r.stderr);
-    for model in ["2-state model", "relaxation model"] {
+    for model in ["model without relaxation", "relaxation model"] {
         assert!(
             r.stdout.contains(&format!(
                 "warning: the {model} is unstable at 100.0 km/h, above its critical speed"

@@ -169,7 +169,10 @@ fn bundled_data_give_the_truth_within_5_percent() {
     let fit_file = std::fs::read_to_string(w.path().join("fits/loaded.toml")).unwrap();
     let t: toml::Table = toml::from_str(&fit_file).unwrap();
     assert!(t["cornering"]["c1_n_per_rad"]["value"].as_float().is_some());
-    assert_eq!(t["meta"]["schema_version"].as_integer(), Some(5));
+    assert_eq!(
+        t["meta"]["schema_version"].as_integer(),
+        Some(vdyn::io::fitfile::SCHEMA_VERSION.into())
+    );
     assert_eq!(t["vehicle"]["mass_kg"].as_float(), Some(1649.5));
     assert_eq!(
         t["meta"]["inputs"]["steady_state_circular_loaded.mat"]

@@ -116,8 +116,8 @@ fn a_fit_file_vdyn_cannot_fully_read_is_refused_and_kept() {
     };
     let cases: Vec<(String, &str)> = vec![
         (
-            good.replace("schema_version = 5", "schema_version = 6"),
-            "schema_version = 6: written by a newer vdyn",
+            good.replace("schema_version = 6", "schema_version = 7"),
+            "schema_version = 7: written by a newer vdyn",
         ),
         (without_meta, "no [meta] table"),
         (
@@ -168,7 +168,7 @@ fn schema_4_files_are_migrated_with_every_section_kept() {
     let new: toml::Table =
         toml::from_str(&std::fs::read_to_string(w.path().join("fits/loaded.toml")).unwrap())
             .unwrap();
-    assert_eq!(new["meta"]["schema_version"].as_integer(), Some(5));
+    assert_eq!(new["meta"]["schema_version"].as_integer(), Some(6));
     let sections = |t: &toml::Table| t.keys().cloned().collect::<Vec<_>>();
     assert_eq!(sections(&old), sections(&new));
     for s in [
@@ -223,7 +223,7 @@ fn schema_4_files_are_migrated_with_every_section_kept() {
 #[test]
 fn schema_4_migration_keeps_every_value_of_every_section() {
     use vdyn::io::fitfile::FitFile;
-    use vdyn::io::fitfile_migrate::{DROPPED, RENAMES};
+    use vdyn::io::fitfile_migrate::{DROPPED, RENAMES, RENAMES_6, VALUES_6};
     for case in ["loaded", "unloaded"] {
         let old: toml::Table =
             toml::from_str(&std::fs::read_to_string(schema4(case)).unwrap()).unwrap();
@@ -247,7 +247,7 @@ fn schema_4_migration_keeps_every_value_of_every_section() {
         leaves("", &old, &mut o);
         leaves("", &new, &mut n);
         let renamed = |key: &str| -> Option<String> {
-            for (table, from, to) in RENAMES {
+            for (table, from, to) in RENAMES.iter().chain(RENAMES_6) {
                 for tail in ["", ".value", ".ci95"] {
                     if key == format!("{table}.{from}{tail}") {
                         return Some(format!("{table}.{to}{tail}"));
@@ -267,11 +267,22 @@ fn schema_4_migration_keeps_every_value_of_every_section() {
                 continue;
             }
             let Some(nk) = renamed(k) else { continue };
-            // Compared as text, so that nan equals nan.
+            // Compared as text, so that nan equals nan; a value schema 6 spells anew in its
+            // new spelling, a value written to three significant digits at that precision.
             let got = n.iter().find(|(key, _)| key == &nk);
+            let want = VALUES_6
+                .iter()
+                .find(|(t, key, old, _)| k == &format!("{t}.{key}") && v.as_str() == Some(*old))
+                .map_or(v.clone(), |x| toml::Value::String(x.3.into()));
+            let three = |x: &toml::Value| format!("{:.2e}", x.as_float().unwrap_or(f64::NAN));
+            if vdyn::io::fitfile::SHORT_KEYS.iter().any(|s| k.ends_with(s)) {
+                assert_eq!(got.map(|g| three(&g.1)), Some(three(&want)), "{case}: {k}");
+                kept += 1;
+                continue;
+            }
             assert_eq!(
                 got.map(|g| g.1.to_string()),
-                Some(v.to_string()),
+                Some(want.to_string()),
                 "{case}: {k} → {nk}"
             );
             kept += 1;

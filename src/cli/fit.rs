@@ -232,13 +232,13 @@ fn formulation_lines(t: &mut String, f: &Formulation) {
     );
     let _ = writeln!(
         t,
-        "  {:<17} eta {} deg/g (front wheel); R² steer {:.4}, beta {:.4}; RMS residual steer {:.2e} rad, beta {:.2e} rad",
+        "  {:<17} eta {} deg/g (front wheel); R² steer {:.4}, beta {:.4}; RMS residual steer {} rad, beta {} rad",
         "",
         fmt_iv(&f.understeer_gradient_deg_per_g, 1.0, 3),
         f.r2_steer,
         f.r2_beta,
-        f.rms_steer,
-        f.rms_beta
+        crate::report::text::sig(f.rms_steer, 3),
+        crate::report::text::sig(f.rms_beta, 3)
     );
     if let (Some(o), Some(b)) = (f.steer_offset, f.beta_offset) {
         let _ = writeln!(
@@ -251,20 +251,20 @@ fn formulation_lines(t: &mut String, f: &Formulation) {
     }
     let _ = writeln!(
         t,
-        "  {:<17} N {} residuals, dof {}, s² {:.3}, cond(JᵀJ) {}, {} iterations ({}); QP vs argmin {:.1e}",
+        "  {:<17} N {} residuals, dof {}, s² {:.3}, cond(JᵀJ) {}, {} iterations ({}); QP vs argmin {} (largest relative difference of C1, C2)",
         "",
         f.fit.n,
         f.fit.dof,
         f.fit.s2,
-        // Plain below 1000, else in powers of ten ("6.8", "2.4e5").
+        // Plain below 1000, else in powers of ten ("6.8", "2.4 × 10⁵").
         if f.fit.condition < 1e3 {
             format!("{:.1}", f.fit.condition)
         } else {
-            format!("{:.1e}", f.fit.condition)
+            crate::study::wording::sci(f.fit.condition, 2)
         },
         f.fit.iterations,
         f.fit.termination,
-        f.qp_argmin_difference
+        crate::study::wording::sci(f.qp_argmin_difference, 2)
     );
 }
 

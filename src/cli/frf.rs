@@ -7,8 +7,10 @@ use crate::ident::frf_roll::{FrfModel, ParamRow, ParamStatus};
 use crate::io::fitfile;
 use crate::model::single_track_roll::GivenSource;
 use crate::plot;
+use crate::report::text;
 use crate::study::dynamics::{self, CaseModels, EigenStudy, FrfOptions, FrfStudy};
 use crate::study::relaxation::{Cause, Relaxation};
+use crate::study::wording::p_is;
 use crate::units::ms_to_kmh;
 use serde::Serialize;
 use std::fmt::Write;
@@ -59,12 +61,11 @@ pub struct FrfArgs {
 }
 
 fn matrix_text(name: &str, m: &[Vec<f64>]) -> String {
-    let mut t = format!("    {name} =\n");
-    for row in m {
-        let r: Vec<String> = row.iter().map(|v| format!("{v:>13.5e}")).collect();
-        let _ = writeln!(t, "      [{}]", r.join(" "));
-    }
-    t
+    let rows: String = crate::report::text::matrix(m)
+        .lines()
+        .map(|l| format!("    {l}\n"))
+        .collect();
+    format!("    {name} =\n{rows}")
 }
 
 /// The relaxation verdict, as printed.
@@ -93,10 +94,25 @@ pub fn relaxation_verdict(s: &FrfStudy) -> &'static str {
     }
 }
 
-/// Name of a parameter's status, as printed.
+/// A parameter's value, with its noise-only 95% interval when it has one, as printed: "2144
+/// [2058, 2234]" (the report's rounding), "1306.5" (six significant digits at most).
+fn value_text(p: &ParamRow) -> String {
+    match (p.status, p.ci95) {
+        (ParamStatus::Estimated, Some(c)) => text::ivr(
+            &crate::stats::Interval {
+                value: p.value,
+                ci95: c,
+            },
+            1.0,
+        ),
+        _ => text::short(p.value, 6),
+    }
+}
+
+/// Name of a parameter's status, as printed (an estimate's interval is in [`value_text`]).
 fn status_text(p: &ParamRow) -> String {
     match (p.status, p.ci95) {
-        (ParamStatus::Estimated, Some(c)) => format!("[{:.4e}, {:.4e}]", c[0], c[1]),
+        (ParamStatus::Estimated, Some(_)) => "estimated".into(),
         (ParamStatus::Estimated, None) => "no interval (singular fit)".into(),
         (ParamStatus::AtBound, _) => "at its bound: not measurable".into(),
         (ParamStatus::Given, _) => "given".into(),
@@ -122,14 +138,14 @@ pub fn comparison_text(run: &FrfStudy) -> String {
     );
     let _ = writeln!(
         t,
-        "      {:<16} {:>3} {:>11} {:>9} {:>10} {:>9}",
+        "      {:<17} {:>3} {:>11} {:>9} {:>10} {:>9}",
         "model", "n_p", "S", "χ²_red", "AIC", "misfit %"
     );
     for r in &c.rows {
         let _ = writeln!(
             t,
-            "      {:<16} {:>3} {:>11.1} {:>9.2} {:>10.1} {:>9.2}{}",
-            r.model.name(),
+            "      {:<17} {:>3} {:>11.1} {:>9.2} {:>10.1} {:>9.2}{}",
+            r.model.label(),
             r.n_params,
             r.weighted_ssr,
             r.reduced_chi2,
@@ -145,29 +161,38 @@ pub fn comparison_text(run: &FrfStudy) -> String {
     for x in &c.tests {
         let _ = writeln!(
             t,
-            "      F-test {} → {}: F = {:.2} ({}, {}), p = {:.2e}",
-            x.from.name(),
-            x.to.name(),
+            "      F-test {} → {}: F = {:.2} ({}, {}), {}{}",
+            x.from.label(),
+            x.to.label(),
             x.f,
             x.dof.0,
             x.dof.1,
-            x.p
+            p_is(x.p),
+            if (x.from, x.to) == (FrfModel::Rigid, FrfModel::Relaxation) {
+                format!(" → {}", relaxation_verdict(run))
+            } else {
+                String::new()
+            }
         );
     }
     for m in [FrfModel::Roll, FrfModel::RollRelaxation] {
         let r = c.row(m);
-        let _ = writeln!(t, "      {} parameters (noise-only 95%):", m.name());
+        let _ = writeln!(t, "      {} parameters (noise-only 95%):", m.label());
         for p in &r.params {
             let _ = writeln!(
                 t,
-                "        {:<6} = {:>12.5e} {:<10} {}",
+                "        {:<6} = {:<28} {:<12} {}",
                 p.name,
-                p.value,
+                value_text(p),
                 p.unit,
                 status_text(p)
             );
         }
     }
+    let _ = writeln!(
+        t,
+        "      e1, e2: the front and rear axle side force per radian of roll angle (roll steer and roll camber lumped; positive to the left, e1 < 0 or e2 > 0 is roll understeer)"
+    );
     let g = &run.roll_given;
     let _ = writeln!(
         t,
@@ -179,14 +204,14 @@ pub fn comparison_text(run: &FrfStudy) -> String {
             GivenSource::VehicleFile => "[roll] of vehicle.toml",
             GivenSource::Defaults => "the defaults (no [roll] in vehicle.toml)",
         },
-        run.izz_sensitivity.model.name(),
+        run.izz_sensitivity.model.label(),
         run.izz_sensitivity.max_change_percent
     );
     let _ = writeln!(
         t,
         "      relaxation: {}; the data support the {} model",
         relaxation_verdict(run),
-        run.chosen.name()
+        run.chosen.label()
     );
     t
 }
@@ -207,9 +232,13 @@ pub fn frf_text(run: &FrfStudy, model: FrfModel, show_matrices: bool, fits: &Pat
         h.c2.value,
         h.source.word()
     );
+    let _ = writeln!(
+        t,
+        "  S: the weighted squared error Σ|H − Ĥ|²/σ_H² over the band (χ²-like); |error|: the largest gain and phase error of Ĥ"
+    );
     let m = |x: &FrfMetrics| {
         format!(
-            "weighted squared error S {:.0} (Σ|H − Ĥ|²/σ_H², χ²-like); |error| a_y {:.2} dB {:.1}°, r {:.2} dB {:.1}°",
+            "S {:.0}; |error| a_y {:.2} dB {:.1}°, r {:.2} dB {:.1}°",
             x.weighted_ssr, x.mag_err_db_ay, x.phase_err_deg_ay, x.mag_err_db_r, x.phase_err_deg_r
         )
     };
@@ -236,13 +265,15 @@ pub fn frf_text(run: &FrfStudy, model: FrfModel, show_matrices: bool, fits: &Pat
     );
     let _ = writeln!(
         t,
-        "      reduced χ² {:.2}, runs test p {:.1e} (no relaxation); {:.2}, {:.1e} (relaxation); {} effectively independent points",
-        r.reduced_chi2[0], r.runs_test_p[0], r.reduced_chi2[1], r.runs_test_p[1], r.n_eff.floor()
+        "      reduced χ² {:.2}, runs test p {} (no relaxation); {:.2}, {} (relaxation); {} effectively independent points",
+        r.reduced_chi2[0], text::p_value(r.runs_test_p[0]), r.reduced_chi2[1], text::p_value(r.runs_test_p[1]), r.n_eff.floor()
     );
     if relaxation {
         let (k, iz) = (run.k(), run.izz_relaxed());
-        let _ = writeln!(t, "  2h  with relaxation: k = {:.4e} N/m, default 95% [{:.4e}, {:.4e}]{} (noise-only [{:.4e}, {:.4e}]); Izz = {:.0} kg m², default 95% [{:.0}, {:.0}]{} (noise-only [{:.0}, {:.0}]); defaults from {}; corr(Izz, k) {:+.3}",
-            k.value, k.ci95[0], k.ci95[1], note(run.k_u.determination), run.k_u.noise.ci95[0], run.k_u.noise.ci95[1],
+        let kd = text::interval_decimals(k.value, k.ci95);
+        let kp = |x: f64| text::plain(x, kd);
+        let _ = writeln!(t, "  2h  with relaxation: k = {} N/m, default 95% [{}, {}]{} (noise-only [{}, {}]); Izz = {:.0} kg m², default 95% [{:.0}, {:.0}]{} (noise-only [{:.0}, {:.0}]); defaults from {}; corr(Izz, k) {:+.3}",
+            kp(k.value), kp(k.ci95[0]), kp(k.ci95[1]), note(run.k_u.determination), kp(run.k_u.noise.ci95[0]), kp(run.k_u.noise.ci95[1]),
             iz.value, iz.ci95[0], iz.ci95[1], note(run.izz_relaxed_u.determination), run.izz_relaxed_u.noise.ci95[0],
             run.izz_relaxed_u.noise.ci95[1], run.k_u.default_kind, r.relax.correlation[0][1]);
         let _ = writeln!(
@@ -253,21 +284,14 @@ pub fn frf_text(run: &FrfStudy, model: FrfModel, show_matrices: bool, fits: &Pat
             m(&r.relax_metrics)
         );
         let _ = writeln!(t, "      amplitude model form: {}", run.amplitude);
-        let _ = writeln!(
-            t,
-            "      F-test relaxation vs none: F = {:.1}, p = {:.3e} → {}",
-            r.f_statistic,
-            r.f_test_p,
-            relaxation_verdict(run)
-        );
-        if show_matrices {
-            let mx = &run.matrices;
-            let _ = writeln!(t, "  2g  relaxation model at {:.2} m/s, states (v, r, Fy1, Fy2), input δ_s, outputs (a_y, r):", mx.speed_ms);
-            t.push_str(&matrix_text("A", &mx.a));
-            t.push_str(&matrix_text("B", &mx.b));
-            t.push_str(&matrix_text("C", &mx.c));
-            t.push_str(&matrix_text("D", &mx.d));
-        }
+    }
+    if show_matrices {
+        let mx = &run.matrices;
+        let _ = writeln!(t, "  2g  relaxation model at {:.2} m/s, states (v, r, Fy1, Fy2), input δ_s, outputs (a_y, r):", mx.speed_ms);
+        t.push_str(&matrix_text("A", &mx.a));
+        t.push_str(&matrix_text("B", &mx.b));
+        t.push_str(&matrix_text("C", &mx.c));
+        t.push_str(&matrix_text("D", &mx.d));
     }
     t.push_str(&comparison_text(run));
     for w in &run.warnings {
@@ -335,9 +359,10 @@ pub struct EigenArgs {
     /// Load case(s) (default: every case of vehicle.toml).
     #[arg(long)]
     pub case: Vec<String>,
-    /// Speeds of the table [km/h].
-    #[arg(long, value_delimiter = ',', default_values_t = vec![50.0, 100.0, 150.0], value_parser = speed_kmh)]
-    pub speeds: Vec<f64>,
+    /// Speeds of the table [km/h], separated by commas or spaces: `--speeds 50,100`,
+    /// `--speeds 50 100` or `--speeds "50 100"`.
+    #[arg(long, num_args = 1.., default_value = "50,100,150", value_parser = speeds_kmh)]
+    pub speeds: Vec<Speeds>,
     /// Do not write the figure.
     #[arg(long)]
     pub no_figures: bool,
@@ -346,32 +371,54 @@ pub struct EigenArgs {
     pub unconverged: bool,
 }
 
-/// A clap value parser for a speed of the eigenvalue table, in its plausible range.
-fn speed_kmh(s: &str) -> std::result::Result<f64, String> {
-    let v: f64 = s
-        .trim()
-        .parse()
-        .map_err(|_| format!("'{s}' is not a speed in km/h"))?;
-    match crate::plausible::SPEED_KMH.value_fault(v) {
-        None => Ok(v),
-        Some(f) => Err(f),
+/// The speeds of one `--speeds` value [km/h].
+#[derive(Clone, Debug)]
+pub struct Speeds(pub Vec<f64>);
+
+/// A clap value parser for the speeds of the eigenvalue table, separated by commas or
+/// spaces, each in its plausible range.
+fn speeds_kmh(s: &str) -> std::result::Result<Speeds, String> {
+    let mut v = Vec::new();
+    for w in s.split([',', ' ', '\t']).filter(|w| !w.is_empty()) {
+        let x: f64 = w
+            .parse()
+            .map_err(|_| format!("'{w}' is not a speed in km/h"))?;
+        if let Some(f) = crate::plausible::SPEED_KMH.value_fault(x) {
+            return Err(f);
+        }
+        v.push(x);
     }
+    if v.is_empty() {
+        return Err(format!("'{s}' holds no speed: give km/h, e.g. 50,100,150"));
+    }
+    Ok(Speeds(v))
 }
 
-/// The f_n and ζ cells of mode `m`, with its 95% interval `band` when there is one.
+/// The "f_n [Hz] or τ [s]" and ζ cells of mode `m`, with its 95% interval `band` when there
+/// is one: a complex pair's natural frequency |λ|/2π and damping ratio; a real root's time
+/// constant τ = −1/λ [s] (negative for a growing root) and a dash for ζ. Its interval is that
+/// of f_n mapped through τ = ∓1/(2π f_n), which is monotonic.
 fn fn_zeta(
     m: &crate::lti::Mode,
     band: Option<&crate::study::dynamics::ModeInterval>,
 ) -> (String, String) {
     let iv = crate::study::derived::with_interval;
+    if !m.oscillatory {
+        let tau = -1.0 / m.re;
+        let of_f = |f: f64| -m.re.signum() / (2.0 * std::f64::consts::PI * f);
+        let cell = match band {
+            Some(b) => {
+                let [lo, hi] = b.natural_frequency_hz.map(of_f);
+                iv(tau, [lo.min(hi), lo.max(hi)], 4)
+            }
+            None => crate::report::text::sig(tau, 3),
+        };
+        return (format!("τ {cell} s"), "-".to_string());
+    }
     match band {
         Some(b) => (
             iv(m.natural_frequency_hz, b.natural_frequency_hz, 3),
-            if m.oscillatory {
-                iv(m.damping_ratio, b.damping_ratio, 3)
-            } else {
-                "real".to_string()
-            },
+            iv(m.damping_ratio, b.damping_ratio, 3),
         ),
         None => (
             format!("{:.3}", m.natural_frequency_hz),
@@ -382,10 +429,10 @@ fn fn_zeta(
 
 /// Text of the eigenvalue table.
 pub fn eigen_text(e: &EigenStudy) -> String {
-    let mut t = String::from("2i  case       model          speed [km/h]   eigenvalue [1/s]               f_n [Hz]   ζ [-]\n");
+    let mut t = String::from("2i  case       model          speed [km/h]   eigenvalue [1/s]               f_n [Hz] or τ [s]   ζ [-]\n");
     let _ = writeln!(
         t,
-        "    (f_n and ζ with 95% intervals from {} joint draws of C1, C2 and the fitted parameters{})",
+        "    (f_n and ζ of a complex pair, τ = −1/λ of a real root, with 95% intervals from {} joint draws of C1, C2 and the fitted parameters{})",
         e.draws,
         if e.drawn_independently.is_empty() {
             String::new()
@@ -488,7 +535,8 @@ pub fn eigen_exec(g: &Globals, a: EigenArgs) -> Result<Output> {
         .iter()
         .map(|c| CaseModels::from_fit_allowing(&folder.fit_path(&c.case), &c.case, a.unconverged))
         .collect::<Result<Vec<_>>>()?;
-    let e = dynamics::eigen(&models, &a.speeds)?;
+    let speeds: Vec<f64> = a.speeds.iter().flat_map(|s| s.0.iter().copied()).collect();
+    let e = dynamics::eigen(&models, &speeds)?;
     if !a.no_figures {
         plot::frf::eigen_figure(&e).save(&g.results_dir.join("eigen"), g.png)?;
     }

@@ -235,8 +235,12 @@ pub fn ride_text(r: &RideStudy) -> String {
     for row in &r.table {
         let _ = writeln!(
             t,
-            "    {:<34} {:>12.4} {:>12.4} {:>9.2}   {}",
-            row.signal, row.peak, row.rms, row.crest, row.unit
+            "    {:<34} {:>12} {:>12} {:>9.2}   {}",
+            row.signal,
+            crate::report::text::sig(row.peak, 4),
+            crate::report::text::sig(row.rms, 4),
+            row.crest,
+            row.unit
         );
     }
     let _ = writeln!(
@@ -312,7 +316,7 @@ pub fn road_psd_text(r: &RoadPsdStudy) -> String {
     );
     let (b0, b1) = r.band_cycles_per_m;
     for (tr, w) in r.tracks.iter().zip(&r.minus_two_slope) {
-        let _ = writeln!(t, "    {:<5} slope {:+.3} ± {:.3} (95%, 1/3-octave bands {b0}-{b1} cycles/m): waviness {:.2}; Gd(n0) = {:.1}e-6 m³ → ISO 8608 class {}; IRI {:.2} m/km; RMS {:.2} mm; {}",
+        let _ = writeln!(t, "    {:<5} slope {:+.3} ± {:.3} (95%, 1/3-octave bands {b0}-{b1} cycles/m): waviness {:.2}; Gd(n0) = {:.1}·10⁻⁶ m³ → ISO 8608 class {}; IRI {:.2} m/km; RMS {:.2} mm; {}",
             tr.track, tr.slope.slope, tr.slope.slope_ci95, -tr.slope.slope, tr.gd_n0 * 1e6, tr.class, tr.iri, tr.rms * 1e3, w.phrase());
     }
     let _ = writeln!(t, "    {}", crate::study::verdict::Waviness::rule());
@@ -333,6 +337,14 @@ pub fn dampers_text(d: &DamperStudy) -> String {
         100.0 * d.options.limit,
         1e3 * d.options.step_s,
         d.length_used_m
+    );
+    let _ = writeln!(
+        text,
+        "  a_w here is from the optimisation's {} ms steps: at the {} ms step of `vdyn halfcar road` the dampers of halfcar.toml give a_w {:.4} m/s² ({:+.2}%, the step's discretisation)",
+        1e3 * d.options.step_s,
+        1e3 * crate::study::ride::OUTPUT_STEP,
+        d.baseline_aw_ride_step,
+        crate::study::percent_change(o.baseline.comfort_aw, d.baseline_aw_ride_step)
     );
     for w in &d.warnings {
         let _ = writeln!(text, "  warning: {w}");

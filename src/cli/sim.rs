@@ -72,7 +72,7 @@ pub enum ModelChoice {
     /// The single-track roll model of [roll] (needs `vdyn fit frf --model roll` or
     /// `roll+relaxation`).
     Roll,
-    /// Both.
+    /// The linear and the nonlinear models, and the roll model when the fit file has [roll].
     All,
 }
 
@@ -395,6 +395,16 @@ pub fn exec(g: &Globals, a: Args) -> Result<Output> {
     let nonlinear = if with_nonlinear {
         let nl = crate::study::axle::model_from_fit(&fit, &args.case, &folder.brush()?)?;
         let run = crate::study::axle::nonlinear_run(&nl, &res);
+        let _ = writeln!(
+            t,
+            "    nonlinear model: axle characteristics of [axle]; Izz {:.0} kg m², k {:.0} N/m ([relaxation]){}",
+            nl.p.izz,
+            params.k_n_per_m,
+            nl.sigma.map_or(String::new(), |s| format!(
+                ", σ1 = C1/k {:.3} m, σ2 = C2/k {:.3} m with the C1, C2 that fit held",
+                s[0], s[1]
+            ))
+        );
         let _ = write!(
             t,
             "    nonlinear model (axle characteristics, relaxation): fit % a_y / r {:.1} / {:.1} at constant speed, {:.1} / {:.1} at the measured speed",

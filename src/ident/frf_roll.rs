@@ -40,7 +40,7 @@ use serde::Serialize;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, serde::Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "snake_case")]
 pub enum FrfModel {
-    /// 2-state single-track model.
+    /// No relaxation: the single-track model whose tyre forces follow the slip angles at once.
     Rigid,
     /// With tyre relaxation (k).
     Relaxation,
@@ -59,7 +59,8 @@ impl FrfModel {
         FrfModel::Roll,
         FrfModel::RollRelaxation,
     ];
-    /// Name as on the command line.
+    /// Name as on the command line (`rigid` stays the value for scripts; users read
+    /// [`Self::label`]).
     pub fn name(self) -> &'static str {
         match self {
             FrfModel::Rigid => "rigid",

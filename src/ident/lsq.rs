@@ -424,6 +424,19 @@ fn levenberg_marquardt(
     })
 }
 
+/// argmin's termination reason in vdyn's words: "converged: `criterion`" for its "Solver
+/// converged", the iteration limit for "Maximum number of iterations reached", any other
+/// reason as argmin words it.
+fn in_own_words(argmin_reason: &str, criterion: &str) -> String {
+    match argmin_reason {
+        "Solver converged" => format!("converged: {criterion}"),
+        "Maximum number of iterations reached" => {
+            "stopped at the limit of 60 iterations without meeting the stopping criterion".into()
+        }
+        other => other.to_string(),
+    }
+}
+
 /// What became of both Gauss-Newton variants, for the termination reason of the damped step.
 fn gauss_newton_note(damped_only: bool, plain: &str, line_search: &str) -> String {
     let why = |w: &str| {
@@ -520,6 +533,10 @@ pub fn solve_within(
         {
             Ok(r) => {
                 let (t, i, why) = best(r.state());
+                let why = in_own_words(
+                    &why,
+                    "‖r‖ changed by less than 10⁻¹² of its start between Gauss-Newton iterations",
+                );
                 candidates.push((cost_of(&t), t, i, why));
             }
             Err(e) => why_plain = e.to_string(),
@@ -536,6 +553,7 @@ pub fn solve_within(
         {
             Ok(r) => {
                 let (t, i, why) = best(r.state());
+                let why = in_own_words(&why, "the line search's step fell below its tolerance");
                 candidates.push((
                     cost_of(&t),
                     t,

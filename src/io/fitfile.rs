@@ -34,7 +34,7 @@ use std::sync::Mutex;
 use std::time::Duration;
 
 /// The schema version this vdyn writes and reads.
-pub const SCHEMA_VERSION: u32 = 5;
+pub const SCHEMA_VERSION: u32 = 6;
 
 /// The fit file of a case. Case names are checked where they enter
 /// ([`crate::io::names`]); a name that would leave `fits_dir` never reaches a path here
@@ -128,7 +128,8 @@ pub struct FormulationSection {
     pub dof: usize,
     /// Residual variance factor.
     pub s2: f64,
-    /// Largest relative difference between the QP and argmin solutions.
+    /// Largest relative difference between the QP and argmin solutions [-], written with
+    /// three significant digits ([`SHORT_KEYS`]).
     pub qp_argmin_difference: f64,
 }
 
@@ -198,6 +199,7 @@ pub struct YawInertiaSection {
     /// Izz / (m a b).
     pub dynamic_index: f64,
     /// Test speed (mean vx) [m/s].
+    #[serde(rename = "speed_m_per_s")]
     pub speed_ms: f64,
     /// Fit band [Hz] and coherence threshold.
     pub band_hz: [f64; 2],
@@ -253,6 +255,7 @@ pub struct RelaxationSection {
     /// Correlation of the Izz and k estimates.
     pub correlation_izz_k: f64,
     /// Test speed [m/s].
+    #[serde(rename = "speed_m_per_s")]
     pub speed_ms: f64,
     /// Weighted residual sums without and with relaxation.
     pub weighted_ssr_no_relaxation: f64,
@@ -337,6 +340,7 @@ pub struct RollSection {
     /// but not measurable (interval wider than the value, written as nan).
     pub not_identifiable: Vec<String>,
     /// Test speed [m/s].
+    #[serde(rename = "speed_m_per_s")]
     pub speed_ms: f64,
     /// Reduced χ² over a_y and r.
     pub reduced_chi2: f64,
@@ -357,7 +361,8 @@ pub struct RollSection {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct AxleCurveSection {
-    /// "magicformula" or "brush": the characteristic with the smaller AIC.
+    /// "magic_formula", "brush" or "linear": the characteristic with the smaller AIC (the
+    /// spelling of `aic_magic_formula`; schema 5 wrote "magicformula").
     pub chosen: String,
     /// Its parameters by name (B, C, D, E or c_p, mu).
     pub parameters: BTreeMap<String, f64>,
@@ -565,7 +570,9 @@ impl FitFile {
         let text = format!(
             "{}{}",
             header(),
-            toml::to_string(&f).map_err(|e| Error::Internal(format!("fit file: {e}")))?
+            short_floats(
+                &toml::to_string(&f).map_err(|e| Error::Internal(format!("fit file: {e}")))?
+            )
         );
         let h = content_hash(&text)
             .ok_or_else(|| Error::Internal("fit file: no content_sha256 written".into()))?;
@@ -629,15 +636,39 @@ impl FitFile {
     }
 }
 
+/// Keys whose value is written with three significant digits in e-notation (valid TOML),
+/// not as the 32-character decimal a float that small takes: "2.97e-13".
+pub const SHORT_KEYS: &[&str] = &["qp_argmin_difference"];
+
+/// `text` with the value of every [`SHORT_KEYS`] line rewritten as `{:.2e}`.
+fn short_floats(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for line in text.split_inclusive('\n') {
+        let short = SHORT_KEYS.iter().find_map(|k| {
+            let v: f64 = line
+                .strip_prefix(k)?
+                .strip_prefix(" = ")?
+                .trim()
+                .parse()
+                .ok()?;
+            Some(format!("{k} = {v:.2e}\n"))
+        });
+        out.push_str(short.as_deref().unwrap_or(line));
+    }
+    out
+}
+
 /// The comment a fit file opens with: what it is, the units of its keys, and the rule for
 /// hand edits.
 fn header() -> String {
     format!(
         "# vdyn fit file (schema {SCHEMA_VERSION}): one section per identification, written by `vdyn fit`.\n\
          # Units are in the keys: _kg, _m, _kgm2 (kg m²), _n_per_rad, _n_per_m, _nm_per_rad, _nms_per_rad,\n\
-         # _n2_per_rad2 ((N/rad)²), _rad_per_ms2 (rad/(m/s²)), _deg_per_g, _ms (m/s), _ms2 (m/s²), _kmh, _hz,\n\
-         # _rad, _n; keys without one are dimensionless (ratios, correlations, R², s², p, counts). Keys\n\
-         # named by the model: [axle.<axle>.parameters] B [1/rad], C, E [-], D [N], c_p [N/m²], mu [-];\n\
+         # _n2_per_rad2 ((N/rad)²), _rad_per_ms2 (rad/(m/s²)), _deg_per_g, _m_per_s (m/s), _ms2 (m/s²), _kmh,\n\
+         # _hz, _rad, _n; keys without one are dimensionless (ratios, correlations, R², s², p, counts;\n\
+         # qp_argmin_difference is the largest relative difference of the QP and iterative C1, C2). Keys\n\
+         # named by the model: [axle.<axle>.parameters] B [1/rad], C, E [-], D [N], F0 [N] (force offset),\n\
+         # c_p [N/m²], mu [-];\n\
          # [brush.params] r_f [m], c_z [N/m], c_p [N/m²], mu, contact_scale [-].\n\
          # [<section>.joint]: std_dev[i] is in the unit of the key parameters[i] names; correlation is a\n\
          # symmetric matrix with 1 on the diagonal (edit both halves); the draws of `eigen` use it.\n\
@@ -706,7 +737,7 @@ pub enum TextOrigin {
     Unhashed,
 }
 
-/// Parses a fit file's text: schema 5 as it is, schema 4 migrated
+/// Parses a fit file's text: schema 6 as it is, schemas 4 and 5 migrated
 /// ([`crate::io::fitfile_migrate`]); anything else refused with the fix. Then the values are
 /// checked ([`FitFile::check`], the one validation hook).
 fn parse(path: &Path, text: &str) -> Result<FitFile> {
@@ -756,18 +787,26 @@ fn parse_with_origin(path: &Path, text: &str) -> Result<(FitFile, TextOrigin)> {
             "remove it or rename it to a known section; vdyn does not rewrite a file it cannot fully read",
         ));
     }
+    // A schema 5 file keeps its hash: one edited since vdyn wrote it is migrated for use
+    // but, like an edited file of this schema, not rewritten.
+    let hashed = |table: &toml::Table| match declared_hash(table) {
+        Some(h) if content_hash(text).as_deref() == Some(h) => TextOrigin::AsWritten,
+        _ => TextOrigin::Edited,
+    };
+    let migrated = version != SCHEMA_VERSION as i64;
     let provenance = if version == SCHEMA_VERSION as i64 {
-        match declared_hash(&table) {
-            Some(h) if content_hash(text).as_deref() == Some(h) => TextOrigin::AsWritten,
-            _ => TextOrigin::Edited,
-        }
-    } else if version == crate::io::fitfile_migrate::FROM as i64 {
-        crate::io::fitfile_migrate::migrate(path, &mut table)?;
-        TextOrigin::Unhashed
+        hashed(&table)
+    } else if (crate::io::fitfile_migrate::FROM as i64..SCHEMA_VERSION as i64).contains(&version) {
+        let origin = match hashed(&table) {
+            TextOrigin::Edited if version >= 5 => TextOrigin::Edited,
+            _ => TextOrigin::Unhashed,
+        };
+        crate::io::fitfile_migrate::migrate(path, &mut table, version)?;
+        origin
     } else if version > SCHEMA_VERSION as i64 {
         return Err(Error::file(
             path,
-            format!("[meta] schema_version = {version}: written by a newer vdyn (this one reads {} and {SCHEMA_VERSION})", crate::io::fitfile_migrate::FROM),
+            format!("[meta] schema_version = {version}: written by a newer vdyn (this one reads schema {} to {SCHEMA_VERSION})", crate::io::fitfile_migrate::FROM),
             "use that newer vdyn, or move the file away (vdyn does not rewrite a file it cannot fully read)",
         ));
     } else {
@@ -777,14 +816,13 @@ fn parse_with_origin(path: &Path, text: &str) -> Result<(FitFile, TextOrigin)> {
             keep,
         ));
     };
-    let f: FitFile = if provenance == TextOrigin::Unhashed {
+    let f: FitFile = if migrated {
         crate::io::config::parse_toml(path, &migrated_text(&table)?).map_err(|e| match e {
             // The line numbers are those of the migrated text: name the key, not the line.
             Error::Input { what, todo, .. } => Error::file(
                 path,
                 format!(
-                    "schema {} file, migrated to {SCHEMA_VERSION}: {}",
-                    crate::io::fitfile_migrate::FROM,
+                    "schema {version} file, migrated to {SCHEMA_VERSION}: {}",
                     what.split_once(" (")
                         .map_or(what.as_str(), |(_, rest)| rest)
                         .trim_start_matches('(')

@@ -1,5 +1,12 @@
-//! Migration of fit files of schema 4 to schema 5 ([`crate::io::fitfile`]), so that an older
-//! vdyn's file is read, and rewritten, with every section kept.
+//! Migration of fit files of schemas 4 and 5 to schema 6 ([`crate::io::fitfile`]), so that an
+//! older vdyn's file is read, and rewritten, with every section kept. A schema 4 file takes
+//! both steps: 4 → 5, then 5 → 6.
+//!
+//! Schema 6 differs from 5 in two ways ([`RENAMES_6`], [`VALUES_6`]):
+//! - a speed's key ends in `_m_per_s`, not `_ms`, which read like milliseconds
+//!   (`speed_ms` → `speed_m_per_s`);
+//! - `[axle.<axle>] chosen` spells the Magic Formula as its AIC key does, "magic_formula"
+//!   (schema 5: "magicformula").
 //!
 //! Schema 5 differs from 4 in three ways:
 //! - every dimensional key carries its unit in its name (`mass` → `mass_kg`, `izz` →
@@ -93,6 +100,19 @@ pub const RENAMES: &[(&str, &str, &str)] = &[
 /// Schema 4 keys that schema 5 no longer stores: (table path, key).
 pub const DROPPED: &[(&str, &str)] = &[("relaxation", "sigma1"), ("relaxation", "sigma2")];
 
+/// Key renames from schema 5 to 6: (table path, schema 5 key, schema 6 key).
+pub const RENAMES_6: &[(&str, &str, &str)] = &[
+    ("yaw_inertia", "speed_ms", "speed_m_per_s"),
+    ("relaxation", "speed_ms", "speed_m_per_s"),
+    ("roll", "speed_ms", "speed_m_per_s"),
+];
+
+/// Value renames from schema 5 to 6: (table path, key, schema 5 value, schema 6 value).
+pub const VALUES_6: &[(&str, &str, &str, &str)] = &[
+    ("axle.front", "chosen", "magicformula", "magic_formula"),
+    ("axle.rear", "chosen", "magicformula", "magic_formula"),
+];
+
 fn table_mut<'a>(root: &'a mut toml::Table, dotted: &str) -> Option<&'a mut toml::Table> {
     let mut t = root;
     for part in dotted.split('.') {
@@ -101,10 +121,42 @@ fn table_mut<'a>(root: &'a mut toml::Table, dotted: &str) -> Option<&'a mut toml
     Some(t)
 }
 
-/// Migrates a schema 4 table to schema 5 in place. A schema 5 key already present beside
-/// its schema 4 name (a hand edit mixing both) is refused rather than guessed.
-pub fn migrate(path: &Path, root: &mut toml::Table) -> Result<()> {
-    for (table, old, new) in RENAMES {
+/// Migrates a table of schema `version` (4 or 5) to schema 6 in place. A new key already
+/// present beside its old name (a hand edit mixing both) is refused rather than guessed.
+pub fn migrate(path: &Path, root: &mut toml::Table, version: i64) -> Result<()> {
+    if version <= 4 {
+        rename(path, root, RENAMES, FROM)?;
+        for (table, key) in DROPPED {
+            if let Some(t) = table_mut(root, table) {
+                t.remove(*key);
+            }
+        }
+    }
+    rename(path, root, RENAMES_6, 5)?;
+    for (table, key, old, new) in VALUES_6 {
+        if let Some(t) = table_mut(root, table) {
+            if t.get(*key).and_then(|v| v.as_str()) == Some(*old) {
+                t.insert((*key).into(), toml::Value::String((*new).into()));
+            }
+        }
+    }
+    if let Some(meta) = table_mut(root, "meta") {
+        meta.insert(
+            "schema_version".into(),
+            toml::Value::Integer(crate::io::fitfile::SCHEMA_VERSION.into()),
+        );
+    }
+    Ok(())
+}
+
+/// Renames the keys of `renames` of schema `from` in place.
+fn rename(
+    path: &Path,
+    root: &mut toml::Table,
+    renames: &[(&str, &str, &str)],
+    from: u32,
+) -> Result<()> {
+    for (table, old, new) in renames {
         let Some(t) = table_mut(root, table) else {
             continue;
         };
@@ -115,24 +167,13 @@ pub fn migrate(path: &Path, root: &mut toml::Table) -> Result<()> {
             return Err(Error::file(
                 path,
                 format!(
-                    "[{table}] has both {old} (schema {FROM}) and {new} (schema {})",
-                    crate::io::fitfile::SCHEMA_VERSION
+                    "[{table}] has both {old} (schema {from}) and {new} (schema {})",
+                    from + 1
                 ),
                 format!("keep one of them, or re-run the fit that writes [{table}]"),
             ));
         }
         t.insert((*new).into(), v);
-    }
-    for (table, key) in DROPPED {
-        if let Some(t) = table_mut(root, table) {
-            t.remove(*key);
-        }
-    }
-    if let Some(meta) = table_mut(root, "meta") {
-        meta.insert(
-            "schema_version".into(),
-            toml::Value::Integer(crate::io::fitfile::SCHEMA_VERSION.into()),
-        );
     }
     Ok(())
 }
@@ -151,14 +192,14 @@ mod tests {
             "[meta]\nschema_version = 4\ncase = \"x\"\nvdyn_version = \"0\"\n[vehicle]\nmass = 1.0\n\
              [relaxation.k]\nvalue = 2.0\nci95 = [1.0, 3.0]\n[relaxation.sigma1]\nvalue = 0.4\nci95 = [0.3, 0.5]\n",
         );
-        migrate(Path::new("f.toml"), &mut t).unwrap();
+        migrate(Path::new("f.toml"), &mut t, 4).unwrap();
         assert_eq!(t["vehicle"]["mass_kg"].as_float(), Some(1.0));
         assert!(t["vehicle"].get("mass").is_none());
         assert_eq!(t["relaxation"]["k_n_per_m"]["value"].as_float(), Some(2.0));
         assert!(t["relaxation"].get("sigma1").is_none());
-        assert_eq!(t["meta"]["schema_version"].as_integer(), Some(5));
+        assert_eq!(t["meta"]["schema_version"].as_integer(), Some(6));
         let mut mixed = table("[vehicle]\nmass = 1.0\nmass_kg = 2.0\n");
-        let e = migrate(Path::new("f.toml"), &mut mixed).unwrap_err();
+        let e = migrate(Path::new("f.toml"), &mut mixed, 4).unwrap_err();
         assert!(
             e.to_string().contains("both mass (schema 4) and mass_kg"),
             "{e}"

@@ -148,7 +148,7 @@ pub fn frf_figures(s: &FrfStudy, relaxation: bool) -> Vec<Figure> {
         &format!("fig_2f_bode_{case}"),
         &format!("Figure 2f.1 ({case})"),
         &format!(
-            "FRFs from random steering, 2-state model, {:.1} km/h",
+            "FRFs from random steering, model without relaxation, {:.1} km/h",
             ms_to_kmh(s.speed_ms)
         ),
         &data.f,

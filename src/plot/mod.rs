@@ -369,15 +369,15 @@ fn fmt_tick(v: f64, log: bool) -> String {
             if (-3..=4).contains(&e) {
                 return format!("{}", 10f64.powi(e));
             }
-            return format!("1e{e}");
+            return crate::study::wording::power_of_ten(e);
         }
-        return format!("{x:.2e}");
+        return crate::study::wording::sci(x, 3);
     }
     let a = v.abs();
     if a < 1e-12 {
         "0".into()
     } else if !(1e-3..1e5).contains(&a) {
-        format!("{v:.1e}")
+        crate::study::wording::sci(v, 2)
     } else {
         let s = format!("{v:.4}");
         let s = s.trim_end_matches('0').trim_end_matches('.');

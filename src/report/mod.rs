@@ -18,7 +18,8 @@ mod pages;
 mod part1;
 mod part2;
 mod part3;
-mod text;
+/// The report's number formatting, shared with the CLI's sentences.
+pub mod text;
 
 pub use document::{mathml, md_escape, Block, Document, Equation, FigureBlock, Section, SortTable};
 pub use pages::{case_document, document};

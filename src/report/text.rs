@@ -65,20 +65,24 @@ pub fn ivr(v: &Interval, scale: f64) -> String {
     format!("{} [{}, {}]", plain(x, dv), plain(lo, dl), plain(hi, dh))
 }
 
+/// `x` with at most `n` significant digits in plain notation, trailing zeros dropped and an
+/// exact zero as `0`: a given or held value, "1306.5", "0.472", "110296".
+pub fn short(x: f64, n: i32) -> String {
+    if x == 0.0 {
+        return "0".to_string();
+    }
+    let s = sig(x, n);
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
 /// A matrix as text, one `  [a  b  c]` line a row: every entry with five significant digits
-/// in plain notation (trailing zeros dropped, an exact zero as `0`), columns right-aligned.
+/// in plain notation ([`short`]), columns right-aligned.
 pub fn matrix(m: &[Vec<f64>]) -> String {
-    let cell = |x: f64| {
-        if x == 0.0 {
-            return "0".to_string();
-        }
-        let s = sig(x, 5);
-        if s.contains('.') {
-            s.trim_end_matches('0').trim_end_matches('.').to_string()
-        } else {
-            s
-        }
-    };
+    let cell = |x: f64| short(x, 5);
     let cells: Vec<Vec<String>> = m
         .iter()
         .map(|r| r.iter().map(|&x| cell(x)).collect())

@@ -122,7 +122,12 @@ impl AxleStudy {
         let curve = |f: &AxleFit| {
             let b = f.best();
             AxleCurveSection {
-                chosen: format!("{:?}", f.chosen).to_lowercase(),
+                chosen: match f.chosen {
+                    crate::ident::axle::CurveKind::MagicFormula => "magic_formula",
+                    crate::ident::axle::CurveKind::Brush => "brush",
+                    crate::ident::axle::CurveKind::Linear => "linear",
+                }
+                .into(),
                 parameters: b
                     .fit
                     .estimates
@@ -608,7 +613,7 @@ pub fn model_from_fit(path: &std::path::Path, case: &str, tyre: &BrushParams) ->
             })
         };
         Ok(match c.chosen.as_str() {
-            "magicformula" => AxleCurve::MagicFormula {
+            "magic_formula" => AxleCurve::MagicFormula {
                 b: p("B")?,
                 c: p("C")?,
                 d: p("D")?,

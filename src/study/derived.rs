@@ -178,10 +178,14 @@ pub fn percentiles95(v: &mut [f64]) -> [f64; 2] {
 
 /// The decimal places of `value`, `low` and `high` of a 95% interval. A symmetric interval
 /// rounds all three at [`decimals`] of its half-width. An asymmetric one (a log-scale interval
-/// of a positive parameter) rounds each end at two significant digits of its distance from the
-/// value, the value at the finer of the two, and a positive lower end keeps two significant
-/// digits of its own, so that "0.37 [0.0000052, 31000]" never prints as "0 [0, 31000]".
-/// `fallback` where a distance is zero or not finite.
+/// of a positive parameter, a percentile interval) rounds all three at the finer of two
+/// significant digits of each end's distance from the value, so that an estimate and its
+/// bounds have the same decimals: "0.680 [0.610, 0.790]", not "0.680 [0.610, 0.79]". Only
+/// an interval whose positive lower end needs more decimals than that (one spanning decades,
+/// a parameter the test barely determines) rounds each end at its own distance and keeps two
+/// significant digits of the lower end, so that "0.37 [0.0000052, 31000]" never prints as
+/// "0 [0, 31000]" nor with seven decimals on 31000. `fallback` where a distance is zero or
+/// not finite.
 pub fn interval_places(value: f64, ci: [f64; 2], fallback: i32) -> [i32; 3] {
     let low = decimals((value - ci[0]).abs(), fallback);
     let high = decimals((ci[1] - value).abs(), fallback);
@@ -196,7 +200,11 @@ pub fn interval_places(value: f64, ci: [f64; 2], fallback: i32) -> [i32; 3] {
     if low == high {
         return [symmetric, symmetric.max(own(ci[0])), symmetric];
     }
-    [low.max(high), low.max(own(ci[0])), high]
+    let common = low.max(high);
+    if own(ci[0]) > common {
+        return [common, low.max(own(ci[0])), high];
+    }
+    [common; 3]
 }
 
 /// "value [low, high]", rounded by [`interval_places`] (at most `max_decimals` each); a

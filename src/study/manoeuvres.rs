@@ -528,7 +528,7 @@ pub fn study(
         Speed::Varying(v) => v.iter().copied().fold(0.0, f64::max),
     };
     for (model, p) in [
-        ("2-state model", &models.rigid),
+        ("model without relaxation", &models.rigid),
         ("relaxation model", &models.relaxed),
     ] {
         if let Some(crit) = p.characteristic_speed() {

@@ -579,6 +579,9 @@ pub struct DamperStudy {
     pub optimum: DamperOptimum,
     /// a_w at the optimum relative to the baseline [%].
     pub comfort_change_percent: f64,
+    /// a_w of the baseline dampers at the 1 ms step of [`ride`] [m/s²]: what `halfcar road`
+    /// prints for them; the optimisation's coarser step moves a_w by its discretisation.
+    pub baseline_aw_ride_step: f64,
     /// What stops the optimum: the tyre-load limit or comfort itself.
     pub verdict: DamperLimit,
     /// Warnings (a limit that the optimum violates).
@@ -604,17 +607,17 @@ pub fn dampers(p: &HalfCarParams, road: &Road, o: DamperOptions) -> Result<Dampe
         .min(road.x[road.x.len() - 1] - road.x[0] - p.wheelbase);
     let speed = crate::units::kmh_to_ms(o.speed_kmh);
     plausible::work_size("--speed", length / speed, o.step_s)?;
-    let opt = damper::optimise_dampers(
-        &car,
-        &drive::Track {
-            x: &road.x,
-            z: &road.left,
-            speed: crate::units::kmh_to_ms(o.speed_kmh),
-            length,
-            dt: o.step_s,
-        },
-        o.limit,
-    )?;
+    let track = |dt| drive::Track {
+        x: &road.x,
+        z: &road.left,
+        speed: crate::units::kmh_to_ms(o.speed_kmh),
+        length,
+        dt,
+    };
+    let opt = damper::optimise_dampers(&car, &track(o.step_s), o.limit)?;
+    let baseline_aw_ride_step = damper::DamperRide::new(&car, &track(OUTPUT_STEP))?
+        .point(&car, (p.damper_front, p.damper_rear))
+        .comfort_aw;
     let mut warnings = Vec::new();
     let worst = opt.best.tyre_load_front.max(opt.best.tyre_load_rear);
     if worst > o.limit * 1.01 {
@@ -627,6 +630,7 @@ pub fn dampers(p: &HalfCarParams, road: &Road, o: DamperOptions) -> Result<Dampe
         options: o,
         length_used_m: length,
         comfort_change_percent: super::percent_change(opt.baseline.comfort_aw, opt.best.comfort_aw),
+        baseline_aw_ride_step,
         verdict: DamperLimit::of((&opt.best).into(), (&opt.baseline).into(), o.limit),
         optimum: opt,
         warnings,

@@ -529,7 +529,7 @@ pub fn peak(
             None,
         ) => match draws {
             Some(n) => format!(
-                "{time_s:.3} s, overshoot {overshoot_percent:.1}% (in {n} of {} draws: no interval)",
+                "{time_s:.3} s, overshoot {overshoot_percent:.1}% (the model overshoots in {n} of its {} draws of C1, C2, Izz, k: no interval, which needs a peak in every draw)",
                 super::manoeuvres::RESPONSE_DRAWS
             ),
             None => format!("{time_s:.3} s, overshoot {overshoot_percent:.1}%"),
@@ -619,7 +619,16 @@ pub fn sci(x: f64, n: usize) -> String {
     }
     let e = format!("{:.*e}", n.saturating_sub(1), x);
     let (mantissa, exp) = e.split_once('e').unwrap_or((&e, "0"));
-    let sup: String = exp
+    format!(
+        "{mantissa} × {}",
+        power_of_ten(exp.parse().unwrap_or_default())
+    )
+}
+
+/// 10 to the power `e` with a superscript exponent: "10⁻⁵", "10⁷".
+pub fn power_of_ten(e: i32) -> String {
+    let sup: String = e
+        .to_string()
         .chars()
         .map(|c| match c {
             '-' => '⁻',
@@ -627,7 +636,7 @@ pub fn sci(x: f64, n: usize) -> String {
                 [d.to_digit(10).unwrap_or(0) as usize],
         })
         .collect();
-    format!("{mantissa} × 10{sup}")
+    format!("10{sup}")
 }
 
 #[cfg(test)]

@@ -87,7 +87,7 @@ const READINGS: [(&str, &str); 27] = [
     (
         "fig_2f_bode_",
         "The measured frequency responses δ_s → a_y and δ_s → r (dots: H1 estimates in the fitted \
-        band), gain and phase of each, with the 2-state model at the rule-of-thumb Izz and at the \
+        band), gain and phase of each, with the model without relaxation at the rule-of-thumb Izz and at the \
         fitted Izz; the bottom panel is the coherence of both. Where the lines follow the dots in \
         gain and phase the model fits; a measured phase lag beyond the model's at the higher \
         frequencies is what 2h examines.",

@@ -124,7 +124,7 @@ fn transfer_functions(s: &Part2, head: &[&str]) -> Section {
             row("default interval from", cases, |c| {
                 c.frf.izz_u.default_kind.clone()
             }),
-            row("reduced χ², runs test p (2-state)", cases, |c| {
+            row("reduced χ², runs test p (no relaxation)", cases, |c| {
                 format!(
                     "{}, {}",
                     f(c.frf.result.reduced_chi2[0], 2),
@@ -364,7 +364,7 @@ fn model_comparison(s2h: &mut Section, cases: &[CaseStudy], head: &[&str]) {
     let mut rows = Vec::new();
     for m in FrfModel::ALL {
         rows.push(row(
-            &format!("{}: reduced χ² / AIC / misfit %", m.name()),
+            &format!("{}: reduced χ² / AIC / misfit %", m.label()),
             cases,
             |c| {
                 let r = c.frf.comparison.row(m);
@@ -383,7 +383,7 @@ fn model_comparison(s2h: &mut Section, cases: &[CaseStudy], head: &[&str]) {
         (FrfModel::Roll, FrfModel::RollRelaxation),
     ] {
         rows.push(row(
-            &format!("F-test {} → {}: F, p", a.name(), b.name()),
+            &format!("F-test {} → {}: F, p", a.label(), b.label()),
             cases,
             |c| match c.frf.comparison.test(a, b) {
                 Some(t) => format!("{}, {}", f(t.f, 2), p_value(t.p)),
@@ -425,7 +425,7 @@ fn model_comparison(s2h: &mut Section, cases: &[CaseStudy], head: &[&str]) {
         |c| {
             format!(
                 "{}: {}",
-                c.frf.roll_model_for(c.frf.chosen).name(),
+                c.frf.roll_model_for(c.frf.chosen).label(),
                 iv(&c.frf.roll_izz_u.default, 0)
             )
         },
@@ -444,10 +444,10 @@ fn model_comparison(s2h: &mut Section, cases: &[CaseStudy], head: &[&str]) {
         )
     }));
     rows.push(row("the data support", cases, |c| {
-        c.frf.chosen.name().into()
+        c.frf.chosen.label().into()
     }));
     s2h.table(
-        &format!("Table 2h.2: the FRF models compared (2-state, relaxation, roll, roll + relaxation; C1, C2 held at {})", held_words(cases)),
+        &format!("Table 2h.2: the FRF models compared (no relaxation, relaxation, roll, roll + relaxation; C1, C2 held at {})", held_words(cases)),
         head,
         rows,
     );
@@ -484,7 +484,7 @@ fn model_why(c: &CaseStudy) -> String {
             f(100.0 * cmp.row(FrfModel::Relaxation).misfit_rms, 2)
         ),
         FrfModel::Rigid => format!(
-            "the 2-state model (AIC {}): neither relaxation nor roll improves it significantly",
+            "the model without relaxation (AIC {}): neither relaxation nor roll improves it significantly",
             aic(FrfModel::Rigid)
         ),
     };
