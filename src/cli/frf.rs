@@ -95,7 +95,8 @@ pub fn relaxation_verdict(s: &FrfStudy) -> &'static str {
 }
 
 /// A parameter's value, with its noise-only 95% interval when it has one, as printed: "2144
-/// [2058, 2234]" (the report's rounding), "1306.5" (six significant digits at most).
+/// [2058, 2234]" (the report's rounding); a held or given value to the unit from 1000 up
+/// (as the held C1, C2 print above the table), else four significant digits: "86609", "0.472".
 fn value_text(p: &ParamRow) -> String {
     match (p.status, p.ci95) {
         (ParamStatus::Estimated, Some(c)) => text::ivr(
@@ -105,7 +106,11 @@ fn value_text(p: &ParamRow) -> String {
             },
             1.0,
         ),
-        _ => text::short(p.value, 6),
+        _ if p.value == 0.0 => "0".into(),
+        _ => text::without_trailing_zeros(text::plain(
+            p.value,
+            text::sig_decimals(p.value, 4).max(0),
+        )),
     }
 }
 

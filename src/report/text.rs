@@ -71,7 +71,11 @@ pub fn short(x: f64, n: i32) -> String {
     if x == 0.0 {
         return "0".to_string();
     }
-    let s = sig(x, n);
+    without_trailing_zeros(sig(x, n))
+}
+
+/// A plain number without the zeros that end its decimals (and without a bare point).
+pub fn without_trailing_zeros(s: String) -> String {
     if s.contains('.') {
         s.trim_end_matches('0').trim_end_matches('.').to_string()
     } else {
