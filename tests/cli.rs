@@ -571,3 +571,21 @@ fn fit_files_spell_units_and_names_for_hand_editing_and_older_files_still_read()
         "{new}"
     );
 }
+
+#[test]
+fn log_axis_ticks_are_powers_of_ten_with_superscripts() {
+    let w = with_fits();
+    bundled(w.path(), &["road", "psd"]);
+    bundled(w.path(), &["halfcar", "road"]);
+    for f in ["fig_1f_road_psd.svg", "fig_1h_spectra.svg"] {
+        let svg = std::fs::read_to_string(w.path().join("results/halfcar").join(f)).unwrap();
+        // The text between the tags: tick labels, titles, legends (not attributes).
+        let text: Vec<&str> = svg
+            .split('<')
+            .filter_map(|p| p.split_once('>').map(|x| x.1))
+            .collect();
+        let ticks: Vec<String> = e_notation(&text.join(" "));
+        assert!(ticks.is_empty(), "{f}: {ticks:?}");
+        assert!(svg.contains("10⁻"), "{f} has no 10⁻ⁿ tick");
+    }
+}
