@@ -18,6 +18,7 @@ mod pages;
 pub mod part1;
 pub mod part2;
 pub mod part3;
+/// The report's number formatting, shared with the CLI's sentences.
 pub mod text;
 
 pub use document::{mathml, md_escape, Block, Document, Equation, FigureBlock, Section, SortTable};

@@ -13,14 +13,14 @@ fn keys_are_renamed_sigma_dropped_and_a_mixed_file_refused() {
             "[meta]\nschema_version = 4\ncase = \"x\"\nvdyn_version = \"0\"\n[vehicle]\nmass = 1.0\n\
              [relaxation.k]\nvalue = 2.0\nci95 = [1.0, 3.0]\n[relaxation.sigma1]\nvalue = 0.4\nci95 = [0.3, 0.5]\n",
         );
-    migrate(Path::new("f.toml"), &mut t).unwrap();
+    migrate(Path::new("f.toml"), &mut t, 4).unwrap();
     assert_eq!(t["vehicle"]["mass_kg"].as_float(), Some(1.0));
     assert!(t["vehicle"].get("mass").is_none());
     assert_eq!(t["relaxation"]["k_n_per_m"]["value"].as_float(), Some(2.0));
     assert!(t["relaxation"].get("sigma1").is_none());
-    assert_eq!(t["meta"]["schema_version"].as_integer(), Some(5));
+    assert_eq!(t["meta"]["schema_version"].as_integer(), Some(6));
     let mut mixed = table("[vehicle]\nmass = 1.0\nmass_kg = 2.0\n");
-    let e = migrate(Path::new("f.toml"), &mut mixed).unwrap_err();
+    let e = migrate(Path::new("f.toml"), &mut mixed, 4).unwrap_err();
     assert!(
         e.to_string().contains("both mass (schema 4) and mass_kg"),
         "{e}"
