@@ -499,7 +499,10 @@ fn untrusted_input(bin: &Path, tmp: &Path) {
             } else if *c == "vx" {
                 vec![20.0; n]
             } else {
-                t.iter().map(|v| 0.01 * (v * 0.7).sin()).collect()
+                // a_y = vx·r, as a car's channels agree (the unit check refuses a file whose
+                // r·vx/a_y is neither 1 nor a known unit factor).
+                let scale = if *c == "ay" { 20.0 } else { 1.0 };
+                t.iter().map(|v| scale * 0.01 * (v * 0.7).sin()).collect()
             };
             let mut body = Vec::new();
             body.extend(mat_element(6, &[6, 0, 0, 0, 0, 0, 0, 0]));
@@ -513,13 +516,16 @@ fn untrusted_input(bin: &Path, tmp: &Path) {
         .collect();
     let big = tmp.join("big.mat");
     std::fs::write(&big, mat_file(&els)).unwrap();
+    // Freed before the child is spawned: Linux counts the memory of the process a child is
+    // spawned from into the child's maximum RSS.
+    drop((els, t));
     let (ms, code, rss) = process_rss(bin, &["inspect", big.to_str().unwrap()]);
     row(
         "untrusted: `vdyn inspect` a 5e6-sample handling file",
         ms,
         2000.0,
         &format!(
-            "process, once (exit {code:?}; {:.0} MB of channels, peak memory {rss:.0} MB)",
+            "process, once (exit {code:?}; {:.0} MB of channels; its peak memory, {rss:.0} MB here, counts this bench process's pages at the spawn: `cargo bench --bench mat_large` measures it from a small process)",
             5.0 * 8.0 * n as f64 / 1e6
         ),
     );
