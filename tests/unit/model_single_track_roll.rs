@@ -4,16 +4,9 @@ use vdyn::model::single_track::Params;
 use vdyn::model::single_track_roll::*;
 use vdyn::units::G;
 
+/// The single-track roll model's planar part: the shared test car.
 fn planar() -> Params {
-    Params {
-        m: 1300.0,
-        a: 1.0,
-        b: 1.5,
-        c1: 100e3,
-        c2: 90e3,
-        izz: 2000.0,
-        is: 17.0,
-    }
+    super::test_car()
 }
 
 fn roll() -> RollParams {
