@@ -96,7 +96,7 @@ pub fn relaxation_verdict(s: &FrfStudy) -> &'static str {
 
 /// A parameter's value, with its noise-only 95% interval when it has one, as printed: "2144
 /// [2058, 2234]" (the report's rounding); a held or given value to the unit from 1000 up
-/// (as the held C1, C2 print above the table), else four significant digits: "86609", "0.472".
+/// (as the held C1, C2 print above the table), else four significant digits: "123457", "0.125".
 fn value_text(p: &ParamRow) -> String {
     match (p.status, p.ci95) {
         (ParamStatus::Estimated, Some(c)) => text::ivr(

@@ -66,7 +66,7 @@ pub fn ivr(v: &Interval, scale: f64) -> String {
 }
 
 /// `x` with at most `n` significant digits in plain notation, trailing zeros dropped and an
-/// exact zero as `0`: a given or held value, "1306.5", "0.472", "110296".
+/// exact zero as `0`: a given or held value, "1234.5", "0.125", "123457".
 pub fn short(x: f64, n: i32) -> String {
     if x == 0.0 {
         return "0".to_string();
