@@ -218,7 +218,9 @@ fn a_delayed_channel_is_the_ideal_one_shifted_and_the_ideal_variant_is_todays() 
 
 /// SHA-256 of the handling records the bundled proving ground wrote through ideal sensors
 /// before its records were taken through the mounted ones: the ideal variant must stay
-/// that recording, bit for bit.
+/// that recording, bit for bit. The two pseudo-random records are those of the multisine
+/// evaluated by turned phasors (`synth::manoeuvres::Multisine`): every channel within
+/// 7·10⁻¹⁴ of its peak of the records written with one sine per component and instant.
 const IDEAL_RECORDS: [(&str, &str); 8] = [
     (
         "Jturn_loaded.mat",
@@ -238,11 +240,11 @@ const IDEAL_RECORDS: [(&str, &str); 8] = [
     ),
     (
         "pseudo_random_loaded.mat",
-        "36cef45955fec3f5ab22975f2dec66ec5c155e3dbe00b62b5a0f78adc7260e3c",
+        "3c6185c139acdd1981e11cae2bef5b5d7067667cc3c64a45855b763bca7f1805",
     ),
     (
         "pseudo_random_unloaded.mat",
-        "6a7b3cc1b2334f325ed1d8f939e6df6eb2d60d19a8c6238ecd5267ce85df8e04",
+        "f70a7973dce789f87212e310b302a7d60a964bf9ffb45a04d3f2e91fd8a1056c",
     ),
     (
         "steady_state_circular_loaded.mat",

@@ -177,17 +177,21 @@ pub fn simulate(
     n: usize,
     substeps: usize,
     mut control: impl FnMut(f64, &State, f64) -> Input,
-    steer: Option<&dyn Fn(f64) -> f64>,
+    steer: Option<&dyn Steering>,
     mut run: impl FnMut(f64) -> f64,
     trace: &mut Trace,
 ) -> State {
     let h = 1.0 / (FS * substeps as f64);
     let mut x = x0;
+    // The programme's angle at the sample and at every half step after it: index m is
+    // t + m·h/2 (even m: a step's start, odd m: its midpoint, where the step holds it).
+    let mut half = vec![0.0; 2 * substeps];
     for k in 0..n {
         let t = t0 + k as f64 / FS;
         let mut inp = control(t, &x, 1.0 / FS);
         if let Some(s) = steer {
-            inp.delta_s = s(t);
+            s.half_steps(t, h, &mut half);
+            inp.delta_s = half[0];
         }
         trace.push(t, v, &x, inp, run(t));
         trace.fine.h = h;
@@ -195,20 +199,120 @@ pub fn simulate(
         for j in 0..substeps {
             // The motion at the step's start, for the mounted sensors.
             let at = match steer {
-                Some(s) if j > 0 => Input {
-                    delta_s: s(t + j as f64 * h),
+                Some(_) if j > 0 => Input {
+                    delta_s: half[2 * j],
                     ..inp
                 },
                 _ => inp,
             };
             trace.fine.push(motion(v, &x, at), at.delta_s);
-            if let Some(s) = steer {
-                inp.delta_s = s(t + (j as f64 + 0.5) * h);
+            if steer.is_some() {
+                inp.delta_s = half[2 * j + 1];
             }
             x = v.step(&x, inp, h);
         }
     }
     x
+}
+
+/// A steering-wheel programme δ_s(t) [rad] that [`simulate`] follows.
+pub trait Steering {
+    /// δ_s at `t + m·h/2` into `out[m]`, m = 0 … out.len() − 1: the sample instant, then the
+    /// midpoint and the start of each integration step of length `h` [s].
+    fn half_steps(&self, t: f64, h: f64, out: &mut [f64]);
+}
+
+/// Any function of time is a programme, evaluated at each instant.
+impl<F: Fn(f64) -> f64> Steering for F {
+    fn half_steps(&self, t: f64, h: f64, out: &mut [f64]) {
+        for (m, o) in out.iter_mut().enumerate() {
+            let j = (m / 2) as f64;
+            *o = if m % 2 == 0 {
+                self(t + j * h)
+            } else {
+                self(t + (j + 0.5) * h)
+            };
+        }
+    }
+}
+
+/// A multisine δ_s(t) = fade(t) · A · Σᵢ sin(2π fᵢ t + pᵢ) with a 2 s fade in and out over
+/// `duration` [s]. [`Steering::half_steps`] takes sin and cos of each component once per
+/// sample and turns the phasor exp(i(2π fᵢ t + pᵢ)) by exp(iπ fᵢ h) for each half step
+/// after it, instead of a sine per component and instant: the same values to within a few
+/// units in the last place of the sum (tested), a tenth of the sines.
+pub struct Multisine {
+    /// Angular frequencies 2π fᵢ [rad/s].
+    omega: Vec<f64>,
+    /// Phases pᵢ [rad].
+    phase: Vec<f64>,
+    /// Amplitude of each component A [rad].
+    amp: f64,
+    /// Length of the programme [s] (the fade out ends there).
+    duration: f64,
+    /// The half-step turns (cos, sin of ωᵢ h/2) for the step `h` of the last call.
+    turn: std::cell::RefCell<(f64, Vec<(f64, f64)>)>,
+}
+
+impl Multisine {
+    /// Components of frequencies `freqs` [Hz] and phases `phases` [rad], each of amplitude
+    /// `amp` [rad], faded in over the first and out over the last 2 s of `duration` [s].
+    pub fn new(freqs: &[f64], phases: &[f64], amp: f64, duration: f64) -> Multisine {
+        Multisine {
+            omega: freqs
+                .iter()
+                .map(|f| 2.0 * std::f64::consts::PI * f)
+                .collect(),
+            phase: phases.to_vec(),
+            amp,
+            duration,
+            turn: std::cell::RefCell::new((f64::NAN, Vec::new())),
+        }
+    }
+
+    /// The fade: 0 at the ends, rising linearly to 1 over 2 s.
+    fn fade(&self, t: f64) -> f64 {
+        (t / 2.0).min(1.0).min(((self.duration - t) / 2.0).max(0.0))
+    }
+
+    /// δ_s(t) [rad], one sine per component.
+    pub fn at(&self, t: f64) -> f64 {
+        let s: f64 = self
+            .omega
+            .iter()
+            .zip(&self.phase)
+            .map(|(w, p)| (w * t + p).sin())
+            .sum();
+        self.fade(t) * self.amp * s
+    }
+}
+
+impl Steering for Multisine {
+    fn half_steps(&self, t: f64, h: f64, out: &mut [f64]) {
+        let mut turn = self.turn.borrow_mut();
+        if turn.0.to_bits() != h.to_bits() {
+            turn.1 = self
+                .omega
+                .iter()
+                .map(|w| {
+                    let (s, c) = (0.5 * w * h).sin_cos();
+                    (c, s)
+                })
+                .collect();
+            turn.0 = h;
+        }
+        out.fill(0.0);
+        for ((w, p), &(c, s)) in self.omega.iter().zip(&self.phase).zip(&turn.1) {
+            let (mut im, mut re) = (w * t + p).sin_cos();
+            for o in out.iter_mut() {
+                *o += im;
+                (re, im) = (re * c - im * s, re * s + im * c);
+            }
+        }
+        for (m, o) in out.iter_mut().enumerate() {
+            *o *= self.fade(t + m as f64 * 0.5 * h) * self.amp;
+        }
+    }
 }
 
 /// Lateral-acceleration targets of the steady-state runs: left, then right [m/s²].
@@ -426,15 +530,7 @@ pub fn pseudo_random(
         .collect();
     let amp = rms * (2.0 / freqs.len() as f64).sqrt();
     // Fade in and out over 2 s so the record starts and ends straight.
-    let steer = move |t: f64| {
-        let fade = (t / 2.0).min(1.0).min(((duration - t) / 2.0).max(0.0));
-        let s: f64 = freqs
-            .iter()
-            .zip(&phases)
-            .map(|(f, p)| (2.0 * std::f64::consts::PI * f * t + p).sin())
-            .sum();
-        fade * amp * s
-    };
+    let steer = Multisine::new(&freqs, &phases, amp, duration);
     let mut driver = Driver::new(None);
     let mut trace = Trace::default();
     let n = (duration * FS).round() as usize;
