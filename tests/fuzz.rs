@@ -9,6 +9,7 @@ use crate::common;
 
 use common::*;
 use proptest::prelude::*;
+use proptest::test_runner::{RngAlgorithm, TestRng, TestRunner};
 use std::path::{Path, PathBuf};
 use vdyn::io::handling::{self, FileKind};
 use vdyn::io::mat;
@@ -68,34 +69,60 @@ fn cases() -> u32 {
         .unwrap_or(300)
 }
 
-proptest! {
-    #![proptest_config(ProptestConfig { cases: cases(), failure_persistence: None, ..ProptestConfig::default() })]
+/// The runner of the fuzz cases: `VDYN_FUZZ_CASES` cases (default 300) drawn from seed
+/// `VDYN_FUZZ_SEED` (default 0), so that a run is repeatable and tests/fuzz.sh draws fresh
+/// cases with a new seed each round. A case that panics fails the test as it is; one that
+/// returns an error is shrunk first.
+fn runner() -> TestRunner {
+    let seed: u64 = std::env::var("VDYN_FUZZ_SEED")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(0);
+    let mut key = [0u8; 32];
+    key[..8].copy_from_slice(&seed.to_le_bytes());
+    let config = ProptestConfig {
+        cases: cases(),
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    };
+    TestRunner::new_with_rng(config, TestRng::from_seed(RngAlgorithm::ChaCha, &key))
+}
 
-    #[test]
-    fn mutated_corpus_files_never_panic(pick in 0usize..64, flips in proptest::collection::vec((0usize..1_000_000, any::<u8>()), 1..16),
-                                        cut in proptest::option::of(0usize..1_000_000)) {
-        let c = corpus();
-        prop_assume!(!c.is_empty());
-        let mut b = c[pick % c.len()].clone();
-        for (pos, val) in flips {
-            if !b.is_empty() {
-                let i = pos % b.len();
-                b[i] ^= val;
+#[test]
+fn mutated_corpus_files_never_panic() {
+    let c = corpus();
+    assert!(!c.is_empty());
+    let flips = proptest::collection::vec((0usize..1_000_000, any::<u8>()), 1..16);
+    let cut = proptest::option::of(0usize..1_000_000);
+    runner()
+        .run(&(0usize..64, flips, cut), |(pick, flips, cut)| {
+            let mut b = c[pick % c.len()].clone();
+            for (pos, val) in flips {
+                if !b.is_empty() {
+                    let i = pos % b.len();
+                    b[i] ^= val;
+                }
             }
-        }
-        if let Some(k) = cut {
-            let k = k % (b.len() + 1);
-            b.truncate(k);
-        }
-        exercise(&b);
-    }
+            if let Some(k) = cut {
+                let k = k % (b.len() + 1);
+                b.truncate(k);
+            }
+            exercise(&b);
+            Ok(())
+        })
+        .unwrap();
+}
 
-    #[test]
-    fn random_bytes_after_a_header_never_panic(tail in proptest::collection::vec(any::<u8>(), 0..4096)) {
-        let mut b = header();
-        b.extend(tail);
-        exercise(&b);
-    }
+#[test]
+fn random_bytes_after_a_header_never_panic() {
+    runner()
+        .run(&proptest::collection::vec(any::<u8>(), 0..4096), |tail| {
+            let mut b = header();
+            b.extend(tail);
+            exercise(&b);
+            Ok(())
+        })
+        .unwrap();
 }
 
 /// Writes the seed corpus (run once with `cargo test --test all fuzz:: -- --ignored`).

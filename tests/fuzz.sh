@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Runs the fuzz targets for SECONDS seconds (default 600): the MAT reader's
 # (crates/vdyn-mat/tests/fuzz.rs) and vdyn's channel validation over the same corpus
-# (tests/fuzz.rs), in rounds of fresh random cases, and fails at the first failure. The test
+# (tests/fuzz.rs), in rounds of fresh random cases (seed VDYN_FUZZ_SEED: the round's number
+# plus the start time), and fails at the first failure, naming the round's seed. The test
 # binaries are built once and copied, so that editing the sources meanwhile does not change
 # what is being fuzzed.
 set -euo pipefail
@@ -21,8 +22,12 @@ cp "$(exe vdyn all)" "$tmp/fuzz_vdyn"
 start=$(date +%s)
 rounds=0
 while (( $(date +%s) - start < budget )); do
-  VDYN_FUZZ_CASES="$per_round" CARGO_MANIFEST_DIR="$PWD/crates/vdyn-mat" "$tmp/fuzz_mat" --quiet >/dev/null
-  VDYN_FUZZ_CASES="$per_round" CARGO_MANIFEST_DIR="$PWD" "$tmp/fuzz_vdyn" --quiet fuzz:: >/dev/null
+  seed=$((start + rounds))
+  export VDYN_FUZZ_CASES="$per_round" VDYN_FUZZ_SEED="$seed"
+  CARGO_MANIFEST_DIR="$PWD/crates/vdyn-mat" "$tmp/fuzz_mat" --quiet >/dev/null \
+    || { echo "fuzz: the MAT reader failed with VDYN_FUZZ_SEED=$seed"; exit 1; }
+  CARGO_MANIFEST_DIR="$PWD" "$tmp/fuzz_vdyn" --quiet fuzz:: >/dev/null \
+    || { echo "fuzz: vdyn's validation failed with VDYN_FUZZ_SEED=$seed"; exit 1; }
   rounds=$((rounds + 1))
 done
 echo "fuzz: $rounds rounds of 2×2×$per_round cases ($((rounds * 4 * per_round)) inputs) in $(( $(date +%s) - start )) s without a failure"
