@@ -42,14 +42,20 @@ fn v7_3_octave_and_struct_files_read_to_the_v7_twin_s_numbers() {
         assert_eq!(d.delta_s, twin.delta_s, "{name}");
         assert_eq!(d.beta, twin.beta, "{name}");
     }
-    // And the twin is the bundled record it was made from.
+    // And the twin is the bundled record it was made from, to the last bits the proving
+    // ground's exact rewritings have changed since (1e-14 of the peak; any other record
+    // differs by the order of the peak).
     let bundled = handling::load(
         &data_dir().join("Jturn_unloaded.mat"),
         FileKind::Dynamic,
         &none,
     )
     .unwrap();
-    assert_eq!(bundled.ay, twin.ay);
+    let peak = twin.ay.iter().fold(0.0f64, |m, a| m.max(a.abs()));
+    assert_eq!(bundled.ay.len(), twin.ay.len());
+    for (b, t) in bundled.ay.iter().zip(&twin.ay) {
+        assert!((b - t).abs() <= 1e-14 * peak, "{b} vs {t}");
+    }
 }
 
 #[test]

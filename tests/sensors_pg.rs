@@ -216,43 +216,44 @@ fn a_delayed_channel_is_the_ideal_one_shifted_and_the_ideal_variant_is_todays() 
     assert!(truth.contains("recording = \"ideal\""), "{truth}");
 }
 
-/// SHA-256 of the handling records the bundled proving ground wrote through ideal sensors
-/// before its records were taken through the mounted ones: the ideal variant must stay
-/// that recording, bit for bit. The two pseudo-random records are those of the multisine
-/// evaluated by turned phasors (`synth::manoeuvres::Multisine`): every channel within
-/// 7·10⁻¹⁴ of its peak of the records written with one sine per component and instant.
+/// SHA-256 of the handling records the bundled proving ground writes through ideal sensors:
+/// the ideal variant must stay that recording, bit for bit. They are the records written
+/// before the mounted sensors were switched on, but for the proving ground's exact
+/// rewritings since (the multisine read from its tabulated period, sin(2 atan x) as
+/// 2x/(1 + x²) in the tyre's cornering stiffness): every channel within 2.5·10⁻¹³ of its
+/// peak of those.
 const IDEAL_RECORDS: [(&str, &str); 8] = [
     (
         "Jturn_loaded.mat",
-        "e11c4e84638bf91cc3fc0e23ec1154bbf40bff7901163872d31777649546ca9c",
+        "9048a5d08a65fcb2b9f0f2b0d511b9c9e6aa3b894e3bf64924e1818fc55f4793",
     ),
     (
         "Jturn_unloaded.mat",
-        "404e502d7a0e8fe2dd620a4eee8c7bc3e7167291e6bdcef45feb4feb7305bf43",
+        "210700d3160f5bbc6ebb7e2b635eceb57ab8be170949da0482589148272291ed",
     ),
     (
         "lane_change_loaded.mat",
-        "047d75d382db0c495ef09f42286faed97d84943d5b76dd842d211fafc0f70971",
+        "6c21abcb7c85b1a71b32ad97daad3fa3e8c1b8d5a9a8e1dbd7a3a77f3727be2e",
     ),
     (
         "lane_change_unloaded.mat",
-        "d2ae83cbf9ea1b62ffff07d0629f469c4ac20c8476004780e81259d67352f963",
+        "94d486cebee50082836238fc19abf3f8e566cb07a1db02fb0dd194e5a141281b",
     ),
     (
         "pseudo_random_loaded.mat",
-        "3c6185c139acdd1981e11cae2bef5b5d7067667cc3c64a45855b763bca7f1805",
+        "eea7c9f3fae0ba480e28c542073a0f0806453f7f28771598335826abdd8c21e8",
     ),
     (
         "pseudo_random_unloaded.mat",
-        "f70a7973dce789f87212e310b302a7d60a964bf9ffb45a04d3f2e91fd8a1056c",
+        "991073e678adc1c10bf6298a87128edce1e808071407147c5aec0f92207994c4",
     ),
     (
         "steady_state_circular_loaded.mat",
-        "98bca53bb7ccec60a1fee00226d2c58f273f999ffd7e464f7abe99058ef5ed2d",
+        "b7a1a945db65c77c69f740421874307c62de972ff4e066c45d1ee8445085a42c",
     ),
     (
         "steady_state_circular_unloaded.mat",
-        "883f79dea428e0a2a51009e96454fa6a96a2eed6d6225920bf0eced0b02ede0e",
+        "6cbac3a51bf8b975b8f0cc95699e7f091e70cd202db1fccd4335803e200e20f4",
     ),
 ];
 

@@ -236,37 +236,43 @@ impl<F: Fn(f64) -> f64> Steering for F {
     }
 }
 
-/// A multisine δ_s(t) = fade(t) · A · Σᵢ sin(2π fᵢ t + pᵢ) with a 2 s fade in and out over
-/// `duration` [s]. [`Steering::half_steps`] takes sin and cos of each component once per
-/// sample and turns the phasor exp(i(2π fᵢ t + pᵢ)) by exp(iπ fᵢ h) for each half step
-/// after it, instead of a sine per component and instant: the same values to within a few
-/// units in the last place of the sum (tested), a tenth of the sines.
+/// A multisine of harmonics of a base frequency f₀, δ_s(t) = fade(t) · A · Σᵢ sin(2π kᵢ f₀ t
+/// + pᵢ), with a 2 s fade in and out over `duration` [s].
+///
+/// [`Steering::half_steps`] reads the sum from one period of it tabulated at the half step
+/// h/2 (an inverse real FFT of the components' phasors, made once for the step of the
+/// first call) where a period is a whole number of half steps and every instant asked for
+/// lies on that grid, as in [`simulate`] from t = 0; elsewhere it sums the sines
+/// ([`Multisine::at`]). The table holds the sum to the FFT's rounding, about 10⁻¹⁵ of the
+/// amplitude; the direct sum at t rounds its arguments 2π kᵢ f₀ t to their own ulp, about
+/// 10⁻¹² rad at t = 200 s (tested against each other).
 pub struct Multisine {
-    /// Angular frequencies 2π fᵢ [rad/s].
-    omega: Vec<f64>,
+    /// Base frequency f₀ [Hz]: the period of the sum is 1/f₀.
+    f0: f64,
+    /// Harmonic numbers kᵢ, each below half the table's length.
+    harmonics: Vec<usize>,
     /// Phases pᵢ [rad].
     phase: Vec<f64>,
     /// Amplitude of each component A [rad].
     amp: f64,
     /// Length of the programme [s] (the fade out ends there).
     duration: f64,
-    /// The half-step turns (cos, sin of ωᵢ h/2) for the step `h` of the last call.
-    turn: std::cell::RefCell<(f64, Vec<(f64, f64)>)>,
+    /// The half step [s] and the sum over one period at it (empty: no whole number of half
+    /// steps in a period, or harmonics too high for it).
+    table: std::cell::RefCell<(f64, Vec<f64>)>,
 }
 
 impl Multisine {
-    /// Components of frequencies `freqs` [Hz] and phases `phases` [rad], each of amplitude
+    /// Components kᵢ f₀ for `harmonics` kᵢ with phases `phases` [rad], each of amplitude
     /// `amp` [rad], faded in over the first and out over the last 2 s of `duration` [s].
-    pub fn new(freqs: &[f64], phases: &[f64], amp: f64, duration: f64) -> Multisine {
+    pub fn new(f0: f64, harmonics: &[usize], phases: &[f64], amp: f64, duration: f64) -> Multisine {
         Multisine {
-            omega: freqs
-                .iter()
-                .map(|f| 2.0 * std::f64::consts::PI * f)
-                .collect(),
+            f0,
+            harmonics: harmonics.to_vec(),
             phase: phases.to_vec(),
             amp,
             duration,
-            turn: std::cell::RefCell::new((f64::NAN, Vec::new())),
+            table: std::cell::RefCell::new((f64::NAN, Vec::new())),
         }
     }
 
@@ -275,42 +281,64 @@ impl Multisine {
         (t / 2.0).min(1.0).min(((self.duration - t) / 2.0).max(0.0))
     }
 
-    /// δ_s(t) [rad], one sine per component.
-    pub fn at(&self, t: f64) -> f64 {
-        let s: f64 = self
-            .omega
+    /// Σᵢ sin(2π kᵢ f₀ t + pᵢ), one sine per component.
+    fn sum_at(&self, t: f64) -> f64 {
+        self.harmonics
             .iter()
             .zip(&self.phase)
-            .map(|(w, p)| (w * t + p).sin())
-            .sum();
-        self.fade(t) * self.amp * s
+            .map(|(&k, p)| (2.0 * std::f64::consts::PI * k as f64 * self.f0 * t + p).sin())
+            .sum()
+    }
+
+    /// δ_s(t) [rad], one sine per component.
+    pub fn at(&self, t: f64) -> f64 {
+        self.fade(t) * self.amp * self.sum_at(t)
+    }
+
+    /// The sum over one period at step `dt`: y[n] = Σᵢ sin(2π kᵢ n / N + pᵢ), N = 1/(f₀ dt),
+    /// the inverse real DFT of the spectrum Sₖᵢ = −i e^{ipᵢ}/2 (realfft's inverse is
+    /// unnormalised: y[n] = Σₖ Sₖ e^{2πikn/N} over the whole, Hermitian spectrum). Empty
+    /// where N is not a whole number or a harmonic reaches N/2.
+    fn tabulate(&self, dt: f64) -> Vec<f64> {
+        let periods = 1.0 / (self.f0 * dt);
+        let n = periods.round();
+        let whole = (2.0..=1e7).contains(&n) && (periods - n).abs() <= 1e-9 * n;
+        let n = n as usize;
+        if !whole || self.harmonics.iter().any(|&k| 2 * k >= n) {
+            return Vec::new();
+        }
+        let mut planner = realfft::RealFftPlanner::<f64>::new();
+        let c2r = planner.plan_fft_inverse(n);
+        let mut spectrum = c2r.make_input_vec();
+        for (&k, p) in self.harmonics.iter().zip(&self.phase) {
+            let (s, c) = p.sin_cos();
+            spectrum[k] += num_complex::Complex64::new(0.5 * s, -0.5 * c);
+        }
+        let mut y = c2r.make_output_vec();
+        match c2r.process(&mut spectrum, &mut y) {
+            Ok(()) => y,
+            Err(_) => Vec::new(),
+        }
     }
 }
 
 impl Steering for Multisine {
     fn half_steps(&self, t: f64, h: f64, out: &mut [f64]) {
-        let mut turn = self.turn.borrow_mut();
-        if turn.0.to_bits() != h.to_bits() {
-            turn.1 = self
-                .omega
-                .iter()
-                .map(|w| {
-                    let (s, c) = (0.5 * w * h).sin_cos();
-                    (c, s)
-                })
-                .collect();
-            turn.0 = h;
+        let dt = 0.5 * h;
+        let mut table = self.table.borrow_mut();
+        if table.0.to_bits() != dt.to_bits() {
+            *table = (dt, self.tabulate(dt));
         }
-        out.fill(0.0);
-        for ((w, p), &(c, s)) in self.omega.iter().zip(&self.phase).zip(&turn.1) {
-            let (mut im, mut re) = (w * t + p).sin_cos();
-            for o in out.iter_mut() {
-                *o += im;
-                (re, im) = (re * c - im * s, re * s + im * c);
-            }
-        }
+        let y = &table.1;
         for (m, o) in out.iter_mut().enumerate() {
-            *o *= self.fade(t + m as f64 * 0.5 * h) * self.amp;
+            let at = t + m as f64 * dt;
+            let i = (at / dt).round();
+            let sum = if !y.is_empty() && i >= 0.0 && (at / dt - i).abs() <= 1e-6 {
+                y[(i as u64 % y.len() as u64) as usize]
+            } else {
+                self.sum_at(at)
+            };
+            *o = self.fade(at) * self.amp * sum;
         }
     }
 }
@@ -523,14 +551,14 @@ pub fn pseudo_random(
     substeps: usize,
 ) -> Trace {
     let u0 = crate::units::kmh_to_ms(100.0);
-    let freqs: Vec<f64> = (10..=400).map(|k| k as f64 * 0.01).collect();
-    let phases: Vec<f64> = freqs
+    let harmonics: Vec<usize> = (10..=400).collect();
+    let phases: Vec<f64> = harmonics
         .iter()
         .map(|_| 2.0 * std::f64::consts::PI * rng.uniform())
         .collect();
-    let amp = rms * (2.0 / freqs.len() as f64).sqrt();
+    let amp = rms * (2.0 / harmonics.len() as f64).sqrt();
     // Fade in and out over 2 s so the record starts and ends straight.
-    let steer = Multisine::new(&freqs, &phases, amp, duration);
+    let steer = Multisine::new(0.01, &harmonics, &phases, amp, duration);
     let mut driver = Driver::new(None);
     let mut trace = Trace::default();
     let n = (duration * FS).round() as usize;

@@ -475,12 +475,15 @@ impl ReferenceFile {
 }
 
 impl Tyre {
-    /// Cornering stiffness of one tyre at load `fz` [N/rad]; `scale` front or rear.
+    /// Cornering stiffness of one tyre at load `fz` [N/rad]; `scale` front or rear:
+    /// scale · p_cy1 · fz0 · sin(2 atan(x)), x = fz / (p_cy2 fz0), evaluated as the equal
+    /// 2x / (1 + x²) (no trigonometric call; it peaks at fz = p_cy2 fz0).
     pub fn cornering_stiffness(&self, fz: f64, scale: f64) -> f64 {
         if fz <= 0.0 {
             return 0.0;
         }
-        scale * self.p_cy1 * self.fz0 * (2.0 * (fz / (self.p_cy2 * self.fz0)).atan()).sin()
+        let x = fz / (self.p_cy2 * self.fz0);
+        scale * self.p_cy1 * self.fz0 * (2.0 * x / (1.0 + x * x))
     }
 
     /// Friction coefficient at load `fz`.
@@ -490,12 +493,17 @@ impl Tyre {
 
     /// Steady-state lateral force [N] at slip angle `alpha` [rad] and load `fz` [N].
     pub fn force(&self, alpha: f64, fz: f64, scale: f64) -> f64 {
+        self.force_with(alpha, fz, self.cornering_stiffness(fz, scale))
+    }
+
+    /// [`Tyre::force`] with the cornering stiffness at this load, `cs` [N/rad], given.
+    fn force_with(&self, alpha: f64, fz: f64, cs: f64) -> f64 {
         if fz <= 0.0 {
             return 0.0;
         }
         let c = self.shape_c;
         let d = self.mu(fz) * fz;
-        let b = self.cornering_stiffness(fz, scale) / (c * d);
+        let b = cs / (c * d);
         let ba = b * alpha;
         d * (c * (ba - self.curvature_e * (ba - ba.atan())).atan()).sin()
     }
@@ -777,8 +785,14 @@ impl Vehicle {
             } else {
                 self.tyre.rear_scale
             };
-            let fss = self.tyre.force(alpha[i], fz[i], scale);
-            let sigma = self.tyre.relaxation_length(fz[i].max(100.0), scale);
+            let cs = self.tyre.cornering_stiffness(fz[i], scale);
+            let fss = self.tyre.force_with(alpha[i], fz[i], cs);
+            // The relaxation length at the load, or at 100 N on a nearly unloaded wheel.
+            let sigma = if fz[i] >= 100.0 {
+                (cs / self.tyre.lateral_stiffness).max(1e-3)
+            } else {
+                self.tyre.relaxation_length(100.0, scale)
+            };
             let rate = vxw[i].abs().max(0.5) / sigma;
             relaxation_rate = relaxation_rate.max(rate);
             dx[ix::FY + i] = rate * (fss - fy[i]);
