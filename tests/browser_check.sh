@@ -14,10 +14,19 @@ browser="$(command -v chromium || command -v chromium-browser || true)"
 [[ -n "$browser" ]] || { echo "browser check: chromium not installed (.ci/run installs it)"; exit 1; }
 profile="$(mktemp -d)"
 trap 'rm -rf "$profile"' EXIT
+mkdir "$profile/check" "$profile/plain"
 flags=(--headless --no-sandbox --disable-gpu --no-first-run --disable-background-networking
-  --disable-component-update --disable-sync --disable-quic --user-data-dir="$profile"
+  --disable-component-update --disable-sync --disable-quic
   --virtual-time-budget=10000 --window-size=1280,2400)
-dom="$("$browser" "${flags[@]}" --dump-dom "file://$page#vdyn-check" 2>"$profile/stderr.log" || true)"
+# Two loads side by side (each browser in its own profile): the check's, and a reader's plain
+# load, which also takes the screenshot.
+"$browser" "${flags[@]}" --user-data-dir="$profile/check" --dump-dom "file://$page#vdyn-check" \
+  >"$profile/check.html" 2>"$profile/stderr.log" &
+check_pid=$!
+"$browser" "${flags[@]}" --user-data-dir="$profile/plain" --screenshot="$dir/screenshot.png" \
+  --dump-dom "file://$page" >"$profile/plain.html" 2>/dev/null || true
+wait "$check_pid" || true
+dom="$(cat "$profile/check.html")"
 check="$(printf '%s' "$dom" | grep -o 'VDYN-CHECK-[A-Z]* figures=[0-9]* [^<]*' || true)"
 echo "browser check: ${check:-no verdict}"
 [[ "$check" != *sorted=not-asked* ]] || { echo "browser check: the page ignored #vdyn-check"; exit 1; }
@@ -26,7 +35,7 @@ if grep -q 'CONSOLE.*\(Uncaught\|Error\)' "$profile/stderr.log"; then
 fi
 # First cell of each row of each sortable table, one a line; a line "|" ends a table.
 rows() { perl -0777 -ne 'while (/<table class="sortable">(.*?)<\/table>/gs) { my $t = $1; while ($t =~ /<tr><td[^>]*>(.*?)<\/td>/gs) { (my $c = $1) =~ s/<[^>]*>//g; print "$c\n" } print "|\n" }'; }
-plain="$("$browser" "${flags[@]}" --dump-dom "file://$page" 2>/dev/null || true)"
+plain="$(cat "$profile/plain.html")"
 written="$(rows <"$page")"
 shown="$(printf '%s' "$plain" | rows)"
 if [[ "$written" != "$shown" ]]; then
@@ -38,6 +47,5 @@ if ! printf '%s\n' "$written" | same_order; then
   echo "browser check: the sortable tables list the cases in different orders: ${written//$'\n'/ }"; exit 1
 fi
 echo "browser check: sortable tables as written after load: ${shown//$'\n'/ }"
-"$browser" "${flags[@]}" --screenshot="$dir/screenshot.png" "file://$page" >/dev/null 2>&1 || true
 [[ "$check" == VDYN-CHECK-OK* ]] || exit 1
 echo "browser check passed; screenshot $dir/screenshot.png"

@@ -1,7 +1,8 @@
 //! Test campaigns: `vdyn synth --campaign N` from another car's data folder, and the report
 //! on it, which writes a page per case and keeps one sortable row per case in index.html.
 //! The identified stiffnesses are checked against the campaign's own truth; the variants
-//! the campaign declares (payloads, a softer front tyre set) must show in the numbers.
+//! the campaign declares (payloads, a softer front tyre set) must show in the numbers; the
+//! page's side-by-side tables fit its column in a browser and keep the campaign's order.
 
 use crate::common;
 
@@ -157,6 +158,29 @@ fn a_campaign_report_has_a_page_and_a_row_per_case_true_to_its_truth() {
     assert!(index.contains(&format!(
         "6 cases in the order of vehicle.toml: {n_under} understeer"
     )));
+
+    // The side-by-side tables grow in rows, not in width: two sortable tables of six rows,
+    // each unit under its name; in a browser they fit the page's column and keep the
+    // campaign's order c01 … c06 after a plain load and after the page's sort check.
+    let tables: Vec<&str> = index.split("<table class=\"sortable\">").skip(1).collect();
+    assert_eq!(tables.len(), 2);
+    for t in &tables {
+        let t = &t[..t.find("</table>").unwrap()];
+        assert_eq!(t.matches("<tr><td").count(), 6);
+        assert!(t.contains("<br><span class=\"unit\">[kN/"), "{t}");
+    }
+    let Some(text) = browser_check(&res) else {
+        return;
+    };
+    assert!(
+        text.contains(" wide= ") && text.contains(" sorted=ok "),
+        "{text}"
+    );
+    let order = format!("{} |", names.join(" "));
+    assert!(
+        text.contains(&format!("as written after load: {order} {order}\n")),
+        "{text}"
+    );
 }
 
 #[test]

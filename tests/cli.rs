@@ -244,14 +244,7 @@ fn the_usual_commands_print_no_e_notation_on_the_bundled_data() {
 
 #[test]
 fn the_usual_commands_print_no_e_notation_on_another_car() {
-    let w = tempfile::tempdir().unwrap();
-    let data = w.path().join("other_car");
-    std::fs::create_dir_all(&data).unwrap();
-    for f in std::fs::read_dir(vehicle_fixture("other_car")).unwrap() {
-        let f = f.unwrap().path();
-        std::fs::copy(&f, data.join(f.file_name().unwrap())).unwrap();
-    }
-    vdyn::synth::generate(&data, &data, vdyn::synth::DEFAULT_SEED).unwrap();
+    let data = generated_car("other_car");
     let found = e_notation_of_commands(&data, None, &["solo", "family", "cargo"]);
     assert!(found.is_empty(), "{found:#?}");
 }

@@ -32,10 +32,6 @@ fn delta_late(d: &HandlingData, n: usize) -> HandlingData {
     }
 }
 
-fn generated(w: &std::path::Path, car: &str) -> Folder {
-    generated_with(w, car, car, |t| t)
-}
-
 /// The records of fixture `car`'s proving ground, its reference vehicle edited by `edit`,
 /// in `w/name`.
 fn generated_with(
@@ -214,8 +210,7 @@ fn on_the_bundled_proving_ground_a_30_ms_late_steering_angle_is_a_delay_not_rela
 
 #[test]
 fn on_the_other_car_a_30_ms_late_steering_angle_is_a_delay_not_relaxation() {
-    let w = tempfile::tempdir().unwrap();
-    let folder = generated(w.path(), "other_car");
+    let folder = generated_folder("other_car");
     for (s, _) in studies(&folder, 0.0) {
         // The cargo case's relaxation leaves a significant d of 0.5 ms (model form), below
         // the smallest delay reported: still relaxation.

@@ -142,24 +142,7 @@ fn all_fits(folder: &Folder, m: Method) -> Vec<Fit> {
 
 #[test]
 fn the_damped_solver_reaches_the_gauss_newton_minimum_on_every_fit() {
-    let w = tempfile::tempdir().unwrap();
-    let other = w.path().join("other_car");
-    std::fs::create_dir_all(&other).unwrap();
-    for f in std::fs::read_dir(vehicle_fixture("other_car")).unwrap() {
-        let f = f.unwrap().path();
-        std::fs::copy(&f, other.join(f.file_name().unwrap())).unwrap();
-    }
-    vdyn::synth::generate(&other, &other, vdyn::synth::DEFAULT_SEED).unwrap();
-    for (folder, n_cases) in [
-        (bundled_folder(), 2),
-        (
-            Folder {
-                fits_dir: other.join("fits"),
-                data_dir: other.clone(),
-            },
-            3,
-        ),
-    ] {
+    for (folder, n_cases) in [(bundled_folder(), 2), (generated_folder("other_car"), 3)] {
         let gn = all_fits(&folder, Method::GaussNewtonFirst);
         let lm = all_fits(&folder, Method::Damped);
         assert_eq!(gn.len(), lm.len());

@@ -6,26 +6,12 @@ use crate::common;
 
 use common::*;
 use vdyn::study::cornering::{self, SpecialSpeed};
-use vdyn::study::Folder;
-
-fn van(w: &std::path::Path) -> Folder {
-    let data = w.join("data");
-    std::fs::create_dir_all(&data).unwrap();
-    for f in std::fs::read_dir(vehicle_fixture("van")).unwrap() {
-        let f = f.unwrap().path();
-        std::fs::copy(&f, data.join(f.file_name().unwrap())).unwrap();
-    }
-    vdyn::synth::generate(&data, &data, vdyn::synth::DEFAULT_SEED).unwrap();
-    Folder {
-        fits_dir: w.join("fits"),
-        data_dir: data,
-    }
-}
 
 #[test]
 fn a_near_neutral_case_gets_bounds_and_the_others_an_interval_that_holds_the_truth() {
+    let folder = generated_folder("van");
     let w = tempfile::tempdir().unwrap();
-    let folder = van(w.path());
+    let (data, fits) = (folder.data_dir.to_str().unwrap(), w.path().join("fits"));
     let truth: toml::Value =
         toml::from_str(&std::fs::read_to_string(folder.data_dir.join("truth.toml")).unwrap())
             .unwrap();
@@ -39,7 +25,19 @@ fn a_near_neutral_case_gets_bounds_and_the_others_an_interval_that_holds_the_tru
         let t = &truth["cases"][c.case.as_str()];
         let eta_true = t["understeer_gradient"].as_float().unwrap();
         let json: serde_json::Value = serde_json::to_value(&cs).unwrap();
-        let text = vdyn(w.path(), &["fit", "cornering", "--case", &c.case]);
+        let text = vdyn(
+            w.path(),
+            &[
+                "--data-dir",
+                data,
+                "--fits-dir",
+                fits.to_str().unwrap(),
+                "fit",
+                "cornering",
+                "--case",
+                &c.case,
+            ],
+        );
         assert_eq!(text.code, 0, "{}", text.stderr);
         match cs.special_speed {
             SpecialSpeed::Undetermined {

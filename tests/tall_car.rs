@@ -19,10 +19,20 @@ fn a_tall_car_is_driven_to_its_limits_and_its_tyre_lag_is_credited_to_relaxation
         let f = f.unwrap().path();
         std::fs::copy(&f, data.join(f.file_name().unwrap())).unwrap();
     }
-    // The CLI prints each departure; the typed result says what they are.
+    // The CLI prints each departure; the typed result (of the same generation, shared with
+    // the other tests of the tall car) says what they are. The CLI wrote the same files.
     let r = vdyn(w.path(), &["synth"]);
     assert_eq!(r.code, 0, "{}", r.stderr);
-    let made = vdyn::synth::generate(&data, &data, vdyn::synth::DEFAULT_SEED).unwrap();
+    let shared = car("tall_car");
+    let made = &shared.made;
+    for f in &made.files {
+        let name = f.file_name().unwrap();
+        let same = std::fs::read(f).unwrap() == std::fs::read(data.join(name)).unwrap();
+        assert!(
+            same,
+            "{name:?}: the CLI and the library wrote different files"
+        );
+    }
     let truth: toml::Value =
         toml::from_str(&std::fs::read_to_string(data.join("truth.toml")).unwrap()).unwrap();
     assert_eq!(made.programmes.len(), 2);

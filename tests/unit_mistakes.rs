@@ -266,12 +266,6 @@ fn the_bundled_records_and_both_test_vehicles_pass_the_unit_checks() {
     };
     assert_eq!(check(&data_dir()), 8);
     for car in ["tall_car", "other_car"] {
-        let w = tempfile::tempdir().unwrap();
-        for f in std::fs::read_dir(vehicle_fixture(car)).unwrap() {
-            let f = f.unwrap().path();
-            std::fs::copy(&f, w.path().join(f.file_name().unwrap())).unwrap();
-        }
-        vdyn::synth::generate(w.path(), w.path(), vdyn::synth::DEFAULT_SEED).unwrap();
-        assert!(check(w.path()) >= 8, "{car}");
+        assert!(check(&generated_car(car)) >= 8, "{car}");
     }
 }
