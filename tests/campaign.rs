@@ -76,6 +76,8 @@ fn a_campaign_report_has_a_page_and_a_row_per_case_true_to_its_truth() {
     let r = report("", &[]);
     assert!(r.stdout.contains("wrote 6 case pages"), "{}", r.stdout);
     let res = w.path().join("results");
+    // The page in a browser (checked at the end) while the rest is checked here.
+    let browser = browser_check_started(&res);
     let index = std::fs::read_to_string(res.join("index.html")).unwrap();
     assert!(index.contains("Table 2all.1") && index.contains("class=\"sortable\""));
     // Part 2's items live on the case pages, not in the index.
@@ -169,7 +171,7 @@ fn a_campaign_report_has_a_page_and_a_row_per_case_true_to_its_truth() {
         assert_eq!(t.matches("<tr><td").count(), 6);
         assert!(t.contains("<br><span class=\"unit\">[kN/"), "{t}");
     }
-    let Some(text) = browser_check(&res) else {
+    let Some(text) = browser.join().unwrap() else {
         return;
     };
     assert!(

@@ -255,6 +255,8 @@ fn report_has_every_item_is_up_to_date_and_passes_the_browser_check() {
     let r = vdyn(w.path(), &["report", "--quiet"]);
     assert_eq!(r.code, 0, "{}", r.stderr);
     let res = w.path().join("results");
+    // The page in a browser (checked at the end) while the rest is checked here.
+    let browser = browser_check_started(&res);
     check_page(&res);
     check_plain_numbers(&res);
     check_plain_sentences(&res);
@@ -283,7 +285,7 @@ fn report_has_every_item_is_up_to_date_and_passes_the_browser_check() {
         md.contains("are synthetic"),
         "bundled data declare themselves synthetic"
     );
-    let Some(text) = browser_check(&res) else {
+    let Some(text) = browser.join().unwrap() else {
         return;
     };
     // The screenshot (with the rendered equations) stays as the test's artefact.

@@ -540,3 +540,10 @@ pub fn browser_check(res: &Path) -> Option<String> {
     );
     Some(String::from_utf8_lossy(&out.stdout).into_owned())
 }
+
+/// [`browser_check`] on its own thread, so that a test goes on with its other checks while
+/// Chromium loads the page (mostly waiting); `join` gives what it printed.
+pub fn browser_check_started(res: &Path) -> std::thread::JoinHandle<Option<String>> {
+    let res = res.to_path_buf();
+    std::thread::spawn(move || browser_check(&res))
+}
