@@ -23,7 +23,7 @@ const TIME_LIMIT: Duration = Duration::from_secs(10);
 
 /// A work folder: data/ with the configuration files (the MAT files as symlinks to the
 /// bundled ones, which are regular files), and fits/ with the bundled fit files.
-fn folder() -> tempfile::TempDir {
+fn folder() -> crate::common::TempDir {
     let w = workspace();
     for f in std::fs::read_dir(data_dir()).unwrap() {
         let f = f.unwrap().path();
@@ -66,7 +66,7 @@ fn snapshot(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
 
 /// Runs vdyn in `dir` with a time limit; the output goes to files outside `dir`.
 fn run_bounded(dir: &Path, args: &[&str]) -> (Run, Duration) {
-    let logs = tempfile::tempdir().unwrap();
+    let logs = crate::common::tempdir().unwrap();
     let (o, e) = (logs.path().join("out"), logs.path().join("err"));
     let t0 = Instant::now();
     let mut child = Command::new(env!("CARGO_BIN_EXE_vdyn"))

@@ -229,7 +229,7 @@ fn matches_a_table_computed_by_hand_from_the_formulas() {
 fn tyre_csv_dialects_read_to_the_same_points() {
     use vdyn::ident::tyre::Sweep;
     use vdyn::io::tyre_curve;
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir().unwrap();
     let rows = [
         (0.0, 0.0, 4000.0),
         (0.01, 1234.5, 4000.0),

@@ -10,7 +10,7 @@ use common::*;
 
 #[test]
 fn a_campaign_report_has_a_page_and_a_row_per_case_true_to_its_truth() {
-    let w = tempfile::tempdir().unwrap();
+    let w = crate::common::tempdir().unwrap();
     let camp = w.path().join("camp");
     let src = vehicle_fixture("other_car");
     let r = vdyn(
@@ -229,7 +229,7 @@ fn a_campaign_of_the_bundled_car_carries_its_instruments_and_is_identified() {
     // the report corrects the records, and each case's CG height (the lever arms follow
     // from it). Without them every case's cornering fit was undetermined and the
     // small-signal fit refused c01. C1, C2 of each row within 3% of the truth (as above).
-    let w = tempfile::tempdir().unwrap();
+    let w = crate::common::tempdir().unwrap();
     let camp = w.path().join("camp");
     let r = vdyn(
         w.path(),

@@ -90,7 +90,7 @@ fn on_the_tall_car_and_the_other_car_izz_is_within_5_percent_with_the_model_the_
 
 #[test]
 fn fit_frf_after_only_fit_cornering_holds_the_small_signal_c_and_records_it() {
-    let fits = tempfile::tempdir().unwrap();
+    let fits = crate::common::tempdir().unwrap();
     let folder = Folder {
         data_dir: data_dir(),
         fits_dir: fits.path().to_path_buf(),

@@ -9,7 +9,7 @@ use common::*;
 #[test]
 fn conflicts_and_requirements_are_usage_errors_before_any_file_is_read() {
     // An empty folder: had a file been read first, the error would name a missing file.
-    let w = tempfile::tempdir().unwrap();
+    let w = crate::common::tempdir().unwrap();
     for args in [
         &["fit", "cornering", "--case", "unloaded", "--all"][..],
         &["fit", "frf", "--case", "unloaded", "--all"][..],
@@ -49,7 +49,7 @@ fn conflicts_and_requirements_are_usage_errors_before_any_file_is_read() {
 
 #[test]
 fn completions_for_the_usual_shells() {
-    let w = tempfile::tempdir().unwrap();
+    let w = crate::common::tempdir().unwrap();
     for (shell, marker) in [
         ("bash", "_vdyn()"),
         ("zsh", "#compdef vdyn"),
@@ -162,7 +162,7 @@ fn e_notation_of_commands(
     fits: Option<&std::path::Path>,
     cases: &[&str],
 ) -> Vec<String> {
-    let w = tempfile::tempdir().unwrap();
+    let w = crate::common::tempdir().unwrap();
     let fd = w.path().join("fits");
     std::fs::create_dir_all(&fd).unwrap();
     if let Some(f) = fits {
@@ -287,7 +287,7 @@ fn an_estimate_and_its_interval_bounds_have_the_same_decimals() {
 
 #[test]
 fn eigen_takes_speeds_by_commas_spaces_or_several_values_and_gives_real_roots_a_time_constant() {
-    let w = tempfile::tempdir().unwrap();
+    let w = crate::common::tempdir().unwrap();
     let fits = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fits");
     let (d, f) = (
         data_dir().to_str().unwrap().to_string(),
@@ -344,8 +344,8 @@ fn eigen_takes_speeds_by_commas_spaces_or_several_values_and_gives_real_roots_a_
 }
 
 /// A temporary folder with fits/ a copy of the repository's.
-fn with_fits() -> tempfile::TempDir {
-    let w = tempfile::tempdir().unwrap();
+fn with_fits() -> crate::common::TempDir {
+    let w = crate::common::tempdir().unwrap();
     let to = w.path().join("fits");
     std::fs::create_dir_all(&to).unwrap();
     let from = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fits");

@@ -91,7 +91,7 @@ fn unknown_channel_in_mapping() {
 fn halfcar_and_brush_validation() {
     let text = std::fs::read_to_string(data("halfcar.toml")).unwrap();
     let bad = text.replace("spring_front = 24000.0", "spring_front = 0.0");
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir().unwrap();
     let f = dir.path().join("halfcar.toml");
     std::fs::write(&f, bad).unwrap();
     let e = vdyn::io::config::load_halfcar(&f).unwrap_err().to_string();

@@ -225,7 +225,7 @@ fn on_the_other_car_a_30_ms_late_steering_angle_is_a_delay_not_relaxation() {
 fn on_a_car_without_tyre_relaxation_a_30_ms_late_steering_angle_is_a_delay() {
     // other_car with a carcass 8.3 times stiffer: σ about 0.025 m at fz0, near the
     // shortest the proving ground integrates (0.02 m): a tyre lag of σ/u ≈ 1 ms at 100 km/h.
-    let w = tempfile::tempdir().unwrap();
+    let w = crate::common::tempdir().unwrap();
     let folder = generated_with(w.path(), "other_car", "no_relaxation", |t| {
         let old = "lateral_stiffness = 300000.0";
         assert!(t.contains(old));

@@ -620,7 +620,7 @@ fn the_joint_of_a_real_fit_holds_how_a_refit_moves_the_parameters_with_c() {
 
 #[test]
 fn the_fit_file_keeps_the_joint_eigen_draws_from_it_and_a_broken_one_is_refused() {
-    let w = tempfile::tempdir().unwrap();
+    let w = crate::common::tempdir().unwrap();
     let data = w.path().join("data");
     std::fs::create_dir_all(&data).unwrap();
     for f in std::fs::read_dir(data_dir()).unwrap() {

@@ -110,7 +110,7 @@ fn truth(case: &str, key: &str) -> f64 {
     t["cases"][case][key].as_float().unwrap()
 }
 
-fn bundled_workspace() -> tempfile::TempDir {
+fn bundled_workspace() -> crate::common::TempDir {
     let w = workspace();
     for c in ["unloaded", "loaded"] {
         for f in [

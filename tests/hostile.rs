@@ -336,7 +336,7 @@ fn eight_writers_of_different_sections_lose_none_twenty_times_over() {
             Section::Cornering(Box::new(full.cornering.clone().unwrap())),
         ]
     };
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir().unwrap();
     for round in 0..20 {
         let path = dir.path().join(format!("round{round}.toml"));
         std::thread::scope(|s| {

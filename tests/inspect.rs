@@ -8,7 +8,7 @@ use vdyn::io::mat::{self, MatArray};
 
 #[test]
 fn writer_round_trips_through_the_reader() {
-    let d = tempfile::tempdir().unwrap();
+    let d = crate::common::tempdir().unwrap();
     let p = d.path().join("rt.mat");
     let m = MatArray::from_columns(
         "mroad",
@@ -25,7 +25,7 @@ fn writer_round_trips_through_the_reader() {
 
 #[test]
 fn compressed_variables_are_read() {
-    let d = tempfile::tempdir().unwrap();
+    let d = crate::common::tempdir().unwrap();
     let p = d.path().join("z.mat");
     let els: Vec<Vec<u8>> = handling_elements(200, "", None)
         .iter()

@@ -17,8 +17,8 @@ use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 /// A workspace with the bundled data and the repository's fit files.
-fn full_workspace() -> tempfile::TempDir {
-    let w = tempfile::tempdir().unwrap();
+fn full_workspace() -> crate::common::TempDir {
+    let w = crate::common::tempdir().unwrap();
     copy_dir(&data_dir(), &w.path().join("data"));
     copy_dir(
         &Path::new(env!("CARGO_MANIFEST_DIR")).join("fits"),

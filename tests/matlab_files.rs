@@ -148,7 +148,7 @@ fn inspect_lists_struct_fields_and_refuses_broken_hdf5_in_one_line() {
     // Bytes flipped all over a v7.3 file: a clean result or a clean input error, never a
     // panic or an internal error.
     let good = std::fs::read(fixture("Jturn_v73.mat")).unwrap();
-    let dir = tempfile::tempdir().unwrap();
+    let dir = crate::common::tempdir().unwrap();
     let p = dir.path().join("x.mat");
     let none = BTreeMap::new();
     for k in 0..300usize {

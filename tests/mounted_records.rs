@@ -29,8 +29,8 @@ fn split_sensors(text: &str) -> (String, String) {
 /// A data folder with the bundled records (recorded through the mounted sensors of
 /// reference_vehicle.toml), their truth.toml, and data/vehicle.toml without its `[sensors]`
 /// tables; returns the folder and those tables.
-fn realistic_records() -> (tempfile::TempDir, String) {
-    let d = tempfile::tempdir().unwrap();
+fn realistic_records() -> (crate::common::TempDir, String) {
+    let d = crate::common::tempdir().unwrap();
     for e in std::fs::read_dir(data_dir()).unwrap() {
         let e = e.unwrap();
         let name = e.file_name().to_string_lossy().to_string();

@@ -208,7 +208,7 @@ fn a_known_delay_is_removed_exactly_and_shortens_the_record() {
     }
 }
 
-fn vehicle_with(sensors: &str) -> tempfile::TempDir {
+fn vehicle_with(sensors: &str) -> crate::common::TempDir {
     let w = workspace();
     let p = w.path().join("data/vehicle.toml");
     strip_sensors(&p);

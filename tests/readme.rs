@@ -93,7 +93,7 @@ fn the_readme_walkthrough_runs_on_an_empty_fits_folder_and_prints_its_excerpts()
     let readme =
         std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md")).unwrap();
     let blocks = blocks(&readme);
-    let w = tempfile::tempdir().unwrap();
+    let w = crate::common::tempdir().unwrap();
     copy_data(&w.path().join("data"));
     std::fs::create_dir_all(w.path().join("fits")).unwrap();
     let mut ran: Vec<(String, String)> = Vec::new();

@@ -9,7 +9,7 @@ use common::*;
 use serde_json::Value;
 use std::path::Path;
 
-fn full_workspace() -> tempfile::TempDir {
+fn full_workspace() -> crate::common::TempDir {
     let w = workspace();
     // The committed fit files, as a fresh clone has them: `vdyn report` must update them.
     let fits = Path::new(env!("CARGO_MANIFEST_DIR")).join("fits");

@@ -163,7 +163,7 @@ fn quantised_values_are_multiples_of_the_step() {
 
 /// A workspace with the data folder's configuration and the reference vehicle whose
 /// `[sensors]` is `sensors` (the bundled one's noise-free, offsets and mounting replaced).
-fn workspace_with_sensors(sensors: &str) -> tempfile::TempDir {
+fn workspace_with_sensors(sensors: &str) -> crate::common::TempDir {
     let w = workspace();
     let text = std::fs::read_to_string(data_dir().join("reference_vehicle.toml")).unwrap();
     let start = text.find("[sensors]").unwrap();

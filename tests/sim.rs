@@ -284,7 +284,7 @@ fn sensor_zeros_do_not_change_the_manoeuvre_comparison() {
 
 /// A workspace with the bundled loaded case's manoeuvres and its committed fit file (which
 /// holds every section the simulations read, [axle] included).
-fn sim_workspace() -> tempfile::TempDir {
+fn sim_workspace() -> crate::common::TempDir {
     let w = workspace();
     for f in ["Jturn_loaded.mat", "lane_change_loaded.mat"] {
         std::fs::copy(data_dir().join(f), w.path().join("data").join(f)).unwrap();

@@ -139,7 +139,7 @@ fn on_a_smooth_characteristic_the_brush_tangent_is_biased_and_the_small_signal_o
 /// two-track estimate against the tyre truth, and the single-track one without the table.
 #[test]
 fn on_noise_free_data_the_two_track_kinematics_remove_the_circle_bias() {
-    let w = tempfile::tempdir().unwrap();
+    let w = crate::common::tempdir().unwrap();
     // Zero seeds: only the noise-free target against the truth (coverage's bias column).
     let t = vdyn::study::coverage::run_small_signal(&data_dir(), 0, w.path()).unwrap();
     let small: Vec<_> = t
@@ -219,7 +219,7 @@ fn on_noise_free_data_the_two_track_kinematics_remove_the_circle_bias() {
 }
 
 /// vehicle.toml with `[geometry]` lines replaced: `from` → `to`.
-fn vehicle_with(from: &str, to: &str) -> tempfile::TempDir {
+fn vehicle_with(from: &str, to: &str) -> crate::common::TempDir {
     let w = workspace();
     let p = w.path().join("data/vehicle.toml");
     let text = std::fs::read_to_string(&p).unwrap();

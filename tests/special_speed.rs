@@ -10,7 +10,7 @@ use vdyn::study::cornering::{self, SpecialSpeed};
 #[test]
 fn a_near_neutral_case_gets_bounds_and_the_others_an_interval_that_holds_the_truth() {
     let folder = generated_folder("van");
-    let w = tempfile::tempdir().unwrap();
+    let w = crate::common::tempdir().unwrap();
     let (data, fits) = (folder.data_dir.to_str().unwrap(), w.path().join("fits"));
     let truth: toml::Value =
         toml::from_str(&std::fs::read_to_string(folder.data_dir.join("truth.toml")).unwrap())

@@ -12,7 +12,7 @@ use vdyn::synth::manoeuvres::STEERING_LOCK;
 
 #[test]
 fn a_tall_car_is_driven_to_its_limits_and_its_tyre_lag_is_credited_to_relaxation() {
-    let w = tempfile::tempdir().unwrap();
+    let w = crate::common::tempdir().unwrap();
     let data = w.path().join("data");
     std::fs::create_dir_all(&data).unwrap();
     for f in std::fs::read_dir(vehicle_fixture("tall_car")).unwrap() {
@@ -132,8 +132,8 @@ fn a_tall_car_is_driven_to_its_limits_and_its_tyre_lag_is_credited_to_relaxation
 }
 
 /// A data folder with the tall car's files, `key = value` of reference_vehicle.toml replaced.
-fn tall_car_with(key: &str, value: &str) -> tempfile::TempDir {
-    let w = tempfile::tempdir().unwrap();
+fn tall_car_with(key: &str, value: &str) -> crate::common::TempDir {
+    let w = crate::common::tempdir().unwrap();
     let data = w.path().join("data");
     std::fs::create_dir_all(&data).unwrap();
     for f in std::fs::read_dir(vehicle_fixture("tall_car")).unwrap() {

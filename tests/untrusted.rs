@@ -228,7 +228,7 @@ fn ten_thousand_variables_are_listed_and_a_handling_file_among_them_validates() 
 #[test]
 fn the_input_hash_of_a_fit_file_is_read_in_blocks_and_equals_the_hash_of_the_whole_file() {
     use sha2::{Digest, Sha256};
-    let d = tempfile::tempdir().unwrap();
+    let d = crate::common::tempdir().unwrap();
     // Not a whole number of the 64 KiB blocks, and more than one of them.
     let bytes: Vec<u8> = (0..200_003u32).map(|i| (i * 7919 % 251) as u8).collect();
     let p = d.path().join("steady_state_circular_x.mat");

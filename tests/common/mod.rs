@@ -8,6 +8,41 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use vdyn::io::mat::{self, MatArray};
 
+/// A temporary folder, removed with everything in it when dropped: `vdyn-test-<pid>-<n>` in
+/// the system's temporary folder, created new (never an existing one) by [`tempdir`]. The
+/// tests' own, in place of the `tempfile` crate, whose build (and rustix's) the test binary
+/// waited for on a fresh machine.
+pub struct TempDir(PathBuf);
+
+impl TempDir {
+    /// The folder.
+    pub fn path(&self) -> &Path {
+        &self.0
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+/// A new, empty [`TempDir`].
+pub fn tempdir() -> std::io::Result<TempDir> {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    static NEXT: AtomicU64 = AtomicU64::new(0);
+    loop {
+        let n = NEXT.fetch_add(1, Ordering::Relaxed);
+        let p = std::env::temp_dir().join(format!("vdyn-test-{}-{n}", std::process::id()));
+        match std::fs::create_dir(&p) {
+            Ok(()) => return Ok(TempDir(p)),
+            // Left by an earlier process with this pid: take the next name.
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
+            Err(e) => return Err(e),
+        }
+    }
+}
+
 /// Output of one vdyn run.
 pub struct Run {
     pub code: i32,
@@ -138,7 +173,7 @@ pub fn generated_car(name: &str) -> PathBuf {
 pub fn generated_folder(car: &str) -> vdyn::study::Folder {
     vdyn::study::Folder {
         data_dir: generated_car(car),
-        fits_dir: tempfile::tempdir().unwrap().path().to_path_buf(),
+        fits_dir: tempdir().unwrap().path().to_path_buf(),
     }
 }
 
@@ -148,13 +183,13 @@ pub fn generated_folder(car: &str) -> vdyn::study::Folder {
 pub fn bundled_folder() -> vdyn::study::Folder {
     vdyn::study::Folder {
         data_dir: data_dir(),
-        fits_dir: tempfile::tempdir().unwrap().path().to_path_buf(),
+        fits_dir: tempdir().unwrap().path().to_path_buf(),
     }
 }
 
 /// A temporary folder with a copy of the configuration files of data/.
-pub fn workspace() -> tempfile::TempDir {
-    let d = tempfile::tempdir().unwrap();
+pub fn workspace() -> TempDir {
+    let d = tempdir().unwrap();
     std::fs::create_dir_all(d.path().join("data")).unwrap();
     for f in ["vehicle.toml", "halfcar.toml", "brush.toml"] {
         std::fs::copy(data_dir().join(f), d.path().join("data").join(f)).unwrap();
@@ -166,7 +201,7 @@ pub fn workspace() -> tempfile::TempDir {
 /// CG, in the road frame, on time): its vehicle.toml is the bundled one without the
 /// `[sensors]` table (and its sub-tables), which describes how the bundled records were
 /// measured and would "correct" an ideal record into a wrong one.
-pub fn ideal_workspace() -> tempfile::TempDir {
+pub fn ideal_workspace() -> TempDir {
     let d = workspace();
     let p = d.path().join("data/vehicle.toml");
     let text = std::fs::read_to_string(&p).unwrap();

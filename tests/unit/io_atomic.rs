@@ -19,7 +19,7 @@ fn temp_names_of_dead_and_live_processes() {
 #[test]
 fn mode_is_kept_and_dead_temps_removed() {
     use std::os::unix::fs::PermissionsExt;
-    let d = tempfile::tempdir().unwrap();
+    let d = crate::common::tempdir().unwrap();
     let p = d.path().join("f.toml");
     std::fs::write(&p, "a").unwrap();
     std::fs::set_permissions(&p, std::fs::Permissions::from_mode(0o600)).unwrap();
@@ -34,7 +34,7 @@ fn mode_is_kept_and_dead_temps_removed() {
 
 #[test]
 fn export_needs_its_folder_and_a_regular_file() {
-    let d = tempfile::tempdir().unwrap();
+    let d = crate::common::tempdir().unwrap();
     let e = write_export(&d.path().join("no/x.mat"), b"x").unwrap_err();
     assert!(e.to_string().contains("does not exist"), "{e}");
     assert!(!d.path().join("no").exists());

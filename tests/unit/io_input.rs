@@ -4,7 +4,7 @@ use vdyn::io::input::*;
 
 #[test]
 fn a_regular_file_is_read_up_to_its_limit_and_no_further() {
-    let d = tempfile::tempdir().unwrap();
+    let d = crate::common::tempdir().unwrap();
     let p = d.path().join("f.toml");
     std::fs::write(&p, b"0123456789").unwrap();
     assert_eq!(read_bounded(&p, 10).unwrap(), b"0123456789");
@@ -17,7 +17,7 @@ fn a_regular_file_is_read_up_to_its_limit_and_no_further() {
 
 #[test]
 fn devices_fifos_and_directories_are_refused_without_blocking() {
-    let d = tempfile::tempdir().unwrap();
+    let d = crate::common::tempdir().unwrap();
     // /dev/zero never ends; through a symlink it is still a device.
     let link = d.path().join("zero.toml");
     std::os::unix::fs::symlink("/dev/zero", &link).unwrap();

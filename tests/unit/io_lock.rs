@@ -5,7 +5,7 @@ use vdyn::io::lock::*;
 
 #[test]
 fn a_symlinked_lock_is_refused_and_not_followed() {
-    let d = tempfile::tempdir().unwrap();
+    let d = crate::common::tempdir().unwrap();
     let outside = d.path().join("outside");
     let res = d.path().join("results");
     std::fs::create_dir(&res).unwrap();
@@ -17,7 +17,7 @@ fn a_symlinked_lock_is_refused_and_not_followed() {
 
 #[test]
 fn a_file_as_results_folder_is_refused() {
-    let d = tempfile::tempdir().unwrap();
+    let d = crate::common::tempdir().unwrap();
     let f = d.path().join("file");
     std::fs::write(&f, "x").unwrap();
     let e = results(&f, Duration::from_secs(1)).unwrap_err();
@@ -27,7 +27,7 @@ fn a_file_as_results_folder_is_refused() {
 
 #[test]
 fn a_second_holder_waits_then_is_refused() {
-    let d = tempfile::tempdir().unwrap();
+    let d = crate::common::tempdir().unwrap();
     let _a = results(d.path(), Duration::from_secs(1)).unwrap();
     let t = Instant::now();
     let e = results(d.path(), Duration::from_millis(50)).unwrap_err();
