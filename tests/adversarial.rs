@@ -11,7 +11,6 @@
 use crate::common;
 
 use common::*;
-use proptest::prelude::*;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -385,11 +384,9 @@ fn absurd_arguments_are_refused_before_any_work_is_allocated() {
 }
 
 /// Values no physical quantity of an input file can take.
-fn absurd() -> impl Strategy<Value = &'static str> {
-    prop::sample::select(vec![
-        "1e308", "-1e308", "-1.0", "0.0", "1e-300", "nan", "inf", "-inf", "\"NaN\"",
-    ])
-}
+const ABSURD: [&str; 9] = [
+    "1e308", "-1e308", "-1.0", "0.0", "1e-300", "nan", "inf", "-inf", "\"NaN\"",
+];
 
 /// Each input file, the command that reads it, and its numeric keys.
 fn inputs() -> Vec<Input> {
@@ -453,21 +450,20 @@ fn inputs() -> Vec<Input> {
     ]
 }
 
-proptest! {
-    #![proptest_config(ProptestConfig { cases: 12, failure_persistence: None, ..ProptestConfig::default() })]
-
-    #[test]
-    fn random_absurd_numbers_in_any_input_file_give_exit_2_within_the_time_limit(
-        file in 0usize..4, key in 0usize..64, value in absurd(),
-    ) {
+/// 12 random (file, key, absurd value) cases.
+#[test]
+fn random_absurd_numbers_in_any_input_file_give_exit_2_within_the_time_limit() {
+    let files = inputs();
+    for_cases(12, |rng| {
         let w = folder();
-        let (path, args, keys) = &inputs()[file];
-        let (table, k) = keys[key % keys.len()];
+        let (path, args, keys) = &files[index_below(rng, files.len())];
+        let (table, k) = keys[index_below(rng, keys.len())];
+        let value = ABSURD[index_below(rng, ABSURD.len())];
         edit_file(&w.path().join(path), table, k, |_| value.into());
         // The file and the key are named; for a number, the value too.
         let l = refused(w.path(), args, path);
-        prop_assert!(l.contains(k), "{l}");
-    }
+        assert!(l.contains(k), "{path} {table}.{k} = {value}: {l}");
+    });
 }
 
 #[test]

@@ -1,4 +1,4 @@
-//! A proptest-based fuzz target for vdyn's MAT reading and channel validation: mutations of
+//! A fuzz target for vdyn's MAT reading and channel validation: mutations of
 //! the MAT reader's seed corpus (crates/vdyn-mat/tests/fuzz_corpus: Level 5 plain,
 //! compressed and struct files, v7.3 and Octave HDF5 files) and random bytes must give a
 //! result or a one-line input error, never an internal error or a panic. (The reader's own
@@ -8,8 +8,6 @@
 use crate::common;
 
 use common::*;
-use proptest::prelude::*;
-use proptest::test_runner::{RngAlgorithm, TestRng, TestRunner};
 use std::path::{Path, PathBuf};
 use vdyn::io::handling::{self, FileKind};
 use vdyn::io::mat;
@@ -46,7 +44,7 @@ fn clean<T>(what: &str, r: vdyn::error::Result<T>) -> Option<T> {
 }
 
 /// Parses and validates bytes the way every command does: every result is Ok or an input
-/// error, never an internal error or a panic (proptest reports a panic as a failure).
+/// error, never an internal error or a panic.
 fn exercise(bytes: &[u8]) {
     let p = Path::new("fuzz.mat");
     let _ = clean("scan", mat::scan(p, bytes));
@@ -69,60 +67,67 @@ fn cases() -> u32 {
         .unwrap_or(300)
 }
 
-/// The runner of the fuzz cases: `VDYN_FUZZ_CASES` cases (default 300) drawn from seed
-/// `VDYN_FUZZ_SEED` (default 0), so that a run is repeatable and tests/fuzz.sh draws fresh
-/// cases with a new seed each round. A case that panics fails the test as it is; one that
-/// returns an error is shrunk first.
-fn runner() -> TestRunner {
+/// A generator of the fuzz cases (vdyn's xoshiro256**).
+type Gen = vdyn::synth::rng::Rng;
+
+fn generator(seed: u64) -> Gen {
+    vdyn::synth::rng::Rng::new(seed)
+}
+
+/// Fuzz cases: `VDYN_FUZZ_CASES` of them (default 300), case i drawn from its own generator
+/// seeded by (`VDYN_FUZZ_SEED`, default 0; i), so that a run is repeatable, tests/fuzz.sh
+/// draws fresh cases with a new seed each round, and a failing case is named by seed and
+/// index. A case fails by panicking.
+fn for_fuzz_cases(mut case: impl FnMut(&mut Gen) -> Vec<u8>) {
     let seed: u64 = std::env::var("VDYN_FUZZ_SEED")
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(0);
-    let mut key = [0u8; 32];
-    key[..8].copy_from_slice(&seed.to_le_bytes());
-    let config = ProptestConfig {
-        cases: cases(),
-        failure_persistence: None,
-        ..ProptestConfig::default()
-    };
-    TestRunner::new_with_rng(config, TestRng::from_seed(RngAlgorithm::ChaCha, &key))
+    for i in 0..cases() {
+        let mut g = generator(seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ u64::from(i));
+        let bytes = case(&mut g);
+        let r = std::panic::catch_unwind(|| exercise(&bytes));
+        assert!(
+            r.is_ok(),
+            "case {i} of VDYN_FUZZ_SEED={seed} panicked on {} bytes",
+            bytes.len()
+        );
+    }
+}
+
+/// A number below `n`.
+fn below(g: &mut Gen, n: usize) -> usize {
+    (g.next_u64() % n as u64) as usize
 }
 
 #[test]
 fn mutated_corpus_files_never_panic() {
     let c = corpus();
     assert!(!c.is_empty());
-    let flips = proptest::collection::vec((0usize..1_000_000, any::<u8>()), 1..16);
-    let cut = proptest::option::of(0usize..1_000_000);
-    runner()
-        .run(&(0usize..64, flips, cut), |(pick, flips, cut)| {
-            let mut b = c[pick % c.len()].clone();
-            for (pos, val) in flips {
-                if !b.is_empty() {
-                    let i = pos % b.len();
-                    b[i] ^= val;
-                }
+    for_fuzz_cases(|g| {
+        let mut b = c[below(g, c.len())].clone();
+        // 1 to 15 bytes flipped by a random mask, then half the time a cut.
+        for _ in 0..1 + below(g, 15) {
+            if !b.is_empty() {
+                let i = below(g, b.len());
+                b[i] ^= g.next_u64() as u8;
             }
-            if let Some(k) = cut {
-                let k = k % (b.len() + 1);
-                b.truncate(k);
-            }
-            exercise(&b);
-            Ok(())
-        })
-        .unwrap();
+        }
+        if g.next_u64() % 2 == 0 {
+            let k = below(g, b.len() + 1);
+            b.truncate(k);
+        }
+        b
+    });
 }
 
 #[test]
 fn random_bytes_after_a_header_never_panic() {
-    runner()
-        .run(&proptest::collection::vec(any::<u8>(), 0..4096), |tail| {
-            let mut b = header();
-            b.extend(tail);
-            exercise(&b);
-            Ok(())
-        })
-        .unwrap();
+    for_fuzz_cases(|g| {
+        let mut b = header();
+        b.extend((0..below(g, 4096)).map(|_| g.next_u64() as u8));
+        b
+    });
 }
 
 /// Writes the seed corpus (run once with `cargo test --test all fuzz:: -- --ignored`).

@@ -43,6 +43,41 @@ pub fn tempdir() -> std::io::Result<TempDir> {
     }
 }
 
+/// Random cases of a property: `n` of them, case i drawn from its own generator seeded by
+/// (`VDYN_PROPERTY_SEED`, default 0; i), so that a run is repeatable and a failing case is
+/// named by its index and seed and reruns alone. A case fails by panicking; the failure
+/// says which case it was. (No shrinking: the cases are small, their inputs printed by the
+/// assertion that fails.)
+pub fn for_cases(n: usize, mut case: impl FnMut(&mut vdyn::synth::rng::Rng)) {
+    let seed: u64 = std::env::var("VDYN_PROPERTY_SEED")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(0);
+    for i in 0..n {
+        let case_seed = seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ i as u64;
+        let mut rng = vdyn::synth::rng::Rng::new(case_seed);
+        let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| case(&mut rng)));
+        if let Err(e) = r {
+            let msg = e
+                .downcast_ref::<String>()
+                .cloned()
+                .or_else(|| e.downcast_ref::<&str>().map(|s| s.to_string()))
+                .unwrap_or_default();
+            panic!("case {i} of {n} (VDYN_PROPERTY_SEED={seed}) failed: {msg}");
+        }
+    }
+}
+
+/// A number drawn uniformly from [lo, hi).
+pub fn uniform_in(rng: &mut vdyn::synth::rng::Rng, lo: f64, hi: f64) -> f64 {
+    lo + (hi - lo) * rng.uniform()
+}
+
+/// An index drawn uniformly from 0..n.
+pub fn index_below(rng: &mut vdyn::synth::rng::Rng, n: usize) -> usize {
+    (rng.next_u64() % n as u64) as usize
+}
+
 /// Output of one vdyn run.
 pub struct Run {
     pub code: i32,
