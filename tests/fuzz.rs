@@ -5,6 +5,8 @@
 //! fuzz target is crates/vdyn-mat/tests/fuzz.rs.) `cargo test` runs a short round;
 //! `tests/fuzz.sh SECONDS` runs both for a set time with ever new seeds.
 
+#[path = "../crates/vdyn-mat/tests/fuzz_cases/mod.rs"]
+mod fuzz_cases;
 use crate::common;
 
 use common::*;
@@ -60,74 +62,11 @@ fn exercise(bytes: &[u8]) {
     }
 }
 
-fn cases() -> u32 {
-    std::env::var("VDYN_FUZZ_CASES")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(300)
-}
-
-/// A generator of the fuzz cases (vdyn's xoshiro256**).
-type Gen = vdyn::synth::rng::Rng;
-
-fn generator(seed: u64) -> Gen {
-    vdyn::synth::rng::Rng::new(seed)
-}
-
-/// Fuzz cases: `VDYN_FUZZ_CASES` of them (default 300), case i drawn from its own generator
-/// seeded by (`VDYN_FUZZ_SEED`, default 0; i), so that a run is repeatable, tests/fuzz.sh
-/// draws fresh cases with a new seed each round, and a failing case is named by seed and
-/// index. A case fails by panicking.
-fn for_fuzz_cases(mut case: impl FnMut(&mut Gen) -> Vec<u8>) {
-    let seed: u64 = std::env::var("VDYN_FUZZ_SEED")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(0);
-    for i in 0..cases() {
-        let mut g = generator(seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ u64::from(i));
-        let bytes = case(&mut g);
-        let r = std::panic::catch_unwind(|| exercise(&bytes));
-        assert!(
-            r.is_ok(),
-            "case {i} of VDYN_FUZZ_SEED={seed} panicked on {} bytes",
-            bytes.len()
-        );
-    }
-}
-
-/// A number below `n`.
-fn below(g: &mut Gen, n: usize) -> usize {
-    (g.next_u64() % n as u64) as usize
-}
-
+/// Mutated corpus files, then random bytes after a header.
 #[test]
-fn mutated_corpus_files_never_panic() {
-    let c = corpus();
-    assert!(!c.is_empty());
-    for_fuzz_cases(|g| {
-        let mut b = c[below(g, c.len())].clone();
-        // 1 to 15 bytes flipped by a random mask, then half the time a cut.
-        for _ in 0..1 + below(g, 15) {
-            if !b.is_empty() {
-                let i = below(g, b.len());
-                b[i] ^= g.next_u64() as u8;
-            }
-        }
-        if g.next_u64() % 2 == 0 {
-            let k = below(g, b.len() + 1);
-            b.truncate(k);
-        }
-        b
-    });
-}
-
-#[test]
-fn random_bytes_after_a_header_never_panic() {
-    for_fuzz_cases(|g| {
-        let mut b = header();
-        b.extend((0..below(g, 4096)).map(|_| g.next_u64() as u8));
-        b
-    });
+fn mutated_files_and_random_bytes_never_panic() {
+    fuzz_cases::mutated_cases(exercise, &corpus());
+    fuzz_cases::header_cases(exercise, &header());
 }
 
 /// Writes the seed corpus (run once with `cargo test --test all fuzz:: -- --ignored`).
