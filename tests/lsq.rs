@@ -30,11 +30,11 @@ use vdyn::study::{Folder, Test};
 type Fit = (String, f64, Vec<f64>, Vec<f64>);
 
 /// Every fit result of a serialised study: an object with `estimates` and `ssr`, or (the
-/// time-domain fits) `reduced_chi2`, ssr over the same degrees of freedom for both solvers.
+/// time-domain fits) `residual_variance_ratio`, ssr over the same degrees of freedom for both solvers.
 fn fits(v: &serde_json::Value, path: &str, out: &mut Vec<Fit>) {
     match v {
         serde_json::Value::Object(m) => {
-            let cost = m.get("ssr").or_else(|| m.get("reduced_chi2"));
+            let cost = m.get("ssr").or_else(|| m.get("residual_variance_ratio"));
             if let (Some(serde_json::Value::Array(e)), Some(c)) = (m.get("estimates"), cost) {
                 let vals = e.iter().filter_map(|x| x.get("value")?.as_f64()).collect();
                 let se = e
@@ -125,7 +125,7 @@ fn all_fits(folder: &Folder, m: Method) -> Vec<Fit> {
         let se = td.estimates.iter().map(|e| e.std_err).collect();
         out.push((
             format!("{case} timedomain C1, C2 free"),
-            td.reduced_chi2,
+            td.residual_variance_ratio,
             v,
             se,
         ));

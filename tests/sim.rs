@@ -476,11 +476,24 @@ fn terminal_outputs_name_units_and_models_as_the_rest_of_vdyn() {
         .stdout
         .lines()
         .any(|l| l.trim_start().starts_with("k ") && l.contains("N/m")));
+    // The residual variance as a fraction of the signals' (no χ²: no noise level is
+    // assumed) is the pooled (1 − fit %)² of the two channels: to the rounding of the printed
+    // fit % (±0.05 points, ±0.01 points of the variance) and the n/(n − p) of s² (0.1%).
+    let line = r
+        .stdout
+        .lines()
+        .find(|l| l.contains("fit to estimation data (relaxation model): a_y "))
+        .unwrap_or_else(|| panic!("{}", r.stdout));
+    assert!(!r.stdout.contains("χ²"), "{}", r.stdout);
+    let pct = |after: &str| -> f64 {
+        let rest = &line[line.find(after).unwrap() + after.len()..];
+        rest[..rest.find('%').unwrap()].trim().parse().unwrap()
+    };
+    let (fa, fr, var) = (pct("a_y "), pct(", r "), pct("residual variance "));
+    let pooled = 50.0 * ((1.0 - fa / 100.0).powi(2) + (1.0 - fr / 100.0).powi(2));
     assert!(
-        r.stdout
-            .contains("fit to estimation data (relaxation model): a_y "),
-        "{}",
-        r.stdout
+        (var - pooled).abs() <= 0.02 + 0.002 * pooled,
+        "{line}: pooled {pooled}"
     );
     let j: serde_json::Value = serde_json::from_str(
         &vdyn(

@@ -533,8 +533,10 @@ fn timedomain_cmd(g: &Globals, a: TimeDomainArgs) -> Result<Output> {
     }
     let _ = writeln!(
         text,
-        "  fit to estimation data (relaxation model): a_y {:.1}%, r {:.1}%; reduced χ² {:.2}",
-        f.fit_percent[0], f.fit_percent[1], f.reduced_chi2
+        "  fit to estimation data (relaxation model): a_y {:.1}%, r {:.1}%; residual variance {:.2}% of the signals'",
+        f.fit_percent[0],
+        f.fit_percent[1],
+        100.0 * f.residual_variance_ratio
     );
     let _ = writeln!(
         text,

@@ -211,8 +211,11 @@ pub struct TimeDomainFit {
     /// Duration of the straight lead-in the sensors were zeroed on [s]; None: the output
     /// offsets were fitted instead.
     pub zeroed_on_lead_in: Option<f64>,
-    /// Reduced χ² of the normalised residuals.
-    pub reduced_chi2: f64,
+    /// s² of the fit's residuals with each channel divided by its own standard deviation over
+    /// the record: the residuals' variance as a fraction of the signals' (about
+    /// (1 − fit %/100)², both channels pooled). Not a χ²: no noise level is assumed, and the
+    /// intervals come from the sandwich on the residuals themselves.
+    pub residual_variance_ratio: f64,
     /// Fit % of a_y and r at the estimate, 100·(1 − ‖y − ŷ‖/‖y − mean y‖), on the
     /// prefiltered (and zeroed) record the fit used.
     pub fit_percent: [f64; 2],
@@ -402,7 +405,7 @@ pub fn fit(models: &CaseModels, rec: &Record, stiffness: bool) -> Result<TimeDom
         estimates: r.estimates,
         sandwich_lag: lag,
         zeroed_on_lead_in: lead.map(|m| m as f64 / d.fs),
-        reduced_chi2: r.s2,
+        residual_variance_ratio: r.s2,
         fit_percent,
         models: m,
         warnings,
