@@ -510,7 +510,13 @@ impl Tyre {
 
     /// Relaxation length at load `fz` [m].
     pub fn relaxation_length(&self, fz: f64, scale: f64) -> f64 {
-        (self.cornering_stiffness(fz, scale) / self.lateral_stiffness).max(1e-3)
+        self.relaxation_length_with(self.cornering_stiffness(fz, scale))
+    }
+
+    /// [`Tyre::relaxation_length`] for the cornering stiffness `cs` [N/rad] at the load:
+    /// σ = cs / lateral stiffness, at least 1 mm.
+    fn relaxation_length_with(&self, cs: f64) -> f64 {
+        (cs / self.lateral_stiffness).max(1e-3)
     }
 }
 
@@ -789,7 +795,7 @@ impl Vehicle {
             let fss = self.tyre.force_with(alpha[i], fz[i], cs);
             // The relaxation length at the load, or at 100 N on a nearly unloaded wheel.
             let sigma = if fz[i] >= 100.0 {
-                (cs / self.tyre.lateral_stiffness).max(1e-3)
+                self.tyre.relaxation_length_with(cs)
             } else {
                 self.tyre.relaxation_length(100.0, scale)
             };
