@@ -41,11 +41,7 @@ fn generated_with(
     edit: impl Fn(String) -> String,
 ) -> Folder {
     let data = w.join(name);
-    std::fs::create_dir_all(&data).unwrap();
-    for f in std::fs::read_dir(vehicle_fixture(car)).unwrap() {
-        let f = f.unwrap().path();
-        std::fs::copy(&f, data.join(f.file_name().unwrap())).unwrap();
-    }
+    copy_fixture(car, &data);
     let rv = data.join("reference_vehicle.toml");
     std::fs::write(&rv, edit(std::fs::read_to_string(&rv).unwrap())).unwrap();
     vdyn::synth::generate(&data, &data, vdyn::synth::DEFAULT_SEED).unwrap();

@@ -14,11 +14,7 @@ use vdyn::synth::manoeuvres::STEERING_LOCK;
 fn a_tall_car_is_driven_to_its_limits_and_its_tyre_lag_is_credited_to_relaxation() {
     let w = crate::common::tempdir().unwrap();
     let data = w.path().join("data");
-    std::fs::create_dir_all(&data).unwrap();
-    for f in std::fs::read_dir(vehicle_fixture("tall_car")).unwrap() {
-        let f = f.unwrap().path();
-        std::fs::copy(&f, data.join(f.file_name().unwrap())).unwrap();
-    }
+    copy_fixture("tall_car", &data);
     // The CLI prints each departure; the typed result (of the same generation, shared with
     // the other tests of the tall car) says what they are. The CLI wrote the same files.
     let r = vdyn(w.path(), &["synth"]);

@@ -187,11 +187,7 @@ pub fn car(name: &str) -> &'static Car {
         .or_insert_with(|| Box::leak(Box::new(OnceLock::new())));
     cell.get_or_init(|| {
         let dir = root.join(name);
-        std::fs::create_dir_all(&dir).unwrap();
-        for f in std::fs::read_dir(vehicle_fixture(name)).unwrap() {
-            let f = f.unwrap().path();
-            std::fs::copy(&f, dir.join(f.file_name().unwrap())).unwrap();
-        }
+        copy_fixture(name, &dir);
         let made = vdyn::synth::generate(&dir, &dir, vdyn::synth::DEFAULT_SEED).unwrap();
         Car { dir, made }
     })
@@ -209,6 +205,16 @@ pub fn generated_folder(car: &str) -> vdyn::study::Folder {
     vdyn::study::Folder {
         data_dir: generated_car(car),
         fits_dir: tempdir().unwrap().path().to_path_buf(),
+    }
+}
+
+/// Copies the files of fixture car `name` (tests/fixtures/<name>) into folder `to`, made if
+/// missing.
+pub fn copy_fixture(name: &str, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for f in std::fs::read_dir(vehicle_fixture(name)).unwrap() {
+        let f = f.unwrap().path();
+        std::fs::copy(&f, to.join(f.file_name().unwrap())).unwrap();
     }
 }
 
